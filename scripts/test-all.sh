@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Runs every test lob has, on a fresh machine: it installs what it needs itself.
+# Usage: scripts/test-all.sh            (CI calls exactly this through .ci/run)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
+
+step() { printf '\n==== %s ====\n' "$*"; }
+
+step "toolchain components"
+rustup component add rustfmt clippy >/dev/null 2>&1 || echo "WARNING: could not add rustfmt/clippy components"
+
+step "format"
+cargo fmt --all -- --check
+
+step "clippy (all targets, warnings are errors)"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "Rust tests (unit, property, golden, doctests)"
+cargo test --workspace
+
+step "no_std build for thumbv7em-none-eabihf"
+if rustup target add thumbv7em-none-eabihf >/dev/null 2>&1; then
+  cargo build -p lob-core --no-default-features --features libm --target thumbv7em-none-eabihf
+  cargo build -p lob-core --no-default-features --features libm,serde --target thumbv7em-none-eabihf
+else
+  echo "!!!! WARNING: rustup could not install thumbv7em-none-eabihf; SKIPPING the no_std build !!!!"
+fi
+
+step "README main-job command"
+main_cmd=$(sed -n '/<!-- main-job -->/,/<!-- \/main-job -->/p' README.md | grep -v '^<!--' | grep -v '^```' | head -n 1)
+echo "+ $main_cmd"
+bash -c "$main_cmd" >/tmp/lob-readme-main.out
+tail -n 5 /tmp/lob-readme-main.out
+
+if [ -f scripts/test-python.sh ]; then
+  step "Python (lobcore wheel, pytest, stubtest, notebooks)"
+  bash scripts/test-python.sh
+fi
+
+step "all tests passed"
