@@ -213,7 +213,9 @@ impl HalfWidth {
         if rad.is_finite() && rad > 0.0 && rad < Self::MAX_RAD {
             Ok(HalfWidth(rad))
         } else {
-            Err(InputError::HalfWidthOutOfRange { deg: rad.to_degrees() })
+            Err(InputError::HalfWidthOutOfRange {
+                deg: rad.to_degrees(),
+            })
         }
     }
 

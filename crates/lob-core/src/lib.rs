@@ -31,15 +31,26 @@ compile_error!("lob-core needs either the `std` or the `libm` feature for float 
 extern crate alloc;
 
 pub mod angle;
+pub mod crlb;
+pub mod ellipse;
+pub mod estimate;
 pub mod frame;
+#[cfg(feature = "std")]
+pub mod geodesy;
 pub mod geometry;
+pub mod integrity;
+pub mod kinematics;
 pub mod lob;
 pub mod math;
+pub mod plan;
+pub mod sim;
 
 /// The types most users need, in one import.
 pub mod prelude {
     pub use crate::angle::{Angle, Azimuth, HalfWidth};
     pub use crate::frame::Point;
-    pub use crate::geometry::{ClipOutcome, ConvexRegion, GeometryError, HalfPlane, SearchArea, Wedge};
+    pub use crate::geometry::{
+        ClipOutcome, ConvexRegion, GeometryError, HalfPlane, SearchArea, Wedge,
+    };
     pub use crate::lob::{InputError, Lob};
 }

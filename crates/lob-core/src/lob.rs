@@ -71,15 +71,26 @@ impl Lob {
         sigma_rad: f64,
     ) -> Result<Self, InputError> {
         if !frame::is_finite(position) {
-            return Err(InputError::NonFinite { what: "LOB position" });
+            return Err(InputError::NonFinite {
+                what: "LOB position",
+            });
         }
         if !bearing.is_finite() {
-            return Err(InputError::NonFinite { what: "LOB bearing" });
+            return Err(InputError::NonFinite {
+                what: "LOB bearing",
+            });
         }
         if !(sigma_rad.is_finite() && sigma_rad > 0.0) {
-            return Err(InputError::SigmaOutOfRange { deg: sigma_rad.to_degrees() });
+            return Err(InputError::SigmaOutOfRange {
+                deg: sigma_rad.to_degrees(),
+            });
         }
-        Ok(Lob { position, bearing, half_width, sigma_rad })
+        Ok(Lob {
+            position,
+            bearing,
+            half_width,
+            sigma_rad,
+        })
     }
 
     /// The unit vector along the bearing.

@@ -95,6 +95,39 @@ pub fn erf(x: f64) -> f64 {
     libm::erf(x)
 }
 
+/// Bit-reproducible functions: always the pure-Rust libm, whatever the build, so that
+/// seeded simulations give the same numbers on every platform (x86, ARM, a microcontroller,
+/// Python). Use these only where reproducibility matters more than speed.
+pub mod portable {
+    /// Natural logarithm (libm, bit-reproducible).
+    #[inline]
+    #[must_use]
+    pub fn ln(x: f64) -> f64 {
+        libm::log(x)
+    }
+
+    /// Sine (libm, bit-reproducible).
+    #[inline]
+    #[must_use]
+    pub fn sin(x: f64) -> f64 {
+        libm::sin(x)
+    }
+
+    /// Square root (IEEE correctly rounded everywhere; libm for uniformity).
+    #[inline]
+    #[must_use]
+    pub fn sqrt(x: f64) -> f64 {
+        libm::sqrt(x)
+    }
+
+    /// Cosine (libm, bit-reproducible).
+    #[inline]
+    #[must_use]
+    pub fn cos(x: f64) -> f64 {
+        libm::cos(x)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

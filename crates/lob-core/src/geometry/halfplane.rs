@@ -17,7 +17,10 @@ impl HalfPlane {
     #[must_use]
     pub fn left_of(p: Point, dir: Point) -> Self {
         let normal = Point::new(dir.y, -dir.x);
-        HalfPlane { normal, offset: normal.dot(&p) }
+        HalfPlane {
+            normal,
+            offset: normal.dot(&p),
+        }
     }
 
     /// The half-plane to the *right* of the directed line through `p` along unit `dir`.
@@ -25,7 +28,10 @@ impl HalfPlane {
     #[must_use]
     pub fn right_of(p: Point, dir: Point) -> Self {
         let normal = Point::new(-dir.y, dir.x);
-        HalfPlane { normal, offset: normal.dot(&p) }
+        HalfPlane {
+            normal,
+            offset: normal.dot(&p),
+        }
     }
 
     /// Signed distance n·q − c: ≤ 0 inside, > 0 outside (metres for a unit normal).

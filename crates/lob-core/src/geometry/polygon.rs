@@ -82,15 +82,25 @@ impl<const N: usize> ConvexRegion<N> {
             tolerance_m: DEFAULT_TOLERANCE_M,
         };
         match *area {
-            SearchArea::Square { center, half_side_m } => {
+            SearchArea::Square {
+                center,
+                half_side_m,
+            } => {
                 if !is_finite(center) {
-                    return Err(GeometryError::NonFinite { what: "search area centre" });
+                    return Err(GeometryError::NonFinite {
+                        what: "search area centre",
+                    });
                 }
                 if !(half_side_m.is_finite() && half_side_m > 0.0) {
-                    return Err(GeometryError::InvalidSearchArea { reason: "half side must be positive" });
+                    return Err(GeometryError::InvalidSearchArea {
+                        reason: "half side must be positive",
+                    });
                 }
                 if N < 4 {
-                    return Err(GeometryError::Capacity { len: 4, capacity: N });
+                    return Err(GeometryError::Capacity {
+                        len: 4,
+                        capacity: N,
+                    });
                 }
                 let h = half_side_m;
                 let corners = [(-h, -h), (h, -h), (h, h), (-h, h)];
@@ -101,22 +111,35 @@ impl<const N: usize> ConvexRegion<N> {
             }
             SearchArea::Polygon(points) => {
                 if points.len() < 3 {
-                    return Err(GeometryError::InvalidSearchArea { reason: "needs at least 3 vertices" });
+                    return Err(GeometryError::InvalidSearchArea {
+                        reason: "needs at least 3 vertices",
+                    });
                 }
                 if points.len() > N {
-                    return Err(GeometryError::Capacity { len: points.len(), capacity: N });
+                    return Err(GeometryError::Capacity {
+                        len: points.len(),
+                        capacity: N,
+                    });
                 }
                 if points.iter().any(|p| !is_finite(*p)) {
-                    return Err(GeometryError::NonFinite { what: "search area vertex" });
+                    return Err(GeometryError::NonFinite {
+                        what: "search area vertex",
+                    });
                 }
                 let signed = signed_area(points);
                 if !(math::abs(signed) > 0.0) {
-                    return Err(GeometryError::InvalidSearchArea { reason: "polygon has zero area" });
+                    return Err(GeometryError::InvalidSearchArea {
+                        reason: "polygon has zero area",
+                    });
                 }
                 let n = points.len();
                 for i in 0..n {
                     // Store counter-clockwise.
-                    region.vertices[i] = if signed > 0.0 { points[i] } else { points[n - 1 - i] };
+                    region.vertices[i] = if signed > 0.0 {
+                        points[i]
+                    } else {
+                        points[n - 1 - i]
+                    };
                 }
                 region.len = n;
                 for i in 0..n {
@@ -124,7 +147,9 @@ impl<const N: usize> ConvexRegion<N> {
                     let b = region.vertices[(i + 1) % n];
                     let c = region.vertices[(i + 2) % n];
                     if cross(b - a, c - b) < 0.0 {
-                        return Err(GeometryError::InvalidSearchArea { reason: "polygon is not convex" });
+                        return Err(GeometryError::InvalidSearchArea {
+                            reason: "polygon is not convex",
+                        });
                     }
                 }
             }
@@ -195,7 +220,7 @@ impl<const N: usize> ConvexRegion<N> {
     #[inline]
     #[must_use]
     pub fn is_bounded(&self) -> bool {
-        !self.edge_sources().iter().any(|s| *s == EdgeSource::SearchArea)
+        !self.edge_sources().contains(&EdgeSource::SearchArea)
     }
 
     /// Is `q` inside F (within the tolerance)?
@@ -229,10 +254,22 @@ impl<const N: usize> ConvexRegion<N> {
         let [low, high] = wedge.half_planes();
         let mut next = self.clone();
         let a = next
-            .clip_labelled(&low, EdgeSource::Lob { index, side: WedgeSide::Low })
+            .clip_labelled(
+                &low,
+                EdgeSource::Lob {
+                    index,
+                    side: WedgeSide::Low,
+                },
+            )
             .map_err(|_| GeometryError::WouldEmpty { lob_index: index })?;
         let b = next
-            .clip_labelled(&high, EdgeSource::Lob { index, side: WedgeSide::High })
+            .clip_labelled(
+                &high,
+                EdgeSource::Lob {
+                    index,
+                    side: WedgeSide::High,
+                },
+            )
             .map_err(|_| GeometryError::WouldEmpty { lob_index: index })?;
         next.lob_count = index.saturating_add(1);
         *self = next;
@@ -251,7 +288,9 @@ impl<const N: usize> ConvexRegion<N> {
         let mut next = self.clone();
         let outcome = next
             .clip_labelled(half_plane, EdgeSource::Extra)
-            .map_err(|_| GeometryError::WouldEmpty { lob_index: self.lob_count })?;
+            .map_err(|_| GeometryError::WouldEmpty {
+                lob_index: self.lob_count,
+            })?;
         *self = next;
         Ok(outcome)
     }
@@ -310,7 +349,12 @@ impl<const N: usize> ConvexRegion<N> {
 
     /// One Sutherland–Hodgman pass: emit the clipped polygon's vertices with the source of
     /// the edge that starts at each.
-    fn clip_pass(&self, hp: &HalfPlane, label: EdgeSource, mut emit: impl FnMut(Point, EdgeSource)) {
+    fn clip_pass(
+        &self,
+        hp: &HalfPlane,
+        label: EdgeSource,
+        mut emit: impl FnMut(Point, EdgeSource),
+    ) {
         let n = self.len;
         let tol = self.tolerance_m;
         for i in 0..n {
@@ -383,7 +427,7 @@ fn simplify_once<const N: usize>(v: &mut [Point; N], s: &mut [EdgeSource; N], le
         }
         let x = b + u * t;
         let added = 0.5 * math::abs(cross(x - b, c - b));
-        if best.map_or(true, |(_, _, a0)| added < a0) {
+        if best.is_none_or(|(_, _, a0)| added < a0) {
             best = Some((i, x, added));
         }
     }
@@ -454,19 +498,30 @@ mod tests {
         assert_eq!(r.len(), 4);
         // Area of the quadrilateral ≈ (2·1000·tan 3°)² for a right-angle cut.
         let side = 2.0 * 1000.0 * (3.0_f64).to_radians().tan();
-        assert!((r.area_m2() - side * side).abs() / (side * side) < 0.02, "{}", r.area_m2());
+        assert!(
+            (r.area_m2() - side * side).abs() / (side * side) < 0.02,
+            "{}",
+            r.area_m2()
+        );
     }
 
     #[test]
     fn inconsistent_lob_is_refused_and_state_kept() {
         let mut r: ConvexRegion<32> =
             ConvexRegion::from_search_area(&SearchArea::square(Point::zeros(), 10_000.0)).unwrap();
-        let _ = r.add_lob(&Lob::new(Point::new(-1000.0, 0.0), Angle::from_deg(0.0), eps3()).unwrap()).unwrap();
-        let _ = r.add_lob(&Lob::new(Point::new(0.0, -1000.0), Angle::from_deg(90.0), eps3()).unwrap()).unwrap();
+        let _ = r
+            .add_lob(&Lob::new(Point::new(-1000.0, 0.0), Angle::from_deg(0.0), eps3()).unwrap())
+            .unwrap();
+        let _ = r
+            .add_lob(&Lob::new(Point::new(0.0, -1000.0), Angle::from_deg(90.0), eps3()).unwrap())
+            .unwrap();
         let before = r.clone();
         // A LOB pointing far away from the region.
         let bad = Lob::new(Point::new(0.0, -1000.0), Angle::from_deg(60.0), eps3()).unwrap();
-        assert_eq!(r.add_lob(&bad), Err(GeometryError::WouldEmpty { lob_index: 2 }));
+        assert_eq!(
+            r.add_lob(&bad),
+            Err(GeometryError::WouldEmpty { lob_index: 2 })
+        );
         assert_eq!(r.vertices(), before.vertices());
         assert_eq!(r.lob_count(), 2);
     }
@@ -475,8 +530,12 @@ mod tests {
     fn wedge_containing_region_changes_nothing() {
         let mut r: ConvexRegion<32> =
             ConvexRegion::from_search_area(&SearchArea::square(Point::zeros(), 10.0)).unwrap();
-        let wide = Lob::new(Point::new(-100_000.0, 0.0), Angle::from_deg(0.0), HalfWidth::from_deg(30.0).unwrap())
-            .unwrap();
+        let wide = Lob::new(
+            Point::new(-100_000.0, 0.0),
+            Angle::from_deg(0.0),
+            HalfWidth::from_deg(30.0).unwrap(),
+        )
+        .unwrap();
         assert_eq!(r.add_lob(&wide).unwrap(), ClipOutcome::Unchanged);
         assert_eq!(r.len(), 4);
     }

@@ -24,7 +24,10 @@ impl SearchArea<'static> {
     /// An axis-aligned square of half-side `half_side_m` around `center`.
     #[must_use]
     pub const fn square(center: Point, half_side_m: f64) -> Self {
-        SearchArea::Square { center, half_side_m }
+        SearchArea::Square {
+            center,
+            half_side_m,
+        }
     }
 
     /// The default search area: ±100 km around the first fix.

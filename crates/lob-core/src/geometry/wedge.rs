@@ -29,7 +29,11 @@ impl Wedge {
     #[inline]
     #[must_use]
     pub fn new(apex: Point, bearing: Angle, half_width: HalfWidth) -> Self {
-        Wedge { apex, bearing, half_width }
+        Wedge {
+            apex,
+            bearing,
+            half_width,
+        }
     }
 
     /// The wedge of a LOB.
@@ -53,7 +57,10 @@ impl Wedge {
     #[must_use]
     pub fn half_planes(&self) -> [HalfPlane; 2] {
         let (lo, hi) = self.boundary_directions();
-        [HalfPlane::left_of(self.apex, lo), HalfPlane::right_of(self.apex, hi)]
+        [
+            HalfPlane::left_of(self.apex, lo),
+            HalfPlane::right_of(self.apex, hi),
+        ]
     }
 
     /// Is `q` inside the (closed) wedge?

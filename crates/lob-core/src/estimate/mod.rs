@@ -1,0 +1,1 @@
+//! Point estimators over the LOB list (SPEC §4.4).

@@ -1,0 +1,1 @@
+//! Integrity: inconsistent LOBs, their detection and recovery (SPEC §6).

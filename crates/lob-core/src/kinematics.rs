@@ -1,0 +1,1 @@
+//! Vehicle kinematics: constant speed, bounded turn rate, chord or arc motion (SPEC §5).

@@ -1,0 +1,1 @@
+//! The planner: the agent's next heading (SPEC §5).
