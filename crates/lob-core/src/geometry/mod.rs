@@ -6,11 +6,15 @@
 
 mod halfplane;
 mod polygon;
+mod ring;
 mod search_area;
+mod simplify;
 mod wedge;
 
 pub use halfplane::HalfPlane;
-pub use polygon::{ClipOutcome, ConvexRegion, EdgeSource, WedgeSide};
+pub use polygon::{
+    ClipOutcome, ConvexRegion, EdgeSource, WedgeSide, DEFAULT_TOLERANCE_M, MIN_CAPACITY,
+};
 pub use search_area::SearchArea;
 pub use wedge::Wedge;
 

@@ -1,5 +1,7 @@
 //! The feasible region: a fixed-capacity convex polygon clipped incrementally (SPEC §3).
 
+use super::ring::{signed_area, Ring, Stage};
+use super::simplify::simplify_once;
 use super::{GeometryError, HalfPlane, SearchArea, Wedge};
 use crate::frame::{cross, is_finite, Point};
 use crate::lob::Lob;
@@ -49,38 +51,64 @@ pub enum ClipOutcome {
 
 /// The feasible region F: a convex polygon of at most `N` vertices, counter-clockwise.
 ///
-/// Each edge remembers where it came from ([`EdgeSource`]); F is *bounded* once no edge
-/// comes from the search area. Adding a LOB clips F by the two half-planes of its wedge in
-/// O(V), without allocation. A LOB that would empty F is refused with
-/// [`GeometryError::WouldEmpty`] and F stays as it was.
+/// Each edge remembers where it came from ([`EdgeSource`]) and each vertex whether it lies
+/// on the search-area boundary; F is *bounded* once no vertex does. Adding a LOB clips F by
+/// the two half-planes of its wedge in one O(V) pass, without allocation. A LOB that would
+/// empty F is refused with [`GeometryError::WouldEmpty`] and F stays as it was, bit for bit.
+///
+/// Degeneracies (SPEC §3): a vertex within the tolerance of a boundary line counts as on
+/// it (parallel and antiparallel lines, repeated positions, the agent inside F or at a
+/// vertex of F); vertices closer than the tolerance are merged; rounding never leaves a
+/// reflex vertex; a wedge that contains F (within the tolerance) changes nothing. The
+/// tolerance is `max(tolerance_m, 64·ε_f64·scale)` where scale is the largest coordinate
+/// magnitude involved, so it stays meaningful for a 100 km search area with a metre-sized F.
+///
+/// ```
+/// use lob_core::prelude::*;
+/// let eps = HalfWidth::from_deg(3.0).unwrap();
+/// let mut f: ConvexRegion<32> =
+///     ConvexRegion::from_search_area(&SearchArea::default_around(Point::new(-1000.0, 0.0)))?;
+/// f.add_lob(&Lob::new(Point::new(-1000.0, 0.0), Angle::from_deg(0.0), eps).unwrap())?;
+/// assert!(!f.is_bounded()); // one wedge still reaches the ±100 km square
+/// f.add_lob(&Lob::new(Point::new(0.0, -1000.0), Angle::from_deg(90.0), eps).unwrap())?;
+/// assert!(f.is_bounded() && f.contains(Point::new(0.0, 0.0)));
+/// // The same wedge again changes nothing.
+/// let again = Lob::new(Point::new(0.0, -1000.0), Angle::from_deg(90.0), eps).unwrap();
+/// assert_eq!(f.add_lob(&again)?, ClipOutcome::Unchanged);
+/// # Ok::<(), GeometryError>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct ConvexRegion<const N: usize> {
-    vertices: [Point; N],
-    /// `sources[i]` is the origin of the edge from `vertices[i]` to `vertices[i + 1]`.
-    sources: [EdgeSource; N],
-    len: usize,
+    ring: Ring<N>,
     lob_count: u32,
     simplified: bool,
     tolerance_m: f64,
 }
 
-/// The default tolerance for on-line tests and vertex merging, metres.
+/// The default absolute tolerance for on-line tests and vertex merging, metres.
 pub const DEFAULT_TOLERANCE_M: f64 = 1e-6;
+
+/// Relative floor of the tolerance: a multiple of the rounding error of one signed
+/// distance at coordinate magnitude 1.
+const RELATIVE_TOLERANCE: f64 = 64.0 * f64::EPSILON;
+
+/// The smallest capacity that can always absorb an overflow by simplification.
+pub const MIN_CAPACITY: usize = 5;
 
 impl<const N: usize> ConvexRegion<N> {
     /// The region equal to a search area.
     ///
     /// Errors if the area is degenerate, non-convex, non-finite, or has more than `N`
-    /// vertices (N must be at least 4).
+    /// vertices; N must be at least [`MIN_CAPACITY`] (a convex polygon of five or more
+    /// vertices can always be simplified conservatively; a parallelogram cannot).
     pub fn from_search_area(area: &SearchArea<'_>) -> Result<Self, GeometryError> {
-        let mut region = ConvexRegion {
-            vertices: [Point::zeros(); N],
-            sources: [EdgeSource::SearchArea; N],
-            len: 0,
-            lob_count: 0,
-            simplified: false,
-            tolerance_m: DEFAULT_TOLERANCE_M,
-        };
+        if N < MIN_CAPACITY {
+            return Err(GeometryError::Capacity {
+                len: MIN_CAPACITY,
+                capacity: N,
+            });
+        }
+        let mut ring = Ring::new();
         match *area {
             SearchArea::Square {
                 center,
@@ -96,18 +124,10 @@ impl<const N: usize> ConvexRegion<N> {
                         reason: "half side must be positive",
                     });
                 }
-                if N < 4 {
-                    return Err(GeometryError::Capacity {
-                        len: 4,
-                        capacity: N,
-                    });
-                }
                 let h = half_side_m;
-                let corners = [(-h, -h), (h, -h), (h, h), (-h, h)];
-                for (i, (dx, dy)) in corners.iter().enumerate() {
-                    region.vertices[i] = center + Point::new(*dx, *dy);
+                for (dx, dy) in [(-h, -h), (h, -h), (h, h), (-h, h)] {
+                    ring.push((center + Point::new(dx, dy), EdgeSource::SearchArea, true));
                 }
-                region.len = 4;
             }
             SearchArea::Polygon(points) => {
                 if points.len() < 3 {
@@ -135,29 +155,52 @@ impl<const N: usize> ConvexRegion<N> {
                 let n = points.len();
                 for i in 0..n {
                     // Store counter-clockwise.
-                    region.vertices[i] = if signed > 0.0 {
+                    let p = if signed > 0.0 {
                         points[i]
                     } else {
                         points[n - 1 - i]
                     };
+                    ring.push((p, EdgeSource::SearchArea, true));
                 }
-                region.len = n;
+                // Convex and simple: no right turn, and the turns add up to one revolution
+                // (a pentagram turns only left too, but twice around).
+                let mut turning = 0.0;
                 for i in 0..n {
-                    let a = region.vertices[i];
-                    let b = region.vertices[(i + 1) % n];
-                    let c = region.vertices[(i + 2) % n];
-                    if cross(b - a, c - b) < 0.0 {
+                    let a = ring.points[i];
+                    let b = ring.points[(i + 1) % n];
+                    let c = ring.points[(i + 2) % n];
+                    let (u, w) = (b - a, c - b);
+                    if cross(u, w) < 0.0 {
                         return Err(GeometryError::InvalidSearchArea {
                             reason: "polygon is not convex",
                         });
                     }
+                    turning += math::atan2(cross(u, w), u.dot(&w));
+                }
+                if !(math::abs(turning - math::TAU) < 1e-6) {
+                    return Err(GeometryError::InvalidSearchArea {
+                        reason: "polygon is not simple (it winds more than once)",
+                    });
+                }
+                let tol = tolerance_for(DEFAULT_TOLERANCE_M, scale_of(&ring, 0.0));
+                ring.clean(tol);
+                if ring.len < 3 {
+                    return Err(GeometryError::InvalidSearchArea {
+                        reason: "polygon has zero area",
+                    });
                 }
             }
         }
-        Ok(region)
+        Ok(ConvexRegion {
+            ring,
+            lob_count: 0,
+            simplified: false,
+            tolerance_m: DEFAULT_TOLERANCE_M,
+        })
     }
 
-    /// The same region with another tolerance (metres) for on-line tests and merging.
+    /// The same region with another absolute tolerance (metres) for on-line tests and
+    /// merging. Ignored unless finite and ≥ 0.
     #[must_use]
     pub fn with_tolerance_m(mut self, tolerance_m: f64) -> Self {
         if tolerance_m.is_finite() && tolerance_m >= 0.0 {
@@ -166,32 +209,47 @@ impl<const N: usize> ConvexRegion<N> {
         self
     }
 
+    /// The absolute tolerance, metres (the effective one may be larger far from the
+    /// origin, see the type's documentation).
+    #[inline]
+    #[must_use]
+    pub fn tolerance_m(&self) -> f64 {
+        self.tolerance_m
+    }
+
     /// The vertices, counter-clockwise.
     #[inline]
     #[must_use]
     pub fn vertices(&self) -> &[Point] {
-        &self.vertices[..self.len]
+        &self.ring.points[..self.ring.len]
     }
 
     /// Edge sources; `edge_sources()[i]` belongs to the edge from vertex i to vertex i + 1.
     #[inline]
     #[must_use]
     pub fn edge_sources(&self) -> &[EdgeSource] {
-        &self.sources[..self.len]
+        &self.ring.sources[..self.ring.len]
+    }
+
+    /// For each vertex, does it lie on the search-area boundary?
+    #[inline]
+    #[must_use]
+    pub fn on_search_area(&self) -> &[bool] {
+        &self.ring.on_area[..self.ring.len]
     }
 
     /// Number of vertices V.
     #[inline]
     #[must_use]
     pub fn len(&self) -> usize {
-        self.len
+        self.ring.len
     }
 
     /// True when the region has no vertices (never the case for a constructed region).
     #[inline]
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.ring.len == 0
     }
 
     /// The fixed capacity N.
@@ -216,11 +274,14 @@ impl<const N: usize> ConvexRegion<N> {
         self.simplified
     }
 
-    /// Is F bounded by the LOBs alone, i.e. does no edge come from the search area?
+    /// Is F bounded by the LOBs alone: does no vertex lie on the search-area boundary?
+    ///
+    /// (Every endpoint of a search-area edge is such a vertex, and so is a LOB vertex that
+    /// merely touches the boundary.)
     #[inline]
     #[must_use]
     pub fn is_bounded(&self) -> bool {
-        !self.edge_sources().contains(&EdgeSource::SearchArea)
+        !self.on_search_area().contains(&true)
     }
 
     /// Is `q` inside F (within the tolerance)?
@@ -228,19 +289,20 @@ impl<const N: usize> ConvexRegion<N> {
     pub fn contains(&self, q: Point) -> bool {
         let v = self.vertices();
         let n = v.len();
+        let tol = tolerance_for(self.tolerance_m, scale_of(&self.ring, q.amax()));
         (0..n).all(|i| {
             let a = v[i];
             let b = v[(i + 1) % n];
             let edge = b - a;
             let len = edge.norm();
-            len == 0.0 || cross(edge, q - a) / len >= -self.tolerance_m
+            len == 0.0 || cross(edge, q - a) / len >= -tol
         })
     }
 
     /// The area of F, m² (shoelace).
     #[must_use]
     pub fn area_m2(&self) -> f64 {
-        signed_area(self.vertices())
+        self.ring.signed_area()
     }
 
     /// Add a LOB: clip F by both half-planes of its wedge (atomically).
@@ -248,230 +310,205 @@ impl<const N: usize> ConvexRegion<N> {
         self.add_wedge(&Wedge::of_lob(lob))
     }
 
-    /// Add a wedge as the next LOB. On [`GeometryError::WouldEmpty`] nothing changes.
+    /// Add a wedge as the next LOB. On error nothing changes.
     pub fn add_wedge(&mut self, wedge: &Wedge) -> Result<ClipOutcome, GeometryError> {
-        let index = self.lob_count;
-        let [low, high] = wedge.half_planes();
-        let mut next = self.clone();
-        let a = next
-            .clip_labelled(
-                &low,
-                EdgeSource::Lob {
-                    index,
-                    side: WedgeSide::Low,
-                },
-            )
-            .map_err(|_| GeometryError::WouldEmpty { lob_index: index })?;
-        let b = next
-            .clip_labelled(
-                &high,
-                EdgeSource::Lob {
-                    index,
-                    side: WedgeSide::High,
-                },
-            )
-            .map_err(|_| GeometryError::WouldEmpty { lob_index: index })?;
-        next.lob_count = index.saturating_add(1);
-        *self = next;
-        Ok(combine(a, b))
+        self.add_wedge_with_index(wedge, self.lob_count)
+    }
+
+    /// Add a wedge whose edges are labelled with LOB number `lob_index` instead of the
+    /// running count (for rebuilding F from a history with gaps, e.g. after dropping a
+    /// LOB). [`ConvexRegion::lob_count`] still counts accepted wedges. On error nothing
+    /// changes.
+    pub fn add_wedge_with_index(
+        &mut self,
+        wedge: &Wedge,
+        lob_index: u32,
+    ) -> Result<ClipOutcome, GeometryError> {
+        let mut scratch = Ring::new();
+        let outcome = self.clip_wedge_into(wedge, lob_index, &mut scratch)?;
+        match outcome {
+            Staged::Unchanged => {}
+            Staged::InScratch { simplified } => {
+                self.ring.copy_from(&scratch);
+                self.simplified |= simplified;
+            }
+        }
+        self.lob_count = self.lob_count.saturating_add(1);
+        Ok(match outcome {
+            Staged::Unchanged => ClipOutcome::Unchanged,
+            Staged::InScratch { simplified: false } => ClipOutcome::Clipped,
+            Staged::InScratch { simplified: true } => ClipOutcome::ClippedAndSimplified,
+        })
     }
 
     /// Would adding `wedge` leave F non-empty? (F itself is not changed.)
     #[must_use]
     pub fn admits(&self, wedge: &Wedge) -> bool {
-        let mut probe = self.clone();
-        probe.add_wedge(wedge).is_ok()
+        let mut scratch = Ring::new();
+        self.clip_wedge_into(wedge, self.lob_count, &mut scratch)
+            .is_ok()
     }
 
-    /// Clip by an extra half-plane that is not a LOB (a prior, a fence).
+    /// Clip by an extra half-plane that is not a LOB (a prior, a fence). On error nothing
+    /// changes.
     pub fn clip(&mut self, half_plane: &HalfPlane) -> Result<ClipOutcome, GeometryError> {
-        let mut next = self.clone();
-        let outcome = next
-            .clip_labelled(half_plane, EdgeSource::Extra)
-            .map_err(|_| GeometryError::WouldEmpty {
-                lob_index: self.lob_count,
-            })?;
-        *self = next;
-        Ok(outcome)
-    }
-
-    /// Sutherland–Hodgman against one half-plane, in place. `Err(())` when nothing (or only
-    /// a degenerate sliver below the tolerance) would remain; then `self` is unspecified.
-    fn clip_labelled(&mut self, hp: &HalfPlane, label: EdgeSource) -> Result<ClipOutcome, ()> {
-        let tol = self.tolerance_m;
-        let mut max_d = f64::NEG_INFINITY;
-        let mut min_d = f64::INFINITY;
-        for v in self.vertices() {
-            let d = hp.signed_distance(*v);
-            max_d = max_d.max(d);
-            min_d = min_d.min(d);
-        }
-        if !(max_d > tol) {
+        let mut work = self.ring.clone();
+        let simplified = clip_one(
+            &mut work,
+            half_plane,
+            EdgeSource::Extra,
+            self.tolerance_m,
+            self.lob_count,
+        )?;
+        let Some(simplified) = simplified else {
             return Ok(ClipOutcome::Unchanged);
-        }
-        if !(min_d < -tol) {
-            // Everything is outside or on the line: F would be empty or a segment.
-            return Err(());
-        }
-        // A convex polygon clipped by one half-plane gains at most one vertex; when that
-        // would overflow the capacity, first drop the cheapest vertex conservatively.
-        let mut simplified = false;
-        let mut needed = 0usize;
-        self.clip_pass(hp, label, |_, _| needed += 1);
-        if needed > N {
-            self.len = simplify_once(&mut self.vertices, &mut self.sources, self.len);
-            simplified = true;
-        }
-        let mut out_v = [Point::zeros(); N];
-        let mut out_s = [EdgeSource::SearchArea; N];
-        let mut m = 0usize;
-        self.clip_pass(hp, label, |p, s| {
-            if m < N {
-                out_v[m] = p;
-                out_s[m] = s;
-                m += 1;
-            }
-        });
-        self.vertices = out_v;
-        self.sources = out_s;
-        self.len = m;
-        self.merge_close_vertices();
-        if self.len < 3 || !(self.area_m2() > tol * tol) {
-            return Err(());
-        }
-        if simplified {
-            self.simplified = true;
-            Ok(ClipOutcome::ClippedAndSimplified)
+        };
+        self.ring = work;
+        self.simplified |= simplified;
+        Ok(if simplified {
+            ClipOutcome::ClippedAndSimplified
         } else {
-            Ok(ClipOutcome::Clipped)
-        }
+            ClipOutcome::Clipped
+        })
     }
 
-    /// One Sutherland–Hodgman pass: emit the clipped polygon's vertices with the source of
-    /// the edge that starts at each.
-    fn clip_pass(
+    /// Clip F by a wedge into `scratch`, leaving `self` untouched.
+    fn clip_wedge_into(
         &self,
-        hp: &HalfPlane,
-        label: EdgeSource,
-        mut emit: impl FnMut(Point, EdgeSource),
-    ) {
-        let n = self.len;
-        let tol = self.tolerance_m;
-        for i in 0..n {
-            let a = self.vertices[i];
-            let b = self.vertices[(i + 1) % n];
-            let src = self.sources[i];
-            let da = hp.signed_distance(a);
-            let db = hp.signed_distance(b);
-            match (da <= tol, db <= tol) {
-                (true, true) => emit(a, src),
-                (true, false) => {
-                    if da >= -tol {
-                        // a on the line: the clip edge starts at a.
-                        emit(a, label);
-                    } else {
-                        emit(a, src);
-                        emit(hp.intersect_segment(a, b), label);
-                    }
-                }
-                (false, true) => {
-                    if db < -tol {
-                        emit(hp.intersect_segment(a, b), src);
-                    }
-                    // b on the line: b is emitted by the next edge; the clip edge ends there.
-                }
-                (false, false) => {}
+        wedge: &Wedge,
+        index: u32,
+        scratch: &mut Ring<N>,
+    ) -> Result<Staged, GeometryError> {
+        let empty = GeometryError::WouldEmpty { lob_index: index };
+        let [low, high] = wedge.half_planes();
+        let tol = tolerance_for(self.tolerance_m, scale_of(&self.ring, wedge.apex.amax()));
+        let low_src = EdgeSource::Lob {
+            index,
+            side: WedgeSide::Low,
+        };
+        let high_src = EdgeSource::Lob {
+            index,
+            side: WedgeSide::High,
+        };
+        // Fast path: both half-planes in one streaming pass (SPEC §3: O(V)).
+        let mut s1 = Stage::new(low, low_src, tol);
+        let mut s2 = Stage::new(high, high_src, tol);
+        {
+            let mut sink = |v| scratch.push(v);
+            let mut into_s2 = |v| s2.push(v, &mut sink);
+            for i in 0..self.ring.len {
+                s1.push(self.ring.vertex(i), &mut into_s2);
+            }
+            s1.finish(&mut into_s2);
+        }
+        s2.finish(&mut |v| scratch.push(v));
+        if !(s1.min_d < -tol) || !(s2.min_d < -tol) {
+            // Everything outside of (or on) one boundary line: F ∩ W is empty or a segment.
+            return Err(empty);
+        }
+        if !(s1.max_d > tol) && !(s2.max_d > tol) {
+            return Ok(Staged::Unchanged);
+        }
+        if scratch.overflow == 0 {
+            scratch.clean(tol);
+            if scratch.len < 3 || !(scratch.signed_area() > 0.0) {
+                return Err(empty);
+            }
+            return Ok(Staged::InScratch { simplified: false });
+        }
+        // Capacity overflow (rare): one half-plane at a time, simplifying before a clip
+        // that could overflow. Each step keeps a superset of the exact region.
+        let mut work = self.ring.clone();
+        let mut simplified = false;
+        for (hp, src) in [(low, low_src), (high, high_src)] {
+            if let Some(s) = clip_one(&mut work, &hp, src, self.tolerance_m, index)? {
+                simplified |= s;
             }
         }
-    }
-
-    /// Merge consecutive vertices closer than the tolerance; keep the later edge's source.
-    fn merge_close_vertices(&mut self) {
-        let tol = self.tolerance_m;
-        let mut i = 0;
-        while self.len > 1 && i < self.len {
-            let j = (i + 1) % self.len;
-            if (self.vertices[j] - self.vertices[i]).norm() <= tol {
-                // Remove vertex i; the edge from i−1 now ends at j, keep i−1's source.
-                for k in i..self.len - 1 {
-                    self.vertices[k] = self.vertices[k + 1];
-                    self.sources[k] = self.sources[k + 1];
-                }
-                self.len -= 1;
-            } else {
-                i += 1;
-            }
-        }
+        scratch.copy_from(&work);
+        Ok(Staged::InScratch { simplified })
     }
 }
 
-/// Remove one edge (b→c in a→b→c→d) by extending its neighbours a→b and c→d to their
-/// intersection x, choosing the edge whose removal adds the least area (triangle b x c).
-/// The result contains the original polygon. Returns the new length.
-fn simplify_once<const N: usize>(v: &mut [Point; N], s: &mut [EdgeSource; N], len: usize) -> usize {
-    let mut best: Option<(usize, Point, f64)> = None;
-    for i in 0..len {
-        let a = v[(i + len - 1) % len];
-        let b = v[i];
-        let c = v[(i + 1) % len];
-        let d = v[(i + 2) % len];
-        let u = b - a;
-        let w = d - c;
-        let denom = cross(u, w);
-        if !(denom > 0.0) {
-            continue; // the neighbour lines do not converge ahead
-        }
-        let t = cross(c - b, w) / denom;
-        if !(t >= 0.0) {
-            continue;
-        }
-        let x = b + u * t;
-        let added = 0.5 * math::abs(cross(x - b, c - b));
-        if best.is_none_or(|(_, _, a0)| added < a0) {
-            best = Some((i, x, added));
-        }
-    }
-    let Some((i, x, _)) = best else {
-        return len; // cannot happen for a convex polygon with more than 3 vertices
-    };
-    // Replace b (index i) by x and delete c (index i + 1).
-    let j = (i + 1) % len;
-    v[i] = x;
-    // The edge from x continues along c→d: take c's source.
-    s[i] = s[j];
-    if j != 0 {
-        for k in j..len - 1 {
-            v[k] = v[k + 1];
-            s[k] = s[k + 1];
-        }
-    } else {
-        // c was vertex 0: drop it by shifting everything left by one.
-        for k in 0..len - 1 {
-            v[k] = v[k + 1];
-            s[k] = s[k + 1];
-        }
-    }
-    len - 1
+/// The result of clipping into scratch.
+#[derive(Clone, Copy)]
+enum Staged {
+    Unchanged,
+    InScratch { simplified: bool },
 }
 
-fn combine(a: ClipOutcome, b: ClipOutcome) -> ClipOutcome {
-    use ClipOutcome::*;
-    match (a, b) {
-        (ClippedAndSimplified, _) | (_, ClippedAndSimplified) => ClippedAndSimplified,
-        (Clipped, _) | (_, Clipped) => Clipped,
-        _ => Unchanged,
+/// Clip `ring` by one half-plane in place (through a scratch ring), simplifying first if
+/// the clip could overflow. `Ok(None)` = unchanged, `Ok(Some(simplified))` = clipped.
+/// On error `ring` is unchanged.
+fn clip_one<const N: usize>(
+    ring: &mut Ring<N>,
+    hp: &HalfPlane,
+    label: EdgeSource,
+    tolerance_m: f64,
+    index: u32,
+) -> Result<Option<bool>, GeometryError> {
+    let empty = GeometryError::WouldEmpty { lob_index: index };
+    let tol = tolerance_for(tolerance_m, scale_of(ring, math::abs(hp.offset)));
+    let mut min_d = f64::INFINITY;
+    let mut max_d = f64::NEG_INFINITY;
+    for p in &ring.points[..ring.len] {
+        let d = hp.signed_distance(*p);
+        min_d = min_d.min(d);
+        max_d = max_d.max(d);
     }
+    if !(min_d < -tol) {
+        return Err(empty);
+    }
+    if !(max_d > tol) {
+        return Ok(None);
+    }
+    let mut source = ring.clone();
+    let mut simplified = false;
+    // One half-plane adds at most one vertex.
+    if source.len + 1 > N {
+        if !simplify_once(&mut source) {
+            return Err(GeometryError::Capacity {
+                len: source.len + 1,
+                capacity: N,
+            });
+        }
+        simplified = true;
+    }
+    let mut out = Ring::new();
+    let mut stage = Stage::new(*hp, label, tol);
+    {
+        let mut sink = |v| out.push(v);
+        for i in 0..source.len {
+            stage.push(source.vertex(i), &mut sink);
+        }
+        stage.finish(&mut sink);
+    }
+    if out.overflow > 0 {
+        return Err(GeometryError::Capacity {
+            len: out.len + out.overflow,
+            capacity: N,
+        });
+    }
+    out.clean(tol);
+    if out.len < 3 || !(out.signed_area() > 0.0) {
+        return Err(empty);
+    }
+    ring.copy_from(&out);
+    Ok(Some(simplified))
 }
 
-/// Signed area of a polygon (positive when counter-clockwise), m².
-#[must_use]
-pub fn signed_area(v: &[Point]) -> f64 {
-    let n = v.len();
-    let mut twice = 0.0;
-    for i in 0..n {
-        twice += cross(v[i], v[(i + 1) % n]);
-    }
-    0.5 * twice
+/// The largest coordinate magnitude of the ring and `extra`.
+#[inline]
+fn scale_of<const N: usize>(ring: &Ring<N>, extra: f64) -> f64 {
+    ring.points[..ring.len]
+        .iter()
+        .fold(extra, |m, p| m.max(p.amax()))
+}
+
+/// The effective tolerance: the absolute one, floored by the rounding error at `scale`.
+#[inline]
+fn tolerance_for(tolerance_m: f64, scale: f64) -> f64 {
+    tolerance_m.max(RELATIVE_TOLERANCE * scale)
 }
 
 #[cfg(test)]
