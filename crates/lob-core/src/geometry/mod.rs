@@ -6,6 +6,8 @@
 
 mod halfplane;
 mod polygon;
+#[cfg(test)]
+mod region_tests;
 mod ring;
 mod search_area;
 mod simplify;

@@ -162,6 +162,9 @@ impl<const N: usize> ConvexRegion<N> {
                     };
                     ring.push((p, EdgeSource::SearchArea, true));
                 }
+                let tol = tolerance_for(DEFAULT_TOLERANCE_M, scale_of(&ring, 0.0));
+                ring.merge_close(tol);
+                let n = ring.len;
                 // Convex and simple: no right turn, and the turns add up to one revolution
                 // (a pentagram turns only left too, but twice around).
                 let mut turning = 0.0;
@@ -182,8 +185,7 @@ impl<const N: usize> ConvexRegion<N> {
                         reason: "polygon is not simple (it winds more than once)",
                     });
                 }
-                let tol = tolerance_for(DEFAULT_TOLERANCE_M, scale_of(&ring, 0.0));
-                ring.clean(tol);
+                ring.drop_reflex(); // collinear vertices
                 if ring.len < 3 {
                     return Err(GeometryError::InvalidSearchArea {
                         reason: "polygon has zero area",

@@ -82,6 +82,12 @@ impl<const N: usize> Ring<N> {
     /// (merging) or not at all (a reflex vertex lies inside the hull of its neighbours),
     /// so the ring stays a superset of the exact clip.
     pub(crate) fn clean(&mut self, tol_m: f64) {
+        self.merge_close(tol_m);
+        self.drop_reflex();
+    }
+
+    /// Merge vertices closer than `tol_m` to their successor.
+    pub(crate) fn merge_close(&mut self, tol_m: f64) {
         // Nearly coincident vertices: drop the tiny edge i → i+1 and vertex i; the edge
         // from i − 1 now runs to i + 1 and keeps its source.
         let mut i = 0;
@@ -94,6 +100,10 @@ impl<const N: usize> Ring<N> {
                 i += 1;
             }
         }
+    }
+
+    /// Drop reflex and collinear vertices.
+    pub(crate) fn drop_reflex(&mut self) {
         // Reflex or collinear vertices (cross ≤ 0): removing one enlarges the polygon to
         // the hull of its neighbours. A few passes always suffice for a ring that is convex
         // up to rounding; the bound keeps the work O(V).
