@@ -51,9 +51,10 @@ fn assert_convex_ccw<const N: usize>(r: &ConvexRegion<N>) {
     }
 }
 
-fn bits<const N: usize>(
-    r: &ConvexRegion<N>,
-) -> (Vec<(u64, u64)>, Vec<EdgeSource>, Vec<bool>, u32, bool) {
+/// Everything observable about a region, floats as bits.
+type Snapshot = (Vec<(u64, u64)>, Vec<EdgeSource>, Vec<bool>, u32, bool);
+
+fn bits<const N: usize>(r: &ConvexRegion<N>) -> Snapshot {
     (
         r.vertices()
             .iter()
