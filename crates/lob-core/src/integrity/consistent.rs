@@ -1,0 +1,583 @@
+//! A region that never loses its last consistent state (SPEC §6).
+
+use super::conflict::{find_conflict, Conflict, LobSet};
+use super::IntegrityError;
+use crate::angle::{Angle, HalfWidth};
+use crate::frame::Point;
+use crate::geometry::{ClipOutcome, ConvexRegion, GeometryError, SearchArea, Wedge};
+use crate::lob::Lob;
+use crate::math;
+
+/// What to do when a LOB would empty F (SPEC §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Policy {
+    /// Refuse the LOB, keep F, and stop: later adds fail with
+    /// [`IntegrityError::Stopped`] until [`ConsistentRegion::resume`].
+    ReportAndStop,
+    /// Drop a minimal set of LOBs (at most `max_drops`, 1 or 2) so that the rest is
+    /// consistent, found by a bounded search over the conflict sets: every single LOB of
+    /// the conflict, then pairs with the LOBs of the conflict that remains. Among the
+    /// feasible sets of the least size, the one of least total angular violation wins
+    /// (how far each dropped wedge misses the rebuilt region). Bounded work: at most
+    /// 3 + 9 rebuilds of F from the history. If no such set exists the LOB is refused.
+    DropOffending {
+        /// Largest number of LOBs dropped at once (1 or 2).
+        max_drops: u8,
+    },
+    /// Like [`Policy::DropOffending`] but the set is chosen by a linear programme (with
+    /// clarabel) that minimises the total ε-violation, one slack per LOB; the LOBs with a
+    /// positive slack are dropped (at most `max_drops`). Falls back to the bounded search
+    /// when the LP's choice does not rebuild a consistent region.
+    #[cfg(feature = "std")]
+    DropOffendingLp {
+        /// Largest number of LOBs dropped at once.
+        max_drops: u8,
+    },
+    /// Widen ε of the conflicting LOBs (the new one and those the conflict names) by
+    /// `factor` per round, each capped at `max_deg`, until F is consistent again; if the
+    /// caps are reached first the LOB is refused. Consistency is guaranteed, containment
+    /// of the truth only when the widened ε reaches the bad LOB's actual error.
+    InflateEpsilon {
+        /// Growth per round (> 1).
+        factor: f64,
+        /// Cap on any inflated ε, degrees (< 90).
+        max_deg: f64,
+    },
+}
+
+/// What happened to a LOB in the history.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum LobStatus {
+    /// Part of F.
+    Active,
+    /// Refused when it arrived (it would have emptied F).
+    Rejected,
+    /// Accepted once, later dropped by a recovery.
+    Dropped,
+}
+
+/// One LOB of the history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LobRecord {
+    /// The LOB, with its current (possibly inflated) ε.
+    pub lob: Lob,
+    /// ε as measured.
+    pub original_half_width: HalfWidth,
+    /// Its status.
+    pub status: LobStatus,
+}
+
+/// How F was made consistent again.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Recovery {
+    /// These LOBs were dropped (the new one may be among them).
+    Dropped {
+        /// Dropped LOB sequence numbers.
+        lobs: LobSet,
+        /// Total angular violation of the dropped LOBs, radians.
+        violation_rad: f64,
+    },
+    /// ε of these LOBs was widened.
+    Inflated {
+        /// Widened LOB sequence numbers.
+        lobs: LobSet,
+        /// Rounds of widening.
+        rounds: u32,
+        /// The largest ε now in use among them.
+        max_half_width: HalfWidth,
+    },
+}
+
+/// The result of [`ConsistentRegion::add`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[must_use]
+#[non_exhaustive]
+pub enum AddReport {
+    /// The LOB was consistent and clipped F.
+    Accepted {
+        /// Its sequence number.
+        index: u32,
+        /// What it did to F.
+        outcome: ClipOutcome,
+    },
+    /// The LOB would have emptied F and was refused; F is unchanged.
+    Rejected {
+        /// Its sequence number.
+        index: u32,
+        /// The constraints it conflicts with.
+        conflict: Conflict,
+    },
+    /// The LOB would have emptied F; the policy made F consistent again.
+    Recovered {
+        /// Its sequence number.
+        index: u32,
+        /// The conflict detected at this LOB.
+        conflict: Conflict,
+        /// What was done.
+        recovery: Recovery,
+    },
+}
+
+/// The feasible region plus a fixed-capacity history of up to `L` LOBs, checked for
+/// consistency at every LOB (SPEC §6).
+///
+/// The LOB that would empty F is detected at once, the conflicting earlier LOBs are named
+/// ([`Conflict`]), and a [`Policy`] decides. F before the bad LOB is never lost: every
+/// recovery works on copies and F is replaced only by a consistent result. On the
+/// accepted path `add` costs one [`ConvexRegion::add_wedge`] and does not allocate.
+///
+/// ```
+/// use lob_core::prelude::*;
+/// use lob_core::integrity::{AddReport, ConsistentRegion, Policy};
+/// let e = HalfWidth::from_deg(3.0).unwrap();
+/// let mut f: ConsistentRegion<32, 64> =
+///     ConsistentRegion::new(&SearchArea::square(Point::zeros(), 10_000.0))?;
+/// let policy = Policy::DropOffending { max_drops: 1 };
+/// f.add(&Lob::new(Point::new(-1000.0, 0.0), Angle::from_deg(0.0), e).unwrap(), policy)?;
+/// f.add(&Lob::new(Point::new(0.0, -1000.0), Angle::from_deg(90.0), e).unwrap(), policy)?;
+/// // A bad LOB (15° off) is detected and dropped; F stays as it was.
+/// let bad = Lob::new(Point::new(1000.0, 0.0), Angle::from_deg(195.0), e).unwrap();
+/// let report = f.add(&bad, policy)?;
+/// assert!(matches!(report, AddReport::Recovered { index: 2, .. }));
+/// assert!(f.region().contains(Point::zeros()));
+/// # Ok::<(), lob_core::integrity::IntegrityError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct ConsistentRegion<const N: usize, const L: usize> {
+    initial: ConvexRegion<N>,
+    region: ConvexRegion<N>,
+    history: [Option<LobRecord>; L],
+    len: usize,
+    stopped_at: Option<u32>,
+}
+
+/// Rounds of ε inflation before giving up.
+const MAX_INFLATION_ROUNDS: u32 = 64;
+
+impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
+    /// An empty history over a search area.
+    pub fn new(area: &SearchArea<'_>) -> Result<Self, IntegrityError> {
+        Ok(Self::from_region(ConvexRegion::from_search_area(area)?))
+    }
+
+    /// An empty history over a given starting region (e.g. one with another tolerance or
+    /// extra half-planes). The region's own LOB count is ignored: history numbering starts
+    /// at 0.
+    #[must_use]
+    pub fn from_region(initial: ConvexRegion<N>) -> Self {
+        ConsistentRegion {
+            region: initial.clone(),
+            initial,
+            history: [None; L],
+            len: 0,
+            stopped_at: None,
+        }
+    }
+
+    /// The current, consistent region F.
+    #[must_use]
+    pub fn region(&self) -> &ConvexRegion<N> {
+        &self.region
+    }
+
+    /// The history, in arrival order (index = sequence number).
+    pub fn history(&self) -> impl Iterator<Item = &LobRecord> + '_ {
+        self.history[..self.len].iter().flatten()
+    }
+
+    /// The record of LOB `index`.
+    #[must_use]
+    pub fn record(&self, index: u32) -> Option<&LobRecord> {
+        self.history.get(index as usize).and_then(Option::as_ref)
+    }
+
+    /// Number of LOBs submitted (accepted, rejected or dropped).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True before the first LOB.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// `Some(index)` when a [`Policy::ReportAndStop`] refusal stopped the region at LOB
+    /// `index`.
+    #[must_use]
+    pub fn stopped_at(&self) -> Option<u32> {
+        self.stopped_at
+    }
+
+    /// Clear a stop; the refused LOB stays rejected.
+    pub fn resume(&mut self) {
+        self.stopped_at = None;
+    }
+
+    /// Add a LOB under a policy. Errors (state unchanged): the region is stopped, the
+    /// history is full, the policy is invalid, or a geometry capacity error.
+    pub fn add(&mut self, lob: &Lob, policy: Policy) -> Result<AddReport, IntegrityError> {
+        if let Some(at) = self.stopped_at {
+            return Err(IntegrityError::Stopped { at_lob: at });
+        }
+        validate(policy)?;
+        if self.len >= L {
+            return Err(IntegrityError::HistoryFull { capacity: L });
+        }
+        let index = self.len as u32;
+        let wedge = Wedge::of_lob(lob);
+        let mut record = LobRecord {
+            lob: *lob,
+            original_half_width: lob.half_width,
+            status: LobStatus::Active,
+        };
+        match self.region.add_wedge_with_index(&wedge, index) {
+            Ok(outcome) => {
+                self.push(record);
+                return Ok(AddReport::Accepted { index, outcome });
+            }
+            Err(GeometryError::WouldEmpty { .. }) => {}
+            Err(e) => return Err(e.into()),
+        }
+        let conflict = find_conflict(&self.region, &wedge, index).unwrap_or(Conflict::bare(index));
+        // Recoveries see the new LOB as part of the history.
+        self.push(record);
+        let recovered = match policy {
+            Policy::ReportAndStop => None,
+            Policy::DropOffending { max_drops } => self.drop_bounded(&conflict, max_drops)?,
+            #[cfg(feature = "std")]
+            Policy::DropOffendingLp { max_drops } => match self.drop_lp(max_drops)? {
+                Some(r) => Some(r),
+                None => self.drop_bounded(&conflict, max_drops)?,
+            },
+            Policy::InflateEpsilon { factor, max_deg } => {
+                self.inflate(&conflict, factor, max_deg)?
+            }
+        };
+        match recovered {
+            Some(recovery) => Ok(AddReport::Recovered {
+                index,
+                conflict,
+                recovery,
+            }),
+            None => {
+                record.status = LobStatus::Rejected;
+                self.history[index as usize] = Some(record);
+                if policy == Policy::ReportAndStop {
+                    self.stopped_at = Some(index);
+                }
+                Ok(AddReport::Rejected { index, conflict })
+            }
+        }
+    }
+
+    fn push(&mut self, record: LobRecord) {
+        self.history[self.len] = Some(record);
+        self.len += 1;
+    }
+
+    /// Rebuild F from the initial region and every active LOB not in `skip`.
+    /// `Err(conflict)` names the first LOB that empties it.
+    pub(crate) fn rebuild(&self, skip: &LobSet) -> Result<ConvexRegion<N>, RebuildError> {
+        let mut f = self.initial.clone();
+        for (i, rec) in self.history[..self.len].iter().enumerate() {
+            let Some(rec) = rec else { continue };
+            let i = i as u32;
+            if rec.status != LobStatus::Active || skip.contains(i) {
+                continue;
+            }
+            let w = Wedge::of_lob(&rec.lob);
+            match f.add_wedge_with_index(&w, i) {
+                Ok(_) => {}
+                Err(GeometryError::WouldEmpty { .. }) => {
+                    let c = find_conflict(&f, &w, i).unwrap_or(Conflict::bare(i));
+                    return Err(RebuildError::Conflict(c));
+                }
+                Err(e) => return Err(RebuildError::Geometry(e)),
+            }
+        }
+        Ok(f)
+    }
+
+    /// The active LOBs (those F is built from) with their sequence numbers.
+    pub fn active_lobs(&self) -> impl Iterator<Item = (u32, &Lob)> + '_ {
+        self.history[..self.len]
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| match r {
+                Some(r) if r.status == LobStatus::Active => Some((i as u32, &r.lob)),
+                _ => None,
+            })
+    }
+
+    /// The region before any LOB (the search area and any extra constraints).
+    #[must_use]
+    pub fn initial_region(&self) -> &ConvexRegion<N> {
+        &self.initial
+    }
+
+    /// Total angular violation of the LOBs in `set` with respect to `f`.
+    fn violation(&self, set: &LobSet, f: &ConvexRegion<N>) -> f64 {
+        set.as_slice()
+            .iter()
+            .filter_map(|i| self.record(*i))
+            .map(|r| angular_excess(&r.lob, f))
+            .sum()
+    }
+
+    /// Try a drop set; `Ok(Ok((region, violation)))` when the rest is consistent.
+    fn try_drop(
+        &self,
+        set: &LobSet,
+    ) -> Result<Result<(ConvexRegion<N>, f64), Conflict>, IntegrityError> {
+        match self.rebuild(set) {
+            Ok(f) => {
+                let v = self.violation(set, &f);
+                Ok(Ok((f, v)))
+            }
+            Err(RebuildError::Conflict(c)) => Ok(Err(c)),
+            Err(RebuildError::Geometry(e)) => Err(e.into()),
+        }
+    }
+
+    /// Apply a drop set: mark the LOBs dropped (the newest as rejected) and take `f`.
+    fn apply_drop(&mut self, set: &LobSet, f: ConvexRegion<N>) {
+        let newest = self.len.saturating_sub(1) as u32;
+        for i in set.as_slice() {
+            if let Some(Some(r)) = self.history.get_mut(*i as usize) {
+                r.status = if *i == newest {
+                    LobStatus::Rejected
+                } else {
+                    LobStatus::Dropped
+                };
+            }
+        }
+        self.region = f;
+    }
+
+    fn drop_bounded(
+        &mut self,
+        conflict: &Conflict,
+        max_drops: u8,
+    ) -> Result<Option<Recovery>, IntegrityError> {
+        let mut best: Option<(LobSet, ConvexRegion<N>, f64)> = None;
+        let mut second_round: [Option<(u32, Conflict)>; 3] = [None; 3];
+        for (k, c) in conflict.lobs().as_slice().iter().enumerate() {
+            let mut set = LobSet::new();
+            set.insert(*c);
+            match self.try_drop(&set)? {
+                Ok((f, v)) => {
+                    if best.as_ref().is_none_or(|b| v < b.2) {
+                        best = Some((set, f, v));
+                    }
+                }
+                Err(rest) => {
+                    if let Some(slot) = second_round.get_mut(k) {
+                        *slot = Some((*c, rest));
+                    }
+                }
+            }
+        }
+        if best.is_none() && max_drops >= 2 {
+            for (c, rest) in second_round.iter().flatten() {
+                for d in rest.lobs().as_slice() {
+                    if d == c {
+                        continue;
+                    }
+                    let mut set = LobSet::new();
+                    set.insert(*c);
+                    set.insert(*d);
+                    if let Ok((f, v)) = self.try_drop(&set)? {
+                        if best.as_ref().is_none_or(|b| v < b.2) {
+                            best = Some((set, f, v));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(best.map(|(set, f, v)| {
+            self.apply_drop(&set, f);
+            Recovery::Dropped {
+                lobs: set,
+                violation_rad: v,
+            }
+        }))
+    }
+
+    #[cfg(feature = "std")]
+    fn drop_lp(&mut self, max_drops: u8) -> Result<Option<Recovery>, IntegrityError> {
+        let choice = super::lp::min_violation(self)?;
+        let set = choice.violating(super::lp::SLACK_THRESHOLD_RAD);
+        if set.is_empty() || set.len() > usize::from(max_drops) {
+            return Ok(None);
+        }
+        match self.try_drop(&set)? {
+            Ok((f, v)) => {
+                self.apply_drop(&set, f);
+                Ok(Some(Recovery::Dropped {
+                    lobs: set,
+                    violation_rad: v,
+                }))
+            }
+            Err(_) => Ok(None),
+        }
+    }
+
+    fn inflate(
+        &mut self,
+        conflict: &Conflict,
+        factor: f64,
+        max_deg: f64,
+    ) -> Result<Option<Recovery>, IntegrityError> {
+        let cap = max_deg.to_radians();
+        let mut touched = LobSet::new();
+        let mut undo = [None::<(u32, HalfWidth)>; super::conflict::LOB_SET_CAPACITY];
+        let mut current = *conflict;
+        let mut result = None;
+        for round in 1..=MAX_INFLATION_ROUNDS {
+            let mut grew = false;
+            for i in current.lobs().as_slice() {
+                let Some(Some(rec)) = self.history.get(*i as usize) else {
+                    continue;
+                };
+                let old = rec.lob.half_width;
+                let widened = (old.rad() * factor).min(cap);
+                if !(widened > old.rad()) {
+                    continue;
+                }
+                if !touched.contains(*i) {
+                    if !touched.insert(*i) {
+                        continue; // too many distinct LOBs: leave this one
+                    }
+                    if let Some(slot) = undo.iter_mut().find(|s| s.is_none()) {
+                        *slot = Some((*i, old));
+                    }
+                }
+                let Ok(hw) = HalfWidth::from_rad(widened) else {
+                    continue;
+                };
+                if let Some(Some(rec)) = self.history.get_mut(*i as usize) {
+                    rec.lob.half_width = hw;
+                    grew = true;
+                }
+            }
+            if !grew {
+                break;
+            }
+            match self.rebuild(&LobSet::new()) {
+                Ok(f) => {
+                    self.region = f;
+                    let max_half_width = touched
+                        .as_slice()
+                        .iter()
+                        .filter_map(|i| self.record(*i))
+                        .map(|r| r.lob.half_width)
+                        .fold(None::<HalfWidth>, |m, h| match m {
+                            Some(m) if m.rad() >= h.rad() => Some(m),
+                            _ => Some(h),
+                        });
+                    if let Some(max_half_width) = max_half_width {
+                        result = Some(Recovery::Inflated {
+                            lobs: touched,
+                            rounds: round,
+                            max_half_width,
+                        });
+                    }
+                    break;
+                }
+                Err(RebuildError::Conflict(c)) => current = c,
+                Err(RebuildError::Geometry(e)) => {
+                    self.undo(&undo);
+                    return Err(e.into());
+                }
+            }
+        }
+        if result.is_none() {
+            self.undo(&undo);
+        }
+        Ok(result)
+    }
+
+    fn undo(&mut self, log: &[Option<(u32, HalfWidth)>]) {
+        for (i, hw) in log.iter().flatten() {
+            if let Some(Some(rec)) = self.history.get_mut(*i as usize) {
+                rec.lob.half_width = *hw;
+            }
+        }
+    }
+}
+
+/// Why a rebuild from the history failed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum RebuildError {
+    Conflict(Conflict),
+    Geometry(GeometryError),
+}
+
+fn validate(policy: Policy) -> Result<(), IntegrityError> {
+    match policy {
+        Policy::DropOffending { max_drops } if !(1..=2).contains(&max_drops) => {
+            Err(IntegrityError::InvalidPolicy {
+                reason: "max_drops must be 1 or 2",
+            })
+        }
+        Policy::InflateEpsilon { factor, max_deg } => {
+            if !(factor.is_finite() && factor > 1.0) {
+                Err(IntegrityError::InvalidPolicy {
+                    reason: "inflation factor must be finite and > 1",
+                })
+            } else if !(max_deg > 0.0 && max_deg < 90.0) {
+                Err(IntegrityError::InvalidPolicy {
+                    reason: "inflation cap must satisfy 0 < max_deg < 90",
+                })
+            } else {
+                Ok(())
+            }
+        }
+        #[cfg(feature = "std")]
+        Policy::DropOffendingLp { max_drops } if max_drops == 0 => {
+            Err(IntegrityError::InvalidPolicy {
+                reason: "max_drops must be at least 1",
+            })
+        }
+        _ => Ok(()),
+    }
+}
+
+/// By how much (radians) ε of `lob` must grow for its wedge to reach `f`: 0 when the
+/// wedge meets F (or the sensor is inside F).
+#[must_use]
+pub fn angular_excess<const N: usize>(lob: &Lob, f: &ConvexRegion<N>) -> f64 {
+    let v = f.vertices();
+    if v.is_empty() || f.contains(lob.position) {
+        return 0.0;
+    }
+    // Angles relative to the direction to F's vertex mean (F is convex and the sensor
+    // outside it, so F subtends less than π and the interval does not wrap).
+    let mean = v.iter().fold(Point::zeros(), |a, p| a + p) / v.len() as f64;
+    let to = mean - lob.position;
+    let gamma = Angle::of_vector(to.x, to.y);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in v {
+        let d = p - lob.position;
+        let a = Angle::of_vector(d.x, d.y).diff(gamma).rad();
+        lo = lo.min(a);
+        hi = hi.max(a);
+    }
+    let centre = lob.bearing.diff(gamma).rad();
+    let eps = lob.half_width.rad();
+    let gap = (lo - (centre + eps)).max((centre - eps) - hi);
+    math::abs(gap.max(0.0))
+}
+
+impl Conflict {
+    /// A conflict that names no constraint (only when the certificate search found none,
+    /// which happens for a wedge refused within the tolerance).
+    pub(crate) fn bare(lob_index: u32) -> Self {
+        Conflict::new(lob_index, &[], 0.0)
+    }
+}
