@@ -4,7 +4,8 @@
 //! of V + 2 half-planes. By Helly's theorem in the plane some *three* of them (or two
 //! antiparallel ones) are already infeasible. [`find_conflict`] evaluates every pair and
 //! triple that contains a boundary of the new wedge (O(V²), only on the refusal path) with
-//! an exact Farkas certificate and returns the most deeply infeasible one.
+//! an exact Farkas certificate and returns an infeasible one naming the fewest earlier
+//! LOBs (the deepest among those).
 //!
 //! Farkas for half-planes nᵢ·q ≤ cᵢ: the system is infeasible iff λ ≥ 0, Σλᵢnᵢ = 0 and
 //! Σλᵢcᵢ < 0 for some λ. For three normals in the plane λ = (n₂×n₃, n₃×n₁, n₁×n₂) always
@@ -221,21 +222,31 @@ pub fn find_conflict<const N: usize>(
     ];
     let edge = |i: usize| edge_half_plane(v[i], v[(i + 1) % n]).map(|h| (h, src[i]));
     let mut best: Option<Conflict> = None;
+    // A candidate is *certain* when its depth clears the rounding level. Among certain
+    // candidates the one naming the fewest earlier constraint owners (LOBs, or the search
+    // area) wins, then the deeper; without any certain one, the deepest.
+    let certain_depth = 1e-9 * (1.0 + wedge.apex.amax());
+    let mut best_key: Option<(bool, usize, f64)> = None;
     let mut consider = |depth: f64, cs: &[EdgeSource]| {
         if !depth.is_finite() {
             return;
         }
-        // Prefer deeper; at equal depth (to rounding) prefer fewer constraints.
-        let better = match &best {
+        let candidate = Conflict::new(lob_index, cs, depth);
+        let owners = candidate.earlier_lobs().len()
+            + usize::from(cs.iter().any(|c| !matches!(c, EdgeSource::Lob { .. })));
+        let key = (depth > certain_depth, owners, depth);
+        let better = match best_key {
             None => true,
-            Some(b) => {
-                let margin = 1e-9 * (1.0 + b.depth_m.abs());
-                depth > b.depth_m + margin
-                    || (depth > b.depth_m - margin && cs.len() < usize::from(b.len))
-            }
+            Some((c0, o0, d0)) => match (key.0, c0) {
+                (true, false) => true,
+                (false, true) => false,
+                (true, true) => owners < o0 || (owners == o0 && depth > d0),
+                (false, false) => depth > d0,
+            },
         };
         if better {
-            best = Some(Conflict::new(lob_index, cs, depth));
+            best_key = Some(key);
+            best = Some(candidate);
         }
     };
     // The new wedge's two sides against one edge, and against each other.

@@ -25,10 +25,12 @@ pub enum Policy {
         /// Largest number of LOBs dropped at once (1 or 2).
         max_drops: u8,
     },
-    /// Like [`Policy::DropOffending`] but the set is chosen by a linear programme (with
-    /// clarabel) that minimises the total ε-violation, one slack per LOB; the LOBs with a
-    /// positive slack are dropped (at most `max_drops`). Falls back to the bounded search
-    /// when the LP's choice does not rebuild a consistent region.
+    /// Like [`Policy::DropOffending`] but a linear programme (with clarabel) that
+    /// minimises the total ε-violation, one slack per LOB, picks the LOB to drop: single
+    /// drops are tried in decreasing order of slack (the top four positive-slack LOBs).
+    /// When none of those alone leaves a consistent rest (the LP optimum spreads the
+    /// violation over several LOBs) the bounded search decides, so as few LOBs as possible
+    /// are dropped.
     #[cfg(feature = "std")]
     DropOffendingLp {
         /// Largest number of LOBs dropped at once.
@@ -131,17 +133,19 @@ pub enum AddReport {
 ///
 /// ```
 /// use lob_core::prelude::*;
-/// use lob_core::integrity::{AddReport, ConsistentRegion, Policy};
+/// use lob_core::integrity::{AddReport, ConsistentRegion, LobStatus, Policy};
 /// let e = HalfWidth::from_deg(3.0).unwrap();
 /// let mut f: ConsistentRegion<32, 64> =
 ///     ConsistentRegion::new(&SearchArea::square(Point::zeros(), 10_000.0))?;
 /// let policy = Policy::DropOffending { max_drops: 1 };
 /// f.add(&Lob::new(Point::new(-1000.0, 0.0), Angle::from_deg(0.0), e).unwrap(), policy)?;
 /// f.add(&Lob::new(Point::new(0.0, -1000.0), Angle::from_deg(90.0), e).unwrap(), policy)?;
+/// f.add(&Lob::new(Point::new(1000.0, -1000.0), Angle::from_deg(135.0), e).unwrap(), policy)?;
 /// // A bad LOB (15° off) is detected and dropped; F stays as it was.
 /// let bad = Lob::new(Point::new(1000.0, 0.0), Angle::from_deg(195.0), e).unwrap();
 /// let report = f.add(&bad, policy)?;
-/// assert!(matches!(report, AddReport::Recovered { index: 2, .. }));
+/// assert!(matches!(report, AddReport::Recovered { index: 3, .. }));
+/// assert_eq!(f.record(3).unwrap().status, LobStatus::Rejected);
 /// assert!(f.region().contains(Point::zeros()));
 /// # Ok::<(), lob_core::integrity::IntegrityError>(())
 /// ```
@@ -250,7 +254,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
             Policy::ReportAndStop => None,
             Policy::DropOffending { max_drops } => self.drop_bounded(&conflict, max_drops)?,
             #[cfg(feature = "std")]
-            Policy::DropOffendingLp { max_drops } => match self.drop_lp(max_drops)? {
+            Policy::DropOffendingLp { max_drops } => match self.drop_lp()? {
                 Some(r) => Some(r),
                 None => self.drop_bounded(&conflict, max_drops)?,
             },
@@ -408,23 +412,25 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
         }))
     }
 
+    /// Single drops in decreasing order of LP slack (the top four positive-slack LOBs);
+    /// `None` when none of them alone leaves a consistent rest.
     #[cfg(feature = "std")]
-    fn drop_lp(&mut self, max_drops: u8) -> Result<Option<Recovery>, IntegrityError> {
-        let choice = super::lp::min_violation(self)?;
-        let set = choice.violating(super::lp::SLACK_THRESHOLD_RAD);
-        if set.is_empty() || set.len() > usize::from(max_drops) {
-            return Ok(None);
-        }
-        match self.try_drop(&set)? {
-            Ok((f, v)) => {
+    fn drop_lp(&mut self) -> Result<Option<Recovery>, IntegrityError> {
+        /// Candidates considered from the top of the LP ranking.
+        const TOP: usize = 4;
+        let ranked = super::lp::min_violation(self)?.ranked(super::lp::SLACK_THRESHOLD_RAD);
+        for (i, _) in ranked.iter().take(TOP) {
+            let mut set = LobSet::new();
+            set.insert(*i);
+            if let Ok((f, v)) = self.try_drop(&set)? {
                 self.apply_drop(&set, f);
-                Ok(Some(Recovery::Dropped {
+                return Ok(Some(Recovery::Dropped {
                     lobs: set,
                     violation_rad: v,
-                }))
+                }));
             }
-            Err(_) => Ok(None),
         }
+        Ok(None)
     }
 
     fn inflate(
@@ -539,9 +545,9 @@ fn validate(policy: Policy) -> Result<(), IntegrityError> {
             }
         }
         #[cfg(feature = "std")]
-        Policy::DropOffendingLp { max_drops } if max_drops == 0 => {
+        Policy::DropOffendingLp { max_drops } if !(1..=2).contains(&max_drops) => {
             Err(IntegrityError::InvalidPolicy {
-                reason: "max_drops must be at least 1",
+                reason: "max_drops must be 1 or 2",
             })
         }
         _ => Ok(()),

@@ -2,8 +2,8 @@
 //!
 //! Find a point q and one slack sᵢ ≥ 0 per active LOB so that q lies in every wedge
 //! widened by sᵢ, minimising Σ sᵢ. Each wedge side nᵢ·q ≤ cᵢ becomes
-//! nᵢ·q − rᵢ sᵢ ≤ cᵢ, with rᵢ the range from the sensor to a reference point (F's vertex
-//! mean before the conflict), so sᵢ is the angular violation in radians to first order.
+//! nᵢ·q − rᵢ sᵢ ≤ cᵢ, with rᵢ the range from the sensor to the optimum (re-linearised a
+//! few times from F's vertex mean), so sᵢ is the angular violation in radians to first order.
 //! The search area stays a hard constraint. The LOBs with a clearly positive slack are
 //! the ones to drop.
 
@@ -33,9 +33,9 @@ pub struct ViolationLp {
 
 impl ViolationLp {
     /// The LOBs whose slack exceeds `threshold_rad` and 0.1 % of the largest slack,
-    /// largest slack first, at most [`LOB_SET_CAPACITY`] of them.
+    /// largest slack first.
     #[must_use]
-    pub fn violating(&self, threshold_rad: f64) -> LobSet {
+    pub fn ranked(&self, threshold_rad: f64) -> Vec<(u32, f64)> {
         let max = self.slacks.iter().fold(0.0f64, |m, (_, s)| m.max(*s));
         let cut = threshold_rad.max(1e-3 * max);
         let mut big: Vec<(u32, f64)> = self
@@ -45,19 +45,35 @@ impl ViolationLp {
             .filter(|(_, s)| *s > cut)
             .collect();
         big.sort_by(|a, b| b.1.total_cmp(&a.1));
+        big
+    }
+
+    /// [`ViolationLp::ranked`] as a set, at most [`LOB_SET_CAPACITY`] members.
+    #[must_use]
+    pub fn violating(&self, threshold_rad: f64) -> LobSet {
         let mut set = LobSet::new();
-        for (i, _) in big.into_iter().take(LOB_SET_CAPACITY) {
+        for (i, _) in self
+            .ranked(threshold_rad)
+            .into_iter()
+            .take(LOB_SET_CAPACITY)
+        {
             set.insert(i);
         }
         set
     }
 }
 
+/// Re-linearisations of the ranges rᵢ at the previous optimum.
+const LINEARISATIONS: usize = 4;
+
 /// Solve the minimal-violation LP over the active LOBs of `region`'s history.
+///
+/// The ranges rᵢ are first taken to F's vertex mean, then re-taken to the previous
+/// optimum a few times, so that sᵢ approximates the angular violation at the optimum
+/// itself (a fixed linearisation would make far-away points look cheap).
 pub fn min_violation<const N: usize, const L: usize>(
     region: &ConsistentRegion<N, L>,
 ) -> Result<ViolationLp, IntegrityError> {
-    let lp_error = |reason| IntegrityError::Lp { reason };
     let f = region.region().vertices();
     let reference = if f.is_empty() {
         Point::zeros()
@@ -69,6 +85,30 @@ pub fn min_violation<const N: usize, const L: usize>(
         .map(|(i, l)| (i, Wedge::of_lob(l)))
         .collect();
     let area = region.initial_region().vertices();
+    let mut at = reference;
+    let mut slacks = Vec::new();
+    for _ in 0..LINEARISATIONS {
+        let (q, s) = solve_once(&lobs, area, reference, at)?;
+        at = q;
+        slacks = s;
+    }
+    let slacks: Vec<(u32, f64)> = lobs.iter().map(|(i, _)| *i).zip(slacks).collect();
+    let total_rad = slacks.iter().map(|(_, s)| s).sum();
+    Ok(ViolationLp {
+        point: at,
+        slacks,
+        total_rad,
+    })
+}
+
+/// One LP with the ranges taken at `range_point`; coordinates relative to `reference`.
+fn solve_once(
+    lobs: &[(u32, Wedge)],
+    area: &[Point],
+    reference: Point,
+    range_point: Point,
+) -> Result<(Point, Vec<f64>), IntegrityError> {
+    let lp_error = |reason| IntegrityError::Lp { reason };
     let n = lobs.len();
     let n_var = 2 + n;
     let mut rows: Vec<usize> = Vec::new();
@@ -88,7 +128,7 @@ pub fn min_violation<const N: usize, const L: usize>(
         b.push(hp.offset - hp.normal.dot(&reference));
     };
     for (k, (_, w)) in lobs.iter().enumerate() {
-        let range = (reference - w.apex).norm().max(1.0);
+        let range = (range_point - w.apex).norm().max(1.0);
         for hp in w.half_planes() {
             add_row(&hp, Some((k, range)), &mut b);
         }
@@ -129,15 +169,6 @@ pub fn min_violation<const N: usize, const L: usize>(
         _ => return Err(lp_error("the LP solver did not converge")),
     }
     let x = &solver.solution.x;
-    let slacks: Vec<(u32, f64)> = lobs
-        .iter()
-        .enumerate()
-        .map(|(k, (i, _))| (*i, x[2 + k].max(0.0)))
-        .collect();
-    let total_rad = slacks.iter().map(|(_, s)| s).sum();
-    Ok(ViolationLp {
-        point: reference + Point::new(x[0], x[1]),
-        slacks,
-        total_rad,
-    })
+    let point = reference + Point::new(x[0], x[1]);
+    Ok((point, x[2..].iter().map(|s| s.max(0.0)).collect()))
 }

@@ -53,3 +53,6 @@ pub enum IntegrityError {
     #[error(transparent)]
     Geometry(#[from] GeometryError),
 }
+
+#[cfg(test)]
+mod tests;
