@@ -1,0 +1,126 @@
+//! The region's hot path does not allocate (SPEC §3): a counting global allocator wraps
+//! the system one and counts, per thread, every allocation made while a LOB is added.
+#![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition; it only forwards
+
+use lob_core::integrity::{find_conflict, AddReport, ConsistentRegion, Policy};
+use lob_core::prelude::*;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+std::thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn bump() {
+    // `try_with`: the slot may be gone while the thread is being torn down.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: every method forwards to `System` with the caller's arguments unchanged.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        bump();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made on this thread while running `f`.
+fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCATIONS.with(Cell::get);
+    let r = f();
+    (ALLOCATIONS.with(Cell::get) - before, r)
+}
+
+/// A sensor circling in toward a target at (0, 0), ε = 3°, small alternating errors.
+fn converging_lobs(n: usize) -> Vec<Lob> {
+    let eps = HalfWidth::from_deg(3.0).unwrap();
+    (0..n)
+        .map(|k| {
+            let a = 0.2 * k as f64;
+            let r = 3000.0 / (1.0 + 0.01 * k as f64);
+            let p = Point::new(r * a.cos(), r * a.sin());
+            let err = 2.0_f64.to_radians() * (1.3 * k as f64).sin();
+            Lob::new(p, Angle::of_vector(-p.x, -p.y) + Angle::from_rad(err), eps).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn the_counter_counts() {
+    let (n, v) = allocations_in(|| vec![1u8; 16]);
+    assert!(n >= 1 && v.len() == 16);
+}
+
+#[test]
+fn add_lob_does_not_allocate() {
+    let lobs = converging_lobs(500);
+    let mut region: ConvexRegion<64> =
+        ConvexRegion::from_search_area(&SearchArea::default_around(lobs[0].position)).unwrap();
+    let (n, accepted) =
+        allocations_in(|| lobs.iter().filter(|l| region.add_lob(l).is_ok()).count());
+    assert_eq!(n, 0, "add_lob allocated {n} times");
+    assert_eq!(accepted, lobs.len());
+    assert!(region.contains(Point::zeros()));
+
+    // The refusal path (WouldEmpty, state kept) and the conflict search do not either.
+    let bad = Lob::new(
+        Point::new(5000.0, 0.0),
+        Angle::from_deg(120.0),
+        HalfWidth::from_deg(3.0).unwrap(),
+    )
+    .unwrap();
+    let (n, (refused, conflict)) = allocations_in(|| {
+        let r = region.add_lob(&bad);
+        let c = find_conflict(&region, &Wedge::of_lob(&bad), region.lob_count());
+        (r, c)
+    });
+    assert_eq!(n, 0, "refusal allocated {n} times");
+    assert!(matches!(refused, Err(GeometryError::WouldEmpty { .. })));
+    assert!(conflict.is_some());
+}
+
+#[test]
+fn consistent_region_add_does_not_allocate() {
+    let lobs = converging_lobs(200);
+    let mut f: ConsistentRegion<64, 256> =
+        ConsistentRegion::new(&SearchArea::default_around(lobs[0].position)).unwrap();
+    let policy = Policy::DropOffending { max_drops: 2 };
+    let (n, accepted) = allocations_in(|| {
+        lobs.iter()
+            .filter(|l| matches!(f.add(l, policy), Ok(AddReport::Accepted { .. })))
+            .count()
+    });
+    assert_eq!(n, 0, "ConsistentRegion::add allocated {n} times");
+    assert_eq!(accepted, lobs.len());
+
+    // The core recovery (bounded drop search, rebuilding from the history) neither.
+    let bad = Lob::new(
+        Point::new(5000.0, 0.0),
+        Angle::from_deg(120.0),
+        HalfWidth::from_deg(3.0).unwrap(),
+    )
+    .unwrap();
+    let (n, report) = allocations_in(|| f.add(&bad, policy));
+    assert_eq!(n, 0, "recovery allocated {n} times");
+    assert!(
+        matches!(report, Ok(AddReport::Recovered { .. })),
+        "{report:?}"
+    );
+    assert!(f.region().contains(Point::zeros()));
+}
