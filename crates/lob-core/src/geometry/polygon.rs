@@ -1,6 +1,6 @@
 //! The feasible region: a fixed-capacity convex polygon clipped incrementally (SPEC §3).
 
-use super::ring::{signed_area, Ring, Stage};
+use super::ring::{signed_area, Parts, Ring, Stage};
 use super::simplify::simplify_once;
 use super::{GeometryError, HalfPlane, SearchArea, Wedge};
 use crate::frame::{cross, is_finite, Point};
@@ -326,29 +326,58 @@ impl<const N: usize> ConvexRegion<N> {
         wedge: &Wedge,
         lob_index: u32,
     ) -> Result<ClipOutcome, GeometryError> {
-        let mut scratch = Ring::new();
-        let outcome = self.clip_wedge_into(wedge, lob_index, &mut scratch)?;
-        match outcome {
-            Staged::Unchanged => {}
-            Staged::InScratch { simplified } => {
-                self.ring.copy_from(&scratch);
-                self.simplified |= simplified;
+        let len = self.ring.len;
+        let outcome = if 2 * len + 2 <= N {
+            // Stage the clipped polygon in the spare tail of the region's own buffers (no
+            // scratch to initialise), then move it to the front. The live part [0, len)
+            // is untouched until then, so an error leaves F as it was.
+            let (p_in, p_out) = self.ring.points.split_at_mut(len);
+            let (s_in, s_out) = self.ring.sources.split_at_mut(len);
+            let (f_in, f_out) = self.ring.on_area.split_at_mut(len);
+            let mut out = Parts::of(p_out, s_out, f_out, 0);
+            let staged = clip_wedge(
+                (p_in, s_in, f_in),
+                wedge,
+                lob_index,
+                self.tolerance_m,
+                &mut out,
+            )?;
+            let m = out.len;
+            match staged {
+                Staged::Unchanged => ClipOutcome::Unchanged,
+                Staged::Clipped => {
+                    self.ring.points.copy_within(len..len + m, 0);
+                    self.ring.sources.copy_within(len..len + m, 0);
+                    self.ring.on_area.copy_within(len..len + m, 0);
+                    self.ring.len = m;
+                    ClipOutcome::Clipped
+                }
+                Staged::Overflow => self.clip_wedge_slow(wedge, lob_index)?,
             }
-        }
+        } else {
+            let mut scratch = Ring::new();
+            match self.clip_wedge_into(wedge, lob_index, &mut scratch)? {
+                Staged::Unchanged => ClipOutcome::Unchanged,
+                Staged::Clipped => {
+                    self.ring.copy_from(&scratch);
+                    ClipOutcome::Clipped
+                }
+                Staged::Overflow => self.clip_wedge_slow(wedge, lob_index)?,
+            }
+        };
         self.lob_count = self.lob_count.saturating_add(1);
-        Ok(match outcome {
-            Staged::Unchanged => ClipOutcome::Unchanged,
-            Staged::InScratch { simplified: false } => ClipOutcome::Clipped,
-            Staged::InScratch { simplified: true } => ClipOutcome::ClippedAndSimplified,
-        })
+        Ok(outcome)
     }
 
     /// Would adding `wedge` leave F non-empty? (F itself is not changed.)
     #[must_use]
     pub fn admits(&self, wedge: &Wedge) -> bool {
         let mut scratch = Ring::new();
-        self.clip_wedge_into(wedge, self.lob_count, &mut scratch)
-            .is_ok()
+        match self.clip_wedge_into(wedge, self.lob_count, &mut scratch) {
+            Ok(Staged::Unchanged | Staged::Clipped) => true,
+            Ok(Staged::Overflow) => self.clone().clip_wedge_slow(wedge, self.lob_count).is_ok(),
+            Err(_) => false,
+        }
     }
 
     /// Clip by an extra half-plane that is not a LOB (a prior, a fence). On error nothing
@@ -381,62 +410,118 @@ impl<const N: usize> ConvexRegion<N> {
         index: u32,
         scratch: &mut Ring<N>,
     ) -> Result<Staged, GeometryError> {
-        let empty = GeometryError::WouldEmpty { lob_index: index };
+        let len = self.ring.len;
+        let mut out = Parts::of(
+            &mut scratch.points,
+            &mut scratch.sources,
+            &mut scratch.on_area,
+            0,
+        );
+        let staged = clip_wedge(
+            (
+                &self.ring.points[..len],
+                &self.ring.sources[..len],
+                &self.ring.on_area[..len],
+            ),
+            wedge,
+            index,
+            self.tolerance_m,
+            &mut out,
+        )?;
+        scratch.len = out.len;
+        Ok(staged)
+    }
+
+    /// Capacity overflow (rare): one half-plane at a time, simplifying before a clip that
+    /// could overflow. Each step keeps a superset of the exact region. On error nothing
+    /// changes.
+    fn clip_wedge_slow(&mut self, wedge: &Wedge, index: u32) -> Result<ClipOutcome, GeometryError> {
         let [low, high] = wedge.half_planes();
-        let tol = tolerance_for(self.tolerance_m, scale_of(&self.ring, wedge.apex.amax()));
-        let low_src = EdgeSource::Lob {
-            index,
-            side: WedgeSide::Low,
-        };
-        let high_src = EdgeSource::Lob {
-            index,
-            side: WedgeSide::High,
-        };
-        // Fast path: both half-planes in one streaming pass (SPEC §3: O(V)).
-        let mut s1 = Stage::new(low, low_src, tol);
-        let mut s2 = Stage::new(high, high_src, tol);
-        {
-            let mut sink = |v| scratch.push(v);
-            let mut into_s2 = |v| s2.push(v, &mut sink);
-            for i in 0..self.ring.len {
-                s1.push(self.ring.vertex(i), &mut into_s2);
-            }
-            s1.finish(&mut into_s2);
-        }
-        s2.finish(&mut |v| scratch.push(v));
-        if !(s1.min_d < -tol) || !(s2.min_d < -tol) {
-            // Everything outside of (or on) one boundary line: F ∩ W is empty or a segment.
-            return Err(empty);
-        }
-        if !(s1.max_d > tol) && !(s2.max_d > tol) {
-            return Ok(Staged::Unchanged);
-        }
-        if scratch.overflow == 0 {
-            scratch.clean(tol);
-            if scratch.len < 3 || !(scratch.signed_area() > 0.0) {
-                return Err(empty);
-            }
-            return Ok(Staged::InScratch { simplified: false });
-        }
-        // Capacity overflow (rare): one half-plane at a time, simplifying before a clip
-        // that could overflow. Each step keeps a superset of the exact region.
         let mut work = self.ring.clone();
         let mut simplified = false;
-        for (hp, src) in [(low, low_src), (high, high_src)] {
+        for (hp, side) in [(low, WedgeSide::Low), (high, WedgeSide::High)] {
+            let src = EdgeSource::Lob { index, side };
             if let Some(s) = clip_one(&mut work, &hp, src, self.tolerance_m, index)? {
                 simplified |= s;
             }
         }
-        scratch.copy_from(&work);
-        Ok(Staged::InScratch { simplified })
+        self.ring = work;
+        self.simplified |= simplified;
+        Ok(if simplified {
+            ClipOutcome::ClippedAndSimplified
+        } else {
+            ClipOutcome::Clipped
+        })
     }
 }
 
-/// The result of clipping into scratch.
+/// The result of clipping into staging space.
 #[derive(Clone, Copy)]
 enum Staged {
+    /// The wedge contains F (within the tolerance).
     Unchanged,
-    InScratch { simplified: bool },
+    /// The staged polygon is the clipped F, cleaned.
+    Clipped,
+    /// The staging space was too small (capacity): take the slow path.
+    Overflow,
+}
+
+/// Clip the polygon `input` by both half-planes of `wedge` in one streaming pass into
+/// `out` (SPEC §3: O(V), no allocation). `Err(WouldEmpty)` when nothing (or only a
+/// segment, within the tolerance) would remain.
+fn clip_wedge(
+    input: (&[Point], &[EdgeSource], &[bool]),
+    wedge: &Wedge,
+    index: u32,
+    tolerance_m: f64,
+    out: &mut Parts<'_>,
+) -> Result<Staged, GeometryError> {
+    let (points, sources, on_area) = input;
+    let empty = GeometryError::WouldEmpty { lob_index: index };
+    let [low, high] = wedge.half_planes();
+    let scale = points
+        .iter()
+        .fold(wedge.apex.amax(), |m, p| m.max(p.amax()));
+    let tol = tolerance_for(tolerance_m, scale);
+    let mut s1 = Stage::new(
+        low,
+        EdgeSource::Lob {
+            index,
+            side: WedgeSide::Low,
+        },
+        tol,
+    );
+    let mut s2 = Stage::new(
+        high,
+        EdgeSource::Lob {
+            index,
+            side: WedgeSide::High,
+        },
+        tol,
+    );
+    {
+        let mut into_s2 = |v| s2.push(v, &mut |w| out.push(w));
+        for ((p, s), f) in points.iter().zip(sources).zip(on_area) {
+            s1.push((*p, *s, *f), &mut into_s2);
+        }
+        s1.finish(&mut into_s2);
+    }
+    s2.finish(&mut |w| out.push(w));
+    if !(s1.min_d < -tol) || !(s2.min_d < -tol) {
+        // Everything outside of (or on) one boundary line: F ∩ W is empty or a segment.
+        return Err(empty);
+    }
+    if !(s1.max_d > tol) && !(s2.max_d > tol) {
+        return Ok(Staged::Unchanged);
+    }
+    if out.overflow > 0 {
+        return Ok(Staged::Overflow);
+    }
+    out.clean(tol);
+    if out.len < 3 || !(out.signed_area() > 0.0) {
+        return Err(empty);
+    }
+    Ok(Staged::Clipped)
 }
 
 /// Clip `ring` by one half-plane in place (through a scratch ring), simplifying first if

@@ -65,11 +65,14 @@ impl<const N: usize> Ring<N> {
 
     /// Remove vertex `i`, shifting the later ones down.
     pub(crate) fn remove(&mut self, i: usize) {
-        let n = self.len;
-        self.points.copy_within(i + 1..n, i);
-        self.sources.copy_within(i + 1..n, i);
-        self.on_area.copy_within(i + 1..n, i);
-        self.len = n - 1;
+        let mut parts = Parts::of(
+            &mut self.points,
+            &mut self.sources,
+            &mut self.on_area,
+            self.len,
+        );
+        parts.remove(i);
+        self.len = parts.len;
     }
 
     /// Signed area, m² (positive when counter-clockwise).
@@ -77,10 +80,101 @@ impl<const N: usize> Ring<N> {
         signed_area(&self.points[..self.len])
     }
 
+    /// See [`Parts::clean`].
+    pub(crate) fn clean(&mut self, tol_m: f64) {
+        let mut parts = Parts::of(
+            &mut self.points,
+            &mut self.sources,
+            &mut self.on_area,
+            self.len,
+        );
+        parts.clean(tol_m);
+        self.len = parts.len;
+    }
+
+    /// See [`Parts::merge_close`].
+    pub(crate) fn merge_close(&mut self, tol_m: f64) {
+        let mut parts = Parts::of(
+            &mut self.points,
+            &mut self.sources,
+            &mut self.on_area,
+            self.len,
+        );
+        parts.merge_close(tol_m);
+        self.len = parts.len;
+    }
+
+    /// See [`Parts::drop_reflex`].
+    pub(crate) fn drop_reflex(&mut self) {
+        let mut parts = Parts::of(
+            &mut self.points,
+            &mut self.sources,
+            &mut self.on_area,
+            self.len,
+        );
+        parts.drop_reflex();
+        self.len = parts.len;
+    }
+}
+
+/// A polygon held in borrowed parallel slices (a whole [`Ring`], or the spare tail of
+/// one used as staging space), `len` of them live.
+pub(crate) struct Parts<'a> {
+    pub(crate) points: &'a mut [Point],
+    pub(crate) sources: &'a mut [EdgeSource],
+    pub(crate) on_area: &'a mut [bool],
+    pub(crate) len: usize,
+    /// Vertices offered by [`Parts::push`] beyond the slices' length.
+    pub(crate) overflow: usize,
+}
+
+impl<'a> Parts<'a> {
+    pub(crate) fn of(
+        points: &'a mut [Point],
+        sources: &'a mut [EdgeSource],
+        on_area: &'a mut [bool],
+        len: usize,
+    ) -> Self {
+        Parts {
+            points,
+            sources,
+            on_area,
+            len,
+            overflow: 0,
+        }
+    }
+
+    #[inline]
+    pub(crate) fn push(&mut self, v: Vertex) {
+        let i = self.len;
+        if i < self.points.len() && i < self.sources.len() && i < self.on_area.len() {
+            self.points[i] = v.0;
+            self.sources[i] = v.1;
+            self.on_area[i] = v.2;
+            self.len = i + 1;
+        } else {
+            self.overflow += 1;
+        }
+    }
+
+    /// Remove vertex `i`, shifting the later ones down.
+    pub(crate) fn remove(&mut self, i: usize) {
+        let n = self.len;
+        self.points.copy_within(i + 1..n, i);
+        self.sources.copy_within(i + 1..n, i);
+        self.on_area.copy_within(i + 1..n, i);
+        self.len = n - 1;
+    }
+
+    /// Signed area, m².
+    pub(crate) fn signed_area(&self) -> f64 {
+        signed_area(&self.points[..self.len])
+    }
+
     /// Merge nearly coincident vertices and drop reflex (or exactly collinear) vertices
     /// left by rounding. Both steps only ever *enlarge* the polygon by at most `tol_m`
     /// (merging) or not at all (a reflex vertex lies inside the hull of its neighbours),
-    /// so the ring stays a superset of the exact clip.
+    /// so the polygon stays a superset of the exact clip.
     pub(crate) fn clean(&mut self, tol_m: f64) {
         self.merge_close(tol_m);
         self.drop_reflex();
@@ -90,10 +184,11 @@ impl<const N: usize> Ring<N> {
     pub(crate) fn merge_close(&mut self, tol_m: f64) {
         // Nearly coincident vertices: drop the tiny edge i → i+1 and vertex i; the edge
         // from i − 1 now runs to i + 1 and keeps its source.
+        let tol2 = tol_m * tol_m;
         let mut i = 0;
         while self.len > 1 && i < self.len {
             let j = if i + 1 == self.len { 0 } else { i + 1 };
-            if (self.points[j] - self.points[i]).norm() <= tol_m {
+            if (self.points[j] - self.points[i]).norm_squared() <= tol2 {
                 self.on_area[j] |= self.on_area[i];
                 self.remove(i);
             } else {
