@@ -1,6 +1,6 @@
 //! The feasible region: a fixed-capacity convex polygon clipped incrementally (SPEC §3).
 
-use super::ring::{signed_area, Parts, Ring, Stage};
+use super::ring::{clip_run, signed_area, Parts, Ring, Run, Stage};
 use super::simplify::simplify_once;
 use super::{GeometryError, HalfPlane, SearchArea, Wedge};
 use crate::frame::{cross, is_finite, Point};
@@ -83,6 +83,9 @@ pub struct ConvexRegion<const N: usize> {
     lob_count: u32,
     simplified: bool,
     tolerance_m: f64,
+    /// Tests: bypass the fast path to cross-check it against the general pass.
+    #[cfg(test)]
+    pub(crate) general_only: bool,
 }
 
 /// The default absolute tolerance for on-line tests and vertex merging, metres.
@@ -198,6 +201,8 @@ impl<const N: usize> ConvexRegion<N> {
             lob_count: 0,
             simplified: false,
             tolerance_m: DEFAULT_TOLERANCE_M,
+            #[cfg(test)]
+            general_only: false,
         })
     }
 
@@ -326,6 +331,18 @@ impl<const N: usize> ConvexRegion<N> {
         wedge: &Wedge,
         lob_index: u32,
     ) -> Result<ClipOutcome, GeometryError> {
+        #[cfg(test)]
+        let fast = !self.general_only;
+        #[cfg(not(test))]
+        let fast = true;
+        if let Some(result) = fast
+            .then(|| self.clip_wedge_fast(wedge, lob_index))
+            .flatten()
+        {
+            let outcome = result?;
+            self.lob_count = self.lob_count.saturating_add(1);
+            return Ok(outcome);
+        }
         let len = self.ring.len;
         let outcome = if 2 * len + 2 <= N {
             // Stage the clipped polygon in the spare tail of the region's own buffers (no
@@ -401,6 +418,63 @@ impl<const N: usize> ConvexRegion<N> {
         } else {
             ClipOutcome::Clipped
         })
+    }
+
+    /// The fast path: each half-plane by [`clip_run`] (bulk copy of the inside run plus
+    /// at most two new vertices), staged in the spare tail of the region's own buffers.
+    /// `None` when it does not apply (too little spare room, or a classification that is
+    /// not one clean run); the general streaming pass then decides. On error (and on
+    /// `None`) the live part of F is untouched.
+    fn clip_wedge_fast(
+        &mut self,
+        wedge: &Wedge,
+        index: u32,
+    ) -> Option<Result<ClipOutcome, GeometryError>> {
+        let len = self.ring.len;
+        if 3 * len + 3 > N {
+            return None;
+        }
+        let empty = GeometryError::WouldEmpty { lob_index: index };
+        let [low, high] = wedge.half_planes();
+        let tol = tolerance_for(
+            self.tolerance_m,
+            max_abs_coordinate(&self.ring.points[..len], wedge.apex),
+        );
+        let ring = &mut self.ring;
+        let lo = EdgeSource::Lob {
+            index,
+            side: WedgeSide::Low,
+        };
+        let hi = EdgeSource::Lob {
+            index,
+            side: WedgeSide::High,
+        };
+        let (p, s, f) = (&mut ring.points, &mut ring.sources, &mut ring.on_area);
+        let (off1, len1, clipped1) = match clip_run(p, s, f, 0, len, len, &low, lo, tol) {
+            Run::Empty => return Some(Err(empty)),
+            Run::Irregular => return None,
+            Run::Unchanged => (0, len, false),
+            Run::Clipped(m) => (len, m, true),
+        };
+        let dst = (off1 + len1).max(len);
+        let (off, m) = match clip_run(p, s, f, off1, len1, dst, &high, hi, tol) {
+            Run::Empty => return Some(Err(empty)),
+            Run::Irregular => return None,
+            Run::Unchanged if !clipped1 => return Some(Ok(ClipOutcome::Unchanged)),
+            Run::Unchanged => (off1, len1),
+            Run::Clipped(m) => (dst, m),
+        };
+        let mut out = Parts::of(&mut p[off..], &mut s[off..], &mut f[off..], m);
+        out.clean(tol);
+        let m = out.len;
+        if m < 3 || !(out.signed_area() > 0.0) {
+            return Some(Err(empty));
+        }
+        p.copy_within(off..off + m, 0);
+        s.copy_within(off..off + m, 0);
+        f.copy_within(off..off + m, 0);
+        ring.len = m;
+        Some(Ok(ClipOutcome::Clipped))
     }
 
     /// Clip F by a wedge into `scratch`, leaving `self` untouched.
@@ -590,6 +664,26 @@ fn scale_of<const N: usize>(ring: &Ring<N>, extra: f64) -> f64 {
     ring.points[..ring.len]
         .iter()
         .fold(extra, |m, p| m.max(p.amax()))
+}
+
+/// The largest coordinate magnitude of `points` and `extra` (plain comparisons: the
+/// inputs are finite).
+#[inline]
+fn max_abs_coordinate(points: &[Point], extra: Point) -> f64 {
+    let mut m = math::abs(extra.x);
+    if math::abs(extra.y) > m {
+        m = math::abs(extra.y);
+    }
+    for p in points {
+        let (x, y) = (math::abs(p.x), math::abs(p.y));
+        if x > m {
+            m = x;
+        }
+        if y > m {
+            m = y;
+        }
+    }
+    m
 }
 
 /// The effective tolerance: the absolute one, floored by the rounding error at `scale`.

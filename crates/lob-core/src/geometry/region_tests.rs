@@ -450,4 +450,26 @@ proptest! {
             prop_assert_eq!(after.3, before.3 + 1);
         }
     }
+
+    /// The fast run-based clip and the general streaming pass give the same region.
+    #[test]
+    fn fast_path_matches_general_pass(s in scene(40)) {
+        let mut fast: ConvexRegion<64> = square(s.truth, 100_000.0);
+        let mut general: ConvexRegion<64> = square(s.truth, 100_000.0);
+        general.general_only = true;
+        for (p, err) in &s.sensors {
+            let l = lob_toward(*p, s.truth, *err, s.eps_deg);
+            let (a, b) = (fast.add_lob(&l), general.add_lob(&l));
+            prop_assert_eq!(a, b);
+            prop_assert_eq!(fast.len(), general.len());
+            for (i, v) in fast.vertices().iter().enumerate() {
+                let j = general.vertices().iter().position(|w| (w - v).norm() <= 1e-9 * (1.0 + v.amax()));
+                prop_assert!(j.is_some(), "fast vertex {v:?} missing in {:?}", general.vertices());
+                if let Some(j) = j {
+                    prop_assert_eq!(fast.edge_sources()[i], general.edge_sources()[j]);
+                    prop_assert_eq!(fast.on_search_area()[i], general.on_search_area()[j]);
+                }
+            }
+        }
+    }
 }

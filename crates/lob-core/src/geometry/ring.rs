@@ -334,3 +334,132 @@ impl Stage {
         }
     }
 }
+
+/// The result of [`clip_run`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Run {
+    /// Every vertex inside (within the tolerance): nothing to do.
+    Unchanged,
+    /// The clipped polygon was written; its vertex count.
+    Clipped(usize),
+    /// No vertex strictly inside: F ∩ H is empty or a segment.
+    Empty,
+    /// The inside vertices are not one contiguous run (rounding on a nearly parallel
+    /// edge), or the destination is too small: use the general streaming pass.
+    Irregular,
+}
+
+/// Clip a convex polygon by one half-plane using its structure: the vertices inside form
+/// one contiguous (cyclic) run, so the result is that run, copied in bulk, plus at most
+/// two intersection points. Reads `[src, src + len)` of the parallel arrays and writes
+/// from `dst` (≥ src + len) on. Same conventions as [`Stage`]: inside means d ≤ tol; a
+/// kept vertex with |d| ≤ tol is *on* the line and no intersection is made beside it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn clip_run(
+    points: &mut [Point],
+    sources: &mut [EdgeSource],
+    on_area: &mut [bool],
+    src: usize,
+    len: usize,
+    dst: usize,
+    hp: &HalfPlane,
+    label: EdgeSource,
+    tol: f64,
+) -> Run {
+    if len < 3 || dst < src + len || dst > points.len() {
+        return Run::Irregular;
+    }
+    let (p_in, p_out) = points.split_at_mut(dst);
+    let (s_in, s_out) = sources.split_at_mut(dst);
+    let (f_in, f_out) = on_area.split_at_mut(dst);
+    let (p_in, s_in, f_in) = (
+        &p_in[src..src + len],
+        &s_in[src..src + len],
+        &f_in[src..src + len],
+    );
+    // One pass: classify, and find the edges where the polygon leaves and re-enters.
+    let mut min_d = f64::INFINITY;
+    let mut max_d = f64::NEG_INFINITY;
+    let mut exits = 0usize;
+    let mut entries = 0usize;
+    let mut last_in = 0usize; // e: inside, e + 1 outside
+    let mut first_in = 0usize; // s: inside, s − 1 outside
+    let d_last = hp.signed_distance(p_in[len - 1]);
+    let mut prev_inside = d_last <= tol;
+    for (i, p) in p_in.iter().enumerate() {
+        let d = hp.signed_distance(*p);
+        if d < min_d {
+            min_d = d;
+        }
+        if d > max_d {
+            max_d = d;
+        }
+        let inside = d <= tol;
+        if inside != prev_inside {
+            if inside {
+                entries += 1;
+                first_in = i;
+            } else {
+                exits += 1;
+                last_in = if i == 0 { len - 1 } else { i - 1 };
+            }
+        }
+        prev_inside = inside;
+    }
+    if !(max_d > tol) {
+        return Run::Unchanged;
+    }
+    if !(min_d < -tol) {
+        return Run::Empty;
+    }
+    if exits != 1 || entries != 1 {
+        return Run::Irregular;
+    }
+    let (s, e) = (first_in, last_in);
+    let run = if s <= e { e - s + 1 } else { len - s + e + 1 };
+    if run + 2 > p_out.len() {
+        return Run::Irregular;
+    }
+    let mut m = 0usize;
+    // Entry: on edge t → s (t outside).
+    let t = if s == 0 { len - 1 } else { s - 1 };
+    let ds = hp.signed_distance(p_in[s]);
+    if ds < -tol {
+        let dt = hp.signed_distance(p_in[t]);
+        let x = p_in[t] + (p_in[s] - p_in[t]) * (dt / (dt - ds));
+        p_out[0] = x;
+        s_out[0] = s_in[t];
+        f_out[0] = s_in[t] == EdgeSource::SearchArea;
+        m = 1;
+    }
+    // The run s..=e, in bulk.
+    if s <= e {
+        p_out[m..m + run].copy_from_slice(&p_in[s..=e]);
+        s_out[m..m + run].copy_from_slice(&s_in[s..=e]);
+        f_out[m..m + run].copy_from_slice(&f_in[s..=e]);
+    } else {
+        let k = len - s;
+        p_out[m..m + k].copy_from_slice(&p_in[s..]);
+        s_out[m..m + k].copy_from_slice(&s_in[s..]);
+        f_out[m..m + k].copy_from_slice(&f_in[s..]);
+        p_out[m + k..m + run].copy_from_slice(&p_in[..=e]);
+        s_out[m + k..m + run].copy_from_slice(&s_in[..=e]);
+        f_out[m + k..m + run].copy_from_slice(&f_in[..=e]);
+    }
+    m += run;
+    // Exit: on edge e → e + 1 (outside).
+    let de = hp.signed_distance(p_in[e]);
+    if de >= -tol {
+        // e on the line: the clip edge starts at e.
+        s_out[m - 1] = label;
+    } else {
+        let u = if e + 1 == len { 0 } else { e + 1 };
+        let du = hp.signed_distance(p_in[u]);
+        let x = p_in[e] + (p_in[u] - p_in[e]) * (de / (de - du));
+        p_out[m] = x;
+        s_out[m] = label;
+        f_out[m] = s_in[e] == EdgeSource::SearchArea;
+        m += 1;
+    }
+    Run::Clipped(m)
+}
