@@ -38,7 +38,8 @@ impl HalfPlane {
     #[inline]
     #[must_use]
     pub fn signed_distance(&self, q: Point) -> f64 {
-        self.normal.dot(&q) - self.offset
+        // Written out: the hot loop of every clip (nalgebra's generic dot costs more here).
+        self.normal.x * q.x + self.normal.y * q.y - self.offset
     }
 
     /// Is `q` inside (or within `tol_m` outside of) the half-plane?

@@ -436,10 +436,18 @@ impl<const N: usize> ConvexRegion<N> {
         }
         let empty = GeometryError::WouldEmpty { lob_index: index };
         let [low, high] = wedge.half_planes();
-        let tol = tolerance_for(
-            self.tolerance_m,
-            max_abs_coordinate(&self.ring.points[..len], wedge.apex),
-        );
+        // One pre-pass for both half-planes and the scale: most LOBs of a converged
+        // region contain it (Unchanged) and stop here.
+        let pre = PrePass::of(&self.ring.points[..len], &low, &high, wedge.apex);
+        let tol = tolerance_for(self.tolerance_m, pre.scale);
+        if !(pre.min1 < -tol) || !(pre.min2 < -tol) {
+            // F lies outside of (or on) one boundary line, so does any part of it.
+            return Some(Err(empty));
+        }
+        let (cut1, cut2) = (pre.max1 > tol, pre.max2 > tol);
+        if !cut1 && !cut2 {
+            return Some(Ok(ClipOutcome::Unchanged));
+        }
         let ring = &mut self.ring;
         let lo = EdgeSource::Lob {
             index,
@@ -450,19 +458,27 @@ impl<const N: usize> ConvexRegion<N> {
             side: WedgeSide::High,
         };
         let (p, s, f) = (&mut ring.points, &mut ring.sources, &mut ring.on_area);
-        let (off1, len1, clipped1) = match clip_run(p, s, f, 0, len, len, &low, lo, tol) {
-            Run::Empty => return Some(Err(empty)),
-            Run::Irregular => return None,
-            Run::Unchanged => (0, len, false),
-            Run::Clipped(m) => (len, m, true),
+        let (off1, len1) = if cut1 {
+            match clip_run(p, s, f, 0, len, len, &low, lo, tol) {
+                Run::Empty => return Some(Err(empty)),
+                Run::Irregular => return None,
+                Run::Unchanged => (0, len),
+                Run::Clipped(m) => (len, m),
+            }
+        } else {
+            (0, len)
         };
         let dst = (off1 + len1).max(len);
-        let (off, m) = match clip_run(p, s, f, off1, len1, dst, &high, hi, tol) {
-            Run::Empty => return Some(Err(empty)),
-            Run::Irregular => return None,
-            Run::Unchanged if !clipped1 => return Some(Ok(ClipOutcome::Unchanged)),
-            Run::Unchanged => (off1, len1),
-            Run::Clipped(m) => (dst, m),
+        let (off, m) = if cut2 || off1 != 0 {
+            match clip_run(p, s, f, off1, len1, dst, &high, hi, tol) {
+                Run::Empty => return Some(Err(empty)),
+                Run::Irregular => return None,
+                Run::Unchanged if off1 == 0 => return Some(Ok(ClipOutcome::Unchanged)),
+                Run::Unchanged => (off1, len1),
+                Run::Clipped(m) => (dst, m),
+            }
+        } else {
+            (off1, len1)
         };
         let mut out = Parts::of(&mut p[off..], &mut s[off..], &mut f[off..], m);
         out.clean(tol);
@@ -666,24 +682,40 @@ fn scale_of<const N: usize>(ring: &Ring<N>, extra: f64) -> f64 {
         .fold(extra, |m, p| m.max(p.amax()))
 }
 
-/// The largest coordinate magnitude of `points` and `extra` (plain comparisons: the
-/// inputs are finite).
-#[inline]
-fn max_abs_coordinate(points: &[Point], extra: Point) -> f64 {
-    let mut m = math::abs(extra.x);
-    if math::abs(extra.y) > m {
-        m = math::abs(extra.y);
-    }
-    for p in points {
-        let (x, y) = (math::abs(p.x), math::abs(p.y));
-        if x > m {
-            m = x;
+/// Signed-distance extremes of a polygon against a wedge's two half-planes, and the
+/// largest coordinate magnitude, in one pass (plain comparisons: inputs are finite).
+struct PrePass {
+    min1: f64,
+    max1: f64,
+    min2: f64,
+    max2: f64,
+    scale: f64,
+}
+
+impl PrePass {
+    #[inline]
+    fn of(points: &[Point], h1: &HalfPlane, h2: &HalfPlane, apex: Point) -> Self {
+        let (ax, ay) = (math::abs(apex.x), math::abs(apex.y));
+        let mut r = PrePass {
+            min1: f64::INFINITY,
+            max1: f64::NEG_INFINITY,
+            min2: f64::INFINITY,
+            max2: f64::NEG_INFINITY,
+            scale: if ax > ay { ax } else { ay },
+        };
+        for p in points {
+            let d1 = h1.signed_distance(*p);
+            let d2 = h2.signed_distance(*p);
+            r.min1 = if d1 < r.min1 { d1 } else { r.min1 };
+            r.max1 = if d1 > r.max1 { d1 } else { r.max1 };
+            r.min2 = if d2 < r.min2 { d2 } else { r.min2 };
+            r.max2 = if d2 > r.max2 { d2 } else { r.max2 };
+            let (x, y) = (math::abs(p.x), math::abs(p.y));
+            let m = if x > y { x } else { y };
+            r.scale = if m > r.scale { m } else { r.scale };
         }
-        if y > m {
-            m = y;
-        }
+        r
     }
-    m
 }
 
 /// The effective tolerance: the absolute one, floored by the rounding error at `scale`.

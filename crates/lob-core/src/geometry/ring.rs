@@ -384,16 +384,13 @@ pub(crate) fn clip_run(
     let mut entries = 0usize;
     let mut last_in = 0usize; // e: inside, e + 1 outside
     let mut first_in = 0usize; // s: inside, s − 1 outside
-    let d_last = hp.signed_distance(p_in[len - 1]);
+    let (nx, ny, c) = (hp.normal.x, hp.normal.y, hp.offset);
+    let d_last = nx * p_in[len - 1].x + ny * p_in[len - 1].y - c;
     let mut prev_inside = d_last <= tol;
     for (i, p) in p_in.iter().enumerate() {
-        let d = hp.signed_distance(*p);
-        if d < min_d {
-            min_d = d;
-        }
-        if d > max_d {
-            max_d = d;
-        }
+        let d = nx * p.x + ny * p.y - c;
+        min_d = if d < min_d { d } else { min_d };
+        max_d = if d > max_d { d } else { max_d };
         let inside = d <= tol;
         if inside != prev_inside {
             if inside {
