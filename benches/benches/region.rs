@@ -108,7 +108,16 @@ fn bench_region(c: &mut Criterion) {
                 );
             }
         }
-        eprintln!("N = {n}: V = {} vertices before the add", region.len());
+        let mut probe = region.clone();
+        let next_outcome = probe.clone().add_lob(&next);
+        let clipping = all[n..n + STREAM]
+            .iter()
+            .filter(|l| probe.add_lob(l) != Ok(ClipOutcome::Unchanged))
+            .count();
+        eprintln!(
+            "N = {n}: V = {} vertices; LOB N+1: {next_outcome:?}; {clipping} of the next {STREAM} clip",
+            region.len()
+        );
         // The per-LOB cost in a stream: LOBs N+1 … N+100 into a region holding N (one
         // untimed clone per 100 adds).
         g.throughput(Throughput::Elements(STREAM as u64));

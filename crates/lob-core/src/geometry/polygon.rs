@@ -463,7 +463,7 @@ impl<const N: usize> ConvexRegion<N> {
                 Run::Empty => return Some(Err(empty)),
                 Run::Irregular => return None,
                 Run::Unchanged => (0, len),
-                Run::Clipped(m) => (len, m),
+                Run::Clipped(m) => (len, clean_staged(p, s, f, len, m, tol)),
             }
         } else {
             (0, len)
@@ -475,15 +475,12 @@ impl<const N: usize> ConvexRegion<N> {
                 Run::Irregular => return None,
                 Run::Unchanged if off1 == 0 => return Some(Ok(ClipOutcome::Unchanged)),
                 Run::Unchanged => (off1, len1),
-                Run::Clipped(m) => (dst, m),
+                Run::Clipped(m) => (dst, clean_staged(p, s, f, dst, m, tol)),
             }
         } else {
             (off1, len1)
         };
-        let mut out = Parts::of(&mut p[off..], &mut s[off..], &mut f[off..], m);
-        out.clean(tol);
-        let m = out.len;
-        if m < 3 || !(out.signed_area() > 0.0) {
+        if m < 3 || !(signed_area(&p[off..off + m]) > 0.0) {
             return Some(Err(empty));
         }
         p.copy_within(off..off + m, 0);
@@ -680,6 +677,21 @@ fn scale_of<const N: usize>(ring: &Ring<N>, extra: f64) -> f64 {
     ring.points[..ring.len]
         .iter()
         .fold(extra, |m, p| m.max(p.amax()))
+}
+
+/// Clean the ends of the staged polygon of `m` vertices at `off` (see
+/// [`Parts::clean_ends`]); returns its new length.
+fn clean_staged(
+    p: &mut [Point],
+    s: &mut [EdgeSource],
+    f: &mut [bool],
+    off: usize,
+    m: usize,
+    tol: f64,
+) -> usize {
+    let mut out = Parts::of(&mut p[off..], &mut s[off..], &mut f[off..], m);
+    out.clean_ends(tol);
+    out.len
 }
 
 /// Signed-distance extremes of a polygon against a wedge's two half-planes, and the

@@ -180,6 +180,58 @@ impl<'a> Parts<'a> {
         self.drop_reflex();
     }
 
+    /// [`Parts::clean`] restricted to the ends of the ring, where [`clip_run`] puts its
+    /// new vertices (the first two and the last two, cyclically adjacent): the run in
+    /// between was clean before and keeps its neighbours. O(1) unless a vertex goes.
+    pub(crate) fn clean_ends(&mut self, tol_m: f64) {
+        let tol2 = tol_m * tol_m;
+        // Each removal shortens the ring, so this ends; the bound is a safeguard.
+        for _ in 0..8 {
+            let n = self.len;
+            if n <= 3 {
+                return;
+            }
+            let mut removed = false;
+            for i in [n - 2, n - 1, 0, 1] {
+                let h = if i == 0 { n - 1 } else { i - 1 };
+                let j = if i + 1 == n { 0 } else { i + 1 };
+                let (a, b, c) = (self.points[h], self.points[i], self.points[j]);
+                if (c - b).norm_squared() <= tol2 {
+                    self.on_area[j] |= self.on_area[i];
+                    self.remove(i);
+                    removed = true;
+                    break;
+                }
+                if cross(b - a, c - b) <= 0.0 {
+                    self.drop_reflex_at(h, i);
+                    removed = true;
+                    break;
+                }
+            }
+            if !removed {
+                return;
+            }
+        }
+    }
+
+    /// Remove the reflex vertex `i` (predecessor `h`); the merged edge takes the source
+    /// of the longer of h→i and i→j, but a search-area edge always wins.
+    fn drop_reflex_at(&mut self, h: usize, i: usize) {
+        let n = self.len;
+        let j = if i + 1 == n { 0 } else { i + 1 };
+        let (a, b, c) = (self.points[h], self.points[i], self.points[j]);
+        let keep = if self.sources[i] == EdgeSource::SearchArea
+            || (self.sources[h] != EdgeSource::SearchArea
+                && (c - b).norm_squared() > (b - a).norm_squared())
+        {
+            self.sources[i]
+        } else {
+            self.sources[h]
+        };
+        self.sources[h] = keep;
+        self.remove(i);
+    }
+
     /// Merge vertices closer than `tol_m` to their successor.
     pub(crate) fn merge_close(&mut self, tol_m: f64) {
         // Nearly coincident vertices: drop the tiny edge i → i+1 and vertex i; the edge
@@ -211,18 +263,7 @@ impl<'a> Parts<'a> {
                 let j = if i + 1 == n { 0 } else { i + 1 };
                 let (a, b, c) = (self.points[h], self.points[i], self.points[j]);
                 if cross(b - a, c - b) <= 0.0 {
-                    // The merged edge h → j takes the source of the longer of h→i, i→j,
-                    // but a search-area edge always wins (the boundedness test relies on it).
-                    let keep = if self.sources[i] == EdgeSource::SearchArea
-                        || (self.sources[h] != EdgeSource::SearchArea
-                            && (c - b).norm_squared() > (b - a).norm_squared())
-                    {
-                        self.sources[i]
-                    } else {
-                        self.sources[h]
-                    };
-                    self.sources[h] = keep;
-                    self.remove(i);
+                    self.drop_reflex_at(h, i);
                     changed = true;
                 } else {
                     i += 1;
