@@ -148,15 +148,8 @@ fn bench_region(c: &mut Criterion) {
                 BatchSize::LargeInput,
             );
         });
-        // One add on a fresh clone, and the clone alone (subtract to get one add).
+        // Cloning a region (what a planner does per candidate heading).
         g.throughput(Throughput::Elements(1));
-        g.bench_with_input(BenchmarkId::new("clone_and_add", n), &n, |b, _| {
-            b.iter(|| {
-                let mut r = black_box(&region).clone();
-                let _ = black_box(r.add_lob(black_box(&next)));
-                r
-            });
-        });
         g.bench_with_input(BenchmarkId::new("clone_only", n), &n, |b, _| {
             b.iter(|| black_box(&region).clone());
         });
