@@ -6,11 +6,44 @@
 //! * [`ple`] — pseudo-linear least squares, also incremental as [`PleAccumulator`] (O(1)
 //!   memory); optional weights 1/σ² or 1/(σ² r̂²).
 //! * [`bias_compensated_ple`] — the PLE minus its noise-induced bias (Doğançay 2006).
+//! * [`ml`] — maximum likelihood (Gauss–Newton/Levenberg–Marquardt from the PLE start),
+//!   covariance (HᵀR⁻¹H)⁻¹.
+//! * [`huber`], [`andrews`] — robust M-estimators (IRLS on the ML residuals, MAD scale).
+//! * [`stansfield`] — Stansfield's small-angle weighted least squares, ranges from a prior.
+//!
+//! [`Estimator`] names them (for configuration files) and [`Estimator::estimate`] dispatches.
+//!
+//! ```
+//! use lob_core::prelude::*;
+//! use lob_core::estimate::Estimator;
+//!
+//! let eps = HalfWidth::from_deg(3.0)?;
+//! let target = Point::new(250.0, 1200.0);
+//! let lobs: Vec<Lob> = (0..6)
+//!     .map(|i| {
+//!         let s = Point::new(-1500.0 + 500.0 * i as f64, 0.0);
+//!         Lob::new(s, Angle::of_vector(target.x - s.x, target.y - s.y), eps).unwrap()
+//!     })
+//!     .collect();
+//! for estimator in [Estimator::Ple, Estimator::Ml, Estimator::Andrews, Estimator::Stansfield] {
+//!     let est = estimator.estimate(&lobs)?;
+//!     assert!((est.position - target).norm() < 1e-6, "{estimator:?}");
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod bias_compensated;
+mod ml;
 mod ple;
+mod robust;
+mod stansfield;
 
 pub use bias_compensated::{bias_compensated_ple, bias_compensated_ple_weighted};
+pub use ml::{ml, ml_from, ml_with, MlOptions};
+pub use robust::{
+    andrews, huber, robust, robust_with_scratch, RobustLoss, RobustOptions, ROBUST_STACK_CAPACITY,
+};
+pub use stansfield::{stansfield, stansfield_with, STANSFIELD_DEFAULT_PASSES};
 
 pub use ple::{
     accumulate, ple, ple_weighted, PleAccumulator, PleWeighting, MIN_RECIPROCAL_CONDITION,
@@ -18,6 +51,7 @@ pub use ple::{
 };
 
 use crate::frame::{Matrix2, Point};
+use crate::lob::Lob;
 
 /// A point estimate of the target position with its covariance (m²) where one exists.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +61,89 @@ pub struct PointEstimate {
     pub position: Point,
     /// Estimated covariance of `position` (m²), when the estimator provides one.
     pub covariance: Option<Matrix2>,
+}
+
+/// The point estimators, by name (serde: `ple`, `bias_compensated_ple`, `ml`, `huber`,
+/// `andrews`, `stansfield`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum Estimator {
+    /// Unweighted pseudo-linear least squares ([`ple`]).
+    #[default]
+    Ple,
+    /// Bias-compensated PLE ([`bias_compensated_ple`]).
+    BiasCompensatedPle,
+    /// Maximum likelihood ([`ml`]).
+    Ml,
+    /// Huber M-estimator ([`huber`]).
+    Huber,
+    /// Andrews M-estimator ([`andrews`]).
+    Andrews,
+    /// Stansfield's estimator ([`stansfield`]).
+    Stansfield,
+}
+
+impl Estimator {
+    /// Every estimator, in declaration order.
+    pub const ALL: [Estimator; 6] = [
+        Estimator::Ple,
+        Estimator::BiasCompensatedPle,
+        Estimator::Ml,
+        Estimator::Huber,
+        Estimator::Andrews,
+        Estimator::Stansfield,
+    ];
+
+    /// The snake_case name (as in configuration files).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Estimator::Ple => "ple",
+            Estimator::BiasCompensatedPle => "bias_compensated_ple",
+            Estimator::Ml => "ml",
+            Estimator::Huber => "huber",
+            Estimator::Andrews => "andrews",
+            Estimator::Stansfield => "stansfield",
+        }
+    }
+
+    /// Run this estimator with its default options over `lobs`.
+    pub fn estimate(self, lobs: &[Lob]) -> Result<PointEstimate, EstimateError> {
+        match self {
+            Estimator::Ple => ple(lobs),
+            Estimator::BiasCompensatedPle => bias_compensated_ple(lobs),
+            Estimator::Ml => ml(lobs),
+            Estimator::Huber => huber(lobs),
+            Estimator::Andrews => andrews(lobs),
+            Estimator::Stansfield => stansfield(lobs),
+        }
+    }
+}
+
+impl core::str::FromStr for Estimator {
+    type Err = EstimateError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Estimator::ALL
+            .into_iter()
+            .find(|e| e.name() == s)
+            .ok_or(EstimateError::InvalidOption {
+                what: "unknown estimator name (expected ple, bias_compensated_ple, ml, huber, andrews or stansfield)",
+            })
+    }
+}
+
+impl core::fmt::Display for Estimator {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Run `estimator` over `lobs` (same as [`Estimator::estimate`]).
+pub fn estimate(estimator: Estimator, lobs: &[Lob]) -> Result<PointEstimate, EstimateError> {
+    estimator.estimate(lobs)
 }
 
 /// Errors of the estimators.
@@ -82,4 +199,67 @@ pub enum EstimateError {
         /// How many were given.
         got: usize,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::angle::{Angle, HalfWidth};
+    use crate::math;
+
+    fn lob(sensor: Point, target: Point) -> Lob {
+        let d = target - sensor;
+        Lob::with_sigma(
+            sensor,
+            Angle::from_rad(math::atan2(d.y, d.x)),
+            HalfWidth::from_deg(3.0).unwrap(),
+            1e-9,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn every_estimator_is_exact_on_noise_free_data() {
+        let target = Point::new(-3_210.0, 4_567.0);
+        let lobs: [Lob; 8] = core::array::from_fn(|i| {
+            let a = 0.2 * i as f64;
+            lob(
+                target + Point::new(-5000.0 * math::cos(a), -5000.0 * math::sin(a)),
+                target,
+            )
+        });
+        for e in Estimator::ALL {
+            let est = estimate(e, &lobs).unwrap();
+            assert!((est.position - target).norm() < 1e-6, "{e}");
+        }
+    }
+
+    #[test]
+    fn every_estimator_rejects_one_lob_and_parallel_lobs() {
+        let target = Point::new(0.0, 1000.0);
+        let one = [lob(Point::zeros(), target)];
+        let parallel: [Lob; 4] =
+            core::array::from_fn(|i| lob(Point::new(0.0, -100.0 * i as f64), target));
+        for e in Estimator::ALL {
+            assert!(
+                matches!(e.estimate(&one), Err(EstimateError::TooFewLobs { .. })),
+                "{e}"
+            );
+            assert!(
+                matches!(
+                    e.estimate(&parallel),
+                    Err(EstimateError::IllConditioned { .. })
+                ),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for e in Estimator::ALL {
+            assert_eq!(e.name().parse::<Estimator>().unwrap(), e);
+        }
+        assert!("kalman".parse::<Estimator>().is_err());
+    }
 }
