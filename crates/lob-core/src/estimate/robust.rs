@@ -4,13 +4,16 @@
 //! uᵢ = (β̃ᵢ − hᵢ(p))/σᵢ is the ML residual (see [`super::ml`]) and s a robust scale. It is
 //! solved by iteratively reweighted least squares (IRLS): at each iteration
 //!
-//! 1. s = 1.4826 · MAD(u) (median absolute deviation about the median; 1.4826 makes it
-//!    consistent for Gaussian residuals), floored at [`RobustOptions::min_scale`];
-//! 2. weights ωᵢ = ψ(zᵢ)/zᵢ with ψ = ρ′;
-//! 3. one weighted Gauss–Newton step on Σ ωᵢ uᵢ², halved until Σ ρ(uᵢ/s) does not increase.
+//! 1. weights ωᵢ = ψ(zᵢ)/zᵢ with ψ = ρ′;
+//! 2. one weighted Gauss–Newton step on Σ ωᵢ uᵢ², halved until Σ ρ(uᵢ/s) does not increase;
 //!
-//! It starts from the ML estimate (itself started from the PLE) and stops when the step is
-//! shorter than the tolerance, or fails after `max_iterations`.
+//! until the step is shorter than the tolerance (or fails after `max_iterations`). The scale
+//! is s = 1.4826 · MAD(u) (median absolute deviation about the median; 1.4826 makes it
+//! consistent for Gaussian residuals), floored at [`RobustOptions::min_scale`]. It is
+//! estimated at the start (the ML estimate, itself started from the PLE) and re-estimated at
+//! each IRLS solution, [`RobustOptions::scale_updates`] times in all; the result is the
+//! converged M-estimate for the last scale. (Re-estimating s at every IRLS step instead can
+//! cycle: the MAD jumps as the median switches between residuals.)
 //!
 //! Loss functions (tuning constants give 95 % efficiency at the Gaussian):
 //!
@@ -168,8 +171,11 @@ impl RobustLoss {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct RobustOptions {
-    /// Maximum IRLS iterations.
+    /// Maximum IRLS iterations for one scale.
     pub max_iterations: u32,
+    /// How many times the scale s is re-estimated (MAD at the current estimate) before the
+    /// final IRLS solve; ≥ 1.
+    pub scale_updates: u32,
     /// Converged when a step is shorter than this (metres).
     pub step_tolerance_m: f64,
     /// Lower bound on the robust scale s (units of σ), so that exact data (all residuals
@@ -182,7 +188,8 @@ pub struct RobustOptions {
 impl Default for RobustOptions {
     fn default() -> Self {
         RobustOptions {
-            max_iterations: 100,
+            max_iterations: 200,
+            scale_updates: 3,
             step_tolerance_m: 1e-7,
             min_scale: 1e-6,
             start: MlOptions::default(),
@@ -269,6 +276,11 @@ pub fn robust_with_scratch(
             what: "step_tolerance_m must be finite and ≥ 0",
         });
     }
+    if options.scale_updates == 0 {
+        return Err(EstimateError::InvalidOption {
+            what: "scale_updates must be at least 1",
+        });
+    }
     if scratch.len() < lobs.len() {
         return Err(EstimateError::Capacity {
             capacity: scratch.len(),
@@ -278,10 +290,35 @@ pub fn robust_with_scratch(
     let n = lobs.len();
     let scratch = &mut scratch[..n];
     let mut p = super::ml_with(lobs, &options.start)?.position;
-    let mut converged = false;
     let mut scale = options.min_scale;
-    for _ in 0..options.max_iterations {
+    for _ in 0..options.scale_updates {
         scale = robust_scale(lobs, p, scratch, options.min_scale)?;
+        p = irls_fixed_scale(lobs, p, loss, scale, options)?;
+    }
+    Ok(PointEstimate {
+        position: p,
+        covariance: sandwich_covariance(lobs, p, loss, scale)?,
+    })
+}
+
+/// IRLS to convergence for a fixed scale s: the M-estimate minimizing Σ ρ(uᵢ/s).
+fn irls_fixed_scale(
+    lobs: &[Lob],
+    start: Point,
+    loss: RobustLoss,
+    scale: f64,
+    options: &RobustOptions,
+) -> Result<Point, EstimateError> {
+    let objective = |q: Point| -> Option<f64> {
+        let mut total = 0.0;
+        for lob in lobs {
+            let (u, _) = residual_and_gradient(lob, q)?;
+            total += loss.rho(u / scale);
+        }
+        total.is_finite().then_some(total)
+    };
+    let mut p = start;
+    for _ in 0..options.max_iterations {
         // Weighted normal equations at p.
         let (mut h11, mut h12, mut h22, mut g1, mut g2) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for lob in lobs {
@@ -296,51 +333,31 @@ pub fn robust_with_scratch(
             g2 += w * g.y * u;
         }
         let inv = super::ple::inverse_symmetric(h11, h12, h22)?;
-        let full_step = inv * Point::new(g1, g2);
-        let objective = |q: Point| -> Option<f64> {
-            let mut total = 0.0;
-            for lob in lobs {
-                let (u, _) = residual_and_gradient(lob, q)?;
-                total += loss.rho(u / scale);
-            }
-            total.is_finite().then_some(total)
-        };
         let current = objective(p).ok_or(EstimateError::NonFinite {
             what: "robust objective",
         })?;
-        let mut step = full_step;
+        // The IRLS step is a descent direction of Σ ρ; halve it until ρ does not increase.
+        let mut step = inv * Point::new(g1, g2);
         let mut accepted = false;
         for _ in 0..30 {
             let trial = p + step;
-            if frame::is_finite(trial) {
-                if let Some(value) = objective(trial) {
-                    if value <= current {
-                        accepted = true;
-                        break;
-                    }
-                }
+            if frame::is_finite(trial) && objective(trial).is_some_and(|v| v <= current) {
+                accepted = true;
+                break;
             }
             step *= 0.5;
         }
         if !accepted {
-            // No descent along the IRLS direction: a stationary point to machine precision.
-            converged = true;
-            break;
+            // No descent along the IRLS direction: stationary to machine precision.
+            return Ok(p);
         }
         p += step;
         if step.norm() <= options.step_tolerance_m {
-            converged = true;
-            break;
+            return Ok(p);
         }
     }
-    if !converged {
-        return Err(EstimateError::NoConvergence {
-            iterations: options.max_iterations,
-        });
-    }
-    Ok(PointEstimate {
-        position: p,
-        covariance: sandwich_covariance(lobs, p, loss, scale)?,
+    Err(EstimateError::NoConvergence {
+        iterations: options.max_iterations,
     })
 }
 
