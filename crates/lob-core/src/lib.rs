@@ -43,6 +43,8 @@ pub mod kinematics;
 pub mod lob;
 pub mod math;
 pub mod plan;
+#[cfg(feature = "alloc")]
+pub mod reference;
 pub mod sim;
 
 /// The types most users need, in one import.

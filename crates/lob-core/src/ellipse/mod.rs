@@ -29,8 +29,13 @@
 //! ```
 
 pub mod area;
+pub mod confidence;
 pub mod enclosing;
 pub mod vertex;
+
+#[cfg(test)]
+#[cfg(feature = "std")]
+mod proptests;
 
 use crate::angle::Angle;
 use crate::frame::{is_finite, Matrix2, Point};
