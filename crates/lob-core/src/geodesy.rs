@@ -1,1 +1,443 @@
 //! WGS84 latitude/longitude ↔ the local ENU frame, and azimuth rotation at the sensor (SPEC §2).
+//!
+//! The local frame is the east–north–up tangent plane at an origin on the WGS84 ellipsoid
+//! (height 0), with `up` dropped: a point's local coordinates (x = east, y = north) are the
+//! first two ENU components of its ECEF offset from the origin — an orthographic projection
+//! onto the tangent plane. The inverse lifts (x, y) back onto the ellipsoid along the
+//! origin's `up` axis. Both directions are exact (no small-distance approximation); over
+//! 50 km the plane distances differ from geodesic distances by ≈ s³/(6R²) ≈ 0.5 m.
+//!
+//! Conversions use the [`map_3d`](https://docs.rs/map_3d) crate (WGS84 geodetic ↔ ECEF ↔ ENU,
+//! a port of pymap3d; pure Rust, no dependencies of its own). It was chosen over
+//! `geographiclib-rs` because the tangent-plane (ENU) conversion is what the core needs and
+//! `geographiclib-rs` provides geodesics only; `geographiclib-rs` serves instead as the
+//! independent reference in this module's tests.
+//!
+//! Direction finders report azimuths clockwise from *true north at the sensor*. Away from
+//! the origin, true north is rotated in the local frame (meridian convergence, ≈ Δλ·sin φ:
+//! 0.47° at 30 km east of an origin at 60° N). [`LocalFrame::bearing_at`] rotates an azimuth
+//! exactly: the unit vector along the azimuth in the sensor's own ENU frame is carried
+//! through ECEF into the origin's ENU frame, which is the direction the geodesic leaving the
+//! sensor at that azimuth takes in the local frame.
+
+use crate::angle::{Angle, Azimuth};
+use crate::frame::{self, Point};
+use map_3d::Ellipsoid;
+
+/// Errors of the geodesy area.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GeodesyError {
+    /// Latitude outside [−90°, 90°] (or not finite).
+    #[error("latitude must be within [-90, 90] degrees, got {lat_deg}")]
+    LatitudeOutOfRange {
+        /// The offending value, degrees.
+        lat_deg: f64,
+    },
+    /// Longitude outside [−180°, 180°] (or not finite).
+    #[error("longitude must be within [-180, 180] degrees, got {lon_deg}")]
+    LongitudeOutOfRange {
+        /// The offending value, degrees.
+        lon_deg: f64,
+    },
+    /// A local frame cannot be centred on a pole (east is undefined there).
+    #[error("a local frame origin cannot be at a pole (latitude {lat_deg})")]
+    OriginAtPole {
+        /// The origin latitude, degrees.
+        lat_deg: f64,
+    },
+    /// A local point is too far from the origin to map back onto the ellipsoid.
+    #[error("local point {distance_m} m from the origin is beyond the frame's {limit_m} m range")]
+    OutOfFrame {
+        /// Distance of the point from the origin in the plane, metres.
+        distance_m: f64,
+        /// The largest distance accepted, metres.
+        limit_m: f64,
+    },
+    /// A number that must be finite was NaN or infinite.
+    #[error("{what} must be finite")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+}
+
+/// A WGS84 position: latitude in [−90°, 90°] and longitude in [−180°, 180°], degrees.
+///
+/// ```
+/// use lob_core::geodesy::LatLon;
+/// assert!(LatLon::new(60.0, 24.9).is_ok());
+/// assert!(LatLon::new(91.0, 0.0).is_err());
+/// assert!(LatLon::new(0.0, f64::NAN).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawLatLon"))]
+pub struct LatLon {
+    lat_deg: f64,
+    lon_deg: f64,
+}
+
+/// The unvalidated form that serde reads before validation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLatLon {
+    lat_deg: f64,
+    lon_deg: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawLatLon> for LatLon {
+    type Error = GeodesyError;
+    fn try_from(raw: RawLatLon) -> Result<Self, Self::Error> {
+        LatLon::new(raw.lat_deg, raw.lon_deg)
+    }
+}
+
+impl LatLon {
+    /// A validated position (degrees).
+    pub fn new(lat_deg: f64, lon_deg: f64) -> Result<Self, GeodesyError> {
+        if !(lat_deg.is_finite() && (-90.0..=90.0).contains(&lat_deg)) {
+            return Err(GeodesyError::LatitudeOutOfRange { lat_deg });
+        }
+        if !(lon_deg.is_finite() && (-180.0..=180.0).contains(&lon_deg)) {
+            return Err(GeodesyError::LongitudeOutOfRange { lon_deg });
+        }
+        Ok(LatLon { lat_deg, lon_deg })
+    }
+
+    /// Latitude, degrees north.
+    #[must_use]
+    pub fn lat_deg(&self) -> f64 {
+        self.lat_deg
+    }
+
+    /// Longitude, degrees east.
+    #[must_use]
+    pub fn lon_deg(&self) -> f64 {
+        self.lon_deg
+    }
+
+    fn lat_rad(&self) -> f64 {
+        self.lat_deg.to_radians()
+    }
+
+    fn lon_rad(&self) -> f64 {
+        self.lon_deg.to_radians()
+    }
+}
+
+/// The local ENU tangent-plane frame around an origin (SPEC §2): x = east, y = north, metres.
+///
+/// ```
+/// use lob_core::geodesy::{LatLon, LocalFrame};
+/// use lob_core::frame::Point;
+///
+/// let frame = LocalFrame::new(LatLon::new(47.0, 8.0)?)?;
+/// let p = Point::new(12_345.0, -6_789.0);
+/// let back = frame.to_local(frame.to_latlon(p)?);
+/// assert!((back - p).norm() < 1e-6);
+/// # Ok::<(), lob_core::geodesy::GeodesyError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct LocalFrame {
+    origin: LatLon,
+}
+
+impl LocalFrame {
+    /// Local points farther than this from the origin are rejected by
+    /// [`LocalFrame::to_latlon`] (metres): the orthographic lift becomes ill-conditioned
+    /// toward the horizon, and a tangent plane is no sensible frame at that scale.
+    pub const MAX_RANGE_M: f64 = 1_000_000.0;
+
+    /// A frame centred on `origin` (not at a pole).
+    pub fn new(origin: LatLon) -> Result<Self, GeodesyError> {
+        if origin.lat_deg.abs() >= 90.0 {
+            return Err(GeodesyError::OriginAtPole {
+                lat_deg: origin.lat_deg,
+            });
+        }
+        Ok(LocalFrame { origin })
+    }
+
+    /// The origin.
+    #[must_use]
+    pub fn origin(&self) -> LatLon {
+        self.origin
+    }
+
+    /// The local (east, north) coordinates of `position` (height 0), metres.
+    #[must_use]
+    pub fn to_local(&self, position: LatLon) -> Point {
+        let (e, n, _up) = map_3d::geodetic2enu(
+            position.lat_rad(),
+            position.lon_rad(),
+            0.0,
+            self.origin.lat_rad(),
+            self.origin.lon_rad(),
+            0.0,
+            Ellipsoid::WGS84,
+        );
+        Point::new(e, n)
+    }
+
+    /// The WGS84 position (height 0) whose local coordinates are `point`: the inverse of
+    /// [`LocalFrame::to_local`] within [`LocalFrame::MAX_RANGE_M`] of the origin.
+    pub fn to_latlon(&self, point: Point) -> Result<LatLon, GeodesyError> {
+        if !frame::is_finite(point) {
+            return Err(GeodesyError::NonFinite {
+                what: "local point",
+            });
+        }
+        let distance_m = point.norm();
+        if distance_m > Self::MAX_RANGE_M {
+            return Err(GeodesyError::OutOfFrame {
+                distance_m,
+                limit_m: Self::MAX_RANGE_M,
+            });
+        }
+        let (lat0, lon0) = (self.origin.lat_rad(), self.origin.lon_rad());
+        // Find `up` such that (east, north, up) lies on the ellipsoid: the height error h
+        // shrinks by a factor (1 − cos θ) per step (θ the angle between the two verticals,
+        // ≈ 0.5° at 50 km), so a few steps reach sub-nanometre.
+        let mut up =
+            -distance_m * distance_m / (2.0 * map_3d::get_radius_normal(lat0, Ellipsoid::WGS84));
+        let (mut lat, mut lon) = (lat0, lon0);
+        for _ in 0..20 {
+            let (la, lo, h) =
+                map_3d::enu2geodetic(point.x, point.y, up, lat0, lon0, 0.0, Ellipsoid::WGS84);
+            lat = la;
+            lon = lo;
+            if !h.is_finite() {
+                return Err(GeodesyError::NonFinite {
+                    what: "height in the inverse projection",
+                });
+            }
+            if h.abs() < 1e-9 {
+                break;
+            }
+            up -= h;
+        }
+        let lon_deg = wrap_lon_deg(lon.to_degrees());
+        LatLon::new(lat.to_degrees().clamp(-90.0, 90.0), lon_deg)
+    }
+
+    /// The local-frame direction (math convention) of the true-north azimuth `azimuth`
+    /// measured at `sensor`, corrected for meridian convergence.
+    ///
+    /// ```
+    /// use lob_core::angle::Azimuth;
+    /// use lob_core::geodesy::{LatLon, LocalFrame};
+    ///
+    /// let frame = LocalFrame::new(LatLon::new(60.0, 10.0)?)?;
+    /// // At the origin an azimuth maps exactly to β = 90° − azimuth.
+    /// let at_origin = frame.bearing_at(frame.origin(), Azimuth::from_deg(30.0));
+    /// assert!((at_origin.deg() - 60.0).abs() < 1e-9);
+    /// // 30 km east, true north leans west (counter-clockwise) by ≈ Δλ·sin φ ≈ 0.47°.
+    /// let east = frame.to_latlon(lob_core::frame::Point::new(30_000.0, 0.0))?;
+    /// let north_there = frame.bearing_at(east, Azimuth::from_deg(0.0));
+    /// assert!((north_there.deg() - 90.0 - 0.466).abs() < 0.01);
+    /// # Ok::<(), lob_core::geodesy::GeodesyError>(())
+    /// ```
+    #[must_use]
+    pub fn bearing_at(&self, sensor: LatLon, azimuth: Azimuth) -> Angle {
+        let (sin_az, cos_az) = crate::math::sin_cos(azimuth.deg().to_radians());
+        // The azimuth's unit vector in the sensor's ENU frame, carried through ECEF into
+        // the origin's ENU frame and projected on its east–north plane.
+        let d = self.sensor_to_local(sensor) * Point::new(sin_az, cos_az);
+        // Keep the unwrapped value close to the plain conversion β = 90° − azimuth.
+        let plain = azimuth.to_angle();
+        let local = Angle::of_vector(d.x, d.y);
+        plain + local.diff(plain)
+    }
+
+    /// The true-north azimuth at `sensor` of the local-frame direction `bearing`
+    /// (the inverse of [`LocalFrame::bearing_at`]), degrees in [0, 360).
+    pub fn azimuth_at(&self, sensor: LatLon, bearing: Angle) -> Result<Azimuth, GeodesyError> {
+        let m = self.sensor_to_local(sensor);
+        let inv = m.try_inverse().ok_or(GeodesyError::OutOfFrame {
+            distance_m: self.to_local(sensor).norm(),
+            limit_m: Self::MAX_RANGE_M,
+        })?;
+        let d = inv * bearing.unit();
+        // d = (east, north) at the sensor.
+        Ok(Azimuth::from_deg(crate::math::rem_euclid(
+            crate::math::atan2(d.x, d.y).to_degrees(),
+            360.0,
+        )))
+    }
+
+    /// The linear map from the sensor's horizontal (east, north) directions to the local
+    /// frame's (x, y): columns are the sensor's east and north unit vectors as seen in the
+    /// origin's ENU frame, `up` dropped.
+    fn sensor_to_local(&self, sensor: LatLon) -> crate::frame::Matrix2 {
+        let (lat_s, lon_s) = (sensor.lat_rad(), sensor.lon_rad());
+        let (lat0, lon0) = (self.origin.lat_rad(), self.origin.lon_rad());
+        let column = |e: f64, n: f64| {
+            let (u, v, w) = map_3d::enu2uvw(e, n, 0.0, lat_s, lon_s);
+            let (x, y, _up) = map_3d::uvw2enu(u, v, w, lat0, lon0);
+            Point::new(x, y)
+        };
+        crate::frame::Matrix2::from_columns(&[column(1.0, 0.0), column(0.0, 1.0)])
+    }
+}
+
+/// Longitude wrapped to [−180°, 180°].
+fn wrap_lon_deg(lon_deg: f64) -> f64 {
+    if (-180.0..=180.0).contains(&lon_deg) {
+        lon_deg
+    } else {
+        crate::math::rem_euclid(lon_deg + 180.0, 360.0) - 180.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geographiclib_rs::{DirectGeodesic, Geodesic, InverseGeodesic};
+
+    fn geodesic_distance(a: LatLon, b: LatLon) -> f64 {
+        let s: f64 = Geodesic::wgs84().inverse(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg);
+        s
+    }
+
+    fn destination(from: LatLon, azimuth_deg: f64, distance_m: f64) -> LatLon {
+        let (lat, lon): (f64, f64) =
+            Geodesic::wgs84().direct(from.lat_deg, from.lon_deg, azimuth_deg, distance_m);
+        LatLon::new(lat, lon).unwrap()
+    }
+
+    #[test]
+    fn validation() {
+        assert!(matches!(
+            LatLon::new(-90.5, 0.0),
+            Err(GeodesyError::LatitudeOutOfRange { .. })
+        ));
+        assert!(matches!(
+            LatLon::new(0.0, 180.5),
+            Err(GeodesyError::LongitudeOutOfRange { .. })
+        ));
+        assert!(LatLon::new(f64::INFINITY, 0.0).is_err());
+        assert!(matches!(
+            LocalFrame::new(LatLon::new(90.0, 0.0).unwrap()),
+            Err(GeodesyError::OriginAtPole { .. })
+        ));
+        let frame = LocalFrame::new(LatLon::new(10.0, 10.0).unwrap()).unwrap();
+        assert!(matches!(
+            frame.to_latlon(Point::new(2.0e6, 0.0)),
+            Err(GeodesyError::OutOfFrame { .. })
+        ));
+        assert!(frame.to_latlon(Point::new(f64::NAN, 0.0)).is_err());
+    }
+
+    #[test]
+    fn round_trip_below_a_millimetre_at_50_km() {
+        for (lat0, lon0) in [
+            (0.0, 0.0),
+            (47.4, 8.5),
+            (-33.9, 151.2),
+            (60.0, 179.9),
+            (78.0, -20.0),
+        ] {
+            let origin = LatLon::new(lat0, lon0).unwrap();
+            let frame = LocalFrame::new(origin).unwrap();
+            for k in 0..16 {
+                let az = 22.5 * k as f64;
+                let far = destination(origin, az, 50_000.0);
+                let local = frame.to_local(far);
+                let back = frame.to_latlon(local).unwrap();
+                let miss = geodesic_distance(far, back);
+                assert!(miss < 1e-3, "origin ({lat0},{lon0}) az {az}: {miss} m");
+                // And the plane round trip.
+                let again = frame.to_local(back);
+                assert!((again - local).norm() < 1e-3);
+                // The plane distance is a little shorter than the geodesic (≈ s³/6R²).
+                let shortfall = 50_000.0 - local.norm();
+                assert!((0.0..2.0).contains(&shortfall), "{shortfall}");
+            }
+        }
+    }
+
+    #[test]
+    fn local_axes_point_east_and_north() {
+        let origin = LatLon::new(35.0, 139.0).unwrap();
+        let frame = LocalFrame::new(origin).unwrap();
+        let north = frame.to_local(destination(origin, 0.0, 1000.0));
+        assert!(
+            north.x.abs() < 1e-6 && (north.y - 1000.0).abs() < 1e-3,
+            "{north:?}"
+        );
+        let east = frame.to_local(destination(origin, 90.0, 1000.0));
+        assert!(
+            east.y.abs() < 0.1 && (east.x - 1000.0).abs() < 1e-3,
+            "{east:?}"
+        );
+        assert!(frame.to_local(origin).norm() < 1e-9);
+    }
+
+    #[test]
+    fn meridian_convergence_30_km_east_at_60_north() {
+        let origin = LatLon::new(60.0, 0.0).unwrap();
+        let frame = LocalFrame::new(origin).unwrap();
+        let sensor = frame.to_latlon(Point::new(30_000.0, 0.0)).unwrap();
+        let correction =
+            frame.bearing_at(sensor, Azimuth::from_deg(0.0)).rad() - crate::math::FRAC_PI_2;
+        // Spherical estimate Δγ ≈ Δλ sin φ.
+        let spherical = sensor.lon_deg.to_radians() * origin.lat_deg.to_radians().sin();
+        eprintln!(
+            "convergence 30 km east at 60° N: {:.5}° (spherical Δλ·sin φ: {:.5}°)",
+            correction.to_degrees(),
+            spherical.to_degrees()
+        );
+        assert!(correction > 0.0, "true north leans west east of the origin");
+        assert!(
+            (correction / spherical - 1.0).abs() < 0.01,
+            "{} vs {} deg",
+            correction.to_degrees(),
+            spherical.to_degrees()
+        );
+        assert!((correction.to_degrees() - 0.466).abs() < 0.01);
+        // West of the origin the sign flips; on the origin's meridian there is none.
+        let west = frame.to_latlon(Point::new(-30_000.0, 0.0)).unwrap();
+        let c_west = frame.bearing_at(west, Azimuth::from_deg(0.0)).rad() - crate::math::FRAC_PI_2;
+        assert!((c_west + correction).abs() < 1e-6 * correction.abs().max(1.0));
+        let north = frame.to_latlon(Point::new(0.0, 30_000.0)).unwrap();
+        let c_north =
+            frame.bearing_at(north, Azimuth::from_deg(0.0)).rad() - crate::math::FRAC_PI_2;
+        assert!(c_north.abs() < 1e-12);
+    }
+
+    #[test]
+    fn bearing_at_follows_the_geodesic() {
+        let frame = LocalFrame::new(LatLon::new(52.0, 5.0).unwrap()).unwrap();
+        let sensor = frame.to_latlon(Point::new(-42_000.0, 27_000.0)).unwrap();
+        let at = frame.to_local(sensor);
+        for az in [0.0, 33.0, 90.0, 145.0, 200.0, 271.0, 359.0] {
+            let step = frame.to_local(destination(sensor, az, 10.0)) - at;
+            let expected = Angle::of_vector(step.x, step.y);
+            let got = frame.bearing_at(sensor, Azimuth::from_deg(az));
+            assert!(
+                got.diff(expected).rad().abs() < 1e-5,
+                "az {az}: {} vs {}",
+                got.deg(),
+                expected.deg()
+            );
+            // Close to the plain conversion, unwrapped consistently with it.
+            assert!((got - Azimuth::from_deg(az).to_angle()).rad().abs() < 0.02);
+            // The inverse.
+            let back = frame.azimuth_at(sensor, got).unwrap().deg();
+            let d = crate::angle::wrap_pi((back - az).to_radians());
+            assert!(d.abs() < 1e-9, "az {az} -> {back}");
+        }
+    }
+
+    #[test]
+    fn antimeridian_origin_wraps_longitude() {
+        let frame = LocalFrame::new(LatLon::new(-10.0, 179.99).unwrap()).unwrap();
+        let p = frame.to_latlon(Point::new(20_000.0, 0.0)).unwrap();
+        assert!(p.lon_deg < -179.0, "{p:?}");
+        assert!((frame.to_local(p) - Point::new(20_000.0, 0.0)).norm() < 1e-3);
+    }
+}
