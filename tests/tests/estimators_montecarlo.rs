@@ -237,3 +237,14 @@ fn robust_estimators_resist_ten_percent_outliers() {
         ple.rmse()
     );
 }
+
+#[test]
+fn estimator_names_serialize_in_snake_case() {
+    for e in Estimator::ALL {
+        let json = serde_json::to_string(&e).unwrap();
+        assert_eq!(json, format!("\"{}\"", e.name()));
+        let back: Estimator = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, e);
+    }
+    assert!(serde_json::from_str::<Estimator>("\"least_squares\"").is_err());
+}

@@ -400,4 +400,46 @@ mod tests {
         assert!(next.semi_major_m().is_finite());
         assert_eq!(fim.combined(&FisherInformation::new()), fim);
     }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        fn point() -> impl Strategy<Value = Point> {
+            (-5000.0..5000.0f64, -5000.0..5000.0f64).prop_map(|(x, y)| Point::new(x, y))
+        }
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(256))]
+
+            /// Information only grows: another bearing never enlarges the CRLB ellipse, and
+            /// the closed forms agree with the eigen-decomposition of J⁻¹.
+            #[test]
+            fn more_bearings_never_hurt(
+                sensors in proptest::collection::vec(point(), 2..12),
+                extra in point(),
+                sigma in 0.001..0.1f64,
+            ) {
+                let target = Point::new(37.0, -11.0);
+                prop_assume!(sensors.iter().chain([&extra]).all(|s| (s - target).norm() > 10.0));
+                let mut fim = FisherInformation::new();
+                for s in &sensors {
+                    fim.add(*s, target, sigma).unwrap();
+                }
+                let next = fim.with_added(extra, target, sigma).unwrap();
+                prop_assert!(next.semi_major_m() <= fim.semi_major_m() * (1.0 + 1e-12));
+                prop_assert!(next.trace_of_inverse() <= fim.trace_of_inverse() * (1.0 + 1e-12));
+                prop_assert!(next.det() >= fim.det() * (1.0 - 1e-12));
+                prop_assert!(fim.semi_minor_m() <= fim.semi_major_m());
+                if let Some(cov) = next.covariance() {
+                    let eig = cov.symmetric_eigen().eigenvalues;
+                    let big = eig[0].max(eig[1]);
+                    let small = eig[0].min(eig[1]);
+                    prop_assert!((big.sqrt() - next.semi_major_m()).abs() <= 1e-6 * big.sqrt());
+                    prop_assert!((small.sqrt() - next.semi_minor_m()).abs() <= 1e-6 * big.sqrt());
+                    prop_assert!((cov.trace() - next.trace_of_inverse()).abs() <= 1e-9 * cov.trace());
+                }
+            }
+        }
+    }
 }

@@ -466,4 +466,41 @@ mod tests {
         acc.add_with_weight(&lob, 2.0).unwrap();
         assert_eq!(acc.len(), 1);
     }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(256))]
+
+            /// Moving the whole scene (sensors and bearings unchanged) moves the estimate by
+            /// the same offset, and the covariance stays the same: the accumulator's
+            /// first-LOB reference point makes large coordinates harmless.
+            #[test]
+            fn translation_equivariant(
+                offsets in proptest::collection::vec(-0.05..0.05f64, 3..10),
+                shift_x in -200_000.0..200_000.0f64,
+                shift_y in -200_000.0..200_000.0f64,
+            ) {
+                let target = Point::new(150.0, 1800.0);
+                let shift = Point::new(shift_x, shift_y);
+                let mut here = PleAccumulator::new();
+                let mut there = PleAccumulator::new();
+                for (i, off) in offsets.iter().enumerate() {
+                    let s = Point::new(-2000.0 + 450.0 * i as f64, 0.0);
+                    let lob = lob_toward(s, target, *off);
+                    here.add(&lob);
+                    let mut moved = lob;
+                    moved.position += shift;
+                    there.add(&moved);
+                }
+                let a = here.estimate().unwrap();
+                let b = there.estimate().unwrap();
+                prop_assert!((b.position - shift - a.position).norm() < 1e-6);
+                let (ca, cb) = (a.covariance.unwrap(), b.covariance.unwrap());
+                prop_assert!((ca - cb).norm() <= 1e-6 * ca.norm().max(1e-9));
+            }
+        }
+    }
 }
