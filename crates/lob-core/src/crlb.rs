@@ -198,7 +198,9 @@ impl FisherInformation {
     #[inline]
     #[must_use]
     pub fn eigen_spread(&self) -> f64 {
-        math::hypot(self.yy - self.xx, 2.0 * self.xy)
+        let (a, b) = (self.yy - self.xx, 2.0 * self.xy);
+        // Entries are 1/(σ² r²)-sized sums: no overflow risk, so plain √ (hypot is slower).
+        math::sqrt(a * a + b * b)
     }
 
     /// The smaller eigenvalue of J, (Σw − |S|)/2, computed as det/λ_max to avoid cancellation.

@@ -155,14 +155,34 @@ pub(crate) fn residual_and_gradient(lob: &Lob, p: Point) -> Option<(f64, Point)>
     Some((u, g))
 }
 
-/// Cost Σ ωᵢ uᵢ² at p, or `None` when p is on a sensor / not finite.
-fn weighted_cost(lobs: &[Lob], p: Point, weight: &impl Fn(usize) -> f64) -> Option<f64> {
-    let mut cost = 0.0;
+/// The weighted cost Σ ωᵢ uᵢ² and the Gauss–Newton normal equations at one point.
+struct Linearization {
+    cost: f64,
+    h11: f64,
+    h12: f64,
+    h22: f64,
+    g: Point,
+}
+
+/// One pass over the LOBs at p (`None` when p is on a sensor or the cost is not finite).
+fn linearize(lobs: &[Lob], p: Point, weight: &impl Fn(usize) -> f64) -> Option<Linearization> {
+    let mut l = Linearization {
+        cost: 0.0,
+        h11: 0.0,
+        h12: 0.0,
+        h22: 0.0,
+        g: Point::zeros(),
+    };
     for (i, lob) in lobs.iter().enumerate() {
-        let (u, _) = residual_and_gradient(lob, p)?;
-        cost += weight(i) * u * u;
+        let (u, g) = residual_and_gradient(lob, p)?;
+        let w = weight(i);
+        l.cost += w * u * u;
+        l.h11 += w * g.x * g.x;
+        l.h12 += w * g.x * g.y;
+        l.h22 += w * g.y * g.y;
+        l.g += g * (w * u);
     }
-    cost.is_finite().then_some(cost)
+    l.cost.is_finite().then_some(l)
 }
 
 /// Weighted Gauss–Newton/Levenberg–Marquardt on Σ ωᵢ uᵢ(p)², fixed weights ωᵢ = `weight(i)`.
@@ -173,50 +193,36 @@ pub(crate) fn gauss_newton(
     weight: impl Fn(usize) -> f64,
 ) -> Result<Point, EstimateError> {
     let mut p = start;
-    let mut cost = weighted_cost(lobs, p, &weight).ok_or(EstimateError::NonFinite {
-        what: "cost at the start point",
+    let mut here = linearize(lobs, p, &weight).ok_or(EstimateError::NonFinite {
+        what: "cost at the start point (on a sensor?)",
     })?;
     let mut damping = options.initial_damping;
     for _ in 0..options.max_iterations {
-        // Normal equations at p.
-        let (mut h11, mut h12, mut h22, mut g1, mut g2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for (i, lob) in lobs.iter().enumerate() {
-            let Some((u, g)) = residual_and_gradient(lob, p) else {
-                return Err(EstimateError::NonFinite {
-                    what: "residual (estimate on a sensor)",
-                });
-            };
-            let w = weight(i);
-            h11 += w * g.x * g.x;
-            h12 += w * g.x * g.y;
-            h22 += w * g.y * g.y;
-            g1 += w * g.x * u;
-            g2 += w * g.y * u;
-        }
         // Check conditioning of the undamped problem.
-        super::ple::inverse_symmetric(h11, h12, h22)?;
+        super::ple::inverse_symmetric(here.h11, here.h12, here.h22)?;
         loop {
-            let step = {
-                let inv = super::ple::inverse_symmetric(
-                    h11 * (1.0 + damping),
-                    h12,
-                    h22 * (1.0 + damping),
-                )?;
-                inv * Point::new(g1, g2)
-            };
+            let inv = super::ple::inverse_symmetric(
+                here.h11 * (1.0 + damping),
+                here.h12,
+                here.h22 * (1.0 + damping),
+            )?;
+            let step = inv * here.g;
             let trial = p + step;
-            let trial_cost = if frame::is_finite(trial) {
-                weighted_cost(lobs, trial, &weight)
+            if step.norm() <= options.step_tolerance_m && frame::is_finite(trial) {
+                // Converged; rounding in the cost may hide the last tiny decrease.
+                return Ok(trial);
+            }
+            let there = if frame::is_finite(trial) {
+                linearize(lobs, trial, &weight)
             } else {
                 None
             };
-            match trial_cost {
-                Some(c) if c <= cost => {
-                    let decrease = cost - c;
+            match there {
+                Some(next) if next.cost <= here.cost => {
+                    let converged =
+                        here.cost - next.cost <= options.relative_cost_tolerance * here.cost;
                     p = trial;
-                    let converged = step.norm() <= options.step_tolerance_m
-                        || decrease <= options.relative_cost_tolerance * cost;
-                    cost = c;
+                    here = next;
                     damping = (damping * 0.1).max(1e-12);
                     if converged {
                         return Ok(p);
@@ -316,7 +322,7 @@ mod tests {
         });
         let ple = super::super::ple(&lobs).unwrap().position;
         let est = ml(&lobs).unwrap().position;
-        let cost = |p| weighted_cost(&lobs, p, &|_| 1.0).unwrap();
+        let cost = |p| linearize(&lobs, p, &|_| 1.0).unwrap().cost;
         assert!(cost(est) <= cost(ple));
     }
 

@@ -99,6 +99,9 @@ pub struct PleAccumulator {
     /// the noise-induced bias (see [`super::bias_compensated`]).
     wk: f64,
     wk_s: Point,
+    /// The last σ seen and its κ (LOBs usually share σ: saves an `exp` per LOB).
+    last_sigma: f64,
+    last_kappa: f64,
 }
 
 impl Default for PleAccumulator {
@@ -129,6 +132,8 @@ impl PleAccumulator {
             bb: 0.0,
             wk: 0.0,
             wk_s: Point::new(0.0, 0.0),
+            last_sigma: 0.0,
+            last_kappa: 0.0,
         }
     }
 
@@ -191,7 +196,11 @@ impl PleAccumulator {
         self.v1 += w * s * b;
         self.v2 -= w * c * b;
         self.bb += w * b * b;
-        let kappa = noise_sin_squared(lob.sigma_rad);
+        if lob.sigma_rad != self.last_sigma {
+            self.last_sigma = lob.sigma_rad;
+            self.last_kappa = noise_sin_squared(lob.sigma_rad);
+        }
+        let kappa = self.last_kappa;
         self.wk += w * kappa;
         self.wk_s += rel * (w * kappa);
         self.count += 1;

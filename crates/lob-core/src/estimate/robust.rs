@@ -309,51 +309,46 @@ fn irls_fixed_scale(
     scale: f64,
     options: &RobustOptions,
 ) -> Result<Point, EstimateError> {
-    let objective = |q: Point| -> Option<f64> {
-        let mut total = 0.0;
+    // One pass at q: Σ ρ(uᵢ/s) and the IRLS normal equations with ωᵢ = ψ(zᵢ)/zᵢ.
+    let linearize = |q: Point| -> Option<(f64, f64, f64, f64, Point)> {
+        let (mut rho, mut h11, mut h12, mut h22, mut g_sum) = (0.0, 0.0, 0.0, 0.0, Point::zeros());
         for lob in lobs {
-            let (u, _) = residual_and_gradient(lob, q)?;
-            total += loss.rho(u / scale);
-        }
-        total.is_finite().then_some(total)
-    };
-    let mut p = start;
-    for _ in 0..options.max_iterations {
-        // Weighted normal equations at p.
-        let (mut h11, mut h12, mut h22, mut g1, mut g2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for lob in lobs {
-            let (u, g) = residual_and_gradient(lob, p).ok_or(EstimateError::NonFinite {
-                what: "residual (estimate on a sensor)",
-            })?;
-            let w = loss.weight(u / scale);
+            let (u, g) = residual_and_gradient(lob, q)?;
+            let z = u / scale;
+            rho += loss.rho(z);
+            let w = loss.weight(z);
             h11 += w * g.x * g.x;
             h12 += w * g.x * g.y;
             h22 += w * g.y * g.y;
-            g1 += w * g.x * u;
-            g2 += w * g.y * u;
+            g_sum += g * (w * u);
         }
+        rho.is_finite().then_some((rho, h11, h12, h22, g_sum))
+    };
+    let mut p = start;
+    let mut here = linearize(p).ok_or(EstimateError::NonFinite {
+        what: "robust objective (estimate on a sensor?)",
+    })?;
+    for _ in 0..options.max_iterations {
+        let (current, h11, h12, h22, g) = here;
         let inv = super::ple::inverse_symmetric(h11, h12, h22)?;
-        let current = objective(p).ok_or(EstimateError::NonFinite {
-            what: "robust objective",
-        })?;
         // The IRLS step is a descent direction of Σ ρ; halve it until ρ does not increase.
-        let mut step = inv * Point::new(g1, g2);
-        let mut accepted = false;
-        for _ in 0..30 {
+        // A step below the tolerance means convergence (where rounding in ρ may hide any
+        // decrease).
+        let mut step = inv * g;
+        loop {
             let trial = p + step;
-            if frame::is_finite(trial) && objective(trial).is_some_and(|v| v <= current) {
-                accepted = true;
+            if !frame::is_finite(trial) {
+                return Err(EstimateError::NonFinite { what: "IRLS step" });
+            }
+            if step.norm() <= options.step_tolerance_m {
+                return Ok(trial);
+            }
+            if let Some(next) = linearize(trial).filter(|next| next.0 <= current) {
+                p = trial;
+                here = next;
                 break;
             }
             step *= 0.5;
-        }
-        if !accepted {
-            // No descent along the IRLS direction: stationary to machine precision.
-            return Ok(p);
-        }
-        p += step;
-        if step.norm() <= options.step_tolerance_m {
-            return Ok(p);
         }
     }
     Err(EstimateError::NoConvergence {
