@@ -3,13 +3,16 @@
 //! They need no wedges, only the LOBs (sensor position, bearing, σ). Each returns a
 //! [`PointEstimate`]: a position and, where one exists, a covariance.
 //!
-//! * [`ple`] — pseudo-linear least squares, also incremental as [`PleAccumulator`] (O(1)
-//!   memory); optional weights 1/σ² or 1/(σ² r̂²).
-//! * [`bias_compensated_ple`] — the PLE minus its noise-induced bias (Doğançay 2006).
-//! * [`ml`] — maximum likelihood (Gauss–Newton/Levenberg–Marquardt from the PLE start),
-//!   covariance (HᵀR⁻¹H)⁻¹.
+//! * [`ple()`] — pseudo-linear least squares, also incremental as [`PleAccumulator`]
+//!   (O(1) memory); optional weights 1/σ² or 1/(σ² r̂²). Module [`mod@ple`].
+//! * [`bias_compensated_ple`] — the PLE minus its noise-induced bias (Doğançay 2006); the
+//!   formula and its derivation are in [`mod@bias_compensated`].
+//! * [`ml()`] — maximum likelihood (Gauss–Newton/Levenberg–Marquardt from the PLE start),
+//!   covariance (HᵀR⁻¹H)⁻¹. Module [`mod@ml`].
 //! * [`huber`], [`andrews`] — robust M-estimators (IRLS on the ML residuals, MAD scale).
-//! * [`stansfield`] — Stansfield's small-angle weighted least squares, ranges from a prior.
+//!   Module [`mod@robust`].
+//! * [`stansfield()`] — Stansfield's small-angle weighted least squares, ranges from a
+//!   prior. Module [`mod@stansfield`].
 //!
 //! [`Estimator`] names them (for configuration files) and [`Estimator::estimate`] dispatches.
 //!
@@ -32,11 +35,11 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-mod bias_compensated;
-mod ml;
-mod ple;
-mod robust;
-mod stansfield;
+pub mod bias_compensated;
+pub mod ml;
+pub mod ple;
+pub mod robust;
+pub mod stansfield;
 
 pub use bias_compensated::{bias_compensated_ple, bias_compensated_ple_weighted};
 pub use ml::{ml, ml_from, ml_with, MlOptions};
@@ -70,18 +73,18 @@ pub struct PointEstimate {
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 #[non_exhaustive]
 pub enum Estimator {
-    /// Unweighted pseudo-linear least squares ([`ple`]).
+    /// Unweighted pseudo-linear least squares ([`ple()`]).
     #[default]
     Ple,
     /// Bias-compensated PLE ([`bias_compensated_ple`]).
     BiasCompensatedPle,
-    /// Maximum likelihood ([`ml`]).
+    /// Maximum likelihood ([`ml()`]).
     Ml,
     /// Huber M-estimator ([`huber`]).
     Huber,
     /// Andrews M-estimator ([`andrews`]).
     Andrews,
-    /// Stansfield's estimator ([`stansfield`]).
+    /// Stansfield's estimator ([`stansfield()`]).
     Stansfield,
 }
 

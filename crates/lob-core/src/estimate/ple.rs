@@ -16,7 +16,7 @@
 //! origin 100 km away) do not cancel catastrophically in the residual sum of squares.
 //!
 //! The PLE is biased (it pulls toward the sensors, by ≈ σ² times the range; see
-//! [`super::bias_compensated`]) but needs no start point; it seeds the iterative estimators.
+//! [`super::bias_compensated_ple`]) but needs no start point; it seeds the iterative estimators.
 
 use super::{EstimateError, PointEstimate};
 use crate::frame::{self, Matrix2, Point};
@@ -96,7 +96,7 @@ pub struct PleAccumulator {
     /// Σ wᵢ bᵢ².
     bb: f64,
     /// Σ wᵢ κᵢ and Σ wᵢ κᵢ (sᵢ − origin), κᵢ = E[sin² nᵢ] = (1 − e^{−2σᵢ²})/2: the terms of
-    /// the noise-induced bias (see [`super::bias_compensated`]).
+    /// the noise-induced bias (see [`super::bias_compensated_ple`]).
     wk: f64,
     wk_s: Point,
     /// The last σ seen and its κ (LOBs usually share σ: saves an `exp` per LOB).
@@ -271,7 +271,7 @@ impl PleAccumulator {
     }
 
     /// Σ wᵢ κᵢ (p − sᵢ): the expectation of Σ wᵢ aᵢ eᵢ at the position `p`, the source of the
-    /// PLE bias (see [`super::bias_compensated`]).
+    /// PLE bias (see [`super::bias_compensated_ple`]).
     #[must_use]
     pub fn noise_bias_moment(&self, p: Point) -> Point {
         (p - self.origin) * self.wk - self.wk_s

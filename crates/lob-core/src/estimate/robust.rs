@@ -1,7 +1,7 @@
 //! Robust M-estimators for LOBs with outliers: Huber and Andrews (SPEC §4.4).
 //!
 //! An M-estimator minimizes Σ ρ(zᵢ) over the scaled bearing residuals zᵢ = uᵢ/s, where
-//! uᵢ = (β̃ᵢ − hᵢ(p))/σᵢ is the ML residual (see [`super::ml`]) and s a robust scale. It is
+//! uᵢ = (β̃ᵢ − hᵢ(p))/σᵢ is the ML residual (see [`super::ml()`]) and s a robust scale. It is
 //! solved by iteratively reweighted least squares (IRLS): at each iteration
 //!
 //! 1. weights ωᵢ = ψ(zᵢ)/zᵢ with ψ = ρ′;
