@@ -40,7 +40,7 @@ impl Default for MlOptions {
         MlOptions {
             max_iterations: 100,
             step_tolerance_m: 1e-7,
-            relative_cost_tolerance: 1e-15,
+            relative_cost_tolerance: 1e-12,
             initial_damping: 1e-3,
         }
     }

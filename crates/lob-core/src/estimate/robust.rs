@@ -7,7 +7,8 @@
 //! 1. weights ωᵢ = ψ(zᵢ)/zᵢ with ψ = ρ′;
 //! 2. one weighted Gauss–Newton step on Σ ωᵢ uᵢ², halved until Σ ρ(uᵢ/s) does not increase;
 //!
-//! until the step is shorter than the tolerance (or fails after `max_iterations`). The scale
+//! until the step is shorter than the tolerance or lowers Σ ρ by a negligible fraction (or
+//! fails after `max_iterations`). The scale
 //! is s = 1.4826 · MAD(u) (median absolute deviation about the median; 1.4826 makes it
 //! consistent for Gaussian residuals), floored at [`RobustOptions::min_scale`]. It is
 //! estimated at the start (the ML estimate, itself started from the PLE) and re-estimated at
@@ -178,6 +179,8 @@ pub struct RobustOptions {
     pub scale_updates: u32,
     /// Converged when a step is shorter than this (metres).
     pub step_tolerance_m: f64,
+    /// Converged when a step lowers Σ ρ by less than this fraction.
+    pub relative_objective_tolerance: f64,
     /// Lower bound on the robust scale s (units of σ), so that exact data (all residuals
     /// zero) keeps finite weights.
     pub min_scale: f64,
@@ -191,6 +194,7 @@ impl Default for RobustOptions {
             max_iterations: 200,
             scale_updates: 3,
             step_tolerance_m: 1e-7,
+            relative_objective_tolerance: 1e-12,
             min_scale: 1e-6,
             start: MlOptions::default(),
         }
@@ -276,6 +280,13 @@ pub fn robust_with_scratch(
             what: "step_tolerance_m must be finite and ≥ 0",
         });
     }
+    if !(options.relative_objective_tolerance.is_finite()
+        && options.relative_objective_tolerance >= 0.0)
+    {
+        return Err(EstimateError::InvalidOption {
+            what: "relative_objective_tolerance must be finite and ≥ 0",
+        });
+    }
     if options.scale_updates == 0 {
         return Err(EstimateError::InvalidOption {
             what: "scale_updates must be at least 1",
@@ -344,8 +355,12 @@ fn irls_fixed_scale(
                 return Ok(trial);
             }
             if let Some(next) = linearize(trial).filter(|next| next.0 <= current) {
+                let converged = current - next.0 <= options.relative_objective_tolerance * current;
                 p = trial;
                 here = next;
+                if converged {
+                    return Ok(p);
+                }
                 break;
             }
             step *= 0.5;
