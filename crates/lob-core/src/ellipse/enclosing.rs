@@ -14,6 +14,15 @@
 //! O(1) by the rank-one formula S' = (1 − α)(S + α ddᵀ), d = xⱼ − c. Stop when
 //! max gᵢ ≤ (1 + tol)(d + 1) − 1 and min over supported gᵢ ≥ (1 − tol)(d + 1) − 1.
 //!
+//! First-order iterations converge only linearly (hundreds of iterations for a 1e-7 gap on
+//! a region of a dozen vertices). So by default ([`KhachiyanOptions::polish`]) the iteration
+//! runs only to a rough gap of 3 %, which is enough to identify the support (the ≤ 5
+//! vertices the optimal ellipse touches); then Newton's method solves the optimality
+//! conditions Mᵢ = d + 1 on that support exactly (an active-set walk adds a point found
+//! outside or drops one with a negative weight), and the result is verified on all points
+//! against the tolerance. If that fails, the first-order iteration simply continues to the
+//! tolerance, so the answer is the same either way (the tests check that).
+//!
 //! The points are first centred and scaled to unit size (so far-from-origin regions lose
 //! no digits). After convergence the ellipse is scaled by √(max gᵢ) instead of √d (for
 //! every vertex exactly), and then re-checked in the output coordinates with
@@ -39,14 +48,20 @@ pub struct KhachiyanOptions {
     pub tolerance: f64,
     /// The iteration bound.
     pub max_iterations: u32,
+    /// Finish with Newton's method on the support found by a rough first-order phase
+    /// (exact to rounding, far fewer iterations). Falls back to the plain iteration when
+    /// the support is not identified. `false` gives the plain Khachiyan/Todd–Yıldırım
+    /// iteration.
+    pub polish: bool,
 }
 
 impl Default for KhachiyanOptions {
-    /// tolerance 1e-7, at most 10 000 iterations.
+    /// tolerance 1e-7, at most 10 000 iterations, Newton polish on.
     fn default() -> Self {
         KhachiyanOptions {
             tolerance: 1e-7,
             max_iterations: 10_000,
+            polish: true,
         }
     }
 }
@@ -144,65 +159,22 @@ pub fn khachiyan(
     let mut u = [0.0f64; MAX_VERTICES];
     let u = &mut u[..n];
     u.fill(1.0 / n as f64);
-    let (mut c, mut s) = weighted_moments(u, &x);
-    let d = 2.0; // dimension
     let tol = options.tolerance;
     let mut iterations = 0u32;
-    let mut converged = false;
-    let mut gap: f64;
-    loop {
-        let s_inv = inverse_spd(&s)?;
-        let (mut j, mut g_max) = (0usize, f64::NEG_INFINITY);
-        let (mut k, mut g_min) = (0usize, f64::INFINITY);
-        for (i, w) in u.iter().enumerate() {
-            let g = quad(&s_inv, x(i) - c);
-            if g > g_max {
-                g_max = g;
-                j = i;
-            }
-            if *w > 0.0 && g < g_min {
-                g_min = g;
-                k = i;
-            }
-        }
-        let plus = (g_max + 1.0) / (d + 1.0) - 1.0;
-        let minus = 1.0 - (g_min + 1.0) / (d + 1.0);
-        gap = plus.max(minus);
-        if plus <= tol && minus <= tol {
-            converged = true;
-            break;
-        }
-        if iterations >= options.max_iterations {
-            break;
-        }
-        iterations += 1;
-        let (idx, alpha) = if plus >= minus {
-            (j, (g_max - d) / ((d + 1.0) * g_max))
+    let (mut converged, mut gap) = if options.polish {
+        // A rough Khachiyan phase locates the support; Newton then solves it exactly.
+        let rough = tol.max(POLISH_START_GAP);
+        let (ok, gap) = iterate(u, &x, rough, options.max_iterations, &mut iterations)?;
+        if ok && polish(u, &x, tol)? {
+            (true, support_gap(u, &x)?)
         } else {
-            // Away step: negative α, at most removing k's whole weight.
-            let limit = -u[k] / (1.0 - u[k]);
-            let a = if g_min > 0.0 {
-                (g_min - d) / ((d + 1.0) * g_min)
-            } else {
-                limit
-            };
-            (k, a.max(limit))
-        };
-        for w in u.iter_mut() {
-            *w *= 1.0 - alpha;
+            (false, gap)
         }
-        u[idx] += alpha;
-        if u[idx] < 0.0 {
-            u[idx] = 0.0;
-        }
-        if iterations % 32 == 0 {
-            // Refresh from the weights so rounding in the rank-one updates cannot drift.
-            (c, s) = weighted_moments(u, &x);
-        } else {
-            let dv = x(idx) - c;
-            c = c * (1.0 - alpha) + x(idx) * alpha;
-            s = (s + dv * dv.transpose() * alpha) * (1.0 - alpha);
-        }
+    } else {
+        (false, f64::INFINITY)
+    };
+    if !converged {
+        (converged, gap) = iterate(u, &x, tol, options.max_iterations, &mut iterations)?;
     }
     // The final moments exactly from the weights; scale to the largest leverage.
     let (c, s) = weighted_moments(u, &x);
@@ -240,6 +212,291 @@ pub fn khachiyan(
         converged,
         gap,
     })
+}
+
+/// The optimality gap at which the Newton polish takes over from the first-order phase.
+const POLISH_START_GAP: f64 = 3e-2;
+
+/// The most support points the Newton polish handles (a planar Löwner–John ellipse touches
+/// at most 5 points generically).
+const MAX_SUPPORT: usize = 6;
+
+/// Khachiyan / Todd–Yıldırım iterations on the weights `u` until the gap is ≤ `tol` or the
+/// total iteration count reaches `max_iterations`. Returns (converged, gap).
+fn iterate(
+    u: &mut [f64],
+    x: &impl Fn(usize) -> Point,
+    tol: f64,
+    max_iterations: u32,
+    iterations: &mut u32,
+) -> Result<(bool, f64), EllipseError> {
+    let d = 2.0; // dimension
+    let (mut c, mut s) = weighted_moments(u, x);
+    let mut since_refresh = 0u32;
+    loop {
+        let s_inv = inverse_spd(&s)?;
+        let (mut j, mut g_max) = (0usize, f64::NEG_INFINITY);
+        let (mut k, mut g_min) = (0usize, f64::INFINITY);
+        for (i, w) in u.iter().enumerate() {
+            let g = quad(&s_inv, x(i) - c);
+            if g > g_max {
+                g_max = g;
+                j = i;
+            }
+            if *w > 0.0 && g < g_min {
+                g_min = g;
+                k = i;
+            }
+        }
+        let plus = (g_max + 1.0) / (d + 1.0) - 1.0;
+        let minus = 1.0 - (g_min + 1.0) / (d + 1.0);
+        let gap = plus.max(minus);
+        if plus <= tol && minus <= tol {
+            return Ok((true, gap));
+        }
+        if *iterations >= max_iterations {
+            return Ok((false, gap));
+        }
+        *iterations += 1;
+        let (idx, alpha, drop) = if plus >= minus {
+            (j, (g_max - d) / ((d + 1.0) * g_max), false)
+        } else {
+            // Away step: negative α, at most removing k's whole weight (a drop step).
+            let limit = -u[k] / (1.0 - u[k]);
+            let a = if g_min > 0.0 {
+                (g_min - d) / ((d + 1.0) * g_min)
+            } else {
+                limit
+            };
+            if a <= limit {
+                (k, limit, true)
+            } else {
+                (k, a, false)
+            }
+        };
+        for w in u.iter_mut() {
+            *w *= 1.0 - alpha;
+        }
+        u[idx] += alpha;
+        if drop || u[idx] < 0.0 {
+            u[idx] = 0.0;
+        }
+        since_refresh += 1;
+        if since_refresh >= 32 {
+            // Refresh from the weights so rounding in the rank-one updates cannot drift.
+            (c, s) = weighted_moments(u, x);
+            since_refresh = 0;
+        } else {
+            let dv = x(idx) - c;
+            c = c * (1.0 - alpha) + x(idx) * alpha;
+            s = (s + dv * dv.transpose() * alpha) * (1.0 - alpha);
+        }
+    }
+}
+
+/// The gap max gᵢ/d − 1 (over all points) and 1 − min gᵢ/d (over supported points) in the
+/// lifted form, from the weights.
+fn support_gap(u: &[f64], x: &impl Fn(usize) -> Point) -> Result<f64, EllipseError> {
+    let (c, s) = weighted_moments(u, x);
+    let s_inv = inverse_spd(&s)?;
+    let mut gap = 0.0f64;
+    for (i, w) in u.iter().enumerate() {
+        let m = (1.0 + quad(&s_inv, x(i) - c)) / 3.0 - 1.0;
+        gap = gap.max(m);
+        if *w > 0.0 {
+            gap = gap.max(-m);
+        }
+    }
+    Ok(gap)
+}
+
+/// Newton's method on the optimality conditions restricted to a candidate support S:
+/// Mᵢ(w) = qᵢᵀX(w)⁻¹qᵢ = d + 1 for i ∈ S, X(w) = Σ_S wⱼqⱼqⱼᵀ, with the Jacobian
+/// ∂Mᵢ/∂wⱼ = −(qᵢᵀX⁻¹qⱼ)². (At a solution Σw = 1 follows from Σ wᵢMᵢ = tr I = d + 1.)
+/// S starts as the points near the rough ellipse's boundary; a negative weight removes a
+/// point, a point outside the solution adds one (an active-set walk, at most 8 changes).
+/// On success writes the optimal weights into `u` and returns true; otherwise leaves `u`
+/// unchanged and returns false (the caller falls back to the first-order iteration).
+// Index loops over the small support arrays read like the formulas.
+#[allow(clippy::needless_range_loop)]
+fn polish(u: &mut [f64], x: &impl Fn(usize) -> Point, tol: f64) -> Result<bool, EllipseError> {
+    let n = u.len();
+    let (c, s) = weighted_moments(u, x);
+    let s_inv = inverse_spd(&s)?;
+    // Candidates: the largest leverages, at least 3, at most MAX_SUPPORT, all with g ≥ 1.6.
+    let mut support = [0usize; MAX_SUPPORT];
+    let mut g_of = [0.0f64; MAX_SUPPORT];
+    let mut k = 0usize;
+    for i in 0..n {
+        let g = quad(&s_inv, x(i) - c);
+        // Insert into the descending top list.
+        let mut pos = k;
+        while pos > 0 && g_of[pos - 1] < g {
+            pos -= 1;
+        }
+        if pos < MAX_SUPPORT {
+            let end = k.min(MAX_SUPPORT - 1);
+            let mut t = end;
+            while t > pos {
+                support[t] = support[t - 1];
+                g_of[t] = g_of[t - 1];
+                t -= 1;
+            }
+            support[pos] = i;
+            g_of[pos] = g;
+            k = (k + 1).min(MAX_SUPPORT);
+        }
+    }
+    while k > 3 && g_of[k - 1] < 1.6 {
+        k -= 1;
+    }
+    let q = |i: usize| {
+        let p = x(i);
+        [p.x, p.y, 1.0]
+    };
+    for _attempt in 0..8 {
+        // Start from the rough weights (floored so every candidate takes part).
+        let mut w = [0.0f64; MAX_SUPPORT];
+        let mut total = 0.0;
+        for j in 0..k {
+            w[j] = u[support[j]].max(0.05 / k as f64);
+            total += w[j];
+        }
+        for wj in w.iter_mut().take(k) {
+            *wj /= total;
+        }
+        let mut solved = false;
+        let mut x_inv = [[0.0f64; 3]; 3];
+        for _ in 0..20 {
+            let mut xm = [[0.0f64; 3]; 3];
+            for j in 0..k {
+                let qj = q(support[j]);
+                for (r, row) in xm.iter_mut().enumerate() {
+                    for (cc, v) in row.iter_mut().enumerate() {
+                        *v += w[j] * qj[r] * qj[cc];
+                    }
+                }
+            }
+            let Some(inv) = super::inverse3(&xm) else {
+                return Ok(false);
+            };
+            x_inv = inv;
+            let mut kk = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+            let mut f = [0.0f64; MAX_SUPPORT];
+            let mut worst = 0.0f64;
+            for a in 0..k {
+                let xa = mat_vec(&x_inv, q(support[a]));
+                for b in 0..k {
+                    kk[a][b] = dot3(xa, q(support[b]));
+                }
+                f[a] = kk[a][a] - 3.0;
+                worst = worst.max(math::abs(f[a]));
+            }
+            if worst <= 1e-12 {
+                solved = true;
+                break;
+            }
+            // (K∘K) Δ = F, then w += Δ.
+            let mut h = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+            for a in 0..k {
+                for b in 0..k {
+                    h[a][b] = kk[a][b] * kk[a][b];
+                }
+            }
+            let Some(delta) = solve_small(&mut h, &mut f, k) else {
+                break;
+            };
+            let mut positive = true;
+            for j in 0..k {
+                w[j] += delta[j];
+                positive &= w[j] > 0.0;
+            }
+            if !positive {
+                break;
+            }
+        }
+        let min_j = (0..k).fold(0, |m, j| if w[j] < w[m] { j } else { m });
+        if !solved || !(w[min_j] > 0.0) {
+            // Drop the candidate with the smallest (most negative) weight.
+            if k <= 3 {
+                return Ok(false);
+            }
+            support.copy_within(min_j + 1..k, min_j);
+            k -= 1;
+            continue;
+        }
+        // Verify every point against the candidate ellipse.
+        let (mut worst_i, mut worst_m) = (0usize, f64::NEG_INFINITY);
+        for i in 0..n {
+            let m = dot3(mat_vec(&x_inv, q(i)), q(i));
+            if m > worst_m {
+                worst_m = m;
+                worst_i = i;
+            }
+        }
+        if worst_m <= 3.0 * (1.0 + tol) {
+            u.fill(0.0);
+            for j in 0..k {
+                u[support[j]] = w[j];
+            }
+            return Ok(true);
+        }
+        if k >= MAX_SUPPORT || support[..k].contains(&worst_i) {
+            return Ok(false);
+        }
+        support[k] = worst_i;
+        k += 1;
+    }
+    Ok(false)
+}
+
+fn mat_vec(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [dot3(m[0], v), dot3(m[1], v), dot3(m[2], v)]
+}
+
+fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Solve the k×k system h·Δ = f by Gaussian elimination with partial pivoting; `None` when
+/// (near) singular.
+// Index loops are the clearest form of dense elimination.
+#[allow(clippy::needless_range_loop)]
+fn solve_small(
+    h: &mut [[f64; MAX_SUPPORT]; MAX_SUPPORT],
+    f: &mut [f64; MAX_SUPPORT],
+    k: usize,
+) -> Option<[f64; MAX_SUPPORT]> {
+    for col in 0..k {
+        let piv = (col..k).fold(col, |m, r| {
+            if math::abs(h[r][col]) > math::abs(h[m][col]) {
+                r
+            } else {
+                m
+            }
+        });
+        if !(math::abs(h[piv][col]) > 1e-14) {
+            return None;
+        }
+        h.swap(col, piv);
+        f.swap(col, piv);
+        for r in (col + 1)..k {
+            let factor = h[r][col] / h[col][col];
+            for cc in col..k {
+                h[r][cc] -= factor * h[col][cc];
+            }
+            f[r] -= factor * f[col];
+        }
+    }
+    let mut out = [0.0f64; MAX_SUPPORT];
+    for r in (0..k).rev() {
+        let mut v = f[r];
+        for cc in (r + 1)..k {
+            v -= h[r][cc] * out[cc];
+        }
+        out[r] = v / h[r][r];
+    }
+    Some(out)
 }
 
 /// c = Σ uᵢxᵢ and S = Σ uᵢ(xᵢ − c)(xᵢ − c)ᵀ (weights sum to 1).
@@ -379,6 +636,7 @@ mod tests {
         let few = KhachiyanOptions {
             tolerance: 1e-12,
             max_iterations: 2,
+            polish: false,
         };
         let fit = khachiyan(&v, &few).unwrap();
         assert!(!fit.converged);
@@ -387,5 +645,46 @@ mod tests {
             min_area_enclosing(&v, &few),
             Err(EllipseError::NoConvergence { .. })
         ));
+    }
+}
+#[cfg(test)]
+mod polish_tests {
+    use super::*;
+    use crate::prelude::*;
+    use crate::sim::SimRng;
+
+    #[test]
+    fn polish_agrees_with_plain_iteration_and_needs_few_iterations() {
+        let eps = HalfWidth::from_deg(3.0).unwrap();
+        let mut rng = SimRng::new(2015, 0);
+        let mut r: ConvexRegion<64> =
+            ConvexRegion::from_search_area(&SearchArea::square(Point::zeros(), 1e5)).unwrap();
+        for k in 0..1000 {
+            let phi = -2.4 + 0.16 * k as f64;
+            let p = Point::new(1000.0 * math::cos(phi), 1000.0 * math::sin(phi));
+            let err = rng.uniform_range(-0.9, 0.9) * eps.rad();
+            let lob = Lob::new(p, Angle::of_vector(-p.x, -p.y) + Angle::from_rad(err), eps);
+            let _ = r.add_lob(&lob.unwrap()).unwrap();
+            if [9, 99, 999].contains(&k) {
+                let fast = khachiyan(r.vertices(), &KhachiyanOptions::default()).unwrap();
+                let plain = khachiyan(
+                    r.vertices(),
+                    &KhachiyanOptions {
+                        tolerance: 1e-10,
+                        max_iterations: 100_000,
+                        polish: false,
+                    },
+                )
+                .unwrap();
+                assert!(fast.converged && plain.converged);
+                assert!(fast.gap < 1e-12, "{}", fast.gap);
+                assert!(fast.iterations <= 40, "{}", fast.iterations);
+                let (a, b) = (fast.ellipse, plain.ellipse);
+                assert!((a.area_m2() - b.area_m2()).abs() <= 1e-8 * b.area_m2());
+                assert!((a.center - b.center).norm() <= 1e-7 * b.semi_major_m);
+                // The polished optimum is never larger than the tolerance-limited one.
+                assert!(a.area_m2() <= b.area_m2() * (1.0 + 1e-12));
+            }
+        }
     }
 }

@@ -211,3 +211,21 @@ fn check_enclosing(v: &[Point]) -> Result<(), TestCaseError> {
     );
     Ok(())
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn newton_polish_agrees_with_plain_khachiyan(v in convex_polygon()) {
+        let fast = enclosing::khachiyan(&v, &KhachiyanOptions::default()).unwrap();
+        let plain = enclosing::khachiyan(&v, &KhachiyanOptions {
+            tolerance: 1e-9,
+            max_iterations: 1_000_000,
+            polish: false,
+        }).unwrap();
+        prop_assert!(fast.converged && plain.converged);
+        let (a, b) = (fast.ellipse, plain.ellipse);
+        prop_assert!((a.area_m2() - b.area_m2()).abs() <= 1e-6 * b.area_m2(), "{:?} vs {:?}", a, b);
+        prop_assert!((a.center - b.center).norm() <= 1e-5 * b.semi_major_m, "{:?} vs {:?}", a, b);
+    }
+}
