@@ -161,18 +161,20 @@ pub fn khachiyan(
     u.fill(1.0 / n as f64);
     let tol = options.tolerance;
     let mut iterations = 0u32;
-    let (mut converged, mut gap) = if options.polish {
-        // A rough Khachiyan phase locates the support; Newton then solves it exactly.
-        let rough = tol.max(POLISH_START_GAP);
-        let (ok, gap) = iterate(u, &x, rough, options.max_iterations, &mut iterations)?;
-        if ok && polish(u, &x, tol)? {
-            (true, support_gap(u, &x)?)
-        } else {
-            (false, gap)
+    let (mut converged, mut gap) = (false, f64::INFINITY);
+    if options.polish {
+        // Rough first-order phases locate the support; Newton then solves it exactly.
+        for rough in POLISH_STAGES {
+            if rough <= tol {
+                break;
+            }
+            let (ok, _) = iterate(u, &x, rough, options.max_iterations, &mut iterations)?;
+            if ok && polish(u, &x, tol)? {
+                (converged, gap) = (true, support_gap(u, &x)?);
+                break;
+            }
         }
-    } else {
-        (false, f64::INFINITY)
-    };
+    }
     if !converged {
         (converged, gap) = iterate(u, &x, tol, options.max_iterations, &mut iterations)?;
     }
@@ -214,8 +216,9 @@ pub fn khachiyan(
     })
 }
 
-/// The optimality gap at which the Newton polish takes over from the first-order phase.
-const POLISH_START_GAP: f64 = 3e-2;
+/// The optimality gaps at which the Newton polish is tried (a degenerate support may need
+/// a closer start).
+const POLISH_STAGES: [f64; 3] = [3e-2, 1e-3, 1e-4];
 
 /// The most support points the Newton polish handles (a planar Löwner–John ellipse touches
 /// at most 5 points generically).
@@ -313,141 +316,226 @@ fn support_gap(u: &[f64], x: &impl Fn(usize) -> Point) -> Result<f64, EllipseErr
 /// Newton's method on the optimality conditions restricted to a candidate support S:
 /// Mᵢ(w) = qᵢᵀX(w)⁻¹qᵢ = d + 1 for i ∈ S, X(w) = Σ_S wⱼqⱼqⱼᵀ, with the Jacobian
 /// ∂Mᵢ/∂wⱼ = −(qᵢᵀX⁻¹qⱼ)². (At a solution Σw = 1 follows from Σ wᵢMᵢ = tr I = d + 1.)
-/// S starts as the points near the rough ellipse's boundary; a negative weight removes a
-/// point, a point outside the solution adds one (an active-set walk, at most 8 changes).
-/// On success writes the optimal weights into `u` and returns true; otherwise leaves `u`
-/// unchanged and returns false (the caller falls back to the first-order iteration).
+///
+/// The candidates are the (at most [`MAX_SUPPORT`]) points of largest leverage under the
+/// rough weights. First a greedy active-set walk (drop the most negative weight, add the
+/// worst point outside); if that does not end at a verified optimum, every subset of 3 or
+/// more candidates is tried (at most 42 small solves). A subset is accepted when Newton
+/// converges with all weights positive and every point satisfies Mᵢ ≤ (d + 1)(1 + tol):
+/// the optimality conditions of this convex problem, so the answer is the optimum.
+/// On success writes the weights into `u` and returns true; otherwise leaves `u` unchanged
+/// and returns false (the caller continues the first-order iteration).
 // Index loops over the small support arrays read like the formulas.
 #[allow(clippy::needless_range_loop)]
 fn polish(u: &mut [f64], x: &impl Fn(usize) -> Point, tol: f64) -> Result<bool, EllipseError> {
     let n = u.len();
     let (c, s) = weighted_moments(u, x);
     let s_inv = inverse_spd(&s)?;
-    // Candidates: the largest leverages, at least 3, at most MAX_SUPPORT, all with g ≥ 1.6.
-    let mut support = [0usize; MAX_SUPPORT];
-    let mut g_of = [0.0f64; MAX_SUPPORT];
-    let mut k = 0usize;
+    // Candidates: the largest leverages, descending.
+    let mut cand = [0usize; MAX_SUPPORT];
+    let mut g_of = [f64::NEG_INFINITY; MAX_SUPPORT];
+    let mut m = 0usize;
     for i in 0..n {
         let g = quad(&s_inv, x(i) - c);
-        // Insert into the descending top list.
-        let mut pos = k;
+        let mut pos = m;
         while pos > 0 && g_of[pos - 1] < g {
             pos -= 1;
         }
         if pos < MAX_SUPPORT {
-            let end = k.min(MAX_SUPPORT - 1);
-            let mut t = end;
+            let mut t = m.min(MAX_SUPPORT - 1);
             while t > pos {
-                support[t] = support[t - 1];
+                cand[t] = cand[t - 1];
                 g_of[t] = g_of[t - 1];
                 t -= 1;
             }
-            support[pos] = i;
+            cand[pos] = i;
             g_of[pos] = g;
-            k = (k + 1).min(MAX_SUPPORT);
+            m = (m + 1).min(MAX_SUPPORT);
         }
     }
+    let accept = |support: &[usize], w: &[f64], u: &mut [f64]| {
+        u.fill(0.0);
+        for (j, &i) in support.iter().enumerate() {
+            u[i] = w[j];
+        }
+    };
+    // Greedy walk from the candidates near the boundary (g ≥ 1.6).
+    let mut support = cand;
+    let mut k = m;
     while k > 3 && g_of[k - 1] < 1.6 {
         k -= 1;
     }
+    for _attempt in 0..8 {
+        let mut start = [0.0f64; MAX_SUPPORT];
+        for j in 0..k {
+            start[j] = u[support[j]].max(0.05 / k as f64);
+        }
+        match newton_on(&support[..k], &start[..k], x) {
+            NewtonOutcome::Solved(w, x_inv) => {
+                let (worst_i, worst_m) = worst_leverage(n, &x_inv, x);
+                if worst_m <= 3.0 * (1.0 + tol) {
+                    accept(&support[..k], &w[..k], u);
+                    return Ok(true);
+                }
+                if k >= MAX_SUPPORT || support[..k].contains(&worst_i) {
+                    break;
+                }
+                support[k] = worst_i;
+                k += 1;
+            }
+            NewtonOutcome::Failed(w) => {
+                if k <= 3 {
+                    break;
+                }
+                let min_j = (0..k).fold(0, |a, j| if w[j] < w[a] { j } else { a });
+                support.copy_within(min_j + 1..k, min_j);
+                k -= 1;
+            }
+        }
+    }
+    // Exhaustive: every subset of ≥ 3 candidates, larger leverages first.
+    for mask in 1u32..(1u32 << m) {
+        if mask.count_ones() < 3 {
+            continue;
+        }
+        let mut sub = [0usize; MAX_SUPPORT];
+        let mut k = 0usize;
+        for (j, &i) in cand.iter().enumerate().take(m) {
+            if mask & (1 << j) != 0 {
+                sub[k] = i;
+                k += 1;
+            }
+        }
+        let start = [1.0 / k as f64; MAX_SUPPORT];
+        if let NewtonOutcome::Solved(w, x_inv) = newton_on(&sub[..k], &start[..k], x) {
+            if worst_leverage(n, &x_inv, x).1 <= 3.0 * (1.0 + tol) {
+                accept(&sub[..k], &w[..k], u);
+                return Ok(true);
+            }
+        }
+    }
+    Ok(false)
+}
+
+/// X⁻¹, the kernel K = (qᵢᵀX⁻¹qⱼ), the residuals Mᵢ − 3 and their largest magnitude.
+type NewtonState = (
+    [[f64; 3]; 3],
+    [[f64; MAX_SUPPORT]; MAX_SUPPORT],
+    [f64; MAX_SUPPORT],
+    f64,
+);
+
+enum NewtonOutcome {
+    /// Converged with all weights positive: the weights and X⁻¹.
+    Solved([f64; MAX_SUPPORT], [[f64; 3]; 3]),
+    /// No positive solution found: the last (possibly negative) full-step weights.
+    Failed([f64; MAX_SUPPORT]),
+}
+
+/// Damped Newton on Mᵢ(w) = 3 over `support` from `start` (renormalized).
+// Index loops over the small support arrays read like the formulas.
+#[allow(clippy::needless_range_loop)]
+fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> NewtonOutcome {
+    let k = support.len();
     let q = |i: usize| {
         let p = x(i);
         [p.x, p.y, 1.0]
     };
-    for _attempt in 0..8 {
-        // Start from the rough weights (floored so every candidate takes part).
-        let mut w = [0.0f64; MAX_SUPPORT];
-        let mut total = 0.0;
+    let mut w = [0.0f64; MAX_SUPPORT];
+    let total: f64 = start.iter().sum();
+    for j in 0..k {
+        w[j] = start[j] / total;
+    }
+    // X⁻¹ and the residuals Mᵢ − 3 for weights w.
+    let eval = |w: &[f64; MAX_SUPPORT]| -> Option<NewtonState> {
+        let mut xm = [[0.0f64; 3]; 3];
         for j in 0..k {
-            w[j] = u[support[j]].max(0.05 / k as f64);
-            total += w[j];
+            let qj = q(support[j]);
+            for r in 0..3 {
+                for cc in 0..3 {
+                    xm[r][cc] += w[j] * qj[r] * qj[cc];
+                }
+            }
         }
-        for wj in w.iter_mut().take(k) {
-            *wj /= total;
+        let x_inv = super::inverse3(&xm)?;
+        let mut kk = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+        let mut f = [0.0f64; MAX_SUPPORT];
+        let mut worst = 0.0f64;
+        for a in 0..k {
+            let xa = mat_vec(&x_inv, q(support[a]));
+            for b in 0..k {
+                kk[a][b] = dot3(xa, q(support[b]));
+            }
+            f[a] = kk[a][a] - 3.0;
+            worst = worst.max(math::abs(f[a]));
         }
-        let mut solved = false;
-        let mut x_inv = [[0.0f64; 3]; 3];
-        for _ in 0..20 {
-            let mut xm = [[0.0f64; 3]; 3];
+        Some((x_inv, kk, f, worst))
+    };
+    let Some(mut state) = eval(&w) else {
+        return NewtonOutcome::Failed(w);
+    };
+    for _ in 0..30 {
+        let (x_inv, kk, f, worst) = state;
+        if worst <= 1e-12 {
+            return NewtonOutcome::Solved(w, x_inv);
+        }
+        // (K∘K) Δ = F, then w += tΔ with t halved until all weights stay positive and the
+        // residual decreases.
+        let mut h = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+        for a in 0..k {
+            for b in 0..k {
+                h[a][b] = kk[a][b] * kk[a][b];
+            }
+        }
+        let mut rhs = f;
+        let Some(delta) = solve_small(&mut h, &mut rhs, k) else {
+            return NewtonOutcome::Failed(w);
+        };
+        let mut t = 1.0;
+        let mut moved = false;
+        for _ in 0..40 {
+            let mut trial = w;
+            let mut positive = true;
             for j in 0..k {
-                let qj = q(support[j]);
-                for (r, row) in xm.iter_mut().enumerate() {
-                    for (cc, v) in row.iter_mut().enumerate() {
-                        *v += w[j] * qj[r] * qj[cc];
+                trial[j] += t * delta[j];
+                positive &= trial[j] > 0.0;
+            }
+            if positive {
+                if let Some(next) = eval(&trial) {
+                    if next.3 < worst {
+                        w = trial;
+                        state = next;
+                        moved = true;
+                        break;
                     }
                 }
             }
-            let Some(inv) = super::inverse3(&xm) else {
-                return Ok(false);
-            };
-            x_inv = inv;
-            let mut kk = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
-            let mut f = [0.0f64; MAX_SUPPORT];
-            let mut worst = 0.0f64;
-            for a in 0..k {
-                let xa = mat_vec(&x_inv, q(support[a]));
-                for b in 0..k {
-                    kk[a][b] = dot3(xa, q(support[b]));
-                }
-                f[a] = kk[a][a] - 3.0;
-                worst = worst.max(math::abs(f[a]));
-            }
-            if worst <= 1e-12 {
-                solved = true;
-                break;
-            }
-            // (K∘K) Δ = F, then w += Δ.
-            let mut h = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
-            for a in 0..k {
-                for b in 0..k {
-                    h[a][b] = kk[a][b] * kk[a][b];
-                }
-            }
-            let Some(delta) = solve_small(&mut h, &mut f, k) else {
-                break;
-            };
-            let mut positive = true;
+            t *= 0.5;
+        }
+        if !moved {
+            let mut full = w;
             for j in 0..k {
-                w[j] += delta[j];
-                positive &= w[j] > 0.0;
+                full[j] += delta[j];
             }
-            if !positive {
-                break;
-            }
+            return NewtonOutcome::Failed(full);
         }
-        let min_j = (0..k).fold(0, |m, j| if w[j] < w[m] { j } else { m });
-        if !solved || !(w[min_j] > 0.0) {
-            // Drop the candidate with the smallest (most negative) weight.
-            if k <= 3 {
-                return Ok(false);
-            }
-            support.copy_within(min_j + 1..k, min_j);
-            k -= 1;
-            continue;
-        }
-        // Verify every point against the candidate ellipse.
-        let (mut worst_i, mut worst_m) = (0usize, f64::NEG_INFINITY);
-        for i in 0..n {
-            let m = dot3(mat_vec(&x_inv, q(i)), q(i));
-            if m > worst_m {
-                worst_m = m;
-                worst_i = i;
-            }
-        }
-        if worst_m <= 3.0 * (1.0 + tol) {
-            u.fill(0.0);
-            for j in 0..k {
-                u[support[j]] = w[j];
-            }
-            return Ok(true);
-        }
-        if k >= MAX_SUPPORT || support[..k].contains(&worst_i) {
-            return Ok(false);
-        }
-        support[k] = worst_i;
-        k += 1;
     }
-    Ok(false)
+    NewtonOutcome::Failed(w)
+}
+
+/// The point of largest lifted leverage qᵢᵀX⁻¹qᵢ over all points.
+fn worst_leverage(n: usize, x_inv: &[[f64; 3]; 3], x: &impl Fn(usize) -> Point) -> (usize, f64) {
+    let (mut worst_i, mut worst_m) = (0usize, f64::NEG_INFINITY);
+    for i in 0..n {
+        let p = x(i);
+        let qi = [p.x, p.y, 1.0];
+        let m = dot3(mat_vec(x_inv, qi), qi);
+        if m > worst_m {
+            worst_m = m;
+            worst_i = i;
+        }
+    }
+    (worst_i, worst_m)
 }
 
 fn mat_vec(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
@@ -686,5 +774,42 @@ mod polish_tests {
                 assert!(a.area_m2() <= b.area_m2() * (1.0 + 1e-12));
             }
         }
+    }
+}
+#[cfg(test)]
+mod degenerate_support {
+    use super::*;
+
+    /// A long thin region whose tip has three nearly coincident vertices: plain Khachiyan
+    /// needs ~23 000 iterations for a 1e-7 gap; the polish finds the optimum at once.
+    #[test]
+    fn elongated_polygon_with_clustered_tip() {
+        let v: [Point; 9] = [
+            Point::new(17517.695596414585, 0.0),
+            Point::new(17516.929491411604, 0.8877849246126392),
+            Point::new(17502.752328230545, 3.861841510690824),
+            Point::new(17170.763497473246, 9.81499170761722),
+            Point::new(17150.90078261281, -9.275835765298957),
+            Point::new(17202.891668353564, -10.457466123411486),
+            Point::new(17303.710303030464, -11.006660818280805),
+            Point::new(17428.51676780504, -8.639350208113376),
+            Point::new(17517.513261634882, -0.4333767098212647),
+        ];
+        let fast = khachiyan(&v, &KhachiyanOptions::default()).unwrap();
+        assert!(fast.converged && fast.gap < 1e-12, "{fast:?}");
+        assert!(fast.iterations < 100, "{}", fast.iterations);
+        let plain = khachiyan(
+            &v,
+            &KhachiyanOptions {
+                tolerance: 1e-7,
+                max_iterations: 100_000,
+                polish: false,
+            },
+        )
+        .unwrap();
+        assert!(plain.converged);
+        let (a, b) = (fast.ellipse.area_m2(), plain.ellipse.area_m2());
+        assert!(a <= b && (b - a) <= 1e-6 * b, "{a} {b}");
+        assert!(v.iter().all(|p| fast.ellipse.contains(*p)));
     }
 }

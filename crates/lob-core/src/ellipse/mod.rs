@@ -32,6 +32,8 @@ pub mod area;
 pub mod chebyshev;
 pub mod confidence;
 pub mod enclosing;
+#[cfg(feature = "std")]
+pub mod socp;
 pub mod vertex;
 
 #[cfg(test)]

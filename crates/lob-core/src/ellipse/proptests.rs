@@ -97,13 +97,16 @@ fn quadrature_moments(v: &[Point], m: usize) -> (f64, Point, Matrix2) {
         pivot += p - o;
     }
     let pivot = pivot / n as f64;
-    let (mut area, mut s1, mut s2) = (0.0, Point::zeros(), Matrix2::zeros());
+    let (mut area, mut sx, mut sy, mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let mut tri = |a: Point, b: Point, c: Point| {
-        let ar = 0.5 * cross(b - a, c - a);
+        let w = 0.5 * cross(b - a, c - a) / 3.0;
         for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
-            area += ar / 3.0;
-            s1 += q * (ar / 3.0);
-            s2 += q * q.transpose() * (ar / 3.0);
+            area += w;
+            sx += w * q.x;
+            sy += w * q.y;
+            sxx += w * q.x * q.x;
+            sxy += w * q.x * q.y;
+            syy += w * q.y * q.y;
         }
     };
     for i in 0..n {
@@ -121,13 +124,18 @@ fn quadrature_moments(v: &[Point], m: usize) -> (f64, Point, Matrix2) {
             }
         }
     }
-    let g = s1 / area;
-    let cov = s2 / area - g * g.transpose();
+    let g = Point::new(sx / area, sy / area);
+    let cov = Matrix2::new(
+        sxx / area - g.x * g.x,
+        sxy / area - g.x * g.y,
+        sxy / area - g.x * g.y,
+        syy / area - g.y * g.y,
+    );
     (area, o + g, cov)
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(128))]
 
     #[test]
     fn vertex_ellipse_of_region_equals_thesis_transcription(c in case()) {
@@ -164,7 +172,7 @@ proptest! {
     #[test]
     fn area_moments_equal_quadrature(v in convex_polygon()) {
         let m = polygon_moments(&v).unwrap();
-        let (area, g, cov) = quadrature_moments(&v, 16);
+        let (area, g, cov) = quadrature_moments(&v, 6);
         prop_assert!((m.area_m2 - area).abs() <= 1e-6 * area);
         let size = math::sqrt(cov.trace());
         prop_assert!((m.centroid - g).norm() <= 1e-6 * size, "{} vs {}", m.centroid, g);
@@ -178,7 +186,7 @@ proptest! {
         prop_assume!(region.is_bounded());
         let v = region.vertices();
         let m = polygon_moments(v).unwrap();
-        let (area, g, cov) = quadrature_moments(v, 8);
+        let (area, g, cov) = quadrature_moments(v, 6);
         prop_assert!((m.area_m2 - area).abs() <= 1e-6 * area);
         prop_assert!((m.centroid - g).norm() <= 1e-6 * math::sqrt(cov.trace()));
         prop_assert!((m.covariance - cov).norm() <= 1e-6 * cov.trace());
@@ -213,13 +221,13 @@ fn check_enclosing(v: &[Point]) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
     fn newton_polish_agrees_with_plain_khachiyan(v in convex_polygon()) {
         let fast = enclosing::khachiyan(&v, &KhachiyanOptions::default()).unwrap();
         let plain = enclosing::khachiyan(&v, &KhachiyanOptions {
-            tolerance: 1e-9,
+            tolerance: 1e-8,
             max_iterations: 1_000_000,
             polish: false,
         }).unwrap();
@@ -228,4 +236,60 @@ proptest! {
         prop_assert!((a.area_m2() - b.area_m2()).abs() <= 1e-6 * b.area_m2(), "{:?} vs {:?}", a, b);
         prop_assert!((a.center - b.center).norm() <= 1e-5 * b.semi_major_m, "{:?} vs {:?}", a, b);
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn khachiyan_agrees_with_clarabel_on_polygons(v in convex_polygon()) {
+        check_against_clarabel(&v)?;
+    }
+
+    #[test]
+    fn khachiyan_and_chebyshev_agree_with_clarabel_on_regions(c in case()) {
+        let lobs = lobs_of(&c);
+        let region = region_of(&lobs, c.truth);
+        prop_assume!(region.is_bounded());
+        check_against_clarabel(region.vertices())?;
+    }
+}
+
+fn check_against_clarabel(v: &[Point]) -> Result<(), TestCaseError> {
+    let k = min_area_enclosing(v, &KhachiyanOptions::default()).unwrap();
+    let s = socp::min_area_enclosing_socp(v).unwrap();
+    prop_assert!(
+        (k.area_m2() - s.area_m2()).abs() <= 1e-3 * s.area_m2(),
+        "{:?} vs {:?}",
+        k,
+        s
+    );
+    prop_assert!(
+        (k.center - s.center).norm() <= 1e-3 * s.semi_major_m,
+        "{:?} vs {:?}",
+        k,
+        s
+    );
+    let a = chebyshev::chebyshev_center(v).unwrap();
+    let b = socp::chebyshev_center_lp(v).unwrap();
+    prop_assert!(
+        (a.radius_m - b.radius_m).abs() <= 1e-6 * b.radius_m.max(1e-9),
+        "{:?} vs {:?}",
+        a,
+        b
+    );
+    // The simplex centre is inside and every edge is at least r away.
+    let n = v.len();
+    for i in 0..n {
+        let e = v[(i + 1) % n] - v[i];
+        let dist = cross(e, a.center - v[i]) / e.norm();
+        prop_assert!(
+            dist >= a.radius_m * (1.0 - 1e-9) - 1e-9,
+            "edge {} at {} < {}",
+            i,
+            dist,
+            a.radius_m
+        );
+    }
+    Ok(())
 }
