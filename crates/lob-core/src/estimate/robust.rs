@@ -8,9 +8,9 @@
 //! 2. one weighted Gauss–Newton step on Σ ωᵢ uᵢ², halved until Σ ρ(uᵢ/s) does not increase;
 //!
 //! until the step is shorter than the tolerance or lowers Σ ρ by a negligible fraction (or
-//! fails after `max_iterations`). The scale
-//! is s = 1.4826 · MAD(u) (median absolute deviation about the median; 1.4826 makes it
-//! consistent for Gaussian residuals), floored at [`RobustOptions::min_scale`]. It is
+//! fails after `max_iterations`). The scale is s = 1.4826 · MAD(u) (median absolute
+//! deviation about the median; 1.4826 makes it consistent for Gaussian residuals), floored
+//! at [`RobustOptions::min_scale`]. It is
 //! estimated at the start (the ML estimate, itself started from the PLE) and re-estimated at
 //! each IRLS solution, [`RobustOptions::scale_updates`] times in all; the result is the
 //! converged M-estimate for the last scale. (Re-estimating s at every IRLS step instead can
