@@ -54,5 +54,6 @@ pub mod prelude {
     pub use crate::geometry::{
         ClipOutcome, ConvexRegion, GeometryError, HalfPlane, SearchArea, Wedge,
     };
+    pub use crate::integrity::{AddReport, ConsistentRegion, IntegrityError, Policy};
     pub use crate::lob::{InputError, Lob};
 }
