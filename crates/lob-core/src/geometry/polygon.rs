@@ -30,7 +30,9 @@ pub enum EdgeSource {
         /// Which boundary ray.
         side: WedgeSide,
     },
-    /// An edge made by conservative simplification after a capacity overflow.
+    /// An edge made by conservative simplification after a capacity overflow. (Reserved:
+    /// the current simplification only extends existing edges, which keep their sources;
+    /// [`ConvexRegion::is_simplified`] says whether it happened.)
     Simplified,
     /// An extra half-plane added with [`ConvexRegion::clip`].
     Extra,
