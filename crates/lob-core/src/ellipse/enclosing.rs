@@ -15,13 +15,16 @@
 //! max gᵢ ≤ (1 + tol)(d + 1) − 1 and min over supported gᵢ ≥ (1 − tol)(d + 1) − 1.
 //!
 //! First-order iterations converge only linearly (hundreds of iterations for a 1e-7 gap on
-//! a region of a dozen vertices). So by default ([`KhachiyanOptions::polish`]) the iteration
-//! runs only to a rough gap of 3 %, which is enough to identify the support (the ≤ 5
-//! vertices the optimal ellipse touches); then Newton's method solves the optimality
-//! conditions Mᵢ = d + 1 on that support exactly (an active-set walk adds a point found
-//! outside or drops one with a negative weight), and the result is verified on all points
-//! against the tolerance. If that fails, the first-order iteration simply continues to the
-//! tolerance, so the answer is the same either way (the tests check that).
+//! a region of a dozen vertices, tens of thousands for a degenerate one). So by default
+//! ([`KhachiyanOptions::polish`]) Newton's method finishes the job: on a candidate support
+//! (the ≤ 6 points of largest leverage) it solves the optimality conditions Mᵢ = d + 1
+//! exactly; an active-set walk drops a point whose weight turns negative and adds the worst
+//! point found outside; the result is verified on all points against the tolerance. The
+//! candidates come first from the uniform weights (often already right, then no iteration
+//! is needed), else from first-order phases run to rough gaps of 3 %, 0.1 % and 0.01 %
+//! (there, if the walk fails, every subset of ≥ 3 candidates is tried). If all that fails
+//! the first-order iteration continues to the tolerance, so the answer is the optimum either
+//! way (the tests compare both paths).
 //!
 //! The points are first centred and scaled to unit size (so far-from-origin regions lose
 //! no digits). After convergence the ellipse is scaled by √(max gᵢ) instead of √d (for
@@ -163,13 +166,21 @@ pub fn khachiyan(
     let mut iterations = 0u32;
     let (mut converged, mut gap) = (false, f64::INFINITY);
     if options.polish {
-        // Rough first-order phases locate the support; Newton then solves it exactly.
+        // Often the points of largest leverage under uniform weights already are the
+        // support: try Newton at once (greedy walk only).
+        if polish(u, &x, tol, false)? {
+            (converged, gap) = (true, support_gap(u, &x)?);
+        }
+        // Otherwise rough first-order phases locate the support, and Newton finishes.
         for rough in POLISH_STAGES {
+            if converged {
+                break;
+            }
             if rough <= tol {
                 break;
             }
             let (ok, _) = iterate(u, &x, rough, options.max_iterations, &mut iterations)?;
-            if ok && polish(u, &x, tol)? {
+            if ok && polish(u, &x, tol, rough <= EXHAUSTIVE_FROM_GAP)? {
                 (converged, gap) = (true, support_gap(u, &x)?);
                 break;
             }
@@ -194,10 +205,7 @@ pub fn khachiyan(
     };
     // Close the last rounding gap in the output coordinates.
     for _ in 0..4 {
-        let worst = vertices
-            .iter()
-            .map(|v| ellipse.normalized_distance_sq(*v))
-            .fold(0.0f64, f64::max);
+        let worst = ellipse.max_normalized_distance_sq(vertices);
         if worst <= 1.0 {
             break;
         }
@@ -219,6 +227,9 @@ pub fn khachiyan(
 /// The optimality gaps at which the Newton polish is tried (a degenerate support may need
 /// a closer start).
 const POLISH_STAGES: [f64; 3] = [3e-2, 1e-3, 1e-4];
+
+/// From this stage on a failed greedy walk is followed by the exhaustive subset search.
+const EXHAUSTIVE_FROM_GAP: f64 = 3e-2;
 
 /// The most support points the Newton polish handles (a planar Löwner–John ellipse touches
 /// at most 5 points generically).
@@ -319,15 +330,20 @@ fn support_gap(u: &[f64], x: &impl Fn(usize) -> Point) -> Result<f64, EllipseErr
 ///
 /// The candidates are the (at most [`MAX_SUPPORT`]) points of largest leverage under the
 /// rough weights. First a greedy active-set walk (drop the most negative weight, add the
-/// worst point outside); if that does not end at a verified optimum, every subset of 3 or
-/// more candidates is tried (at most 42 small solves). A subset is accepted when Newton
+/// worst point outside); if that does not end at a verified optimum and `exhaustive` is
+/// set, every subset of 3 or more candidates is tried (at most 42 small solves). A subset is accepted when Newton
 /// converges with all weights positive and every point satisfies Mᵢ ≤ (d + 1)(1 + tol):
 /// the optimality conditions of this convex problem, so the answer is the optimum.
 /// On success writes the weights into `u` and returns true; otherwise leaves `u` unchanged
 /// and returns false (the caller continues the first-order iteration).
 // Index loops over the small support arrays read like the formulas.
 #[allow(clippy::needless_range_loop)]
-fn polish(u: &mut [f64], x: &impl Fn(usize) -> Point, tol: f64) -> Result<bool, EllipseError> {
+fn polish(
+    u: &mut [f64],
+    x: &impl Fn(usize) -> Point,
+    tol: f64,
+    exhaustive: bool,
+) -> Result<bool, EllipseError> {
     let n = u.len();
     let (c, s) = weighted_moments(u, x);
     let s_inv = inverse_spd(&s)?;
@@ -370,7 +386,7 @@ fn polish(u: &mut [f64], x: &impl Fn(usize) -> Point, tol: f64) -> Result<bool, 
         for j in 0..k {
             start[j] = u[support[j]].max(0.05 / k as f64);
         }
-        match newton_on(&support[..k], &start[..k], x) {
+        match newton_on(&support[..k], &start[..k], x, false) {
             NewtonOutcome::Solved(w, x_inv) => {
                 let (worst_i, worst_m) = worst_leverage(n, &x_inv, x);
                 if worst_m <= 3.0 * (1.0 + tol) {
@@ -393,6 +409,9 @@ fn polish(u: &mut [f64], x: &impl Fn(usize) -> Point, tol: f64) -> Result<bool, 
             }
         }
     }
+    if !exhaustive {
+        return Ok(false);
+    }
     // Exhaustive: every subset of ≥ 3 candidates, larger leverages first.
     for mask in 1u32..(1u32 << m) {
         if mask.count_ones() < 3 {
@@ -407,7 +426,7 @@ fn polish(u: &mut [f64], x: &impl Fn(usize) -> Point, tol: f64) -> Result<bool, 
             }
         }
         let start = [1.0 / k as f64; MAX_SUPPORT];
-        if let NewtonOutcome::Solved(w, x_inv) = newton_on(&sub[..k], &start[..k], x) {
+        if let NewtonOutcome::Solved(w, x_inv) = newton_on(&sub[..k], &start[..k], x, true) {
             if worst_leverage(n, &x_inv, x).1 <= 3.0 * (1.0 + tol) {
                 accept(&sub[..k], &w[..k], u);
                 return Ok(true);
@@ -432,15 +451,23 @@ enum NewtonOutcome {
     Failed([f64; MAX_SUPPORT]),
 }
 
-/// Damped Newton on Mᵢ(w) = 3 over `support` from `start` (renormalized).
+/// Newton on Mᵢ(w) = 3 over `support` from `start` (renormalized). Undamped, it gives up
+/// at the first step that leaves the positive orthant (quick rejection for the greedy
+/// walk); damped, it halves such steps (down to 1/64) and requires the residual to fall.
 // Index loops over the small support arrays read like the formulas.
 #[allow(clippy::needless_range_loop)]
-fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> NewtonOutcome {
+fn newton_on(
+    support: &[usize],
+    start: &[f64],
+    x: &impl Fn(usize) -> Point,
+    damped: bool,
+) -> NewtonOutcome {
     let k = support.len();
-    let q = |i: usize| {
+    let mut qs = [[0.0f64; 3]; MAX_SUPPORT];
+    for (qj, &i) in qs.iter_mut().zip(support) {
         let p = x(i);
-        [p.x, p.y, 1.0]
-    };
+        *qj = [p.x, p.y, 1.0];
+    }
     let mut w = [0.0f64; MAX_SUPPORT];
     let total: f64 = start.iter().sum();
     for j in 0..k {
@@ -450,7 +477,7 @@ fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> N
     let eval = |w: &[f64; MAX_SUPPORT]| -> Option<NewtonState> {
         let mut xm = [[0.0f64; 3]; 3];
         for j in 0..k {
-            let qj = q(support[j]);
+            let qj = qs[j];
             for r in 0..3 {
                 for cc in 0..3 {
                     xm[r][cc] += w[j] * qj[r] * qj[cc];
@@ -462,9 +489,10 @@ fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> N
         let mut f = [0.0f64; MAX_SUPPORT];
         let mut worst = 0.0f64;
         for a in 0..k {
-            let xa = mat_vec(&x_inv, q(support[a]));
-            for b in 0..k {
-                kk[a][b] = dot3(xa, q(support[b]));
+            let xa = mat_vec(&x_inv, qs[a]);
+            for b in a..k {
+                kk[a][b] = dot3(xa, qs[b]);
+                kk[b][a] = kk[a][b];
             }
             f[a] = kk[a][a] - 3.0;
             worst = worst.max(math::abs(f[a]));
@@ -474,7 +502,10 @@ fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> N
     let Some(mut state) = eval(&w) else {
         return NewtonOutcome::Failed(w);
     };
-    for _ in 0..30 {
+    // Newton converges quadratically from a good start; an undamped run that has not
+    // converged in 10 steps is on the wrong support.
+    let max_steps = if damped { 30 } else { 10 };
+    for _ in 0..max_steps {
         let (x_inv, kk, f, worst) = state;
         if worst <= 1e-12 {
             return NewtonOutcome::Solved(w, x_inv);
@@ -491,9 +522,13 @@ fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> N
         let Some(delta) = solve_small(&mut h, &mut rhs, k) else {
             return NewtonOutcome::Failed(w);
         };
+        let mut full = w;
+        for j in 0..k {
+            full[j] += delta[j];
+        }
         let mut t = 1.0;
         let mut moved = false;
-        for _ in 0..40 {
+        while t >= 1.0 / 64.0 {
             let mut trial = w;
             let mut positive = true;
             for j in 0..k {
@@ -502,7 +537,7 @@ fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> N
             }
             if positive {
                 if let Some(next) = eval(&trial) {
-                    if next.3 < worst {
+                    if !damped || next.3 < worst {
                         w = trial;
                         state = next;
                         moved = true;
@@ -510,13 +545,12 @@ fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> N
                     }
                 }
             }
+            if !damped {
+                break;
+            }
             t *= 0.5;
         }
         if !moved {
-            let mut full = w;
-            for j in 0..k {
-                full[j] += delta[j];
-            }
             return NewtonOutcome::Failed(full);
         }
     }

@@ -250,6 +250,20 @@ impl Ellipse {
         ratio_sq(u, self.semi_major_m) + ratio_sq(v, self.semi_minor_m)
     }
 
+    /// The largest [`normalized_distance_sq`](Self::normalized_distance_sq) over `points`
+    /// (0 for none): ≤ 1 when the ellipse contains them all. One sin/cos for all points.
+    #[must_use]
+    pub fn max_normalized_distance_sq(&self, points: &[Point]) -> f64 {
+        let (s, c) = self.orientation.sin_cos();
+        let mut worst = 0.0f64;
+        for p in points {
+            let d = p - self.center;
+            let (u, v) = (c * d.x + s * d.y, -s * d.x + c * d.y);
+            worst = worst.max(ratio_sq(u, self.semi_major_m) + ratio_sq(v, self.semi_minor_m));
+        }
+        worst
+    }
+
     /// Is `p` inside or on the ellipse?
     #[inline]
     #[must_use]
