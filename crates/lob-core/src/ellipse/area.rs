@@ -67,12 +67,13 @@ pub fn polygon_moments(vertices: &[Point]) -> Result<PolygonMoments, EllipseErro
     let o = vertices[0];
     let mut twice_area = 0.0;
     let mut g = Point::zeros();
-    for i in 0..n {
-        let p = vertices[i] - o;
-        let q = vertices[(i + 1) % n] - o;
+    let mut p = vertices[n - 1] - o;
+    for v in vertices {
+        let q = v - o;
         let c = cross(p, q);
         twice_area += c;
         g += (p + q) * c;
+        p = q;
     }
     if !(twice_area.abs() > 0.0) {
         return Err(EllipseError::Degenerate {
@@ -83,13 +84,14 @@ pub fn polygon_moments(vertices: &[Point]) -> Result<PolygonMoments, EllipseErro
     let centroid = o + g / (3.0 * twice_area);
     // Pass 2: central second moments.
     let (mut ixx, mut ixy, mut iyy) = (0.0, 0.0, 0.0);
-    for i in 0..n {
-        let p = vertices[i] - centroid;
-        let q = vertices[(i + 1) % n] - centroid;
+    let mut p = vertices[n - 1] - centroid;
+    for v in vertices {
+        let q = v - centroid;
         let c = cross(p, q);
         ixx += (p.x * p.x + p.x * q.x + q.x * q.x) * c;
         iyy += (p.y * p.y + p.y * q.y + q.y * q.y) * c;
         ixy += (2.0 * p.x * p.y + p.x * q.y + q.x * p.y + 2.0 * q.x * q.y) * c;
+        p = q;
     }
     // ∫x² = ixx/12 etc.; divide by the area A = twice_area/2.
     let sxx = ixx / (6.0 * twice_area);

@@ -159,8 +159,16 @@ pub fn khachiyan(
     let inv_scale = 1.0 / scale;
     let x = |i: usize| (vertices[i] - mean) * inv_scale;
 
-    let mut u = [0.0f64; MAX_VERTICES];
-    let u = &mut u[..n];
+    // Weights on the stack; a small array for the common small region (zeroing 4 KB
+    // would cost more than the whole fit).
+    let mut small = [0.0f64; 64];
+    let mut large;
+    let u: &mut [f64] = if n <= small.len() {
+        &mut small[..n]
+    } else {
+        large = [0.0f64; MAX_VERTICES];
+        &mut large[..n]
+    };
     u.fill(1.0 / n as f64);
     let tol = options.tolerance;
     let mut iterations = 0u32;
@@ -375,18 +383,14 @@ fn polish(
             u[i] = w[j];
         }
     };
-    // Greedy walk from the candidates near the boundary (g ≥ 1.6).
+    // Greedy walk from the three largest leverages (three points always have a positive
+    // solution, the Steiner ellipse), adding the worst point outside each time.
     let mut support = cand;
-    let mut k = m;
-    while k > 3 && g_of[k - 1] < 1.6 {
-        k -= 1;
-    }
+    let mut k = m.min(3);
+    // Warm starts: the last solution, a small weight for an added point.
+    let mut warm = [1.0 / 3.0; MAX_SUPPORT];
     for _attempt in 0..8 {
-        let mut start = [0.0f64; MAX_SUPPORT];
-        for j in 0..k {
-            start[j] = u[support[j]].max(0.05 / k as f64);
-        }
-        match newton_on(&support[..k], &start[..k], x, false) {
+        match newton_on(&support[..k], &warm[..k], x, false) {
             NewtonOutcome::Solved(w, x_inv) => {
                 let (worst_i, worst_m) = worst_leverage(n, &x_inv, x);
                 if worst_m <= 3.0 * (1.0 + tol) {
@@ -396,6 +400,8 @@ fn polish(
                 if k >= MAX_SUPPORT || support[..k].contains(&worst_i) {
                     break;
                 }
+                warm[..k].copy_from_slice(&w[..k]);
+                warm[k] = 0.05;
                 support[k] = worst_i;
                 k += 1;
             }
@@ -405,6 +411,7 @@ fn polish(
                 }
                 let min_j = (0..k).fold(0, |a, j| if w[j] < w[a] { j } else { a });
                 support.copy_within(min_j + 1..k, min_j);
+                warm.copy_within(min_j + 1..k, min_j);
                 k -= 1;
             }
         }
@@ -845,5 +852,39 @@ mod degenerate_support {
         let (a, b) = (fast.ellipse.area_m2(), plain.ellipse.area_m2());
         assert!(a <= b && (b - a) <= 1e-6 * b, "{a} {b}");
         assert!(v.iter().all(|p| fast.ellipse.contains(*p)));
+    }
+}
+#[cfg(test)]
+mod cost_probe {
+    use super::*;
+    use crate::prelude::*;
+    use crate::sim::SimRng;
+
+    /// Run under valgrind/callgrind to count instructions (ignored by default).
+    #[test]
+    #[ignore]
+    fn cost_probe() {
+        let eps = HalfWidth::from_deg(3.0).unwrap();
+        let mut rng = SimRng::new(2015, 0);
+        let mut r: ConvexRegion<64> =
+            ConvexRegion::from_search_area(&SearchArea::square(Point::new(-400.0, -700.0), 1e5))
+                .unwrap();
+        let which: usize = std::env::var("PROBE_N")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(100);
+        for k in 0..which {
+            let phi = -2.4 + 0.16 * k as f64;
+            let p = Point::new(1000.0 * math::cos(phi), 1000.0 * math::sin(phi));
+            let err = rng.uniform_range(-0.9, 0.9) * eps.rad();
+            let lob = Lob::new(p, Angle::of_vector(-p.x, -p.y) + Angle::from_rad(err), eps);
+            let _ = r.add_lob(&lob.unwrap()).unwrap();
+        }
+        for _ in 0..1000 {
+            let _ = core::hint::black_box(khachiyan(
+                core::hint::black_box(r.vertices()),
+                &KhachiyanOptions::default(),
+            ));
+        }
     }
 }
