@@ -1,6 +1,6 @@
 //! The feasible region: a fixed-capacity convex polygon clipped incrementally (SPEC §3).
 
-use super::ring::{signed_area, Ring, Stage};
+use super::ring::{clip_run, signed_area, Parts, Ring, Run, Stage};
 use super::simplify::simplify_once;
 use super::{GeometryError, HalfPlane, SearchArea, Wedge};
 use crate::frame::{cross, is_finite, Point};
@@ -83,6 +83,9 @@ pub struct ConvexRegion<const N: usize> {
     lob_count: u32,
     simplified: bool,
     tolerance_m: f64,
+    /// Tests: bypass the fast path to cross-check it against the general pass.
+    #[cfg(test)]
+    pub(crate) general_only: bool,
 }
 
 /// The default absolute tolerance for on-line tests and vertex merging, metres.
@@ -198,6 +201,8 @@ impl<const N: usize> ConvexRegion<N> {
             lob_count: 0,
             simplified: false,
             tolerance_m: DEFAULT_TOLERANCE_M,
+            #[cfg(test)]
+            general_only: false,
         })
     }
 
@@ -326,29 +331,70 @@ impl<const N: usize> ConvexRegion<N> {
         wedge: &Wedge,
         lob_index: u32,
     ) -> Result<ClipOutcome, GeometryError> {
-        let mut scratch = Ring::new();
-        let outcome = self.clip_wedge_into(wedge, lob_index, &mut scratch)?;
-        match outcome {
-            Staged::Unchanged => {}
-            Staged::InScratch { simplified } => {
-                self.ring.copy_from(&scratch);
-                self.simplified |= simplified;
-            }
+        #[cfg(test)]
+        let fast = !self.general_only;
+        #[cfg(not(test))]
+        let fast = true;
+        if let Some(result) = fast
+            .then(|| self.clip_wedge_fast(wedge, lob_index))
+            .flatten()
+        {
+            let outcome = result?;
+            self.lob_count = self.lob_count.saturating_add(1);
+            return Ok(outcome);
         }
+        let len = self.ring.len;
+        let outcome = if 2 * len + 2 <= N {
+            // Stage the clipped polygon in the spare tail of the region's own buffers (no
+            // scratch to initialise), then move it to the front. The live part [0, len)
+            // is untouched until then, so an error leaves F as it was.
+            let (p_in, p_out) = self.ring.points.split_at_mut(len);
+            let (s_in, s_out) = self.ring.sources.split_at_mut(len);
+            let (f_in, f_out) = self.ring.on_area.split_at_mut(len);
+            let mut out = Parts::of(p_out, s_out, f_out, 0);
+            let staged = clip_wedge(
+                (p_in, s_in, f_in),
+                wedge,
+                lob_index,
+                self.tolerance_m,
+                &mut out,
+            )?;
+            let m = out.len;
+            match staged {
+                Staged::Unchanged => ClipOutcome::Unchanged,
+                Staged::Clipped => {
+                    self.ring.points.copy_within(len..len + m, 0);
+                    self.ring.sources.copy_within(len..len + m, 0);
+                    self.ring.on_area.copy_within(len..len + m, 0);
+                    self.ring.len = m;
+                    ClipOutcome::Clipped
+                }
+                Staged::Overflow => self.clip_wedge_slow(wedge, lob_index)?,
+            }
+        } else {
+            let mut scratch = Ring::new();
+            match self.clip_wedge_into(wedge, lob_index, &mut scratch)? {
+                Staged::Unchanged => ClipOutcome::Unchanged,
+                Staged::Clipped => {
+                    self.ring.copy_from(&scratch);
+                    ClipOutcome::Clipped
+                }
+                Staged::Overflow => self.clip_wedge_slow(wedge, lob_index)?,
+            }
+        };
         self.lob_count = self.lob_count.saturating_add(1);
-        Ok(match outcome {
-            Staged::Unchanged => ClipOutcome::Unchanged,
-            Staged::InScratch { simplified: false } => ClipOutcome::Clipped,
-            Staged::InScratch { simplified: true } => ClipOutcome::ClippedAndSimplified,
-        })
+        Ok(outcome)
     }
 
     /// Would adding `wedge` leave F non-empty? (F itself is not changed.)
     #[must_use]
     pub fn admits(&self, wedge: &Wedge) -> bool {
         let mut scratch = Ring::new();
-        self.clip_wedge_into(wedge, self.lob_count, &mut scratch)
-            .is_ok()
+        match self.clip_wedge_into(wedge, self.lob_count, &mut scratch) {
+            Ok(Staged::Unchanged | Staged::Clipped) => true,
+            Ok(Staged::Overflow) => self.clone().clip_wedge_slow(wedge, self.lob_count).is_ok(),
+            Err(_) => false,
+        }
     }
 
     /// Clip by an extra half-plane that is not a LOB (a prior, a fence). On error nothing
@@ -374,6 +420,76 @@ impl<const N: usize> ConvexRegion<N> {
         })
     }
 
+    /// The fast path: each half-plane by [`clip_run`] (bulk copy of the inside run plus
+    /// at most two new vertices), staged in the spare tail of the region's own buffers.
+    /// `None` when it does not apply (too little spare room, or a classification that is
+    /// not one clean run); the general streaming pass then decides. On error (and on
+    /// `None`) the live part of F is untouched.
+    fn clip_wedge_fast(
+        &mut self,
+        wedge: &Wedge,
+        index: u32,
+    ) -> Option<Result<ClipOutcome, GeometryError>> {
+        let len = self.ring.len;
+        if 3 * len + 3 > N {
+            return None;
+        }
+        let empty = GeometryError::WouldEmpty { lob_index: index };
+        let [low, high] = wedge.half_planes();
+        // One pre-pass for both half-planes and the scale: most LOBs of a converged
+        // region contain it (Unchanged) and stop here.
+        let pre = PrePass::of(&self.ring.points[..len], &low, &high, wedge.apex);
+        let tol = tolerance_for(self.tolerance_m, pre.scale);
+        if !(pre.min1 < -tol) || !(pre.min2 < -tol) {
+            // F lies outside of (or on) one boundary line, so does any part of it.
+            return Some(Err(empty));
+        }
+        let (cut1, cut2) = (pre.max1 > tol, pre.max2 > tol);
+        if !cut1 && !cut2 {
+            return Some(Ok(ClipOutcome::Unchanged));
+        }
+        let ring = &mut self.ring;
+        let lo = EdgeSource::Lob {
+            index,
+            side: WedgeSide::Low,
+        };
+        let hi = EdgeSource::Lob {
+            index,
+            side: WedgeSide::High,
+        };
+        let (p, s, f) = (&mut ring.points, &mut ring.sources, &mut ring.on_area);
+        let (off1, len1) = if cut1 {
+            match clip_run(p, s, f, 0, len, len, &low, lo, tol) {
+                Run::Empty => return Some(Err(empty)),
+                Run::Irregular => return None,
+                Run::Unchanged => (0, len),
+                Run::Clipped(m) => (len, clean_staged(p, s, f, len, m, tol)),
+            }
+        } else {
+            (0, len)
+        };
+        let dst = (off1 + len1).max(len);
+        let (off, m) = if cut2 || off1 != 0 {
+            match clip_run(p, s, f, off1, len1, dst, &high, hi, tol) {
+                Run::Empty => return Some(Err(empty)),
+                Run::Irregular => return None,
+                Run::Unchanged if off1 == 0 => return Some(Ok(ClipOutcome::Unchanged)),
+                Run::Unchanged => (off1, len1),
+                Run::Clipped(m) => (dst, clean_staged(p, s, f, dst, m, tol)),
+            }
+        } else {
+            (off1, len1)
+        };
+        if m < 3 || !(signed_area(&p[off..off + m]) > 0.0) {
+            return Some(Err(empty));
+        }
+        p.copy_within(off..off + m, 0);
+        s.copy_within(off..off + m, 0);
+        f.copy_within(off..off + m, 0);
+        ring.len = m;
+        Some(Ok(ClipOutcome::Clipped))
+    }
+
     /// Clip F by a wedge into `scratch`, leaving `self` untouched.
     fn clip_wedge_into(
         &self,
@@ -381,62 +497,118 @@ impl<const N: usize> ConvexRegion<N> {
         index: u32,
         scratch: &mut Ring<N>,
     ) -> Result<Staged, GeometryError> {
-        let empty = GeometryError::WouldEmpty { lob_index: index };
+        let len = self.ring.len;
+        let mut out = Parts::of(
+            &mut scratch.points,
+            &mut scratch.sources,
+            &mut scratch.on_area,
+            0,
+        );
+        let staged = clip_wedge(
+            (
+                &self.ring.points[..len],
+                &self.ring.sources[..len],
+                &self.ring.on_area[..len],
+            ),
+            wedge,
+            index,
+            self.tolerance_m,
+            &mut out,
+        )?;
+        scratch.len = out.len;
+        Ok(staged)
+    }
+
+    /// Capacity overflow (rare): one half-plane at a time, simplifying before a clip that
+    /// could overflow. Each step keeps a superset of the exact region. On error nothing
+    /// changes.
+    fn clip_wedge_slow(&mut self, wedge: &Wedge, index: u32) -> Result<ClipOutcome, GeometryError> {
         let [low, high] = wedge.half_planes();
-        let tol = tolerance_for(self.tolerance_m, scale_of(&self.ring, wedge.apex.amax()));
-        let low_src = EdgeSource::Lob {
-            index,
-            side: WedgeSide::Low,
-        };
-        let high_src = EdgeSource::Lob {
-            index,
-            side: WedgeSide::High,
-        };
-        // Fast path: both half-planes in one streaming pass (SPEC §3: O(V)).
-        let mut s1 = Stage::new(low, low_src, tol);
-        let mut s2 = Stage::new(high, high_src, tol);
-        {
-            let mut sink = |v| scratch.push(v);
-            let mut into_s2 = |v| s2.push(v, &mut sink);
-            for i in 0..self.ring.len {
-                s1.push(self.ring.vertex(i), &mut into_s2);
-            }
-            s1.finish(&mut into_s2);
-        }
-        s2.finish(&mut |v| scratch.push(v));
-        if !(s1.min_d < -tol) || !(s2.min_d < -tol) {
-            // Everything outside of (or on) one boundary line: F ∩ W is empty or a segment.
-            return Err(empty);
-        }
-        if !(s1.max_d > tol) && !(s2.max_d > tol) {
-            return Ok(Staged::Unchanged);
-        }
-        if scratch.overflow == 0 {
-            scratch.clean(tol);
-            if scratch.len < 3 || !(scratch.signed_area() > 0.0) {
-                return Err(empty);
-            }
-            return Ok(Staged::InScratch { simplified: false });
-        }
-        // Capacity overflow (rare): one half-plane at a time, simplifying before a clip
-        // that could overflow. Each step keeps a superset of the exact region.
         let mut work = self.ring.clone();
         let mut simplified = false;
-        for (hp, src) in [(low, low_src), (high, high_src)] {
+        for (hp, side) in [(low, WedgeSide::Low), (high, WedgeSide::High)] {
+            let src = EdgeSource::Lob { index, side };
             if let Some(s) = clip_one(&mut work, &hp, src, self.tolerance_m, index)? {
                 simplified |= s;
             }
         }
-        scratch.copy_from(&work);
-        Ok(Staged::InScratch { simplified })
+        self.ring = work;
+        self.simplified |= simplified;
+        Ok(if simplified {
+            ClipOutcome::ClippedAndSimplified
+        } else {
+            ClipOutcome::Clipped
+        })
     }
 }
 
-/// The result of clipping into scratch.
+/// The result of clipping into staging space.
 #[derive(Clone, Copy)]
 enum Staged {
+    /// The wedge contains F (within the tolerance).
     Unchanged,
-    InScratch { simplified: bool },
+    /// The staged polygon is the clipped F, cleaned.
+    Clipped,
+    /// The staging space was too small (capacity): take the slow path.
+    Overflow,
+}
+
+/// Clip the polygon `input` by both half-planes of `wedge` in one streaming pass into
+/// `out` (SPEC §3: O(V), no allocation). `Err(WouldEmpty)` when nothing (or only a
+/// segment, within the tolerance) would remain.
+fn clip_wedge(
+    input: (&[Point], &[EdgeSource], &[bool]),
+    wedge: &Wedge,
+    index: u32,
+    tolerance_m: f64,
+    out: &mut Parts<'_>,
+) -> Result<Staged, GeometryError> {
+    let (points, sources, on_area) = input;
+    let empty = GeometryError::WouldEmpty { lob_index: index };
+    let [low, high] = wedge.half_planes();
+    let scale = points
+        .iter()
+        .fold(wedge.apex.amax(), |m, p| m.max(p.amax()));
+    let tol = tolerance_for(tolerance_m, scale);
+    let mut s1 = Stage::new(
+        low,
+        EdgeSource::Lob {
+            index,
+            side: WedgeSide::Low,
+        },
+        tol,
+    );
+    let mut s2 = Stage::new(
+        high,
+        EdgeSource::Lob {
+            index,
+            side: WedgeSide::High,
+        },
+        tol,
+    );
+    {
+        let mut into_s2 = |v| s2.push(v, &mut |w| out.push(w));
+        for ((p, s), f) in points.iter().zip(sources).zip(on_area) {
+            s1.push((*p, *s, *f), &mut into_s2);
+        }
+        s1.finish(&mut into_s2);
+    }
+    s2.finish(&mut |w| out.push(w));
+    if !(s1.min_d < -tol) || !(s2.min_d < -tol) {
+        // Everything outside of (or on) one boundary line: F ∩ W is empty or a segment.
+        return Err(empty);
+    }
+    if !(s1.max_d > tol) && !(s2.max_d > tol) {
+        return Ok(Staged::Unchanged);
+    }
+    if out.overflow > 0 {
+        return Ok(Staged::Overflow);
+    }
+    out.clean(tol);
+    if out.len < 3 || !(out.signed_area() > 0.0) {
+        return Err(empty);
+    }
+    Ok(Staged::Clipped)
 }
 
 /// Clip `ring` by one half-plane in place (through a scratch ring), simplifying first if
@@ -505,6 +677,57 @@ fn scale_of<const N: usize>(ring: &Ring<N>, extra: f64) -> f64 {
     ring.points[..ring.len]
         .iter()
         .fold(extra, |m, p| m.max(p.amax()))
+}
+
+/// Clean the ends of the staged polygon of `m` vertices at `off` (see
+/// [`Parts::clean_ends`]); returns its new length.
+fn clean_staged(
+    p: &mut [Point],
+    s: &mut [EdgeSource],
+    f: &mut [bool],
+    off: usize,
+    m: usize,
+    tol: f64,
+) -> usize {
+    let mut out = Parts::of(&mut p[off..], &mut s[off..], &mut f[off..], m);
+    out.clean_ends(tol);
+    out.len
+}
+
+/// Signed-distance extremes of a polygon against a wedge's two half-planes, and the
+/// largest coordinate magnitude, in one pass (plain comparisons: inputs are finite).
+struct PrePass {
+    min1: f64,
+    max1: f64,
+    min2: f64,
+    max2: f64,
+    scale: f64,
+}
+
+impl PrePass {
+    #[inline]
+    fn of(points: &[Point], h1: &HalfPlane, h2: &HalfPlane, apex: Point) -> Self {
+        let (ax, ay) = (math::abs(apex.x), math::abs(apex.y));
+        let mut r = PrePass {
+            min1: f64::INFINITY,
+            max1: f64::NEG_INFINITY,
+            min2: f64::INFINITY,
+            max2: f64::NEG_INFINITY,
+            scale: if ax > ay { ax } else { ay },
+        };
+        for p in points {
+            let d1 = h1.signed_distance(*p);
+            let d2 = h2.signed_distance(*p);
+            r.min1 = if d1 < r.min1 { d1 } else { r.min1 };
+            r.max1 = if d1 > r.max1 { d1 } else { r.max1 };
+            r.min2 = if d2 < r.min2 { d2 } else { r.min2 };
+            r.max2 = if d2 > r.max2 { d2 } else { r.max2 };
+            let (x, y) = (math::abs(p.x), math::abs(p.y));
+            let m = if x > y { x } else { y };
+            r.scale = if m > r.scale { m } else { r.scale };
+        }
+        r
+    }
 }
 
 /// The effective tolerance: the absolute one, floored by the rounding error at `scale`.
