@@ -50,6 +50,7 @@ pub mod sim;
 /// The types most users need, in one import.
 pub mod prelude {
     pub use crate::angle::{Angle, Azimuth, HalfWidth};
+    pub use crate::ellipse::{ellipse_of, Ellipse, EllipseError, EllipseMethod};
     pub use crate::frame::Point;
     pub use crate::geometry::{
         ClipOutcome, ConvexRegion, GeometryError, HalfPlane, SearchArea, Wedge,

@@ -10,7 +10,14 @@
 //! * [`EllipseMethod::Enclosing`] — the minimum-area enclosing ellipse (SPEC §4.3),
 //!   [`enclosing`] (Khachiyan); cross-checked by `socp` under `std`.
 //!
-//! Nothing here allocates; all work is on fixed-size arrays.
+//! Related tools: the Chebyshev centre (largest inscribed circle, [`chebyshev`]), Gaussian
+//! confidence scaling k(p) and the CEP50 ([`confidence`]), and under `std` independent
+//! clarabel solutions of the enclosing ellipse and the Chebyshev LP (`socp`). The thesis
+//! transcription of the whole computation (all pairwise intersections) is
+//! `crate::reference` (with `alloc`), the baseline for tests and benchmarks.
+//!
+//! Nothing here allocates; all work is on fixed-size arrays (the enclosing and Chebyshev
+//! methods accept up to 512 vertices).
 //!
 //! ```
 //! use lob_core::ellipse::{ellipse_of, EllipseMethod};
