@@ -510,6 +510,19 @@ mod tests {
         assert!((e.area_m2() - 4.0 * math::PI).abs() < 1e-12);
     }
 
+    #[cfg(feature = "serde")]
+    #[test]
+    fn method_serde_names_are_snake_case() {
+        use serde::de::value::{Error, StrDeserializer};
+        use serde::Deserialize;
+        for m in EllipseMethod::ALL {
+            let de = StrDeserializer::<Error>::new(m.name());
+            assert_eq!(EllipseMethod::deserialize(de).unwrap(), m);
+        }
+        let de = StrDeserializer::<Error>::new("Vertex");
+        assert!(EllipseMethod::deserialize(de).is_err());
+    }
+
     #[test]
     fn method_names_round_trip() {
         for m in EllipseMethod::ALL {
