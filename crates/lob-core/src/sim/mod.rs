@@ -1,5 +1,34 @@
 //! Simulation (SPEC §7): seeded, portable randomness, noise models, missions, Monte Carlo.
+//!
+//! * [`config`] — the mission configuration a scenario file describes.
+//! * [`mission`] — one simulated mission: records per LOB, a summary at the end.
+//! * [`rng`] — the seeded, portable RNG.
 
+pub mod config;
+pub mod mission;
 pub mod rng;
 
+pub use config::MissionConfig;
+pub use mission::{MissionSummary, StepRecord, StepStatus, StepWarnings, TargetSummary};
 pub use rng::SimRng;
+
+/// Errors of the simulation area: a configuration that cannot be run.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A configuration value is out of range; `what` names the field.
+    #[error("invalid mission configuration: {what}")]
+    InvalidConfig {
+        /// The field and what is wrong with it.
+        what: &'static str,
+    },
+    /// Invalid input (ε out of range, non-finite numbers, …).
+    #[error(transparent)]
+    Input(crate::lob::InputError),
+    /// Invalid kinematics (zero speed, …).
+    #[error(transparent)]
+    Kinematics(crate::kinematics::KinematicsError),
+    /// A region could not be built (bad search area, capacity).
+    #[error(transparent)]
+    Geometry(crate::geometry::GeometryError),
+}

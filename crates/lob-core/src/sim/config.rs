@@ -1,0 +1,481 @@
+//! Mission configuration (SPEC §5, §7, §8): what a scenario file describes.
+//!
+//! Everything is fixed-capacity (`heapless::Vec`) so a mission can be configured and run
+//! without allocation. With the `serde` feature every type (de)serializes; enums use
+//! `snake_case` names and externally tagged variants, so in TOML:
+//!
+//! ```toml
+//! [agent]
+//! start = [-2000.0, -2000.0]
+//! initial_heading_deg = 0.0      # math convention: counter-clockwise from east
+//! speed_mps = 16.0
+//! dt_s = 10.0
+//! max_turn_rate_deg_s = 3.0
+//! motion = "chord"               # or "arc"
+//!
+//! [sensor]
+//! epsilon_deg = 3.0
+//! noise = { uniform = { low_deg = 0.0, high_deg = 1.0 } }
+//!
+//! [[targets]]
+//! position = [0.0, 0.0]
+//!
+//! [planner]
+//! preset = "thesis"              # or "default"
+//! keep_out_radius_m = 300.0
+//! obstacles = [{ center = [0.0, -2000.0], radius_m = 300.0 }]
+//!
+//! [stop]
+//! goal_semi_major_m = 10.0
+//! ```
+//!
+//! Every section and field has a default (the `thesis-single` scenario with the default
+//! preset), so a file only states what differs. Unknown keys are errors.
+//!
+//! # Presets and overrides
+//!
+//! [`PlannerConfig::preset`] names a preset; the optional algorithm fields of
+//! [`PlannerConfig`] (`cost`, `cost_ellipse`, `samples`, `refine_iterations`, `horizon`,
+//! `lookahead_levels`, `lookahead_budget`, `thesis_filter`) override that preset's
+//! [`PlannerSettings`] field by field. A preset forced from outside (the CLI's `--preset`)
+//! replaces the scenario's preset *and discards these overrides*, so `--preset thesis` is
+//! always exactly the thesis method: see [`MissionConfig::resolved_planner`]. Constraints
+//! (keep-out radius, obstacles, fence), the multi-target strategy and the baseline path
+//! are properties of the scenario and are never changed by a preset.
+
+use crate::angle::HalfWidth;
+use crate::frame::Point;
+use crate::kinematics::{Kinematics, Motion};
+use crate::plan::{CostKind, EllipseMethod, PlannerSettings, Preset};
+
+use super::SimError;
+
+/// Most targets in one mission.
+pub const MAX_TARGETS: usize = 8;
+/// Most circular obstacles.
+pub const MAX_CIRCLES: usize = 16;
+/// Most polygonal obstacles.
+pub const MAX_POLYGONS: usize = 8;
+/// Most vertices of one polygon (obstacle, fence or search area).
+pub const MAX_POLYGON_VERTICES: usize = 32;
+
+/// A polygon with a fixed capacity, vertices in order (either orientation), metres.
+pub type Polygon = heapless::Vec<Point, MAX_POLYGON_VERTICES>;
+
+/// The whole mission: agent, sensor, targets, planner, stopping rule and search area.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct MissionConfig {
+    /// The vehicle.
+    pub agent: AgentConfig,
+    /// The direction finder and its simulated errors.
+    pub sensor: SensorConfig,
+    /// The true emitter positions (simulation truth), at most [`MAX_TARGETS`].
+    pub targets: heapless::Vec<TargetConfig, MAX_TARGETS>,
+    /// Planner preset, overrides, constraints, multi-target strategy, baseline path.
+    pub planner: PlannerConfig,
+    /// When the mission ends.
+    pub stop: StopConfig,
+    /// The prior search area that bounds each region before the LOBs do.
+    pub search_area: SearchAreaConfig,
+}
+
+/// The vehicle: start, speed, step, turn-rate limit, motion model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct AgentConfig {
+    /// Start position (the first fix), metres. Default (−2000, −2000).
+    pub start: Point,
+    /// Initial heading ψ₀, degrees, math convention (counter-clockwise from east). Default 0.
+    pub initial_heading_deg: f64,
+    /// Constant speed V, m/s. Default 16.
+    pub speed_mps: f64,
+    /// Time between LOBs Δt, s. Default 10.
+    pub dt_s: f64,
+    /// Turn-rate limit ω_max, degrees per second. Default 3.
+    pub max_turn_rate_deg_s: f64,
+    /// Motion model. Default `chord` (the thesis).
+    pub motion: Motion,
+    /// Optional second fix (thesis-sample): the agent measures at `start`, then at this
+    /// point; the initial track (and heading) is the direction start → second fix, which
+    /// replaces `initial_heading_deg`.
+    pub second_fix: Option<Point>,
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        AgentConfig {
+            start: Point::new(-2000.0, -2000.0),
+            initial_heading_deg: 0.0,
+            speed_mps: 16.0,
+            dt_s: 10.0,
+            max_turn_rate_deg_s: 3.0,
+            motion: Motion::Chord,
+            second_fix: None,
+        }
+    }
+}
+
+impl AgentConfig {
+    /// The validated kinematics.
+    pub fn kinematics(&self) -> Result<Kinematics, SimError> {
+        Kinematics::new(
+            self.speed_mps,
+            self.dt_s,
+            self.max_turn_rate_deg_s.to_radians(),
+            self.motion,
+        )
+        .map_err(SimError::Kinematics)
+    }
+}
+
+/// The simulated bearing error model (SPEC §7), before bias and outliers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
+pub enum NoiseModel {
+    /// No error (noise-free bearings, e.g. Table 2).
+    None,
+    /// Uniform on [low, high) degrees. The thesis adds σ·U[0, 1): `low 0, high σ`.
+    Uniform {
+        /// Lower end, degrees.
+        low_deg: f64,
+        /// Upper end (exclusive), degrees.
+        high_deg: f64,
+    },
+    /// Zero-mean Gaussian with standard deviation σ, degrees.
+    Gaussian {
+        /// σ, degrees.
+        sigma_deg: f64,
+    },
+    /// Gaussian truncated to ±k·σ (redrawn until inside).
+    TruncatedGaussian {
+        /// σ, degrees.
+        sigma_deg: f64,
+        /// Truncation in units of σ (> 0).
+        k: f64,
+    },
+}
+
+impl Default for NoiseModel {
+    /// The thesis noise: uniform on [0°, 1°).
+    fn default() -> Self {
+        NoiseModel::Uniform {
+            low_deg: 0.0,
+            high_deg: 1.0,
+        }
+    }
+}
+
+/// The direction finder: wedge half-width ε and the simulated errors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct SensorConfig {
+    /// Wedge half-width ε, degrees (0 < ε < 90). Default 3.
+    pub epsilon_deg: f64,
+    /// 1σ noise the estimators assume, degrees. Default ε/3 (the thesis ε = 3σ).
+    pub sigma_deg: Option<f64>,
+    /// The error model. Default uniform [0°, 1°).
+    pub noise: NoiseModel,
+    /// A constant bias added to every bearing, degrees. Default 0.
+    pub bias_deg: f64,
+    /// Probability that a LOB is an outlier (0 ≤ rate ≤ 1). Default 0.
+    pub outlier_rate: f64,
+    /// An outlier's error: uniform in ±magnitude degrees (added to the noise). Default 0.
+    pub outlier_magnitude_deg: f64,
+}
+
+impl Default for SensorConfig {
+    fn default() -> Self {
+        SensorConfig {
+            epsilon_deg: 3.0,
+            sigma_deg: None,
+            noise: NoiseModel::default(),
+            bias_deg: 0.0,
+            outlier_rate: 0.0,
+            outlier_magnitude_deg: 0.0,
+        }
+    }
+}
+
+impl SensorConfig {
+    /// The validated half-width ε.
+    pub fn half_width(&self) -> Result<HalfWidth, SimError> {
+        HalfWidth::from_deg(self.epsilon_deg).map_err(SimError::Input)
+    }
+
+    /// The σ the estimators assume, radians (default ε/3).
+    #[must_use]
+    pub fn sigma_rad(&self) -> f64 {
+        self.sigma_deg
+            .unwrap_or(self.epsilon_deg / 3.0)
+            .to_radians()
+    }
+}
+
+/// One true emitter.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct TargetConfig {
+    /// True position, metres.
+    pub position: Point,
+}
+
+/// A circular no-fly zone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct CircleZone {
+    /// Centre, metres.
+    pub center: Point,
+    /// Radius, metres (> 0).
+    pub radius_m: f64,
+}
+
+/// How the planner serves several targets (SPEC §5.8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum MultiTargetStrategy {
+    /// Plan for the nearest unfinished target (by its estimate) — the thesis.
+    #[default]
+    NearestFirst,
+    /// Minimize the largest cost over unfinished targets.
+    Max,
+    /// Minimize the sum of costs over unfinished targets.
+    Sum,
+}
+
+/// An open-loop comparison path flown instead of planning (SPEC §5.9, thesis Table 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
+pub enum BaselinePath {
+    /// Hold the initial heading.
+    Straight,
+    /// Orbit `center` (default: the first target's true position) at the start distance,
+    /// counter-clockwise, at speed V.
+    Circle {
+        /// Orbit centre, metres (default: the first target).
+        #[cfg_attr(feature = "serde", serde(default))]
+        center: Option<Point>,
+    },
+    /// An inward Archimedean spiral around `center`: the distance shrinks by
+    /// `shrink_per_turn_m` per revolution, at speed V.
+    Spiral {
+        /// Spiral centre, metres (default: the first target).
+        #[cfg_attr(feature = "serde", serde(default))]
+        center: Option<Point>,
+        /// Radial shrink per full revolution, metres (> 0).
+        shrink_per_turn_m: f64,
+    },
+}
+
+/// The planner part of a scenario: the preset, optional overrides of its settings, the
+/// constraints, the multi-target strategy and an optional baseline path.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct PlannerConfig {
+    /// The preset (`thesis` or `default`). Default `default`.
+    pub preset: Preset,
+    /// Override: the cost.
+    pub cost: Option<CostKind>,
+    /// Override: the ellipse method of the region costs.
+    pub cost_ellipse: Option<EllipseMethod>,
+    /// Override: K, headings sampled per step.
+    pub samples: Option<u16>,
+    /// Override: golden-section refinement iterations.
+    pub refine_iterations: Option<u8>,
+    /// Override: H, the lookahead horizon in steps.
+    pub horizon: Option<u8>,
+    /// Override: turn levels of later lookahead segments.
+    pub lookahead_levels: Option<u8>,
+    /// Override: the per-step budget of scored predicted steps.
+    pub lookahead_budget: Option<u32>,
+    /// Override: the thesis filter on/off.
+    pub thesis_filter: Option<bool>,
+    /// Keep-out radius around each *estimated* target, metres (thesis Eq. 4.1: 300).
+    pub keep_out_radius_m: Option<f64>,
+    /// Circular no-fly zones.
+    pub obstacles: heapless::Vec<CircleZone, MAX_CIRCLES>,
+    /// Polygonal no-fly zones (simple polygons, convex or not).
+    pub polygon_obstacles: heapless::Vec<Polygon, MAX_POLYGONS>,
+    /// The operating area the path must stay inside (a simple polygon).
+    pub fence: Option<Polygon>,
+    /// How several targets are served. Default `nearest_first`.
+    pub multi_target: MultiTargetStrategy,
+    /// Fly this open-loop path instead of planning.
+    pub baseline: Option<BaselinePath>,
+}
+
+impl PlannerConfig {
+    /// The preset's settings with this scenario's overrides applied.
+    #[must_use]
+    pub fn settings_with_overrides(&self) -> PlannerSettings {
+        let mut s = self.preset.settings();
+        if let Some(v) = self.cost {
+            s.cost = v;
+        }
+        if let Some(v) = self.cost_ellipse {
+            s.cost_ellipse = v;
+        }
+        if let Some(v) = self.samples {
+            s.samples = v;
+        }
+        if let Some(v) = self.refine_iterations {
+            s.refine_iterations = v;
+        }
+        if let Some(v) = self.horizon {
+            s.horizon = v;
+        }
+        if let Some(v) = self.lookahead_levels {
+            s.lookahead_levels = v;
+        }
+        if let Some(v) = self.lookahead_budget {
+            s.lookahead_budget = v;
+        }
+        if let Some(v) = self.thesis_filter {
+            s.thesis_filter = v;
+        }
+        s
+    }
+}
+
+/// What to do with a LOB that would empty the feasible region (SPEC §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum InconsistencyPolicy {
+    /// Keep the region as it was, report the LOB as inconsistent, go on (the estimators
+    /// still use it).
+    #[default]
+    SkipLob,
+    /// Report and stop the mission.
+    Stop,
+}
+
+/// When the mission ends (SPEC §5.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct StopConfig {
+    /// Goal semi-major axis ρ_d, metres. Default 10.
+    pub goal_semi_major_m: f64,
+    /// The ellipse method whose semi-major is compared with ρ_d. Default `vertex`.
+    pub ellipse_method: EllipseMethod,
+    /// Most measurement epochs (steps). Default 200.
+    pub max_measurements: u32,
+    /// Most mission time, s (none by default).
+    pub max_time_s: Option<f64>,
+    /// What to do with an inconsistent LOB. Default `skip_lob`.
+    pub on_inconsistent: InconsistencyPolicy,
+}
+
+impl Default for StopConfig {
+    fn default() -> Self {
+        StopConfig {
+            goal_semi_major_m: 10.0,
+            ellipse_method: EllipseMethod::Vertex,
+            max_measurements: 200,
+            max_time_s: None,
+            on_inconsistent: InconsistencyPolicy::SkipLob,
+        }
+    }
+}
+
+/// The prior search area of every region (SPEC §3).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct SearchAreaConfig {
+    /// Centre of the square (default: the first fix).
+    pub center: Option<Point>,
+    /// Half the side of the square, metres. Default 100 km.
+    pub half_side_m: f64,
+    /// A convex polygon used instead of the square.
+    pub polygon: Option<Polygon>,
+}
+
+impl Default for SearchAreaConfig {
+    fn default() -> Self {
+        SearchAreaConfig {
+            center: None,
+            half_side_m: 100_000.0,
+            polygon: None,
+        }
+    }
+}
+
+impl MissionConfig {
+    /// The `thesis-single` scenario (SPEC §8) with the given preset.
+    #[must_use]
+    pub fn thesis_single(preset: Preset) -> Self {
+        let mut c = MissionConfig::default();
+        c.planner.preset = preset;
+        // One target at the origin; cannot overflow the capacity.
+        let _ = c.targets.push(TargetConfig {
+            position: Point::new(0.0, 0.0),
+        });
+        c
+    }
+
+    /// The planner settings in force: with `forced = Some(p)` (the CLI's `--preset`) exactly
+    /// preset `p`'s settings; otherwise the scenario's preset with its overrides.
+    #[must_use]
+    pub fn resolved_planner(&self, forced: Option<Preset>) -> PlannerSettings {
+        match forced {
+            Some(p) => p.settings(),
+            None => self.planner.settings_with_overrides(),
+        }
+    }
+
+    /// The same mission with the preset forced (as `--preset` does): the preset replaces
+    /// the scenario's, and the scenario's algorithm overrides are dropped.
+    #[must_use]
+    pub fn with_forced_preset(&self, preset: Preset) -> Self {
+        let mut c = self.clone();
+        c.planner = PlannerConfig {
+            preset,
+            keep_out_radius_m: self.planner.keep_out_radius_m,
+            obstacles: self.planner.obstacles.clone(),
+            polygon_obstacles: self.planner.polygon_obstacles.clone(),
+            fence: self.planner.fence.clone(),
+            multi_target: self.planner.multi_target,
+            baseline: self.planner.baseline,
+            ..PlannerConfig::default()
+        };
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forced_preset_drops_overrides_but_keeps_constraints() {
+        let mut c = MissionConfig::thesis_single(Preset::Default);
+        c.planner.cost = Some(CostKind::Area);
+        c.planner.keep_out_radius_m = Some(300.0);
+        assert_eq!(c.resolved_planner(None).cost, CostKind::Area);
+        assert_eq!(
+            c.resolved_planner(Some(Preset::Thesis)),
+            PlannerSettings::thesis()
+        );
+        let forced = c.with_forced_preset(Preset::Thesis);
+        assert_eq!(forced.planner.cost, None);
+        assert_eq!(forced.planner.keep_out_radius_m, Some(300.0));
+        assert_eq!(forced.resolved_planner(None), PlannerSettings::thesis());
+    }
+}
