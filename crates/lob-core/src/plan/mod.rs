@@ -10,16 +10,29 @@ mod preset;
 
 pub use preset::{AimPoint, CostKind, PlannerSettings, Preset};
 
-/// How an ellipse is fitted to the feasible region (SPEC §4.1–§4.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
-pub enum EllipseMethod {
-    /// The thesis method: covariance of the vertices.
-    #[default]
-    Vertex,
-    /// Second moments of the polygon as a uniform density.
-    Area,
-    /// The minimum-area enclosing ellipse.
-    Enclosing,
+pub use crate::ellipse::EllipseMethod;
+
+mod baseline;
+pub mod cost;
+mod heading;
+pub mod lookahead;
+mod multi;
+pub mod zones;
+
+pub use baseline::BaselinePath;
+pub use cost::{Score, TargetView};
+pub use heading::{golden_section, PlanOutcome, Planner, SAFETY_MARGIN_M};
+pub use multi::{nearest, MultiTargetStrategy};
+pub use zones::{Circle, Zones};
+
+/// Errors of the planner area.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// The settings cannot plan.
+    #[error("invalid planner settings: {what}")]
+    InvalidSettings {
+        /// What is wrong.
+        what: &'static str,
+    },
 }

@@ -46,6 +46,7 @@
 use crate::angle::HalfWidth;
 use crate::frame::Point;
 use crate::kinematics::{Kinematics, Motion};
+pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 use crate::plan::{CostKind, EllipseMethod, PlannerSettings, Preset};
 
 use super::SimError;
@@ -237,48 +238,6 @@ pub struct CircleZone {
     pub center: Point,
     /// Radius, metres (> 0).
     pub radius_m: f64,
-}
-
-/// How the planner serves several targets (SPEC §5.8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
-pub enum MultiTargetStrategy {
-    /// Plan for the nearest unfinished target (by its estimate) — the thesis.
-    #[default]
-    NearestFirst,
-    /// Minimize the largest cost over unfinished targets.
-    Max,
-    /// Minimize the sum of costs over unfinished targets.
-    Sum,
-}
-
-/// An open-loop comparison path flown instead of planning (SPEC §5.9, thesis Table 2).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(
-    feature = "serde",
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
-pub enum BaselinePath {
-    /// Hold the initial heading.
-    Straight,
-    /// Orbit `center` (default: the first target's true position) at the start distance,
-    /// counter-clockwise, at speed V.
-    Circle {
-        /// Orbit centre, metres (default: the first target).
-        #[cfg_attr(feature = "serde", serde(default))]
-        center: Option<Point>,
-    },
-    /// An inward Archimedean spiral around `center`: the distance shrinks by
-    /// `shrink_per_turn_m` per revolution, at speed V.
-    Spiral {
-        /// Spiral centre, metres (default: the first target).
-        #[cfg_attr(feature = "serde", serde(default))]
-        center: Option<Point>,
-        /// Radial shrink per full revolution, metres (> 0).
-        shrink_per_turn_m: f64,
-    },
 }
 
 /// The planner part of a scenario: the preset, optional overrides of its settings, the

@@ -5,9 +5,19 @@
 //! [`StepRecord`] is reported per LOB (one per target per epoch) to an observer closure;
 //! [`MissionSummary`] is returned at the end.
 
-use crate::frame::Point;
+use crate::angle::Angle;
+use crate::crlb::FisherInformation;
+use crate::ellipse::{ellipse_of, Ellipse};
+use crate::estimate::PleAccumulator;
+use crate::frame::{self, Point};
+use crate::geometry::{ClipOutcome, ConvexRegion, SearchArea};
+use crate::kinematics::{AgentState, StepPath};
+use crate::lob::Lob;
+use crate::plan::{AimPoint, Circle, PlanOutcome, Planner, Score, TargetView, Zones};
 
-use super::config::MAX_TARGETS;
+use super::config::{InconsistencyPolicy, MissionConfig, MAX_CIRCLES, MAX_POLYGONS, MAX_TARGETS};
+use super::noise::BearingNoise;
+use super::SimError;
 
 /// What the mission was doing when a LOB was taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -155,4 +165,396 @@ impl MissionSummary {
             }
         })
     }
+}
+
+/// Capacity of each target's feasible region (vertices).
+pub const REGION_CAPACITY: usize = 64;
+/// Most LOBs per target (the planner's Fisher information is re-evaluated over them at the
+/// current estimate every step). `stop.max_measurements` may not exceed it.
+pub const MAX_LOBS_PER_TARGET: usize = 512;
+
+/// The running state of one target.
+struct TargetState {
+    truth: Point,
+    region: ConvexRegion<REGION_CAPACITY>,
+    ple: PleAccumulator,
+    positions: heapless::Vec<Point, MAX_LOBS_PER_TARGET>,
+    estimate: Option<Point>,
+    ellipse: Option<Ellipse>,
+    acquired: bool,
+    done: bool,
+    reached_at: Option<u32>,
+    lobs: u32,
+    inconsistent: u32,
+}
+
+impl TargetState {
+    /// The Fisher information of the LOBs so far at `at`.
+    fn information_at(&self, at: Point, sigma_rad: f64) -> FisherInformation {
+        let mut j = FisherInformation::new();
+        for p in &self.positions {
+            let _ = j.add(*p, at, sigma_rad);
+        }
+        j
+    }
+}
+
+/// Run one simulated mission with `seed`, calling `observer` once per LOB.
+///
+/// No allocation; bounded work per step. The same configuration and seed give the same
+/// records and summary. The planner settings are `config.resolved_planner(None)` (use
+/// [`MissionConfig::with_forced_preset`] to force a preset).
+///
+/// ```
+/// use lob_core::plan::Preset;
+/// use lob_core::sim::{mission::run_mission, MissionConfig};
+/// let config = MissionConfig::thesis_single(Preset::Default);
+/// let mut lobs = 0;
+/// let summary = run_mission(&config, 1, &mut |_r| lobs += 1).unwrap();
+/// assert!(summary.reached_goal);
+/// assert_eq!(lobs, summary.measurements);
+/// ```
+pub fn run_mission(
+    config: &MissionConfig,
+    seed: u64,
+    observer: &mut impl FnMut(&StepRecord),
+) -> Result<MissionSummary, SimError> {
+    let kin = config.agent.kinematics()?;
+    let eps = config.sensor.half_width()?;
+    let sigma = config.sensor.sigma_rad();
+    if !(sigma.is_finite() && sigma > 0.0) {
+        return Err(SimError::InvalidConfig {
+            what: "sensor.sigma_deg must be positive",
+        });
+    }
+    let stop = &config.stop;
+    if !(stop.goal_semi_major_m.is_finite() && stop.goal_semi_major_m > 0.0) {
+        return Err(SimError::InvalidConfig {
+            what: "stop.goal_semi_major_m must be positive",
+        });
+    }
+    if stop.max_measurements as usize > MAX_LOBS_PER_TARGET {
+        return Err(SimError::InvalidConfig {
+            what: "stop.max_measurements must be at most 512",
+        });
+    }
+    if config.targets.is_empty() {
+        return Err(SimError::InvalidConfig {
+            what: "targets: at least one target is needed",
+        });
+    }
+    let agent = &config.agent;
+    if !(frame::is_finite(agent.start) && agent.initial_heading_deg.is_finite()) {
+        return Err(SimError::InvalidConfig {
+            what: "agent.start and agent.initial_heading_deg must be finite",
+        });
+    }
+    let settings = config.resolved_planner(None);
+    let planner = Planner::new(settings, kin, config.planner.multi_target).map_err(|_| {
+        SimError::InvalidConfig {
+            what: "planner: samples must be >= 2 and 1 <= horizon <= 8",
+        }
+    })?;
+    let mut noise = BearingNoise::new(&config.sensor, seed)?;
+
+    // Zones that do not move.
+    let mut circles: heapless::Vec<Circle, MAX_CIRCLES> = heapless::Vec::new();
+    for z in &config.planner.obstacles {
+        if !(frame::is_finite(z.center) && z.radius_m.is_finite() && z.radius_m > 0.0) {
+            return Err(SimError::InvalidConfig {
+                what: "planner.obstacles: centre finite and radius_m > 0",
+            });
+        }
+        let _ = circles.push(Circle {
+            center: z.center,
+            radius_m: z.radius_m,
+        });
+    }
+    let mut polygons: [&[Point]; MAX_POLYGONS] = [&[]; MAX_POLYGONS];
+    let n_polygons = config.planner.polygon_obstacles.len();
+    for (slot, poly) in polygons
+        .iter_mut()
+        .zip(config.planner.polygon_obstacles.iter())
+    {
+        if poly.len() < 3 || poly.iter().any(|p| !frame::is_finite(*p)) {
+            return Err(SimError::InvalidConfig {
+                what: "planner.polygon_obstacles: at least 3 finite vertices each",
+            });
+        }
+        *slot = poly.as_slice();
+    }
+    if let Some(f) = &config.planner.fence {
+        if f.len() < 3 || f.iter().any(|p| !frame::is_finite(*p)) {
+            return Err(SimError::InvalidConfig {
+                what: "planner.fence: at least 3 finite vertices",
+            });
+        }
+    }
+    if let Some(r) = config.planner.keep_out_radius_m {
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(SimError::InvalidConfig {
+                what: "planner.keep_out_radius_m must be >= 0",
+            });
+        }
+    }
+
+    // Regions start from the search area.
+    let area_center = config.search_area.center.unwrap_or(agent.start);
+    let area = match &config.search_area.polygon {
+        Some(p) => SearchArea::polygon(p.as_slice()),
+        None => SearchArea::square(area_center, config.search_area.half_side_m),
+    };
+    let region0: ConvexRegion<REGION_CAPACITY> =
+        ConvexRegion::from_search_area(&area).map_err(SimError::Geometry)?;
+    let mut targets: heapless::Vec<TargetState, MAX_TARGETS> = heapless::Vec::new();
+    for t in &config.targets {
+        if !frame::is_finite(t.position) {
+            return Err(SimError::InvalidConfig {
+                what: "targets: positions must be finite",
+            });
+        }
+        let _ = targets.push(TargetState {
+            truth: t.position,
+            region: region0.clone(),
+            ple: PleAccumulator::new(),
+            positions: heapless::Vec::new(),
+            estimate: None,
+            ellipse: None,
+            acquired: false,
+            done: false,
+            reached_at: None,
+            lobs: 0,
+            inconsistent: 0,
+        });
+    }
+
+    let mut state = AgentState::new(agent.start, Angle::from_deg(agent.initial_heading_deg));
+    if let Some(fix) = agent.second_fix {
+        let d = fix - agent.start;
+        if !(frame::is_finite(fix) && d.norm() > 0.0) {
+            return Err(SimError::InvalidConfig {
+                what: "agent.second_fix must be finite and differ from agent.start",
+            });
+        }
+        state.heading = Angle::of_vector(d.x, d.y);
+    }
+    let baseline_center = config.targets[0].position;
+    let orbit_radius = (agent.start - baseline_center).norm();
+    let loop_limit = kin.loop_limit_m(eps.rad());
+    let mut summary = MissionSummary {
+        seed,
+        measurements: 0,
+        lobs: 0,
+        reached_goal: false,
+        time_s: 0.0,
+        targets: heapless::Vec::new(),
+        zone_entries: 0,
+        unsafe_turns: 0,
+        loop_limit_warning_m: (stop.goal_semi_major_m < loop_limit).then_some(loop_limit),
+        stopped_at_limit: false,
+        final_position: state.position,
+    };
+    let mut warnings = StepWarnings::default();
+    let mut index: u32 = 0;
+
+    for epoch in 0..stop.max_measurements {
+        let time_s = f64::from(epoch) * kin.dt_s();
+        if stop.max_time_s.is_some_and(|t| time_s > t) {
+            summary.stopped_at_limit = true;
+            break;
+        }
+        summary.measurements = epoch + 1;
+        summary.time_s = time_s;
+        let mut halt = false;
+        for (ti, t) in targets.iter_mut().enumerate() {
+            if t.done {
+                continue;
+            }
+            let d = t.truth - state.position;
+            if !(d.norm() > 0.0) {
+                return Err(SimError::InvalidConfig {
+                    what: "the agent flew onto a target (bearing undefined)",
+                });
+            }
+            let truth = Angle::of_vector(d.x, d.y);
+            let (err, _outlier) = noise.next_error();
+            let measured = Angle::from_rad(truth.rad() + err);
+            let lob =
+                Lob::with_sigma(state.position, measured, eps, sigma).map_err(SimError::Input)?;
+            let was_acquired = t.acquired;
+            let mut status = if config.planner.baseline.is_some() {
+                StepStatus::Baseline
+            } else if was_acquired {
+                StepStatus::Refining
+            } else {
+                StepStatus::Acquiring
+            };
+            let mut w = warnings;
+            match t.region.add_lob(&lob) {
+                Ok(ClipOutcome::ClippedAndSimplified) => w.region_simplified = true,
+                Ok(_) => {}
+                Err(_) => {
+                    status = StepStatus::Inconsistent;
+                    t.inconsistent += 1;
+                    if stop.on_inconsistent == InconsistencyPolicy::Stop {
+                        halt = true;
+                    }
+                }
+            }
+            t.ple.add(&lob);
+            let _ = t.positions.push(state.position);
+            t.lobs += 1;
+            t.estimate = t.ple.position().ok();
+            t.ellipse = if t.region.is_bounded() {
+                ellipse_of(stop.ellipse_method, t.region.vertices()).ok()
+            } else {
+                None
+            };
+            if !t.acquired {
+                t.acquired = is_trustworthy(t, settings.acquire_min_lobs);
+            }
+            if let Some(e) = t.ellipse {
+                if e.semi_major_m <= stop.goal_semi_major_m && status != StepStatus::Inconsistent {
+                    t.done = true;
+                    t.reached_at = Some(epoch + 1);
+                    status = StepStatus::Done;
+                }
+            }
+            observer(&StepRecord {
+                index,
+                epoch,
+                time_s,
+                target: ti as u8,
+                position: state.position,
+                heading_deg: state.heading.deg(),
+                measured_bearing_deg: measured.deg(),
+                true_bearing_deg: truth.deg(),
+                region_vertices: t.region.len() as u16,
+                bounded: t.region.is_bounded(),
+                semi_major_m: t.ellipse.map(|e| e.semi_major_m),
+                estimate: t.estimate,
+                status,
+                warnings: w,
+            });
+            index += 1;
+            summary.lobs += 1;
+            if halt {
+                break;
+            }
+        }
+        if halt {
+            summary.stopped_at_limit = true;
+            break;
+        }
+        if targets.iter().all(|t| t.done) {
+            summary.reached_goal = true;
+            break;
+        }
+        if epoch + 1 == stop.max_measurements {
+            summary.stopped_at_limit = true;
+            break;
+        }
+
+        // Choose and fly the next step.
+        let mut estimates = [Point::zeros(); MAX_TARGETS];
+        let mut n_est = 0;
+        for t in targets.iter().filter(|t| t.acquired) {
+            if let Some(e) = t.estimate {
+                estimates[n_est] = e;
+                n_est += 1;
+            }
+        }
+        let zones = Zones {
+            keep_out_radius_m: config.planner.keep_out_radius_m,
+            estimates: &estimates[..n_est],
+            circles: &circles,
+            polygons: &polygons[..n_polygons],
+            fence: config.planner.fence.as_ref().map(|f| f.as_slice()),
+        };
+        warnings = StepWarnings::default();
+        if let (0, Some(fix)) = (epoch, agent.second_fix) {
+            let path = StepPath::Segment {
+                start: state.position,
+                end: fix,
+            };
+            if zones.clearance_m(&path) < 0.0 {
+                summary.zone_entries += 1;
+                warnings.zone_entry = true;
+            }
+            state.position = fix;
+            summary.final_position = fix;
+            continue;
+        }
+        let outcome = if let Some(path) = &config.planner.baseline {
+            PlanOutcome {
+                turn_rad: path.turn(&kin, &state, baseline_center, orbit_radius),
+                safe: true,
+                score: Score::WORST,
+                filtered: false,
+                evaluated_steps: 0,
+            }
+        } else {
+            let mut views: heapless::Vec<TargetView<'_, REGION_CAPACITY>, MAX_TARGETS> =
+                heapless::Vec::new();
+            for t in targets.iter().filter(|t| t.acquired && !t.done) {
+                let aim = match settings.aim {
+                    AimPoint::Ple => t.estimate,
+                    AimPoint::RegionCenter => t.ellipse.map(|e| e.center).or(t.estimate),
+                };
+                if let Some(aim) = aim {
+                    let _ = views.push(TargetView {
+                        region: &t.region,
+                        information: t.information_at(aim, sigma),
+                        aim,
+                        half_width: eps,
+                        sigma_rad: sigma,
+                    });
+                }
+            }
+            planner.plan(&state, &views, &zones)
+        };
+        if !outcome.safe {
+            summary.unsafe_turns += 1;
+            warnings.unsafe_turn = true;
+        }
+        let flown = kin.flown_step(&state, outcome.turn_rad);
+        if zones.clearance_m(&flown) < 0.0 {
+            summary.zone_entries += 1;
+            warnings.zone_entry = true;
+        }
+        state = kin.step(&state, outcome.turn_rad);
+        summary.final_position = state.position;
+    }
+
+    for (ti, t) in targets.iter().enumerate() {
+        let _ = summary.targets.push(TargetSummary {
+            target: ti as u8,
+            measurements: t.lobs,
+            reached_goal: t.done,
+            reached_at_measurement: t.reached_at,
+            estimate: t.estimate,
+            ellipse_center: t.ellipse.map(|e| e.center),
+            semi_major_m: t.ellipse.map(|e| e.semi_major_m),
+            semi_minor_m: t.ellipse.map(|e| e.semi_minor_m),
+            orientation_deg: t.ellipse.map(|e| e.orientation.deg()),
+            miss_distance_m: t.estimate.map(|e| (e - t.truth).norm()),
+            region_contains_truth: t.region.contains(t.truth),
+            ellipse_contains_truth: t.ellipse.is_some_and(|e| e.contains(t.truth)),
+            inconsistent_lobs: t.inconsistent,
+            region_vertices: t.region.len() as u16,
+        });
+    }
+    Ok(summary)
+}
+
+/// The acquire rule (SPEC §5.1), from the measurements only: the region is bounded by the
+/// LOBs, there are at least `min_lobs` of them, and the PLE estimate exists and lies in the
+/// region (or twice `min_lobs` LOBs have been taken, for biased noise).
+fn is_trustworthy(t: &TargetState, min_lobs: u16) -> bool {
+    let Some(e) = t.estimate else {
+        return false;
+    };
+    t.region.is_bounded()
+        && t.lobs >= u32::from(min_lobs)
+        && (t.region.contains(e) || t.lobs >= 2 * u32::from(min_lobs))
 }

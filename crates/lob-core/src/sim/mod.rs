@@ -6,10 +6,13 @@
 
 pub mod config;
 pub mod mission;
+pub mod noise;
 pub mod rng;
 
 pub use config::MissionConfig;
-pub use mission::{MissionSummary, StepRecord, StepStatus, StepWarnings, TargetSummary};
+pub use mission::{
+    run_mission, MissionSummary, StepRecord, StepStatus, StepWarnings, TargetSummary,
+};
 pub use rng::SimRng;
 
 /// Errors of the simulation area: a configuration that cannot be run.

@@ -1,0 +1,161 @@
+//! Scoring a predicted path (SPEC §5.2–§5.3).
+//!
+//! For each predicted position q the planner assumes a noise-free LOB from q toward the
+//! target's aim point (its current estimate). Region costs clip a copy of the feasible
+//! region F with that LOB's wedge and measure the fitted ellipse (`semi_major`, `area`);
+//! Fisher costs add the bearing's information 1/(σ²r²) at the aim point to the current
+//! information J and measure the CRLB J⁻¹ (`crlb_semi_major`, `crlb_det`, `crlb_trace`).
+//!
+//! Every score has a secondary cost that breaks ties (a predicted wedge that contains all
+//! of F changes nothing, so region costs tie often): region costs fall back on the CRLB
+//! semi-major of the same path, Fisher costs on the distance of the path's end from the
+//! aim point.
+
+use crate::angle::{Angle, HalfWidth};
+use crate::crlb::FisherInformation;
+use crate::ellipse::{ellipse_of, EllipseMethod};
+use crate::frame::Point;
+use crate::geometry::{ConvexRegion, Wedge};
+
+use super::CostKind;
+
+/// What the planner knows about one target when it plans.
+#[derive(Debug, Clone, Copy)]
+pub struct TargetView<'a, const N: usize> {
+    /// The current feasible region F.
+    pub region: &'a ConvexRegion<N>,
+    /// The Fisher information of the LOBs so far, evaluated at `aim`.
+    pub information: FisherInformation,
+    /// Where predicted LOBs point (the current estimate).
+    pub aim: Point,
+    /// Half-width ε of the predicted LOBs.
+    pub half_width: HalfWidth,
+    /// 1σ bearing noise of the predicted LOBs, radians.
+    pub sigma_rad: f64,
+}
+
+/// A score: primary cost, then the secondary cost that breaks ties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Score {
+    /// The chosen cost (smaller is better).
+    pub primary: f64,
+    /// The tie-breaking cost (smaller is better).
+    pub secondary: f64,
+}
+
+impl Score {
+    /// The worst possible score.
+    pub const WORST: Score = Score {
+        primary: f64::INFINITY,
+        secondary: f64::INFINITY,
+    };
+
+    /// Is `self` strictly better than `other`? Primary costs within a relative 1e-9 count
+    /// as tied and go to the secondary cost.
+    #[must_use]
+    pub fn better_than(&self, other: &Score) -> bool {
+        match tie_compare(self.primary, other.primary) {
+            core::cmp::Ordering::Less => true,
+            core::cmp::Ordering::Greater => false,
+            core::cmp::Ordering::Equal => {
+                tie_compare(self.secondary, other.secondary) == core::cmp::Ordering::Less
+            }
+        }
+    }
+
+    /// Are the two scores tied in both costs?
+    #[must_use]
+    pub fn ties(&self, other: &Score) -> bool {
+        tie_compare(self.primary, other.primary) == core::cmp::Ordering::Equal
+            && tie_compare(self.secondary, other.secondary) == core::cmp::Ordering::Equal
+    }
+}
+
+/// Compare with a relative tolerance of 1e-9 (NaN sorts last).
+#[must_use]
+pub fn tie_compare(a: f64, b: f64) -> core::cmp::Ordering {
+    use core::cmp::Ordering;
+    match (a.is_nan(), b.is_nan()) {
+        (true, true) => return Ordering::Equal,
+        (true, false) => return Ordering::Greater,
+        (false, true) => return Ordering::Less,
+        _ => {}
+    }
+    if a == b {
+        return Ordering::Equal;
+    }
+    let scale = a.abs().max(b.abs());
+    if scale.is_finite() && (a - b).abs() <= 1e-9 * scale {
+        Ordering::Equal
+    } else if a < b {
+        Ordering::Less
+    } else {
+        Ordering::Greater
+    }
+}
+
+/// The Fisher cost of an information matrix.
+#[must_use]
+pub fn fisher_cost(kind: CostKind, j: &FisherInformation) -> f64 {
+    match kind {
+        CostKind::CrlbDet => {
+            let d = j.det();
+            if d > 0.0 {
+                1.0 / d
+            } else {
+                f64::INFINITY
+            }
+        }
+        CostKind::CrlbTrace => j.trace_of_inverse(),
+        _ => j.semi_major_m(),
+    }
+}
+
+/// The region cost of a polygon (the fitted ellipse's semi-major or area).
+#[must_use]
+pub fn region_cost(kind: CostKind, method: EllipseMethod, vertices: &[Point]) -> f64 {
+    match ellipse_of(method, vertices) {
+        Ok(e) => match kind {
+            CostKind::Area => e.area_m2(),
+            _ => e.semi_major_m,
+        },
+        Err(_) => f64::INFINITY,
+    }
+}
+
+/// Score one target for the predicted positions `path` (the positions where the next LOBs
+/// would be taken, in order).
+#[must_use]
+pub fn score_target<const N: usize>(
+    kind: CostKind,
+    method: EllipseMethod,
+    target: &TargetView<'_, N>,
+    path: &[Point],
+) -> Score {
+    let mut info = target.information;
+    for q in path {
+        // A position on top of the aim point adds no bearing (and is excluded by zones).
+        let _ = info.add(*q, target.aim, target.sigma_rad);
+    }
+    let crlb = fisher_cost(CostKind::CrlbSemiMajor, &info);
+    if kind.is_fisher() {
+        let end = path.last().copied().unwrap_or(target.aim);
+        return Score {
+            primary: fisher_cost(kind, &info),
+            secondary: (end - target.aim).norm_squared(),
+        };
+    }
+    let mut region = target.region.clone();
+    for q in path {
+        let d = target.aim - *q;
+        if d.norm_squared() > 0.0 {
+            let wedge = Wedge::new(*q, Angle::of_vector(d.x, d.y), target.half_width);
+            // A predicted wedge that misses F (aim outside F) predicts nothing: skip it.
+            let _ = region.add_wedge(&wedge);
+        }
+    }
+    Score {
+        primary: region_cost(kind, method, region.vertices()),
+        secondary: crlb,
+    }
+}

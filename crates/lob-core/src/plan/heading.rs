@@ -1,0 +1,475 @@
+//! The heading choice (SPEC §5.2–§5.7): sampling, refinement, lookahead, filter, zones.
+
+use crate::frame::Point;
+use crate::kinematics::{AgentState, Kinematics};
+use crate::math;
+
+use super::cost::{score_target, Score, TargetView};
+use super::lookahead::{Budget, MAX_HORIZON};
+use super::multi::{nearest, MultiTargetStrategy};
+use super::zones::Zones;
+use super::{PlanError, PlannerSettings};
+
+/// Clearance the planner keeps from every zone, metres (the mission counts an entry only
+/// below zero, so numerical noise never turns a planned-safe step into an entry).
+pub const SAFETY_MARGIN_M: f64 = 0.5;
+
+/// Most targets one plan step scores.
+pub const MAX_PLAN_TARGETS: usize = 8;
+
+/// The decision of one plan step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanOutcome {
+    /// Heading change to fly, radians, within ±ω_max·Δt.
+    pub turn_rad: f64,
+    /// Was a safe heading found? `false`: no sampled heading was safe and the safest turn
+    /// (the one with the largest clearance) is returned (SPEC §5.6).
+    pub safe: bool,
+    /// The score of the chosen plan (`Score::WORST` for a hold or an unsafe turn).
+    pub score: Score,
+    /// Did the thesis filter replace the optimizer's choice?
+    pub filtered: bool,
+    /// Predicted steps scored (bounded by the lookahead budget).
+    pub evaluated_steps: u32,
+}
+
+/// The planner: settings, kinematics and the multi-target strategy. Stateless between
+/// steps; every call does bounded work and no allocation.
+///
+/// ```
+/// use lob_core::prelude::*;
+/// use lob_core::crlb::FisherInformation;
+/// use lob_core::kinematics::{AgentState, Kinematics, Motion};
+/// use lob_core::plan::{MultiTargetStrategy, Planner, PlannerSettings, TargetView, Zones};
+///
+/// let eps = HalfWidth::from_deg(3.0).unwrap();
+/// let sigma = 1f64.to_radians();
+/// let target = Point::new(0.0, 0.0);
+/// let mut region: ConvexRegion<64> =
+///     ConvexRegion::from_search_area(&SearchArea::square(target, 10_000.0)).unwrap();
+/// let mut info = FisherInformation::new();
+/// for x in [-2000.0, -1840.0, -1680.0, -1520.0] {
+///     let p = Point::new(x, -2000.0);
+///     let d = target - p;
+///     region.add_lob(&Lob::new(p, Angle::of_vector(d.x, d.y), eps).unwrap()).unwrap();
+///     info.add(p, target, sigma).unwrap();
+/// }
+/// let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+/// let planner = Planner::new(PlannerSettings::thesis(), kin, MultiTargetStrategy::NearestFirst).unwrap();
+/// let view = TargetView { region: &region, information: info, aim: target, half_width: eps, sigma_rad: sigma };
+/// let state = AgentState::new(Point::new(-1520.0, -2000.0), Angle::ZERO);
+/// let out = planner.plan(&state, &[view], &Zones::default());
+/// assert!(out.safe);
+/// assert!(out.turn_rad.abs() <= 30f64.to_radians() + 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Planner {
+    settings: PlannerSettings,
+    kinematics: Kinematics,
+    strategy: MultiTargetStrategy,
+    budget: Budget,
+}
+
+impl Planner {
+    /// A planner; errors on settings that cannot plan (fewer than 2 samples, horizon 0).
+    pub fn new(
+        settings: PlannerSettings,
+        kinematics: Kinematics,
+        strategy: MultiTargetStrategy,
+    ) -> Result<Self, PlanError> {
+        if settings.samples < 2 {
+            return Err(PlanError::InvalidSettings {
+                what: "samples must be at least 2",
+            });
+        }
+        if settings.horizon == 0 || usize::from(settings.horizon) > MAX_HORIZON {
+            return Err(PlanError::InvalidSettings {
+                what: "horizon must be between 1 and 8",
+            });
+        }
+        let budget = Budget::fit(&settings);
+        Ok(Planner {
+            settings,
+            kinematics,
+            strategy,
+            budget,
+        })
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &PlannerSettings {
+        &self.settings
+    }
+
+    /// The kinematics.
+    #[must_use]
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
+    }
+
+    /// The effective lookahead after fitting the budget.
+    #[must_use]
+    pub fn budget(&self) -> Budget {
+        self.budget
+    }
+
+    /// The k-th of K sampled heading changes, evenly over [−ω_maxΔt, +ω_maxΔt].
+    #[inline]
+    fn sample_turn(&self, k: usize) -> f64 {
+        let m = self.kinematics.max_turn_per_step_rad();
+        let n = usize::from(self.settings.samples);
+        -m + 2.0 * m * k as f64 / (n - 1) as f64
+    }
+
+    /// Plan the next heading change for `targets` (the unfinished, acquired ones).
+    ///
+    /// Without targets it holds the heading (safely). Bounded work: at most the lookahead
+    /// budget of predicted steps per target plus the refinement and the filter.
+    #[must_use]
+    pub fn plan<const N: usize>(
+        &self,
+        state: &AgentState,
+        targets: &[TargetView<'_, N>],
+        zones: &Zones<'_>,
+    ) -> PlanOutcome {
+        if targets.is_empty() {
+            return self.hold(state, zones);
+        }
+        // The targets scored: the nearest one (nearest_first) or all (max, sum).
+        let mut chosen = [0usize; MAX_PLAN_TARGETS];
+        let count = match self.strategy {
+            MultiTargetStrategy::NearestFirst => {
+                chosen[0] = nearest(state.position, targets.iter().map(|t| t.aim)).unwrap_or(0);
+                1
+            }
+            _ => {
+                let n = targets.len().min(MAX_PLAN_TARGETS);
+                for (i, c) in chosen.iter_mut().enumerate().take(n) {
+                    *c = i;
+                }
+                n
+            }
+        };
+        let chosen = &chosen[..count];
+        let m = self.kinematics.max_turn_per_step_rad();
+        let h = self.budget.horizon;
+        let levels = self.budget.levels;
+        let mut evaluated: u32 = 0;
+
+        let mut best: Option<(f64, Score)> = None;
+        let consider = |turn: f64, score: Score, best: &mut Option<(f64, Score)>| {
+            let replace = match best {
+                None => true,
+                Some((bt, bs)) => {
+                    score.better_than(bs) || (score.ties(bs) && prefer_turn(turn, *bt))
+                }
+            };
+            if replace {
+                *best = Some((turn, score));
+            }
+        };
+        let mut turns = [0.0f64; MAX_HORIZON];
+        for k in 0..usize::from(self.settings.samples) {
+            let a = self.sample_turn(k);
+            // Sequence family for first turn a: hold a for all h steps, or a for n1 steps
+            // then a level b for the rest (two-segment turn primitives).
+            let splits = if h > 1 { h - 1 } else { 0 };
+            for family in 0..=(splits * levels) {
+                if family == 0 {
+                    turns[..h].fill(a);
+                } else {
+                    let n1 = 1 + (family - 1) / levels;
+                    let level = (family - 1) % levels;
+                    let b = if levels > 1 {
+                        -m + 2.0 * m * level as f64 / (levels - 1) as f64
+                    } else {
+                        0.0
+                    };
+                    turns[..n1].fill(a);
+                    turns[n1..h].fill(b);
+                }
+                evaluated = evaluated.saturating_add((h * count) as u32);
+                if let Some(score) = self.score_sequence(state, &turns[..h], targets, chosen, zones)
+                {
+                    consider(a, score, &mut best);
+                }
+            }
+        }
+
+        let Some((mut turn, mut score)) = best else {
+            return self.safest(state, zones, evaluated);
+        };
+
+        // Golden-section refinement of the first turn of a greedy plan (SPEC §5.2).
+        if h == 1 && self.settings.refine_iterations > 0 {
+            let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
+            let lo = (turn - spacing).max(-m);
+            let hi = (turn + spacing).min(m);
+            let f = |t: f64| {
+                self.score_sequence(state, &[t], targets, chosen, zones)
+                    .unwrap_or(Score::WORST)
+            };
+            let (t_ref, s_ref) = golden_section(lo, hi, self.settings.refine_iterations, f);
+            evaluated = evaluated
+                .saturating_add((u32::from(self.settings.refine_iterations) + 2) * count as u32);
+            if s_ref.better_than(&score) {
+                turn = t_ref;
+                score = s_ref;
+            }
+        }
+
+        // The thesis filter (SPEC §5.4): never end farther from the estimate than now.
+        let mut filtered = false;
+        if self.settings.thesis_filter {
+            let aim = targets[chosen[0]].aim;
+            let now = (state.position - aim).norm_squared();
+            let next = self.kinematics.step(state, turn).position;
+            if (next - aim).norm_squared() > now {
+                if let Some(t) = self.nearest_to(state, aim, zones) {
+                    turn = t;
+                    filtered = true;
+                }
+            }
+        }
+        PlanOutcome {
+            turn_rad: turn,
+            safe: true,
+            score,
+            filtered,
+            evaluated_steps: evaluated,
+        }
+    }
+
+    /// Hold the heading (the acquire phase), or the smallest safe turn if holding is unsafe.
+    #[must_use]
+    pub fn hold(&self, state: &AgentState, zones: &Zones<'_>) -> PlanOutcome {
+        let mut best: Option<f64> = None;
+        if self.is_safe(state, &[0.0], zones) {
+            best = Some(0.0);
+        } else {
+            for k in 0..usize::from(self.settings.samples) {
+                let t = self.sample_turn(k);
+                if self.is_safe(state, &[t], zones) && best.is_none_or(|b| prefer_turn(t, b)) {
+                    best = Some(t);
+                }
+            }
+        }
+        match best {
+            Some(t) => PlanOutcome {
+                turn_rad: t,
+                safe: true,
+                score: Score::WORST,
+                filtered: false,
+                evaluated_steps: 0,
+            },
+            None => self.safest(state, zones, 0),
+        }
+    }
+
+    /// The reachable safe heading change whose step ends nearest `aim` (the thesis filter's
+    /// fallback: minimizes the squared distance to the estimate).
+    fn nearest_to(&self, state: &AgentState, aim: Point, zones: &Zones<'_>) -> Option<f64> {
+        let dist = |t: f64| {
+            if self.is_safe(state, &[t], zones) {
+                (self.kinematics.step(state, t).position - aim).norm_squared()
+            } else {
+                f64::INFINITY
+            }
+        };
+        let mut best: Option<(f64, f64)> = None;
+        for k in 0..usize::from(self.settings.samples) {
+            let t = self.sample_turn(k);
+            let d = dist(t);
+            if d.is_finite() && best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((t, d));
+            }
+        }
+        let (t0, d0) = best?;
+        let m = self.kinematics.max_turn_per_step_rad();
+        let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
+        let (t1, s1) = golden_section(
+            (t0 - spacing).max(-m),
+            (t0 + spacing).min(m),
+            self.settings.refine_iterations.max(8),
+            |t| Score {
+                primary: dist(t),
+                secondary: 0.0,
+            },
+        );
+        Some(if s1.primary < d0 { t1 } else { t0 })
+    }
+
+    /// The sampled turn with the largest first-step clearance (no heading was safe).
+    fn safest(&self, state: &AgentState, zones: &Zones<'_>, evaluated: u32) -> PlanOutcome {
+        let mut best = (0.0, f64::NEG_INFINITY);
+        for k in 0..usize::from(self.settings.samples) {
+            let t = self.sample_turn(k);
+            let c = zones.clearance_m(&self.kinematics.flown_step(state, t));
+            if c > best.1 || (c == best.1 && prefer_turn(t, best.0)) {
+                best = (t, c);
+            }
+        }
+        PlanOutcome {
+            turn_rad: best.0,
+            safe: false,
+            score: Score::WORST,
+            filtered: false,
+            evaluated_steps: evaluated,
+        }
+    }
+
+    /// Is flying `turns` from `state` clear of every zone, with an escape afterwards (a
+    /// half circle at the full turn rate, either way, stays clear)?
+    #[must_use]
+    pub fn is_safe(&self, state: &AgentState, turns: &[f64], zones: &Zones<'_>) -> bool {
+        if zones.is_empty() {
+            return true;
+        }
+        let mut s = *state;
+        for t in turns {
+            if zones.clearance_m(&self.kinematics.flown_step(&s, *t)) <= SAFETY_MARGIN_M {
+                return false;
+            }
+            s = self.kinematics.step(&s, *t);
+        }
+        self.has_escape(&s, zones)
+    }
+
+    /// Can the agent turn away at the full rate (left or right, half a circle) from `state`
+    /// without entering a zone?
+    fn has_escape(&self, state: &AgentState, zones: &Zones<'_>) -> bool {
+        let m = self.kinematics.max_turn_per_step_rad();
+        let steps = escape_steps(m);
+        [m, -m].into_iter().any(|t| {
+            let mut s = *state;
+            for _ in 0..steps {
+                if zones.clearance_m(&self.kinematics.flown_step(&s, t)) <= SAFETY_MARGIN_M {
+                    return false;
+                }
+                s = self.kinematics.step(&s, t);
+            }
+            true
+        })
+    }
+
+    /// Score a sequence of heading changes, or `None` if it is unsafe.
+    fn score_sequence<const N: usize>(
+        &self,
+        state: &AgentState,
+        turns: &[f64],
+        targets: &[TargetView<'_, N>],
+        chosen: &[usize],
+        zones: &Zones<'_>,
+    ) -> Option<Score> {
+        let mut path = [Point::zeros(); MAX_HORIZON];
+        let mut s = *state;
+        let check = !zones.is_empty();
+        for (i, t) in turns.iter().enumerate() {
+            if check && zones.clearance_m(&self.kinematics.flown_step(&s, *t)) <= SAFETY_MARGIN_M {
+                return None;
+            }
+            s = self.kinematics.step(&s, *t);
+            path[i] = s.position;
+        }
+        if check && !self.has_escape(&s, zones) {
+            return None;
+        }
+        let path = &path[..turns.len()];
+        let mut primary = self.strategy.empty();
+        let mut secondary = self.strategy.empty();
+        for &i in chosen {
+            let sc = score_target(
+                self.settings.cost,
+                self.settings.cost_ellipse,
+                &targets[i],
+                path,
+            );
+            primary = self.strategy.combine(primary, sc.primary);
+            secondary = self.strategy.combine(secondary, sc.secondary);
+        }
+        Some(Score { primary, secondary })
+    }
+}
+
+/// Steps of a full-rate half circle.
+fn escape_steps(max_turn_per_step_rad: f64) -> usize {
+    let n = math::ceil(math::PI / max_turn_per_step_rad);
+    if n.is_finite() && n > 0.0 {
+        (n as usize).min(64)
+    } else {
+        1
+    }
+}
+
+/// Deterministic preference between two equally scored turns: the smaller |turn|, then the
+/// left (positive) one. Never the order in which candidates were generated.
+#[inline]
+fn prefer_turn(candidate: f64, incumbent: f64) -> bool {
+    let (a, b) = (math::abs(candidate), math::abs(incumbent));
+    if a != b {
+        a < b
+    } else {
+        candidate > incumbent
+    }
+}
+
+/// Golden-section search for the minimum of `f` on [lo, hi] with `iterations` shrinks.
+/// Returns the best point seen (ends included) and its score.
+pub fn golden_section(lo: f64, hi: f64, iterations: u8, f: impl Fn(f64) -> Score) -> (f64, Score) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let (mut a, mut b) = (lo, hi);
+    let mut c = b - INV_PHI * (b - a);
+    let mut d = a + INV_PHI * (b - a);
+    let mut fc = f(c);
+    let mut fd = f(d);
+    let mut best = if fd.better_than(&fc) {
+        (d, fd)
+    } else {
+        (c, fc)
+    };
+    for _ in 0..iterations {
+        if fc.better_than(&fd) || fc.ties(&fd) {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - INV_PHI * (b - a);
+            fc = f(c);
+            if fc.better_than(&best.1) {
+                best = (c, fc);
+            }
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + INV_PHI * (b - a);
+            fd = f(d);
+            if fd.better_than(&best.1) {
+                best = (d, fd);
+            }
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn golden_section_finds_a_parabola_minimum() {
+        let (t, s) = golden_section(-1.0, 1.0, 40, |x| Score {
+            primary: (x - 0.3) * (x - 0.3),
+            secondary: 0.0,
+        });
+        assert!((t - 0.3).abs() < 1e-6, "{t}");
+        assert!(s.primary < 1e-12);
+    }
+
+    #[test]
+    fn ties_prefer_straight_then_left() {
+        assert!(prefer_turn(0.0, 0.1));
+        assert!(prefer_turn(0.1, -0.1));
+        assert!(!prefer_turn(-0.1, 0.1));
+    }
+}

@@ -1,0 +1,292 @@
+//! No-fly zones and the operating fence (SPEC §5.6), checked along the whole flown step.
+//!
+//! [`Zones::clearance_m`] gives the smallest distance from a flown step ([`StepPath`]: a
+//! chord segment or a circular arc) to any zone: positive when the path stays clear by that
+//! much, negative (by roughly the penetration depth) when it enters a zone or leaves the
+//! fence. Circles are exact for segments and arcs; polygons are exact for segments and use
+//! eight sub-chords with their sagitta as a conservative margin for arcs.
+
+use crate::frame::{cross, Point};
+use crate::kinematics::{segment_distance, StepPath};
+use crate::math;
+
+/// A circular zone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    /// Centre, metres.
+    pub center: Point,
+    /// Radius, metres.
+    pub radius_m: f64,
+}
+
+/// The zones the path must avoid: keep-out circles around estimated targets, circular and
+/// polygonal obstacles, and a fence the path must stay inside. Borrowed, no allocation.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Zones<'a> {
+    /// Keep-out radius around each estimated target, metres (thesis Eq. 4.1).
+    pub keep_out_radius_m: Option<f64>,
+    /// Current target estimates the keep-out circles are centred on.
+    pub estimates: &'a [Point],
+    /// Circular obstacles.
+    pub circles: &'a [Circle],
+    /// Polygonal obstacles (simple polygons, vertices in order).
+    pub polygons: &'a [&'a [Point]],
+    /// The operating fence (a simple polygon), if any.
+    pub fence: Option<&'a [Point]>,
+}
+
+/// Sub-chords per arc for polygon checks.
+const ARC_PIECES: usize = 8;
+
+impl Zones<'_> {
+    /// Are there any zones at all?
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        (self.keep_out_radius_m.is_none() || self.estimates.is_empty())
+            && self.circles.is_empty()
+            && self.polygons.is_empty()
+            && self.fence.is_none()
+    }
+
+    /// The clearance of the flown path from every zone, metres (`INFINITY` without zones;
+    /// negative when the path enters a zone or leaves the fence).
+    #[must_use]
+    pub fn clearance_m(&self, path: &StepPath) -> f64 {
+        let mut c = f64::INFINITY;
+        if let Some(r) = self.keep_out_radius_m {
+            for e in self.estimates {
+                c = c.min(path.distance_to(*e) - r);
+            }
+        }
+        for z in self.circles {
+            c = c.min(path.distance_to(z.center) - z.radius_m);
+        }
+        for poly in self.polygons {
+            c = c.min(polygon_clearance(path, poly, false));
+        }
+        if let Some(fence) = self.fence {
+            c = c.min(polygon_clearance(path, fence, true));
+        }
+        c
+    }
+}
+
+/// Clearance of a path from a polygon obstacle (`inside_ok = false`) or from the boundary
+/// of a fence it must stay inside (`inside_ok = true`).
+fn polygon_clearance(path: &StepPath, poly: &[Point], inside_ok: bool) -> f64 {
+    if poly.len() < 3 {
+        return f64::INFINITY;
+    }
+    match *path {
+        StepPath::Segment { start, end } => segment_polygon_clearance(start, end, poly, inside_ok),
+        StepPath::Arc {
+            radius_m,
+            sweep_rad,
+            ..
+        } => {
+            let piece = math::abs(sweep_rad) / ARC_PIECES as f64;
+            let sagitta = radius_m * (1.0 - math::cos(0.5 * piece));
+            let mut c = f64::INFINITY;
+            let mut a = path.point_at(0.0);
+            for i in 1..=ARC_PIECES {
+                let b = path.point_at(i as f64 / ARC_PIECES as f64);
+                c = c.min(segment_polygon_clearance(a, b, poly, inside_ok) - sagitta);
+                a = b;
+            }
+            c
+        }
+    }
+}
+
+fn segment_polygon_clearance(a: Point, b: Point, poly: &[Point], inside_ok: bool) -> f64 {
+    let n = poly.len();
+    let mut min_d = f64::INFINITY;
+    let mut crosses = false;
+    for i in 0..n {
+        let p = poly[i];
+        let q = poly[(i + 1) % n];
+        if segments_intersect(a, b, p, q) {
+            crosses = true;
+        }
+        min_d = min_d
+            .min(segment_distance(p, q, a))
+            .min(segment_distance(p, q, b))
+            .min(segment_distance(a, b, p))
+            .min(segment_distance(a, b, q));
+    }
+    let a_in = point_in_polygon(a, poly);
+    let b_in = point_in_polygon(b, poly);
+    let violated = if inside_ok {
+        crosses || !a_in || !b_in
+    } else {
+        crosses || a_in || b_in
+    };
+    if violated {
+        // Depth: how far the violating end point is past the boundary (at least a sliver).
+        let depth = if inside_ok {
+            let da = if a_in {
+                0.0
+            } else {
+                point_boundary_distance(a, poly)
+            };
+            let db = if b_in {
+                0.0
+            } else {
+                point_boundary_distance(b, poly)
+            };
+            da.max(db)
+        } else {
+            let da = if a_in {
+                point_boundary_distance(a, poly)
+            } else {
+                0.0
+            };
+            let db = if b_in {
+                point_boundary_distance(b, poly)
+            } else {
+                0.0
+            };
+            da.max(db)
+        };
+        -(depth.max(1e-3))
+    } else {
+        min_d
+    }
+}
+
+fn point_boundary_distance(q: Point, poly: &[Point]) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|i| segment_distance(poly[i], poly[(i + 1) % n], q))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Even–odd point-in-polygon test.
+#[must_use]
+pub fn point_in_polygon(q: Point, poly: &[Point]) -> bool {
+    let n = poly.len();
+    let mut inside = false;
+    let mut j = n.wrapping_sub(1);
+    for i in 0..n {
+        let (pi, pj) = (poly[i], poly[j]);
+        if (pi.y > q.y) != (pj.y > q.y) {
+            let x = pj.x + (q.y - pj.y) / (pi.y - pj.y) * (pi.x - pj.x);
+            if q.x < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Do the closed segments a–b and p–q intersect?
+#[must_use]
+pub fn segments_intersect(a: Point, b: Point, p: Point, q: Point) -> bool {
+    let d1 = cross(b - a, p - a);
+    let d2 = cross(b - a, q - a);
+    let d3 = cross(q - p, a - p);
+    let d4 = cross(q - p, b - p);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    let on = |u: Point, v: Point, w: Point, d: f64| {
+        d == 0.0
+            && w.x >= u.x.min(v.x)
+            && w.x <= u.x.max(v.x)
+            && w.y >= u.y.min(v.y)
+            && w.y <= u.y.max(v.y)
+    };
+    on(a, b, p, d1) || on(a, b, q, d2) || on(p, q, a, d3) || on(p, q, b, d4)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::angle::Angle;
+    use crate::kinematics::{AgentState, Kinematics, Motion};
+
+    const SQUARE: [Point; 4] = [
+        Point::new(0.0, 0.0),
+        Point::new(100.0, 0.0),
+        Point::new(100.0, 100.0),
+        Point::new(0.0, 100.0),
+    ];
+
+    #[test]
+    fn segment_through_circle_is_caught_even_if_endpoints_are_clear() {
+        let circles = [Circle {
+            center: Point::new(50.0, 0.0),
+            radius_m: 10.0,
+        }];
+        let z = Zones {
+            circles: &circles,
+            ..Zones::default()
+        };
+        let path = StepPath::Segment {
+            start: Point::new(0.0, 0.0),
+            end: Point::new(100.0, 0.0),
+        };
+        assert!(z.clearance_m(&path) < 0.0);
+        let clear = StepPath::Segment {
+            start: Point::new(0.0, 20.0),
+            end: Point::new(100.0, 20.0),
+        };
+        assert!((z.clearance_m(&clear) - 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn polygon_crossing_and_fence() {
+        let polys: [&[Point]; 1] = [&SQUARE];
+        let z = Zones {
+            polygons: &polys,
+            ..Zones::default()
+        };
+        let through = StepPath::Segment {
+            start: Point::new(-10.0, 50.0),
+            end: Point::new(110.0, 50.0),
+        };
+        assert!(z.clearance_m(&through) < 0.0);
+        let beside = StepPath::Segment {
+            start: Point::new(-10.0, 150.0),
+            end: Point::new(110.0, 150.0),
+        };
+        assert!((z.clearance_m(&beside) - 50.0).abs() < 1e-9);
+        let f = Zones {
+            fence: Some(&SQUARE),
+            ..Zones::default()
+        };
+        assert!(f.clearance_m(&through) < 0.0);
+        let inside = StepPath::Segment {
+            start: Point::new(10.0, 50.0),
+            end: Point::new(90.0, 50.0),
+        };
+        assert!((f.clearance_m(&inside) - 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn arc_bulging_into_a_circle_is_caught() {
+        // An arc turning left bulges left of its chord; a zone just left of the chord's
+        // middle is missed by the chord but hit by the arc.
+        let k = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Arc).unwrap();
+        let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
+        let arc = k.flown_step(&s, 30f64.to_radians());
+        let chord = StepPath::Segment {
+            start: arc.start(),
+            end: arc.end(),
+        };
+        let mid = arc.point_at(0.5);
+        let circles = [Circle {
+            center: mid + (mid - (arc.start() + arc.end()) * 0.5).normalize() * 2.0,
+            radius_m: 3.0,
+        }];
+        let z = Zones {
+            circles: &circles,
+            ..Zones::default()
+        };
+        assert!(z.clearance_m(&arc) < 0.0);
+        assert!(z.clearance_m(&chord) > 0.0);
+    }
+}
