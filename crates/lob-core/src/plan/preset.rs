@@ -127,7 +127,7 @@ impl PlannerSettings {
         }
     }
 
-    /// lob's default preset: six-step lookahead over two-segment turn sequences scored by
+    /// lob's default preset: eight-step lookahead over two-segment turn sequences scored by
     /// the predicted CRLB semi-major at the PLE estimate, no filter.
     #[must_use]
     pub const fn lob_default() -> Self {
@@ -137,9 +137,9 @@ impl PlannerSettings {
             aim: AimPoint::Ple,
             samples: 16,
             refine_iterations: 0,
-            horizon: 6,
-            lookahead_levels: 7,
-            lookahead_budget: 4096,
+            horizon: 8,
+            lookahead_levels: 5,
+            lookahead_budget: 4608,
             thesis_filter: false,
             acquire_min_lobs: 3,
         }
