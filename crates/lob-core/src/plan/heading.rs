@@ -157,62 +157,54 @@ impl Planner {
         let levels = self.budget.levels;
         let mut evaluated: u32 = 0;
 
-        let mut best: Option<(f64, Score)> = None;
-        let consider = |turn: f64, score: Score, best: &mut Option<(f64, Score)>| {
-            let replace = match best {
-                None => true,
-                Some((bt, bs)) => {
-                    score.better_than(bs) || (score.ties(bs) && prefer_turn(turn, *bt))
+        // The best (first turn, sequence family, score) so far.
+        let mut best: Option<(f64, usize, Score)> = None;
+        let consider =
+            |turn: f64, family: usize, score: Score, best: &mut Option<(f64, usize, Score)>| {
+                let replace = match best {
+                    None => true,
+                    Some((bt, _, bs)) => {
+                        score.better_than(bs) || (score.ties(bs) && prefer_turn(turn, *bt))
+                    }
+                };
+                if replace {
+                    *best = Some((turn, family, score));
                 }
             };
-            if replace {
-                *best = Some((turn, score));
-            }
-        };
+        let families = 1 + h.saturating_sub(1) * levels;
         let mut turns = [0.0f64; MAX_HORIZON];
         for k in 0..usize::from(self.settings.samples) {
             let a = self.sample_turn(k);
-            // Sequence family for first turn a: hold a for all h steps, or a for n1 steps
-            // then a level b for the rest (two-segment turn primitives).
-            let splits = if h > 1 { h - 1 } else { 0 };
-            for family in 0..=(splits * levels) {
-                if family == 0 {
-                    turns[..h].fill(a);
-                } else {
-                    let n1 = 1 + (family - 1) / levels;
-                    let level = (family - 1) % levels;
-                    let b = if levels > 1 {
-                        -m + 2.0 * m * level as f64 / (levels - 1) as f64
-                    } else {
-                        0.0
-                    };
-                    turns[..n1].fill(a);
-                    turns[n1..h].fill(b);
-                }
+            for family in 0..families {
+                self.fill_sequence(&mut turns[..h], a, family, levels);
                 evaluated = evaluated.saturating_add((h * count) as u32);
                 if let Some(score) = self.score_sequence(state, &turns[..h], targets, chosen, zones)
                 {
-                    consider(a, score, &mut best);
+                    consider(a, family, score, &mut best);
                 }
             }
         }
 
-        let Some((mut turn, mut score)) = best else {
+        let Some((mut turn, family, mut score)) = best else {
             return self.safest(state, zones, evaluated);
         };
 
-        // Golden-section refinement of the first turn of a greedy plan (SPEC §5.2).
-        if h == 1 && self.settings.refine_iterations > 0 {
+        // Golden-section refinement of the first turn (SPEC §5.2), the rest of the best
+        // sequence's shape kept: its first segment turns at the refined rate.
+        if self.settings.refine_iterations > 0 {
             let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
             let lo = (turn - spacing).max(-m);
             let hi = (turn + spacing).min(m);
             let f = |t: f64| {
-                self.score_sequence(state, &[t], targets, chosen, zones)
+                let mut seq = [0.0f64; MAX_HORIZON];
+                self.fill_sequence(&mut seq[..h], t, family, levels);
+                self.score_sequence(state, &seq[..h], targets, chosen, zones)
                     .unwrap_or(Score::WORST)
             };
             let (t_ref, s_ref) = golden_section(lo, hi, self.settings.refine_iterations, f);
-            evaluated = evaluated
-                .saturating_add((u32::from(self.settings.refine_iterations) + 2) * count as u32);
+            evaluated = evaluated.saturating_add(
+                (u32::from(self.settings.refine_iterations) + 2) * (h * count) as u32,
+            );
             if s_ref.better_than(&score) {
                 turn = t_ref;
                 score = s_ref;
@@ -239,6 +231,25 @@ impl Planner {
             filtered,
             evaluated_steps: evaluated,
         }
+    }
+
+    /// The sequence of family `family` with first turn `a`: family 0 holds `a` for every
+    /// step; family 1 + (n₁ − 1)·L + ℓ holds `a` for n₁ steps, then turn level ℓ of L.
+    fn fill_sequence(&self, turns: &mut [f64], a: f64, family: usize, levels: usize) {
+        if family == 0 {
+            turns.fill(a);
+            return;
+        }
+        let m = self.kinematics.max_turn_per_step_rad();
+        let n1 = (1 + (family - 1) / levels).min(turns.len());
+        let level = (family - 1) % levels;
+        let b = if levels > 1 {
+            -m + 2.0 * m * level as f64 / (levels - 1) as f64
+        } else {
+            0.0
+        };
+        turns[..n1].fill(a);
+        turns[n1..].fill(b);
     }
 
     /// Hold the heading (the acquire phase), or the smallest safe turn if holding is unsafe.

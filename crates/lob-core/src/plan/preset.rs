@@ -136,7 +136,7 @@ impl PlannerSettings {
             cost_ellipse: EllipseMethod::Vertex,
             aim: AimPoint::Ple,
             samples: 16,
-            refine_iterations: 0,
+            refine_iterations: 8,
             horizon: 8,
             lookahead_levels: 5,
             lookahead_budget: 4608,

@@ -389,6 +389,72 @@ impl MissionConfig {
         c
     }
 
+    /// `thesis-sample` (SPEC §8): start (−1000, −1000), second fix (−840, −1000), ρ_d 5 m.
+    #[must_use]
+    pub fn thesis_sample(preset: Preset) -> Self {
+        let mut c = Self::thesis_single(preset);
+        c.agent.start = Point::new(-1000.0, -1000.0);
+        c.agent.second_fix = Some(Point::new(-840.0, -1000.0));
+        c.stop.goal_semi_major_m = 5.0;
+        c
+    }
+
+    /// `thesis-multi` (SPEC §8): targets (0, 0) and (0, 2000), `nearest_first`.
+    #[must_use]
+    pub fn thesis_multi(preset: Preset) -> Self {
+        let mut c = Self::thesis_single(preset);
+        let _ = c.targets.push(TargetConfig {
+            position: Point::new(0.0, 2000.0),
+        });
+        c.planner.multi_target = MultiTargetStrategy::NearestFirst;
+        c
+    }
+
+    /// `thesis-nofly` (SPEC §8): `thesis-single` with a 300 m keep-out around the estimate.
+    #[must_use]
+    pub fn thesis_nofly(preset: Preset) -> Self {
+        let mut c = Self::thesis_single(preset);
+        c.planner.keep_out_radius_m = Some(300.0);
+        c
+    }
+
+    /// `thesis-obstacles` (SPEC §8): `thesis-nofly` plus the obstacles (0, −2000) r 300,
+    /// (1000, −1000) r 500 and (700, −200) r 200.
+    #[must_use]
+    pub fn thesis_obstacles(preset: Preset) -> Self {
+        let mut c = Self::thesis_nofly(preset);
+        for (x, y, r) in [
+            (0.0, -2000.0, 300.0),
+            (1000.0, -1000.0, 500.0),
+            (700.0, -200.0, 200.0),
+        ] {
+            let _ = c.planner.obstacles.push(CircleZone {
+                center: Point::new(x, y),
+                radius_m: r,
+            });
+        }
+        c
+    }
+
+    /// `paths-straight/circle/spiral` (SPEC §8, thesis Table 2): V 10 m/s, Δt 2 s, 11 noise-free
+    /// LOBs, ε 3°, ω_max 20°/s (the paths are not turn-limited), target (0, 0), start
+    /// (−200, 0) heading south (tangential). Use a spiral shrink of 200 m per revolution
+    /// for the reference `paths-spiral`. ρ_d is tiny so all 11 LOBs are taken.
+    #[must_use]
+    pub fn paths(baseline: BaselinePath) -> Self {
+        let mut c = Self::thesis_single(Preset::Default);
+        c.agent.start = Point::new(-200.0, 0.0);
+        c.agent.initial_heading_deg = -90.0;
+        c.agent.speed_mps = 10.0;
+        c.agent.dt_s = 2.0;
+        c.agent.max_turn_rate_deg_s = 20.0;
+        c.sensor.noise = NoiseModel::None;
+        c.stop.goal_semi_major_m = 1e-3;
+        c.stop.max_measurements = 11;
+        c.planner.baseline = Some(baseline);
+        c
+    }
+
     /// The planner settings in force: with `forced = Some(p)` (the CLI's `--preset`) exactly
     /// preset `p`'s settings; otherwise the scenario's preset with its overrides.
     #[must_use]

@@ -77,8 +77,11 @@ pub struct StepRecord {
     /// Semi-major axis of the selected ellipse (the stop method), metres; `None` while the
     /// region is unbounded.
     pub semi_major_m: Option<f64>,
-    /// The target's point estimate after this LOB (PLE), metres; `None` before two LOBs.
+    /// The target's reported estimate after this LOB, metres: the centre of the selected
+    /// ellipse once the region is bounded, else the PLE; `None` before two LOBs.
     pub estimate: Option<Point>,
+    /// The pseudo-linear least-squares estimate (the planner's aim point), metres.
+    pub ple_estimate: Option<Point>,
     /// What the mission was doing.
     pub status: StepStatus,
     /// Warnings.
@@ -97,8 +100,12 @@ pub struct TargetSummary {
     pub reached_goal: bool,
     /// Epoch (1-based count of measurements taken by then) at which ρ_d was reached.
     pub reached_at_measurement: Option<u32>,
-    /// Final point estimate (PLE), metres.
+    /// Final estimate, metres: the centre of the selected ellipse when the region is
+    /// bounded (the region always contains the truth when every error was within ε), else
+    /// the PLE.
     pub estimate: Option<Point>,
+    /// Final pseudo-linear least-squares estimate, metres.
+    pub ple_estimate: Option<Point>,
     /// Final selected ellipse: centre, metres.
     pub ellipse_center: Option<Point>,
     /// Final selected ellipse: semi-major a, metres.
@@ -107,8 +114,10 @@ pub struct TargetSummary {
     pub semi_minor_m: Option<f64>,
     /// Final selected ellipse: orientation of the major axis, degrees (math convention).
     pub orientation_deg: Option<f64>,
-    /// Distance from the estimate to the true target, metres.
+    /// Distance from `estimate` to the true target, metres.
     pub miss_distance_m: Option<f64>,
+    /// Distance from `ple_estimate` to the true target, metres.
+    pub ple_miss_distance_m: Option<f64>,
     /// Does the final feasible region contain the true target?
     pub region_contains_truth: bool,
     /// Does the final selected ellipse contain the true target?
@@ -172,6 +181,10 @@ pub const REGION_CAPACITY: usize = 64;
 /// Most LOBs per target (the planner's Fisher information is re-evaluated over them at the
 /// current estimate every step). `stop.max_measurements` may not exceed it.
 pub const MAX_LOBS_PER_TARGET: usize = 512;
+
+/// Extra radius the planner keeps around each keep-out circle, metres: the circles follow
+/// the estimates, which move with every LOB (entries are still counted at the true radius).
+pub const KEEP_OUT_PLANNING_MARGIN_M: f64 = 5.0;
 
 /// The running state of one target.
 struct TargetState {
@@ -432,7 +445,8 @@ pub fn run_mission(
                 region_vertices: t.region.len() as u16,
                 bounded: t.region.is_bounded(),
                 semi_major_m: t.ellipse.map(|e| e.semi_major_m),
-                estimate: t.estimate,
+                estimate: t.ellipse.map(|e| e.center).or(t.estimate),
+                ple_estimate: t.estimate,
                 status,
                 warnings: w,
             });
@@ -470,6 +484,15 @@ pub fn run_mission(
             circles: &circles,
             polygons: &polygons[..n_polygons],
             fence: config.planner.fence.as_ref().map(|f| f.as_slice()),
+        };
+        // The planner keeps a margin around the keep-out circles: they follow the
+        // estimate, which moves a little with every LOB.
+        let planning_zones = Zones {
+            keep_out_radius_m: config
+                .planner
+                .keep_out_radius_m
+                .map(|r| r + KEEP_OUT_PLANNING_MARGIN_M),
+            ..zones
         };
         warnings = StepWarnings::default();
         if let (0, Some(fix)) = (epoch, agent.second_fix) {
@@ -511,7 +534,7 @@ pub fn run_mission(
                     });
                 }
             }
-            planner.plan(&state, &views, &zones)
+            planner.plan(&state, &views, &planning_zones)
         };
         if !outcome.safe {
             summary.unsafe_turns += 1;
@@ -532,12 +555,18 @@ pub fn run_mission(
             measurements: t.lobs,
             reached_goal: t.done,
             reached_at_measurement: t.reached_at,
-            estimate: t.estimate,
+            estimate: t.ellipse.map(|e| e.center).or(t.estimate),
+            ple_estimate: t.estimate,
             ellipse_center: t.ellipse.map(|e| e.center),
             semi_major_m: t.ellipse.map(|e| e.semi_major_m),
             semi_minor_m: t.ellipse.map(|e| e.semi_minor_m),
             orientation_deg: t.ellipse.map(|e| e.orientation.deg()),
-            miss_distance_m: t.estimate.map(|e| (e - t.truth).norm()),
+            miss_distance_m: t
+                .ellipse
+                .map(|e| e.center)
+                .or(t.estimate)
+                .map(|e| (e - t.truth).norm()),
+            ple_miss_distance_m: t.estimate.map(|e| (e - t.truth).norm()),
             region_contains_truth: t.region.contains(t.truth),
             ellipse_contains_truth: t.ellipse.is_some_and(|e| e.contains(t.truth)),
             inconsistent_lobs: t.inconsistent,

@@ -2,10 +2,14 @@
 //!
 //! * [`config`] — the mission configuration a scenario file describes.
 //! * [`mission`] — one simulated mission: records per LOB, a summary at the end.
+//! * `montecarlo` (feature `alloc`) — order-independent statistics over seeds.
+//! * [`noise`] — the simulated bearing errors.
 //! * [`rng`] — the seeded, portable RNG.
 
 pub mod config;
 pub mod mission;
+#[cfg(feature = "alloc")]
+pub mod montecarlo;
 pub mod noise;
 pub mod rng;
 

@@ -1,0 +1,280 @@
+//! Monte Carlo statistics over seeds (SPEC §7), independent of the order runs arrive in.
+//!
+//! Feed [`MissionSummary`]s (or [`RunResult`]s) from any number of workers in any order;
+//! [`MonteCarlo::merge`] joins partial aggregates; [`MonteCarlo::stats`] sorts by seed
+//! first, so the statistics are the same whatever the order or the parallelism.
+
+use alloc::vec::Vec;
+
+use super::config::MissionConfig;
+use super::mission::{run_mission, MissionSummary};
+use super::SimError;
+
+/// What one run contributes to the statistics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct RunResult {
+    /// The run's seed.
+    pub seed: u64,
+    /// Measurement epochs flown.
+    pub measurements: u32,
+    /// Did every target reach ρ_d?
+    pub reached_goal: bool,
+    /// Miss distance of the final target (largest semi-major), metres.
+    pub miss_distance_m: Option<f64>,
+    /// Final semi-major of that target, metres.
+    pub semi_major_m: Option<f64>,
+    /// Does every target's final region contain its truth?
+    pub region_contains_truth: bool,
+    /// Does every target's final selected ellipse contain its truth?
+    pub ellipse_contains_truth: bool,
+    /// Zone entries of the run.
+    pub zone_entries: u32,
+}
+
+impl RunResult {
+    /// The contribution of a mission summary.
+    #[must_use]
+    pub fn of(summary: &MissionSummary) -> Self {
+        let final_target = summary.final_target();
+        RunResult {
+            seed: summary.seed,
+            measurements: summary.measurements,
+            reached_goal: summary.reached_goal,
+            miss_distance_m: final_target.and_then(|t| t.miss_distance_m),
+            semi_major_m: final_target.and_then(|t| t.semi_major_m),
+            region_contains_truth: summary.targets.iter().all(|t| t.region_contains_truth),
+            ellipse_contains_truth: summary.targets.iter().all(|t| t.ellipse_contains_truth),
+            zone_entries: summary.zone_entries,
+        }
+    }
+}
+
+/// Median, mean, extremes, 90th percentile and a histogram of measurements-to-goal.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MeasurementStats {
+    /// Median (mean of the two middle values for an even count).
+    pub median: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Smallest.
+    pub min: u32,
+    /// Largest.
+    pub max: u32,
+    /// 90th percentile (nearest rank).
+    pub p90: u32,
+    /// Histogram bins in increasing order.
+    pub histogram: Vec<HistogramBin>,
+}
+
+/// One histogram bin: runs whose measurement count is in [low, high).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct HistogramBin {
+    /// Lower edge (inclusive).
+    pub low: u32,
+    /// Upper edge (exclusive).
+    pub high: u32,
+    /// Runs in the bin.
+    pub count: u32,
+}
+
+/// Median and maximum of the miss distance, metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MissStats {
+    /// Median.
+    pub median: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// The statistics of a Monte Carlo.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MonteCarloStats {
+    /// Runs.
+    pub runs: u32,
+    /// Runs that reached ρ_d for every target.
+    pub reached: u32,
+    /// Measurements of all runs.
+    pub measurements: MeasurementStats,
+    /// Miss distance of runs with an estimate (`None` without any).
+    pub miss_distance: Option<MissStats>,
+    /// Fraction of runs whose final regions contain the truth.
+    pub coverage_region: f64,
+    /// Fraction of runs whose final selected ellipses contain the truth.
+    pub coverage_ellipse: f64,
+    /// Zone entries over all runs.
+    pub zone_entries: u32,
+}
+
+/// An order-independent Monte Carlo aggregate.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MonteCarlo {
+    runs: Vec<RunResult>,
+    bin_width: u32,
+}
+
+impl MonteCarlo {
+    /// An empty aggregate with histogram bins `bin_width` measurements wide (≥ 1).
+    #[must_use]
+    pub fn new(bin_width: u32) -> Self {
+        MonteCarlo {
+            runs: Vec::new(),
+            bin_width: bin_width.max(1),
+        }
+    }
+
+    /// Add one mission.
+    pub fn add(&mut self, summary: &MissionSummary) {
+        self.runs.push(RunResult::of(summary));
+    }
+
+    /// Add one run result.
+    pub fn add_result(&mut self, result: RunResult) {
+        self.runs.push(result);
+    }
+
+    /// Join another aggregate (e.g. from another worker).
+    pub fn merge(&mut self, other: &MonteCarlo) {
+        self.runs.extend_from_slice(&other.runs);
+    }
+
+    /// The runs, sorted by seed.
+    #[must_use]
+    pub fn runs(&self) -> Vec<RunResult> {
+        let mut r = self.runs.clone();
+        r.sort_by_key(|x| x.seed);
+        r
+    }
+
+    /// The statistics (`None` without runs).
+    #[must_use]
+    pub fn stats(&self) -> Option<MonteCarloStats> {
+        let runs = self.runs();
+        if runs.is_empty() {
+            return None;
+        }
+        let n = runs.len();
+        let mut m: Vec<u32> = runs.iter().map(|r| r.measurements).collect();
+        m.sort_unstable();
+        let median = if n % 2 == 1 {
+            f64::from(m[n / 2])
+        } else {
+            0.5 * (f64::from(m[n / 2 - 1]) + f64::from(m[n / 2]))
+        };
+        let mean = m.iter().map(|v| f64::from(*v)).sum::<f64>() / n as f64;
+        let p90_rank = (9 * n).div_ceil(10).max(1);
+        let w = self.bin_width;
+        let mut histogram: Vec<HistogramBin> = Vec::new();
+        for v in &m {
+            let low = v / w * w;
+            match histogram.last_mut() {
+                Some(b) if b.low == low => b.count += 1,
+                _ => histogram.push(HistogramBin {
+                    low,
+                    high: low + w,
+                    count: 1,
+                }),
+            }
+        }
+        let mut miss: Vec<f64> = runs.iter().filter_map(|r| r.miss_distance_m).collect();
+        miss.sort_by(f64::total_cmp);
+        let miss_distance = (!miss.is_empty()).then(|| {
+            let k = miss.len();
+            MissStats {
+                median: if k % 2 == 1 {
+                    miss[k / 2]
+                } else {
+                    0.5 * (miss[k / 2 - 1] + miss[k / 2])
+                },
+                max: miss[k - 1],
+            }
+        });
+        let count = |f: fn(&RunResult) -> bool| runs.iter().filter(|r| f(r)).count();
+        Some(MonteCarloStats {
+            runs: n as u32,
+            reached: count(|r| r.reached_goal) as u32,
+            measurements: MeasurementStats {
+                median,
+                mean,
+                min: m[0],
+                max: m[n - 1],
+                p90: m[p90_rank - 1],
+                histogram,
+            },
+            miss_distance,
+            coverage_region: count(|r| r.region_contains_truth) as f64 / n as f64,
+            coverage_ellipse: count(|r| r.ellipse_contains_truth) as f64 / n as f64,
+            zone_entries: runs.iter().map(|r| r.zone_entries).sum(),
+        })
+    }
+}
+
+/// Run `config` for every seed in `seeds` (sequentially) and aggregate.
+pub fn run_monte_carlo(
+    config: &MissionConfig,
+    seeds: impl IntoIterator<Item = u64>,
+    bin_width: u32,
+) -> Result<MonteCarlo, SimError> {
+    let mut mc = MonteCarlo::new(bin_width);
+    for seed in seeds {
+        mc.add(&run_mission(config, seed, &mut |_| {})?);
+    }
+    Ok(mc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn result(seed: u64, measurements: u32) -> RunResult {
+        RunResult {
+            seed,
+            measurements,
+            reached_goal: measurements < 50,
+            miss_distance_m: Some(f64::from(measurements) / 10.0),
+            semi_major_m: Some(9.0),
+            region_contains_truth: true,
+            ellipse_contains_truth: seed % 2 == 0,
+            zone_entries: 0,
+        }
+    }
+
+    #[test]
+    fn statistics_do_not_depend_on_order() {
+        let values = [30, 25, 41, 60, 22, 25, 33, 28, 27, 55];
+        let mut a = MonteCarlo::new(5);
+        for (i, v) in values.iter().enumerate() {
+            a.add_result(result(i as u64, *v));
+        }
+        let mut b = MonteCarlo::new(5);
+        let mut c = MonteCarlo::new(5);
+        for (i, v) in values.iter().enumerate().rev() {
+            if i % 2 == 0 {
+                b.add_result(result(i as u64, *v));
+            } else {
+                c.add_result(result(i as u64, *v));
+            }
+        }
+        b.merge(&c);
+        let (sa, sb) = (a.stats().unwrap(), b.stats().unwrap());
+        assert_eq!(sa, sb);
+        assert_eq!(sa.runs, 10);
+        assert_eq!(sa.reached, 8);
+        assert_eq!(sa.measurements.median, 29.0);
+        assert_eq!((sa.measurements.min, sa.measurements.max), (22, 60));
+        assert_eq!(sa.measurements.p90, 55);
+        assert_eq!(sa.coverage_ellipse, 0.5);
+        let total: u32 = sa.measurements.histogram.iter().map(|h| h.count).sum();
+        assert_eq!(total, 10);
+        assert_eq!(sa.measurements.histogram[0].low, 20);
+    }
+
+    #[test]
+    fn empty_has_no_stats() {
+        assert!(MonteCarlo::new(1).stats().is_none());
+    }
+}
