@@ -15,7 +15,7 @@ use crate::angle::{Angle, HalfWidth};
 use crate::crlb::FisherInformation;
 use crate::ellipse::{ellipse_of, EllipseMethod};
 use crate::frame::Point;
-use crate::geometry::{ConvexRegion, Wedge};
+use crate::geometry::{ConvexRegion, HalfPlane, Wedge};
 
 use super::CostKind;
 
@@ -145,6 +145,40 @@ pub fn score_target<const N: usize>(
             secondary: (end - target.aim).norm_squared(),
         };
     }
+    let vertices = target.region.vertices();
+    if vertices.len() + 2 * path.len() <= SCRATCH {
+        // Fast path: clip the bare vertex list (scoring needs no edge labels).
+        let mut buf = [[Point::zeros(); SCRATCH]; 2];
+        buf[0][..vertices.len()].copy_from_slice(vertices);
+        let mut len = vertices.len();
+        let mut cur = 0;
+        let tol = 1e-9 * scale_of(vertices);
+        for q in path {
+            let d = target.aim - *q;
+            if d.norm_squared() > 0.0 {
+                let wedge = Wedge::new(*q, Angle::of_vector(d.x, d.y), target.half_width);
+                let [low, high] = wedge.half_planes();
+                let (a, b) = buf.split_at_mut(1);
+                let (src, dst) = if cur == 0 {
+                    (&a[0], &mut b[0])
+                } else {
+                    (&b[0], &mut a[0])
+                };
+                let mut mid = [Point::zeros(); SCRATCH];
+                let n1 = clip_points(&src[..len], &low, tol, &mut mid);
+                let n2 = clip_points(&mid[..n1], &high, tol, dst);
+                // A predicted wedge that misses F (aim outside F) predicts nothing.
+                if n1 >= 3 && n2 >= 3 {
+                    len = n2;
+                    cur = 1 - cur;
+                }
+            }
+        }
+        return Score {
+            primary: region_cost(kind, method, &buf[cur][..len]),
+            secondary: crlb,
+        };
+    }
     let mut region = target.region.clone();
     for q in path {
         let d = target.aim - *q;
@@ -158,4 +192,46 @@ pub fn score_target<const N: usize>(
         primary: region_cost(kind, method, region.vertices()),
         secondary: crlb,
     }
+}
+
+/// Capacity of the scoring scratch polygon (vertices).
+const SCRATCH: usize = 96;
+
+/// The largest coordinate magnitude of the polygon (for a relative tolerance).
+fn scale_of(v: &[Point]) -> f64 {
+    v.iter()
+        .fold(1.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
+}
+
+/// Sutherland–Hodgman of a convex polygon against one half-plane into `out`, merging
+/// vertices closer than `tol`; returns the vertex count (< 3: nothing left).
+fn clip_points(src: &[Point], hp: &HalfPlane, tol: f64, out: &mut [Point; SCRATCH]) -> usize {
+    let n = src.len();
+    let mut len = 0;
+    let mut push = |p: Point, len: &mut usize| {
+        if *len > 0 && (p - out[*len - 1]).norm_squared() <= tol * tol {
+            return;
+        }
+        if *len < SCRATCH {
+            out[*len] = p;
+            *len += 1;
+        }
+    };
+    for i in 0..n {
+        let a = src[i];
+        let b = src[(i + 1) % n];
+        let da = hp.signed_distance(a);
+        let db = hp.signed_distance(b);
+        if da <= tol {
+            push(a, &mut len);
+        }
+        if (da < -tol && db > tol) || (da > tol && db < -tol) {
+            let t = da / (da - db);
+            push(a + (b - a) * t, &mut len);
+        }
+    }
+    if len > 1 && (out[0] - out[len - 1]).norm_squared() <= tol * tol {
+        len -= 1;
+    }
+    len
 }
