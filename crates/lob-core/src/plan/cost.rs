@@ -147,35 +147,42 @@ pub fn score_target<const N: usize>(
     }
     let vertices = target.region.vertices();
     if vertices.len() + 2 * path.len() <= SCRATCH {
-        // Fast path: clip the bare vertex list (scoring needs no edge labels).
-        let mut buf = [[Point::zeros(); SCRATCH]; 2];
-        buf[0][..vertices.len()].copy_from_slice(vertices);
+        // Fast path: clip the bare vertex list (scoring needs no edge labels). Buffers 0
+        // and 1 alternate as the current polygon; buffer 2 holds the half-way result.
+        let mut bufs = [[Point::zeros(); SCRATCH]; 3];
+        let mut current: Option<usize> = None;
         let mut len = vertices.len();
-        let mut cur = 0;
-        let tol = 1e-9 * scale_of(vertices);
         for q in path {
             let d = target.aim - *q;
             if d.norm_squared() > 0.0 {
                 let wedge = Wedge::new(*q, Angle::of_vector(d.x, d.y), target.half_width);
                 let [low, high] = wedge.half_planes();
-                let (a, b) = buf.split_at_mut(1);
-                let (src, dst) = if cur == 0 {
-                    (&a[0], &mut b[0])
-                } else {
-                    (&b[0], &mut a[0])
+                let dst = if current == Some(0) { 1 } else { 0 };
+                let (pair, rest) = bufs.split_at_mut(2);
+                let mid = &mut rest[0];
+                let src: &[Point] = match current {
+                    None => vertices,
+                    Some(i) => &pair[i][..len],
                 };
-                let mut mid = [Point::zeros(); SCRATCH];
-                let n1 = clip_points(&src[..len], &low, tol, &mut mid);
-                let n2 = clip_points(&mid[..n1], &high, tol, dst);
+                let n1 = clip_points(src, &low, mid);
+                let n2 = if n1 >= 3 {
+                    clip_points(&mid[..n1], &high, &mut pair[dst])
+                } else {
+                    0
+                };
                 // A predicted wedge that misses F (aim outside F) predicts nothing.
-                if n1 >= 3 && n2 >= 3 {
+                if n2 >= 3 {
+                    current = Some(dst);
                     len = n2;
-                    cur = 1 - cur;
                 }
             }
         }
+        let predicted: &[Point] = match current {
+            None => vertices,
+            Some(i) => &bufs[i][..len],
+        };
         return Score {
-            primary: region_cost(kind, method, &buf[cur][..len]),
+            primary: region_cost(kind, method, predicted),
             secondary: crlb,
         };
     }
@@ -195,40 +202,39 @@ pub fn score_target<const N: usize>(
 }
 
 /// Capacity of the scoring scratch polygon (vertices).
-const SCRATCH: usize = 96;
+const SCRATCH: usize = 88;
 
-/// The largest coordinate magnitude of the polygon (for a relative tolerance).
-fn scale_of(v: &[Point]) -> f64 {
-    v.iter()
-        .fold(1.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
-}
+/// Vertices closer than this are merged when scoring, metres (as the region does).
+const MERGE_TOLERANCE_M: f64 = 1e-6;
 
 /// Sutherland–Hodgman of a convex polygon against one half-plane into `out`, merging
-/// vertices closer than `tol`; returns the vertex count (< 3: nothing left).
-fn clip_points(src: &[Point], hp: &HalfPlane, tol: f64, out: &mut [Point; SCRATCH]) -> usize {
+/// vertices closer than [`MERGE_TOLERANCE_M`]; returns the vertex count (< 3: nothing left).
+fn clip_points(src: &[Point], hp: &HalfPlane, out: &mut [Point; SCRATCH]) -> usize {
+    let tol = MERGE_TOLERANCE_M;
     let n = src.len();
-    let mut len = 0;
-    let mut push = |p: Point, len: &mut usize| {
-        if *len > 0 && (p - out[*len - 1]).norm_squared() <= tol * tol {
-            return;
-        }
-        if *len < SCRATCH {
-            out[*len] = p;
-            *len += 1;
-        }
-    };
-    for i in 0..n {
-        let a = src[i];
-        let b = src[(i + 1) % n];
-        let da = hp.signed_distance(a);
+    if n == 0 {
+        return 0;
+    }
+    let mut len = 0usize;
+    let mut a = src[n - 1];
+    let mut da = hp.signed_distance(a);
+    for &b in src {
         let db = hp.signed_distance(b);
-        if da <= tol {
-            push(a, &mut len);
-        }
         if (da < -tol && db > tol) || (da > tol && db < -tol) {
             let t = da / (da - db);
-            push(a + (b - a) * t, &mut len);
+            let p = a + (b - a) * t;
+            if len < SCRATCH && (len == 0 || (p - out[len - 1]).norm_squared() > tol * tol) {
+                out[len] = p;
+                len += 1;
+            }
         }
+        if db <= tol && len < SCRATCH && (len == 0 || (b - out[len - 1]).norm_squared() > tol * tol)
+        {
+            out[len] = b;
+            len += 1;
+        }
+        a = b;
+        da = db;
     }
     if len > 1 && (out[0] - out[len - 1]).norm_squared() <= tol * tol {
         len -= 1;
