@@ -4,6 +4,7 @@
 //! The fixed-seed numbers come from `cargo run --release -p lob-core --example
 //! golden_values`; if a deliberate planner change moves them, update both.
 
+use lob_core::angle::Angle;
 use lob_core::frame::Point;
 use lob_core::plan::{BaselinePath, CostKind, PlannerSettings, Preset};
 use lob_core::sim::montecarlo::run_monte_carlo;
@@ -81,7 +82,9 @@ fn records_match_the_summary_and_follow_the_rules() {
     assert_eq!(records.last().unwrap().status, StepStatus::Done);
     let mut refining = false;
     for w in records.windows(2) {
-        let turn = (w[1].heading_deg - w[0].heading_deg).to_radians();
+        let turn = Angle::from_deg(w[1].heading_deg)
+            .diff(Angle::from_deg(w[0].heading_deg))
+            .rad();
         assert!(turn.abs() <= kin.max_turn_per_step_rad() + 1e-9);
         // Acquire comes first, then refine; never back.
         if w[0].status == StepStatus::Refining {

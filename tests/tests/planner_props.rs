@@ -102,7 +102,8 @@ proptest! {
         let mut previous: Option<f64> = None;
         let s = run_mission(&c, seed, &mut |r| {
             if let Some(h) = previous {
-                assert!((r.heading_deg - h).to_radians().abs() <= kin.max_turn_per_step_rad() + 1e-9);
+                let turn = Angle::from_deg(r.heading_deg).diff(Angle::from_deg(h)).rad();
+                assert!(turn.abs() <= kin.max_turn_per_step_rad() + 1e-9);
             }
             previous = Some(r.heading_deg);
         }).unwrap();

@@ -64,9 +64,9 @@ pub struct StepRecord {
     pub target: u8,
     /// Agent position when measuring, metres.
     pub position: Point,
-    /// Agent heading, degrees, math convention.
+    /// Agent heading, degrees, math convention, wrapped to (−180, 180].
     pub heading_deg: f64,
-    /// Measured bearing, degrees, math convention.
+    /// Measured bearing, degrees, math convention, wrapped to (−180, 180].
     pub measured_bearing_deg: f64,
     /// True bearing (simulation truth), degrees, math convention.
     pub true_bearing_deg: f64,
@@ -439,8 +439,8 @@ pub fn run_mission(
                 time_s,
                 target: ti as u8,
                 position: state.position,
-                heading_deg: state.heading.deg(),
-                measured_bearing_deg: measured.deg(),
+                heading_deg: state.heading.wrapped().deg(),
+                measured_bearing_deg: measured.wrapped().deg(),
                 true_bearing_deg: truth.deg(),
                 region_vertices: t.region.len() as u16,
                 bounded: t.region.is_bounded(),
