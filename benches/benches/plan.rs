@@ -55,6 +55,7 @@ fn plan_step(c: &mut Criterion) {
         aim: Point::new(0.0, 0.0),
         half_width: eps,
         sigma_rad: 1f64.to_radians(),
+        semi_major_m: f64::INFINITY,
     }];
     let state = AgentState::new(Point::new(-180.0, -840.0), Angle::from_deg(30.0));
     let zones = Zones::default();

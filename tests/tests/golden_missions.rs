@@ -255,3 +255,15 @@ fn invalid_configs_are_errors_not_panics() {
     c.stop.max_measurements = 10_000;
     assert!(run_mission(&c, 0, &mut |_| {}).is_err());
 }
+
+#[test]
+fn max_and_sum_strategies_finish_every_target() {
+    use lob_core::plan::MultiTargetStrategy;
+    for strategy in [MultiTargetStrategy::Max, MultiTargetStrategy::Sum] {
+        let mut c = MissionConfig::thesis_multi(Preset::Default);
+        c.planner.multi_target = strategy;
+        let s = run(&c, 2);
+        assert!(s.reached_goal, "{strategy:?}");
+        assert!(s.targets.iter().all(|t| t.reached_goal));
+    }
+}

@@ -68,6 +68,7 @@ fn plan_step_and_mission_do_not_allocate() {
         aim: target,
         half_width: eps,
         sigma_rad: sigma,
+        semi_major_m: f64::INFINITY,
     }];
     let circles = [Circle {
         center: Point::new(-1000.0, -1700.0),

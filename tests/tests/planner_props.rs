@@ -58,7 +58,8 @@ proptest! {
             aim: target,
             half_width: HalfWidth::from_deg(3.0).unwrap(),
             sigma_rad: 1f64.to_radians(),
-        };
+        semi_major_m: f64::INFINITY,
+    };
         let circles: Vec<Circle> = obstacle
             .map(|(x, y, r)| Circle { center: Point::new(x, y + 900.0), radius_m: r })
             .into_iter()

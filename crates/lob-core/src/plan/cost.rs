@@ -32,6 +32,9 @@ pub struct TargetView<'a, const N: usize> {
     pub half_width: HalfWidth,
     /// 1σ bearing noise of the predicted LOBs, radians.
     pub sigma_rad: f64,
+    /// The current semi-major of the target's selected (stop) ellipse, metres
+    /// (`f64::INFINITY` while unbounded): the `max` strategy serves the largest.
+    pub semi_major_m: f64,
 }
 
 /// A score: primary cost, then the secondary cost that breaks ties.

@@ -56,7 +56,7 @@ pub struct PlanOutcome {
 /// }
 /// let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
 /// let planner = Planner::new(PlannerSettings::thesis(), kin, MultiTargetStrategy::NearestFirst).unwrap();
-/// let view = TargetView { region: &region, information: info, aim: target, half_width: eps, sigma_rad: sigma };
+/// let view = TargetView { region: &region, information: info, aim: target, half_width: eps, sigma_rad: sigma, semi_major_m: f64::INFINITY };
 /// let state = AgentState::new(Point::new(-1520.0, -2000.0), Angle::ZERO);
 /// let out = planner.plan(&state, &[view], &Zones::default());
 /// assert!(out.safe);
@@ -143,7 +143,20 @@ impl Planner {
                 chosen[0] = nearest(state.position, targets.iter().map(|t| t.aim)).unwrap_or(0);
                 1
             }
-            _ => {
+            MultiTargetStrategy::Max => {
+                // Serve the bottleneck: the target whose current ellipse is largest (ties:
+                // the lower index). Each switch happens only when another target has become
+                // the largest, so the largest semi-major never stalls.
+                let mut worst = 0;
+                for (i, t) in targets.iter().enumerate().take(MAX_PLAN_TARGETS) {
+                    if t.semi_major_m > targets[worst].semi_major_m {
+                        worst = i;
+                    }
+                }
+                chosen[0] = worst;
+                1
+            }
+            MultiTargetStrategy::Sum => {
                 let n = targets.len().min(MAX_PLAN_TARGETS);
                 for (i, c) in chosen.iter_mut().enumerate().take(n) {
                     *c = i;

@@ -11,7 +11,8 @@ pub enum MultiTargetStrategy {
     /// Plan for the unfinished target whose estimate is nearest the agent (the thesis).
     #[default]
     NearestFirst,
-    /// Minimize the largest cost over the unfinished targets.
+    /// Minimize the largest semi-major: plan for the unfinished target whose current
+    /// selected ellipse is largest (the bottleneck), switching when another becomes largest.
     Max,
     /// Minimize the sum of costs over the unfinished targets.
     Sum,

@@ -531,6 +531,7 @@ pub fn run_mission(
                         aim,
                         half_width: eps,
                         sigma_rad: sigma,
+                        semi_major_m: t.ellipse.map_or(f64::INFINITY, |e| e.semi_major_m),
                     });
                 }
             }
