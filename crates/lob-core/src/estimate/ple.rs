@@ -16,7 +16,7 @@
 //! origin 100 km away) do not cancel catastrophically in the residual sum of squares.
 //!
 //! The PLE is biased (it pulls toward the sensors, by ≈ σ² times the range; see
-//! [`super::bias_compensated`]) but needs no start point; it seeds the iterative estimators.
+//! [`super::bias_compensated_ple`]) but needs no start point; it seeds the iterative estimators.
 
 use super::{EstimateError, PointEstimate};
 use crate::frame::{self, Matrix2, Point};
@@ -96,9 +96,12 @@ pub struct PleAccumulator {
     /// Σ wᵢ bᵢ².
     bb: f64,
     /// Σ wᵢ κᵢ and Σ wᵢ κᵢ (sᵢ − origin), κᵢ = E[sin² nᵢ] = (1 − e^{−2σᵢ²})/2: the terms of
-    /// the noise-induced bias (see [`super::bias_compensated`]).
+    /// the noise-induced bias (see [`super::bias_compensated_ple`]).
     wk: f64,
     wk_s: Point,
+    /// The last σ seen and its κ (LOBs usually share σ: saves an `exp` per LOB).
+    last_sigma: f64,
+    last_kappa: f64,
 }
 
 impl Default for PleAccumulator {
@@ -129,6 +132,8 @@ impl PleAccumulator {
             bb: 0.0,
             wk: 0.0,
             wk_s: Point::new(0.0, 0.0),
+            last_sigma: 0.0,
+            last_kappa: 0.0,
         }
     }
 
@@ -191,7 +196,11 @@ impl PleAccumulator {
         self.v1 += w * s * b;
         self.v2 -= w * c * b;
         self.bb += w * b * b;
-        let kappa = noise_sin_squared(lob.sigma_rad);
+        if lob.sigma_rad != self.last_sigma {
+            self.last_sigma = lob.sigma_rad;
+            self.last_kappa = noise_sin_squared(lob.sigma_rad);
+        }
+        let kappa = self.last_kappa;
         self.wk += w * kappa;
         self.wk_s += rel * (w * kappa);
         self.count += 1;
@@ -262,7 +271,7 @@ impl PleAccumulator {
     }
 
     /// Σ wᵢ κᵢ (p − sᵢ): the expectation of Σ wᵢ aᵢ eᵢ at the position `p`, the source of the
-    /// PLE bias (see [`super::bias_compensated`]).
+    /// PLE bias (see [`super::bias_compensated_ple`]).
     #[must_use]
     pub fn noise_bias_moment(&self, p: Point) -> Point {
         (p - self.origin) * self.wk - self.wk_s
@@ -465,5 +474,42 @@ mod tests {
         assert!(acc.is_empty());
         acc.add_with_weight(&lob, 2.0).unwrap();
         assert_eq!(acc.len(), 1);
+    }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(256))]
+
+            /// Moving the whole scene (sensors and bearings unchanged) moves the estimate by
+            /// the same offset, and the covariance stays the same: the accumulator's
+            /// first-LOB reference point makes large coordinates harmless.
+            #[test]
+            fn translation_equivariant(
+                offsets in proptest::collection::vec(-0.05..0.05f64, 3..10),
+                shift_x in -200_000.0..200_000.0f64,
+                shift_y in -200_000.0..200_000.0f64,
+            ) {
+                let target = Point::new(150.0, 1800.0);
+                let shift = Point::new(shift_x, shift_y);
+                let mut here = PleAccumulator::new();
+                let mut there = PleAccumulator::new();
+                for (i, off) in offsets.iter().enumerate() {
+                    let s = Point::new(-2000.0 + 450.0 * i as f64, 0.0);
+                    let lob = lob_toward(s, target, *off);
+                    here.add(&lob);
+                    let mut moved = lob;
+                    moved.position += shift;
+                    there.add(&moved);
+                }
+                let a = here.estimate().unwrap();
+                let b = there.estimate().unwrap();
+                prop_assert!((b.position - shift - a.position).norm() < 1e-6);
+                let (ca, cb) = (a.covariance.unwrap(), b.covariance.unwrap());
+                prop_assert!((ca - cb).norm() <= 1e-6 * ca.norm().max(1e-9));
+            }
+        }
     }
 }
