@@ -267,3 +267,41 @@ fn max_and_sum_strategies_finish_every_target() {
         assert!(s.targets.iter().all(|t| t.reached_goal));
     }
 }
+
+#[test]
+fn outliers_are_flagged_inconsistent_and_the_stop_policy_halts() {
+    use lob_core::sim::config::{InconsistencyPolicy, NoiseModel};
+    let mut c = MissionConfig::thesis_single(Preset::Default);
+    c.sensor.noise = NoiseModel::Gaussian { sigma_deg: 1.0 };
+    c.sensor.outlier_rate = 0.2;
+    c.sensor.outlier_magnitude_deg = 30.0;
+    let mut inconsistent = 0;
+    let s = run_mission(&c, 4, &mut |r| {
+        if r.status == StepStatus::Inconsistent {
+            inconsistent += 1;
+        }
+    })
+    .unwrap();
+    assert!(inconsistent > 0);
+    assert_eq!(s.targets[0].inconsistent_lobs, inconsistent);
+    c.stop.on_inconsistent = InconsistencyPolicy::Stop;
+    let stopped = run(&c, 4);
+    assert!(stopped.stopped_at_limit && !stopped.reached_goal);
+    assert!(stopped.measurements < s.measurements);
+}
+
+#[test]
+fn arc_motion_and_limits() {
+    use lob_core::kinematics::Motion;
+    let mut c = MissionConfig::thesis_obstacles(Preset::Thesis);
+    c.agent.motion = Motion::Arc;
+    c.stop.max_measurements = 60;
+    let s = run(&c, 5);
+    assert_eq!(s.zone_entries, 0);
+    assert!(s.measurements <= 60);
+    let mut c = MissionConfig::thesis_single(Preset::Thesis);
+    c.stop.max_time_s = Some(100.0);
+    let s = run(&c, 0);
+    assert!(s.stopped_at_limit);
+    assert_eq!(s.measurements, 11); // t = 0, 10, …, 100 s
+}

@@ -490,6 +490,105 @@ mod tests {
         assert!(s.primary < 1e-12);
     }
 
+    fn thesis_view_setup() -> (
+        crate::geometry::ConvexRegion<64>,
+        crate::crlb::FisherInformation,
+    ) {
+        use crate::angle::{Angle, HalfWidth};
+        use crate::geometry::SearchArea;
+        use crate::lob::Lob;
+        let eps = HalfWidth::from_deg(3.0).unwrap();
+        let target = Point::new(0.0, 0.0);
+        let mut region: crate::geometry::ConvexRegion<64> =
+            crate::geometry::ConvexRegion::from_search_area(&SearchArea::square(target, 5000.0))
+                .unwrap();
+        let mut info = crate::crlb::FisherInformation::new();
+        for x in [-400.0, -240.0, -80.0, 80.0] {
+            let p = Point::new(x, -1000.0);
+            let d = target - p;
+            let _ = region.add_lob(&Lob::new(p, Angle::of_vector(d.x, d.y), eps).unwrap());
+            info.add(p, target, 0.017).unwrap();
+        }
+        (region, info)
+    }
+
+    #[test]
+    fn thesis_filter_never_ends_farther_from_the_estimate_when_it_can_help_it() {
+        use crate::angle::{Angle, HalfWidth};
+        use crate::kinematics::Motion;
+        let (region, info) = thesis_view_setup();
+        let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+        let planner = Planner::new(
+            PlannerSettings::thesis(),
+            kin,
+            MultiTargetStrategy::NearestFirst,
+        )
+        .unwrap();
+        let view = TargetView {
+            region: &region,
+            information: info,
+            aim: Point::new(0.0, 0.0),
+            half_width: HalfWidth::from_deg(3.0).unwrap(),
+            sigma_rad: 0.017,
+            semi_major_m: f64::INFINITY,
+        };
+        // Heading west, away from the estimate: every reachable step but the sharpest
+        // right turns goes farther; the filter picks the one ending nearest (−30°).
+        let state = AgentState::new(Point::new(80.0, -1000.0), Angle::from_deg(180.0));
+        let out = planner.plan(&state, &[view], &Zones::default());
+        let now = state.position.norm();
+        let next = kin.step(&state, out.turn_rad).position.norm();
+        assert!(next < now, "{next} >= {now}");
+        assert!(
+            (out.turn_rad + 30f64.to_radians()).abs() < 1e-3,
+            "{}",
+            out.turn_rad
+        );
+        assert!(out.filtered);
+    }
+
+    #[test]
+    fn no_safe_heading_gives_the_safest_turn_and_says_so() {
+        use crate::angle::{Angle, HalfWidth};
+        use crate::kinematics::Motion;
+        let (region, info) = thesis_view_setup();
+        let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+        let planner = Planner::new(
+            PlannerSettings::thesis(),
+            kin,
+            MultiTargetStrategy::NearestFirst,
+        )
+        .unwrap();
+        let view = TargetView {
+            region: &region,
+            information: info,
+            aim: Point::new(0.0, 0.0),
+            half_width: HalfWidth::from_deg(3.0).unwrap(),
+            sigma_rad: 0.017,
+            semi_major_m: f64::INFINITY,
+        };
+        // A fence too small for any step: every step leaves it. The safest turn is the one
+        // whose end is least outside: ±30° (symmetric), so the left one.
+        let fence = [
+            Point::new(-50.0, -1050.0),
+            Point::new(50.0, -1050.0),
+            Point::new(50.0, -950.0),
+            Point::new(-50.0, -950.0),
+        ];
+        let zones = Zones {
+            fence: Some(&fence),
+            ..Zones::default()
+        };
+        let state = AgentState::new(Point::new(0.0, -1000.0), Angle::ZERO);
+        let out = planner.plan(&state, &[view], &zones);
+        assert!(!out.safe);
+        assert!(
+            (out.turn_rad - 30f64.to_radians()).abs() < 1e-9,
+            "{}",
+            out.turn_rad
+        );
+    }
+
     #[test]
     fn ties_prefer_straight_then_left() {
         assert!(prefer_turn(0.0, 0.1));
