@@ -16,6 +16,7 @@ use crate::crlb::FisherInformation;
 use crate::ellipse::{ellipse_of, EllipseMethod};
 use crate::frame::Point;
 use crate::geometry::{ConvexRegion, HalfPlane, Wedge};
+use crate::math;
 
 use super::CostKind;
 
@@ -117,12 +118,46 @@ pub fn fisher_cost(kind: CostKind, j: &FisherInformation) -> f64 {
 /// The region cost of a polygon (the fitted ellipse's semi-major or area).
 #[must_use]
 pub fn region_cost(kind: CostKind, method: EllipseMethod, vertices: &[Point]) -> f64 {
+    if method == EllipseMethod::Vertex && kind != CostKind::Area {
+        return vertex_semi_major(vertices);
+    }
     match ellipse_of(method, vertices) {
         Ok(e) => match kind {
             CostKind::Area => e.area_m2(),
             _ => e.semi_major_m,
         },
         Err(_) => f64::INFINITY,
+    }
+}
+
+/// The thesis semi-major √λ_max(AᵀA/(n − 1)) of the vertices (SPEC §4.1), without the
+/// eigenvectors (the planner needs only the number).
+fn vertex_semi_major(vertices: &[Point]) -> f64 {
+    let n = vertices.len();
+    if n < 2 {
+        return f64::INFINITY;
+    }
+    let origin = vertices[0];
+    let mut mean = Point::zeros();
+    for v in vertices {
+        mean += v - origin;
+    }
+    mean /= n as f64;
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for v in vertices {
+        let d = v - origin - mean;
+        sxx += d.x * d.x;
+        sxy += d.x * d.y;
+        syy += d.y * d.y;
+    }
+    let w = 1.0 / (n as f64 - 1.0);
+    let half_trace = 0.5 * (sxx + syy) * w;
+    let half_diff = 0.5 * (sxx - syy) * w;
+    let lambda_max = half_trace + math::hypot(half_diff, sxy * w);
+    if lambda_max.is_finite() && lambda_max >= 0.0 {
+        math::sqrt(lambda_max)
+    } else {
+        f64::INFINITY
     }
 }
 
@@ -243,4 +278,38 @@ fn clip_points(src: &[Point], hp: &HalfPlane, out: &mut [Point; SCRATCH]) -> usi
         len -= 1;
     }
     len
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_vertex_semi_major_matches_the_ellipse_module() {
+        let polys: [&[Point]; 3] = [
+            &[
+                Point::new(0.0, 0.0),
+                Point::new(4.0, 0.0),
+                Point::new(4.0, 1.0),
+                Point::new(0.0, 1.0),
+            ],
+            &[
+                Point::new(1000.0, 2000.0),
+                Point::new(1010.0, 2003.0),
+                Point::new(1004.0, 2011.0),
+            ],
+            &[
+                Point::new(-3.0, -1.0),
+                Point::new(2.0, -2.0),
+                Point::new(5.0, 1.0),
+                Point::new(1.0, 4.0),
+                Point::new(-2.0, 2.0),
+            ],
+        ];
+        for p in polys {
+            let exact = ellipse_of(EllipseMethod::Vertex, p).unwrap().semi_major_m;
+            let fast = region_cost(CostKind::SemiMajor, EllipseMethod::Vertex, p);
+            assert!((exact - fast).abs() <= 1e-9 * exact, "{exact} {fast}");
+        }
+    }
 }
