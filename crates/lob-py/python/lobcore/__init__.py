@@ -1,0 +1,54 @@
+"""lobcore — find radio emitters from lines of bearing (LOBs), in Python.
+
+The Python face of the lob toolkit (Rust core): feasible regions built from LOB wedges,
+error ellipses, point estimators, the CRLB, and (through the shared scenario format) the
+simulator and Monte Carlo.
+
+Conventions (as in the core): local frame in metres, x = east, y = north; bearings and
+headings are *math* angles, counter-clockwise from east, in **radians**; the wedge
+half-width ε is in radians with 0 < ε < π/2. Direction finders give azimuths (degrees
+clockwise from north): convert with :func:`azimuth_to_bearing`.
+
+Every error is a :class:`LobError` (a ``ValueError``) subclass.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ._lobcore import (
+    REGION_CAPACITIES,
+    GeometryError,
+    InconsistentError,
+    InputError,
+    InternalError,
+    LobError,
+    Region,
+    Wedge,
+    __version__,
+    azimuth_to_bearing,
+    bearing_to_azimuth,
+)
+
+__all__ = [
+    "REGION_CAPACITIES",
+    "GeometryError",
+    "InconsistentError",
+    "InputError",
+    "InternalError",
+    "LobError",
+    "Region",
+    "Wedge",
+    "__version__",
+    "azimuth_to_bearing",
+    "bearing_to_azimuth",
+]
+
+
+def __getattr__(name: str) -> Any:
+    # `lobcore.plot` needs matplotlib: import it only when asked for.
+    if name == "plot":
+        import importlib
+
+        return importlib.import_module(".plot", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

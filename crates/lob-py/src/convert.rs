@@ -1,0 +1,199 @@
+//! Every conversion between numpy/Python values and core types, in one place.
+//!
+//! Inputs are accepted as anything numpy can turn into a float64 array (lists, tuples,
+//! arrays of any numeric dtype). Shapes and finiteness are checked here, so a bad input is
+//! an [`InputError`](crate::errors::InputError) that names the argument and the index.
+
+use lob_core::angle::{Angle, HalfWidth};
+use lob_core::frame::Point;
+use lob_core::lob::Lob;
+use numpy::ndarray::{Array1, Array2, ArrayD, Dimension};
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn};
+use pyo3::prelude::*;
+
+use crate::errors::{input_error, OrPyErr};
+
+/// Any array-like as an owned float64 array.
+pub fn array_f64(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<ArrayD<f64>> {
+    let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj.extract().map_err(|e: PyErr| {
+        input_error(format!(
+            "{what} must be an array of numbers ({})",
+            e.value(obj.py())
+        ))
+    })?;
+    Ok(array.as_array().to_owned())
+}
+
+fn check_finite(values: &ArrayD<f64>, what: &str) -> PyResult<()> {
+    for (index, value) in values.indexed_iter() {
+        if !value.is_finite() {
+            let idx: Vec<String> = index.slice().iter().map(ToString::to_string).collect();
+            return Err(input_error(format!(
+                "{what}[{}] must be a finite number, got {value}",
+                idx.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// A shape as Python prints it: `(3,)`, `(2, 3)`.
+pub fn shape_str(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(ToString::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// A finite scalar.
+pub fn scalar(value: f64, what: &str) -> PyResult<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(input_error(format!(
+            "{what} must be a finite number, got {value}"
+        )))
+    }
+}
+
+/// One point: shape (2,).
+pub fn point(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Point> {
+    let a = array_f64(obj, what)?;
+    if a.shape() != [2] {
+        return Err(input_error(format!(
+            "{what} must have shape (2,), got {}",
+            shape_str(a.shape())
+        )));
+    }
+    check_finite(&a, what)?;
+    Ok(Point::new(a[[0]], a[[1]]))
+}
+
+/// Points: shape (n, 2), finite. `n` may be 0.
+pub fn points(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Point>> {
+    let a = array_f64(obj, what)?;
+    // An empty list is a valid empty set of points.
+    if a.is_empty() && a.ndim() == 1 {
+        return Ok(Vec::new());
+    }
+    if a.ndim() != 2 || a.shape()[1] != 2 {
+        return Err(input_error(format!(
+            "{what} must have shape (n, 2), got {}",
+            shape_str(a.shape())
+        )));
+    }
+    check_finite(&a, what)?;
+    Ok((0..a.shape()[0])
+        .map(|i| Point::new(a[[i, 0]], a[[i, 1]]))
+        .collect())
+}
+
+/// Either one point (shape (2,)) or many (shape (n, 2)).
+pub enum OneOrMany {
+    /// Shape (2,).
+    One(Point),
+    /// Shape (n, 2).
+    Many(Vec<Point>),
+}
+
+/// A point or an (n, 2) array of points.
+pub fn one_or_many_points(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<OneOrMany> {
+    let a = array_f64(obj, what)?;
+    if a.shape() == [2] {
+        check_finite(&a, what)?;
+        return Ok(OneOrMany::One(Point::new(a[[0]], a[[1]])));
+    }
+    points(obj, what).map(OneOrMany::Many)
+}
+
+/// A vector of length `n` (shape (n,)), finite.
+pub fn vector(obj: &Bound<'_, PyAny>, n: usize, what: &str) -> PyResult<Vec<f64>> {
+    let a = array_f64(obj, what)?;
+    if a.shape() != [n] {
+        return Err(input_error(format!(
+            "{what} must have shape ({n},), got {}",
+            shape_str(a.shape())
+        )));
+    }
+    check_finite(&a, what)?;
+    Ok(a.iter().copied().collect())
+}
+
+/// A scalar broadcast to `n` values, or a vector of length `n`.
+pub fn broadcast(obj: &Bound<'_, PyAny>, n: usize, what: &str) -> PyResult<Vec<f64>> {
+    let a = array_f64(obj, what)?;
+    if a.ndim() == 0 {
+        check_finite(&a, what)?;
+        let v = a.iter().next().copied().unwrap_or(f64::NAN);
+        return Ok(vec![v; n]);
+    }
+    vector(obj, n, what)
+}
+
+/// A half-width ε in radians, validated (0 < ε < π/2).
+pub fn half_width(rad: f64) -> PyResult<HalfWidth> {
+    HalfWidth::from_rad(rad).or_py()
+}
+
+/// Build LOBs from positions (n, 2), bearings (n,) (math convention, radians), ε (scalar or
+/// (n,), radians) and σ (None → ε/3; scalar or (n,), radians).
+pub fn lobs(
+    positions: &Bound<'_, PyAny>,
+    bearings: &Bound<'_, PyAny>,
+    epsilon: &Bound<'_, PyAny>,
+    sigma: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<Lob>> {
+    let p = points(positions, "positions")?;
+    let n = p.len();
+    let b = if n == 0 {
+        // Accept an empty bearings list of any shape that numpy makes of [].
+        let a = array_f64(bearings, "bearings")?;
+        if !a.is_empty() {
+            return Err(input_error(format!(
+                "bearings must have shape (0,) like positions, got {}",
+                shape_str(a.shape())
+            )));
+        }
+        Vec::new()
+    } else {
+        vector(bearings, n, "bearings")?
+    };
+    let e = broadcast(epsilon, n, "epsilon")?;
+    let s = match sigma {
+        Some(obj) => Some(broadcast(obj, n, "sigma")?),
+        None => None,
+    };
+    (0..n)
+        .map(|i| {
+            let eps = half_width(e[i])?;
+            match &s {
+                Some(s) => Lob::with_sigma(p[i], Angle::from_rad(b[i]), eps, s[i]),
+                None => Lob::new(p[i], Angle::from_rad(b[i]), eps),
+            }
+            .or_py()
+        })
+        .collect()
+}
+
+/// Points as an (n, 2) float64 array.
+pub fn points_to_array<'py>(py: Python<'py>, points: &[Point]) -> Bound<'py, PyArray2<f64>> {
+    let mut a = Array2::<f64>::zeros((points.len(), 2));
+    for (i, p) in points.iter().enumerate() {
+        a[[i, 0]] = p.x;
+        a[[i, 1]] = p.y;
+    }
+    a.into_pyarray(py)
+}
+
+/// A point as a (2,) float64 array.
+pub fn point_to_array<'py>(py: Python<'py>, p: Point) -> Bound<'py, PyArray1<f64>> {
+    Array1::from(vec![p.x, p.y]).into_pyarray(py)
+}
+
+/// Booleans as a (n,) bool array.
+pub fn bools_to_array<'py>(py: Python<'py>, v: Vec<bool>) -> Bound<'py, PyArray1<bool>> {
+    Array1::from(v).into_pyarray(py)
+}

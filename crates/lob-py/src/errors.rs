@@ -1,0 +1,148 @@
+//! Typed Python exceptions for every error area of the core (SPEC §6: "Python gets
+//! exceptions"), and the guard that keeps Rust panics away from the user.
+//!
+//! Hierarchy (all importable from `lobcore`):
+//!
+//! ```text
+//! ValueError
+//! └── LobError                 base of everything lob raises
+//!     ├── InputError           NaN/inf, ε out of range, wrong shapes or types
+//!     ├── GeometryError        search area / region problems
+//!     │   └── InconsistentError  a LOB would empty the region (attribute `lob_index`)
+//!     └── InternalError        a bug in lob (a Rust panic caught at the boundary)
+//! ```
+//!
+//! Every exception carries the core's own message.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use lob_core::geometry::GeometryError as CoreGeometryError;
+use lob_core::lob::InputError as CoreInputError;
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+create_exception!(
+    lobcore,
+    LobError,
+    PyValueError,
+    "Base class of every error raised by lobcore (a ValueError)."
+);
+create_exception!(
+    lobcore,
+    InputError,
+    LobError,
+    "Bad input: a NaN or infinite number, ε outside 0 < ε < 90°, a wrong array shape or type."
+);
+create_exception!(
+    lobcore,
+    GeometryError,
+    LobError,
+    "A geometry error: an invalid search area, a capacity problem."
+);
+create_exception!(
+    lobcore,
+    InconsistentError,
+    GeometryError,
+    "The LOBs are inconsistent: adding LOB number `lob_index` (0-based) would leave the feasible region empty. The region is left as it was before that LOB."
+);
+create_exception!(
+    lobcore,
+    InternalError,
+    LobError,
+    "An internal error of lob (a bug): a Rust panic was caught at the Python boundary."
+);
+
+/// Register the exception classes in the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("LobError", py.get_type::<LobError>())?;
+    m.add("InputError", py.get_type::<InputError>())?;
+    m.add("GeometryError", py.get_type::<GeometryError>())?;
+    m.add("InconsistentError", py.get_type::<InconsistentError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    Ok(())
+}
+
+/// A core error that has a Python exception.
+pub trait ToPyErr {
+    /// The Python exception for this error.
+    fn to_py_err(self) -> PyErr;
+}
+
+/// `Result<T, CoreError>` → `PyResult<T>`.
+pub trait OrPyErr<T> {
+    /// Convert the error into its Python exception.
+    fn or_py(self) -> PyResult<T>;
+}
+
+impl<T, E: ToPyErr> OrPyErr<T> for Result<T, E> {
+    fn or_py(self) -> PyResult<T> {
+        self.map_err(ToPyErr::to_py_err)
+    }
+}
+
+impl ToPyErr for CoreInputError {
+    fn to_py_err(self) -> PyErr {
+        InputError::new_err(self.to_string())
+    }
+}
+
+impl ToPyErr for CoreGeometryError {
+    fn to_py_err(self) -> PyErr {
+        match self {
+            CoreGeometryError::WouldEmpty { lob_index } => {
+                with_attrs(InconsistentError::new_err(self.to_string()), |e| {
+                    e.setattr("lob_index", lob_index)
+                })
+            }
+            CoreGeometryError::NonFinite { .. } => InputError::new_err(self.to_string()),
+            _ => GeometryError::new_err(self.to_string()),
+        }
+    }
+}
+
+/// An [`InputError`] with a message.
+pub fn input_error(message: impl Into<String>) -> PyErr {
+    InputError::new_err(message.into())
+}
+
+/// Set attributes on the exception instance of `err` (best effort: an attribute that cannot
+/// be set leaves the exception as it is, with its message).
+pub fn with_attrs(
+    err: PyErr,
+    set: impl FnOnce(&Bound<'_, pyo3::exceptions::PyBaseException>) -> PyResult<()>,
+) -> PyErr {
+    Python::attach(|py| {
+        // An error while decorating must not replace the real error.
+        let _ = set(err.value(py));
+    });
+    err
+}
+
+/// Run core code, turning a Rust panic into [`InternalError`] instead of letting it reach
+/// the user (pyo3 would raise `PanicException`, a `BaseException`).
+pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(result) => result,
+        Err(payload) => Err(InternalError::new_err(format!(
+            "internal error in lob (please report): {}",
+            panic_message(payload.as_ref())
+        ))),
+    }
+}
+
+/// Like [`guard`] for code that returns a plain value.
+pub fn guard_value<T>(f: impl FnOnce() -> T) -> PyResult<T> {
+    guard(|| Ok(f()))
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "panic with a non-string payload".to_owned()
+    }
+}
