@@ -1,0 +1,73 @@
+//! Every default value of the scenario format, in one place.
+//!
+//! `docs/scenario-format.md` lists the same table; a test in this crate checks that the
+//! document mentions each constant's value. A key left out of a scenario file takes the value
+//! below. Most defaults are the thesis's own numbers (SPEC §5, §8), so a minimal file reproduces
+//! the thesis set-up.
+
+/// Agent speed V, m/s (thesis: 16 m/s).
+pub const SPEED_MPS: f64 = 16.0;
+/// Time between two LOBs Δt, s (thesis: 10 s).
+pub const DT_S: f64 = 10.0;
+/// Maximum turn rate ω_max, °/s (thesis: 3 °/s, i.e. ±30° per 10 s step).
+pub const MAX_TURN_RATE_DEG_S: f64 = 3.0;
+/// Initial heading ψ₀, degrees, math convention (0° = east, counter-clockwise).
+pub const HEADING_DEG: f64 = 0.0;
+/// Motion model between two LOBs: `chord` (thesis) or `arc`.
+pub const MOTION: &str = "chord";
+/// Flight altitude written into autopilot missions, m above home.
+pub const ALTITUDE_M: f64 = 100.0;
+
+/// Wedge half-width ε, degrees (thesis: 3° = 3σ with σ = 1°).
+pub const EPSILON_DEG: f64 = 3.0;
+/// Noise model: the thesis's biased uniform noise β_true + U[0°, 1°) (SPEC §7).
+pub const NOISE_KIND: &str = "uniform";
+/// Lower bound of the default uniform noise, degrees.
+pub const NOISE_LOW_DEG: f64 = 0.0;
+/// Upper bound of the default uniform noise, degrees.
+pub const NOISE_HIGH_DEG: f64 = 1.0;
+/// Truncation of `truncated_gaussian` noise, in σ (k = 3 matches ε = 3σ).
+pub const NOISE_TRUNCATION_K: f64 = 3.0;
+/// Constant bearing bias, degrees.
+pub const BIAS_DEG: f64 = 0.0;
+/// Probability that a LOB is an outlier.
+pub const OUTLIER_RATE: f64 = 0.0;
+/// Magnitude of an outlier's extra bearing error, degrees.
+pub const OUTLIER_DEG: f64 = 20.0;
+
+/// Planner preset: `thesis` (the thesis method, SPEC §5.10) or `default` (lob's best).
+pub const PRESET: &str = "thesis";
+/// Path: `optimized` (the planner) or a baseline `straight`, `circle`, `spiral` (SPEC §5.9).
+pub const PATH: &str = "optimized";
+/// Multi-target strategy (SPEC §5.8).
+pub const STRATEGY: &str = "nearest_first";
+/// Keep-out radius around each *estimated* target, m; 0 = none (thesis Eq. 4.1 uses 300 m).
+pub const KEEP_OUT_M: f64 = 0.0;
+
+/// Goal semi-major axis ρ_d, m (thesis-single: 10 m).
+pub const GOAL_SEMI_MAJOR_M: f64 = 10.0;
+/// Measurement limit of one mission.
+pub const MAX_MEASUREMENTS: u32 = 500;
+
+/// Half side of the square prior search area around the first fix, m (SPEC §3: ±100 km).
+pub const SEARCH_HALF_SIDE_M: f64 = 100_000.0;
+
+/// Integrity policy when the LOBs become inconsistent (SPEC §6).
+pub const INTEGRITY_POLICY: &str = "drop";
+
+/// Seed of a single run (`lob-cli run` without `--seed`).
+pub const SEED: u64 = 1;
+/// Monte Carlo runs (`lob-cli montecarlo` without `--runs`).
+pub const MONTECARLO_RUNS: u32 = 100;
+
+/// Geodetic origin used for map and autopilot outputs of a scenario that has none, degrees.
+/// "Null Island" (0°, 0°) on purpose: a map makes it obvious that the origin is a placeholder.
+pub const DEFAULT_ORIGIN_LAT_DEG: f64 = 0.0;
+/// Longitude of the default origin, degrees.
+pub const DEFAULT_ORIGIN_LON_DEG: f64 = 0.0;
+
+/// Minimum distance between the start (or the second fix) and a target, m: closer is
+/// "an agent on top of the target" (SPEC §6), where a bearing is undefined.
+pub const MIN_TARGET_DISTANCE_M: f64 = 1.0;
+/// Two fixes closer than this are duplicates, m.
+pub const DUPLICATE_FIX_M: f64 = 1e-6;

@@ -1,0 +1,33 @@
+//! # lob-scenario
+//!
+//! The lob scenario file format (TOML): the schema ([`schema`]), every default in one place
+//! ([`defaults`]), and resolution into a checked, local-frame [`Scenario`] whose errors say
+//! what is wrong and where (file:line:column, with the offending text; SPEC §6). Shared by
+//! the CLI and the Python bindings; free of CLI concerns.
+//!
+//! ```
+//! let text = r#"
+//! [agent]
+//! start = [-2000.0, -2000.0]
+//! [[targets]]
+//! xy = [0.0, 0.0]
+//! "#;
+//! let s = lob_scenario::parse_str("example.toml", text).unwrap();
+//! assert_eq!(s.agent.speed_mps, lob_scenario::defaults::SPEED_MPS);
+//!
+//! let bad = lob_scenario::parse_str("bad.toml", "[agent]\nstart = [0.0, 0.0]\nspeed = 3\n");
+//! let err = bad.unwrap_err();
+//! assert!(err.to_string().starts_with("bad.toml:3:1: unknown field `speed`"));
+//! ```
+
+pub mod defaults;
+pub mod error;
+pub mod geo;
+pub mod model;
+pub mod resolve;
+pub mod schema;
+
+pub use error::{Problem, ProblemKind, ScenarioError};
+pub use geo::GeoFrame;
+pub use model::*;
+pub use resolve::{load, parse_str};

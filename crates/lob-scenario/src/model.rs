@@ -1,0 +1,420 @@
+//! The resolved scenario: every default applied, every value checked, every position in the
+//! local frame (metres, x = east, y = north; SPEC §2). Angles stay in degrees here, with the
+//! convention in the name; the conversion into the core's mission configuration is in
+//! [`crate::mission`].
+
+use serde::{Deserialize, Serialize};
+
+/// A point in the local frame, metres `[x, y]`.
+pub type Xy = [f64; 2];
+
+/// A geodetic position, degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LatLonDeg {
+    /// Latitude, degrees.
+    pub lat_deg: f64,
+    /// Longitude, degrees.
+    pub lon_deg: f64,
+}
+
+/// Motion model between two LOBs (SPEC §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Motion {
+    /// Straight chord at the new heading (thesis).
+    Chord,
+    /// Constant turn rate over Δt.
+    Arc,
+}
+
+/// The vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Agent {
+    /// Start, m.
+    pub start: Xy,
+    /// Initial heading, degrees, math convention.
+    pub heading_deg: f64,
+    /// Where the second LOB is taken (thesis-sample), m.
+    pub second_fix: Option<Xy>,
+    /// Speed V, m/s.
+    pub speed_mps: f64,
+    /// Δt, s.
+    pub dt_s: f64,
+    /// ω_max, °/s.
+    pub max_turn_rate_deg_s: f64,
+    /// Motion model.
+    pub motion: Motion,
+    /// Altitude for autopilot missions, m.
+    pub altitude_m: f64,
+}
+
+/// Simulated bearing noise (SPEC §7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Noise {
+    /// Noise-free.
+    None,
+    /// β_true + U[low, high) (the thesis: [0°, 1°)).
+    Uniform {
+        /// Lower bound, degrees.
+        low_deg: f64,
+        /// Upper bound, degrees.
+        high_deg: f64,
+    },
+    /// β_true + N(0, σ²).
+    Gaussian {
+        /// σ, degrees.
+        sigma_deg: f64,
+    },
+    /// Gaussian truncated at ±kσ.
+    TruncatedGaussian {
+        /// σ, degrees.
+        sigma_deg: f64,
+        /// Truncation in σ.
+        k: f64,
+    },
+}
+
+impl Noise {
+    /// The 1-σ of the noise when it has one, degrees (uniform: its standard deviation).
+    pub fn sigma_deg(&self) -> Option<f64> {
+        match *self {
+            Noise::None => None,
+            Noise::Uniform { low_deg, high_deg } => Some((high_deg - low_deg) / 12f64.sqrt()),
+            Noise::Gaussian { sigma_deg } | Noise::TruncatedGaussian { sigma_deg, .. } => {
+                Some(sigma_deg)
+            }
+        }
+    }
+}
+
+/// The direction finder.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sensor {
+    /// ε, degrees.
+    pub epsilon_deg: f64,
+    /// Noise model.
+    pub noise: Noise,
+    /// Bias, degrees.
+    pub bias_deg: f64,
+    /// Outlier probability.
+    pub outlier_rate: f64,
+    /// Outlier magnitude, degrees.
+    pub outlier_deg: f64,
+}
+
+/// A truth target.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Target {
+    /// Label.
+    pub name: String,
+    /// Position, m.
+    pub position: Xy,
+}
+
+/// Planner preset (SPEC §5.10, §9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// The thesis method.
+    Thesis,
+    /// lob's best.
+    Default,
+}
+
+impl Preset {
+    /// Parses `thesis` / `default`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "thesis" => Some(Preset::Thesis),
+            "default" => Some(Preset::Default),
+            _ => None,
+        }
+    }
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Thesis => "thesis",
+            Preset::Default => "default",
+        }
+    }
+}
+
+/// The path the agent flies (SPEC §5.9).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PathKind {
+    /// The planner chooses each heading.
+    Optimized,
+    /// Hold the initial heading.
+    Straight,
+    /// Orbit a centre.
+    Circle {
+        /// Centre, m.
+        center: Xy,
+        /// Radius, m.
+        radius_m: f64,
+    },
+    /// Spiral in toward a centre.
+    Spiral {
+        /// Centre, m.
+        center: Xy,
+        /// Initial radius, m.
+        radius_m: f64,
+        /// Radius lost per revolution, m.
+        pitch_m: f64,
+    },
+}
+
+/// Planner cost (SPEC §5.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cost {
+    /// Largest semi-major axis (thesis J).
+    SemiMajor,
+    /// Region area.
+    Area,
+    /// CRLB semi-major axis.
+    CrlbSemiMajor,
+    /// Determinant of the CRLB.
+    CrlbDet,
+    /// Trace of the CRLB.
+    CrlbTrace,
+}
+
+/// Ellipse method (SPEC §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EllipseMethod {
+    /// Vertex covariance (thesis).
+    Vertex,
+    /// Area moments.
+    Area,
+    /// Minimum enclosing ellipse.
+    Enclosing,
+}
+
+/// Multi-target strategy (SPEC §5.8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Strategy {
+    /// Finish the nearest target first (thesis).
+    NearestFirst,
+    /// Minimize the largest semi-major.
+    Max,
+    /// Minimize the sum of semi-majors.
+    Sum,
+}
+
+/// Planner settings; `None` = the preset decides.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Planner {
+    /// Preset.
+    pub preset: Preset,
+    /// Path.
+    pub path: PathKind,
+    /// Cost override.
+    pub cost: Option<Cost>,
+    /// Ellipse override.
+    pub ellipse: Option<EllipseMethod>,
+    /// Strategy.
+    pub strategy: Strategy,
+    /// Sampled headings override.
+    pub samples: Option<u32>,
+    /// Lookahead override.
+    pub lookahead: Option<u32>,
+    /// Thesis filter override.
+    pub thesis_filter: Option<bool>,
+    /// Keep-out radius around estimated targets, m (0 = none).
+    pub keep_out_m: f64,
+}
+
+/// Stop rule (SPEC §5.7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Goal {
+    /// ρ_d, m.
+    pub semi_major_m: f64,
+    /// Measurement limit.
+    pub max_measurements: u32,
+    /// Time limit, s.
+    pub max_time_s: Option<f64>,
+}
+
+/// Prior search area (SPEC §3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SearchArea {
+    /// Square of half side `half_side_m` around `center` (None = the first fix).
+    Square {
+        /// Centre, m.
+        center: Option<Xy>,
+        /// Half side, m.
+        half_side_m: f64,
+    },
+    /// A convex polygon, counter-clockwise.
+    Polygon {
+        /// Vertices, m.
+        vertices: Vec<Xy>,
+    },
+}
+
+/// A no-fly zone or obstacle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Zone {
+    /// Circle.
+    Circle {
+        /// Label.
+        name: Option<String>,
+        /// Centre, m.
+        center: Xy,
+        /// Radius, m.
+        radius_m: f64,
+    },
+    /// Polygon.
+    Polygon {
+        /// Label.
+        name: Option<String>,
+        /// Vertices, m, counter-clockwise.
+        vertices: Vec<Xy>,
+    },
+}
+
+/// Bad-data policy (SPEC §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegrityPolicy {
+    /// Report and stop at the inconsistent LOB.
+    ReportAndStop,
+    /// Drop the offending LOB(s).
+    Drop,
+    /// Inflate ε.
+    Inflate,
+}
+
+/// A parameter a sweep can vary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepParam {
+    /// ρ_d, m (thesis Fig. 36).
+    GoalSemiMajorM,
+    /// ε, degrees (thesis Fig. 37).
+    EpsilonDeg,
+    /// V, m/s.
+    SpeedMps,
+    /// Δt, s.
+    DtS,
+    /// ω_max, °/s.
+    MaxTurnRateDegS,
+    /// Keep-out radius, m.
+    KeepOutM,
+    /// σ of gaussian / truncated-gaussian noise, degrees.
+    SigmaDeg,
+}
+
+impl SweepParam {
+    /// All parameters, with their names.
+    pub const ALL: [(SweepParam, &'static str); 7] = [
+        (SweepParam::GoalSemiMajorM, "goal_semi_major_m"),
+        (SweepParam::EpsilonDeg, "epsilon_deg"),
+        (SweepParam::SpeedMps, "speed_mps"),
+        (SweepParam::DtS, "dt_s"),
+        (SweepParam::MaxTurnRateDegS, "max_turn_rate_deg_s"),
+        (SweepParam::KeepOutM, "keep_out_m"),
+        (SweepParam::SigmaDeg, "sigma_deg"),
+    ];
+    /// Parses a parameter name.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.iter().find(|(_, n)| *n == s).map(|(p, _)| *p)
+    }
+    /// The parameter's name.
+    pub fn name(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(p, _)| *p == self)
+            .map_or("?", |(_, n)| n)
+    }
+    /// Comma-separated list of names, for messages.
+    pub fn names() -> String {
+        Self::ALL
+            .iter()
+            .map(|(_, n)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// A sweep of one parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sweep {
+    /// The parameter.
+    pub param: SweepParam,
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Increment.
+    pub step: f64,
+    /// Runs per value.
+    pub runs: u32,
+}
+
+impl Sweep {
+    /// The values `from, from + step, …` up to `to` (inclusive within 1e-9 of a step).
+    pub fn values(&self) -> Vec<f64> {
+        let n = ((self.to - self.from) / self.step + 1e-9).floor();
+        if !(n >= 0.0) {
+            return Vec::new();
+        }
+        (0..=(n as u64))
+            .map(|i| self.from + self.step * i as f64)
+            .collect()
+    }
+}
+
+/// A fully resolved scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// Description.
+    pub description: Option<String>,
+    /// Seed of a single run.
+    pub seed: u64,
+    /// Geodetic origin of the local frame, if the file gave one.
+    pub origin: Option<LatLonDeg>,
+    /// Vehicle.
+    pub agent: Agent,
+    /// Sensor.
+    pub sensor: Sensor,
+    /// Truth targets (at least one).
+    pub targets: Vec<Target>,
+    /// Planner.
+    pub planner: Planner,
+    /// Stop rule.
+    pub goal: Goal,
+    /// Search area.
+    pub search_area: SearchArea,
+    /// No-fly zones.
+    pub zones: Vec<Zone>,
+    /// Operating fence.
+    pub fence: Option<Vec<Xy>>,
+    /// Integrity policy.
+    pub integrity: IntegrityPolicy,
+    /// Monte Carlo runs.
+    pub montecarlo_runs: u32,
+    /// Monte Carlo first seed.
+    pub montecarlo_seed: u64,
+    /// Sweep, if any.
+    pub sweep: Option<Sweep>,
+    /// Non-fatal remarks (e.g. ρ_d below the loop limit, SPEC §5.7).
+    pub warnings: Vec<String>,
+}
+
+impl Scenario {
+    /// The loop limit r ≈ (V/ω_max)·ε of SPEC §5.7, m.
+    pub fn loop_limit_m(&self) -> f64 {
+        let omega = self.agent.max_turn_rate_deg_s.to_radians();
+        self.agent.speed_mps / omega * self.sensor.epsilon_deg.to_radians()
+    }
+}

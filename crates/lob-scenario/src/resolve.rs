@@ -1,0 +1,1161 @@
+//! File → [`Scenario`]: applies [`crate::defaults`], checks every value and collects *all*
+//! problems (not only the first) with their spans.
+
+use crate::defaults as d;
+use crate::error::{Problem, ProblemKind, ScenarioError};
+use crate::geo::GeoFrame;
+use crate::model::*;
+use crate::schema::*;
+use miette::NamedSource;
+use std::ops::Range;
+use toml::Spanned;
+
+/// Parses and resolves the text of a scenario file; `file` names it in messages.
+pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
+    let raw: ScenarioFile = match toml::from_str(text) {
+        Ok(raw) => raw,
+        Err(e) => {
+            let span = e.span().unwrap_or(0..0);
+            let message = e.message().trim().to_string();
+            let kind = if message.starts_with("unknown field") {
+                ProblemKind::UnknownKey
+            } else if message.starts_with("invalid type")
+                || message.starts_with("missing field")
+                || message.starts_with("invalid length")
+                || message.starts_with("invalid value")
+            {
+                ProblemKind::Type
+            } else {
+                ProblemKind::Syntax
+            };
+            let label = match kind {
+                ProblemKind::UnknownKey => "unknown key",
+                ProblemKind::Type => "wrong type or missing key",
+                _ => "here",
+            };
+            let help = match kind {
+                ProblemKind::UnknownKey => {
+                    Some("see docs/scenario-format.md for every key of each table".to_string())
+                }
+                _ => None,
+            };
+            let problem = Problem::at(kind, file, text, span, message, label, help);
+            return Err(invalid(file, text, vec![problem]));
+        }
+    };
+    let default_name = std::path::Path::new(file)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scenario")
+        .to_string();
+    let mut r = Resolver {
+        file,
+        text,
+        problems: Vec::new(),
+    };
+    let scenario = r.scenario(raw, default_name);
+    if r.problems.is_empty() {
+        if let Some(s) = scenario {
+            return Ok(s);
+        }
+    }
+    let mut problems = r.problems;
+    problems.sort_by_key(|p| (p.line, p.column));
+    Err(invalid(file, text, problems))
+}
+
+/// Reads and resolves a scenario file.
+pub fn load(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        path: shown.clone(),
+        source,
+    })?;
+    parse_str(&shown, &text)
+}
+
+fn invalid(file: &str, text: &str, problems: Vec<Problem>) -> ScenarioError {
+    ScenarioError::Invalid {
+        src: NamedSource::new(file, text.to_string()).with_language("TOML"),
+        problems,
+    }
+}
+
+struct Resolver<'a> {
+    file: &'a str,
+    text: &'a str,
+    problems: Vec<Problem>,
+}
+
+impl Resolver<'_> {
+    fn problem(&mut self, span: Range<usize>, message: impl Into<String>, label: &str) {
+        let p = Problem::at(
+            ProblemKind::Semantic,
+            self.file,
+            self.text,
+            span,
+            message,
+            label,
+            None,
+        );
+        self.problems.push(p);
+    }
+
+    fn problem_help(
+        &mut self,
+        span: Range<usize>,
+        message: impl Into<String>,
+        label: &str,
+        help: &str,
+    ) {
+        let p = Problem::at(
+            ProblemKind::Semantic,
+            self.file,
+            self.text,
+            span,
+            message,
+            label,
+            Some(help.to_string()),
+        );
+        self.problems.push(p);
+    }
+
+    /// A finite number satisfying `ok`, or the default.
+    fn num(
+        &mut self,
+        v: &Option<Spanned<f64>>,
+        default: f64,
+        key: &str,
+        ok: impl Fn(f64) -> bool,
+        rule: &str,
+    ) -> f64 {
+        match v {
+            None => default,
+            Some(s) => {
+                let x = *s.get_ref();
+                if !x.is_finite() {
+                    self.problem(
+                        s.span(),
+                        format!("`{key}` must be a finite number, got {x}"),
+                        "not finite",
+                    );
+                    default
+                } else if !ok(x) {
+                    self.problem(
+                        s.span(),
+                        format!("`{key}` = {x} is out of range: {rule}"),
+                        rule,
+                    );
+                    default
+                } else {
+                    x
+                }
+            }
+        }
+    }
+
+    fn count(&mut self, v: &Option<Spanned<i64>>, default: u32, key: &str, min: i64) -> u32 {
+        match v {
+            None => default,
+            Some(s) => {
+                let x = *s.get_ref();
+                if x < min || x > i64::from(u32::MAX) {
+                    self.problem(
+                        s.span(),
+                        format!("`{key}` = {x} is out of range: must be an integer ≥ {min}"),
+                        "out of range",
+                    );
+                    default
+                } else {
+                    x as u32
+                }
+            }
+        }
+    }
+
+    fn seed(&mut self, v: &Option<Spanned<i64>>, default: u64, key: &str) -> u64 {
+        match v {
+            None => default,
+            Some(s) => {
+                let x = *s.get_ref();
+                if x < 0 {
+                    self.problem(s.span(), format!("`{key}` = {x} must be ≥ 0"), "negative");
+                    default
+                } else {
+                    x as u64
+                }
+            }
+        }
+    }
+
+    fn choice<T: Copy>(
+        &mut self,
+        v: &Option<Spanned<String>>,
+        default: &str,
+        key: &str,
+        options: &[(&str, T)],
+    ) -> Option<T> {
+        let (name, span) = match v {
+            None => (default.to_string(), None),
+            Some(s) => (s.get_ref().clone(), Some(s.span())),
+        };
+        if let Some((_, t)) = options.iter().find(|(n, _)| *n == name) {
+            return Some(*t);
+        }
+        let list = options
+            .iter()
+            .map(|(n, _)| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        self.problem(
+            span.unwrap_or(0..0),
+            format!("`{key}` = \"{name}\" is not one of {list}"),
+            "unknown choice",
+        );
+        None
+    }
+
+    fn xy(&mut self, p: &Spanned<Pair>, key: &str) -> Option<Xy> {
+        let [x, y] = *p.get_ref();
+        if x.is_finite() && y.is_finite() {
+            Some([x, y])
+        } else {
+            self.problem(
+                p.span(),
+                format!("`{key}` must be two finite numbers [x, y]"),
+                "not finite",
+            );
+            None
+        }
+    }
+
+    fn latlon(&mut self, p: [f64; 2], span: Range<usize>, key: &str) -> Option<LatLonDeg> {
+        let [lat, lon] = p;
+        if !(lat.is_finite() && (-90.0..=90.0).contains(&lat)) {
+            self.problem(
+                span,
+                format!("`{key}`: latitude {lat} is out of range [-90, 90]"),
+                "latitude out of range",
+            );
+            return None;
+        }
+        if !(lon.is_finite() && (-180.0..=180.0).contains(&lon)) {
+            self.problem(
+                span,
+                format!("`{key}`: longitude {lon} is out of range [-180, 180]"),
+                "longitude out of range",
+            );
+            return None;
+        }
+        Some(LatLonDeg {
+            lat_deg: lat,
+            lon_deg: lon,
+        })
+    }
+
+    /// A point given as either `key = [x, y]` or `key_latlon = [lat, lon]`.
+    fn point(
+        &mut self,
+        xy: &Option<Spanned<Pair>>,
+        ll: &Option<Spanned<Pair>>,
+        geo: Option<&GeoFrame>,
+        key: &str,
+        table_span: Range<usize>,
+        required: bool,
+    ) -> Option<Xy> {
+        match (xy, ll) {
+            (Some(a), Some(b)) => {
+                let span = a.span().start.min(b.span().start)..a.span().end.max(b.span().end);
+                self.problem(
+                    span,
+                    format!("give `{key}` either in metres or as lat/lon, not both"),
+                    "given twice",
+                );
+                None
+            }
+            (Some(a), None) => self.xy(a, key),
+            (None, Some(b)) => self.latlon_point(b, geo, key),
+            (None, None) => {
+                if required {
+                    self.problem(
+                        table_span,
+                        format!(
+                            "missing the position `{key}` (local [x, y] in metres, or lat/lon)"
+                        ),
+                        "in this table",
+                    );
+                }
+                None
+            }
+        }
+    }
+
+    fn latlon_point(&mut self, b: &Spanned<Pair>, geo: Option<&GeoFrame>, key: &str) -> Option<Xy> {
+        let ll = self.latlon(*b.get_ref(), b.span(), key)?;
+        match geo {
+            Some(g) => Some(g.to_local(ll)),
+            None => {
+                self.problem_help(
+                    b.span(),
+                    format!("`{key}` is lat/lon but the scenario has no `[origin]`"),
+                    "needs an origin",
+                    "add `[origin]` with `lat_deg` and `lon_deg`",
+                );
+                None
+            }
+        }
+    }
+
+    fn polygon(
+        &mut self,
+        xy: &Option<Spanned<Vec<Pair>>>,
+        ll: &Option<Spanned<Vec<Pair>>>,
+        geo: Option<&GeoFrame>,
+        key: &str,
+        table_span: Range<usize>,
+    ) -> Option<Vec<Xy>> {
+        let (span, pts): (Range<usize>, Vec<Xy>) = match (xy, ll) {
+            (Some(_), Some(b)) => {
+                self.problem(
+                    b.span(),
+                    format!("give `{key}` either in metres or as lat/lon, not both"),
+                    "given twice",
+                );
+                return None;
+            }
+            (Some(a), None) => {
+                if a.get_ref()
+                    .iter()
+                    .any(|p| !(p[0].is_finite() && p[1].is_finite()))
+                {
+                    self.problem(
+                        a.span(),
+                        format!("`{key}` must be finite numbers"),
+                        "not finite",
+                    );
+                    return None;
+                }
+                (a.span(), a.get_ref().clone())
+            }
+            (None, Some(b)) => {
+                let Some(g) = geo else {
+                    self.problem_help(
+                        b.span(),
+                        format!("`{key}_latlon` is lat/lon but the scenario has no `[origin]`"),
+                        "needs an origin",
+                        "add `[origin]` with `lat_deg` and `lon_deg`",
+                    );
+                    return None;
+                };
+                let mut out = Vec::new();
+                for p in b.get_ref() {
+                    let ll = self.latlon(*p, b.span(), key)?;
+                    out.push(g.to_local(ll));
+                }
+                (b.span(), out)
+            }
+            (None, None) => {
+                self.problem(table_span, format!("missing `{key}`"), "in this table");
+                return None;
+            }
+        };
+        if pts.len() < 3 {
+            self.problem(
+                span,
+                format!("`{key}` needs at least 3 vertices, got {}", pts.len()),
+                "too few vertices",
+            );
+            return None;
+        }
+        let area2: f64 = (0..pts.len())
+            .map(|i| {
+                let a = pts[i];
+                let b = pts[(i + 1) % pts.len()];
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum();
+        if !(area2.abs() > 0.0) {
+            self.problem(
+                span,
+                format!("`{key}` encloses no area"),
+                "degenerate polygon",
+            );
+            return None;
+        }
+        // Store counter-clockwise (SPEC §3 polygons are CCW).
+        let mut pts = pts;
+        if area2 < 0.0 {
+            pts.reverse();
+        }
+        Some(pts)
+    }
+
+    fn scenario(&mut self, raw: ScenarioFile, default_name: String) -> Option<Scenario> {
+        // Origin first: later positions may be lat/lon.
+        let origin = raw.origin.as_ref().and_then(|o| {
+            let lat = o.get_ref().lat_deg.clone();
+            let lon = o.get_ref().lon_deg.clone();
+            let span = lat.span().start.min(lon.span().start)..lat.span().end.max(lon.span().end);
+            self.latlon([*lat.get_ref(), *lon.get_ref()], span, "origin")
+        });
+        let geo = origin.map(GeoFrame::new);
+        let geo = geo.as_ref();
+
+        let seed = self.seed(&raw.seed, d::SEED, "seed");
+
+        // [agent]
+        let agent_span = raw.agent.span();
+        let a = raw.agent.into_inner();
+        let start = self.point(
+            &a.start,
+            &a.start_latlon,
+            geo,
+            "start",
+            agent_span.clone(),
+            true,
+        );
+        let heading_deg = match (&a.heading_deg, &a.heading_azimuth_deg) {
+            (Some(_), Some(z)) => {
+                self.problem(
+                    z.span(),
+                    "give `heading_deg` or `heading_azimuth_deg`, not both",
+                    "given twice",
+                );
+                d::HEADING_DEG
+            }
+            (None, Some(z)) => {
+                90.0 - self.num(&Some(z.clone()), 0.0, "heading_azimuth_deg", |_| true, "")
+            }
+            (h, None) => self.num(h, d::HEADING_DEG, "heading_deg", |_| true, ""),
+        };
+        let second_fix = self.point(
+            &a.second_fix,
+            &a.second_fix_latlon,
+            geo,
+            "second_fix",
+            agent_span.clone(),
+            false,
+        );
+        let speed_mps = self.num(
+            &a.speed_mps,
+            d::SPEED_MPS,
+            "speed_mps",
+            |v| v > 0.0,
+            "must be > 0",
+        );
+        let dt_s = self.num(&a.dt_s, d::DT_S, "dt_s", |v| v > 0.0, "must be > 0");
+        let max_turn_rate_deg_s = self.num(
+            &a.max_turn_rate_deg_s,
+            d::MAX_TURN_RATE_DEG_S,
+            "max_turn_rate_deg_s",
+            |v| v > 0.0 && v <= 360.0,
+            "must be in (0, 360]",
+        );
+        let motion = self.choice(
+            &a.motion,
+            d::MOTION,
+            "motion",
+            &[("chord", Motion::Chord), ("arc", Motion::Arc)],
+        );
+        let altitude_m = self.num(
+            &a.altitude_m,
+            d::ALTITUDE_M,
+            "altitude_m",
+            |v| v > 0.0,
+            "must be > 0",
+        );
+
+        // [sensor]
+        let s = raw.sensor.unwrap_or(SensorFile {
+            epsilon_deg: None,
+            noise: None,
+            bias_deg: None,
+            outlier_rate: None,
+            outlier_deg: None,
+        });
+        let epsilon_deg = self.num(
+            &s.epsilon_deg,
+            d::EPSILON_DEG,
+            "epsilon_deg",
+            |v| v > 0.0 && v < 90.0,
+            "must satisfy 0 < ε < 90",
+        );
+        let noise = match &s.noise {
+            None => Some(Noise::Uniform {
+                low_deg: d::NOISE_LOW_DEG,
+                high_deg: d::NOISE_HIGH_DEG,
+            }),
+            Some(n) => self.noise(n),
+        };
+        let bias_deg = self.num(
+            &s.bias_deg,
+            d::BIAS_DEG,
+            "bias_deg",
+            |v| v.abs() < 90.0,
+            "must be in (-90, 90)",
+        );
+        let outlier_rate = self.num(
+            &s.outlier_rate,
+            d::OUTLIER_RATE,
+            "outlier_rate",
+            |v| (0.0..=1.0).contains(&v),
+            "must be in [0, 1]",
+        );
+        let outlier_deg = self.num(
+            &s.outlier_deg,
+            d::OUTLIER_DEG,
+            "outlier_deg",
+            |v| (0.0..180.0).contains(&v),
+            "must be in [0, 180)",
+        );
+
+        // [[targets]]
+        let targets_span = raw.targets.span();
+        let mut targets = Vec::new();
+        if raw.targets.get_ref().is_empty() {
+            self.problem(
+                targets_span,
+                "a scenario needs at least one `[[targets]]` entry",
+                "no targets",
+            );
+        }
+        for (i, t) in raw.targets.get_ref().iter().enumerate() {
+            let span = t.span();
+            let tf = t.get_ref();
+            if let Some(p) = self.point(&tf.xy, &tf.latlon, geo, "xy", span.clone(), true) {
+                if let Some((j, _)) = targets
+                    .iter()
+                    .enumerate()
+                    .find(|(_, o): &(usize, &Target)| dist(o.position, p) < d::DUPLICATE_FIX_M)
+                {
+                    self.problem(
+                        span.clone(),
+                        format!(
+                            "target {} is at the same position as target {}",
+                            i + 1,
+                            j + 1
+                        ),
+                        "duplicate target",
+                    );
+                }
+                let name = tf.name.clone().unwrap_or_else(|| format!("T{}", i + 1));
+                targets.push(Target { name, position: p });
+            }
+        }
+        if let Some(st) = start {
+            for t in &targets {
+                if dist(t.position, st) < d::MIN_TARGET_DISTANCE_M {
+                    let span = a
+                        .start
+                        .as_ref()
+                        .or(a.start_latlon.as_ref())
+                        .map_or(agent_span.clone(), |s| s.span());
+                    self.problem(span, format!("the start is on top of target `{}` (closer than {} m): its bearing is undefined", t.name, d::MIN_TARGET_DISTANCE_M), "start on a target");
+                }
+            }
+        }
+        if let (Some(sf), Some(st)) = (second_fix, start) {
+            let span = a
+                .second_fix
+                .as_ref()
+                .or(a.second_fix_latlon.as_ref())
+                .map_or(agent_span.clone(), |s| s.span());
+            if dist(sf, st) < d::DUPLICATE_FIX_M {
+                self.problem(
+                    span.clone(),
+                    "`second_fix` is the start position again (duplicate fix)",
+                    "duplicate fix",
+                );
+            }
+            for t in &targets {
+                if dist(t.position, sf) < d::MIN_TARGET_DISTANCE_M {
+                    self.problem(
+                        span.clone(),
+                        format!("`second_fix` is on top of target `{}`", t.name),
+                        "on a target",
+                    );
+                }
+            }
+        }
+
+        // [planner]
+        let p = raw.planner.unwrap_or(PlannerFile {
+            preset: None,
+            path: None,
+            cost: None,
+            ellipse: None,
+            strategy: None,
+            samples: None,
+            lookahead: None,
+            thesis_filter: None,
+            keep_out_m: None,
+            orbit_center: None,
+            orbit_radius_m: None,
+            spiral_pitch_m: None,
+        });
+        let preset = self.choice(
+            &p.preset,
+            d::PRESET,
+            "preset",
+            &[("thesis", Preset::Thesis), ("default", Preset::Default)],
+        );
+        let path = self.path(&p, start, &targets);
+        let cost = match &p.cost {
+            None => Some(None),
+            Some(_) => self
+                .choice(
+                    &p.cost,
+                    "",
+                    "cost",
+                    &[
+                        ("semi_major", Cost::SemiMajor),
+                        ("area", Cost::Area),
+                        ("crlb_semi_major", Cost::CrlbSemiMajor),
+                        ("crlb_det", Cost::CrlbDet),
+                        ("crlb_trace", Cost::CrlbTrace),
+                    ],
+                )
+                .map(Some),
+        };
+        let ellipse = match &p.ellipse {
+            None => Some(None),
+            Some(_) => self
+                .choice(
+                    &p.ellipse,
+                    "",
+                    "ellipse",
+                    &[
+                        ("vertex", EllipseMethod::Vertex),
+                        ("area", EllipseMethod::Area),
+                        ("enclosing", EllipseMethod::Enclosing),
+                    ],
+                )
+                .map(Some),
+        };
+        let strategy = self.choice(
+            &p.strategy,
+            d::STRATEGY,
+            "strategy",
+            &[
+                ("nearest_first", Strategy::NearestFirst),
+                ("max", Strategy::Max),
+                ("sum", Strategy::Sum),
+            ],
+        );
+        let samples = p
+            .samples
+            .as_ref()
+            .map(|_| self.count(&p.samples, 0, "samples", 1));
+        let lookahead = p
+            .lookahead
+            .as_ref()
+            .map(|_| self.count(&p.lookahead, 0, "lookahead", 1));
+        let keep_out_m = self.num(
+            &p.keep_out_m,
+            d::KEEP_OUT_M,
+            "keep_out_m",
+            |v| v >= 0.0,
+            "must be ≥ 0",
+        );
+
+        // [goal]
+        let g = raw.goal.unwrap_or(GoalFile {
+            semi_major_m: None,
+            max_measurements: None,
+            max_time_s: None,
+        });
+        let goal = Goal {
+            semi_major_m: self.num(
+                &g.semi_major_m,
+                d::GOAL_SEMI_MAJOR_M,
+                "semi_major_m",
+                |v| v > 0.0,
+                "must be > 0",
+            ),
+            max_measurements: self.count(
+                &g.max_measurements,
+                d::MAX_MEASUREMENTS,
+                "max_measurements",
+                2,
+            ),
+            max_time_s: g
+                .max_time_s
+                .as_ref()
+                .map(|_| self.num(&g.max_time_s, 0.0, "max_time_s", |v| v > 0.0, "must be > 0")),
+        };
+
+        // [search_area]
+        let search_area = match &raw.search_area {
+            None => SearchArea::Square {
+                center: None,
+                half_side_m: d::SEARCH_HALF_SIDE_M,
+            },
+            Some(sa) => {
+                let span = sa.span();
+                let f = sa.get_ref();
+                if let Some(poly) = &f.polygon {
+                    if f.half_side_m.is_some() || f.center.is_some() {
+                        self.problem(span.clone(), "`[search_area]` is either a square (`half_side_m`, `center`) or a `polygon`, not both", "mixed");
+                    }
+                    let verts = self
+                        .polygon(&Some(poly.clone()), &None, geo, "polygon", span)
+                        .unwrap_or_default();
+                    SearchArea::Polygon { vertices: verts }
+                } else {
+                    let center = f.center.as_ref().and_then(|c| self.xy(c, "center"));
+                    let half_side_m = self.num(
+                        &f.half_side_m,
+                        d::SEARCH_HALF_SIDE_M,
+                        "half_side_m",
+                        |v| v > 0.0,
+                        "must be > 0",
+                    );
+                    SearchArea::Square {
+                        center,
+                        half_side_m,
+                    }
+                }
+            }
+        };
+
+        // [[zones]]
+        let mut zones = Vec::new();
+        for z in raw.zones.iter().flatten() {
+            let span = z.span();
+            let f = z.get_ref();
+            let is_circle = f.center.is_some() || f.center_latlon.is_some() || f.radius_m.is_some();
+            let is_polygon = f.vertices.is_some() || f.vertices_latlon.is_some();
+            if is_circle && is_polygon {
+                self.problem(span, "a zone is either a circle (`center` + `radius_m`) or a polygon (`vertices`), not both", "mixed zone");
+                continue;
+            }
+            if is_polygon {
+                if let Some(v) =
+                    self.polygon(&f.vertices, &f.vertices_latlon, geo, "vertices", span)
+                {
+                    zones.push(Zone::Polygon {
+                        name: f.name.clone(),
+                        vertices: v,
+                    });
+                }
+                continue;
+            }
+            let center = self.point(
+                &f.center,
+                &f.center_latlon,
+                geo,
+                "center",
+                span.clone(),
+                true,
+            );
+            let radius = match &f.radius_m {
+                None => {
+                    self.problem(
+                        span.clone(),
+                        "a circular zone needs `radius_m`",
+                        "no radius",
+                    );
+                    None
+                }
+                Some(_) => Some(self.num(&f.radius_m, 0.0, "radius_m", |v| v > 0.0, "must be > 0")),
+            };
+            if let (Some(c), Some(r)) = (center, radius) {
+                if r > 0.0 {
+                    if let Some(st) = start {
+                        if dist(c, st) <= r {
+                            self.problem(
+                                span,
+                                format!("the start lies inside this no-fly zone (radius {r} m)"),
+                                "start inside zone",
+                            );
+                        }
+                    }
+                    zones.push(Zone::Circle {
+                        name: f.name.clone(),
+                        center: c,
+                        radius_m: r,
+                    });
+                }
+            }
+        }
+
+        // [fence]
+        let fence = raw.fence.as_ref().and_then(|f| {
+            let span = f.span();
+            let v = f.get_ref();
+            self.polygon(&v.vertices, &v.vertices_latlon, geo, "vertices", span)
+        });
+
+        // [integrity]
+        let integrity = self.choice(
+            &raw.integrity.as_ref().and_then(|i| i.policy.clone()),
+            d::INTEGRITY_POLICY,
+            "policy",
+            &[
+                ("report_and_stop", IntegrityPolicy::ReportAndStop),
+                ("drop", IntegrityPolicy::Drop),
+                ("inflate", IntegrityPolicy::Inflate),
+            ],
+        );
+
+        // [montecarlo]
+        let (mc_runs, mc_seed) = match &raw.montecarlo {
+            None => (d::MONTECARLO_RUNS, seed),
+            Some(m) => (
+                self.count(&m.runs, d::MONTECARLO_RUNS, "runs", 1),
+                self.seed(&m.seed, seed, "seed"),
+            ),
+        };
+
+        // [sweep]
+        let sweep = raw.sweep.as_ref().and_then(|sw| self.sweep(sw));
+
+        let scenario = Scenario {
+            name: raw.name.unwrap_or(default_name),
+            description: raw.description,
+            seed,
+            origin,
+            agent: Agent {
+                start: start?,
+                heading_deg,
+                second_fix,
+                speed_mps,
+                dt_s,
+                max_turn_rate_deg_s,
+                motion: motion?,
+                altitude_m,
+            },
+            sensor: Sensor {
+                epsilon_deg,
+                noise: noise?,
+                bias_deg,
+                outlier_rate,
+                outlier_deg,
+            },
+            targets,
+            planner: Planner {
+                preset: preset?,
+                path: path?,
+                cost: cost?,
+                ellipse: ellipse?,
+                strategy: strategy?,
+                samples,
+                lookahead,
+                thesis_filter: p.thesis_filter,
+                keep_out_m,
+            },
+            goal,
+            search_area,
+            zones,
+            fence,
+            integrity: integrity?,
+            montecarlo_runs: mc_runs,
+            montecarlo_seed: mc_seed,
+            sweep,
+            warnings: Vec::new(),
+        };
+        Some(with_warnings(scenario))
+    }
+
+    fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<Noise> {
+        let span = n.span();
+        let f = n.get_ref();
+        let kind = f.kind.get_ref().as_str();
+        let allowed: &[&str] = match kind {
+            "none" => &[],
+            "uniform" => &["low_deg", "high_deg"],
+            "gaussian" => &["sigma_deg"],
+            "truncated_gaussian" => &["sigma_deg", "k"],
+            other => {
+                self.problem(f.kind.span(), format!("noise `kind` = \"{other}\" is not one of `none`, `uniform`, `gaussian`, `truncated_gaussian`"), "unknown noise kind");
+                return None;
+            }
+        };
+        let given: [(&str, &Option<Spanned<f64>>); 4] = [
+            ("low_deg", &f.low_deg),
+            ("high_deg", &f.high_deg),
+            ("sigma_deg", &f.sigma_deg),
+            ("k", &f.k),
+        ];
+        for (key, v) in given {
+            if let Some(v) = v {
+                if !allowed.contains(&key) {
+                    self.problem(
+                        v.span(),
+                        format!("`{key}` does not apply to `{kind}` noise"),
+                        "not used by this noise kind",
+                    );
+                }
+            }
+        }
+        let sigma = |r: &mut Self| {
+            if f.sigma_deg.is_none() {
+                r.problem(
+                    span.clone(),
+                    format!("`{kind}` noise needs `sigma_deg`"),
+                    "missing sigma_deg",
+                );
+            }
+            r.num(&f.sigma_deg, 1.0, "sigma_deg", |v| v > 0.0, "must be > 0")
+        };
+        match kind {
+            "none" => Some(Noise::None),
+            "uniform" => {
+                let low = self.num(
+                    &f.low_deg,
+                    d::NOISE_LOW_DEG,
+                    "low_deg",
+                    |v| v.abs() < 90.0,
+                    "must be in (-90, 90)",
+                );
+                let high = self.num(
+                    &f.high_deg,
+                    d::NOISE_HIGH_DEG,
+                    "high_deg",
+                    |v| v.abs() < 90.0,
+                    "must be in (-90, 90)",
+                );
+                if !(low < high) {
+                    self.problem(
+                        span,
+                        format!("uniform noise needs low_deg < high_deg, got [{low}, {high})"),
+                        "empty interval",
+                    );
+                    return None;
+                }
+                Some(Noise::Uniform {
+                    low_deg: low,
+                    high_deg: high,
+                })
+            }
+            "gaussian" => Some(Noise::Gaussian {
+                sigma_deg: sigma(self),
+            }),
+            _ => {
+                let s = sigma(self);
+                let k = self.num(&f.k, d::NOISE_TRUNCATION_K, "k", |v| v > 0.0, "must be > 0");
+                Some(Noise::TruncatedGaussian { sigma_deg: s, k })
+            }
+        }
+    }
+
+    fn path(&mut self, p: &PlannerFile, start: Option<Xy>, targets: &[Target]) -> Option<PathKind> {
+        let kind = self.choice(
+            &p.path,
+            d::PATH,
+            "path",
+            &[
+                ("optimized", 0u8),
+                ("straight", 1),
+                ("circle", 2),
+                ("spiral", 3),
+            ],
+        )?;
+        let extras: [(&str, Option<Range<usize>>); 3] = [
+            ("orbit_center", p.orbit_center.as_ref().map(|s| s.span())),
+            (
+                "orbit_radius_m",
+                p.orbit_radius_m.as_ref().map(|s| s.span()),
+            ),
+            (
+                "spiral_pitch_m",
+                p.spiral_pitch_m.as_ref().map(|s| s.span()),
+            ),
+        ];
+        let allowed: &[&str] = match kind {
+            2 => &["orbit_center", "orbit_radius_m"],
+            3 => &["orbit_center", "orbit_radius_m", "spiral_pitch_m"],
+            _ => &[],
+        };
+        for (key, span) in extras {
+            if let Some(span) = span {
+                if !allowed.contains(&key) {
+                    self.problem(
+                        span,
+                        format!("`{key}` does not apply to this `path`"),
+                        "not used by this path",
+                    );
+                }
+            }
+        }
+        match kind {
+            0 => Some(PathKind::Optimized),
+            1 => Some(PathKind::Straight),
+            _ => {
+                let center = match &p.orbit_center {
+                    Some(c) => self.xy(c, "orbit_center")?,
+                    None => targets.first().map(|t| t.position)?,
+                };
+                let default_radius = start.map_or(1.0, |s| dist(s, center));
+                let radius_m = self.num(
+                    &p.orbit_radius_m,
+                    default_radius,
+                    "orbit_radius_m",
+                    |v| v > 0.0,
+                    "must be > 0",
+                );
+                if !(radius_m > 0.0) {
+                    return None;
+                }
+                if kind == 2 {
+                    Some(PathKind::Circle { center, radius_m })
+                } else {
+                    let pitch_m = self.num(
+                        &p.spiral_pitch_m,
+                        radius_m / 4.0,
+                        "spiral_pitch_m",
+                        |v| v > 0.0,
+                        "must be > 0",
+                    );
+                    Some(PathKind::Spiral {
+                        center,
+                        radius_m,
+                        pitch_m,
+                    })
+                }
+            }
+        }
+    }
+
+    fn sweep(&mut self, sw: &Spanned<SweepFile>) -> Option<Sweep> {
+        let f = sw.get_ref();
+        let param = match SweepParam::parse(f.param.get_ref()) {
+            Some(p) => p,
+            None => {
+                self.problem(
+                    f.param.span(),
+                    format!(
+                        "sweep `param` = \"{}\" is not one of {}",
+                        f.param.get_ref(),
+                        SweepParam::names()
+                    ),
+                    "unknown parameter",
+                );
+                return None;
+            }
+        };
+        let from = self.num(&Some(f.from.clone()), 0.0, "from", |_| true, "");
+        let to = self.num(&Some(f.to.clone()), 0.0, "to", |_| true, "");
+        let step = self.num(
+            &Some(f.step.clone()),
+            1.0,
+            "step",
+            |v| v > 0.0,
+            "must be > 0",
+        );
+        if !(from <= to) {
+            self.problem(
+                sw.span(),
+                format!("sweep needs from ≤ to, got from = {from}, to = {to}"),
+                "empty range",
+            );
+            return None;
+        }
+        let runs = self.count(&f.runs, d::MONTECARLO_RUNS, "runs", 1);
+        let sweep = Sweep {
+            param,
+            from,
+            to,
+            step,
+            runs,
+        };
+        if sweep.values().len() > 10_000 {
+            self.problem(
+                sw.span(),
+                "sweep has more than 10000 values; increase `step`",
+                "too many values",
+            );
+            return None;
+        }
+        for v in sweep.values() {
+            if let Err(msg) = check_param(param, v) {
+                self.problem(
+                    sw.span(),
+                    format!("sweep value {v}: {msg}"),
+                    "value out of range",
+                );
+                return None;
+            }
+        }
+        Some(sweep)
+    }
+}
+
+fn dist(a: Xy, b: Xy) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Whether `value` is allowed for `param` (the same rules as in a file).
+pub fn check_param(param: SweepParam, value: f64) -> Result<(), String> {
+    let ok = value.is_finite()
+        && match param {
+            SweepParam::EpsilonDeg => value > 0.0 && value < 90.0,
+            SweepParam::KeepOutM => value >= 0.0,
+            SweepParam::MaxTurnRateDegS => value > 0.0 && value <= 360.0,
+            _ => value > 0.0,
+        };
+    if ok {
+        Ok(())
+    } else {
+        let rule = match param {
+            SweepParam::EpsilonDeg => "must satisfy 0 < ε < 90",
+            SweepParam::KeepOutM => "must be ≥ 0",
+            SweepParam::MaxTurnRateDegS => "must be in (0, 360]",
+            _ => "must be > 0",
+        };
+        Err(format!(
+            "`{}` = {value} is out of range: {rule}",
+            param.name()
+        ))
+    }
+}
+
+fn with_warnings(mut s: Scenario) -> Scenario {
+    s.warnings = warnings(&s);
+    s
+}
+
+/// The non-fatal remarks on a resolved scenario.
+pub fn warnings(s: &Scenario) -> Vec<String> {
+    let mut w = Vec::new();
+    let limit = s.loop_limit_m();
+    if matches!(s.planner.path, PathKind::Optimized) && s.goal.semi_major_m < limit {
+        w.push(format!(
+            "goal semi-major {} m is below the loop limit (V/ω_max)·ε ≈ {:.1} m (SPEC §5.7): the agent may circle without reaching it",
+            s.goal.semi_major_m, limit
+        ));
+    }
+    if let (Some(sig), Noise::Gaussian { .. }) = (s.sensor.noise.sigma_deg(), s.sensor.noise) {
+        if s.sensor.epsilon_deg < 3.0 * sig {
+            w.push(format!(
+                "ε = {}° is below 3σ = {:.2}°: wedges will often miss the target",
+                s.sensor.epsilon_deg,
+                3.0 * sig
+            ));
+        }
+    }
+    w
+}
+
+impl Scenario {
+    /// The scenario with one parameter set to `value` (for sweeps); checked like a file value.
+    pub fn with_param(&self, param: SweepParam, value: f64) -> Result<Scenario, String> {
+        check_param(param, value)?;
+        let mut s = self.clone();
+        match param {
+            SweepParam::GoalSemiMajorM => s.goal.semi_major_m = value,
+            SweepParam::EpsilonDeg => s.sensor.epsilon_deg = value,
+            SweepParam::SpeedMps => s.agent.speed_mps = value,
+            SweepParam::DtS => s.agent.dt_s = value,
+            SweepParam::MaxTurnRateDegS => s.agent.max_turn_rate_deg_s = value,
+            SweepParam::KeepOutM => s.planner.keep_out_m = value,
+            SweepParam::SigmaDeg => match &mut s.sensor.noise {
+                Noise::Gaussian { sigma_deg } | Noise::TruncatedGaussian { sigma_deg, .. } => {
+                    *sigma_deg = value
+                }
+                _ => return Err("`sigma_deg` can only be swept for gaussian noise".to_string()),
+            },
+        }
+        Ok(with_warnings(s))
+    }
+}

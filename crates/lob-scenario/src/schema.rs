@@ -1,0 +1,245 @@
+//! The scenario file as written: serde types that mirror the TOML (SPEC §8 files).
+//!
+//! Every table denies unknown keys; optional keys take the values of [`crate::defaults`].
+//! Values that semantic checks may reject are [`Spanned`] so that the error can point at them.
+//! See `docs/scenario-format.md` for the reference with examples.
+
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+/// A 2-vector as written: `[x, y]` (metres, local frame) or `[lat, lon]` (degrees).
+pub type Pair = [f64; 2];
+
+/// The whole file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Scenario name (defaults to the file stem).
+    pub name: Option<String>,
+    /// Free text.
+    pub description: Option<String>,
+    /// Seed of a single run (overridden by `--seed`).
+    pub seed: Option<Spanned<i64>>,
+    /// Geodetic origin of the local frame: lets the file use lat/lon.
+    pub origin: Option<Spanned<OriginFile>>,
+    /// The vehicle.
+    pub agent: Spanned<AgentFile>,
+    /// The direction finder and its simulated noise.
+    pub sensor: Option<SensorFile>,
+    /// Truth targets (`[[targets]]`), at least one.
+    pub targets: Spanned<Vec<Spanned<TargetFile>>>,
+    /// Planner choice.
+    pub planner: Option<PlannerFile>,
+    /// Stop rule.
+    pub goal: Option<GoalFile>,
+    /// Prior search area.
+    pub search_area: Option<Spanned<SearchAreaFile>>,
+    /// No-fly zones and obstacles (`[[zones]]`).
+    pub zones: Option<Vec<Spanned<ZoneFile>>>,
+    /// Operating-area fence (the vehicle stays inside).
+    pub fence: Option<Spanned<FenceFile>>,
+    /// Bad-data policy.
+    pub integrity: Option<IntegrityFile>,
+    /// Monte Carlo defaults.
+    pub montecarlo: Option<MonteCarloFile>,
+    /// A parameter sweep (thesis Fig. 36/37).
+    pub sweep: Option<Spanned<SweepFile>>,
+}
+
+/// `[origin]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OriginFile {
+    /// Latitude, degrees (WGS84).
+    pub lat_deg: Spanned<f64>,
+    /// Longitude, degrees (WGS84).
+    pub lon_deg: Spanned<f64>,
+}
+
+/// `[agent]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentFile {
+    /// Start position `[x, y]`, m.
+    pub start: Option<Spanned<Pair>>,
+    /// Start position `[lat, lon]`, degrees (needs `[origin]`).
+    pub start_latlon: Option<Spanned<Pair>>,
+    /// Initial heading, degrees, math convention (0 = east, counter-clockwise).
+    pub heading_deg: Option<Spanned<f64>>,
+    /// Initial heading as an azimuth, degrees clockwise from north (alternative to `heading_deg`).
+    pub heading_azimuth_deg: Option<Spanned<f64>>,
+    /// Position of the second LOB `[x, y]` (thesis-sample), m.
+    pub second_fix: Option<Spanned<Pair>>,
+    /// Position of the second LOB `[lat, lon]`, degrees.
+    pub second_fix_latlon: Option<Spanned<Pair>>,
+    /// Speed V, m/s.
+    pub speed_mps: Option<Spanned<f64>>,
+    /// Time between LOBs Δt, s.
+    pub dt_s: Option<Spanned<f64>>,
+    /// Turn-rate limit ω_max, °/s.
+    pub max_turn_rate_deg_s: Option<Spanned<f64>>,
+    /// `chord` or `arc`.
+    pub motion: Option<Spanned<String>>,
+    /// Altitude for autopilot missions, m.
+    pub altitude_m: Option<Spanned<f64>>,
+}
+
+/// `[sensor]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorFile {
+    /// Wedge half-width ε, degrees, 0 < ε < 90.
+    pub epsilon_deg: Option<Spanned<f64>>,
+    /// Simulated bearing noise.
+    pub noise: Option<Spanned<NoiseFile>>,
+    /// Constant bias added to every simulated bearing, degrees.
+    pub bias_deg: Option<Spanned<f64>>,
+    /// Probability of an outlier LOB, in [0, 1].
+    pub outlier_rate: Option<Spanned<f64>>,
+    /// Extra error of an outlier, degrees.
+    pub outlier_deg: Option<Spanned<f64>>,
+}
+
+/// `[sensor.noise]`: `kind` selects which other keys apply.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseFile {
+    /// `none`, `uniform`, `gaussian` or `truncated_gaussian`.
+    pub kind: Spanned<String>,
+    /// `uniform`: lower bound, degrees.
+    pub low_deg: Option<Spanned<f64>>,
+    /// `uniform`: upper bound, degrees.
+    pub high_deg: Option<Spanned<f64>>,
+    /// `gaussian`, `truncated_gaussian`: σ, degrees.
+    pub sigma_deg: Option<Spanned<f64>>,
+    /// `truncated_gaussian`: truncation in σ.
+    pub k: Option<Spanned<f64>>,
+}
+
+/// One `[[targets]]` entry.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetFile {
+    /// Label used in outputs.
+    pub name: Option<String>,
+    /// Position `[x, y]`, m.
+    pub xy: Option<Spanned<Pair>>,
+    /// Position `[lat, lon]`, degrees.
+    pub latlon: Option<Spanned<Pair>>,
+}
+
+/// `[planner]`; keys left out are decided by the preset.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerFile {
+    /// `thesis` or `default`.
+    pub preset: Option<Spanned<String>>,
+    /// `optimized`, `straight`, `circle`, `spiral`.
+    pub path: Option<Spanned<String>>,
+    /// Cost: `semi_major`, `area`, `crlb_semi_major`, `crlb_det`, `crlb_trace`.
+    pub cost: Option<Spanned<String>>,
+    /// Ellipse: `vertex`, `area`, `enclosing`.
+    pub ellipse: Option<Spanned<String>>,
+    /// Multi-target strategy: `nearest_first`, `max`, `sum`.
+    pub strategy: Option<Spanned<String>>,
+    /// Number of sampled headings K.
+    pub samples: Option<Spanned<i64>>,
+    /// Lookahead horizon H, steps.
+    pub lookahead: Option<Spanned<i64>>,
+    /// Thesis filter (SPEC §5.4).
+    pub thesis_filter: Option<bool>,
+    /// Keep-out radius around each estimated target, m (0 = none).
+    pub keep_out_m: Option<Spanned<f64>>,
+    /// `circle`/`spiral` baselines: orbit centre `[x, y]`, m (default: the first target).
+    pub orbit_center: Option<Spanned<Pair>>,
+    /// `circle`/`spiral` baselines: orbit radius, m (default: distance start → centre).
+    pub orbit_radius_m: Option<Spanned<f64>>,
+    /// `spiral` baseline: radius lost per revolution, m.
+    pub spiral_pitch_m: Option<Spanned<f64>>,
+}
+
+/// `[goal]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalFile {
+    /// ρ_d: stop when the semi-major axis is at most this, m.
+    pub semi_major_m: Option<Spanned<f64>>,
+    /// Measurement limit.
+    pub max_measurements: Option<Spanned<i64>>,
+    /// Time limit, s.
+    pub max_time_s: Option<Spanned<f64>>,
+}
+
+/// `[search_area]`: a square (`half_side_m`, optional `center`) or a `polygon`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchAreaFile {
+    /// Half side of the square, m.
+    pub half_side_m: Option<Spanned<f64>>,
+    /// Centre of the square `[x, y]` (default: the first fix).
+    pub center: Option<Spanned<Pair>>,
+    /// A convex polygon `[[x, y], ...]`, counter-clockwise.
+    pub polygon: Option<Spanned<Vec<Pair>>>,
+}
+
+/// One `[[zones]]` entry: a circle (`center` + `radius_m`) or a polygon (`vertices`).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZoneFile {
+    /// Label.
+    pub name: Option<String>,
+    /// Circle centre `[x, y]`, m.
+    pub center: Option<Spanned<Pair>>,
+    /// Circle centre `[lat, lon]`, degrees.
+    pub center_latlon: Option<Spanned<Pair>>,
+    /// Circle radius, m.
+    pub radius_m: Option<Spanned<f64>>,
+    /// Polygon vertices `[[x, y], ...]`.
+    pub vertices: Option<Spanned<Vec<Pair>>>,
+    /// Polygon vertices `[[lat, lon], ...]`.
+    pub vertices_latlon: Option<Spanned<Vec<Pair>>>,
+}
+
+/// `[fence]`: the operating area, a polygon.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FenceFile {
+    /// Vertices `[[x, y], ...]`.
+    pub vertices: Option<Spanned<Vec<Pair>>>,
+    /// Vertices `[[lat, lon], ...]`.
+    pub vertices_latlon: Option<Spanned<Vec<Pair>>>,
+}
+
+/// `[integrity]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegrityFile {
+    /// `report_and_stop`, `drop` or `inflate`.
+    pub policy: Option<Spanned<String>>,
+}
+
+/// `[montecarlo]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonteCarloFile {
+    /// Number of runs.
+    pub runs: Option<Spanned<i64>>,
+    /// First seed (runs use seed, seed+1, …).
+    pub seed: Option<Spanned<i64>>,
+}
+
+/// `[sweep]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Parameter name, see [`crate::SweepParam`].
+    pub param: Spanned<String>,
+    /// First value.
+    pub from: Spanned<f64>,
+    /// Last value (inclusive when reached by the steps).
+    pub to: Spanned<f64>,
+    /// Increment (> 0).
+    pub step: Spanned<f64>,
+    /// Monte Carlo runs per value.
+    pub runs: Option<Spanned<i64>>,
+}
