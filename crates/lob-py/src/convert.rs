@@ -5,7 +5,7 @@
 //! an [`InputError`](crate::errors::InputError) that names the argument and the index.
 
 use lob_core::angle::{Angle, HalfWidth};
-use lob_core::frame::Point;
+use lob_core::frame::{Matrix2, Point};
 use lob_core::lob::Lob;
 use numpy::ndarray::{Array1, Array2, ArrayD, Dimension};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn};
@@ -191,6 +191,30 @@ pub fn points_to_array<'py>(py: Python<'py>, points: &[Point]) -> Bound<'py, PyA
 /// A point as a (2,) float64 array.
 pub fn point_to_array<'py>(py: Python<'py>, p: Point) -> Bound<'py, PyArray1<f64>> {
     Array1::from(vec![p.x, p.y]).into_pyarray(py)
+}
+
+/// A 2×2 matrix: shape (2, 2), finite.
+pub fn matrix(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix2> {
+    let a = array_f64(obj, what)?;
+    if a.shape() != [2, 2] {
+        return Err(input_error(format!(
+            "{what} must have shape (2, 2), got {}",
+            shape_str(a.shape())
+        )));
+    }
+    check_finite(&a, what)?;
+    Ok(Matrix2::new(a[[0, 0]], a[[0, 1]], a[[1, 0]], a[[1, 1]]))
+}
+
+/// A 2×2 matrix as a (2, 2) float64 array.
+pub fn matrix_to_array<'py>(py: Python<'py>, m: &Matrix2) -> Bound<'py, PyArray2<f64>> {
+    let mut a = Array2::<f64>::zeros((2, 2));
+    for r in 0..2 {
+        for c in 0..2 {
+            a[[r, c]] = m[(r, c)];
+        }
+    }
+    a.into_pyarray(py)
 }
 
 /// Booleans as a (n,) bool array.

@@ -9,6 +9,9 @@
 //!     ├── InputError           NaN/inf, ε out of range, wrong shapes or types
 //!     ├── GeometryError        search area / region problems
 //!     │   └── InconsistentError  a LOB would empty the region (attribute `lob_index`)
+//!     ├── EllipseError         an ellipse cannot be fitted (too few vertices, no convergence)
+//!     ├── EstimateError        an estimator failed (too few or parallel LOBs, no convergence)
+//!     ├── CrlbError            the CRLB is undefined (a sensor on the target)
 //!     └── InternalError        a bug in lob (a Rust panic caught at the boundary)
 //! ```
 //!
@@ -48,6 +51,24 @@ create_exception!(
 );
 create_exception!(
     lobcore,
+    EllipseError,
+    LobError,
+    "An ellipse cannot be computed: too few vertices, a degenerate region, no convergence."
+);
+create_exception!(
+    lobcore,
+    EstimateError,
+    LobError,
+    "A point estimator failed: too few LOBs, (nearly) parallel LOBs, no convergence."
+);
+create_exception!(
+    lobcore,
+    CrlbError,
+    LobError,
+    "The CRLB is undefined: a sensor at the target position."
+);
+create_exception!(
+    lobcore,
     InternalError,
     LobError,
     "An internal error of lob (a bug): a Rust panic was caught at the Python boundary."
@@ -60,6 +81,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", py.get_type::<InputError>())?;
     m.add("GeometryError", py.get_type::<GeometryError>())?;
     m.add("InconsistentError", py.get_type::<InconsistentError>())?;
+    m.add("EllipseError", py.get_type::<EllipseError>())?;
+    m.add("EstimateError", py.get_type::<EstimateError>())?;
+    m.add("CrlbError", py.get_type::<CrlbError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
     Ok(())
 }
@@ -98,6 +122,38 @@ impl ToPyErr for CoreGeometryError {
             }
             CoreGeometryError::NonFinite { .. } => InputError::new_err(self.to_string()),
             _ => GeometryError::new_err(self.to_string()),
+        }
+    }
+}
+
+impl ToPyErr for lob_core::ellipse::EllipseError {
+    fn to_py_err(self) -> PyErr {
+        use lob_core::ellipse::EllipseError as E;
+        match self {
+            E::NonFinite { .. } | E::InvalidParameter { .. } => {
+                InputError::new_err(self.to_string())
+            }
+            _ => EllipseError::new_err(self.to_string()),
+        }
+    }
+}
+
+impl ToPyErr for lob_core::estimate::EstimateError {
+    fn to_py_err(self) -> PyErr {
+        use lob_core::estimate::EstimateError as E;
+        match self {
+            E::InvalidOption { .. } => InputError::new_err(self.to_string()),
+            _ => EstimateError::new_err(self.to_string()),
+        }
+    }
+}
+
+impl ToPyErr for lob_core::crlb::CrlbError {
+    fn to_py_err(self) -> PyErr {
+        use lob_core::crlb::CrlbError as E;
+        match self {
+            E::SensorAtTarget => CrlbError::new_err(self.to_string()),
+            _ => InputError::new_err(self.to_string()),
         }
     }
 }

@@ -2,7 +2,9 @@
 //! `lobcore` (SPEC §9). Thin: conversions live in [`convert`], exceptions in [`errors`];
 //! every other module wraps one core area.
 mod convert;
+mod ellipse;
 mod errors;
+mod estimate;
 mod region;
 
 use pyo3::prelude::*;
@@ -17,5 +19,19 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<region::PyWedge>()?;
     m.add_function(wrap_pyfunction!(region::azimuth_to_bearing, m)?)?;
     m.add_function(wrap_pyfunction!(region::bearing_to_azimuth, m)?)?;
+    m.add_class::<ellipse::PyEllipse>()?;
+    m.add_function(wrap_pyfunction!(ellipse::ellipse, m)?)?;
+    m.add_function(wrap_pyfunction!(ellipse::confidence_scale, m)?)?;
+    m.add_function(wrap_pyfunction!(ellipse::cep50, m)?)?;
+    m.add_class::<estimate::PyEstimate>()?;
+    m.add_function(wrap_pyfunction!(estimate::estimate, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate::ple, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate::bias_compensated_ple, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate::ml, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate::huber, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate::andrews, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate::stansfield, m)?)?;
+    m.add_class::<estimate::PyCrlb>()?;
+    m.add_function(wrap_pyfunction!(estimate::crlb, m)?)?;
     Ok(())
 }

@@ -356,6 +356,18 @@ impl PyRegion {
         }
     }
 
+    /// The ellipse of F by `method`: "vertex" (thesis: covariance of the vertices),
+    /// "area" (F as a uniform density) or "enclosing" (minimum-area enclosing ellipse).
+    #[pyo3(signature = (method="vertex"))]
+    pub fn ellipse(&self, method: &str) -> PyResult<crate::ellipse::PyEllipse> {
+        let vertices = self
+            .region
+            .as_ref()
+            .map(AnyRegion::vertices)
+            .unwrap_or_default();
+        crate::ellipse::of_vertices(&vertices, method)
+    }
+
     /// A copy of the region.
     fn copy(&self) -> Self {
         self.clone()
@@ -371,7 +383,7 @@ impl PyRegion {
 
     fn __repr__(&self) -> String {
         format!(
-            "Region(vertices={}, lobs={}, bounded={}, area={:.6e} m², capacity={})",
+            "Region(vertices={:?}, lobs={:?}, bounded={:?}, area={:.6e} m², capacity={:?})",
             self.__len__(),
             self.lob_count(),
             if self.bounded() { "True" } else { "False" },
@@ -439,7 +451,7 @@ impl PyWedge {
 
     fn __repr__(&self) -> String {
         format!(
-            "Wedge(apex=({}, {}), bearing={}, epsilon={})",
+            "Wedge(apex=({:?}, {:?}), bearing={:?}, epsilon={:?})",
             self.wedge.apex.x,
             self.wedge.apex.y,
             self.wedge.bearing.rad(),
