@@ -28,9 +28,13 @@ fn check_finite(values: &ArrayD<f64>, what: &str) -> PyResult<()> {
     for (index, value) in values.indexed_iter() {
         if !value.is_finite() {
             let idx: Vec<String> = index.slice().iter().map(ToString::to_string).collect();
+            let at = if idx.is_empty() {
+                String::new()
+            } else {
+                format!("[{}]", idx.join(", "))
+            };
             return Err(input_error(format!(
-                "{what}[{}] must be a finite number, got {value}",
-                idx.join(", ")
+                "{what}{at} must be a finite number, got {value}"
             )));
         }
     }

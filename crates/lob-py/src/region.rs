@@ -383,7 +383,7 @@ impl PyRegion {
 
     fn __repr__(&self) -> String {
         format!(
-            "Region(vertices={:?}, lobs={:?}, bounded={:?}, area={:.6e} m², capacity={:?})",
+            "Region(vertices={:?}, lobs={:?}, bounded={}, area={:.6e} m², capacity={:?})",
             self.__len__(),
             self.lob_count(),
             if self.bounded() { "True" } else { "False" },
