@@ -32,11 +32,11 @@ pub const NOISE_TRUNCATION_K: f64 = 3.0;
 pub const BIAS_DEG: f64 = 0.0;
 /// Probability that a LOB is an outlier.
 pub const OUTLIER_RATE: f64 = 0.0;
-/// Magnitude of an outlier's extra bearing error, degrees.
-pub const OUTLIER_DEG: f64 = 20.0;
+/// An outlier's extra bearing error is uniform in ±this, degrees.
+pub const OUTLIER_MAGNITUDE_DEG: f64 = 20.0;
 
 /// Planner preset: `thesis` (the thesis method, SPEC §5.10) or `default` (lob's best).
-pub const PRESET: &str = "thesis";
+pub const PRESET: &str = "default";
 /// Path: `optimized` (the planner) or a baseline `straight`, `circle`, `spiral` (SPEC §5.9).
 pub const PATH: &str = "optimized";
 /// Multi-target strategy (SPEC §5.8).
@@ -46,6 +46,8 @@ pub const KEEP_OUT_M: f64 = 0.0;
 
 /// Goal semi-major axis ρ_d, m (thesis-single: 10 m).
 pub const GOAL_SEMI_MAJOR_M: f64 = 10.0;
+/// The ellipse whose semi-major is compared with ρ_d (SPEC §4.1, the thesis's).
+pub const GOAL_ELLIPSE: &str = "vertex";
 /// Measurement limit of one mission.
 pub const MAX_MEASUREMENTS: u32 = 500;
 

@@ -99,8 +99,10 @@ pub struct Sensor {
     pub bias_deg: f64,
     /// Outlier probability.
     pub outlier_rate: f64,
-    /// Outlier magnitude, degrees.
-    pub outlier_deg: f64,
+    /// An outlier adds U(±this), degrees.
+    pub outlier_magnitude_deg: f64,
+    /// The σ the estimators assume, degrees (`None` = ε/3).
+    pub sigma_deg: Option<f64>,
 }
 
 /// A truth target.
@@ -148,21 +150,17 @@ pub enum PathKind {
     Optimized,
     /// Hold the initial heading.
     Straight,
-    /// Orbit a centre.
+    /// Orbit a centre (counter-clockwise, at the start's distance).
     Circle {
-        /// Centre, m.
-        center: Xy,
-        /// Radius, m.
-        radius_m: f64,
+        /// Centre, m (`None` = the first target).
+        center: Option<Xy>,
     },
     /// Spiral in toward a centre.
     Spiral {
-        /// Centre, m.
-        center: Xy,
-        /// Initial radius, m.
-        radius_m: f64,
+        /// Centre, m (`None` = the first target).
+        center: Option<Xy>,
         /// Radius lost per revolution, m.
-        pitch_m: f64,
+        shrink_per_turn_m: f64,
     },
 }
 
@@ -221,8 +219,8 @@ pub struct Planner {
     pub strategy: Strategy,
     /// Sampled headings override.
     pub samples: Option<u32>,
-    /// Lookahead override.
-    pub lookahead: Option<u32>,
+    /// Lookahead horizon override, steps.
+    pub horizon: Option<u32>,
     /// Thesis filter override.
     pub thesis_filter: Option<bool>,
     /// Keep-out radius around estimated targets, m (0 = none).
@@ -238,6 +236,8 @@ pub struct Goal {
     pub max_measurements: u32,
     /// Time limit, s.
     pub max_time_s: Option<f64>,
+    /// The ellipse whose semi-major is compared with ρ_d.
+    pub ellipse: EllipseMethod,
 }
 
 /// Prior search area (SPEC §3).
@@ -286,10 +286,8 @@ pub enum Zone {
 pub enum IntegrityPolicy {
     /// Report and stop at the inconsistent LOB.
     ReportAndStop,
-    /// Drop the offending LOB(s).
+    /// Leave the region as before the LOB that would empty it, report the LOB, go on.
     Drop,
-    /// Inflate ε.
-    Inflate,
 }
 
 /// A parameter a sweep can vary.

@@ -6,6 +6,7 @@ use crate::error::{Problem, ProblemKind, ScenarioError};
 use crate::geo::GeoFrame;
 use crate::model::*;
 use crate::schema::*;
+use lob_core::sim::config::{MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS};
 use miette::NamedSource;
 use std::ops::Range;
 use toml::Spanned;
@@ -80,6 +81,12 @@ fn invalid(file: &str, text: &str, problems: Vec<Problem>) -> ScenarioError {
         problems,
     }
 }
+
+const ELLIPSES: &[(&str, EllipseMethod)] = &[
+    ("vertex", EllipseMethod::Vertex),
+    ("area", EllipseMethod::Area),
+    ("enclosing", EllipseMethod::Enclosing),
+];
 
 struct Resolver<'a> {
     file: &'a str,
@@ -359,6 +366,17 @@ impl Resolver<'_> {
                 return None;
             }
         };
+        if pts.len() > MAX_POLYGON_VERTICES {
+            self.problem(
+                span,
+                format!(
+                    "`{key}` has {} vertices; at most {MAX_POLYGON_VERTICES} are supported",
+                    pts.len()
+                ),
+                "too many vertices",
+            );
+            return None;
+        }
         if pts.len() < 3 {
             self.problem(
                 span,
@@ -471,7 +489,8 @@ impl Resolver<'_> {
             noise: None,
             bias_deg: None,
             outlier_rate: None,
-            outlier_deg: None,
+            outlier_magnitude_deg: None,
+            sigma_deg: None,
         });
         let epsilon_deg = self.num(
             &s.epsilon_deg,
@@ -501,20 +520,29 @@ impl Resolver<'_> {
             |v| (0.0..=1.0).contains(&v),
             "must be in [0, 1]",
         );
-        let outlier_deg = self.num(
-            &s.outlier_deg,
-            d::OUTLIER_DEG,
-            "outlier_deg",
+        let outlier_magnitude_deg = self.num(
+            &s.outlier_magnitude_deg,
+            d::OUTLIER_MAGNITUDE_DEG,
+            "outlier_magnitude_deg",
             |v| (0.0..180.0).contains(&v),
             "must be in [0, 180)",
         );
+        let sigma_deg = s.sigma_deg.as_ref().map(|_| {
+            self.num(
+                &s.sigma_deg,
+                1.0,
+                "sigma_deg",
+                |v| v > 0.0 && v < 90.0,
+                "must be in (0, 90)",
+            )
+        });
 
         // [[targets]]
         let targets_span = raw.targets.span();
         let mut targets = Vec::new();
         if raw.targets.get_ref().is_empty() {
             self.problem(
-                targets_span,
+                targets_span.clone(),
                 "a scenario needs at least one `[[targets]]` entry",
                 "no targets",
             );
@@ -541,6 +569,16 @@ impl Resolver<'_> {
                 let name = tf.name.clone().unwrap_or_else(|| format!("T{}", i + 1));
                 targets.push(Target { name, position: p });
             }
+        }
+        if targets.len() > MAX_TARGETS {
+            self.problem(
+                targets_span.clone(),
+                format!(
+                    "{} targets given; at most {MAX_TARGETS} are supported",
+                    targets.len()
+                ),
+                "too many targets",
+            );
         }
         if let Some(st) = start {
             for t in &targets {
@@ -586,12 +624,11 @@ impl Resolver<'_> {
             ellipse: None,
             strategy: None,
             samples: None,
-            lookahead: None,
+            horizon: None,
             thesis_filter: None,
             keep_out_m: None,
             orbit_center: None,
-            orbit_radius_m: None,
-            spiral_pitch_m: None,
+            shrink_per_turn_m: None,
         });
         let preset = self.choice(
             &p.preset,
@@ -619,18 +656,7 @@ impl Resolver<'_> {
         };
         let ellipse = match &p.ellipse {
             None => Some(None),
-            Some(_) => self
-                .choice(
-                    &p.ellipse,
-                    "",
-                    "ellipse",
-                    &[
-                        ("vertex", EllipseMethod::Vertex),
-                        ("area", EllipseMethod::Area),
-                        ("enclosing", EllipseMethod::Enclosing),
-                    ],
-                )
-                .map(Some),
+            Some(_) => self.choice(&p.ellipse, "", "ellipse", ELLIPSES).map(Some),
         };
         let strategy = self.choice(
             &p.strategy,
@@ -646,10 +672,10 @@ impl Resolver<'_> {
             .samples
             .as_ref()
             .map(|_| self.count(&p.samples, 0, "samples", 1));
-        let lookahead = p
-            .lookahead
+        let horizon = p
+            .horizon
             .as_ref()
-            .map(|_| self.count(&p.lookahead, 0, "lookahead", 1));
+            .map(|_| self.count(&p.horizon, 0, "horizon", 1));
         let keep_out_m = self.num(
             &p.keep_out_m,
             d::KEEP_OUT_M,
@@ -663,7 +689,9 @@ impl Resolver<'_> {
             semi_major_m: None,
             max_measurements: None,
             max_time_s: None,
+            ellipse: None,
         });
+        let goal_ellipse = self.choice(&g.ellipse, d::GOAL_ELLIPSE, "ellipse", ELLIPSES);
         let goal = Goal {
             semi_major_m: self.num(
                 &g.semi_major_m,
@@ -682,6 +710,7 @@ impl Resolver<'_> {
                 .max_time_s
                 .as_ref()
                 .map(|_| self.num(&g.max_time_s, 0.0, "max_time_s", |v| v > 0.0, "must be > 0")),
+            ellipse: goal_ellipse?,
         };
 
         // [search_area]
@@ -779,6 +808,16 @@ impl Resolver<'_> {
             }
         }
 
+        let circles = zones
+            .iter()
+            .filter(|z| matches!(z, Zone::Circle { .. }))
+            .count();
+        let polygons = zones.len() - circles;
+        if circles > MAX_CIRCLES || polygons > MAX_POLYGONS {
+            let span = raw.zones.iter().flatten().next().map_or(0..0, |z| z.span());
+            self.problem(span, format!("{circles} circular and {polygons} polygonal zones given; at most {MAX_CIRCLES} circles and {MAX_POLYGONS} polygons are supported"), "too many zones");
+        }
+
         // [fence]
         let fence = raw.fence.as_ref().and_then(|f| {
             let span = f.span();
@@ -794,7 +833,6 @@ impl Resolver<'_> {
             &[
                 ("report_and_stop", IntegrityPolicy::ReportAndStop),
                 ("drop", IntegrityPolicy::Drop),
-                ("inflate", IntegrityPolicy::Inflate),
             ],
         );
 
@@ -830,7 +868,8 @@ impl Resolver<'_> {
                 noise: noise?,
                 bias_deg,
                 outlier_rate,
-                outlier_deg,
+                outlier_magnitude_deg,
+                sigma_deg,
             },
             targets,
             planner: Planner {
@@ -840,7 +879,7 @@ impl Resolver<'_> {
                 ellipse: ellipse?,
                 strategy: strategy?,
                 samples,
-                lookahead,
+                horizon,
                 thesis_filter: p.thesis_filter,
                 keep_out_m,
             },
@@ -951,20 +990,16 @@ impl Resolver<'_> {
                 ("spiral", 3),
             ],
         )?;
-        let extras: [(&str, Option<Range<usize>>); 3] = [
+        let extras: [(&str, Option<Range<usize>>); 2] = [
             ("orbit_center", p.orbit_center.as_ref().map(|s| s.span())),
             (
-                "orbit_radius_m",
-                p.orbit_radius_m.as_ref().map(|s| s.span()),
-            ),
-            (
-                "spiral_pitch_m",
-                p.spiral_pitch_m.as_ref().map(|s| s.span()),
+                "shrink_per_turn_m",
+                p.shrink_per_turn_m.as_ref().map(|s| s.span()),
             ),
         ];
         let allowed: &[&str] = match kind {
-            2 => &["orbit_center", "orbit_radius_m"],
-            3 => &["orbit_center", "orbit_radius_m", "spiral_pitch_m"],
+            2 => &["orbit_center"],
+            3 => &["orbit_center", "shrink_per_turn_m"],
             _ => &[],
         };
         for (key, span) in extras {
@@ -983,34 +1018,35 @@ impl Resolver<'_> {
             1 => Some(PathKind::Straight),
             _ => {
                 let center = match &p.orbit_center {
-                    Some(c) => self.xy(c, "orbit_center")?,
-                    None => targets.first().map(|t| t.position)?,
+                    Some(c) => Some(self.xy(c, "orbit_center")?),
+                    None => None,
                 };
-                let default_radius = start.map_or(1.0, |s| dist(s, center));
-                let radius_m = self.num(
-                    &p.orbit_radius_m,
-                    default_radius,
-                    "orbit_radius_m",
-                    |v| v > 0.0,
-                    "must be > 0",
-                );
-                if !(radius_m > 0.0) {
-                    return None;
+                let c = center.or_else(|| targets.first().map(|t| t.position));
+                if let (Some(c), Some(st)) = (c, start) {
+                    if dist(c, st) < d::MIN_TARGET_DISTANCE_M {
+                        let span = p.orbit_center.as_ref().map_or(0..0, |s| s.span());
+                        self.problem(span, "the orbit centre is at the start: the orbit radius (the start's distance from it) would be 0", "zero radius");
+                        return None;
+                    }
                 }
                 if kind == 2 {
-                    Some(PathKind::Circle { center, radius_m })
+                    Some(PathKind::Circle { center })
                 } else {
-                    let pitch_m = self.num(
-                        &p.spiral_pitch_m,
-                        radius_m / 4.0,
-                        "spiral_pitch_m",
+                    if p.shrink_per_turn_m.is_none() {
+                        let span = p.path.as_ref().map_or(0..0, |s| s.span());
+                        self.problem(span, "`path = \"spiral\"` needs `shrink_per_turn_m` (radius lost per revolution, m)", "missing shrink_per_turn_m");
+                        return None;
+                    }
+                    let shrink_per_turn_m = self.num(
+                        &p.shrink_per_turn_m,
+                        1.0,
+                        "shrink_per_turn_m",
                         |v| v > 0.0,
                         "must be > 0",
                     );
                     Some(PathKind::Spiral {
                         center,
-                        radius_m,
-                        pitch_m,
+                        shrink_per_turn_m,
                     })
                 }
             }

@@ -90,14 +90,16 @@ pub struct AgentFile {
 pub struct SensorFile {
     /// Wedge half-width ε, degrees, 0 < ε < 90.
     pub epsilon_deg: Option<Spanned<f64>>,
+    /// The 1σ bearing noise the estimators assume, degrees (default ε/3).
+    pub sigma_deg: Option<Spanned<f64>>,
     /// Simulated bearing noise.
     pub noise: Option<Spanned<NoiseFile>>,
     /// Constant bias added to every simulated bearing, degrees.
     pub bias_deg: Option<Spanned<f64>>,
     /// Probability of an outlier LOB, in [0, 1].
     pub outlier_rate: Option<Spanned<f64>>,
-    /// Extra error of an outlier, degrees.
-    pub outlier_deg: Option<Spanned<f64>>,
+    /// An outlier's extra error is uniform in ±this, degrees.
+    pub outlier_magnitude_deg: Option<Spanned<f64>>,
 }
 
 /// `[sensor.noise]`: `kind` selects which other keys apply.
@@ -145,17 +147,16 @@ pub struct PlannerFile {
     /// Number of sampled headings K.
     pub samples: Option<Spanned<i64>>,
     /// Lookahead horizon H, steps.
-    pub lookahead: Option<Spanned<i64>>,
+    pub horizon: Option<Spanned<i64>>,
     /// Thesis filter (SPEC §5.4).
     pub thesis_filter: Option<bool>,
     /// Keep-out radius around each estimated target, m (0 = none).
     pub keep_out_m: Option<Spanned<f64>>,
-    /// `circle`/`spiral` baselines: orbit centre `[x, y]`, m (default: the first target).
+    /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target); the
+    /// orbit radius is the start's distance from it.
     pub orbit_center: Option<Spanned<Pair>>,
-    /// `circle`/`spiral` baselines: orbit radius, m (default: distance start → centre).
-    pub orbit_radius_m: Option<Spanned<f64>>,
     /// `spiral` baseline: radius lost per revolution, m.
-    pub spiral_pitch_m: Option<Spanned<f64>>,
+    pub shrink_per_turn_m: Option<Spanned<f64>>,
 }
 
 /// `[goal]`.
@@ -168,6 +169,8 @@ pub struct GoalFile {
     pub max_measurements: Option<Spanned<i64>>,
     /// Time limit, s.
     pub max_time_s: Option<Spanned<f64>>,
+    /// The ellipse whose semi-major is compared with ρ_d: `vertex`, `area`, `enclosing`.
+    pub ellipse: Option<Spanned<String>>,
 }
 
 /// `[search_area]`: a square (`half_side_m`, optional `center`) or a `polygon`.
@@ -214,7 +217,7 @@ pub struct FenceFile {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegrityFile {
-    /// `report_and_stop`, `drop` or `inflate`.
+    /// `drop` (skip the LOB that would empty the region, report it) or `report_and_stop`.
     pub policy: Option<Spanned<String>>,
 }
 

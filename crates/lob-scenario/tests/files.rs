@@ -52,7 +52,9 @@ fn reference_values_are_the_spec_values() {
     assert_eq!(s.agent.second_fix, Some([-840.0, -1000.0]));
     assert_eq!(s.goal.semi_major_m, 5.0);
     let s = lob_scenario::load(&scenarios_dir().join("paths-circle.toml")).unwrap();
-    assert!(matches!(s.planner.path, PathKind::Circle { radius_m, .. } if radius_m == 200.0));
+    assert!(
+        matches!(s.planner.path, PathKind::Circle { center: Some([x, y]) } if x == 0.0 && y == 0.0)
+    );
     assert_eq!(s.sensor.noise, Noise::None);
     let s = lob_scenario::load(&scenarios_dir().join("sweep-goal.toml")).unwrap();
     let sw = s.sweep.unwrap();

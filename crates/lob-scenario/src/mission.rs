@@ -1,0 +1,256 @@
+//! [`Scenario`] → the core's [`MissionConfig`] (the one place where the file format meets
+//! `lob_core::sim::config`; see `docs/mission-api.md`).
+
+use crate::model::*;
+use lob_core::frame::Point;
+use lob_core::kinematics::Motion as CoreMotion;
+use lob_core::plan::{CostKind, EllipseMethod as CoreEllipse, Preset as CorePreset};
+use lob_core::sim::config::{
+    AgentConfig, BaselinePath, CircleZone, InconsistencyPolicy, MissionConfig, MultiTargetStrategy,
+    NoiseModel, PlannerConfig, Polygon, SearchAreaConfig, SensorConfig, StopConfig, TargetConfig,
+    MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
+};
+
+/// A resolved scenario that does not fit the core's fixed capacities.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum CapacityError {
+    /// Too many of something.
+    #[error("too many {what}: {count} (the core holds at most {max})")]
+    TooMany {
+        /// What overflowed.
+        what: &'static str,
+        /// How many were given.
+        count: usize,
+        /// The capacity.
+        max: usize,
+    },
+}
+
+fn p(xy: Xy) -> Point {
+    Point::new(xy[0], xy[1])
+}
+
+fn polygon(vertices: &[Xy], what: &'static str) -> Result<Polygon, CapacityError> {
+    let mut out = Polygon::new();
+    for v in vertices {
+        out.push(p(*v)).map_err(|_| CapacityError::TooMany {
+            what,
+            count: vertices.len(),
+            max: MAX_POLYGON_VERTICES,
+        })?;
+    }
+    Ok(out)
+}
+
+/// The core's preset for a file preset.
+pub fn core_preset(preset: Preset) -> CorePreset {
+    match preset {
+        Preset::Thesis => CorePreset::Thesis,
+        Preset::Default => CorePreset::Default,
+    }
+}
+
+fn core_ellipse(e: EllipseMethod) -> CoreEllipse {
+    match e {
+        EllipseMethod::Vertex => CoreEllipse::Vertex,
+        EllipseMethod::Area => CoreEllipse::Area,
+        EllipseMethod::Enclosing => CoreEllipse::Enclosing,
+    }
+}
+
+impl Scenario {
+    /// The mission configuration the core runs. With `forced = Some(p)` (the CLI's
+    /// `--preset`), the preset replaces the scenario's and its algorithm overrides are
+    /// dropped ([`MissionConfig::with_forced_preset`]).
+    pub fn mission_config(&self, forced: Option<Preset>) -> Result<MissionConfig, CapacityError> {
+        let mut targets = heapless::Vec::new();
+        for t in &self.targets {
+            targets
+                .push(TargetConfig {
+                    position: p(t.position),
+                })
+                .map_err(|_| CapacityError::TooMany {
+                    what: "targets",
+                    count: self.targets.len(),
+                    max: MAX_TARGETS,
+                })?;
+        }
+        let mut obstacles = heapless::Vec::new();
+        let mut polygon_obstacles = heapless::Vec::new();
+        let circles = self
+            .zones
+            .iter()
+            .filter(|z| matches!(z, Zone::Circle { .. }))
+            .count();
+        let polygons = self.zones.len() - circles;
+        for z in &self.zones {
+            match z {
+                Zone::Circle {
+                    center, radius_m, ..
+                } => obstacles
+                    .push(CircleZone {
+                        center: p(*center),
+                        radius_m: *radius_m,
+                    })
+                    .map_err(|_| CapacityError::TooMany {
+                        what: "circular zones",
+                        count: circles,
+                        max: MAX_CIRCLES,
+                    })?,
+                Zone::Polygon { vertices, .. } => polygon_obstacles
+                    .push(polygon(vertices, "polygon zone vertices")?)
+                    .map_err(|_| CapacityError::TooMany {
+                        what: "polygonal zones",
+                        count: polygons,
+                        max: MAX_POLYGONS,
+                    })?,
+            }
+        }
+        let fence = match &self.fence {
+            Some(v) => Some(polygon(v, "fence vertices")?),
+            None => None,
+        };
+        let pl = &self.planner;
+        let baseline = match pl.path {
+            PathKind::Optimized => None,
+            PathKind::Straight => Some(BaselinePath::Straight),
+            PathKind::Circle { center } => Some(BaselinePath::Circle {
+                center: center.map(p),
+            }),
+            PathKind::Spiral {
+                center,
+                shrink_per_turn_m,
+            } => Some(BaselinePath::Spiral {
+                center: center.map(p),
+                shrink_per_turn_m,
+            }),
+        };
+        let planner = PlannerConfig {
+            preset: core_preset(pl.preset),
+            cost: pl.cost.map(|c| match c {
+                Cost::SemiMajor => CostKind::SemiMajor,
+                Cost::Area => CostKind::Area,
+                Cost::CrlbSemiMajor => CostKind::CrlbSemiMajor,
+                Cost::CrlbDet => CostKind::CrlbDet,
+                Cost::CrlbTrace => CostKind::CrlbTrace,
+            }),
+            cost_ellipse: pl.ellipse.map(core_ellipse),
+            samples: pl.samples.map(|k| k.min(u32::from(u16::MAX)) as u16),
+            horizon: pl.horizon.map(|h| h.min(u32::from(u8::MAX)) as u8),
+            thesis_filter: pl.thesis_filter,
+            keep_out_radius_m: (pl.keep_out_m > 0.0).then_some(pl.keep_out_m),
+            obstacles,
+            polygon_obstacles,
+            fence,
+            multi_target: match pl.strategy {
+                Strategy::NearestFirst => MultiTargetStrategy::NearestFirst,
+                Strategy::Max => MultiTargetStrategy::Max,
+                Strategy::Sum => MultiTargetStrategy::Sum,
+            },
+            baseline,
+            ..PlannerConfig::default()
+        };
+        let s = &self.sensor;
+        let config = MissionConfig {
+            agent: AgentConfig {
+                start: p(self.agent.start),
+                initial_heading_deg: self.agent.heading_deg,
+                speed_mps: self.agent.speed_mps,
+                dt_s: self.agent.dt_s,
+                max_turn_rate_deg_s: self.agent.max_turn_rate_deg_s,
+                motion: match self.agent.motion {
+                    Motion::Chord => CoreMotion::Chord,
+                    Motion::Arc => CoreMotion::Arc,
+                },
+                second_fix: self.agent.second_fix.map(p),
+            },
+            sensor: SensorConfig {
+                epsilon_deg: s.epsilon_deg,
+                sigma_deg: s.sigma_deg,
+                noise: match s.noise {
+                    Noise::None => NoiseModel::None,
+                    Noise::Uniform { low_deg, high_deg } => {
+                        NoiseModel::Uniform { low_deg, high_deg }
+                    }
+                    Noise::Gaussian { sigma_deg } => NoiseModel::Gaussian { sigma_deg },
+                    Noise::TruncatedGaussian { sigma_deg, k } => {
+                        NoiseModel::TruncatedGaussian { sigma_deg, k }
+                    }
+                },
+                bias_deg: s.bias_deg,
+                outlier_rate: s.outlier_rate,
+                // The magnitude only matters with outliers; 0 keeps the config canonical.
+                outlier_magnitude_deg: if s.outlier_rate > 0.0 {
+                    s.outlier_magnitude_deg
+                } else {
+                    0.0
+                },
+            },
+            targets,
+            planner,
+            stop: StopConfig {
+                goal_semi_major_m: self.goal.semi_major_m,
+                ellipse_method: core_ellipse(self.goal.ellipse),
+                max_measurements: self.goal.max_measurements,
+                max_time_s: self.goal.max_time_s,
+                on_inconsistent: match self.integrity {
+                    IntegrityPolicy::Drop => InconsistencyPolicy::SkipLob,
+                    IntegrityPolicy::ReportAndStop => InconsistencyPolicy::Stop,
+                },
+            },
+            search_area: match &self.search_area {
+                SearchArea::Square {
+                    center,
+                    half_side_m,
+                } => SearchAreaConfig {
+                    center: center.map(p),
+                    half_side_m: *half_side_m,
+                    polygon: None,
+                },
+                SearchArea::Polygon { vertices } => SearchAreaConfig {
+                    polygon: Some(polygon(vertices, "search-area vertices")?),
+                    ..SearchAreaConfig::default()
+                },
+            },
+        };
+        Ok(match forced {
+            Some(f) => config.with_forced_preset(core_preset(f)),
+            None => config,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_single_file_is_the_core_thesis_single() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/thesis-single.toml"
+        );
+        let s = crate::load(std::path::Path::new(path)).unwrap();
+        let c = s.mission_config(None).unwrap();
+        let mut expected = MissionConfig::thesis_single(CorePreset::Thesis);
+        expected.planner.cost = Some(CostKind::SemiMajor);
+        expected.planner.cost_ellipse = Some(CoreEllipse::Vertex);
+        expected.stop.max_measurements = 300;
+        assert_eq!(c, expected);
+    }
+
+    #[test]
+    fn forced_preset_replaces_the_scenario_preset() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/thesis-obstacles.toml"
+        );
+        let s = crate::load(std::path::Path::new(path)).unwrap();
+        let c = s.mission_config(Some(Preset::Default)).unwrap();
+        assert_eq!(c.planner.preset, CorePreset::Default);
+        assert_eq!(c.planner.cost, None);
+        assert_eq!(c.planner.obstacles.len(), 3);
+        assert_eq!(c.planner.keep_out_radius_m, Some(300.0));
+    }
+}
