@@ -221,6 +221,11 @@ pub fn matrix_to_array<'py>(py: Python<'py>, m: &Matrix2) -> Bound<'py, PyArray2
     a.into_pyarray(py)
 }
 
+/// A vector as a (n,) float64 array.
+pub fn vec_to_array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+    Array1::from(v).into_pyarray(py)
+}
+
 /// Booleans as a (n,) bool array.
 pub fn bools_to_array<'py>(py: Python<'py>, v: Vec<bool>) -> Bound<'py, PyArray1<bool>> {
     Array1::from(v).into_pyarray(py)

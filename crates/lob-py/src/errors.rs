@@ -12,6 +12,9 @@
 //!     ├── EllipseError         an ellipse cannot be fitted (too few vertices, no convergence)
 //!     ├── EstimateError        an estimator failed (too few or parallel LOBs, no convergence)
 //!     ├── CrlbError            the CRLB is undefined (a sensor on the target)
+//!     ├── ScenarioError        a scenario file is invalid (attributes `file`, `line`, `column`,
+//!     │                        `problems`: one dict per problem, in file order)
+//!     ├── SimulationError      a mission configuration the simulator refuses
 //!     └── InternalError        a bug in lob (a Rust panic caught at the boundary)
 //! ```
 //!
@@ -69,6 +72,18 @@ create_exception!(
 );
 create_exception!(
     lobcore,
+    ScenarioError,
+    LobError,
+    "A scenario is invalid: what is wrong and where (attributes `file`, `line`, `column` of the first problem, and `problems`, a list of dicts with kind, message, line, column, snippet, help)."
+);
+create_exception!(
+    lobcore,
+    SimulationError,
+    LobError,
+    "The simulator refused the mission configuration (zero speed, bad goal, …)."
+);
+create_exception!(
+    lobcore,
     InternalError,
     LobError,
     "An internal error of lob (a bug): a Rust panic was caught at the Python boundary."
@@ -84,6 +99,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("EllipseError", py.get_type::<EllipseError>())?;
     m.add("EstimateError", py.get_type::<EstimateError>())?;
     m.add("CrlbError", py.get_type::<CrlbError>())?;
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
     Ok(())
 }
@@ -156,6 +173,49 @@ impl ToPyErr for lob_core::crlb::CrlbError {
             _ => InputError::new_err(self.to_string()),
         }
     }
+}
+
+impl ToPyErr for lob_core::sim::SimError {
+    fn to_py_err(self) -> PyErr {
+        use lob_core::sim::SimError as E;
+        match self {
+            E::Input(e) => e.to_py_err(),
+            E::Geometry(e) => e.to_py_err(),
+            _ => SimulationError::new_err(self.to_string()),
+        }
+    }
+}
+
+/// A [`SimulationError`] with a message.
+pub fn simulation_error(message: impl Into<String>) -> PyErr {
+    SimulationError::new_err(message.into())
+}
+
+/// The [`ScenarioError`] of a failed load, with the position of every problem.
+pub fn scenario_error(err: lob_scenario::ScenarioError) -> PyErr {
+    let problems = err.problems().to_vec();
+    let first = problems.first().cloned();
+    let py_err = ScenarioError::new_err(err.to_string());
+    with_attrs(py_err, |e| {
+        let py = e.py();
+        let list = pyo3::types::PyList::empty(py);
+        for p in &problems {
+            let d = pyo3::types::PyDict::new(py);
+            d.set_item("kind", format!("{:?}", p.kind).to_lowercase())?;
+            d.set_item("message", &p.message)?;
+            d.set_item("file", &p.file)?;
+            d.set_item("line", p.line)?;
+            d.set_item("column", p.column)?;
+            d.set_item("snippet", &p.snippet)?;
+            d.set_item("help", p.help.as_deref())?;
+            list.append(d)?;
+        }
+        e.setattr("problems", list)?;
+        e.setattr("file", first.as_ref().map(|p| p.file.clone()))?;
+        e.setattr("line", first.as_ref().map(|p| p.line))?;
+        e.setattr("column", first.as_ref().map(|p| p.column))?;
+        Ok(())
+    })
 }
 
 /// An [`InputError`] with a message.

@@ -6,6 +6,7 @@ mod ellipse;
 mod errors;
 mod estimate;
 mod region;
+mod scenario;
 
 use pyo3::prelude::*;
 
@@ -33,5 +34,10 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(estimate::stansfield, m)?)?;
     m.add_class::<estimate::PyCrlb>()?;
     m.add_function(wrap_pyfunction!(estimate::crlb, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::parse_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::load_scenario_file, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::check_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::run_summary, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::run_steps, m)?)?;
     Ok(())
 }

@@ -19,6 +19,8 @@ from typing import Any
 from ._lobcore import (
     REGION_CAPACITIES,
     CrlbError,
+    ScenarioError,
+    SimulationError,
     EllipseError,
     EstimateError,
     GeometryError,
@@ -46,10 +48,21 @@ from ._lobcore import (
     ple,
     stansfield,
 )
+from .montecarlo import MonteCarloResult, monte_carlo
+from .scenario import Scenario, load_scenario
+from .simulation import SimulationResult, simulate
 
 __all__ = [
     "REGION_CAPACITIES",
     "CrlbError",
+    "ScenarioError",
+    "SimulationError",
+    "Scenario",
+    "load_scenario",
+    "simulate",
+    "SimulationResult",
+    "monte_carlo",
+    "MonteCarloResult",
     "EllipseError",
     "EstimateError",
     "GeometryError",

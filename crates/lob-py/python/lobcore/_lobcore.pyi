@@ -1,6 +1,6 @@
 """Native module of lobcore (Rust, pyo3). Import from :mod:`lobcore` instead."""
 
-from typing import Final, Literal, Self, final, overload
+from typing import Any, Final, Literal, Self, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -14,6 +14,8 @@ __all__ = [
     "EllipseError",
     "EstimateError",
     "CrlbError",
+    "ScenarioError",
+    "SimulationError",
     "InternalError",
     "REGION_CAPACITIES",
     "Region",
@@ -34,6 +36,11 @@ __all__ = [
     "stansfield",
     "Crlb",
     "crlb",
+    "parse_scenario",
+    "load_scenario_file",
+    "check_scenario",
+    "run_summary",
+    "run_steps",
 ]
 
 __version__: Final[str]
@@ -69,6 +76,17 @@ class EstimateError(LobError):
 
 class CrlbError(LobError):
     """The CRLB is undefined (a sensor at the target position)."""
+
+class ScenarioError(LobError):
+    """A scenario is invalid: what is wrong and where."""
+
+    file: str | None
+    line: int | None
+    column: int | None
+    problems: list[dict[str, Any]]
+
+class SimulationError(LobError):
+    """The simulator refused the mission configuration."""
 
 class InternalError(LobError):
     """An internal error of lob (a Rust panic caught at the Python boundary)."""
@@ -222,3 +240,9 @@ class Crlb:
     def trace_of_covariance(self) -> float: ...
 
 def crlb(positions: _ArrayLike, target: _ArrayLike, sigma: _ArrayLike) -> Crlb: ...
+
+def parse_scenario(text: str, file: str = "<string>") -> str: ...
+def load_scenario_file(path: str) -> str: ...
+def check_scenario(json: str) -> None: ...
+def run_summary(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...
+def run_steps(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...

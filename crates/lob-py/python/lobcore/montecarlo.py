@@ -1,0 +1,196 @@
+"""Monte Carlo over seeds (SPEC §7) on any :class:`concurrent.futures.Executor`.
+
+Each run is one work item ``(scenario JSON, seed, preset) -> summary dict``: plain,
+picklable data and a module-level function, so thread pools, process pools and Dask
+(``Client.get_executor(pure=False)``) all work, and the results are the same whatever the
+executor: run ``i`` always uses seed ``seed + i`` and results are ordered by seed.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections import Counter
+from concurrent.futures import Executor, ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _lobcore
+from .scenario import Scenario
+from .simulation import _seed
+
+if TYPE_CHECKING:
+    from .simulation import _Preset
+
+
+__all__ = ["MonteCarloResult", "monte_carlo", "run_one"]
+
+
+def run_one(scenario_json: str, seed: int, preset: _Preset | None = None) -> dict[str, Any]:
+    """One Monte Carlo work item: the mission summary of ``seed`` as a plain dict (the GIL
+    is released while the mission runs)."""
+    summary: dict[str, Any] = _lobcore.run_summary(scenario_json, seed, preset)
+    return summary
+
+
+def _final(summary: dict[str, Any]) -> dict[str, Any]:
+    best: dict[str, Any] = summary["targets"][0]
+    for t in summary["targets"][1:]:
+        a_t = float("inf") if t["semi_major_m"] is None else t["semi_major_m"]
+        a_b = float("inf") if best["semi_major_m"] is None else best["semi_major_m"]
+        if a_t > a_b:
+            best = t
+    return best
+
+
+@dataclass(frozen=True, eq=False)
+class MonteCarloResult:
+    """Per-run arrays (ordered by seed) and the statistics of SPEC §7.
+
+    ``measurements`` statistics are over all runs; ``miss_distance`` and coverage are over
+    every (run, target) pair; ``histogram`` maps a measurement count to how many runs
+    needed it.
+    """
+
+    seeds: npt.NDArray[np.uint64]
+    measurements: npt.NDArray[np.int64]
+    reached_goal: npt.NDArray[np.bool_]
+    final_semi_major: npt.NDArray[np.float64]
+    final_miss_distance: npt.NDArray[np.float64]
+    summaries: list[dict[str, Any]] = field(repr=False)
+    wall_time_s: float
+
+    @property
+    def runs(self) -> int:
+        """Number of runs."""
+        return len(self.seeds)
+
+    @property
+    def reached(self) -> int:
+        """Runs in which every target reached ρ_d."""
+        return int(self.reached_goal.sum())
+
+    def _targets(self) -> list[dict[str, Any]]:
+        return [t for s in self.summaries for t in s["targets"]]
+
+    @property
+    def miss_distances(self) -> npt.NDArray[np.float64]:
+        """Miss distance of every (run, target) with an estimate, metres."""
+        return np.array(
+            [t["miss_distance_m"] for t in self._targets() if t["miss_distance_m"] is not None],
+            dtype=np.float64,
+        )
+
+    @property
+    def coverage_region(self) -> float:
+        """Fraction of (run, target) whose final region contains the truth."""
+        ts = self._targets()
+        return float(np.mean([t["region_contains_truth"] for t in ts])) if ts else float("nan")
+
+    @property
+    def coverage_ellipse(self) -> float:
+        """Fraction of (run, target) whose final ellipse contains the truth."""
+        ts = self._targets()
+        return float(np.mean([t["ellipse_contains_truth"] for t in ts])) if ts else float("nan")
+
+    def stats(self) -> dict[str, Any]:
+        """The statistics as the CLI's ``montecarlo --format json`` names them."""
+        m = self.measurements.astype(np.float64)
+        miss = self.miss_distances
+        hist = Counter(int(v) for v in self.measurements)
+
+        def finite(v: Any) -> float | None:
+            x = float(v)
+            return x if np.isfinite(x) else None
+
+        return {
+            "runs": self.runs,
+            "reached": self.reached,
+            "measurements": {
+                "median": finite(np.median(m)) if len(m) else None,
+                "mean": finite(np.mean(m)) if len(m) else None,
+                "min": int(m.min()) if len(m) else None,
+                "max": int(m.max()) if len(m) else None,
+                "p90": finite(np.percentile(m, 90)) if len(m) else None,
+                "histogram": dict(sorted(hist.items())),
+            },
+            "miss_distance": {
+                "median": finite(np.median(miss)) if len(miss) else None,
+                "max": finite(np.max(miss)) if len(miss) else None,
+            },
+            "coverage": {"region": self.coverage_region, "ellipse": self.coverage_ellipse},
+            "wall_time_s": self.wall_time_s,
+        }
+
+    def to_pandas(self) -> Any:
+        """One row per run, as a ``pandas.DataFrame`` (needs pandas)."""
+        try:
+            import pandas as pd  # type: ignore[import-untyped, unused-ignore]
+        except ImportError as exc:  # pragma: no cover - depends on the environment
+            raise ImportError("MonteCarloResult.to_pandas() needs pandas: pip install pandas") from exc
+        return pd.DataFrame(
+            {
+                "seed": self.seeds,
+                "measurements": self.measurements,
+                "reached_goal": self.reached_goal,
+                "final_semi_major": self.final_semi_major,
+                "final_miss_distance": self.final_miss_distance,
+            }
+        )
+
+
+def monte_carlo(
+    scenario: Scenario,
+    runs: int | None = None,
+    seed: int | None = None,
+    executor: Executor | None = None,
+    preset: _Preset | None = None,
+) -> MonteCarloResult:
+    """Run ``runs`` missions with seeds ``seed, seed + 1, …`` (defaults: the scenario's
+    ``montecarlo_runs`` and ``montecarlo_seed``) on ``executor`` (default: a thread pool
+    with one thread per CPU; the missions release the GIL).
+
+    Any :class:`concurrent.futures.Executor` works, e.g. a process pool or a Dask
+    ``Client.get_executor(pure=False)``; the results are the same for the same seeds.
+    """
+    if not isinstance(scenario, Scenario):
+        raise _lobcore.InputError(f"scenario must be a lobcore.Scenario, got {type(scenario).__name__}")
+    n = int(scenario["montecarlo_runs"]) if runs is None else runs
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
+        raise _lobcore.InputError(f"runs must be a non-negative integer, got {runs!r}")
+    first = int(scenario["montecarlo_seed"]) if seed is None else _seed(seed)
+    if first + n > 2**64:
+        raise _lobcore.InputError("seed + runs must stay below 2**64")
+    if preset is not None and preset not in ("thesis", "default"):
+        raise _lobcore.InputError(f'unknown preset {preset!r} (expected "thesis" or "default")')
+    text = scenario.to_json()
+    _lobcore.check_scenario(text)
+    seeds = [first + i for i in range(int(n))]
+    start = time.perf_counter()
+    own = executor is None
+    pool: Executor = ThreadPoolExecutor(max_workers=os.cpu_count() or 1) if own else executor  # type: ignore[assignment]
+    try:
+        futures = [pool.submit(run_one, text, s, preset) for s in seeds]
+        summaries = [f.result() for f in futures]
+    finally:
+        if own:
+            pool.shutdown(wait=True)
+    wall = time.perf_counter() - start
+    finals = [_final(s) for s in summaries]
+    nan = float("nan")
+    return MonteCarloResult(
+        seeds=np.array(seeds, dtype=np.uint64),
+        measurements=np.array([s["measurements"] for s in summaries], dtype=np.int64),
+        reached_goal=np.array([s["reached_goal"] for s in summaries], dtype=np.bool_),
+        final_semi_major=np.array(
+            [nan if f["semi_major_m"] is None else f["semi_major_m"] for f in finals], dtype=np.float64
+        ),
+        final_miss_distance=np.array(
+            [nan if f["miss_distance_m"] is None else f["miss_distance_m"] for f in finals], dtype=np.float64
+        ),
+        summaries=summaries,
+        wall_time_s=wall,
+    )

@@ -1,0 +1,240 @@
+//! Scenarios and simulation (SPEC §7, §8) over the shared `lob-scenario` crate and
+//! `lob_core::sim::mission::run_mission`.
+//!
+//! A scenario crosses the boundary as the JSON of the resolved `lob_scenario::Scenario`
+//! (exact f64 round trips), so the Python `lobcore.Scenario` is a plain, picklable,
+//! editable mapping, and a Monte Carlo work item is just `(scenario JSON, seed, preset)`.
+
+use lob_core::sim::mission::{run_mission, StepRecord, StepStatus};
+use lob_core::sim::MissionConfig;
+use lob_scenario::{Preset, Scenario};
+use numpy::ndarray::Array2;
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::convert;
+use crate::errors::{guard, input_error, scenario_error, simulation_error, OrPyErr};
+
+/// A scenario from the JSON made by `parse_scenario`/`load_scenario_file`.
+fn from_json(json: &str) -> PyResult<Scenario> {
+    serde_json::from_str(json)
+        .map_err(|e| crate::errors::ScenarioError::new_err(format!("invalid scenario data: {e}")))
+}
+
+fn to_json(scenario: &Scenario) -> PyResult<String> {
+    serde_json::to_string(scenario)
+        .map_err(|e| crate::errors::InternalError::new_err(format!("scenario to JSON: {e}")))
+}
+
+fn preset(name: Option<&str>) -> PyResult<Option<Preset>> {
+    match name {
+        None => Ok(None),
+        Some(n) => Preset::parse(n).map(Some).ok_or_else(|| {
+            input_error(format!(
+                "unknown preset {n:?} (expected \"thesis\" or \"default\")"
+            ))
+        }),
+    }
+}
+
+/// The core mission configuration of a scenario, checked as `run_mission` would.
+fn mission_config(scenario: &Scenario, forced: Option<Preset>) -> PyResult<MissionConfig> {
+    let config = scenario
+        .mission_config(forced)
+        .map_err(|e| crate::errors::ScenarioError::new_err(e.to_string()))?;
+    Ok(config)
+}
+
+/// Parse and resolve a scenario's TOML text; `file` names it in messages. Returns the
+/// resolved scenario as JSON. Raises ScenarioError with `file`, `line`, `column` and
+/// `problems`.
+#[pyfunction]
+#[pyo3(signature = (text, file="<string>"))]
+pub fn parse_scenario(py: Python<'_>, text: &str, file: &str) -> PyResult<String> {
+    let scenario = py
+        .detach(|| guard(|| Ok(lob_scenario::parse_str(file, text))))?
+        .map_err(scenario_error)?;
+    to_json(&scenario)
+}
+
+/// Read, parse and resolve a scenario file. Returns the resolved scenario as JSON.
+#[pyfunction]
+pub fn load_scenario_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<String> {
+    let scenario = py
+        .detach(|| guard(|| Ok(lob_scenario::load(&path))))?
+        .map_err(scenario_error)?;
+    to_json(&scenario)
+}
+
+/// Check a (possibly edited) scenario: it must deserialize and convert into a mission
+/// configuration the simulator accepts (a zero-length dry run is not needed: the mission
+/// checks its configuration before the first step).
+#[pyfunction]
+pub fn check_scenario(json: &str) -> PyResult<()> {
+    let scenario = from_json(json)?;
+    let config = mission_config(&scenario, None)?;
+    guard(|| {
+        config
+            .agent
+            .kinematics()
+            .map_err(|e| simulation_error(e.to_string()))?;
+        config.sensor.half_width().or_py()?;
+        Ok(())
+    })
+}
+
+fn status_name(status: StepStatus) -> &'static str {
+    match status {
+        StepStatus::Acquiring => "acquiring",
+        StepStatus::Refining => "refining",
+        StepStatus::Baseline => "baseline",
+        StepStatus::Done => "done",
+        StepStatus::Inconsistent => "inconsistent",
+    }
+}
+
+fn run(
+    py: Python<'_>,
+    json: &str,
+    seed: u64,
+    forced: Option<&str>,
+    keep_steps: bool,
+) -> PyResult<(lob_core::sim::mission::MissionSummary, Vec<StepRecord>)> {
+    let scenario = from_json(json)?;
+    let config = mission_config(&scenario, preset(forced)?)?;
+    // The mission is pure Rust: release the GIL so threads run missions in parallel.
+    py.detach(|| {
+        guard(|| {
+            let mut steps = Vec::new();
+            let summary = run_mission(&config, seed, &mut |r: &StepRecord| {
+                if keep_steps {
+                    steps.push(*r);
+                }
+            })
+            .or_py()?;
+            Ok((summary, steps))
+        })
+    })
+}
+
+fn summary_dict<'py>(
+    py: Python<'py>,
+    summary: &lob_core::sim::mission::MissionSummary,
+) -> PyResult<Bound<'py, PyAny>> {
+    let json = serde_json::to_string(summary)
+        .map_err(|e| crate::errors::InternalError::new_err(format!("summary to JSON: {e}")))?;
+    py.import("json")?.call_method1("loads", (json,))
+}
+
+/// Run one mission and return the summary as a plain dict (the Monte Carlo work item).
+#[pyfunction]
+#[pyo3(signature = (json, seed, preset=None))]
+pub fn run_summary<'py>(
+    py: Python<'py>,
+    json: &str,
+    seed: u64,
+    preset: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (summary, _) = run(py, json, seed, preset, false)?;
+    summary_dict(py, &summary)
+}
+
+/// Run one mission and return its per-LOB records as numpy arrays plus the summary dict.
+#[pyfunction]
+#[pyo3(signature = (json, seed, preset=None))]
+pub fn run_steps<'py>(
+    py: Python<'py>,
+    json: &str,
+    seed: u64,
+    preset: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (summary, steps) = run(py, json, seed, preset, true)?;
+    let n = steps.len();
+    let mut positions = Array2::<f64>::zeros((n, 2));
+    let mut estimates = Array2::<f64>::from_elem((n, 2), f64::NAN);
+    for (i, s) in steps.iter().enumerate() {
+        positions[[i, 0]] = s.position.x;
+        positions[[i, 1]] = s.position.y;
+        if let Some(e) = s.estimate {
+            estimates[[i, 0]] = e.x;
+            estimates[[i, 1]] = e.y;
+        }
+    }
+    let col = |f: &dyn Fn(&StepRecord) -> f64| -> Vec<f64> { steps.iter().map(f).collect() };
+    let out = PyDict::new(py);
+    out.set_item(
+        "index",
+        steps
+            .iter()
+            .map(|s| s.index)
+            .collect::<Vec<u32>>()
+            .into_pyarray(py),
+    )?;
+    out.set_item(
+        "epoch",
+        steps
+            .iter()
+            .map(|s| s.epoch)
+            .collect::<Vec<u32>>()
+            .into_pyarray(py),
+    )?;
+    out.set_item(
+        "target",
+        steps
+            .iter()
+            .map(|s| s.target)
+            .collect::<Vec<u8>>()
+            .into_pyarray(py),
+    )?;
+    out.set_item("time_s", convert::vec_to_array(py, col(&|s| s.time_s)))?;
+    out.set_item("positions", positions.into_pyarray(py))?;
+    out.set_item(
+        "headings",
+        convert::vec_to_array(py, col(&|s| s.heading_deg.to_radians())),
+    )?;
+    out.set_item(
+        "bearings",
+        convert::vec_to_array(py, col(&|s| s.measured_bearing_deg.to_radians())),
+    )?;
+    out.set_item(
+        "true_bearings",
+        convert::vec_to_array(py, col(&|s| s.true_bearing_deg.to_radians())),
+    )?;
+    out.set_item(
+        "semi_major",
+        convert::vec_to_array(py, col(&|s| s.semi_major_m.unwrap_or(f64::NAN))),
+    )?;
+    out.set_item("estimates", estimates.into_pyarray(py))?;
+    out.set_item(
+        "region_vertices",
+        steps
+            .iter()
+            .map(|s| s.region_vertices)
+            .collect::<Vec<u16>>()
+            .into_pyarray(py),
+    )?;
+    out.set_item(
+        "bounded",
+        convert::bools_to_array(py, steps.iter().map(|s| s.bounded).collect()),
+    )?;
+    out.set_item(
+        "status",
+        PyList::new(py, steps.iter().map(|s| status_name(s.status)))?,
+    )?;
+    let warnings = |f: &dyn Fn(&StepRecord) -> bool| steps.iter().map(f).collect::<Vec<bool>>();
+    out.set_item(
+        "unsafe_turn",
+        convert::bools_to_array(py, warnings(&|s| s.warnings.unsafe_turn)),
+    )?;
+    out.set_item(
+        "zone_entry",
+        convert::bools_to_array(py, warnings(&|s| s.warnings.zone_entry)),
+    )?;
+    out.set_item(
+        "region_simplified",
+        convert::bools_to_array(py, warnings(&|s| s.warnings.region_simplified)),
+    )?;
+    out.set_item("summary", summary_dict(py, &summary)?)?;
+    Ok(out)
+}
