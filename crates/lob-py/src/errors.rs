@@ -201,7 +201,7 @@ pub fn scenario_error(err: lob_scenario::ScenarioError) -> PyErr {
         let list = pyo3::types::PyList::empty(py);
         for p in &problems {
             let d = pyo3::types::PyDict::new(py);
-            d.set_item("kind", format!("{:?}", p.kind).to_lowercase())?;
+            d.set_item("kind", problem_kind(p.kind))?;
             d.set_item("message", &p.message)?;
             d.set_item("file", &p.file)?;
             d.set_item("line", p.line)?;
@@ -216,6 +216,17 @@ pub fn scenario_error(err: lob_scenario::ScenarioError) -> PyErr {
         e.setattr("column", first.as_ref().map(|p| p.column))?;
         Ok(())
     })
+}
+
+fn problem_kind(kind: lob_scenario::ProblemKind) -> &'static str {
+    use lob_scenario::ProblemKind as K;
+    match kind {
+        K::Syntax => "syntax",
+        K::UnknownKey => "unknown_key",
+        K::Type => "type",
+        K::Semantic => "semantic",
+        _ => "other",
+    }
 }
 
 /// An [`InputError`] with a message.

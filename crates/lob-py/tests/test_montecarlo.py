@@ -1,0 +1,86 @@
+"""Monte Carlo: identical results whatever the executor (threads, processes, Dask)."""
+
+from __future__ import annotations
+
+import multiprocessing
+import pathlib
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import lobcore
+
+RUNS = 12
+
+
+@pytest.fixture(scope="module")
+def scenario(scenarios_dir: pathlib.Path) -> lobcore.Scenario:
+    # A quick goal keeps the runs short; the noise still differs per seed.
+    return lobcore.load_scenario(scenarios_dir / "thesis-single.toml").replace({"goal.semi_major_m": 30.0})
+
+
+@pytest.fixture(scope="module")
+def serial(scenario: lobcore.Scenario) -> lobcore.MonteCarloResult:
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        return lobcore.monte_carlo(scenario, RUNS, seed=100, executor=pool)
+
+
+def same(a: lobcore.MonteCarloResult, b: lobcore.MonteCarloResult) -> None:
+    np.testing.assert_array_equal(a.seeds, b.seeds)
+    np.testing.assert_array_equal(a.measurements, b.measurements)
+    np.testing.assert_array_equal(a.final_semi_major, b.final_semi_major)
+    assert a.summaries == b.summaries
+    sa, sb = a.stats(), b.stats()
+    sa.pop("wall_time_s"), sb.pop("wall_time_s")
+    assert sa == sb
+
+
+def test_runs_are_the_seeds(scenario: lobcore.Scenario, serial: lobcore.MonteCarloResult) -> None:
+    assert serial.runs == RUNS
+    np.testing.assert_array_equal(serial.seeds, np.arange(100, 100 + RUNS))
+    for i in (0, 5, RUNS - 1):
+        one = lobcore.simulate(scenario, seed=100 + i)
+        assert serial.summaries[i] == one.summary
+        assert serial.measurements[i] == one.measurements
+    assert len(set(serial.measurements.tolist())) > 1  # the seeds really differ
+    st = serial.stats()
+    assert st["runs"] == RUNS and st["reached"] == serial.reached
+    m = st["measurements"]
+    assert m["min"] <= m["median"] <= m["max"] and m["min"] <= m["p90"] <= m["max"]
+    assert m["mean"] == pytest.approx(serial.measurements.mean())
+    assert sum(m["histogram"].values()) == RUNS
+    assert 0.0 <= st["coverage"]["region"] <= 1.0
+    assert st["miss_distance"]["median"] <= st["miss_distance"]["max"]
+
+
+def test_default_thread_pool(scenario: lobcore.Scenario, serial: lobcore.MonteCarloResult) -> None:
+    same(lobcore.monte_carlo(scenario, RUNS, seed=100), serial)
+
+
+def test_process_pool(scenario: lobcore.Scenario, serial: lobcore.MonteCarloResult) -> None:
+    # Work items cross a process boundary: they must pickle.
+    with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        same(lobcore.monte_carlo(scenario, RUNS, seed=100, executor=pool), serial)
+
+
+def test_dask_local_cluster(scenario: lobcore.Scenario, serial: lobcore.MonteCarloResult) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        same(lobcore.monte_carlo(scenario, RUNS, seed=100, executor=client.get_executor(pure=False)), serial)
+
+
+def test_defaults_and_errors(scenario: lobcore.Scenario) -> None:
+    small = scenario.replace({"montecarlo_runs": 3, "montecarlo_seed": 7})
+    r = lobcore.monte_carlo(small)
+    np.testing.assert_array_equal(r.seeds, [7, 8, 9])
+    assert lobcore.monte_carlo(small, runs=0).runs == 0
+    with pytest.raises(lobcore.InputError, match="runs"):
+        lobcore.monte_carlo(small, runs=-1)
+    with pytest.raises(lobcore.InputError, match="preset"):
+        lobcore.monte_carlo(small, runs=1, preset="fast")  # type: ignore[arg-type]
+    pd = pytest.importorskip("pandas")
+    df = r.to_pandas()
+    assert isinstance(df, pd.DataFrame) and list(df["seed"]) == [7, 8, 9]

@@ -1,0 +1,166 @@
+"""Scenarios: loading, line/column errors, editing, pickling; simulate()."""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import pickle
+
+import numpy as np
+import pytest
+
+import lobcore
+
+
+@pytest.fixture
+def single(scenarios_dir: pathlib.Path) -> lobcore.Scenario:
+    return lobcore.load_scenario(scenarios_dir / "thesis-single.toml")
+
+
+def test_every_reference_scenario_loads(scenarios_dir: pathlib.Path) -> None:
+    files = sorted(scenarios_dir.glob("*.toml"))
+    assert {f.stem for f in files} >= {
+        "thesis-single", "thesis-sample", "thesis-multi", "thesis-nofly", "thesis-obstacles",
+        "paths-straight", "paths-circle", "paths-spiral", "sweep-goal", "sweep-epsilon",
+    }
+    for f in files:
+        s = lobcore.load_scenario(f)
+        assert s.name == f.stem
+
+
+def test_from_toml_equals_load(single: lobcore.Scenario, scenarios_dir: pathlib.Path) -> None:
+    text = (scenarios_dir / "thesis-single.toml").read_text()
+    assert lobcore.Scenario.from_toml(text) == single
+    assert single.agent.speed_mps == 16.0 and single.agent.dt_s == 10.0
+    assert single.sensor.epsilon_deg == 3.0
+    assert single.targets[0].position.to_dict() == [0.0, 0.0]
+    assert single["goal.semi_major_m"] == 10.0
+    assert len(single.targets) == 1
+
+
+@pytest.mark.parametrize(
+    "text, line, column, kind, match",
+    [
+        ("[agent]\nstart = [0.0, 0.0]\nspeed = 3\n", 3, 1, "unknown_key", "unknown field `speed`"),
+        ("[agent\n", 1, 7, "syntax", "unclosed table"),
+        ("name = 3\n", 1, 8, "type", "invalid type"),
+        (
+            "[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nxy = [0.0, 0.0]\n[sensor]\nepsilon_deg = 95.0\n",
+            6, 15, "semantic", "out of range",
+        ),
+    ],
+)
+def test_bad_toml_says_where(text: str, line: int, column: int, kind: str, match: str) -> None:
+    with pytest.raises(lobcore.ScenarioError, match=match) as info:
+        lobcore.Scenario.from_toml(text, "bad.toml")
+    e = info.value
+    assert str(e).startswith(f"bad.toml:{line}:{column}: ")
+    assert (e.file, e.line, e.column) == ("bad.toml", line, column)
+    assert e.problems[0]["kind"] == kind
+    assert e.problems[0]["line"] == line and e.problems[0]["column"] == column
+    assert isinstance(e, lobcore.LobError) and isinstance(e, ValueError)
+
+
+def test_missing_file() -> None:
+    with pytest.raises(lobcore.ScenarioError, match="cannot read scenario"):
+        lobcore.load_scenario("/nonexistent/scenario.toml")
+
+
+def test_edit_fields(single: lobcore.Scenario) -> None:
+    s = single.copy()
+    s.agent.speed_mps = 20.0
+    s["goal.semi_major_m"] = 50.0
+    s.targets[0].position = [100.0, -50.0]
+    s.agent.start[0] = -1500.0
+    assert s.agent.speed_mps == 20.0 and s.goal.semi_major_m == 50.0
+    assert s.targets[0].position.to_dict() == [100.0, -50.0]
+    assert s.agent.start.to_dict() == [-1500.0, -2000.0]
+    assert single.agent.speed_mps == 16.0  # the copy is independent
+    r = s.replace({"agent.dt_s": 5.0, "seed": 9})
+    assert r.agent.dt_s == 5.0 and r.seed == 9 and s.agent.dt_s == 10.0
+    # Round trips.
+    assert lobcore.Scenario(s.to_dict()) == s
+    assert lobcore.Scenario.from_json(s.to_json()) == s
+    assert pickle.loads(pickle.dumps(s)) == s
+
+
+def test_bad_edits_are_refused_and_undone(single: lobcore.Scenario) -> None:
+    s = single.copy()
+    with pytest.raises(lobcore.SimulationError, match="speed"):
+        s.agent.speed_mps = 0.0
+    with pytest.raises(lobcore.InputError, match="half-width"):
+        s.sensor.epsilon_deg = 90.0
+    with pytest.raises(lobcore.ScenarioError, match="invalid type"):
+        s.agent.speed_mps = "fast"
+    with pytest.raises(KeyError, match="agent.sped"):
+        s.agent.sped = 1.0
+    with pytest.raises(KeyError, match="no field"):
+        s["nothing.here"] = 1
+    with pytest.raises(AttributeError):
+        _ = s.agent.nothing
+    assert s == single
+
+
+def test_simulate_arrays(single: lobcore.Scenario) -> None:
+    r = lobcore.simulate(single, seed=1)
+    n = len(r)
+    assert n == r.summary["lobs"] and n == r.measurements  # one target: one LOB per epoch
+    assert r.positions.shape == (n, 2) and r.estimates.shape == (n, 2)
+    for a in (r.headings, r.bearings, r.true_bearings, r.semi_major, r.time_s):
+        assert a.shape == (n,) and a.dtype == np.float64
+    np.testing.assert_array_equal(r.index, np.arange(n))
+    np.testing.assert_array_equal(r.positions[0], [-2000.0, -2000.0])
+    # The agent flies V·Δt = 160 m between LOBs (chord motion).
+    steps = np.hypot(*np.diff(r.positions, axis=0).T)
+    np.testing.assert_allclose(steps, 160.0, rtol=1e-9)
+    # Heading changes are within ±ω_max·Δt = 30°.
+    dpsi = np.angle(np.exp(1j * np.diff(r.headings)))
+    assert np.all(np.abs(dpsi) <= math.radians(30.0) + 1e-9)
+    # Bearing noise is the thesis's U[0°, 1°).
+    err = np.degrees(np.angle(np.exp(1j * (r.bearings - r.true_bearings))))
+    assert np.all((err >= 0.0) & (err < 1.0))
+    assert set(r.status) <= {"acquiring", "refining", "baseline", "done", "inconsistent"}
+    assert r.status[0] == "acquiring"
+    assert np.isnan(r.semi_major[0]) and np.isnan(r.estimates[0]).all()
+    assert r.reached_goal and r.semi_major[-1] <= 10.0
+    assert r.final["semi_major_m"] == pytest.approx(r.semi_major[-1])
+    assert r.final["miss_distance_m"] == pytest.approx(float(np.hypot(*r.final["estimate"])))
+    # Same seed, same numbers; another seed, another path.
+    again = lobcore.simulate(single, seed=1)
+    np.testing.assert_array_equal(again.positions, r.positions)
+    assert again.summary == r.summary
+    other = lobcore.simulate(single, seed=2)
+    assert not np.array_equal(other.bearings[:5], r.bearings[:5])
+    # The scenario's own seed is the default.
+    assert lobcore.simulate(single).seed == single.seed
+
+
+def test_simulate_preset_and_edits(single: lobcore.Scenario) -> None:
+    lob_default = lobcore.simulate(single, seed=3, preset="default")
+    thesis = lobcore.simulate(single, seed=3, preset="thesis")
+    assert lob_default.reached_goal and thesis.reached_goal
+    assert not np.array_equal(lob_default.positions, thesis.positions)
+    s = single.replace({"goal.semi_major_m": 60.0})
+    assert lobcore.simulate(s, seed=3).measurements < thesis.measurements
+    with pytest.raises(lobcore.InputError, match="unknown preset"):
+        lobcore.simulate(single, preset="best")  # type: ignore[arg-type]
+    with pytest.raises(lobcore.InputError, match="seed"):
+        lobcore.simulate(single, seed=-1)
+    with pytest.raises(lobcore.InputError, match="Scenario"):
+        lobcore.simulate("thesis-single.toml")  # type: ignore[arg-type]
+
+
+def test_to_pandas(single: lobcore.Scenario) -> None:
+    pd = pytest.importorskip("pandas")
+    df = lobcore.simulate(single, seed=1).to_pandas()
+    assert isinstance(df, pd.DataFrame)
+    assert list(df.columns[:6]) == ["index", "epoch", "target", "time_s", "x", "y"]
+    assert df["x"].iloc[0] == -2000.0
+
+
+def test_multi_target(scenarios_dir: pathlib.Path) -> None:
+    s = lobcore.load_scenario(scenarios_dir / "thesis-multi.toml")
+    r = lobcore.simulate(s)
+    assert set(r.target.tolist()) == {0, 1}
+    assert len(r.targets) == 2
+    assert r.final["semi_major_m"] == max(t["semi_major_m"] for t in r.targets)
