@@ -97,5 +97,10 @@ def __getattr__(name: str) -> Any:
     if name == "plot":
         import importlib
 
-        return importlib.import_module(".plot", __name__)
+        try:
+            return importlib.import_module(".plot", __name__)
+        except ModuleNotFoundError as err:
+            if err.name is not None and err.name.startswith("matplotlib"):
+                raise ImportError("lobcore.plot needs matplotlib: pip install matplotlib") from err
+            raise
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
