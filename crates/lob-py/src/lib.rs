@@ -5,6 +5,7 @@ mod convert;
 mod ellipse;
 mod errors;
 mod estimate;
+mod geo;
 mod region;
 mod scenario;
 
@@ -39,5 +40,6 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::check_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::run_summary, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::run_steps, m)?)?;
+    m.add_class::<geo::PyGeoFrame>()?;
     Ok(())
 }

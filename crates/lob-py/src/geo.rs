@@ -1,0 +1,128 @@
+//! `lobcore.GeoFrame`: WGS84 lat/lon ↔ the local east-north frame (SPEC §2), over the
+//! shared `lob_scenario::GeoFrame` (the CLI's conversions, so both give the same metres).
+
+use lob_scenario::{GeoFrame, LatLonDeg};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2};
+use pyo3::prelude::*;
+use pyo3::IntoPyObjectExt;
+
+use crate::convert;
+use crate::errors::{guard_value, input_error};
+
+fn latlon(lat_deg: f64, lon_deg: f64, what: &str) -> PyResult<LatLonDeg> {
+    if !(lat_deg.is_finite() && (-90.0..=90.0).contains(&lat_deg)) {
+        return Err(input_error(format!(
+            "{what} latitude must be in [-90, 90] degrees, got {lat_deg}"
+        )));
+    }
+    if !(lon_deg.is_finite() && (-180.0..=360.0).contains(&lon_deg)) {
+        return Err(input_error(format!(
+            "{what} longitude must be in [-180, 360] degrees, got {lon_deg}"
+        )));
+    }
+    Ok(LatLonDeg { lat_deg, lon_deg })
+}
+
+/// A local frame (metres, x = east, y = north) tangent to WGS84 at an origin.
+#[pyclass(module = "lobcore", name = "GeoFrame", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PyGeoFrame {
+    frame: GeoFrame,
+}
+
+#[pymethods]
+impl PyGeoFrame {
+    #[new]
+    fn new(lat_deg: f64, lon_deg: f64) -> PyResult<Self> {
+        Ok(PyGeoFrame {
+            frame: GeoFrame::new(latlon(lat_deg, lon_deg, "origin")?),
+        })
+    }
+
+    /// The origin (lat, lon), degrees.
+    #[getter]
+    fn origin(&self) -> (f64, f64) {
+        let o = self.frame.origin();
+        (o.lat_deg, o.lon_deg)
+    }
+
+    /// Lat/lon (degrees; shape (2,) as [lat, lon] or (n, 2)) → local [x, y] metres, same
+    /// shape.
+    fn to_local<'py>(
+        &self,
+        py: Python<'py>,
+        latlon_deg: &Bound<'py, PyAny>,
+    ) -> PyResult<Py<PyAny>> {
+        self.map(py, latlon_deg, "latlon_deg", |frame, p| {
+            let ll = latlon(p.x, p.y, "point")?;
+            guard_value(|| frame.to_local(ll))
+        })
+    }
+
+    /// Local [x, y] metres (shape (2,) or (n, 2)) → [lat, lon] degrees, same shape.
+    fn to_latlon<'py>(&self, py: Python<'py>, xy: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
+        self.map(py, xy, "xy", |frame, p| {
+            let ll = guard_value(|| frame.to_latlon([p.x, p.y]))?;
+            Ok([ll.lat_deg, ll.lon_deg])
+        })
+    }
+
+    /// Azimuths (degrees clockwise from true north *at each sensor*) measured at `latlon_deg`
+    /// ((n, 2) or (2,)) → math bearings in the local frame, radians (meridian convergence
+    /// included). `azimuth_deg` is a scalar or (n,).
+    fn azimuth_to_bearing<'py>(
+        &self,
+        py: Python<'py>,
+        latlon_deg: &Bound<'py, PyAny>,
+        azimuth_deg: &Bound<'py, PyAny>,
+    ) -> PyResult<Py<PyAny>> {
+        let (points, single) = match convert::one_or_many_points(latlon_deg, "latlon_deg")? {
+            convert::OneOrMany::One(p) => (vec![p], true),
+            convert::OneOrMany::Many(ps) => (ps, false),
+        };
+        let az = convert::broadcast(azimuth_deg, points.len(), "azimuth_deg")?;
+        let mut out = Vec::with_capacity(points.len());
+        for (p, a) in points.iter().zip(&az) {
+            let ll = latlon(p.x, p.y, "sensor")?;
+            out.push(guard_value(|| self.frame.azimuth_to_local_bearing_deg(ll, *a))?.to_radians());
+        }
+        if single {
+            out.first().copied().unwrap_or(f64::NAN).into_py_any(py)
+        } else {
+            convert::vec_to_array(py, out).into_py_any(py)
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        let o = self.frame.origin();
+        format!("GeoFrame(lat_deg={:?}, lon_deg={:?})", o.lat_deg, o.lon_deg)
+    }
+}
+
+impl PyGeoFrame {
+    fn map(
+        &self,
+        py: Python<'_>,
+        obj: &Bound<'_, PyAny>,
+        what: &str,
+        f: impl Fn(&GeoFrame, lob_core::frame::Point) -> PyResult<[f64; 2]>,
+    ) -> PyResult<Py<PyAny>> {
+        match convert::one_or_many_points(obj, what)? {
+            convert::OneOrMany::One(p) => {
+                let v = f(&self.frame, p)?;
+                convert::vec_to_array(py, v.to_vec()).into_py_any(py)
+            }
+            convert::OneOrMany::Many(ps) => {
+                let mut a = Array2::<f64>::zeros((ps.len(), 2));
+                for (i, p) in ps.iter().enumerate() {
+                    let v = f(&self.frame, *p)?;
+                    a[[i, 0]] = v[0];
+                    a[[i, 1]] = v[1];
+                }
+                let arr: Bound<'_, PyArray2<f64>> = a.into_pyarray(py);
+                arr.into_py_any(py)
+            }
+        }
+    }
+}
