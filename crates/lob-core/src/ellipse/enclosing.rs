@@ -14,6 +14,15 @@
 //! O(1) by the rank-one formula S' = (1 − α)(S + α ddᵀ), d = xⱼ − c. Stop when
 //! max gᵢ ≤ (1 + tol)(d + 1) − 1 and min over supported gᵢ ≥ (1 − tol)(d + 1) − 1.
 //!
+//! First-order iterations converge only linearly (hundreds of iterations for a 1e-7 gap on
+//! a region of a dozen vertices). So by default ([`KhachiyanOptions::polish`]) the iteration
+//! runs only to a rough gap of 3 %, which is enough to identify the support (the ≤ 5
+//! vertices the optimal ellipse touches); then Newton's method solves the optimality
+//! conditions Mᵢ = d + 1 on that support exactly (an active-set walk adds a point found
+//! outside or drops one with a negative weight), and the result is verified on all points
+//! against the tolerance. If that fails, the first-order iteration simply continues to the
+//! tolerance, so the answer is the same either way (the tests check that).
+//!
 //! The points are first centred and scaled to unit size (so far-from-origin regions lose
 //! no digits). After convergence the ellipse is scaled by √(max gᵢ) instead of √d (for
 //! every vertex exactly), and then re-checked in the output coordinates with
@@ -39,14 +48,20 @@ pub struct KhachiyanOptions {
     pub tolerance: f64,
     /// The iteration bound.
     pub max_iterations: u32,
+    /// Finish with Newton's method on the support found by a rough first-order phase
+    /// (exact to rounding, far fewer iterations). Falls back to the plain iteration when
+    /// the support is not identified. `false` gives the plain Khachiyan/Todd–Yıldırım
+    /// iteration.
+    pub polish: bool,
 }
 
 impl Default for KhachiyanOptions {
-    /// tolerance 1e-7, at most 10 000 iterations.
+    /// tolerance 1e-7, at most 10 000 iterations, Newton polish on.
     fn default() -> Self {
         KhachiyanOptions {
             tolerance: 1e-7,
             max_iterations: 10_000,
+            polish: true,
         }
     }
 }
@@ -144,65 +159,24 @@ pub fn khachiyan(
     let mut u = [0.0f64; MAX_VERTICES];
     let u = &mut u[..n];
     u.fill(1.0 / n as f64);
-    let (mut c, mut s) = weighted_moments(u, &x);
-    let d = 2.0; // dimension
     let tol = options.tolerance;
     let mut iterations = 0u32;
-    let mut converged = false;
-    let mut gap: f64;
-    loop {
-        let s_inv = inverse_spd(&s)?;
-        let (mut j, mut g_max) = (0usize, f64::NEG_INFINITY);
-        let (mut k, mut g_min) = (0usize, f64::INFINITY);
-        for (i, w) in u.iter().enumerate() {
-            let g = quad(&s_inv, x(i) - c);
-            if g > g_max {
-                g_max = g;
-                j = i;
+    let (mut converged, mut gap) = (false, f64::INFINITY);
+    if options.polish {
+        // Rough first-order phases locate the support; Newton then solves it exactly.
+        for rough in POLISH_STAGES {
+            if rough <= tol {
+                break;
             }
-            if *w > 0.0 && g < g_min {
-                g_min = g;
-                k = i;
+            let (ok, _) = iterate(u, &x, rough, options.max_iterations, &mut iterations)?;
+            if ok && polish(u, &x, tol)? {
+                (converged, gap) = (true, support_gap(u, &x)?);
+                break;
             }
         }
-        let plus = (g_max + 1.0) / (d + 1.0) - 1.0;
-        let minus = 1.0 - (g_min + 1.0) / (d + 1.0);
-        gap = plus.max(minus);
-        if plus <= tol && minus <= tol {
-            converged = true;
-            break;
-        }
-        if iterations >= options.max_iterations {
-            break;
-        }
-        iterations += 1;
-        let (idx, alpha) = if plus >= minus {
-            (j, (g_max - d) / ((d + 1.0) * g_max))
-        } else {
-            // Away step: negative α, at most removing k's whole weight.
-            let limit = -u[k] / (1.0 - u[k]);
-            let a = if g_min > 0.0 {
-                (g_min - d) / ((d + 1.0) * g_min)
-            } else {
-                limit
-            };
-            (k, a.max(limit))
-        };
-        for w in u.iter_mut() {
-            *w *= 1.0 - alpha;
-        }
-        u[idx] += alpha;
-        if u[idx] < 0.0 {
-            u[idx] = 0.0;
-        }
-        if iterations % 32 == 0 {
-            // Refresh from the weights so rounding in the rank-one updates cannot drift.
-            (c, s) = weighted_moments(u, &x);
-        } else {
-            let dv = x(idx) - c;
-            c = c * (1.0 - alpha) + x(idx) * alpha;
-            s = (s + dv * dv.transpose() * alpha) * (1.0 - alpha);
-        }
+    }
+    if !converged {
+        (converged, gap) = iterate(u, &x, tol, options.max_iterations, &mut iterations)?;
     }
     // The final moments exactly from the weights; scale to the largest leverage.
     let (c, s) = weighted_moments(u, &x);
@@ -240,6 +214,377 @@ pub fn khachiyan(
         converged,
         gap,
     })
+}
+
+/// The optimality gaps at which the Newton polish is tried (a degenerate support may need
+/// a closer start).
+const POLISH_STAGES: [f64; 3] = [3e-2, 1e-3, 1e-4];
+
+/// The most support points the Newton polish handles (a planar Löwner–John ellipse touches
+/// at most 5 points generically).
+const MAX_SUPPORT: usize = 6;
+
+/// Khachiyan / Todd–Yıldırım iterations on the weights `u` until the gap is ≤ `tol` or the
+/// total iteration count reaches `max_iterations`. Returns (converged, gap).
+fn iterate(
+    u: &mut [f64],
+    x: &impl Fn(usize) -> Point,
+    tol: f64,
+    max_iterations: u32,
+    iterations: &mut u32,
+) -> Result<(bool, f64), EllipseError> {
+    let d = 2.0; // dimension
+    let (mut c, mut s) = weighted_moments(u, x);
+    let mut since_refresh = 0u32;
+    loop {
+        let s_inv = inverse_spd(&s)?;
+        let (mut j, mut g_max) = (0usize, f64::NEG_INFINITY);
+        let (mut k, mut g_min) = (0usize, f64::INFINITY);
+        for (i, w) in u.iter().enumerate() {
+            let g = quad(&s_inv, x(i) - c);
+            if g > g_max {
+                g_max = g;
+                j = i;
+            }
+            if *w > 0.0 && g < g_min {
+                g_min = g;
+                k = i;
+            }
+        }
+        let plus = (g_max + 1.0) / (d + 1.0) - 1.0;
+        let minus = 1.0 - (g_min + 1.0) / (d + 1.0);
+        let gap = plus.max(minus);
+        if plus <= tol && minus <= tol {
+            return Ok((true, gap));
+        }
+        if *iterations >= max_iterations {
+            return Ok((false, gap));
+        }
+        *iterations += 1;
+        let (idx, alpha, drop) = if plus >= minus {
+            (j, (g_max - d) / ((d + 1.0) * g_max), false)
+        } else {
+            // Away step: negative α, at most removing k's whole weight (a drop step).
+            let limit = -u[k] / (1.0 - u[k]);
+            let a = if g_min > 0.0 {
+                (g_min - d) / ((d + 1.0) * g_min)
+            } else {
+                limit
+            };
+            if a <= limit {
+                (k, limit, true)
+            } else {
+                (k, a, false)
+            }
+        };
+        for w in u.iter_mut() {
+            *w *= 1.0 - alpha;
+        }
+        u[idx] += alpha;
+        if drop || u[idx] < 0.0 {
+            u[idx] = 0.0;
+        }
+        since_refresh += 1;
+        if since_refresh >= 32 {
+            // Refresh from the weights so rounding in the rank-one updates cannot drift.
+            (c, s) = weighted_moments(u, x);
+            since_refresh = 0;
+        } else {
+            let dv = x(idx) - c;
+            c = c * (1.0 - alpha) + x(idx) * alpha;
+            s = (s + dv * dv.transpose() * alpha) * (1.0 - alpha);
+        }
+    }
+}
+
+/// The gap max gᵢ/d − 1 (over all points) and 1 − min gᵢ/d (over supported points) in the
+/// lifted form, from the weights.
+fn support_gap(u: &[f64], x: &impl Fn(usize) -> Point) -> Result<f64, EllipseError> {
+    let (c, s) = weighted_moments(u, x);
+    let s_inv = inverse_spd(&s)?;
+    let mut gap = 0.0f64;
+    for (i, w) in u.iter().enumerate() {
+        let m = (1.0 + quad(&s_inv, x(i) - c)) / 3.0 - 1.0;
+        gap = gap.max(m);
+        if *w > 0.0 {
+            gap = gap.max(-m);
+        }
+    }
+    Ok(gap)
+}
+
+/// Newton's method on the optimality conditions restricted to a candidate support S:
+/// Mᵢ(w) = qᵢᵀX(w)⁻¹qᵢ = d + 1 for i ∈ S, X(w) = Σ_S wⱼqⱼqⱼᵀ, with the Jacobian
+/// ∂Mᵢ/∂wⱼ = −(qᵢᵀX⁻¹qⱼ)². (At a solution Σw = 1 follows from Σ wᵢMᵢ = tr I = d + 1.)
+///
+/// The candidates are the (at most [`MAX_SUPPORT`]) points of largest leverage under the
+/// rough weights. First a greedy active-set walk (drop the most negative weight, add the
+/// worst point outside); if that does not end at a verified optimum, every subset of 3 or
+/// more candidates is tried (at most 42 small solves). A subset is accepted when Newton
+/// converges with all weights positive and every point satisfies Mᵢ ≤ (d + 1)(1 + tol):
+/// the optimality conditions of this convex problem, so the answer is the optimum.
+/// On success writes the weights into `u` and returns true; otherwise leaves `u` unchanged
+/// and returns false (the caller continues the first-order iteration).
+// Index loops over the small support arrays read like the formulas.
+#[allow(clippy::needless_range_loop)]
+fn polish(u: &mut [f64], x: &impl Fn(usize) -> Point, tol: f64) -> Result<bool, EllipseError> {
+    let n = u.len();
+    let (c, s) = weighted_moments(u, x);
+    let s_inv = inverse_spd(&s)?;
+    // Candidates: the largest leverages, descending.
+    let mut cand = [0usize; MAX_SUPPORT];
+    let mut g_of = [f64::NEG_INFINITY; MAX_SUPPORT];
+    let mut m = 0usize;
+    for i in 0..n {
+        let g = quad(&s_inv, x(i) - c);
+        let mut pos = m;
+        while pos > 0 && g_of[pos - 1] < g {
+            pos -= 1;
+        }
+        if pos < MAX_SUPPORT {
+            let mut t = m.min(MAX_SUPPORT - 1);
+            while t > pos {
+                cand[t] = cand[t - 1];
+                g_of[t] = g_of[t - 1];
+                t -= 1;
+            }
+            cand[pos] = i;
+            g_of[pos] = g;
+            m = (m + 1).min(MAX_SUPPORT);
+        }
+    }
+    let accept = |support: &[usize], w: &[f64], u: &mut [f64]| {
+        u.fill(0.0);
+        for (j, &i) in support.iter().enumerate() {
+            u[i] = w[j];
+        }
+    };
+    // Greedy walk from the candidates near the boundary (g ≥ 1.6).
+    let mut support = cand;
+    let mut k = m;
+    while k > 3 && g_of[k - 1] < 1.6 {
+        k -= 1;
+    }
+    for _attempt in 0..8 {
+        let mut start = [0.0f64; MAX_SUPPORT];
+        for j in 0..k {
+            start[j] = u[support[j]].max(0.05 / k as f64);
+        }
+        match newton_on(&support[..k], &start[..k], x) {
+            NewtonOutcome::Solved(w, x_inv) => {
+                let (worst_i, worst_m) = worst_leverage(n, &x_inv, x);
+                if worst_m <= 3.0 * (1.0 + tol) {
+                    accept(&support[..k], &w[..k], u);
+                    return Ok(true);
+                }
+                if k >= MAX_SUPPORT || support[..k].contains(&worst_i) {
+                    break;
+                }
+                support[k] = worst_i;
+                k += 1;
+            }
+            NewtonOutcome::Failed(w) => {
+                if k <= 3 {
+                    break;
+                }
+                let min_j = (0..k).fold(0, |a, j| if w[j] < w[a] { j } else { a });
+                support.copy_within(min_j + 1..k, min_j);
+                k -= 1;
+            }
+        }
+    }
+    // Exhaustive: every subset of ≥ 3 candidates, larger leverages first.
+    for mask in 1u32..(1u32 << m) {
+        if mask.count_ones() < 3 {
+            continue;
+        }
+        let mut sub = [0usize; MAX_SUPPORT];
+        let mut k = 0usize;
+        for (j, &i) in cand.iter().enumerate().take(m) {
+            if mask & (1 << j) != 0 {
+                sub[k] = i;
+                k += 1;
+            }
+        }
+        let start = [1.0 / k as f64; MAX_SUPPORT];
+        if let NewtonOutcome::Solved(w, x_inv) = newton_on(&sub[..k], &start[..k], x) {
+            if worst_leverage(n, &x_inv, x).1 <= 3.0 * (1.0 + tol) {
+                accept(&sub[..k], &w[..k], u);
+                return Ok(true);
+            }
+        }
+    }
+    Ok(false)
+}
+
+/// X⁻¹, the kernel K = (qᵢᵀX⁻¹qⱼ), the residuals Mᵢ − 3 and their largest magnitude.
+type NewtonState = (
+    [[f64; 3]; 3],
+    [[f64; MAX_SUPPORT]; MAX_SUPPORT],
+    [f64; MAX_SUPPORT],
+    f64,
+);
+
+enum NewtonOutcome {
+    /// Converged with all weights positive: the weights and X⁻¹.
+    Solved([f64; MAX_SUPPORT], [[f64; 3]; 3]),
+    /// No positive solution found: the last (possibly negative) full-step weights.
+    Failed([f64; MAX_SUPPORT]),
+}
+
+/// Damped Newton on Mᵢ(w) = 3 over `support` from `start` (renormalized).
+// Index loops over the small support arrays read like the formulas.
+#[allow(clippy::needless_range_loop)]
+fn newton_on(support: &[usize], start: &[f64], x: &impl Fn(usize) -> Point) -> NewtonOutcome {
+    let k = support.len();
+    let q = |i: usize| {
+        let p = x(i);
+        [p.x, p.y, 1.0]
+    };
+    let mut w = [0.0f64; MAX_SUPPORT];
+    let total: f64 = start.iter().sum();
+    for j in 0..k {
+        w[j] = start[j] / total;
+    }
+    // X⁻¹ and the residuals Mᵢ − 3 for weights w.
+    let eval = |w: &[f64; MAX_SUPPORT]| -> Option<NewtonState> {
+        let mut xm = [[0.0f64; 3]; 3];
+        for j in 0..k {
+            let qj = q(support[j]);
+            for r in 0..3 {
+                for cc in 0..3 {
+                    xm[r][cc] += w[j] * qj[r] * qj[cc];
+                }
+            }
+        }
+        let x_inv = super::inverse3(&xm)?;
+        let mut kk = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+        let mut f = [0.0f64; MAX_SUPPORT];
+        let mut worst = 0.0f64;
+        for a in 0..k {
+            let xa = mat_vec(&x_inv, q(support[a]));
+            for b in 0..k {
+                kk[a][b] = dot3(xa, q(support[b]));
+            }
+            f[a] = kk[a][a] - 3.0;
+            worst = worst.max(math::abs(f[a]));
+        }
+        Some((x_inv, kk, f, worst))
+    };
+    let Some(mut state) = eval(&w) else {
+        return NewtonOutcome::Failed(w);
+    };
+    for _ in 0..30 {
+        let (x_inv, kk, f, worst) = state;
+        if worst <= 1e-12 {
+            return NewtonOutcome::Solved(w, x_inv);
+        }
+        // (K∘K) Δ = F, then w += tΔ with t halved until all weights stay positive and the
+        // residual decreases.
+        let mut h = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+        for a in 0..k {
+            for b in 0..k {
+                h[a][b] = kk[a][b] * kk[a][b];
+            }
+        }
+        let mut rhs = f;
+        let Some(delta) = solve_small(&mut h, &mut rhs, k) else {
+            return NewtonOutcome::Failed(w);
+        };
+        let mut t = 1.0;
+        let mut moved = false;
+        for _ in 0..40 {
+            let mut trial = w;
+            let mut positive = true;
+            for j in 0..k {
+                trial[j] += t * delta[j];
+                positive &= trial[j] > 0.0;
+            }
+            if positive {
+                if let Some(next) = eval(&trial) {
+                    if next.3 < worst {
+                        w = trial;
+                        state = next;
+                        moved = true;
+                        break;
+                    }
+                }
+            }
+            t *= 0.5;
+        }
+        if !moved {
+            let mut full = w;
+            for j in 0..k {
+                full[j] += delta[j];
+            }
+            return NewtonOutcome::Failed(full);
+        }
+    }
+    NewtonOutcome::Failed(w)
+}
+
+/// The point of largest lifted leverage qᵢᵀX⁻¹qᵢ over all points.
+fn worst_leverage(n: usize, x_inv: &[[f64; 3]; 3], x: &impl Fn(usize) -> Point) -> (usize, f64) {
+    let (mut worst_i, mut worst_m) = (0usize, f64::NEG_INFINITY);
+    for i in 0..n {
+        let p = x(i);
+        let qi = [p.x, p.y, 1.0];
+        let m = dot3(mat_vec(x_inv, qi), qi);
+        if m > worst_m {
+            worst_m = m;
+            worst_i = i;
+        }
+    }
+    (worst_i, worst_m)
+}
+
+fn mat_vec(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [dot3(m[0], v), dot3(m[1], v), dot3(m[2], v)]
+}
+
+fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Solve the k×k system h·Δ = f by Gaussian elimination with partial pivoting; `None` when
+/// (near) singular.
+// Index loops are the clearest form of dense elimination.
+#[allow(clippy::needless_range_loop)]
+fn solve_small(
+    h: &mut [[f64; MAX_SUPPORT]; MAX_SUPPORT],
+    f: &mut [f64; MAX_SUPPORT],
+    k: usize,
+) -> Option<[f64; MAX_SUPPORT]> {
+    for col in 0..k {
+        let piv = (col..k).fold(col, |m, r| {
+            if math::abs(h[r][col]) > math::abs(h[m][col]) {
+                r
+            } else {
+                m
+            }
+        });
+        if !(math::abs(h[piv][col]) > 1e-14) {
+            return None;
+        }
+        h.swap(col, piv);
+        f.swap(col, piv);
+        for r in (col + 1)..k {
+            let factor = h[r][col] / h[col][col];
+            for cc in col..k {
+                h[r][cc] -= factor * h[col][cc];
+            }
+            f[r] -= factor * f[col];
+        }
+    }
+    let mut out = [0.0f64; MAX_SUPPORT];
+    for r in (0..k).rev() {
+        let mut v = f[r];
+        for cc in (r + 1)..k {
+            v -= h[r][cc] * out[cc];
+        }
+        out[r] = v / h[r][r];
+    }
+    Some(out)
 }
 
 /// c = Σ uᵢxᵢ and S = Σ uᵢ(xᵢ − c)(xᵢ − c)ᵀ (weights sum to 1).
@@ -379,6 +724,7 @@ mod tests {
         let few = KhachiyanOptions {
             tolerance: 1e-12,
             max_iterations: 2,
+            polish: false,
         };
         let fit = khachiyan(&v, &few).unwrap();
         assert!(!fit.converged);
@@ -387,5 +733,83 @@ mod tests {
             min_area_enclosing(&v, &few),
             Err(EllipseError::NoConvergence { .. })
         ));
+    }
+}
+#[cfg(test)]
+mod polish_tests {
+    use super::*;
+    use crate::prelude::*;
+    use crate::sim::SimRng;
+
+    #[test]
+    fn polish_agrees_with_plain_iteration_and_needs_few_iterations() {
+        let eps = HalfWidth::from_deg(3.0).unwrap();
+        let mut rng = SimRng::new(2015, 0);
+        let mut r: ConvexRegion<64> =
+            ConvexRegion::from_search_area(&SearchArea::square(Point::zeros(), 1e5)).unwrap();
+        for k in 0..1000 {
+            let phi = -2.4 + 0.16 * k as f64;
+            let p = Point::new(1000.0 * math::cos(phi), 1000.0 * math::sin(phi));
+            let err = rng.uniform_range(-0.9, 0.9) * eps.rad();
+            let lob = Lob::new(p, Angle::of_vector(-p.x, -p.y) + Angle::from_rad(err), eps);
+            let _ = r.add_lob(&lob.unwrap()).unwrap();
+            if [9, 99, 999].contains(&k) {
+                let fast = khachiyan(r.vertices(), &KhachiyanOptions::default()).unwrap();
+                let plain = khachiyan(
+                    r.vertices(),
+                    &KhachiyanOptions {
+                        tolerance: 1e-10,
+                        max_iterations: 100_000,
+                        polish: false,
+                    },
+                )
+                .unwrap();
+                assert!(fast.converged && plain.converged);
+                assert!(fast.gap < 1e-12, "{}", fast.gap);
+                assert!(fast.iterations <= 40, "{}", fast.iterations);
+                let (a, b) = (fast.ellipse, plain.ellipse);
+                assert!((a.area_m2() - b.area_m2()).abs() <= 1e-8 * b.area_m2());
+                assert!((a.center - b.center).norm() <= 1e-7 * b.semi_major_m);
+                // The polished optimum is never larger than the tolerance-limited one.
+                assert!(a.area_m2() <= b.area_m2() * (1.0 + 1e-12));
+            }
+        }
+    }
+}
+#[cfg(test)]
+mod degenerate_support {
+    use super::*;
+
+    /// A long thin region whose tip has three nearly coincident vertices: plain Khachiyan
+    /// needs ~23 000 iterations for a 1e-7 gap; the polish finds the optimum at once.
+    #[test]
+    fn elongated_polygon_with_clustered_tip() {
+        let v: [Point; 9] = [
+            Point::new(17517.695596414585, 0.0),
+            Point::new(17516.929491411604, 0.8877849246126392),
+            Point::new(17502.752328230545, 3.861841510690824),
+            Point::new(17170.763497473246, 9.81499170761722),
+            Point::new(17150.90078261281, -9.275835765298957),
+            Point::new(17202.891668353564, -10.457466123411486),
+            Point::new(17303.710303030464, -11.006660818280805),
+            Point::new(17428.51676780504, -8.639350208113376),
+            Point::new(17517.513261634882, -0.4333767098212647),
+        ];
+        let fast = khachiyan(&v, &KhachiyanOptions::default()).unwrap();
+        assert!(fast.converged && fast.gap < 1e-12, "{fast:?}");
+        assert!(fast.iterations < 100, "{}", fast.iterations);
+        let plain = khachiyan(
+            &v,
+            &KhachiyanOptions {
+                tolerance: 1e-7,
+                max_iterations: 100_000,
+                polish: false,
+            },
+        )
+        .unwrap();
+        assert!(plain.converged);
+        let (a, b) = (fast.ellipse.area_m2(), plain.ellipse.area_m2());
+        assert!(a <= b && (b - a) <= 1e-6 * b, "{a} {b}");
+        assert!(v.iter().all(|p| fast.ellipse.contains(*p)));
     }
 }
