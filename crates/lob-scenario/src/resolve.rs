@@ -7,6 +7,7 @@ use crate::geo::GeoFrame;
 use crate::model::*;
 use crate::schema::*;
 use lob_core::sim::config::{MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS};
+use lob_core::sim::mission::MAX_LOBS_PER_TARGET;
 use miette::NamedSource;
 use std::ops::Range;
 use toml::Spanned;
@@ -173,6 +174,27 @@ impl Resolver<'_> {
                         "out of range",
                     );
                     default
+                } else {
+                    x as u32
+                }
+            }
+        }
+    }
+
+    fn count_in(&mut self, v: &Option<Spanned<i64>>, min: i64, max: i64, key: &str) -> u32 {
+        match v {
+            None => min as u32,
+            Some(s) => {
+                let x = *s.get_ref();
+                if x < min || x > max {
+                    self.problem(
+                        s.span(),
+                        format!(
+                            "`{key}` = {x} is out of range: must be an integer in [{min}, {max}]"
+                        ),
+                        "out of range",
+                    );
+                    min as u32
                 } else {
                     x as u32
                 }
@@ -671,11 +693,11 @@ impl Resolver<'_> {
         let samples = p
             .samples
             .as_ref()
-            .map(|_| self.count(&p.samples, 0, "samples", 1));
+            .map(|_| self.count(&p.samples, 0, "samples", 2));
         let horizon = p
             .horizon
             .as_ref()
-            .map(|_| self.count(&p.horizon, 0, "horizon", 1));
+            .map(|_| self.count_in(&p.horizon, 1, 8, "horizon"));
         let keep_out_m = self.num(
             &p.keep_out_m,
             d::KEEP_OUT_M,
@@ -700,12 +722,15 @@ impl Resolver<'_> {
                 |v| v > 0.0,
                 "must be > 0",
             ),
-            max_measurements: self.count(
-                &g.max_measurements,
-                d::MAX_MEASUREMENTS,
-                "max_measurements",
-                2,
-            ),
+            max_measurements: match &g.max_measurements {
+                None => d::MAX_MEASUREMENTS,
+                Some(_) => self.count_in(
+                    &g.max_measurements,
+                    2,
+                    MAX_LOBS_PER_TARGET as i64,
+                    "max_measurements",
+                ),
+            },
             max_time_s: g
                 .max_time_s
                 .as_ref()

@@ -1,0 +1,265 @@
+//! Command-line arguments (clap derive types only; no behaviour here).
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Exit codes, shown in `--help` and documented in docs/cli.md.
+pub const EXIT_CODES: &str = "\
+Exit codes:
+  0  success
+  1  internal error (a bug: please report it)
+  2  usage error (bad command line)
+  3  invalid scenario file (TOML syntax, unknown key, wrong type, out-of-range value)
+  4  invalid log file (bad CSV row or value; `replay`, `validate`)
+  5  I/O error (cannot read an input or write an output)
+  6  the mission could not run (the core rejected the configuration)
+  7  inconsistent data stopped the run (`replay --on-inconsistent stop`)";
+
+/// lob: find radio emitters from lines of bearing, and fly the sensor that measures them.
+#[derive(Debug, Parser)]
+#[command(name = "lob-cli", version, about, after_help = EXIT_CODES, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Fly one simulated mission from a scenario file.
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli run scenarios/thesis-single.toml\n",
+        "  lob-cli run scenarios/thesis-single.toml --seed 7 --preset default --format json\n",
+        "  lob-cli run scenarios/thesis-obstacles.toml --out out/obstacles\n",
+        "\n",
+        "--out DIR writes steps.csv, summary.json, plot.svg, map.geojson, map.kml,\n",
+        "mission.waypoints (Mission Planner) and mission.plan (QGroundControl).",
+    ))]
+    Run(RunArgs),
+    /// Many seeded missions: the distribution of measurements-to-goal, miss distance, coverage.
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli montecarlo scenarios/thesis-single.toml --runs 200\n",
+        "  lob-cli montecarlo scenarios/thesis-single.toml --runs 1000 --seed 1 --jobs 2 --format json\n",
+        "\n",
+        "Run i uses seed S + i. Results do not depend on --jobs.",
+    ))]
+    Montecarlo(MonteCarloArgs),
+    /// Monte Carlo over a range of one parameter (thesis Fig. 36/37).
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli sweep scenarios/sweep-goal.toml\n",
+        "  lob-cli sweep scenarios/thesis-single.toml --param goal_semi_major_m --from 10 --to 210 --step 20 --runs 100\n",
+        "  lob-cli sweep scenarios/thesis-single.toml --param epsilon_deg --from 1 --to 10 --step 1 --format json\n",
+        "\n",
+        "Parameters: goal_semi_major_m, epsilon_deg, speed_mps, dt_s, max_turn_rate_deg_s,\n",
+        "keep_out_m, sigma_deg. Without --param the file's [sweep] table is used.",
+    ))]
+    Sweep(SweepArgs),
+    /// Check scenario files (.toml) or logs (.csv) and explain every problem.
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli validate scenarios/*.toml\n",
+        "  lob-cli validate scenarios/logs/flight-1.csv\n",
+        "\n",
+        "Exits 0 when every file is valid, 3 for an invalid scenario, 4 for an invalid log.",
+    ))]
+    Validate(ValidateArgs),
+    /// Localize from a recorded log of bearings (lat, lon, bearing).
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3\n",
+        "  lob-cli replay log.csv --epsilon-deg 5 --bearing-convention math --origin 47.37,8.54 --format json\n",
+        "\n",
+        "Columns: lat,lon,bearing_deg and optionally time,heading_deg,epsilon_deg,sigma_deg,target\n",
+        "(a header row names them, in any order). KrakenSDR DoA lines are read as well.\n",
+        "Every row gets a status; inconsistent rows are flagged and recovered, never dropped silently.",
+    ))]
+    Replay(ReplayArgs),
+    /// Re-export a saved run (summary.json) into every output format.
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli run scenarios/thesis-single.toml --out out/single\n",
+        "  lob-cli export out/single/summary.json --out out/single-again\n",
+    ))]
+    Export(ExportArgs),
+}
+
+/// Output format of a command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A readable summary and table.
+    Text,
+    /// JSON on stdout.
+    Json,
+}
+
+/// A planner preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PresetArg {
+    /// The thesis method (SPEC §5.10).
+    Thesis,
+    /// lob's best planner.
+    Default,
+}
+
+/// Bearing convention of a log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BearingConvention {
+    /// Degrees clockwise from true north (what direction finders report).
+    Azimuth,
+    /// Degrees counter-clockwise from east (the core's convention).
+    Math,
+}
+
+/// Ellipse method (SPEC §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EllipseArg {
+    /// Vertex covariance (the thesis).
+    Vertex,
+    /// Area moments of the region.
+    Area,
+    /// Minimum-area enclosing ellipse (contains the whole region).
+    Enclosing,
+}
+
+/// What `replay` does at an inconsistent LOB.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OnInconsistent {
+    /// Flag it, leave it out of the region, go on (the estimators still see it, down-weighted).
+    Drop,
+    /// Flag it and stop (exit code 7).
+    Stop,
+}
+
+/// Options shared by the simulating commands.
+#[derive(Debug, Clone, Args)]
+pub struct SimOptions {
+    /// Planner preset, overriding the scenario's (`thesis` = the thesis method, `default` = lob's best).
+    #[arg(long, value_enum)]
+    pub preset: Option<PresetArg>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: Format,
+}
+
+/// `run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML).
+    pub file: PathBuf,
+    /// Seed (default: the scenario's `seed`, else 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Write steps.csv, summary.json, plot.svg, map.geojson, map.kml, mission.waypoints, mission.plan here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub sim: SimOptions,
+}
+
+/// `montecarlo`.
+#[derive(Debug, Clone, Args)]
+pub struct MonteCarloArgs {
+    /// Scenario file (TOML).
+    pub file: PathBuf,
+    /// Number of runs (default: the scenario's `[montecarlo] runs`, else 100).
+    #[arg(long)]
+    pub runs: Option<u32>,
+    /// First seed; run i uses seed + i (default: the scenario's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores). Results are identical for every value.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub sim: SimOptions,
+}
+
+/// `sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// Scenario file (TOML).
+    pub file: PathBuf,
+    /// Parameter to vary (default: the file's `[sweep] param`).
+    #[arg(long)]
+    pub param: Option<String>,
+    /// First value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: Option<f64>,
+    /// Last value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: Option<f64>,
+    /// Increment.
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Monte Carlo runs per value.
+    #[arg(long)]
+    pub runs: Option<u32>,
+    /// First seed of every value's runs.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub sim: SimOptions,
+}
+
+/// `validate`.
+#[derive(Debug, Clone, Args)]
+pub struct ValidateArgs {
+    /// Scenario files (.toml) and logs (.csv).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Bearing convention of logs.
+    #[arg(long, value_enum, default_value = "azimuth")]
+    pub bearing_convention: BearingConvention,
+}
+
+/// `replay`.
+#[derive(Debug, Clone, Args)]
+pub struct ReplayArgs {
+    /// The log (CSV).
+    pub log: PathBuf,
+    /// Wedge half-width ε, degrees (a row's `epsilon_deg` column overrides it).
+    #[arg(long)]
+    pub epsilon_deg: Option<f64>,
+    /// Bearing convention of the log.
+    #[arg(long, value_enum, default_value = "azimuth")]
+    pub bearing_convention: BearingConvention,
+    /// Origin of the local frame, `LAT,LON` degrees (default: the first row's position).
+    #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
+    pub origin: Option<String>,
+    /// LOBs taken closer than this to the current estimate are near-field: dropped, m.
+    #[arg(long, default_value_t = 50.0)]
+    pub near_field_m: f64,
+    /// Rows whose KrakenSDR `confidence` is below this are dropped as low-confidence;
+    /// rows below 10 are down-weighted in the point estimate (weight confidence/10).
+    #[arg(long, default_value_t = 1.0)]
+    pub min_confidence: f64,
+    /// Ellipse fitted to the feasible region.
+    #[arg(long, value_enum, default_value = "vertex")]
+    pub ellipse: EllipseArg,
+    /// What to do at an inconsistent LOB.
+    #[arg(long, value_enum, default_value = "drop")]
+    pub on_inconsistent: OnInconsistent,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: Format,
+}
+
+/// `export`.
+#[derive(Debug, Clone, Args)]
+pub struct ExportArgs {
+    /// A summary.json written by `run --out`.
+    pub summary: PathBuf,
+    /// Directory for the exported files.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}

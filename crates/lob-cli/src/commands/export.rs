@@ -1,0 +1,24 @@
+//! `lob-cli export`: re-export a saved run's summary.json into every format.
+
+use crate::args::ExportArgs;
+use crate::error::CliError;
+use crate::output::{self, model::RunReport};
+
+/// The command.
+pub fn run(a: &ExportArgs) -> Result<(), CliError> {
+    let text = std::fs::read_to_string(&a.summary)
+        .map_err(|e| CliError::Io(format!("cannot read {}: {e}", a.summary.display())))?;
+    let report: RunReport = serde_json::from_str(&text).map_err(|e| {
+        CliError::Usage(format!(
+            "{}:{}:{}: not a summary.json written by `lob-cli run --out`: {e}",
+            a.summary.display(),
+            e.line(),
+            e.column()
+        ))
+    })?;
+    let written = output::write_run_outputs(&report, &a.out)?;
+    for p in written {
+        println!("{}", p.display());
+    }
+    Ok(())
+}

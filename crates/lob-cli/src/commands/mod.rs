@@ -1,0 +1,8 @@
+//! One module per subcommand.
+
+pub mod export;
+pub mod montecarlo;
+pub mod replay;
+pub mod run;
+pub mod sweep;
+pub mod validate;

@@ -1,0 +1,299 @@
+//! `lob-cli montecarlo`: many seeded missions; run i uses seed S + i. Runs are spread over
+//! `--jobs` rayon threads and collected in seed order, so the result does not depend on
+//! `--jobs`. A progress bar with ETA is drawn on a terminal only.
+
+use crate::args::{Format, MonteCarloArgs};
+use crate::error::CliError;
+use crate::resolve;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use lob_core::sim::{mission::run_mission, MissionConfig, MissionSummary};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::io::IsTerminal;
+use std::time::Instant;
+
+/// One histogram bin: how many runs took exactly `measurements`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bin {
+    /// Measurement count.
+    pub measurements: u32,
+    /// Runs with that count.
+    pub runs: u32,
+}
+
+/// Distribution of measurements per run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasurementStats {
+    /// Median.
+    pub median: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Minimum.
+    pub min: u32,
+    /// Maximum.
+    pub max: u32,
+    /// 90th percentile (nearest rank).
+    pub p90: u32,
+    /// Runs per measurement count, ascending.
+    pub histogram: Vec<Bin>,
+}
+
+/// Distribution of the final miss distance, m.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MissStats {
+    /// Median, m.
+    pub median: Option<f64>,
+    /// Maximum, m.
+    pub max: Option<f64>,
+}
+
+/// The Monte Carlo result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MonteCarloReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Preset in force.
+    pub preset: String,
+    /// First seed.
+    pub seed: u64,
+    /// Runs.
+    pub runs: u32,
+    /// Runs that reached the goal (every target).
+    pub reached: u32,
+    /// Measurements per run (a run that missed the goal counts with what it took).
+    pub measurements: MeasurementStats,
+    /// Final miss distance of the mission's final target.
+    pub miss_distance: MissStats,
+    /// Fraction of runs whose final regions all contain their truth.
+    pub coverage: f64,
+    /// Fraction of runs whose final ellipses all contain their truth.
+    pub coverage_ellipse: f64,
+    /// Runs that stopped at a limit.
+    pub stopped_at_limit: u32,
+    /// Wall time, s.
+    pub wall_time_s: f64,
+    /// Threads used.
+    pub jobs: usize,
+}
+
+fn median(sorted: &[f64]) -> Option<f64> {
+    let n = sorted.len();
+    if n == 0 {
+        None
+    } else if n % 2 == 1 {
+        Some(sorted[n / 2])
+    } else {
+        Some((sorted[n / 2 - 1] + sorted[n / 2]) / 2.0)
+    }
+}
+
+/// Summary statistics of finished runs, in seed order.
+pub fn aggregate(
+    summaries: &[MissionSummary],
+) -> (u32, MeasurementStats, MissStats, f64, f64, u32) {
+    let mut m: Vec<u32> = summaries.iter().map(|s| s.measurements).collect();
+    m.sort_unstable();
+    let n = m.len().max(1);
+    let mf: Vec<f64> = m.iter().map(|&x| f64::from(x)).collect();
+    let mut histogram: Vec<Bin> = Vec::new();
+    for &x in &m {
+        match histogram.last_mut() {
+            Some(b) if b.measurements == x => b.runs += 1,
+            _ => histogram.push(Bin {
+                measurements: x,
+                runs: 1,
+            }),
+        }
+    }
+    let p90_rank = ((0.9 * m.len() as f64).ceil() as usize).clamp(1, n) - 1;
+    let stats = MeasurementStats {
+        median: median(&mf).unwrap_or(0.0),
+        mean: mf.iter().sum::<f64>() / n as f64,
+        min: m.first().copied().unwrap_or(0),
+        max: m.last().copied().unwrap_or(0),
+        p90: m.get(p90_rank).copied().unwrap_or(0),
+        histogram,
+    };
+    let mut miss: Vec<f64> = summaries
+        .iter()
+        .filter_map(|s| s.final_target().and_then(|t| t.miss_distance_m))
+        .filter(|d| d.is_finite())
+        .collect();
+    miss.sort_by(f64::total_cmp);
+    let miss = MissStats {
+        median: median(&miss),
+        max: miss.last().copied(),
+    };
+    let frac = |f: &dyn Fn(&MissionSummary) -> bool| {
+        summaries.iter().filter(|s| f(s)).count() as f64 / n as f64
+    };
+    let coverage = frac(&|s| s.targets.iter().all(|t| t.region_contains_truth));
+    let coverage_ellipse = frac(&|s| s.targets.iter().all(|t| t.ellipse_contains_truth));
+    let reached = summaries.iter().filter(|s| s.reached_goal).count() as u32;
+    let limit = summaries.iter().filter(|s| s.stopped_at_limit).count() as u32;
+    (reached, stats, miss, coverage, coverage_ellipse, limit)
+}
+
+/// A progress bar on a terminal; hidden otherwise.
+pub fn progress(total: u64, label: &str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
+    }
+    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} runs (ETA {eta})",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_message(label.to_string());
+    bar
+}
+
+/// Runs `runs` missions (seeds `seed..seed+runs`) on `jobs` threads, in seed order.
+pub fn run_many(
+    config: &MissionConfig,
+    runs: u32,
+    seed: u64,
+    jobs: usize,
+    bar: &ProgressBar,
+) -> Result<Vec<MissionSummary>, CliError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| CliError::Internal(e.to_string()))?;
+    let results: Vec<Result<MissionSummary, String>> = pool.install(|| {
+        (0..u64::from(runs))
+            .into_par_iter()
+            .map(|i| {
+                let r = run_mission(config, seed.wrapping_add(i), &mut |_| {})
+                    .map_err(|e| e.to_string());
+                bar.inc(1);
+                r
+            })
+            .collect()
+    });
+    results
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(CliError::Mission)
+}
+
+/// Default worker count: every core.
+pub fn default_jobs(jobs: Option<usize>) -> Result<usize, CliError> {
+    match jobs {
+        Some(0) => Err(CliError::Usage("--jobs must be at least 1".to_string())),
+        Some(j) => Ok(j),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
+/// Builds the report of a batch of runs.
+pub fn report(
+    scenario: &str,
+    preset: &str,
+    seed: u64,
+    jobs: usize,
+    summaries: &[MissionSummary],
+    wall_time_s: f64,
+) -> MonteCarloReport {
+    let (reached, measurements, miss_distance, coverage, coverage_ellipse, stopped_at_limit) =
+        aggregate(summaries);
+    MonteCarloReport {
+        scenario: scenario.to_string(),
+        preset: preset.to_string(),
+        seed,
+        runs: summaries.len() as u32,
+        reached,
+        measurements,
+        miss_distance,
+        coverage,
+        coverage_ellipse,
+        stopped_at_limit,
+        wall_time_s,
+        jobs,
+    }
+}
+
+/// The command.
+pub fn run(a: &MonteCarloArgs) -> Result<(), CliError> {
+    let r = resolve::scenario(&a.file, a.sim.preset)?;
+    let runs = a.runs.unwrap_or(r.scenario.montecarlo_runs);
+    if runs == 0 {
+        return Err(CliError::Usage("--runs must be at least 1".to_string()));
+    }
+    let seed = a.seed.unwrap_or(r.scenario.montecarlo_seed);
+    let jobs = default_jobs(a.jobs)?;
+    let bar = progress(u64::from(runs), &r.scenario.name);
+    let start = Instant::now();
+    let summaries = run_many(&r.config, runs, seed, jobs, &bar)?;
+    bar.finish_and_clear();
+    let rep = report(
+        &r.scenario.name,
+        r.preset.name(),
+        seed,
+        jobs,
+        &summaries,
+        start.elapsed().as_secs_f64(),
+    );
+    match a.sim.format {
+        Format::Json => println!(
+            "{}",
+            serde_json::to_string_pretty(&rep).map_err(|e| CliError::Internal(e.to_string()))?
+        ),
+        Format::Text => print!("{}", text(&rep)),
+    }
+    Ok(())
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or("-".to_string(), |x| format!("{x:.2}"))
+}
+
+/// Text summary.
+pub fn text(r: &MonteCarloReport) -> String {
+    let mut o = String::new();
+    use std::fmt::Write;
+    let _ = writeln!(
+        o,
+        "lob-cli montecarlo — scenario {} (preset {}, seeds {}..{}, {} jobs)",
+        r.scenario,
+        r.preset,
+        r.seed,
+        r.seed + u64::from(r.runs).saturating_sub(1),
+        r.jobs
+    );
+    let _ = writeln!(
+        o,
+        "runs {}, reached goal {} ({:.1} %), stopped at a limit {}",
+        r.runs,
+        r.reached,
+        100.0 * f64::from(r.reached) / f64::from(r.runs.max(1)),
+        r.stopped_at_limit
+    );
+    let m = &r.measurements;
+    let _ = writeln!(
+        o,
+        "measurements: median {:.1}, mean {:.2}, min {}, max {}, p90 {}",
+        m.median, m.mean, m.min, m.max, m.p90
+    );
+    let _ = writeln!(
+        o,
+        "miss distance: median {} m, max {} m",
+        opt(r.miss_distance.median),
+        opt(r.miss_distance.max)
+    );
+    let _ = writeln!(
+        o,
+        "coverage: region {:.1} %, ellipse {:.1} %",
+        100.0 * r.coverage,
+        100.0 * r.coverage_ellipse
+    );
+    let _ = writeln!(o, "wall time {:.2} s", r.wall_time_s);
+    let peak = m.histogram.iter().map(|b| b.runs).max().unwrap_or(1).max(1);
+    let _ = writeln!(o, "\nmeasurements  runs");
+    for b in &m.histogram {
+        let bar = "#".repeat(((40 * b.runs) / peak).max(1) as usize);
+        let _ = writeln!(o, "{:>12}  {:>4}  {bar}", b.measurements, b.runs);
+    }
+    o
+}

@@ -1,0 +1,49 @@
+//! `lob-cli run`: one simulated mission.
+
+use crate::args::{Format, RunArgs};
+use crate::error::CliError;
+use crate::output::{self, convert, model::RunReport};
+use crate::resolve::{self, Resolved};
+use lob_core::sim::{mission::run_mission, StepRecord};
+
+/// Runs one mission of a resolved scenario and builds its report.
+pub fn mission(r: &Resolved, seed: u64, map_outputs: bool) -> Result<RunReport, CliError> {
+    let mut records: Vec<StepRecord> = Vec::new();
+    let summary = run_mission(&r.config, seed, &mut |rec: &StepRecord| records.push(*rec))
+        .map_err(|e| CliError::Mission(e.to_string()))?;
+    Ok(convert::run_report(
+        &r.scenario,
+        r.preset.name(),
+        &records,
+        &summary,
+        map_outputs,
+    ))
+}
+
+/// The command.
+pub fn run(a: &RunArgs) -> Result<(), CliError> {
+    let r = resolve::scenario(&a.file, a.sim.preset)?;
+    let seed = a.seed.unwrap_or(r.scenario.seed);
+    let report = mission(&r, seed, a.out.is_some())?;
+    let written = match &a.out {
+        Some(dir) => output::write_run_outputs(&report, dir)?,
+        None => Vec::new(),
+    };
+    match a.sim.format {
+        Format::Json => {
+            let s = serde_json::to_string_pretty(&report)
+                .map_err(|e| CliError::Internal(e.to_string()))?;
+            println!("{s}");
+        }
+        Format::Text => {
+            print!("{}", output::text::run(&report));
+            if !written.is_empty() {
+                println!("\nwrote:");
+                for p in &written {
+                    println!("  {}", p.display());
+                }
+            }
+        }
+    }
+    Ok(())
+}

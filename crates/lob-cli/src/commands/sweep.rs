@@ -1,0 +1,167 @@
+//! `lob-cli sweep`: Monte Carlo at every value of one parameter (thesis Fig. 36/37).
+
+use super::montecarlo::{self, MonteCarloReport};
+use crate::args::{Format, SweepArgs};
+use crate::error::CliError;
+use crate::resolve;
+use lob_scenario::{Sweep, SweepParam};
+use serde::Serialize;
+use std::time::Instant;
+
+/// One value of the sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepPoint {
+    /// The parameter value.
+    pub value: f64,
+    /// Monte Carlo at that value.
+    #[serde(flatten)]
+    pub stats: MonteCarloReport,
+}
+
+/// The sweep result.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Parameter.
+    pub param: String,
+    /// Values.
+    pub values: Vec<f64>,
+    /// Runs per value.
+    pub runs: u32,
+    /// First seed of every value.
+    pub seed: u64,
+    /// Results per value.
+    pub points: Vec<SweepPoint>,
+    /// Wall time, s.
+    pub wall_time_s: f64,
+}
+
+fn sweep_of(a: &SweepArgs, file: Option<&Sweep>) -> Result<Sweep, CliError> {
+    let from_file = |what: &str| {
+        CliError::Usage(format!(
+            "no --{what} given and the scenario has no [sweep] table"
+        ))
+    };
+    let param = match &a.param {
+        Some(p) => SweepParam::parse(p).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--param `{p}` is not one of {}",
+                SweepParam::names()
+            ))
+        })?,
+        None => file.map(|s| s.param).ok_or_else(|| from_file("param"))?,
+    };
+    let same = file.filter(|s| s.param == param);
+    let pick = |v: Option<f64>, f: Option<f64>, what: &str| v.or(f).ok_or_else(|| from_file(what));
+    let sweep = Sweep {
+        param,
+        from: pick(a.from, same.map(|s| s.from), "from")?,
+        to: pick(a.to, same.map(|s| s.to), "to")?,
+        step: pick(a.step, same.map(|s| s.step), "step")?,
+        runs: a
+            .runs
+            .or(file.map(|s| s.runs))
+            .unwrap_or(lob_scenario::defaults::MONTECARLO_RUNS),
+    };
+    if !(sweep.step > 0.0) || !(sweep.from <= sweep.to) || sweep.runs == 0 {
+        return Err(CliError::Usage(format!(
+            "sweep needs step > 0, from ≤ to and runs ≥ 1 (got from {}, to {}, step {}, runs {})",
+            sweep.from, sweep.to, sweep.step, sweep.runs
+        )));
+    }
+    if sweep.values().len() > 10_000 {
+        return Err(CliError::Usage(
+            "the sweep has more than 10000 values; increase --step".to_string(),
+        ));
+    }
+    Ok(sweep)
+}
+
+/// The command.
+pub fn run(a: &SweepArgs) -> Result<(), CliError> {
+    let base = lob_scenario::load(&a.file)?;
+    let sweep = sweep_of(a, base.sweep.as_ref())?;
+    let seed = a.seed.unwrap_or(base.montecarlo_seed);
+    let jobs = montecarlo::default_jobs(a.jobs)?;
+    let values = sweep.values();
+    for v in &values {
+        lob_scenario::resolve::check_param(sweep.param, *v).map_err(CliError::Usage)?;
+    }
+    let bar = montecarlo::progress(
+        values.len() as u64 * u64::from(sweep.runs),
+        &format!("{} {}", base.name, sweep.param.name()),
+    );
+    let start = Instant::now();
+    let mut points = Vec::new();
+    for v in &values {
+        let s = base.with_param(sweep.param, *v).map_err(CliError::Usage)?;
+        let r = resolve::from_scenario(s, a.sim.preset)?;
+        let t0 = Instant::now();
+        let summaries = montecarlo::run_many(&r.config, sweep.runs, seed, jobs, &bar)?;
+        let stats = montecarlo::report(
+            &r.scenario.name,
+            r.preset.name(),
+            seed,
+            jobs,
+            &summaries,
+            t0.elapsed().as_secs_f64(),
+        );
+        points.push(SweepPoint { value: *v, stats });
+    }
+    bar.finish_and_clear();
+    let rep = SweepReport {
+        scenario: base.name.clone(),
+        param: sweep.param.name().to_string(),
+        values,
+        runs: sweep.runs,
+        seed,
+        points,
+        wall_time_s: start.elapsed().as_secs_f64(),
+    };
+    match a.sim.format {
+        Format::Json => println!(
+            "{}",
+            serde_json::to_string_pretty(&rep).map_err(|e| CliError::Internal(e.to_string()))?
+        ),
+        Format::Text => print!("{}", text(&rep)),
+    }
+    Ok(())
+}
+
+fn text(r: &SweepReport) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "lob-cli sweep — scenario {}, {} over {} values, {} runs each (seeds from {})",
+        r.scenario,
+        r.param,
+        r.values.len(),
+        r.runs,
+        r.seed
+    );
+    let _ = writeln!(
+        o,
+        "\n{:>14}  reached  meas_mean  meas_median  meas_p90  miss_median_m  coverage",
+        r.param
+    );
+    for p in &r.points {
+        let s = &p.stats;
+        let _ = writeln!(
+            o,
+            "{:>14}  {:>7}  {:>9.2}  {:>11.1}  {:>8}  {:>13}  {:>7.1}%",
+            p.value,
+            s.reached,
+            s.measurements.mean,
+            s.measurements.median,
+            s.measurements.p90,
+            s.miss_distance
+                .median
+                .map_or("-".to_string(), |m| format!("{m:.2}")),
+            100.0 * s.coverage
+        );
+    }
+    let _ = writeln!(o, "\nwall time {:.2} s", r.wall_time_s);
+    o
+}

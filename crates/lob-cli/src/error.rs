@@ -1,0 +1,78 @@
+//! The CLI's failure classes; each has its own exit code (see [`crate::args::EXIT_CODES`]).
+
+use lob_scenario::ScenarioError;
+
+/// A failure of a command.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Bad command line beyond what clap checks (exit 2).
+    #[error("{0}")]
+    Usage(String),
+    /// Invalid scenario file (exit 3).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// Invalid log file (exit 4).
+    #[error(transparent)]
+    Log(#[from] crate::log::LogError),
+    /// Cannot read or write a file (exit 5).
+    #[error("{0}")]
+    Io(String),
+    /// The core could not run the mission (exit 6).
+    #[error("the mission could not run: {0}")]
+    Mission(String),
+    /// Replay stopped at inconsistent data (exit 7).
+    #[error("{0}")]
+    Inconsistent(String),
+    /// Several files failed validation; holds the worst exit code.
+    #[error("{count} of {total} files are invalid")]
+    Validation {
+        /// Invalid files.
+        count: usize,
+        /// Files checked.
+        total: usize,
+        /// Exit code to use.
+        code: u8,
+    },
+    /// A bug (exit 1).
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl CliError {
+    /// The process exit code.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Internal(_) => 1,
+            CliError::Usage(_) => 2,
+            CliError::Scenario(ScenarioError::Io { .. }) => 5,
+            CliError::Scenario(_) => 3,
+            CliError::Log(e) if e.is_io() => 5,
+            CliError::Log(_) => 4,
+            CliError::Io(_) => 5,
+            CliError::Mission(_) => 6,
+            CliError::Inconsistent(_) => 7,
+            CliError::Validation { code, .. } => *code,
+        }
+    }
+}
+
+impl From<crate::output::atomic::WriteError> for CliError {
+    fn from(e: crate::output::atomic::WriteError) -> Self {
+        CliError::Io(e.to_string())
+    }
+}
+
+/// Prints an error to stderr through miette (source snippets for file problems).
+pub fn report(e: &CliError) {
+    match e {
+        CliError::Scenario(ScenarioError::Invalid { src, problems }) => {
+            for p in problems {
+                let r = miette::Report::new(p.clone()).with_source_code(src.clone());
+                eprintln!("{r:?}");
+            }
+        }
+        CliError::Log(le) => le.render(),
+        CliError::Validation { .. } => eprintln!("error: {e}"),
+        other => eprintln!("{:?}", miette::Report::msg(other.to_string())),
+    }
+}

@@ -1,0 +1,252 @@
+//! Core mission records → the CLI output model: the one place that knows both.
+
+use super::model::*;
+use lob_core::angle::{Angle, HalfWidth};
+use lob_core::frame::Point;
+use lob_core::geometry::{ConvexRegion, SearchArea as CoreSearchArea};
+use lob_core::lob::Lob;
+use lob_core::sim::{MissionSummary, StepRecord, StepStatus};
+use lob_scenario::{defaults, Scenario, SearchArea};
+
+/// Vertex capacity of the regions rebuilt for drawing.
+const DRAW_CAPACITY: usize = 128;
+
+fn xy(p: Point) -> Xy {
+    [p.x, p.y]
+}
+
+/// An angle in degrees wrapped into [−180°, 180°).
+pub fn wrap_deg(a: f64) -> f64 {
+    (a + 180.0).rem_euclid(360.0) - 180.0
+}
+
+fn dist(a: Xy, b: Xy) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// The geodetic origin for lat/lon outputs: the scenario's, or the documented default.
+pub fn origin_of(s: &Scenario) -> OriginReport {
+    match s.origin {
+        Some(o) => OriginReport {
+            lat_deg: o.lat_deg,
+            lon_deg: o.lon_deg,
+            is_default: false,
+        },
+        None => OriginReport {
+            lat_deg: defaults::DEFAULT_ORIGIN_LAT_DEG,
+            lon_deg: defaults::DEFAULT_ORIGIN_LON_DEG,
+            is_default: true,
+        },
+    }
+}
+
+/// A status name as written in every output.
+pub fn status_name(s: StepStatus) -> &'static str {
+    match s {
+        StepStatus::Acquiring => "acquiring",
+        StepStatus::Refining => "refining",
+        StepStatus::Baseline => "baseline",
+        StepStatus::Done => "done",
+        StepStatus::Inconsistent => "inconsistent",
+    }
+}
+
+/// The final feasible region of `target`, rebuilt from its consistent LOBs with the core's
+/// incremental clipper (the summary carries only its vertex count).
+fn region_of(s: &Scenario, records: &[StepRecord], target: usize) -> Vec<Xy> {
+    let Ok(eps) = HalfWidth::from_deg(s.sensor.epsilon_deg) else {
+        return Vec::new();
+    };
+    let first = records
+        .first()
+        .map_or(Point::new(s.agent.start[0], s.agent.start[1]), |r| {
+            r.position
+        });
+    let poly: Vec<Point>;
+    let area = match &s.search_area {
+        SearchArea::Square {
+            center,
+            half_side_m,
+        } => CoreSearchArea::square(
+            center.map_or(first, |c| Point::new(c[0], c[1])),
+            *half_side_m,
+        ),
+        SearchArea::Polygon { vertices } => {
+            poly = vertices.iter().map(|v| Point::new(v[0], v[1])).collect();
+            CoreSearchArea::polygon(&poly)
+        }
+    };
+    let Ok(mut region) = ConvexRegion::<DRAW_CAPACITY>::from_search_area(&area) else {
+        return Vec::new();
+    };
+    for r in records.iter().filter(|r| usize::from(r.target) == target) {
+        if r.status == StepStatus::Inconsistent {
+            continue;
+        }
+        if let Ok(lob) = Lob::new(r.position, Angle::from_deg(r.measured_bearing_deg), eps) {
+            // A LOB the core kept cannot empty the region it kept; if it did here, keep
+            // the region as it was, as the core does.
+            let _ = region.add_lob(&lob);
+        }
+    }
+    region.vertices().iter().map(|p| xy(*p)).collect()
+}
+
+/// Builds the report of one mission.
+pub fn run_report(
+    s: &Scenario,
+    preset: &str,
+    records: &[StepRecord],
+    summary: &MissionSummary,
+    frame_warning: bool,
+) -> RunReport {
+    let origin = origin_of(s);
+    let geo = lob_scenario::GeoFrame::new(origin.latlon());
+    let truth = |t: usize| s.targets.get(t).map(|t| t.position);
+    let steps: Vec<StepReport> = records
+        .iter()
+        .map(|r| {
+            let t = usize::from(r.target);
+            let estimate = r.estimate.map(xy);
+            let mut warnings = Vec::new();
+            if r.warnings.unsafe_turn {
+                warnings.push("unsafe_turn".to_string());
+            }
+            if r.warnings.zone_entry {
+                warnings.push("zone_entry".to_string());
+            }
+            if r.warnings.region_simplified {
+                warnings.push("region_simplified".to_string());
+            }
+            StepReport {
+                index: r.index + 1,
+                measurement: r.epoch + 1,
+                time_s: r.time_s,
+                target: t,
+                position: xy(r.position),
+                heading: wrap_deg(r.heading_deg),
+                bearing: r.measured_bearing_deg,
+                true_bearing: Some(r.true_bearing_deg),
+                epsilon_deg: s.sensor.epsilon_deg,
+                semi_major: r.semi_major_m,
+                estimate,
+                miss_distance: estimate.zip(truth(t)).map(|(e, p)| dist(e, p)),
+                bounded: r.bounded,
+                status: status_name(r.status).to_string(),
+                warnings,
+            }
+        })
+        .collect();
+    let targets: Vec<TargetReport> = summary
+        .targets
+        .iter()
+        .map(|ts| {
+            let t = usize::from(ts.target);
+            let estimate = ts.estimate.map(xy);
+            let ellipse = match (
+                ts.ellipse_center,
+                ts.semi_major_m,
+                ts.semi_minor_m,
+                ts.orientation_deg,
+            ) {
+                (Some(c), Some(a), Some(b), Some(th)) => Some(EllipseReport {
+                    center: xy(c),
+                    semi_major: a,
+                    semi_minor: b,
+                    orientation_deg: th,
+                }),
+                _ => None,
+            };
+            TargetReport {
+                target: t,
+                name: s
+                    .targets
+                    .get(t)
+                    .map_or_else(|| format!("T{}", t + 1), |x| x.name.clone()),
+                truth: truth(t),
+                measurements: ts.measurements,
+                reached_goal: ts.reached_goal,
+                reached_at_measurement: ts.reached_at_measurement,
+                estimate,
+                estimate_latlon: estimate.map(|e| {
+                    let ll = geo.to_latlon(e);
+                    [ll.lat_deg, ll.lon_deg]
+                }),
+                semi_major: ts.semi_major_m,
+                miss_distance: ts.miss_distance_m,
+                ellipse,
+                region: region_of(s, records, t),
+                region_contains_truth: Some(ts.region_contains_truth),
+                ellipse_contains_truth: Some(ts.ellipse_contains_truth),
+                inconsistent_lobs: ts.inconsistent_lobs,
+            }
+        })
+        .collect();
+    let final_ = summary
+        .final_target()
+        .and_then(|ft| targets.iter().find(|t| t.target == usize::from(ft.target)))
+        .cloned()
+        .or_else(|| targets.first().cloned())
+        .unwrap_or_else(|| empty_target(s));
+    let mut warnings = s.warnings.clone();
+    if let Some(r) = summary.loop_limit_warning_m {
+        if !warnings.iter().any(|w| w.contains("loop limit")) {
+            warnings.push(format!(
+                "goal semi-major is below the loop limit ≈ {r:.1} m (SPEC §5.7)"
+            ));
+        }
+    }
+    if frame_warning && origin.is_default {
+        warnings.push(format!(
+            "the scenario has no [origin]: map and mission files place its local frame at the default origin ({}°, {}°)",
+            origin.lat_deg, origin.lon_deg
+        ));
+    }
+    RunReport {
+        scenario: s.name.clone(),
+        seed: summary.seed,
+        preset: preset.to_string(),
+        measurements: summary.measurements,
+        lobs: summary.lobs,
+        reached_goal: summary.reached_goal,
+        time_s: summary.time_s,
+        goal_semi_major_m: s.goal.semi_major_m,
+        final_,
+        targets,
+        steps,
+        zones: s.zones.clone(),
+        keep_out_m: s.planner.keep_out_m,
+        fence: s.fence.clone(),
+        origin,
+        altitude_m: s.agent.altitude_m,
+        speed_mps: s.agent.speed_mps,
+        zone_entries: summary.zone_entries,
+        unsafe_turns: summary.unsafe_turns,
+        stopped_at_limit: summary.stopped_at_limit,
+        final_position: xy(summary.final_position),
+        warnings,
+    }
+}
+
+fn empty_target(s: &Scenario) -> TargetReport {
+    TargetReport {
+        target: 0,
+        name: s
+            .targets
+            .first()
+            .map_or_else(|| "T1".to_string(), |t| t.name.clone()),
+        truth: s.targets.first().map(|t| t.position),
+        measurements: 0,
+        reached_goal: false,
+        reached_at_measurement: None,
+        estimate: None,
+        estimate_latlon: None,
+        semi_major: None,
+        miss_distance: None,
+        ellipse: None,
+        region: Vec::new(),
+        region_contains_truth: None,
+        ellipse_contains_truth: None,
+        inconsistent_lobs: 0,
+    }
+}

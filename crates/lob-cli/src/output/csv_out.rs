@@ -1,0 +1,58 @@
+//! `steps.csv`: one row per LOB.
+
+use super::model::RunReport;
+use lob_scenario::GeoFrame;
+
+/// The CSV text of every step.
+pub fn steps_csv(r: &RunReport) -> Result<String, csv::Error> {
+    let frame = GeoFrame::new(r.origin.latlon());
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "index",
+        "measurement",
+        "time_s",
+        "target",
+        "x_m",
+        "y_m",
+        "lat_deg",
+        "lon_deg",
+        "heading_deg",
+        "bearing_deg",
+        "true_bearing_deg",
+        "epsilon_deg",
+        "semi_major_m",
+        "estimate_x_m",
+        "estimate_y_m",
+        "miss_distance_m",
+        "bounded",
+        "status",
+        "warnings",
+    ])?;
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+    for s in &r.steps {
+        let ll = frame.to_latlon(s.position);
+        w.write_record([
+            s.index.to_string(),
+            s.measurement.to_string(),
+            format!("{}", s.time_s),
+            s.target.to_string(),
+            format!("{}", s.position[0]),
+            format!("{}", s.position[1]),
+            format!("{:.9}", ll.lat_deg),
+            format!("{:.9}", ll.lon_deg),
+            format!("{}", s.heading),
+            format!("{}", s.bearing),
+            opt(s.true_bearing),
+            format!("{}", s.epsilon_deg),
+            opt(s.semi_major),
+            opt(s.estimate.map(|e| e[0])),
+            opt(s.estimate.map(|e| e[1])),
+            opt(s.miss_distance),
+            s.bounded.to_string(),
+            s.status.clone(),
+            s.warnings.join(";"),
+        ])?;
+    }
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}

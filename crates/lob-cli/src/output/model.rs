@@ -1,0 +1,166 @@
+//! The CLI's own output model: what `run` prints as JSON, what `summary.json` holds and what
+//! every writer draws from. Converted from the core's mission records in one place
+//! ([`crate::output::convert`]); `export` reads it back from `summary.json`.
+//!
+//! Units: metres in the local frame (x = east, y = north); angles in degrees, math
+//! convention (counter-clockwise from east) unless a name says `azimuth`.
+
+use lob_scenario::{LatLonDeg, Zone};
+use serde::{Deserialize, Serialize};
+
+/// `[x, y]`, metres.
+pub type Xy = [f64; 2];
+
+/// The geodetic origin used for lat/lon outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OriginReport {
+    /// Latitude, degrees.
+    pub lat_deg: f64,
+    /// Longitude, degrees.
+    pub lon_deg: f64,
+    /// True when the scenario had no `[origin]` and the documented default was used.
+    pub is_default: bool,
+}
+
+impl OriginReport {
+    /// As a lat/lon.
+    pub fn latlon(&self) -> LatLonDeg {
+        LatLonDeg {
+            lat_deg: self.lat_deg,
+            lon_deg: self.lon_deg,
+        }
+    }
+}
+
+/// A fitted ellipse.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EllipseReport {
+    /// Centre, m.
+    pub center: Xy,
+    /// Semi-major axis a, m.
+    pub semi_major: f64,
+    /// Semi-minor axis b, m.
+    pub semi_minor: f64,
+    /// Orientation of the major axis, degrees (math convention).
+    pub orientation_deg: f64,
+}
+
+/// The end state of one target (and, as `final`, of the mission).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TargetReport {
+    /// Index into the scenario's targets.
+    pub target: usize,
+    /// The target's name.
+    pub name: String,
+    /// Truth position, m (simulation only).
+    pub truth: Option<Xy>,
+    /// LOBs taken for this target.
+    pub measurements: u32,
+    /// Did its ellipse reach ρ_d?
+    pub reached_goal: bool,
+    /// Measurement at which ρ_d was reached (1-based).
+    pub reached_at_measurement: Option<u32>,
+    /// Final point estimate, m.
+    pub estimate: Option<Xy>,
+    /// Final point estimate, [lat, lon] degrees.
+    pub estimate_latlon: Option<[f64; 2]>,
+    /// Final semi-major axis of the selected ellipse, m.
+    pub semi_major: Option<f64>,
+    /// Distance estimate → truth, m.
+    pub miss_distance: Option<f64>,
+    /// Final ellipse.
+    pub ellipse: Option<EllipseReport>,
+    /// Final feasible region, counter-clockwise vertices, m.
+    pub region: Vec<Xy>,
+    /// Does the final region contain the truth?
+    pub region_contains_truth: Option<bool>,
+    /// Does the final ellipse contain the truth?
+    pub ellipse_contains_truth: Option<bool>,
+    /// LOBs flagged inconsistent (SPEC §6).
+    pub inconsistent_lobs: u32,
+}
+
+/// One LOB of a mission.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepReport {
+    /// LOB number, 1-based.
+    pub index: u32,
+    /// Measurement number, 1-based.
+    pub measurement: u32,
+    /// Mission time, s.
+    pub time_s: f64,
+    /// Target index.
+    pub target: usize,
+    /// Agent position, m.
+    pub position: Xy,
+    /// Agent heading, degrees (math convention).
+    pub heading: f64,
+    /// Measured bearing, degrees (math convention).
+    pub bearing: f64,
+    /// True bearing, degrees (simulation truth).
+    pub true_bearing: Option<f64>,
+    /// Half-width ε, degrees.
+    pub epsilon_deg: f64,
+    /// Semi-major axis after this LOB, m (`null` while the region is unbounded).
+    pub semi_major: Option<f64>,
+    /// Estimate after this LOB, m.
+    pub estimate: Option<Xy>,
+    /// Distance estimate → truth, m.
+    pub miss_distance: Option<f64>,
+    /// Is the region bounded?
+    pub bounded: bool,
+    /// `acquiring`, `refining`, `baseline`, `done`, `inconsistent`.
+    pub status: String,
+    /// Warnings on this LOB (`unsafe_turn`, `zone_entry`, `region_simplified`).
+    pub warnings: Vec<String>,
+}
+
+/// One mission: the JSON of `lob-cli run` and the contents of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Seed.
+    pub seed: u64,
+    /// Planner preset in force.
+    pub preset: String,
+    /// Measurements (epochs).
+    pub measurements: u32,
+    /// LOBs over all targets.
+    pub lobs: u32,
+    /// Did every target reach ρ_d?
+    pub reached_goal: bool,
+    /// Mission time, s.
+    pub time_s: f64,
+    /// ρ_d, m.
+    pub goal_semi_major_m: f64,
+    /// The answer: the target with the largest final semi-major.
+    #[serde(rename = "final")]
+    pub final_: TargetReport,
+    /// Every target.
+    pub targets: Vec<TargetReport>,
+    /// Every LOB.
+    pub steps: Vec<StepReport>,
+    /// No-fly zones and obstacles.
+    pub zones: Vec<Zone>,
+    /// Keep-out radius around each estimated target, m (0 = none).
+    pub keep_out_m: f64,
+    /// Operating fence.
+    pub fence: Option<Vec<Xy>>,
+    /// Origin used for lat/lon outputs.
+    pub origin: OriginReport,
+    /// Altitude for autopilot missions, m.
+    pub altitude_m: f64,
+    /// Speed, m/s (autopilot cruise speed).
+    pub speed_mps: f64,
+    /// Steps whose path entered a zone.
+    pub zone_entries: u32,
+    /// Steps flown with the safest (not a safe) turn.
+    pub unsafe_turns: u32,
+    /// Stopped at a limit before the goal.
+    pub stopped_at_limit: bool,
+    /// Final agent position, m.
+    pub final_position: Xy,
+    /// Remarks (loop limit, default origin, …).
+    pub warnings: Vec<String>,
+}
