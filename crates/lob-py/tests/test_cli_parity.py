@@ -67,10 +67,10 @@ def test_montecarlo_parity(cli: str, scenarios_dir: pathlib.Path) -> None:
     if probe.returncode != 0:
         pytest.skip("this lob-cli has no `montecarlo` command yet")
     path = scenarios_dir / "thesis-single.toml"
-    c = cli_json(cli, "montecarlo", str(path), "--runs", "8", "--seed", "11")
-    p = lobcore.monte_carlo(lobcore.load_scenario(path), runs=8, seed=11).stats()
-    assert c["runs"] == p["runs"] == 8
-    assert c["reached"] == p["reached"]
-    for key in ("median", "mean", "min", "max"):
-        assert c["measurements"][key] == pytest.approx(p["measurements"][key])
-    assert c["miss_distance"]["max"] == pytest.approx(p["miss_distance"]["max"])
+    c = cli_json(cli, "montecarlo", str(path), "--runs", "16", "--seed", "11")
+    p = lobcore.monte_carlo(lobcore.load_scenario(path), runs=16, seed=11).stats()
+    for key in ("wall_time_s",):
+        c.pop(key), p.pop(key)
+    for key in ("scenario", "preset", "seed", "jobs"):
+        c.pop(key, None)
+    assert p == c

@@ -48,10 +48,15 @@ def test_runs_are_the_seeds(scenario: lobcore.Scenario, serial: lobcore.MonteCar
     assert st["runs"] == RUNS and st["reached"] == serial.reached
     m = st["measurements"]
     assert m["min"] <= m["median"] <= m["max"] and m["min"] <= m["p90"] <= m["max"]
+    assert m["median"] == np.median(serial.measurements)
     assert m["mean"] == pytest.approx(serial.measurements.mean())
-    assert sum(m["histogram"].values()) == RUNS
-    assert 0.0 <= st["coverage"]["region"] <= 1.0
-    assert st["miss_distance"]["median"] <= st["miss_distance"]["max"]
+    # p90 by nearest rank: the ceil(0.9 n)-th smallest.
+    assert m["p90"] == sorted(serial.measurements)[int(np.ceil(0.9 * RUNS)) - 1]
+    assert sum(b["runs"] for b in m["histogram"]) == RUNS
+    assert [b["measurements"] for b in m["histogram"]] == sorted(set(serial.measurements.tolist()))
+    assert 0.0 <= st["coverage"] <= 1.0 and 0.0 <= st["coverage_ellipse"] <= 1.0
+    assert st["miss_distance"]["median"] == np.median(serial.final_miss_distance)
+    assert st["miss_distance"]["max"] == np.max(serial.final_miss_distance)
 
 
 def test_default_thread_pool(scenario: lobcore.Scenario, serial: lobcore.MonteCarloResult) -> None:

@@ -8,6 +8,7 @@ executor: run ``i`` always uses seed ``seed + i`` and results are ordered by see
 
 from __future__ import annotations
 
+import math
 import os
 import time
 from collections import Counter
@@ -46,14 +47,19 @@ def _final(summary: dict[str, Any]) -> dict[str, Any]:
     return best
 
 
+def _median(sorted_values: list[float]) -> float | None:
+    n = len(sorted_values)
+    if n == 0:
+        return None
+    if n % 2 == 1:
+        return sorted_values[n // 2]
+    return (sorted_values[n // 2 - 1] + sorted_values[n // 2]) / 2.0
+
+
 @dataclass(frozen=True, eq=False)
 class MonteCarloResult:
-    """Per-run arrays (ordered by seed) and the statistics of SPEC §7.
-
-    ``measurements`` statistics are over all runs; ``miss_distance`` and coverage are over
-    every (run, target) pair; ``histogram`` maps a measurement count to how many runs
-    needed it.
-    """
+    """Per-run arrays (ordered by seed) and the statistics of SPEC §7, defined exactly as
+    ``lob-cli montecarlo`` defines them (see :meth:`stats`)."""
 
     seeds: npt.NDArray[np.uint64]
     measurements: npt.NDArray[np.int64]
@@ -73,55 +79,48 @@ class MonteCarloResult:
         """Runs in which every target reached ρ_d."""
         return int(self.reached_goal.sum())
 
-    def _targets(self) -> list[dict[str, Any]]:
-        return [t for s in self.summaries for t in s["targets"]]
-
-    @property
-    def miss_distances(self) -> npt.NDArray[np.float64]:
-        """Miss distance of every (run, target) with an estimate, metres."""
-        return np.array(
-            [t["miss_distance_m"] for t in self._targets() if t["miss_distance_m"] is not None],
-            dtype=np.float64,
-        )
+    def _fraction(self, key: str) -> float:
+        if not self.summaries:
+            return 0.0
+        hits = sum(all(t[key] for t in s["targets"]) for s in self.summaries)
+        return hits / len(self.summaries)
 
     @property
     def coverage_region(self) -> float:
-        """Fraction of (run, target) whose final region contains the truth."""
-        ts = self._targets()
-        return float(np.mean([t["region_contains_truth"] for t in ts])) if ts else float("nan")
+        """Fraction of runs whose final regions all contain their true target."""
+        return self._fraction("region_contains_truth")
 
     @property
     def coverage_ellipse(self) -> float:
-        """Fraction of (run, target) whose final ellipse contains the truth."""
-        ts = self._targets()
-        return float(np.mean([t["ellipse_contains_truth"] for t in ts])) if ts else float("nan")
+        """Fraction of runs whose final ellipses all contain their true target."""
+        return self._fraction("ellipse_contains_truth")
 
     def stats(self) -> dict[str, Any]:
-        """The statistics as the CLI's ``montecarlo --format json`` names them."""
-        m = self.measurements.astype(np.float64)
-        miss = self.miss_distances
-        hist = Counter(int(v) for v in self.measurements)
-
-        def finite(v: Any) -> float | None:
-            x = float(v)
-            return x if np.isfinite(x) else None
-
+        """The statistics with the names and definitions of ``lob-cli montecarlo --format
+        json``: ``measurements`` {median, mean, min, max, p90 (nearest rank), histogram (a
+        list of {measurements, runs})}, ``miss_distance`` {median, max} of each run's final
+        target, ``coverage`` / ``coverage_ellipse`` (fraction of runs whose final regions /
+        ellipses all hold the truth), ``stopped_at_limit``, ``wall_time_s``."""
+        m = sorted(int(v) for v in self.measurements)
+        n = max(len(m), 1)
+        hist = Counter(m)
+        p90_rank = min(max(math.ceil(0.9 * len(m)), 1), n) - 1
+        miss = sorted(float(v) for v in self.final_miss_distance if np.isfinite(v))
         return {
             "runs": self.runs,
             "reached": self.reached,
             "measurements": {
-                "median": finite(np.median(m)) if len(m) else None,
-                "mean": finite(np.mean(m)) if len(m) else None,
-                "min": int(m.min()) if len(m) else None,
-                "max": int(m.max()) if len(m) else None,
-                "p90": finite(np.percentile(m, 90)) if len(m) else None,
-                "histogram": dict(sorted(hist.items())),
+                "median": _median([float(v) for v in m]) or 0.0,
+                "mean": sum(m) / n,
+                "min": m[0] if m else 0,
+                "max": m[-1] if m else 0,
+                "p90": m[p90_rank] if m else 0,
+                "histogram": [{"measurements": k, "runs": v} for k, v in sorted(hist.items())],
             },
-            "miss_distance": {
-                "median": finite(np.median(miss)) if len(miss) else None,
-                "max": finite(np.max(miss)) if len(miss) else None,
-            },
-            "coverage": {"region": self.coverage_region, "ellipse": self.coverage_ellipse},
+            "miss_distance": {"median": _median(miss), "max": miss[-1] if miss else None},
+            "coverage": self.coverage_region,
+            "coverage_ellipse": self.coverage_ellipse,
+            "stopped_at_limit": sum(bool(s["stopped_at_limit"]) for s in self.summaries),
             "wall_time_s": self.wall_time_s,
         }
 
