@@ -87,6 +87,20 @@ impl GeoFrame {
     }
 }
 
+impl GeoFrame {
+    /// The inverse of [`GeoFrame::azimuth_to_local_bearing_deg`]: the azimuth at `at`
+    /// (degrees clockwise from true north, in [0, 360)) of a local math bearing.
+    pub fn local_bearing_to_azimuth_deg(&self, at: LatLonDeg, bearing_deg: f64) -> f64 {
+        let mut az = 90.0 - bearing_deg;
+        for _ in 0..3 {
+            let back = self.azimuth_to_local_bearing_deg(at, az);
+            let err = (back - bearing_deg + 180.0).rem_euclid(360.0) - 180.0;
+            az += err;
+        }
+        az.rem_euclid(360.0)
+    }
+}
+
 /// Wraps a longitude into [−180°, 180°).
 pub fn wrap_lon_deg(lon: f64) -> f64 {
     (lon + 180.0).rem_euclid(360.0) - 180.0
@@ -124,6 +138,18 @@ mod tests {
         let f = frame();
         let b = f.azimuth_to_local_bearing_deg(f.origin(), 30.0);
         assert!((b - 60.0).abs() < 1e-6, "{b}");
+    }
+
+    #[test]
+    fn azimuth_conversion_round_trips_away_from_the_origin() {
+        let f = frame();
+        let at = f.to_latlon([40_000.0, -25_000.0]);
+        for b in [-170.0, -45.0, 0.0, 33.0, 179.0] {
+            let az = f.local_bearing_to_azimuth_deg(at, b);
+            let back = f.azimuth_to_local_bearing_deg(at, az);
+            let d = (back - b + 180.0f64).rem_euclid(360.0) - 180.0;
+            assert!(d.abs() < 1e-9, "{b} -> {az} -> {back}");
+        }
     }
 
     #[test]
