@@ -123,9 +123,12 @@ pub fn plot(r: &RunReport) -> String {
         r##"<rect x="{MARGIN}" y="{MARGIN}" width="{PANEL}" height="{PANEL}" fill="#fafafa" stroke="#999"/>"##
     );
     // Wedges.
+    // Many wedges overlap: keep their total ink about constant.
+    let ink = (2.0 / r.steps.len().max(1) as f64).clamp(0.005, 0.08);
     let _ = writeln!(
         o,
-        r##"<g id="wedges" fill="#ff7f0e" fill-opacity="0.05" stroke="#ff7f0e" stroke-opacity="0.25" stroke-width="0.5">"##
+        r##"<g id="wedges" fill="#ff7f0e" fill-opacity="{ink:.3}" stroke="#ff7f0e" stroke-opacity="{:.3}" stroke-width="0.5">"##,
+        (ink * 4.0).min(0.3)
     );
     for s in &r.steps {
         let (lo, hi) = (
