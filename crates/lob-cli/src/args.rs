@@ -10,7 +10,7 @@ Exit codes:
   1  internal error (a bug: please report it)
   2  usage error (bad command line)
   3  invalid scenario file (TOML syntax, unknown key, wrong type, out-of-range value)
-  4  invalid log file (bad CSV row or value; `replay`, `validate`)
+  4  invalid log or saved run (bad CSV row or value; not a summary.json)
   5  I/O error (cannot read an input or write an output)
   6  the mission could not run (the core rejected the configuration)
   7  inconsistent data stopped the run (`replay --on-inconsistent stop`)";

@@ -14,6 +14,9 @@ pub enum CliError {
     /// Invalid log file (exit 4).
     #[error(transparent)]
     Log(#[from] crate::log::LogError),
+    /// A saved run that is not a `summary.json` (exit 4).
+    #[error("{0}")]
+    BadSavedRun(String),
     /// Cannot read or write a file (exit 5).
     #[error("{0}")]
     Io(String),
@@ -47,7 +50,7 @@ impl CliError {
             CliError::Scenario(ScenarioError::Io { .. }) => 5,
             CliError::Scenario(_) => 3,
             CliError::Log(e) if e.is_io() => 5,
-            CliError::Log(_) => 4,
+            CliError::Log(_) | CliError::BadSavedRun(_) => 4,
             CliError::Io(_) => 5,
             CliError::Mission(_) => 6,
             CliError::Inconsistent(_) => 7,

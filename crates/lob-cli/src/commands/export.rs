@@ -9,7 +9,7 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
     let text = std::fs::read_to_string(&a.summary)
         .map_err(|e| CliError::Io(format!("cannot read {}: {e}", a.summary.display())))?;
     let report: RunReport = serde_json::from_str(&text).map_err(|e| {
-        CliError::Usage(format!(
+        CliError::BadSavedRun(format!(
             "{}:{}:{}: not a summary.json written by `lob-cli run --out`: {e}",
             a.summary.display(),
             e.line(),

@@ -1,0 +1,969 @@
+//! End-to-end tests of the `lob-cli` binary: every subcommand, golden counts for the
+//! reference scenarios, autopilot/GIS file checks with independent parsers, and every
+//! documented error with its message and exit code.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn lob(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lob-cli"))
+        .args(args)
+        .current_dir(root())
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("run lob-cli")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().unwrap_or(-1)
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> Value {
+    assert_eq!(code(o), 0, "stderr: {}", stderr(o));
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", stdout(o)))
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+// ---------------------------------------------------------------- run
+
+/// Seeded golden results (seed = the file's seed, 1): measurements and whether the goal
+/// is reached. They change only when the planner or the simulator changes on purpose.
+const GOLDEN: [(&str, u64, bool); 8] = [
+    ("thesis-single", 51, true),
+    ("thesis-multi", 115, true),
+    ("thesis-nofly", 85, true),
+    ("paths-straight", 11, false),
+    ("paths-circle", 11, false),
+    ("paths-spiral", 11, false),
+    ("sweep-goal", 51, true),
+    ("sweep-epsilon", 24, true),
+];
+
+#[test]
+fn run_json_has_the_contract_fields() {
+    let v = json(&lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--format",
+        "json",
+    ]));
+    for key in ["measurements", "reached_goal", "final", "targets", "steps"] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let f = &v["final"];
+    assert_eq!(f["estimate"].as_array().unwrap().len(), 2);
+    assert!(f["semi_major"].as_f64().unwrap() <= 10.0);
+    assert!(f["miss_distance"].as_f64().unwrap() < 50.0);
+    let t = &v["targets"][0];
+    for key in [
+        "estimate",
+        "semi_major",
+        "miss_distance",
+        "reached_goal",
+        "measurements",
+    ] {
+        assert!(t.get(key).is_some(), "targets[0] missing {key}");
+    }
+    let steps = v["steps"].as_array().unwrap();
+    assert_eq!(steps.len() as u64, v["measurements"].as_u64().unwrap());
+    for key in [
+        "position",
+        "heading",
+        "bearing",
+        "semi_major",
+        "estimate",
+        "status",
+    ] {
+        assert!(steps[10].get(key).is_some(), "steps[] missing {key}");
+    }
+    assert_eq!(steps.last().unwrap()["status"], "done");
+}
+
+#[test]
+fn golden_measurement_counts_of_the_reference_scenarios() {
+    for (name, measurements, reached) in GOLDEN {
+        let v = json(&lob(&[
+            "run",
+            &format!("scenarios/{name}.toml"),
+            "--format",
+            "json",
+        ]));
+        assert_eq!(v["measurements"].as_u64(), Some(measurements), "{name}");
+        assert_eq!(v["reached_goal"].as_bool(), Some(reached), "{name}");
+    }
+}
+
+#[test]
+fn thesis_multi_reports_both_targets() {
+    let v = json(&lob(&[
+        "run",
+        "scenarios/thesis-multi.toml",
+        "--format",
+        "json",
+    ]));
+    let t = v["targets"].as_array().unwrap();
+    assert_eq!(t.len(), 2);
+    assert!(t.iter().all(|t| t["reached_goal"] == true));
+    let near = t[0]["reached_at_measurement"].as_u64().unwrap();
+    let far = t[1]["reached_at_measurement"].as_u64().unwrap();
+    assert!(near < far, "nearest first: {near} then {far}");
+}
+
+#[test]
+fn seeds_and_presets_change_the_run_reproducibly() {
+    let a = stdout(&lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--seed",
+        "7",
+        "--format",
+        "json",
+    ]));
+    let b = stdout(&lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--seed",
+        "7",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(a, b);
+    let c = json(&lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--seed",
+        "7",
+        "--preset",
+        "default",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(c["preset"], "default");
+    let a: Value = serde_json::from_str(&a).unwrap();
+    assert_eq!(a["seed"], 7);
+    assert_eq!(a["preset"], "thesis");
+}
+
+#[test]
+fn run_text_is_a_readable_summary_and_table() {
+    let o = lob(&["run", "scenarios/thesis-single.toml"]);
+    assert_eq!(code(&o), 0);
+    let s = stdout(&o);
+    assert!(s.contains("goal REACHED: 51 measurements"), "{s}");
+    assert!(s.contains("semi-major"));
+    assert!(s.contains("loop limit"));
+    assert!(
+        s.lines()
+            .filter(|l| l.trim_end().ends_with("refining"))
+            .count()
+            > 10
+    );
+}
+
+// ---------------------------------------------------------------- --out and export
+
+fn out_dir(scenario: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let o = lob(&["run", scenario, "--out", dir.path().to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    dir
+}
+
+#[test]
+fn out_writes_every_file_atomically() {
+    let dir = out_dir("scenarios/thesis-obstacles.toml");
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "map.geojson",
+            "map.kml",
+            "mission.plan",
+            "mission.waypoints",
+            "plot.svg",
+            "steps.csv",
+            "summary.json"
+        ]
+    );
+    let csv = std::fs::read_to_string(dir.path().join("steps.csv")).unwrap();
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        csv.lines().count() as u64,
+        summary["steps"].as_array().unwrap().len() as u64 + 1
+    );
+    let svg = std::fs::read_to_string(dir.path().join("plot.svg")).unwrap();
+    for class in [
+        "class=\"path\"",
+        "id=\"wedges\"",
+        "class=\"region\"",
+        "class=\"ellipse\"",
+        "class=\"estimate\"",
+        "class=\"truth\"",
+        "class=\"zone\"",
+        "class=\"keep-out\"",
+        "class=\"semi-major\"",
+        "class=\"miss-distance\"",
+        "class=\"goal\"",
+    ] {
+        assert!(svg.contains(class), "plot.svg lacks {class}");
+    }
+    assert!(svg.trim_end().ends_with("</svg>"));
+    let kml = std::fs::read_to_string(dir.path().join("map.kml")).unwrap();
+    assert!(
+        kml.contains("<kml xmlns=\"http://www.opengis.net/kml/2.2\">")
+            && kml.trim_end().ends_with("</kml>")
+    );
+    assert_eq!(
+        kml.matches("<Placemark>").count(),
+        kml.matches("</Placemark>").count()
+    );
+}
+
+#[test]
+fn default_origin_is_announced() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(stdout(&o).contains("default origin"), "{}", stdout(&o));
+}
+
+/// An independent parser of Mission Planner `QGC WPL 110` files.
+fn parse_wpl(text: &str) -> Vec<Vec<String>> {
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("QGC WPL 110"));
+    lines
+        .map(|l| l.split('\t').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn waypoints_and_plan_round_trip_to_the_flown_path() {
+    let dir = out_dir("scenarios/thesis-nofly.toml");
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    // The expected lat/lon of every measurement position comes from the geodetic frame.
+    let o = &summary["origin"];
+    let frame = lob_scenario::GeoFrame::new(lob_scenario::LatLonDeg {
+        lat_deg: o["lat_deg"].as_f64().unwrap(),
+        lon_deg: o["lon_deg"].as_f64().unwrap(),
+    });
+    let expected: Vec<(f64, f64)> = summary["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let p = s["position"].as_array().unwrap();
+            let ll = frame.to_latlon([p[0].as_f64().unwrap(), p[1].as_f64().unwrap()]);
+            (ll.lat_deg, ll.lon_deg)
+        })
+        .collect();
+
+    let rows = parse_wpl(&std::fs::read_to_string(dir.path().join("mission.waypoints")).unwrap());
+    assert_eq!(rows.len(), expected.len());
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), 12, "row {i}: {r:?}");
+        assert_eq!(r[0], i.to_string());
+        assert_eq!(r[1], if i == 0 { "1" } else { "0" }, "only home is current");
+        assert_eq!(r[2], if i == 0 { "0" } else { "3" });
+        assert_eq!(r[3], "16");
+        assert_eq!(r[11], "1");
+        let (lat, lon): (f64, f64) = (r[8].parse().unwrap(), r[9].parse().unwrap());
+        assert!(
+            (lat - expected[i].0).abs() < 1e-7 && (lon - expected[i].1).abs() < 1e-7,
+            "row {i}"
+        );
+    }
+
+    let plan: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("mission.plan")).unwrap())
+            .unwrap();
+    assert_eq!(plan["fileType"], "Plan");
+    let home = plan["mission"]["plannedHomePosition"].as_array().unwrap();
+    assert!((home[0].as_f64().unwrap() - expected[0].0).abs() < 1e-7);
+    let items = plan["mission"]["items"].as_array().unwrap();
+    assert_eq!(items.len(), expected.len() - 1);
+    for (i, it) in items.iter().enumerate() {
+        assert_eq!(it["type"], "SimpleItem");
+        assert_eq!(it["command"], 16);
+        let p = it["params"].as_array().unwrap();
+        assert_eq!(p.len(), 7);
+        let (lat, lon) = (p[4].as_f64().unwrap(), p[5].as_f64().unwrap());
+        assert!((lat - expected[i + 1].0).abs() < 1e-7 && (lon - expected[i + 1].1).abs() < 1e-7);
+    }
+    let fence = &plan["geoFence"];
+    assert!(fence["polygons"].is_array());
+    let circles = fence["circles"].as_array().unwrap();
+    assert_eq!(circles.len(), 1, "the keep-out circle around the estimate");
+    assert_eq!(circles[0]["inclusion"], false);
+    assert_eq!(circles[0]["circle"]["radius"], 300.0);
+    assert!(plan["rallyPoints"]["points"].is_array());
+}
+
+#[test]
+fn plan_has_every_obstacle_as_an_exclusion_circle() {
+    let dir = out_dir("scenarios/thesis-obstacles.toml");
+    let plan: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("mission.plan")).unwrap())
+            .unwrap();
+    let radii: Vec<f64> = plan["geoFence"]["circles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["circle"]["radius"].as_f64().unwrap())
+        .collect();
+    assert_eq!(radii, vec![300.0, 500.0, 200.0, 300.0]);
+}
+
+fn ring_area2(ring: &[Value]) -> f64 {
+    ring.windows(2)
+        .map(|w| {
+            let (a, b) = (w[0].as_array().unwrap(), w[1].as_array().unwrap());
+            a[0].as_f64().unwrap() * b[1].as_f64().unwrap()
+                - b[0].as_f64().unwrap() * a[1].as_f64().unwrap()
+        })
+        .sum()
+}
+
+#[test]
+fn geojson_follows_rfc_7946() {
+    let dir = out_dir("scenarios/thesis-obstacles.toml");
+    let g: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("map.geojson")).unwrap())
+            .unwrap();
+    assert_eq!(g["type"], "FeatureCollection");
+    let features = g["features"].as_array().unwrap();
+    let mut polygons = 0;
+    let mut truth = None;
+    for f in features {
+        assert_eq!(f["type"], "Feature");
+        let geom = &f["geometry"];
+        let check_pos = |p: &Value| {
+            let p = p.as_array().unwrap();
+            assert_eq!(p.len(), 2);
+            let (lon, lat) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+            assert!((-180.0..=180.0).contains(&lon) && (-90.0..=90.0).contains(&lat));
+        };
+        match geom["type"].as_str().unwrap() {
+            "Point" => {
+                check_pos(&geom["coordinates"]);
+                if f["properties"]["kind"] == "truth" {
+                    truth = Some(geom["coordinates"].clone());
+                }
+            }
+            "LineString" => geom["coordinates"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .for_each(check_pos),
+            "Polygon" => {
+                polygons += 1;
+                let ring = geom["coordinates"][0].as_array().unwrap();
+                assert!(ring.len() >= 4);
+                assert_eq!(ring.first(), ring.last(), "closed ring");
+                ring.iter().for_each(check_pos);
+                assert!(ring_area2(ring) > 0.0, "exterior ring counter-clockwise");
+            }
+            other => panic!("unexpected geometry {other}"),
+        }
+    }
+    assert!(polygons >= 6, "region, ellipse, keep-out, three zones");
+    // The truth (0, 0) sits at the default origin: [lon, lat] = [0, 0].
+    let t = truth.unwrap();
+    assert_eq!(t, serde_json::json!([0.0, 0.0]));
+}
+
+#[test]
+fn geojson_is_lon_lat_ordered_for_a_geodetic_scenario() {
+    let dir = out_dir("scenarios/logs/flight-1.toml");
+    let g: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("map.geojson")).unwrap())
+            .unwrap();
+    let truth = g["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["properties"]["kind"] == "truth")
+        .unwrap();
+    let c = truth["geometry"]["coordinates"].as_array().unwrap();
+    // Zürich: lon ≈ 8.56, lat ≈ 47.38.
+    assert!((c[0].as_f64().unwrap() - 8.5628).abs() < 1e-3, "{c:?}");
+    assert!((c[1].as_f64().unwrap() - 47.3805).abs() < 1e-3, "{c:?}");
+}
+
+#[test]
+fn export_reproduces_the_run_outputs() {
+    let dir = out_dir("scenarios/thesis-single.toml");
+    let again = tempfile::tempdir().unwrap();
+    let o = lob(&[
+        "export",
+        dir.path().join("summary.json").to_str().unwrap(),
+        "--out",
+        again.path().to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    for f in [
+        "steps.csv",
+        "summary.json",
+        "plot.svg",
+        "map.geojson",
+        "map.kml",
+        "mission.waypoints",
+        "mission.plan",
+    ] {
+        let a = std::fs::read(dir.path().join(f)).unwrap();
+        let b = std::fs::read(again.path().join(f)).unwrap();
+        assert!(a == b, "{f} differs after export");
+    }
+}
+
+#[test]
+fn export_rejects_a_file_that_is_not_a_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "x.json", "{\"hello\": 1}");
+    let o = lob(&["export", &p, "--out", dir.path().to_str().unwrap()]);
+    assert_eq!(code(&o), 4);
+    assert!(stderr(&o).contains("not a summary.json"), "{}", stderr(&o));
+}
+
+// ---------------------------------------------------------------- montecarlo, sweep
+
+fn without_timing(mut v: Value) -> Value {
+    let o = v.as_object_mut().unwrap();
+    o.remove("wall_time_s");
+    o.remove("jobs");
+    v
+}
+
+#[test]
+fn montecarlo_json_and_jobs_do_not_change_results() {
+    let one = json(&lob(&[
+        "montecarlo",
+        "scenarios/thesis-single.toml",
+        "--runs",
+        "12",
+        "--seed",
+        "3",
+        "--jobs",
+        "1",
+        "--format",
+        "json",
+    ]));
+    let two = json(&lob(&[
+        "montecarlo",
+        "scenarios/thesis-single.toml",
+        "--runs",
+        "12",
+        "--seed",
+        "3",
+        "--jobs",
+        "2",
+        "--format",
+        "json",
+    ]));
+    for key in [
+        "runs",
+        "reached",
+        "measurements",
+        "miss_distance",
+        "coverage",
+        "wall_time_s",
+    ] {
+        assert!(one.get(key).is_some(), "missing {key}");
+    }
+    for key in ["median", "mean", "min", "max", "p90", "histogram"] {
+        assert!(
+            one["measurements"].get(key).is_some(),
+            "measurements missing {key}"
+        );
+    }
+    assert!(
+        one["miss_distance"].get("median").is_some() && one["miss_distance"].get("max").is_some()
+    );
+    assert_eq!(one["runs"], 12);
+    let hist: u64 = one["measurements"]["histogram"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["runs"].as_u64().unwrap())
+        .sum();
+    assert_eq!(hist, 12);
+    assert_eq!(without_timing(one), without_timing(two));
+}
+
+#[test]
+fn montecarlo_run_i_is_the_single_run_with_seed_s_plus_i() {
+    let mc = json(&lob(&[
+        "montecarlo",
+        "scenarios/thesis-single.toml",
+        "--runs",
+        "1",
+        "--seed",
+        "5",
+        "--format",
+        "json",
+    ]));
+    let run = json(&lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--seed",
+        "5",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(mc["measurements"]["min"], run["measurements"]);
+}
+
+#[test]
+fn montecarlo_text_is_silent_about_progress_off_a_terminal() {
+    let o = lob(&["montecarlo", "scenarios/thesis-single.toml", "--runs", "4"]);
+    assert_eq!(code(&o), 0);
+    assert!(stdout(&o).contains("runs 4, reached goal"));
+    assert!(
+        stderr(&o).is_empty(),
+        "no progress bar when stderr is not a terminal: {}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn sweep_over_the_goal_and_over_epsilon() {
+    let v = json(&lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "goal_semi_major_m",
+        "--from",
+        "10",
+        "--to",
+        "50",
+        "--step",
+        "20",
+        "--runs",
+        "3",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["values"], serde_json::json!([10.0, 30.0, 50.0]));
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 3);
+    let mean = |i: usize| pts[i]["measurements"]["mean"].as_f64().unwrap();
+    assert!(mean(0) > mean(2), "a larger goal needs fewer LOBs");
+    let v = json(&lob(&[
+        "sweep",
+        "scenarios/sweep-epsilon.toml",
+        "--runs",
+        "2",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["param"], "epsilon_deg");
+    assert_eq!(v["points"].as_array().unwrap().len(), 10);
+}
+
+#[test]
+fn sweep_rejects_values_out_of_range() {
+    let o = lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "epsilon_deg",
+        "--from",
+        "80",
+        "--to",
+        "100",
+        "--step",
+        "10",
+        "--runs",
+        "1",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("0 < ε < 90"), "{}", stderr(&o));
+    let o = lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "colour",
+        "--from",
+        "1",
+        "--to",
+        "2",
+        "--step",
+        "1",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("goal_semi_major_m"));
+}
+
+// ---------------------------------------------------------------- validate and errors
+
+#[test]
+fn validate_accepts_every_shipped_file() {
+    let mut args = vec!["validate".to_string()];
+    for e in std::fs::read_dir(root().join("scenarios")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            args.push(p.display().to_string());
+        }
+    }
+    args.push("scenarios/logs/flight-1.toml".into());
+    args.push("scenarios/logs/flight-1.csv".into());
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = lob(&refs);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        stdout(&o).lines().filter(|l| l.starts_with("ok: ")).count(),
+        args.len() - 1
+    );
+}
+
+#[test]
+fn unknown_key_is_reported_with_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "s.toml",
+        "[agent]\nstart = [0.0, 1.0]\n  sped_mps = 3.0\n[[targets]]\nxy = [5.0, 5.0]\n",
+    );
+    let o = lob(&["run", &p]);
+    assert_eq!(code(&o), 3);
+    let e = stderr(&o);
+    assert!(e.contains("s.toml:3:3: unknown field `sped_mps`"), "{e}");
+    assert!(
+        e.contains("sped_mps = 3.0"),
+        "the offending text is shown: {e}"
+    );
+}
+
+#[test]
+fn wrong_type_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "s.toml",
+        "[agent]\nstart = [0.0, 1.0]\nspeed_mps = \"fast\"\n[[targets]]\nxy = [5.0, 5.0]\n",
+    );
+    let o = lob(&["validate", &p]);
+    assert_eq!(code(&o), 3);
+    assert!(
+        stderr(&o).contains("s.toml:3:13: invalid type"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn semantic_errors_are_all_reported_with_positions() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "s.toml", "[agent]\nstart = [0.0, 0.0]\nspeed_mps = 0.0\n[sensor]\nepsilon_deg = 95.0\n[[targets]]\nxy = [0.0, 0.0]\n");
+    let o = lob(&["run", &p, "--format", "json"]);
+    assert_eq!(code(&o), 3);
+    assert!(stdout(&o).is_empty());
+    let e = stderr(&o);
+    assert!(
+        e.contains("s.toml:2:9: the start is on top of target"),
+        "{e}"
+    );
+    assert!(
+        e.contains("s.toml:3:13: `speed_mps` = 0 is out of range: must be > 0"),
+        "{e}"
+    );
+    assert!(
+        e.contains("s.toml:5:15: `epsilon_deg` = 95 is out of range: must satisfy 0 < ε < 90"),
+        "{e}"
+    );
+}
+
+#[test]
+fn lat_lon_out_of_range_and_duplicate_fix() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "s.toml", "[origin]\nlat_deg = 47.0\nlon_deg = 200.0\n[agent]\nstart = [0.0, 1.0]\nsecond_fix = [0.0, 1.0]\n[[targets]]\nxy = [5.0, 5.0]\n");
+    let o = lob(&["validate", &p]);
+    assert_eq!(code(&o), 3);
+    let e = stderr(&o);
+    assert!(e.contains("longitude 200 is out of range"), "{e}");
+    assert!(e.contains("duplicate fix"), "{e}");
+}
+
+#[test]
+fn missing_file_is_an_io_error() {
+    let o = lob(&["run", "scenarios/does-not-exist.toml"]);
+    assert_eq!(code(&o), 5);
+    assert!(stderr(&o).contains("cannot read scenario scenarios/does-not-exist.toml"));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(code(&lob(&["run"])), 2);
+    assert_eq!(
+        code(&lob(&[
+            "run",
+            "scenarios/thesis-single.toml",
+            "--preset",
+            "best"
+        ])),
+        2
+    );
+    let o = lob(&["montecarlo", "scenarios/thesis-single.toml", "--jobs", "0"]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("--jobs must be at least 1"));
+}
+
+#[test]
+fn help_documents_exit_codes_and_examples() {
+    let o = lob(&["--help"]);
+    let s = stdout(&o);
+    assert!(
+        s.contains("Exit codes:") && s.contains("3  invalid scenario file"),
+        "{s}"
+    );
+    for cmd in ["run", "montecarlo", "sweep", "validate", "replay", "export"] {
+        let h = stdout(&lob(&[cmd, "--help"]));
+        assert!(h.contains("Examples:"), "{cmd} --help has no examples");
+        assert!(h.contains(&format!("lob-cli {cmd}")), "{cmd}");
+    }
+}
+
+// ---------------------------------------------------------------- replay
+
+#[test]
+fn replay_json_has_the_contract_fields_and_flags_the_outlier() {
+    let v = json(&lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+        "--format",
+        "json",
+    ]));
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 42);
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r["row"].as_u64(), Some(i as u64 + 1));
+        assert!(r["status"].is_string());
+    }
+    let f = &v["final"];
+    let ll = f["estimate_latlon"].as_array().unwrap();
+    let xy = f["estimate"].as_array().unwrap();
+    assert_eq!((ll.len(), xy.len()), (2, 2));
+    // Truth: (1600, 400) m from the first fix (47.3769, 8.5417).
+    let (x, y) = (xy[0].as_f64().unwrap(), xy[1].as_f64().unwrap());
+    assert!((x - 1600.0).hypot(y - 400.0) < 30.0, "({x}, {y})");
+    assert!((ll[0].as_f64().unwrap() - 47.38054).abs() < 3e-4);
+    assert!(f["semi_major"].as_f64().unwrap() < 20.0);
+    let inconsistent: Vec<u64> = v["inconsistent"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap())
+        .collect();
+    assert_eq!(inconsistent, vec![33]);
+    assert_eq!(rows[32]["status"], "inconsistent");
+    assert!(rows[32]["note"]
+        .as_str()
+        .unwrap()
+        .contains("inconsistent with rows"));
+}
+
+#[test]
+fn replay_text_and_conventions() {
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+    ]);
+    assert_eq!(code(&o), 0);
+    assert!(stdout(&o).contains("inconsistent rows: [33]"));
+    // The same bearings written in the math convention give the same answer.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/logs/flight-1.csv")).unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.starts_with('#') || line.starts_with("time") {
+            out.push_str(line);
+        } else {
+            let mut f: Vec<String> = line.split(',').map(str::to_string).collect();
+            let az: f64 = f[3].parse().unwrap();
+            f[3] = format!("{}", 90.0 - az);
+            out.push_str(&f.join(","));
+        }
+        out.push('\n');
+    }
+    let p = write(dir.path(), "math.csv", &out);
+    let a = json(&lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+        "--format",
+        "json",
+    ]));
+    let b = json(&lob(&[
+        "replay",
+        &p,
+        "--epsilon-deg",
+        "3",
+        "--bearing-convention",
+        "math",
+        "--format",
+        "json",
+    ]));
+    let (ea, eb) = (&a["final"]["estimate"], &b["final"]["estimate"]);
+    assert!((ea[0].as_f64().unwrap() - eb[0].as_f64().unwrap()).abs() < 1e-6);
+    // Another origin moves the local frame, not the geodetic answer.
+    let c = json(&lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+        "--origin",
+        "47.38,8.55",
+        "--format",
+        "json",
+    ]));
+    let (la, lc) = (
+        &a["final"]["estimate_latlon"],
+        &c["final"]["estimate_latlon"],
+    );
+    assert!((la[0].as_f64().unwrap() - lc[0].as_f64().unwrap()).abs() < 1e-6);
+    assert!((la[1].as_f64().unwrap() - lc[1].as_f64().unwrap()).abs() < 1e-6);
+}
+
+#[test]
+fn replay_stop_policy_exits_7_after_reporting() {
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+        "--on-inconsistent",
+        "stop",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 7, "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["stopped"], true);
+    assert_eq!(
+        v["rows"].as_array().unwrap().last().unwrap()["status"],
+        "not_processed"
+    );
+}
+
+#[test]
+fn replay_bad_csv_row_names_the_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "bad.csv",
+        "lat,lon,bearing_deg\n47.0,8.0,45\n47.001,eight,45\n47.002,8.0,45,9\n",
+    );
+    let o = lob(&["replay", &p, "--epsilon-deg", "3"]);
+    assert_eq!(code(&o), 4);
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad.csv:3:8: row 2: `lon` is not a number: `eight`"),
+        "{e}"
+    );
+    assert!(
+        e.contains("bad.csv:4:1: row 3: has 4 fields, the header has 3"),
+        "{e}"
+    );
+    assert_eq!(code(&lob(&["validate", &p])), 4);
+}
+
+#[test]
+fn replay_needs_an_epsilon() {
+    let o = lob(&["replay", "scenarios/logs/flight-1.csv"]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("--epsilon-deg"));
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "90",
+    ]);
+    assert_eq!(code(&o), 2);
+}
+
+#[test]
+fn replay_reads_krakensdr_lines_and_drops_low_confidence() {
+    // Three stations around an emitter at (47.01, 8.01); DoA relative to the array plus
+    // the compass heading (field 12) gives the azimuth.
+    let dir = tempfile::tempdir().unwrap();
+    let target = lob_scenario::LatLonDeg {
+        lat_deg: 47.01,
+        lon_deg: 8.01,
+    };
+    let frame = lob_scenario::GeoFrame::new(target);
+    let mut text = String::new();
+    for (i, (x, y, conf, heading)) in [
+        (-1500.0, -800.0, 40.0, 10.0),
+        (1200.0, -1400.0, 35.0, 200.0),
+        (300.0, 1600.0, 0.5, 0.0),
+        (-900.0, 1100.0, 25.0, 95.0),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let at = frame.to_latlon([*x, *y]);
+        let math = (-y).atan2(-x).to_degrees();
+        let az = frame.local_bearing_to_azimuth_deg(at, math);
+        let doa = (az - heading).rem_euclid(360.0);
+        text.push_str(&format!(
+            "{},{doa:.3},{conf},-40,433920000,UCA,120,kraken1,{:.8},{:.8},,{heading},0,0,0,0,0\n",
+            1_700_000_000_000u64 + i as u64 * 1000,
+            at.lat_deg,
+            at.lon_deg
+        ));
+    }
+    let p = write(dir.path(), "kraken.csv", &text);
+    let v = json(&lob(&[
+        "replay",
+        &p,
+        "--epsilon-deg",
+        "2",
+        "--origin",
+        "47.01,8.01",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["format"], "krakensdr");
+    assert_eq!(v["rows"][2]["status"], "low_confidence");
+    assert_eq!(v["low_confidence"], serde_json::json!([3]));
+    let e = v["final"]["estimate"].as_array().unwrap();
+    assert!(
+        e[0].as_f64().unwrap().hypot(e[1].as_f64().unwrap()) < 1.0,
+        "{e:?}"
+    );
+}
