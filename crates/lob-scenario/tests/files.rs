@@ -246,3 +246,49 @@ fn polygons_are_stored_counter_clockwise() {
         .sum();
     assert!(a2 > 0.0);
 }
+
+#[test]
+fn the_format_document_states_every_default() {
+    use lob_scenario::defaults as d;
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/scenario-format.md")).unwrap();
+    let floats = [
+        ("speed_mps", d::SPEED_MPS),
+        ("dt_s", d::DT_S),
+        ("max_turn_rate_deg_s", d::MAX_TURN_RATE_DEG_S),
+        ("heading_deg", d::HEADING_DEG),
+        ("altitude_m", d::ALTITUDE_M),
+        ("epsilon_deg", d::EPSILON_DEG),
+        ("bias_deg", d::BIAS_DEG),
+        ("outlier_rate", d::OUTLIER_RATE),
+        ("outlier_magnitude_deg", d::OUTLIER_MAGNITUDE_DEG),
+        ("keep_out_m", d::KEEP_OUT_M),
+        ("semi_major_m", d::GOAL_SEMI_MAJOR_M),
+        ("half_side_m", d::SEARCH_HALF_SIDE_M),
+    ];
+    for (key, value) in floats {
+        let row = doc.lines().find(|l| l.starts_with(&format!("| `{key}`"))).unwrap_or_else(|| panic!("no row for {key}"));
+        assert!(row.contains(&format!("`{value:?}`")), "{key}: {row} should state {value:?}");
+    }
+    for (key, value) in [
+        ("motion", d::MOTION),
+        ("preset", d::PRESET),
+        ("path", d::PATH),
+        ("strategy", d::STRATEGY),
+        ("policy", d::INTEGRITY_POLICY),
+        ("ellipse", d::GOAL_ELLIPSE),
+    ] {
+        assert!(
+            doc.lines().any(|l| l.starts_with(&format!("| `{key}`")) && l.contains(&format!("| `\"{value}\"` |"))),
+            "{key} default {value}"
+        );
+    }
+    for (key, value) in [("max_measurements", d::MAX_MEASUREMENTS), ("runs", d::MONTECARLO_RUNS)] {
+        let row = doc.lines().find(|l| l.starts_with(&format!("| `{key}`"))).unwrap();
+        assert!(row.contains(&format!("`{value}`")), "{row}");
+    }
+    assert!(doc.contains(&format!("`{{ kind = \"{}\", low_deg = {:?}, high_deg = {:?} }}`", d::NOISE_KIND, d::NOISE_LOW_DEG, d::NOISE_HIGH_DEG)));
+    assert!(doc.contains(&format!("`k = {:?}`", d::NOISE_TRUNCATION_K)));
+    assert!(doc.contains(&format!("({:?}°, {:?}°)", d::DEFAULT_ORIGIN_LAT_DEG, d::DEFAULT_ORIGIN_LON_DEG).replace(".0°", "°")));
+    assert!(doc.contains(&format!("**{} m**", d::MIN_TARGET_DISTANCE_M)));
+    assert!(doc.contains(&format!("| `seed` | integer ≥ 0 | `{}`", d::SEED)));
+}
