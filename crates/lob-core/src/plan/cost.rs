@@ -15,7 +15,7 @@ use crate::angle::{Angle, HalfWidth};
 use crate::crlb::FisherInformation;
 use crate::ellipse::{ellipse_of, EllipseMethod};
 use crate::frame::Point;
-use crate::geometry::{ConvexRegion, Wedge};
+use crate::geometry::{ConvexRegion, HalfPlane, Wedge};
 
 use super::CostKind;
 
@@ -145,6 +145,47 @@ pub fn score_target<const N: usize>(
             secondary: (end - target.aim).norm_squared(),
         };
     }
+    let vertices = target.region.vertices();
+    if vertices.len() + 2 * path.len() <= SCRATCH {
+        // Fast path: clip the bare vertex list (scoring needs no edge labels). Buffers 0
+        // and 1 alternate as the current polygon; buffer 2 holds the half-way result.
+        let mut bufs = [[Point::zeros(); SCRATCH]; 3];
+        let mut current: Option<usize> = None;
+        let mut len = vertices.len();
+        for q in path {
+            let d = target.aim - *q;
+            if d.norm_squared() > 0.0 {
+                let wedge = Wedge::new(*q, Angle::of_vector(d.x, d.y), target.half_width);
+                let [low, high] = wedge.half_planes();
+                let dst = if current == Some(0) { 1 } else { 0 };
+                let (pair, rest) = bufs.split_at_mut(2);
+                let mid = &mut rest[0];
+                let src: &[Point] = match current {
+                    None => vertices,
+                    Some(i) => &pair[i][..len],
+                };
+                let n1 = clip_points(src, &low, mid);
+                let n2 = if n1 >= 3 {
+                    clip_points(&mid[..n1], &high, &mut pair[dst])
+                } else {
+                    0
+                };
+                // A predicted wedge that misses F (aim outside F) predicts nothing.
+                if n2 >= 3 {
+                    current = Some(dst);
+                    len = n2;
+                }
+            }
+        }
+        let predicted: &[Point] = match current {
+            None => vertices,
+            Some(i) => &bufs[i][..len],
+        };
+        return Score {
+            primary: region_cost(kind, method, predicted),
+            secondary: crlb,
+        };
+    }
     let mut region = target.region.clone();
     for q in path {
         let d = target.aim - *q;
@@ -158,4 +199,45 @@ pub fn score_target<const N: usize>(
         primary: region_cost(kind, method, region.vertices()),
         secondary: crlb,
     }
+}
+
+/// Capacity of the scoring scratch polygon (vertices).
+const SCRATCH: usize = 88;
+
+/// Vertices closer than this are merged when scoring, metres (as the region does).
+const MERGE_TOLERANCE_M: f64 = 1e-6;
+
+/// Sutherland–Hodgman of a convex polygon against one half-plane into `out`, merging
+/// vertices closer than [`MERGE_TOLERANCE_M`]; returns the vertex count (< 3: nothing left).
+fn clip_points(src: &[Point], hp: &HalfPlane, out: &mut [Point; SCRATCH]) -> usize {
+    let tol = MERGE_TOLERANCE_M;
+    let n = src.len();
+    if n == 0 {
+        return 0;
+    }
+    let mut len = 0usize;
+    let mut a = src[n - 1];
+    let mut da = hp.signed_distance(a);
+    for &b in src {
+        let db = hp.signed_distance(b);
+        if (da < -tol && db > tol) || (da > tol && db < -tol) {
+            let t = da / (da - db);
+            let p = a + (b - a) * t;
+            if len < SCRATCH && (len == 0 || (p - out[len - 1]).norm_squared() > tol * tol) {
+                out[len] = p;
+                len += 1;
+            }
+        }
+        if db <= tol && len < SCRATCH && (len == 0 || (b - out[len - 1]).norm_squared() > tol * tol)
+        {
+            out[len] = b;
+            len += 1;
+        }
+        a = b;
+        da = db;
+    }
+    if len > 1 && (out[0] - out[len - 1]).norm_squared() <= tol * tol {
+        len -= 1;
+    }
+    len
 }
