@@ -514,7 +514,7 @@ fn montecarlo_json_and_jobs_do_not_change_results() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|b| b["runs"].as_u64().unwrap())
+        .map(|b| b["count"].as_u64().unwrap())
         .sum();
     assert_eq!(hist, 12);
     assert_eq!(without_timing(one), without_timing(two));

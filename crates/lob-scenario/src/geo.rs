@@ -1,20 +1,45 @@
 //! The geodetic origin of a scenario: WGS84 lat/lon ↔ the local ENU frame (SPEC §2).
 //!
 //! One seam for every lat/lon conversion of the scenario format and the CLI's map and
-//! autopilot outputs. The tangent-plane (ENU) maths is done by the maintained `map_3d` crate.
+//! autopilot outputs. The maths is the core's [`lob_core::geodesy::LocalFrame`] (ENU
+//! tangent plane, meridian convergence at the sensor); this wrapper works in plain degree
+//! pairs and stays infallible for the points a scenario or a mission can produce.
 
 use crate::model::{LatLonDeg, Xy};
+use lob_core::angle::{Angle, Azimuth};
+use lob_core::frame::Point;
+use lob_core::geodesy::{GeodesyError, LatLon, LocalFrame};
 
 /// A local east-north frame around a WGS84 origin (height 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeoFrame {
     origin: LatLonDeg,
+    /// `None` only for a non-finite origin: then every conversion is NaN.
+    frame: Option<LocalFrame>,
 }
 
 impl GeoFrame {
-    /// The frame around `origin` (lat/lon assumed checked by the caller).
+    /// The frame around `origin`; errors at a pole or for lat/lon out of range.
+    pub fn try_new(origin: LatLonDeg) -> Result<Self, GeodesyError> {
+        let frame = LocalFrame::new(LatLon::new(origin.lat_deg, origin.lon_deg)?)?;
+        Ok(GeoFrame {
+            origin,
+            frame: Some(frame),
+        })
+    }
+
+    /// The frame around `origin`. An origin the core cannot use (a pole, or out of range:
+    /// scenario and log origins are checked before) is moved to the nearest usable one.
     pub fn new(origin: LatLonDeg) -> Self {
-        GeoFrame { origin }
+        let usable = LatLonDeg {
+            lat_deg: origin.lat_deg.clamp(-89.999_999, 89.999_999),
+            lon_deg: wrap_lon_deg(origin.lon_deg),
+        };
+        let frame = Self::try_new(origin)
+            .or_else(|_| Self::try_new(usable))
+            .ok()
+            .and_then(|f| f.frame);
+        GeoFrame { origin, frame }
     }
 
     /// The origin.
@@ -22,82 +47,66 @@ impl GeoFrame {
         self.origin
     }
 
-    /// Lat/lon → local `[x east, y north]`, metres.
-    pub fn to_local(&self, p: LatLonDeg) -> Xy {
-        let (e, n, _u) = map_3d::geodetic2enu(
-            p.lat_deg.to_radians(),
-            p.lon_deg.to_radians(),
-            0.0,
-            self.origin.lat_deg.to_radians(),
-            self.origin.lon_deg.to_radians(),
-            0.0,
-            map_3d::Ellipsoid::WGS84,
-        );
-        [e, n]
+    fn latlon(p: LatLonDeg) -> Option<LatLon> {
+        LatLon::new(p.lat_deg, wrap_lon_deg(p.lon_deg)).ok()
     }
 
-    /// Local `[x, y]` → lat/lon of the point on the ellipsoid (height 0) whose east and north
-    /// coordinates are `x` and `y`; the exact inverse of [`GeoFrame::to_local`].
-    pub fn to_latlon(&self, p: Xy) -> LatLonDeg {
-        let (lat0, lon0) = (
-            self.origin.lat_deg.to_radians(),
-            self.origin.lon_deg.to_radians(),
-        );
-        // The up coordinate of the ellipsoid below (x, y) is found by a few fixed-point steps
-        // (the ellipsoid drops by ≈ d²/2R below the tangent plane).
-        let mut up = 0.0;
-        let mut out = (lat0, lon0);
-        for _ in 0..6 {
-            let (lat, lon, h) =
-                map_3d::enu2geodetic(p[0], p[1], up, lat0, lon0, 0.0, map_3d::Ellipsoid::WGS84);
-            out = (lat, lon);
-            if h.abs() < 1e-9 {
-                break;
+    /// Lat/lon → local `[x east, y north]`, metres (NaN for a lat/lon out of range).
+    pub fn to_local(&self, p: LatLonDeg) -> Xy {
+        match (self.frame, Self::latlon(p)) {
+            (Some(f), Some(ll)) => {
+                let v = f.to_local(ll);
+                [v.x, v.y]
             }
-            up -= h;
+            _ => [f64::NAN; 2],
         }
-        LatLonDeg {
-            lat_deg: out.0.to_degrees(),
-            lon_deg: wrap_lon_deg(out.1.to_degrees()),
+    }
+
+    /// Local `[x, y]` → lat/lon of the point on the ellipsoid (height 0) with these east
+    /// and north coordinates; the inverse of [`GeoFrame::to_local`]. Beyond the core's
+    /// 1000 km frame limit the tangent-plane point itself is converted (height dropped).
+    pub fn to_latlon(&self, p: Xy) -> LatLonDeg {
+        match self.frame.map(|f| f.to_latlon(Point::new(p[0], p[1]))) {
+            Some(Ok(ll)) => LatLonDeg {
+                lat_deg: ll.lat_deg(),
+                lon_deg: ll.lon_deg(),
+            },
+            _ => {
+                let (lat, lon, _h) = map_3d::enu2geodetic(
+                    p[0],
+                    p[1],
+                    0.0,
+                    self.origin.lat_deg.to_radians(),
+                    self.origin.lon_deg.to_radians(),
+                    0.0,
+                    map_3d::Ellipsoid::WGS84,
+                );
+                LatLonDeg {
+                    lat_deg: lat.to_degrees(),
+                    lon_deg: wrap_lon_deg(lon.to_degrees()),
+                }
+            }
         }
     }
 
     /// An azimuth measured at `at` (degrees clockwise from true north there) → the math
-    /// bearing in the local frame, degrees. Rotates by the meridian convergence between the
-    /// sensor and the origin: the local direction is that of a short step along the azimuth.
+    /// bearing in the local frame, degrees (meridian convergence applied).
     pub fn azimuth_to_local_bearing_deg(&self, at: LatLonDeg, azimuth_deg: f64) -> f64 {
-        let here = self.to_local(at);
-        // A 10 m step along the azimuth in the sensor's own ENU frame, carried into this frame.
-        let step_m = 10.0;
-        let az = azimuth_deg.to_radians();
-        let (lat, lon, _h) = map_3d::enu2geodetic(
-            step_m * az.sin(),
-            step_m * az.cos(),
-            0.0,
-            at.lat_deg.to_radians(),
-            at.lon_deg.to_radians(),
-            0.0,
-            map_3d::Ellipsoid::WGS84,
-        );
-        let there = self.to_local(LatLonDeg {
-            lat_deg: lat.to_degrees(),
-            lon_deg: lon.to_degrees(),
-        });
-        (there[1] - here[1]).atan2(there[0] - here[0]).to_degrees()
+        match (self.frame, Self::latlon(at)) {
+            (Some(f), Some(ll)) => f.bearing_at(ll, Azimuth::from_deg(azimuth_deg)).deg(),
+            _ => 90.0 - azimuth_deg,
+        }
     }
-}
 
-impl GeoFrame {
     /// The inverse of [`GeoFrame::azimuth_to_local_bearing_deg`]: the azimuth at `at`
     /// (degrees clockwise from true north, in [0, 360)) of a local math bearing.
     pub fn local_bearing_to_azimuth_deg(&self, at: LatLonDeg, bearing_deg: f64) -> f64 {
-        let mut az = 90.0 - bearing_deg;
-        for _ in 0..3 {
-            let back = self.azimuth_to_local_bearing_deg(at, az);
-            let err = (back - bearing_deg + 180.0).rem_euclid(360.0) - 180.0;
-            az += err;
-        }
-        az.rem_euclid(360.0)
+        self.frame
+            .zip(Self::latlon(at))
+            .and_then(|(f, ll)| f.azimuth_at(ll, Angle::from_deg(bearing_deg)).ok())
+            .map_or((90.0 - bearing_deg).rem_euclid(360.0), |a| {
+                a.deg().rem_euclid(360.0)
+            })
     }
 }
 

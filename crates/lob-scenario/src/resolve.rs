@@ -438,6 +438,15 @@ impl Resolver<'_> {
             let span = lat.span().start.min(lon.span().start)..lat.span().end.max(lon.span().end);
             self.latlon([*lat.get_ref(), *lon.get_ref()], span, "origin")
         });
+        if let (Some(o), Some(raw_origin)) = (origin, raw.origin.as_ref()) {
+            if let Err(e) = GeoFrame::try_new(o) {
+                self.problem(
+                    raw_origin.span(),
+                    format!("`[origin]` cannot anchor a local frame: {e}"),
+                    "unusable origin",
+                );
+            }
+        }
         let geo = origin.map(GeoFrame::new);
         let geo = geo.as_ref();
 

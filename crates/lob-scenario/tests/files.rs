@@ -250,7 +250,11 @@ fn polygons_are_stored_counter_clockwise() {
 #[test]
 fn the_format_document_states_every_default() {
     use lob_scenario::defaults as d;
-    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/scenario-format.md")).unwrap();
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/scenario-format.md"
+    ))
+    .unwrap();
     let floats = [
         ("speed_mps", d::SPEED_MPS),
         ("dt_s", d::DT_S),
@@ -266,8 +270,14 @@ fn the_format_document_states_every_default() {
         ("half_side_m", d::SEARCH_HALF_SIDE_M),
     ];
     for (key, value) in floats {
-        let row = doc.lines().find(|l| l.starts_with(&format!("| `{key}`"))).unwrap_or_else(|| panic!("no row for {key}"));
-        assert!(row.contains(&format!("`{value:?}`")), "{key}: {row} should state {value:?}");
+        let row = doc
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{key}`")))
+            .unwrap_or_else(|| panic!("no row for {key}"));
+        assert!(
+            row.contains(&format!("`{value:?}`")),
+            "{key}: {row} should state {value:?}"
+        );
     }
     for (key, value) in [
         ("motion", d::MOTION),
@@ -278,17 +288,36 @@ fn the_format_document_states_every_default() {
         ("ellipse", d::GOAL_ELLIPSE),
     ] {
         assert!(
-            doc.lines().any(|l| l.starts_with(&format!("| `{key}`")) && l.contains(&format!("| `\"{value}\"` |"))),
+            doc.lines().any(|l| l.starts_with(&format!("| `{key}`"))
+                && l.contains(&format!("| `\"{value}\"` |"))),
             "{key} default {value}"
         );
     }
-    for (key, value) in [("max_measurements", d::MAX_MEASUREMENTS), ("runs", d::MONTECARLO_RUNS)] {
-        let row = doc.lines().find(|l| l.starts_with(&format!("| `{key}`"))).unwrap();
+    for (key, value) in [
+        ("max_measurements", d::MAX_MEASUREMENTS),
+        ("runs", d::MONTECARLO_RUNS),
+    ] {
+        let row = doc
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{key}`")))
+            .unwrap();
         assert!(row.contains(&format!("`{value}`")), "{row}");
     }
-    assert!(doc.contains(&format!("`{{ kind = \"{}\", low_deg = {:?}, high_deg = {:?} }}`", d::NOISE_KIND, d::NOISE_LOW_DEG, d::NOISE_HIGH_DEG)));
+    assert!(doc.contains(&format!(
+        "`{{ kind = \"{}\", low_deg = {:?}, high_deg = {:?} }}`",
+        d::NOISE_KIND,
+        d::NOISE_LOW_DEG,
+        d::NOISE_HIGH_DEG
+    )));
     assert!(doc.contains(&format!("`k = {:?}`", d::NOISE_TRUNCATION_K)));
-    assert!(doc.contains(&format!("({:?}°, {:?}°)", d::DEFAULT_ORIGIN_LAT_DEG, d::DEFAULT_ORIGIN_LON_DEG).replace(".0°", "°")));
+    assert!(doc.contains(
+        &format!(
+            "({:?}°, {:?}°)",
+            d::DEFAULT_ORIGIN_LAT_DEG,
+            d::DEFAULT_ORIGIN_LON_DEG
+        )
+        .replace(".0°", "°")
+    ));
     assert!(doc.contains(&format!("**{} m**", d::MIN_TARGET_DISTANCE_M)));
     assert!(doc.contains(&format!("| `seed` | integer ≥ 0 | `{}`", d::SEED)));
 }

@@ -6,39 +6,14 @@ use crate::args::{Format, MonteCarloArgs};
 use crate::error::CliError;
 use crate::resolve;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use lob_core::sim::montecarlo::{MeasurementStats, MonteCarlo, MonteCarloStats};
 use lob_core::sim::{mission::run_mission, MissionConfig, MissionSummary};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::io::IsTerminal;
 use std::time::Instant;
 
-/// One histogram bin: how many runs took exactly `measurements`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Bin {
-    /// Measurement count.
-    pub measurements: u32,
-    /// Runs with that count.
-    pub runs: u32,
-}
-
-/// Distribution of measurements per run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct MeasurementStats {
-    /// Median.
-    pub median: f64,
-    /// Mean.
-    pub mean: f64,
-    /// Minimum.
-    pub min: u32,
-    /// Maximum.
-    pub max: u32,
-    /// 90th percentile (nearest rank).
-    pub p90: u32,
-    /// Runs per measurement count, ascending.
-    pub histogram: Vec<Bin>,
-}
-
-/// Distribution of the final miss distance, m.
+/// Median and maximum of the final miss distance, m (`null` when no run has an estimate).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MissStats {
     /// Median, m.
@@ -60,7 +35,8 @@ pub struct MonteCarloReport {
     pub runs: u32,
     /// Runs that reached the goal (every target).
     pub reached: u32,
-    /// Measurements per run (a run that missed the goal counts with what it took).
+    /// Measurements per run (a run that missed the goal counts with what it took):
+    /// median, mean, min, max, p90, histogram [{low, high, count}].
     pub measurements: MeasurementStats,
     /// Final miss distance of the mission's final target.
     pub miss_distance: MissStats,
@@ -76,62 +52,18 @@ pub struct MonteCarloReport {
     pub jobs: usize,
 }
 
-fn median(sorted: &[f64]) -> Option<f64> {
-    let n = sorted.len();
-    if n == 0 {
-        None
-    } else if n % 2 == 1 {
-        Some(sorted[n / 2])
-    } else {
-        Some((sorted[n / 2 - 1] + sorted[n / 2]) / 2.0)
+/// Summary statistics of finished runs by the core's order-independent aggregator
+/// (histogram bins one measurement wide).
+pub fn aggregate(summaries: &[MissionSummary]) -> Result<(MonteCarloStats, u32), CliError> {
+    let mut mc = MonteCarlo::new(1);
+    for s in summaries {
+        mc.add(s);
     }
-}
-
-/// Summary statistics of finished runs, in seed order.
-pub fn aggregate(
-    summaries: &[MissionSummary],
-) -> (u32, MeasurementStats, MissStats, f64, f64, u32) {
-    let mut m: Vec<u32> = summaries.iter().map(|s| s.measurements).collect();
-    m.sort_unstable();
-    let n = m.len().max(1);
-    let mf: Vec<f64> = m.iter().map(|&x| f64::from(x)).collect();
-    let mut histogram: Vec<Bin> = Vec::new();
-    for &x in &m {
-        match histogram.last_mut() {
-            Some(b) if b.measurements == x => b.runs += 1,
-            _ => histogram.push(Bin {
-                measurements: x,
-                runs: 1,
-            }),
-        }
-    }
-    let p90_rank = ((0.9 * m.len() as f64).ceil() as usize).clamp(1, n) - 1;
-    let stats = MeasurementStats {
-        median: median(&mf).unwrap_or(0.0),
-        mean: mf.iter().sum::<f64>() / n as f64,
-        min: m.first().copied().unwrap_or(0),
-        max: m.last().copied().unwrap_or(0),
-        p90: m.get(p90_rank).copied().unwrap_or(0),
-        histogram,
-    };
-    let mut miss: Vec<f64> = summaries
-        .iter()
-        .filter_map(|s| s.final_target().and_then(|t| t.miss_distance_m))
-        .filter(|d| d.is_finite())
-        .collect();
-    miss.sort_by(f64::total_cmp);
-    let miss = MissStats {
-        median: median(&miss),
-        max: miss.last().copied(),
-    };
-    let frac = |f: &dyn Fn(&MissionSummary) -> bool| {
-        summaries.iter().filter(|s| f(s)).count() as f64 / n as f64
-    };
-    let coverage = frac(&|s| s.targets.iter().all(|t| t.region_contains_truth));
-    let coverage_ellipse = frac(&|s| s.targets.iter().all(|t| t.ellipse_contains_truth));
-    let reached = summaries.iter().filter(|s| s.reached_goal).count() as u32;
+    let stats = mc
+        .stats()
+        .ok_or_else(|| CliError::Internal("Monte Carlo without runs".to_string()))?;
     let limit = summaries.iter().filter(|s| s.stopped_at_limit).count() as u32;
-    (reached, stats, miss, coverage, coverage_ellipse, limit)
+    Ok((stats, limit))
 }
 
 /// A progress bar on a terminal; hidden otherwise.
@@ -195,23 +127,25 @@ pub fn report(
     jobs: usize,
     summaries: &[MissionSummary],
     wall_time_s: f64,
-) -> MonteCarloReport {
-    let (reached, measurements, miss_distance, coverage, coverage_ellipse, stopped_at_limit) =
-        aggregate(summaries);
-    MonteCarloReport {
+) -> Result<MonteCarloReport, CliError> {
+    let (stats, stopped_at_limit) = aggregate(summaries)?;
+    Ok(MonteCarloReport {
         scenario: scenario.to_string(),
         preset: preset.to_string(),
         seed,
-        runs: summaries.len() as u32,
-        reached,
-        measurements,
-        miss_distance,
-        coverage,
-        coverage_ellipse,
+        runs: stats.runs,
+        reached: stats.reached,
+        measurements: stats.measurements,
+        miss_distance: MissStats {
+            median: stats.miss_distance.map(|m| m.median),
+            max: stats.miss_distance.map(|m| m.max),
+        },
+        coverage: stats.coverage_region,
+        coverage_ellipse: stats.coverage_ellipse,
         stopped_at_limit,
         wall_time_s,
         jobs,
-    }
+    })
 }
 
 /// The command.
@@ -234,7 +168,7 @@ pub fn run(a: &MonteCarloArgs) -> Result<(), CliError> {
         jobs,
         &summaries,
         start.elapsed().as_secs_f64(),
-    );
+    )?;
     match a.sim.format {
         Format::Json => println!(
             "{}",
@@ -289,11 +223,17 @@ pub fn text(r: &MonteCarloReport) -> String {
         100.0 * r.coverage_ellipse
     );
     let _ = writeln!(o, "wall time {:.2} s", r.wall_time_s);
-    let peak = m.histogram.iter().map(|b| b.runs).max().unwrap_or(1).max(1);
+    let peak = m
+        .histogram
+        .iter()
+        .map(|b| b.count)
+        .max()
+        .unwrap_or(1)
+        .max(1);
     let _ = writeln!(o, "\nmeasurements  runs");
     for b in &m.histogram {
-        let bar = "#".repeat(((40 * b.runs) / peak).max(1) as usize);
-        let _ = writeln!(o, "{:>12}  {:>4}  {bar}", b.measurements, b.runs);
+        let bar = "#".repeat(((40 * b.count) / peak).max(1) as usize);
+        let _ = writeln!(o, "{:>12}  {:>4}  {bar}", b.low, b.count);
     }
     o
 }

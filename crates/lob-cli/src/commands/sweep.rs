@@ -106,7 +106,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
             jobs,
             &summaries,
             t0.elapsed().as_secs_f64(),
-        );
+        )?;
         points.push(SweepPoint { value: *v, stats });
     }
     bar.finish_and_clear();
