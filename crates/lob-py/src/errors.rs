@@ -12,6 +12,7 @@
 //!     ├── EllipseError         an ellipse cannot be fitted (too few vertices, no convergence)
 //!     ├── EstimateError        an estimator failed (too few or parallel LOBs, no convergence)
 //!     ├── CrlbError            the CRLB is undefined (a sensor on the target)
+//!     ├── GeodesyError         a frame origin at a pole, a point beyond the frame's range
 //!     ├── ScenarioError        a scenario file is invalid (attributes `file`, `line`, `column`,
 //!     │                        `problems`: one dict per problem, in file order)
 //!     ├── SimulationError      a mission configuration the simulator refuses
@@ -72,6 +73,12 @@ create_exception!(
 );
 create_exception!(
     lobcore,
+    GeodesyError,
+    LobError,
+    "A geodesy error: a local frame centred on a pole, a local point too far from the origin."
+);
+create_exception!(
+    lobcore,
     ScenarioError,
     LobError,
     "A scenario is invalid: what is wrong and where (attributes `file`, `line`, `column` of the first problem, and `problems`, a list of dicts with kind, message, line, column, snippet, help)."
@@ -99,6 +106,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("EllipseError", py.get_type::<EllipseError>())?;
     m.add("EstimateError", py.get_type::<EstimateError>())?;
     m.add("CrlbError", py.get_type::<CrlbError>())?;
+    m.add("GeodesyError", py.get_type::<GeodesyError>())?;
     m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
@@ -182,6 +190,18 @@ impl ToPyErr for lob_core::sim::SimError {
             E::Input(e) => e.to_py_err(),
             E::Geometry(e) => e.to_py_err(),
             _ => SimulationError::new_err(self.to_string()),
+        }
+    }
+}
+
+impl ToPyErr for lob_core::geodesy::GeodesyError {
+    fn to_py_err(self) -> PyErr {
+        use lob_core::geodesy::GeodesyError as E;
+        match self {
+            E::OriginAtPole { .. } | E::OutOfFrame { .. } => {
+                GeodesyError::new_err(self.to_string())
+            }
+            _ => InputError::new_err(self.to_string()),
         }
     }
 }

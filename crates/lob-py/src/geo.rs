@@ -1,27 +1,19 @@
 //! `lobcore.GeoFrame`: WGS84 lat/lon ↔ the local east-north frame (SPEC §2), over the
-//! shared `lob_scenario::GeoFrame` (the CLI's conversions, so both give the same metres).
+//! core's `lob_core::geodesy::LocalFrame` (the CLI's conversions, so both give the same
+//! metres).
 
-use lob_scenario::{GeoFrame, LatLonDeg};
+use lob_core::angle::Azimuth;
+use lob_core::geodesy::{LatLon, LocalFrame as GeoFrame};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 use pyo3::IntoPyObjectExt;
 
 use crate::convert;
-use crate::errors::{guard_value, input_error};
+use crate::errors::{guard, guard_value, OrPyErr};
 
-fn latlon(lat_deg: f64, lon_deg: f64, what: &str) -> PyResult<LatLonDeg> {
-    if !(lat_deg.is_finite() && (-90.0..=90.0).contains(&lat_deg)) {
-        return Err(input_error(format!(
-            "{what} latitude must be in [-90, 90] degrees, got {lat_deg}"
-        )));
-    }
-    if !(lon_deg.is_finite() && (-180.0..=360.0).contains(&lon_deg)) {
-        return Err(input_error(format!(
-            "{what} longitude must be in [-180, 360] degrees, got {lon_deg}"
-        )));
-    }
-    Ok(LatLonDeg { lat_deg, lon_deg })
+fn latlon(lat_deg: f64, lon_deg: f64) -> PyResult<LatLon> {
+    LatLon::new(lat_deg, lon_deg).or_py()
 }
 
 /// A local frame (metres, x = east, y = north) tangent to WGS84 at an origin.
@@ -36,7 +28,7 @@ impl PyGeoFrame {
     #[new]
     fn new(lat_deg: f64, lon_deg: f64) -> PyResult<Self> {
         Ok(PyGeoFrame {
-            frame: GeoFrame::new(latlon(lat_deg, lon_deg, "origin")?),
+            frame: GeoFrame::new(latlon(lat_deg, lon_deg)?).or_py()?,
         })
     }
 
@@ -44,7 +36,7 @@ impl PyGeoFrame {
     #[getter]
     fn origin(&self) -> (f64, f64) {
         let o = self.frame.origin();
-        (o.lat_deg, o.lon_deg)
+        (o.lat_deg(), o.lon_deg())
     }
 
     /// Lat/lon (degrees; shape (2,) as [lat, lon] or (n, 2)) → local [x, y] metres, same
@@ -55,16 +47,17 @@ impl PyGeoFrame {
         latlon_deg: &Bound<'py, PyAny>,
     ) -> PyResult<Py<PyAny>> {
         self.map(py, latlon_deg, "latlon_deg", |frame, p| {
-            let ll = latlon(p.x, p.y, "point")?;
-            guard_value(|| frame.to_local(ll))
+            let ll = latlon(p.x, p.y)?;
+            let q = guard_value(|| frame.to_local(ll))?;
+            Ok([q.x, q.y])
         })
     }
 
     /// Local [x, y] metres (shape (2,) or (n, 2)) → [lat, lon] degrees, same shape.
     fn to_latlon<'py>(&self, py: Python<'py>, xy: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
         self.map(py, xy, "xy", |frame, p| {
-            let ll = guard_value(|| frame.to_latlon([p.x, p.y]))?;
-            Ok([ll.lat_deg, ll.lon_deg])
+            let ll = guard(|| frame.to_latlon(p).or_py())?;
+            Ok([ll.lat_deg(), ll.lon_deg()])
         })
     }
 
@@ -84,8 +77,9 @@ impl PyGeoFrame {
         let az = convert::broadcast(azimuth_deg, points.len(), "azimuth_deg")?;
         let mut out = Vec::with_capacity(points.len());
         for (p, a) in points.iter().zip(&az) {
-            let ll = latlon(p.x, p.y, "sensor")?;
-            out.push(guard_value(|| self.frame.azimuth_to_local_bearing_deg(ll, *a))?.to_radians());
+            let ll = latlon(p.x, p.y)?;
+            let a = crate::convert::scalar(*a, "azimuth_deg")?;
+            out.push(guard_value(|| self.frame.bearing_at(ll, Azimuth::from_deg(a)))?.rad());
         }
         if single {
             out.first().copied().unwrap_or(f64::NAN).into_py_any(py)
@@ -96,7 +90,11 @@ impl PyGeoFrame {
 
     fn __repr__(&self) -> String {
         let o = self.frame.origin();
-        format!("GeoFrame(lat_deg={:?}, lon_deg={:?})", o.lat_deg, o.lon_deg)
+        format!(
+            "GeoFrame(lat_deg={:?}, lon_deg={:?})",
+            o.lat_deg(),
+            o.lon_deg()
+        )
     }
 }
 

@@ -40,6 +40,7 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::check_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::run_summary, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::run_steps, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::monte_carlo_stats, m)?)?;
     m.add_class::<geo::PyGeoFrame>()?;
     Ok(())
 }

@@ -238,3 +238,31 @@ pub fn run_steps<'py>(
     out.set_item("summary", summary_dict(py, &summary)?)?;
     Ok(out)
 }
+
+/// The Monte Carlo statistics of mission summaries (dicts of `run_summary`, any order) by
+/// the core aggregator `lob_core::sim::montecarlo::MonteCarlo` (the CLI's), histogram bins
+/// `bin_width` measurements wide. None without runs.
+#[pyfunction]
+#[pyo3(signature = (summaries, bin_width=1))]
+pub fn monte_carlo_stats<'py>(
+    py: Python<'py>,
+    summaries: &Bound<'py, PyAny>,
+    bin_width: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    let json: String = py
+        .import("json")?
+        .call_method1("dumps", (summaries,))?
+        .extract()?;
+    let summaries: Vec<lob_core::sim::mission::MissionSummary> = serde_json::from_str(&json)
+        .map_err(|e| input_error(format!("summaries must be run_summary() dicts: {e}")))?;
+    let stats = guard(|| {
+        let mut mc = lob_core::sim::montecarlo::MonteCarlo::new(bin_width);
+        for s in &summaries {
+            mc.add(s);
+        }
+        Ok(mc.stats())
+    })?;
+    let out = serde_json::to_string(&stats)
+        .map_err(|e| crate::errors::InternalError::new_err(format!("stats to JSON: {e}")))?;
+    py.import("json")?.call_method1("loads", (out,))
+}

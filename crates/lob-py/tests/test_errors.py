@@ -15,7 +15,8 @@ P2 = [[-1000.0, 0.0], [0.0, -1000.0]]
 
 def test_hierarchy() -> None:
     for cls in (lobcore.InputError, lobcore.GeometryError, lobcore.EllipseError,
-                lobcore.EstimateError, lobcore.CrlbError, lobcore.InternalError):
+                lobcore.EstimateError, lobcore.CrlbError, lobcore.GeodesyError,
+                lobcore.ScenarioError, lobcore.SimulationError, lobcore.InternalError):
         assert issubclass(cls, lobcore.LobError)
     assert issubclass(lobcore.InconsistentError, lobcore.GeometryError)
     assert issubclass(lobcore.LobError, ValueError)

@@ -37,6 +37,12 @@ def test_azimuth_at_the_sensor() -> None:
 def test_bad_latlon() -> None:
     with pytest.raises(lobcore.InputError, match="latitude"):
         lobcore.GeoFrame(91.0, 0.0)
+    with pytest.raises(lobcore.InputError, match="longitude"):
+        lobcore.GeoFrame(0.0, 200.0)
+    with pytest.raises(lobcore.GeodesyError, match="pole"):
+        lobcore.GeoFrame(90.0, 0.0)
+    with pytest.raises(lobcore.GeodesyError, match="range"):
+        lobcore.GeoFrame(0.0, 0.0).to_latlon([1e8, 0.0])
     g = lobcore.GeoFrame(0.0, 0.0)
     with pytest.raises(lobcore.InputError, match="latitude"):
         g.to_local([[95.0, 0.0]])

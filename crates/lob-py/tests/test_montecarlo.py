@@ -52,8 +52,12 @@ def test_runs_are_the_seeds(scenario: lobcore.Scenario, serial: lobcore.MonteCar
     assert m["mean"] == pytest.approx(serial.measurements.mean())
     # p90 by nearest rank: the ceil(0.9 n)-th smallest.
     assert m["p90"] == sorted(serial.measurements)[int(np.ceil(0.9 * RUNS)) - 1]
-    assert sum(b["runs"] for b in m["histogram"]) == RUNS
-    assert [b["measurements"] for b in m["histogram"]] == sorted(set(serial.measurements.tolist()))
+    assert sum(b["count"] for b in m["histogram"]) == RUNS
+    assert [b["low"] for b in m["histogram"]] == sorted(set(serial.measurements.tolist()))
+    assert all(b["high"] == b["low"] + 1 for b in m["histogram"])
+    wide = serial.stats(bin_width=10)["measurements"]["histogram"]
+    assert all(b["high"] - b["low"] == 10 and b["low"] % 10 == 0 for b in wide)
+    assert sum(b["count"] for b in wide) == RUNS
     assert 0.0 <= st["coverage"] <= 1.0 and 0.0 <= st["coverage_ellipse"] <= 1.0
     assert st["miss_distance"]["median"] == np.median(serial.final_miss_distance)
     assert st["miss_distance"]["max"] == np.max(serial.final_miss_distance)

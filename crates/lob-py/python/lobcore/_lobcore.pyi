@@ -14,6 +14,7 @@ __all__ = [
     "EllipseError",
     "EstimateError",
     "CrlbError",
+    "GeodesyError",
     "ScenarioError",
     "SimulationError",
     "InternalError",
@@ -41,6 +42,7 @@ __all__ = [
     "check_scenario",
     "run_summary",
     "run_steps",
+    "monte_carlo_stats",
     "GeoFrame",
 ]
 
@@ -77,6 +79,9 @@ class EstimateError(LobError):
 
 class CrlbError(LobError):
     """The CRLB is undefined (a sensor at the target position)."""
+
+class GeodesyError(LobError):
+    """A local frame centred on a pole, or a local point beyond the frame's range."""
 
 class ScenarioError(LobError):
     """A scenario is invalid: what is wrong and where."""
@@ -247,6 +252,7 @@ def load_scenario_file(path: str) -> str: ...
 def check_scenario(json: str) -> None: ...
 def run_summary(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...
 def run_steps(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...
+def monte_carlo_stats(summaries: list[dict[str, Any]], bin_width: int = 1) -> dict[str, Any] | None: ...
 
 @final
 class GeoFrame:

@@ -8,10 +8,8 @@ executor: run ``i`` always uses seed ``seed + i`` and results are ordered by see
 
 from __future__ import annotations
 
-import math
 import os
 import time
-from collections import Counter
 from concurrent.futures import Executor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -47,15 +45,6 @@ def _final(summary: dict[str, Any]) -> dict[str, Any]:
     return best
 
 
-def _median(sorted_values: list[float]) -> float | None:
-    n = len(sorted_values)
-    if n == 0:
-        return None
-    if n % 2 == 1:
-        return sorted_values[n // 2]
-    return (sorted_values[n // 2 - 1] + sorted_values[n // 2]) / 2.0
-
-
 @dataclass(frozen=True, eq=False)
 class MonteCarloResult:
     """Per-run arrays (ordered by seed) and the statistics of SPEC §7, defined exactly as
@@ -79,47 +68,32 @@ class MonteCarloResult:
         """Runs in which every target reached ρ_d."""
         return int(self.reached_goal.sum())
 
-    def _fraction(self, key: str) -> float:
-        if not self.summaries:
-            return 0.0
-        hits = sum(all(t[key] for t in s["targets"]) for s in self.summaries)
-        return hits / len(self.summaries)
-
-    @property
-    def coverage_region(self) -> float:
-        """Fraction of runs whose final regions all contain their true target."""
-        return self._fraction("region_contains_truth")
-
-    @property
-    def coverage_ellipse(self) -> float:
-        """Fraction of runs whose final ellipses all contain their true target."""
-        return self._fraction("ellipse_contains_truth")
-
-    def stats(self) -> dict[str, Any]:
-        """The statistics with the names and definitions of ``lob-cli montecarlo --format
-        json``: ``measurements`` {median, mean, min, max, p90 (nearest rank), histogram (a
-        list of {measurements, runs})}, ``miss_distance`` {median, max} of each run's final
-        target, ``coverage`` / ``coverage_ellipse`` (fraction of runs whose final regions /
+    def stats(self, bin_width: int = 1) -> dict[str, Any]:
+        """The statistics as ``lob-cli montecarlo --format json`` reports them, computed by
+        the same core aggregator: ``runs``, ``reached``, ``measurements`` {median, mean,
+        min, max, p90 (nearest rank), histogram (bins {low, high, count}, ``bin_width``
+        measurements wide)}, ``miss_distance`` {median, max} of each run's final target,
+        ``coverage`` / ``coverage_ellipse`` (fraction of runs whose final regions /
         ellipses all hold the truth), ``stopped_at_limit``, ``wall_time_s``."""
-        m = sorted(int(v) for v in self.measurements)
-        n = max(len(m), 1)
-        hist = Counter(m)
-        p90_rank = min(max(math.ceil(0.9 * len(m)), 1), n) - 1
-        miss = sorted(float(v) for v in self.final_miss_distance if np.isfinite(v))
+        core = _lobcore.monte_carlo_stats(self.summaries, bin_width)
+        if core is None:
+            measurements: dict[str, Any] = {
+                "median": 0.0, "mean": 0.0, "min": 0, "max": 0, "p90": 0, "histogram": []
+            }
+            miss: dict[str, Any] = {"median": None, "max": None}
+            coverage = coverage_ellipse = 0.0
+        else:
+            measurements = core["measurements"]
+            m = core["miss_distance"]
+            miss = {"median": None, "max": None} if m is None else {"median": m["median"], "max": m["max"]}
+            coverage, coverage_ellipse = core["coverage_region"], core["coverage_ellipse"]
         return {
             "runs": self.runs,
             "reached": self.reached,
-            "measurements": {
-                "median": _median([float(v) for v in m]) or 0.0,
-                "mean": sum(m) / n,
-                "min": m[0] if m else 0,
-                "max": m[-1] if m else 0,
-                "p90": m[p90_rank] if m else 0,
-                "histogram": [{"measurements": k, "runs": v} for k, v in sorted(hist.items())],
-            },
-            "miss_distance": {"median": _median(miss), "max": miss[-1] if miss else None},
-            "coverage": self.coverage_region,
-            "coverage_ellipse": self.coverage_ellipse,
+            "measurements": measurements,
+            "miss_distance": miss,
+            "coverage": coverage,
+            "coverage_ellipse": coverage_ellipse,
             "stopped_at_limit": sum(bool(s["stopped_at_limit"]) for s in self.summaries),
             "wall_time_s": self.wall_time_s,
         }
