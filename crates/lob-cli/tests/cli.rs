@@ -967,3 +967,60 @@ fn replay_reads_krakensdr_lines_and_drops_low_confidence() {
         "{e:?}"
     );
 }
+
+#[test]
+fn replay_keeps_one_region_per_target_and_drops_near_field_lobs() {
+    let origin = lob_scenario::LatLonDeg {
+        lat_deg: 47.0,
+        lon_deg: 8.0,
+    };
+    let frame = lob_scenario::GeoFrame::new(origin);
+    let targets = [("A", [0.0, 0.0]), ("B", [3000.0, 500.0])];
+    let mut text = String::from("time,lat,lon,bearing_deg,target\n");
+    let mut t = 0.0;
+    let mut row = |p: [f64; 2], name: &str, target: [f64; 2], text: &mut String| {
+        let at = frame.to_latlon(p);
+        let math = (target[1] - p[1]).atan2(target[0] - p[0]).to_degrees();
+        let az = frame.local_bearing_to_azimuth_deg(at, math);
+        text.push_str(&format!(
+            "{t},{:.9},{:.9},{az:.6},{name}\n",
+            at.lat_deg, at.lon_deg
+        ));
+        t += 1.0;
+    };
+    for i in 0..15 {
+        let p = [-2000.0 + 500.0 * f64::from(i), -2000.0];
+        for (name, target) in targets {
+            row(p, name, target, &mut text);
+        }
+    }
+    row([10.0, 5.0], "A", [0.0, 0.0], &mut text);
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "two.csv", &text);
+    let v = json(&lob(&[
+        "replay",
+        &p,
+        "--epsilon-deg",
+        "1",
+        "--origin",
+        "47,8",
+        "--format",
+        "json",
+    ]));
+    let t = v["targets"].as_array().unwrap();
+    assert_eq!(t.len(), 2);
+    for (k, (name, truth)) in targets.iter().enumerate() {
+        assert_eq!(t[k]["target"], *name);
+        let e = t[k]["estimate"].as_array().unwrap();
+        let d = (e[0].as_f64().unwrap() - truth[0]).hypot(e[1].as_f64().unwrap() - truth[1]);
+        assert!(d < 1.0, "{name}: {d}");
+    }
+    assert_eq!(v["near_field"], serde_json::json!([31]));
+    assert_eq!(v["rows"][30]["status"], "near_field");
+    assert!(v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w.as_str().unwrap().contains("near-field")));
+    assert!(v["inconsistent"].as_array().unwrap().is_empty());
+}
