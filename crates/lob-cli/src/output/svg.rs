@@ -20,10 +20,15 @@ struct MapView {
     scale: f64,
     x0: f64,
     y0: f64,
+    size: f64,
 }
 
 impl MapView {
     fn of(points: &[[f64; 2]]) -> MapView {
+        Self::fit(points, MARGIN, MARGIN, PANEL)
+    }
+
+    fn fit(points: &[[f64; 2]], x0: f64, y0: f64, size: f64) -> MapView {
         let mut min = [f64::INFINITY; 2];
         let mut max = [f64::NEG_INFINITY; 2];
         for p in points
@@ -43,16 +48,17 @@ impl MapView {
         let c = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0];
         MapView {
             min: [c[0] - span / 2.0, c[1] - span / 2.0],
-            scale: PANEL / span,
-            x0: MARGIN,
-            y0: MARGIN,
+            scale: size / span,
+            x0,
+            y0,
+            size,
         }
     }
     fn x(&self, x: f64) -> f64 {
         self.x0 + (x - self.min[0]) * self.scale
     }
     fn y(&self, y: f64) -> f64 {
-        self.y0 + PANEL - (y - self.min[1]) * self.scale
+        self.y0 + self.size - (y - self.min[1]) * self.scale
     }
     fn pts(&self, v: &[[f64; 2]]) -> String {
         v.iter()
@@ -253,9 +259,86 @@ pub fn plot(r: &RunReport) -> String {
         r##"<text x="{MARGIN}" y="{:.0}">path (grey), LOB wedges (orange), region (fill), ellipse (green), estimate (×), truth (●), zones (red)</text>"##,
         MARGIN + PANEL + 20.0
     );
+    inset(&mut o, r);
     chart(&mut o, r);
     o.push_str("</svg>\n");
     o
+}
+
+/// A zoomed inset (top right of the map) on the final region(s), ellipse(s), estimate(s)
+/// and truth: at the map's scale a 10 m region is a dot.
+fn inset(o: &mut String, r: &RunReport) {
+    const SIZE: f64 = 150.0;
+    for (k, t) in r.targets.iter().take(3).enumerate() {
+        let mut pts: Vec<[f64; 2]> = t.region.clone();
+        if let Some(el) = &t.ellipse {
+            pts.extend(ellipse(el, 16));
+        }
+        pts.extend(t.estimate);
+        pts.extend(t.truth);
+        if pts.len() < 3 {
+            continue;
+        }
+        let (x0, y0) = (
+            MARGIN + PANEL - SIZE - 8.0,
+            MARGIN + 8.0 + k as f64 * (SIZE + 8.0),
+        );
+        let view = MapView::fit(&pts, x0, y0, SIZE);
+        let colour = TARGET_COLOURS[t.target % TARGET_COLOURS.len()];
+        let _ = writeln!(
+            o,
+            r##"<g class="inset"><clipPath id="inset-clip-{k}"><rect x="{x0}" y="{y0}" width="{SIZE}" height="{SIZE}"/></clipPath><rect x="{x0}" y="{y0}" width="{SIZE}" height="{SIZE}" fill="white" stroke="#333"/><g clip-path="url(#inset-clip-{k})">"##
+        );
+        if t.region.len() >= 3 {
+            let _ = writeln!(
+                o,
+                r##"<polygon points="{}" fill="{colour}" fill-opacity="0.35" stroke="{colour}"/>"##,
+                view.pts(&t.region)
+            );
+        }
+        if let Some(el) = &t.ellipse {
+            let _ = writeln!(
+                o,
+                r##"<polygon points="{}" fill="none" stroke="#2ca02c" stroke-width="1.5"/>"##,
+                view.pts(&ellipse(el, 72))
+            );
+        }
+        if let Some(e) = t.estimate {
+            let (x, y) = (view.x(e[0]), view.y(e[1]));
+            let _ = writeln!(
+                o,
+                r##"<path d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="#e377c2" stroke-width="2"/>"##,
+                x - 4.0,
+                y - 4.0,
+                x + 4.0,
+                y + 4.0,
+                x - 4.0,
+                y + 4.0,
+                x + 4.0,
+                y - 4.0
+            );
+        }
+        if let Some(p) = t.truth {
+            let _ = writeln!(
+                o,
+                r##"<circle cx="{:.2}" cy="{:.2}" r="3" fill="black"/>"##,
+                view.x(p[0]),
+                view.y(p[1])
+            );
+        }
+        let bar_m = nice(SIZE / view.scale / 4.0);
+        let _ = writeln!(
+            o,
+            r##"</g><path d="M{:.1},{:.1}h{:.1}" stroke="black" stroke-width="2"/><text x="{:.1}" y="{:.1}" font-size="10">{} m — {} (zoom)</text></g>"##,
+            x0 + 6.0,
+            y0 + SIZE - 8.0,
+            bar_m * view.scale,
+            x0 + 6.0,
+            y0 + SIZE - 12.0,
+            bar_m,
+            esc(&t.name)
+        );
+    }
 }
 
 /// A round number near `x` (1, 2 or 5 × 10ⁿ).
@@ -346,30 +429,49 @@ fn chart(o: &mut String, r: &RunReport) {
         goal - 4.0,
         r.goal_semi_major_m
     );
-    for (series, colour, class) in [
-        (0usize, "#1f77b4", "semi-major"),
-        (1, "#d62728", "miss-distance"),
-    ] {
-        let pts: Vec<String> = r
-            .steps
-            .iter()
-            .filter_map(|s| {
-                let v = if series == 0 {
-                    s.semi_major
-                } else {
-                    s.miss_distance
-                };
-                v.filter(|v| *v > 0.0)
-                    .map(|v| format!("{:.2},{:.2}", px(f64::from(s.index)), py(v)))
-            })
-            .collect();
-        if !pts.is_empty() {
-            let _ = writeln!(
-                o,
-                r##"<polyline class="{class}" points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"##,
-                pts.join(" ")
-            );
+    let many = r.targets.len() > 1;
+    for t in &r.targets {
+        for (series, colour, class) in [
+            (0usize, "#1f77b4", "semi-major"),
+            (1, "#d62728", "miss-distance"),
+        ] {
+            let pts: Vec<String> = r
+                .steps
+                .iter()
+                .filter(|s| s.target == t.target)
+                .filter_map(|s| {
+                    let v = if series == 0 {
+                        s.semi_major
+                    } else {
+                        s.miss_distance
+                    };
+                    v.filter(|v| *v > 0.0)
+                        .map(|v| format!("{:.2},{:.2}", px(f64::from(s.index)), py(v)))
+                })
+                .collect();
+            let dash = if many && t.target % 2 == 1 {
+                r#" stroke-dasharray="6 3""#
+            } else {
+                ""
+            };
+            if !pts.is_empty() {
+                let _ = writeln!(
+                    o,
+                    r##"<polyline class="{class}" points="{}" fill="none" stroke="{colour}" stroke-width="1.5"{dash}/>"##,
+                    pts.join(" ")
+                );
+            }
         }
+    }
+    if many {
+        let names: Vec<&str> = r.targets.iter().map(|t| t.name.as_str()).collect();
+        let _ = writeln!(
+            o,
+            r##"<text x="{:.1}" y="{:.1}" font-size="11">one pair of lines per target: {} (dashed: every second target)</text>"##,
+            x0 + 6.0,
+            y0 + 14.0,
+            esc(&names.join(", "))
+        );
     }
     let _ = writeln!(
         o,
