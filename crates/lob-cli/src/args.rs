@@ -217,9 +217,6 @@ pub struct ValidateArgs {
     /// Scenario files (.toml) and logs (.csv).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Bearing convention of logs.
-    #[arg(long, value_enum, default_value = "azimuth")]
-    pub bearing_convention: BearingConvention,
 }
 
 /// `replay`.
