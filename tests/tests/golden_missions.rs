@@ -4,6 +4,7 @@
 //! The fixed-seed numbers come from `cargo run --release -p lob-core --example
 //! golden_values`; if a deliberate planner change moves them, update both.
 
+use lob_core::angle::Angle;
 use lob_core::frame::Point;
 use lob_core::plan::{BaselinePath, CostKind, PlannerSettings, Preset};
 use lob_core::sim::montecarlo::run_monte_carlo;
@@ -81,7 +82,9 @@ fn records_match_the_summary_and_follow_the_rules() {
     assert_eq!(records.last().unwrap().status, StepStatus::Done);
     let mut refining = false;
     for w in records.windows(2) {
-        let turn = (w[1].heading_deg - w[0].heading_deg).to_radians();
+        let turn = Angle::from_deg(w[1].heading_deg)
+            .diff(Angle::from_deg(w[0].heading_deg))
+            .rad();
         assert!(turn.abs() <= kin.max_turn_per_step_rad() + 1e-9);
         // Acquire comes first, then refine; never back.
         if w[0].status == StepStatus::Refining {
@@ -251,4 +254,54 @@ fn invalid_configs_are_errors_not_panics() {
     let mut c = MissionConfig::thesis_single(Preset::Default);
     c.stop.max_measurements = 10_000;
     assert!(run_mission(&c, 0, &mut |_| {}).is_err());
+}
+
+#[test]
+fn max_and_sum_strategies_finish_every_target() {
+    use lob_core::plan::MultiTargetStrategy;
+    for strategy in [MultiTargetStrategy::Max, MultiTargetStrategy::Sum] {
+        let mut c = MissionConfig::thesis_multi(Preset::Default);
+        c.planner.multi_target = strategy;
+        let s = run(&c, 2);
+        assert!(s.reached_goal, "{strategy:?}");
+        assert!(s.targets.iter().all(|t| t.reached_goal));
+    }
+}
+
+#[test]
+fn outliers_are_flagged_inconsistent_and_the_stop_policy_halts() {
+    use lob_core::sim::config::{InconsistencyPolicy, NoiseModel};
+    let mut c = MissionConfig::thesis_single(Preset::Default);
+    c.sensor.noise = NoiseModel::Gaussian { sigma_deg: 1.0 };
+    c.sensor.outlier_rate = 0.2;
+    c.sensor.outlier_magnitude_deg = 30.0;
+    let mut inconsistent = 0;
+    let s = run_mission(&c, 4, &mut |r| {
+        if r.status == StepStatus::Inconsistent {
+            inconsistent += 1;
+        }
+    })
+    .unwrap();
+    assert!(inconsistent > 0);
+    assert_eq!(s.targets[0].inconsistent_lobs, inconsistent);
+    c.stop.on_inconsistent = InconsistencyPolicy::Stop;
+    let stopped = run(&c, 4);
+    assert!(stopped.stopped_at_limit && !stopped.reached_goal);
+    assert!(stopped.measurements < s.measurements);
+}
+
+#[test]
+fn arc_motion_and_limits() {
+    use lob_core::kinematics::Motion;
+    let mut c = MissionConfig::thesis_obstacles(Preset::Thesis);
+    c.agent.motion = Motion::Arc;
+    c.stop.max_measurements = 60;
+    let s = run(&c, 5);
+    assert_eq!(s.zone_entries, 0);
+    assert!(s.measurements <= 60);
+    let mut c = MissionConfig::thesis_single(Preset::Thesis);
+    c.stop.max_time_s = Some(100.0);
+    let s = run(&c, 0);
+    assert!(s.stopped_at_limit);
+    assert_eq!(s.measurements, 11); // t = 0, 10, …, 100 s
 }
