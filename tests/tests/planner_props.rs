@@ -58,7 +58,8 @@ proptest! {
             aim: target,
             half_width: HalfWidth::from_deg(3.0).unwrap(),
             sigma_rad: 1f64.to_radians(),
-        };
+        semi_major_m: f64::INFINITY,
+    };
         let circles: Vec<Circle> = obstacle
             .map(|(x, y, r)| Circle { center: Point::new(x, y + 900.0), radius_m: r })
             .into_iter()
@@ -102,7 +103,8 @@ proptest! {
         let mut previous: Option<f64> = None;
         let s = run_mission(&c, seed, &mut |r| {
             if let Some(h) = previous {
-                assert!((r.heading_deg - h).to_radians().abs() <= kin.max_turn_per_step_rad() + 1e-9);
+                let turn = Angle::from_deg(r.heading_deg).diff(Angle::from_deg(h)).rad();
+                assert!(turn.abs() <= kin.max_turn_per_step_rad() + 1e-9);
             }
             previous = Some(r.heading_deg);
         }).unwrap();
