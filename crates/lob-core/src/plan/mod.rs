@@ -1,1 +1,38 @@
 //! The planner: the agent's next heading (SPEC §5).
+//!
+//! Each step the planner samples K reachable headings, predicts for each the next position
+//! and a noise-free LOB toward the current estimate, scores the predicted region (or the
+//! predicted Fisher information), refines around the best sample, optionally looks H
+//! steps ahead, keeps out of zones along the whole flown step, and returns the heading
+//! change to fly. Presets: [`Preset::Thesis`] (SPEC §5.10) and [`Preset::Default`].
+
+mod preset;
+
+pub use preset::{AimPoint, CostKind, PlannerSettings, Preset};
+
+pub use crate::ellipse::EllipseMethod;
+
+mod baseline;
+pub mod cost;
+mod heading;
+pub mod lookahead;
+mod multi;
+pub mod zones;
+
+pub use baseline::BaselinePath;
+pub use cost::{Score, TargetView};
+pub use heading::{golden_section, PlanOutcome, Planner, SAFETY_MARGIN_M};
+pub use multi::{nearest, MultiTargetStrategy};
+pub use zones::{Circle, Zones};
+
+/// Errors of the planner area.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// The settings cannot plan.
+    #[error("invalid planner settings: {what}")]
+    InvalidSettings {
+        /// What is wrong.
+        what: &'static str,
+    },
+}
