@@ -3,7 +3,9 @@
 
 use lob_core::angle::Angle;
 use lob_core::frame::Point;
-use lob_core::geometry::{ClipOutcome, ConvexRegion, EdgeSource, SearchArea, Wedge, WedgeSide};
+use lob_core::geometry::{
+    ClipOutcome, ConvexRegion, EdgeSource, GeometryError, SearchArea, Wedge, WedgeSide,
+};
 use lob_core::lob::Lob;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -11,7 +13,9 @@ use pyo3::types::PyTuple;
 use pyo3::IntoPyObjectExt;
 
 use crate::convert;
-use crate::errors::{guard, guard_value, input_error, OrPyErr};
+use crate::errors::{
+    guard, guard_value, input_error, with_attrs, InconsistentError, OrPyErr, ToPyErr,
+};
 
 /// The capacities a Python region can have (the core's capacity is a const generic).
 pub const CAPACITIES: [usize; 8] = [8, 16, 32, 64, 128, 256, 512, 1024];
@@ -70,11 +74,17 @@ impl AnyRegion {
     fn edge_sources(&self) -> Vec<EdgeSource> {
         with_region!(self, r => r.edge_sources().to_vec())
     }
-    fn add_lob(&mut self, lob: &Lob) -> Result<ClipOutcome, lob_core::geometry::GeometryError> {
+    fn add_lob(&mut self, lob: &Lob) -> Result<ClipOutcome, GeometryError> {
         with_region!(self, r => r.add_lob(lob))
     }
     fn admits(&self, wedge: &Wedge) -> bool {
         with_region!(self, r => r.admits(wedge))
+    }
+    /// The earlier LOBs (sequence numbers) that a refused wedge conflicts with (SPEC §6),
+    /// and whether the search area takes part.
+    fn conflict(&self, wedge: &Wedge, lob_index: u32) -> Option<(Vec<u32>, bool)> {
+        with_region!(self, r => lob_core::integrity::find_conflict(r.as_ref(), wedge, lob_index)
+            .map(|c| (c.earlier_lobs().as_slice().to_vec(), c.involves_search_area())))
     }
     fn contains(&self, p: Point) -> bool {
         with_region!(self, r => r.contains(p))
@@ -94,6 +104,24 @@ impl AnyRegion {
     fn capacity(&self) -> usize {
         with_region!(self, r => r.capacity())
     }
+}
+
+/// The InconsistentError of LOB `lob_index`, naming the earlier LOBs it conflicts with.
+fn inconsistent(lob_index: u32, conflict: Option<(Vec<u32>, bool)>) -> PyErr {
+    let (lobs, search_area) = conflict.unwrap_or_default();
+    let mut message = GeometryError::WouldEmpty { lob_index }.to_string();
+    if !lobs.is_empty() {
+        let names: Vec<String> = lobs.iter().map(|i| format!("#{i}")).collect();
+        message.push_str(&format!("; it conflicts with LOB {}", names.join(", ")));
+    }
+    if search_area {
+        message.push_str(" and the search area");
+    }
+    with_attrs(InconsistentError::new_err(message), |e| {
+        e.setattr("lob_index", lob_index)?;
+        e.setattr("conflicting_lobs", lobs.clone())?;
+        e.setattr("involves_search_area", search_area)
+    })
 }
 
 fn outcome_name(outcome: ClipOutcome) -> &'static str {
@@ -149,7 +177,14 @@ impl PyRegion {
 
     fn add_one(&mut self, lob: &Lob) -> PyResult<&'static str> {
         let region = self.built(lob.position)?;
-        guard(|| region.add_lob(lob).or_py().map(outcome_name))
+        guard(|| match region.add_lob(lob) {
+            Ok(outcome) => Ok(outcome_name(outcome)),
+            Err(GeometryError::WouldEmpty { lob_index }) => {
+                let conflict = region.conflict(&Wedge::of_lob(lob), lob_index);
+                Err(inconsistent(lob_index, conflict))
+            }
+            Err(e) => Err(e.to_py_err()),
+        })
     }
 
     /// The core region, if built.

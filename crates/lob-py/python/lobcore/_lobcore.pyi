@@ -67,7 +67,8 @@ class GeometryError(LobError):
     """A geometry error: an invalid search area, a capacity problem."""
 
 class InconsistentError(GeometryError):
-    """A LOB would leave the feasible region empty (attribute ``lob_index``)."""
+    """A LOB would leave the feasible region empty (``lob_index``; from a Region also
+    ``conflicting_lobs``, the earlier LOBs it conflicts with, and ``involves_search_area``)."""
 
     lob_index: int
 
