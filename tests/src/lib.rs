@@ -1,1 +1,3 @@
-//! Cross-crate tests live in `tests/tests/`; shared helpers go here.
+//! Cross-crate tests live in `tests/tests/`; helpers they share live here.
+
+pub mod alloc_counter;

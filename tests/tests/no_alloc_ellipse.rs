@@ -1,60 +1,13 @@
 //! Extracting the ellipses from a `ConvexRegion<64>` allocates nothing (SPEC §3–§4: no
 //! allocation on the hot path). A counting global allocator wraps the system one.
-#![allow(unsafe_code)] // implementing GlobalAlloc is unsafe by definition
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use lob_core::ellipse::{chebyshev, confidence, ellipse_of, Ellipse, EllipseMethod};
 use lob_core::prelude::*;
 
-struct Counting;
-
-thread_local! {
-    // Count only on the measuring thread (the test harness allocates on its own threads).
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    if COUNTING.try_with(Cell::get).unwrap_or(false) {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-    }
-}
-
-// SAFETY: every call is forwarded unchanged to `System`; only a counter is added.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_during<T>(f: impl FnOnce() -> T) -> (usize, T) {
-    ALLOCATIONS.with(|c| c.set(0));
-    COUNTING.with(|c| c.set(true));
-    let out = f();
-    COUNTING.with(|c| c.set(false));
-    (ALLOCATIONS.with(Cell::get), out)
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// A region after `n` LOBs from a sensor orbiting the emitter at (30, −20).
 fn region_after(n: usize) -> ConvexRegion<64> {
@@ -78,11 +31,11 @@ fn region_after(n: usize) -> ConvexRegion<64> {
 #[test]
 fn ellipse_extraction_allocates_nothing() {
     // The counter does see allocations:
-    let (seen, v) = allocations_during(|| std::hint::black_box(vec![1u8; 16]));
+    let (seen, v) = allocations_in(|| std::hint::black_box(vec![1u8; 16]));
     assert!(seen >= 1 && v.len() == 16);
     for n in [3usize, 30, 300] {
         let region = region_after(n);
-        let (count, results) = allocations_during(|| {
+        let (count, results) = allocations_in(|| {
             let mut out: [Option<Ellipse>; 3] = [None; 3];
             for (slot, method) in out.iter_mut().zip(EllipseMethod::ALL) {
                 *slot = ellipse_of(method, region.vertices()).ok();

@@ -9,42 +9,13 @@ use lob_core::lob::Lob;
 use lob_core::plan::Preset;
 use lob_core::plan::{Circle, MultiTargetStrategy, Planner, PlannerSettings, TargetView, Zones};
 use lob_core::sim::{run_mission, MissionConfig};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: delegates to the system allocator and only counts calls.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
-
-// One test function only: the counter is global, parallel tests would disturb it.
+// Counting is per thread, so the harness cannot disturb the measurement.
 #[test]
 fn plan_step_and_mission_do_not_allocate() {
     let eps = HalfWidth::from_deg(3.0).unwrap();
@@ -85,14 +56,14 @@ fn plan_step_and_mission_do_not_allocate() {
     for settings in [PlannerSettings::thesis(), PlannerSettings::lob_default()] {
         let planner = Planner::new(settings, kin, MultiTargetStrategy::NearestFirst).unwrap();
         let mut out = None;
-        let n = allocations_during(|| out = Some(planner.plan(&state, &views, &zones)));
+        let (n, ()) = allocations_in(|| out = Some(planner.plan(&state, &views, &zones)));
         assert_eq!(n, 0, "plan step allocated {n} times");
         assert!(out.unwrap().safe);
     }
     let config = MissionConfig::thesis_obstacles(Preset::Thesis);
     let mut lobs = 0u32;
     let mut result = None;
-    let n = allocations_during(|| {
+    let (n, ()) = allocations_in(|| {
         result = Some(run_mission(&config, 3, &mut |_| lobs += 1));
     });
     assert_eq!(n, 0, "mission allocated {n} times");
