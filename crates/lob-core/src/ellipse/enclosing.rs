@@ -239,6 +239,10 @@ const POLISH_STAGES: [f64; 3] = [3e-2, 1e-3, 1e-4];
 /// From this stage on a failed greedy walk is followed by the exhaustive subset search.
 const EXHAUSTIVE_FROM_GAP: f64 = 3e-2;
 
+/// After a rough first-order phase, points above this weight are taken as the support of
+/// the warm-started Newton try (the optimum's support points carry weights of order 1/5).
+const WARM_SUPPORT_WEIGHT: f64 = 1e-2;
+
 /// The most support points the Newton polish handles (a planar Löwner–John ellipse touches
 /// at most 5 points generically).
 const MAX_SUPPORT: usize = 6;
@@ -383,6 +387,33 @@ fn polish(
             u[i] = w[j];
         }
     };
+    // Warm start from the first-order weights (after a rough phase they already show the
+    // support): Newton on the points of non-negligible weight, started at those weights.
+    if exhaustive {
+        let mut sub = [0usize; MAX_SUPPORT];
+        let mut start = [0.0f64; MAX_SUPPORT];
+        let mut k = 0usize;
+        let mut too_many = false;
+        for (i, &w) in u.iter().enumerate() {
+            if w > WARM_SUPPORT_WEIGHT {
+                if k == MAX_SUPPORT {
+                    too_many = true;
+                    break;
+                }
+                sub[k] = i;
+                start[k] = w;
+                k += 1;
+            }
+        }
+        if !too_many && k >= 3 {
+            if let NewtonOutcome::Solved(w, x_inv) = newton_on(&sub[..k], &start[..k], x, false) {
+                if worst_leverage(n, &x_inv, x).1 <= 3.0 * (1.0 + tol) {
+                    accept(&sub[..k], &w[..k], u);
+                    return Ok(true);
+                }
+            }
+        }
+    }
     // Greedy walk from the three largest leverages (three points always have a positive
     // solution, the Steiner ellipse), adding the worst point outside each time.
     let mut support = cand;
@@ -443,13 +474,59 @@ fn polish(
     Ok(false)
 }
 
-/// X⁻¹, the kernel K = (qᵢᵀX⁻¹qⱼ), the residuals Mᵢ − 3 and their largest magnitude.
-type NewtonState = (
-    [[f64; 3]; 3],
-    [[f64; MAX_SUPPORT]; MAX_SUPPORT],
-    [f64; MAX_SUPPORT],
-    f64,
-);
+/// X⁻¹, the kernel K = (qᵢᵀX⁻¹qⱼ) (lower triangle), the residuals Mᵢ − 3 and their largest
+/// magnitude, for one weight vector.
+#[derive(Clone, Copy)]
+struct NewtonState {
+    x_inv: [[f64; 3]; 3],
+    kk: [[f64; MAX_SUPPORT]; MAX_SUPPORT],
+    f: [f64; MAX_SUPPORT],
+    worst: f64,
+}
+
+impl NewtonState {
+    const ZERO: NewtonState = NewtonState {
+        x_inv: [[0.0; 3]; 3],
+        kk: [[0.0; MAX_SUPPORT]; MAX_SUPPORT],
+        f: [0.0; MAX_SUPPORT],
+        worst: 0.0,
+    };
+
+    /// Evaluate in place for the lifted support points `qs[..k]` and weights `w`; false
+    /// when X(w) is singular.
+    // Index loops over the small support arrays read like the formulas.
+    #[allow(clippy::needless_range_loop)]
+    fn eval(&mut self, qs: &[[f64; 3]; MAX_SUPPORT], k: usize, w: &[f64; MAX_SUPPORT]) -> bool {
+        // X = Σ wⱼqⱼqⱼᵀ with qⱼ = (xⱼ, yⱼ, 1): six distinct entries.
+        let (mut sxx, mut sxy, mut syy, mut sx, mut sy, mut s1) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for j in 0..k {
+            let [px, py, _] = qs[j];
+            let (wx, wy) = (w[j] * px, w[j] * py);
+            sxx += wx * px;
+            sxy += wx * py;
+            syy += wy * py;
+            sx += wx;
+            sy += wy;
+            s1 += w[j];
+        }
+        let xm = [[sxx, sxy, sx], [sxy, syy, sy], [sx, sy, s1]];
+        let Some(x_inv) = super::inverse3(&xm) else {
+            return false;
+        };
+        self.x_inv = x_inv;
+        let mut worst = 0.0f64;
+        for a in 0..k {
+            let xa = mat_vec(&x_inv, qs[a]);
+            for b in 0..=a {
+                self.kk[a][b] = dot3(xa, qs[b]);
+            }
+            self.f[a] = self.kk[a][a] - 3.0;
+            worst = worst.max(math::abs(self.f[a]));
+        }
+        self.worst = worst;
+        true
+    }
+}
 
 enum NewtonOutcome {
     /// Converged with all weights positive: the weights and X⁻¹.
@@ -461,6 +538,9 @@ enum NewtonOutcome {
 /// Newton on Mᵢ(w) = 3 over `support` from `start` (renormalized). Undamped, it gives up
 /// at the first step that leaves the positive orthant (quick rejection for the greedy
 /// walk); damped, it halves such steps (down to 1/64) and requires the residual to fall.
+/// The Newton system (K∘K)Δ = F is symmetric positive semi-definite (a Hadamard square of
+/// a Gram matrix), solved by an LDLᵀ factorization; the current and the trial state live
+/// in two fixed buffers (no copies of the work arrays).
 // Index loops over the small support arrays read like the formulas.
 #[allow(clippy::needless_range_loop)]
 fn newton_on(
@@ -480,53 +560,22 @@ fn newton_on(
     for j in 0..k {
         w[j] = start[j] / total;
     }
-    // X⁻¹ and the residuals Mᵢ − 3 for weights w.
-    let eval = |w: &[f64; MAX_SUPPORT]| -> Option<NewtonState> {
-        let mut xm = [[0.0f64; 3]; 3];
-        for j in 0..k {
-            let qj = qs[j];
-            for r in 0..3 {
-                for cc in 0..3 {
-                    xm[r][cc] += w[j] * qj[r] * qj[cc];
-                }
-            }
-        }
-        let x_inv = super::inverse3(&xm)?;
-        let mut kk = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
-        let mut f = [0.0f64; MAX_SUPPORT];
-        let mut worst = 0.0f64;
-        for a in 0..k {
-            let xa = mat_vec(&x_inv, qs[a]);
-            for b in a..k {
-                kk[a][b] = dot3(xa, qs[b]);
-                kk[b][a] = kk[a][b];
-            }
-            f[a] = kk[a][a] - 3.0;
-            worst = worst.max(math::abs(f[a]));
-        }
-        Some((x_inv, kk, f, worst))
-    };
-    let Some(mut state) = eval(&w) else {
+    let mut states = [NewtonState::ZERO; 2];
+    let mut cur = 0usize;
+    if !states[cur].eval(&qs, k, &w) {
         return NewtonOutcome::Failed(w);
-    };
+    }
     // Newton converges quadratically from a good start; an undamped run that has not
     // converged in 10 steps is on the wrong support.
     let max_steps = if damped { 30 } else { 10 };
     for _ in 0..max_steps {
-        let (x_inv, kk, f, worst) = state;
+        let worst = states[cur].worst;
         if worst <= 1e-12 {
-            return NewtonOutcome::Solved(w, x_inv);
+            return NewtonOutcome::Solved(w, states[cur].x_inv);
         }
         // (K∘K) Δ = F, then w += tΔ with t halved until all weights stay positive and the
         // residual decreases.
-        let mut h = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
-        for a in 0..k {
-            for b in 0..k {
-                h[a][b] = kk[a][b] * kk[a][b];
-            }
-        }
-        let mut rhs = f;
-        let Some(delta) = solve_small(&mut h, &mut rhs, k) else {
+        let Some(delta) = solve_hadamard_square(&states[cur].kk, &states[cur].f, k) else {
             return NewtonOutcome::Failed(w);
         };
         let mut full = w;
@@ -535,6 +584,7 @@ fn newton_on(
         }
         let mut t = 1.0;
         let mut moved = false;
+        let next = 1 - cur;
         while t >= 1.0 / 64.0 {
             let mut trial = w;
             let mut positive = true;
@@ -542,15 +592,14 @@ fn newton_on(
                 trial[j] += t * delta[j];
                 positive &= trial[j] > 0.0;
             }
-            if positive {
-                if let Some(next) = eval(&trial) {
-                    if !damped || next.3 < worst {
-                        w = trial;
-                        state = next;
-                        moved = true;
-                        break;
-                    }
-                }
+            if positive
+                && states[next].eval(&qs, k, &trial)
+                && (!damped || states[next].worst < worst)
+            {
+                w = trial;
+                cur = next;
+                moved = true;
+                break;
             }
             if !damped {
                 break;
@@ -587,43 +636,52 @@ fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-/// Solve the k×k system h·Δ = f by Gaussian elimination with partial pivoting; `None` when
-/// (near) singular.
+/// Solve (K∘K)·Δ = f for the k×k kernel K given by its lower triangle, by an LDLᵀ
+/// factorization (K∘K is symmetric positive semi-definite, so no pivoting is needed);
+/// `None` when a pivot is not clearly positive (singular to rounding).
 // Index loops are the clearest form of dense elimination.
 #[allow(clippy::needless_range_loop)]
-fn solve_small(
-    h: &mut [[f64; MAX_SUPPORT]; MAX_SUPPORT],
-    f: &mut [f64; MAX_SUPPORT],
+fn solve_hadamard_square(
+    kk: &[[f64; MAX_SUPPORT]; MAX_SUPPORT],
+    f: &[f64; MAX_SUPPORT],
     k: usize,
 ) -> Option<[f64; MAX_SUPPORT]> {
-    for col in 0..k {
-        let piv = (col..k).fold(col, |m, r| {
-            if math::abs(h[r][col]) > math::abs(h[m][col]) {
-                r
-            } else {
-                m
+    // l[i][j] (j < i) the unit lower factor, d[j] the pivots; ld[i][j] = l[i][j]·d[j].
+    let mut l = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+    let mut ld = [[0.0f64; MAX_SUPPORT]; MAX_SUPPORT];
+    let mut d = [0.0f64; MAX_SUPPORT];
+    for i in 0..k {
+        for j in 0..i {
+            let mut s = kk[i][j] * kk[i][j];
+            for p in 0..j {
+                s -= ld[i][p] * l[j][p];
             }
-        });
-        if !(math::abs(h[piv][col]) > 1e-14) {
+            ld[i][j] = s;
+            l[i][j] = s / d[j];
+        }
+        let mut s = kk[i][i] * kk[i][i];
+        for p in 0..i {
+            s -= ld[i][p] * l[i][p];
+        }
+        if !(s > 1e-14) {
             return None;
         }
-        h.swap(col, piv);
-        f.swap(col, piv);
-        for r in (col + 1)..k {
-            let factor = h[r][col] / h[col][col];
-            for cc in col..k {
-                h[r][cc] -= factor * h[col][cc];
-            }
-            f[r] -= factor * f[col];
-        }
+        d[i] = s;
     }
     let mut out = [0.0f64; MAX_SUPPORT];
-    for r in (0..k).rev() {
-        let mut v = f[r];
-        for cc in (r + 1)..k {
-            v -= h[r][cc] * out[cc];
+    for i in 0..k {
+        let mut v = f[i];
+        for p in 0..i {
+            v -= l[i][p] * out[p];
         }
-        out[r] = v / h[r][r];
+        out[i] = v;
+    }
+    for i in (0..k).rev() {
+        let mut v = out[i] / d[i];
+        for p in (i + 1)..k {
+            v -= l[p][i] * out[p];
+        }
+        out[i] = v;
     }
     Some(out)
 }

@@ -85,6 +85,9 @@ pub struct ConvexRegion<const N: usize> {
     lob_count: u32,
     simplified: bool,
     tolerance_m: f64,
+    /// (ε, sin ε, cos ε) of the last LOB added through the fast path: a stream of LOBs
+    /// of one half-width needs one `sin_cos` per LOB (of β) instead of two. ε = NaN: none.
+    eps_trig: [f64; 3],
     /// Tests: bypass the fast path to cross-check it against the general pass.
     #[cfg(test)]
     pub(crate) general_only: bool,
@@ -203,6 +206,7 @@ impl<const N: usize> ConvexRegion<N> {
             lob_count: 0,
             simplified: false,
             tolerance_m: DEFAULT_TOLERANCE_M,
+            eps_trig: [f64::NAN; 3],
             #[cfg(test)]
             general_only: false,
         })
@@ -437,7 +441,12 @@ impl<const N: usize> ConvexRegion<N> {
             return None;
         }
         let empty = GeometryError::WouldEmpty { lob_index: index };
-        let [low, high] = wedge.half_planes();
+        let eps = wedge.half_width.rad();
+        if self.eps_trig[0] != eps {
+            let (s, c) = math::sin_cos(eps);
+            self.eps_trig = [eps, s, c];
+        }
+        let [low, high] = wedge.half_planes_with((self.eps_trig[1], self.eps_trig[2]));
         // One pre-pass for both half-planes and the scale: most LOBs of a converged
         // region contain it (Unchanged) and stop here.
         let pre = PrePass::of(&self.ring.points[..len], &low, &high, wedge.apex);

@@ -4,6 +4,7 @@ use super::HalfPlane;
 use crate::angle::{Angle, HalfWidth};
 use crate::frame::{cross, Point};
 use crate::lob::Lob;
+use crate::math;
 
 /// The wedge of one LOB: apex at the sensor, bisector β, half-width ε < 90°.
 ///
@@ -44,11 +45,26 @@ impl Wedge {
     }
 
     /// Unit directions of the two boundary rays, (β − ε, β + ε).
+    ///
+    /// One `sin_cos` of β and one of ε, combined by angle addition (the rotation of the
+    /// bisector direction by ∓ε), instead of one `sin_cos` per ray.
     #[inline]
     #[must_use]
     pub fn boundary_directions(&self) -> (Point, Point) {
-        let eps = Angle::from_rad(self.half_width.rad());
-        ((self.bearing - eps).unit(), (self.bearing + eps).unit())
+        self.boundary_directions_with(math::sin_cos(self.half_width.rad()))
+    }
+
+    /// [`Wedge::boundary_directions`] from a precomputed (sin ε, cos ε) of this wedge's
+    /// half-width (a region adding many LOBs of one ε caches it). The same numbers as
+    /// `boundary_directions` when `eps_sin_cos == math::sin_cos(ε)`.
+    #[inline]
+    #[must_use]
+    pub fn boundary_directions_with(&self, eps_sin_cos: (f64, f64)) -> (Point, Point) {
+        let (sb, cb) = self.bearing.sin_cos();
+        let (se, ce) = eps_sin_cos;
+        // cos(β ∓ ε) = cos β cos ε ± sin β sin ε, sin(β ∓ ε) = sin β cos ε ∓ cos β sin ε.
+        let (cc, ss, sc, cs) = (cb * ce, sb * se, sb * ce, cb * se);
+        (Point::new(cc + ss, sc - cs), Point::new(cc - ss, sc + cs))
     }
 
     /// The two half-planes whose intersection is the wedge: left of the ray at β − ε and
@@ -56,7 +72,15 @@ impl Wedge {
     #[inline]
     #[must_use]
     pub fn half_planes(&self) -> [HalfPlane; 2] {
-        let (lo, hi) = self.boundary_directions();
+        self.half_planes_with(math::sin_cos(self.half_width.rad()))
+    }
+
+    /// [`Wedge::half_planes`] from a precomputed (sin ε, cos ε) (see
+    /// [`Wedge::boundary_directions_with`]).
+    #[inline]
+    #[must_use]
+    pub fn half_planes_with(&self, eps_sin_cos: (f64, f64)) -> [HalfPlane; 2] {
+        let (lo, hi) = self.boundary_directions_with(eps_sin_cos);
         [
             HalfPlane::left_of(self.apex, lo),
             HalfPlane::right_of(self.apex, hi),
