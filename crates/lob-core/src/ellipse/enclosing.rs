@@ -239,10 +239,6 @@ const POLISH_STAGES: [f64; 3] = [3e-2, 1e-3, 1e-4];
 /// From this stage on a failed greedy walk is followed by the exhaustive subset search.
 const EXHAUSTIVE_FROM_GAP: f64 = 3e-2;
 
-/// After a rough first-order phase, points above this weight are taken as the support of
-/// the warm-started Newton try (the optimum's support points carry weights of order 1/5).
-const WARM_SUPPORT_WEIGHT: f64 = 1e-2;
-
 /// The most support points the Newton polish handles (a planar Löwner–John ellipse touches
 /// at most 5 points generically).
 const MAX_SUPPORT: usize = 6;
@@ -387,33 +383,6 @@ fn polish(
             u[i] = w[j];
         }
     };
-    // Warm start from the first-order weights (after a rough phase they already show the
-    // support): Newton on the points of non-negligible weight, started at those weights.
-    if exhaustive {
-        let mut sub = [0usize; MAX_SUPPORT];
-        let mut start = [0.0f64; MAX_SUPPORT];
-        let mut k = 0usize;
-        let mut too_many = false;
-        for (i, &w) in u.iter().enumerate() {
-            if w > WARM_SUPPORT_WEIGHT {
-                if k == MAX_SUPPORT {
-                    too_many = true;
-                    break;
-                }
-                sub[k] = i;
-                start[k] = w;
-                k += 1;
-            }
-        }
-        if !too_many && k >= 3 {
-            if let NewtonOutcome::Solved(w, x_inv) = newton_on(&sub[..k], &start[..k], x, false) {
-                if worst_leverage(n, &x_inv, x).1 <= 3.0 * (1.0 + tol) {
-                    accept(&sub[..k], &w[..k], u);
-                    return Ok(true);
-                }
-            }
-        }
-    }
     // Greedy walk from the three largest leverages (three points always have a positive
     // solution, the Steiner ellipse), adding the worst point outside each time.
     let mut support = cand;
