@@ -72,6 +72,7 @@ pub enum Command {
         "Examples:\n",
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3\n",
         "  lob-cli replay log.csv --epsilon-deg 5 --bearing-convention math --origin 47.37,8.54 --format json\n",
+        "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --out out/flight-1   # plot, maps, missions\n",
         "\n",
         "Columns: lat,lon,bearing_deg and optionally time,heading_deg,epsilon_deg,sigma_deg,target\n",
         "(a header row names them, in any order). KrakenSDR DoA lines are read as well.\n",
@@ -249,6 +250,10 @@ pub struct ReplayArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
+    /// Also write steps.csv, summary.json, plot.svg, map.geojson, map.kml and the recorded
+    /// track as autopilot missions (mission.waypoints, mission.plan) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 /// `export`.

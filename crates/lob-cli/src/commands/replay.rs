@@ -6,6 +6,7 @@
 use crate::args::{BearingConvention, EllipseArg, Format, OnInconsistent, ReplayArgs};
 use crate::error::CliError;
 use crate::log::{self, LogFormat, LogRow};
+use crate::output;
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::ellipse::{ellipse_of, EllipseMethod};
 use lob_core::estimate::PleAccumulator;
@@ -653,12 +654,24 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let log = log::load(&a.log)?;
     let name = a.log.display().to_string();
     let report = replay(a, &name, &log)?;
+    let written = match &a.out {
+        Some(dir) => output::write_run_outputs(&output::from_replay::run_report(&report), dir)?,
+        None => Vec::new(),
+    };
     match a.format {
         Format::Json => println!(
             "{}",
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?
         ),
-        Format::Text => print!("{}", text(&report)),
+        Format::Text => {
+            print!("{}", text(&report));
+            if !written.is_empty() {
+                println!("\nwrote:");
+                for p in &written {
+                    println!("  {}", p.display());
+                }
+            }
+        }
     }
     if report.stopped {
         let at = report.inconsistent.first().copied().unwrap_or(0);

@@ -109,19 +109,30 @@ pub fn plot(r: &RunReport) -> String {
         r##"<defs><clipPath id="map"><rect x="{MARGIN}" y="{MARGIN}" width="{PANEL}" height="{PANEL}"/></clipPath></defs>"##
     );
     // Panel 1: map.
+    let heading = if r.preset == super::from_replay::REPLAY_PRESET {
+        format!(
+            "{} — replay of a recorded log, {} LOBs",
+            esc(&r.scenario),
+            r.measurements
+        )
+    } else {
+        format!(
+            "{} — seed {}, preset {}, {} measurements, goal {}",
+            esc(&r.scenario),
+            r.seed,
+            esc(&r.preset),
+            r.measurements,
+            if r.reached_goal {
+                "reached"
+            } else {
+                "not reached"
+            }
+        )
+    };
     let _ = writeln!(
         o,
-        r##"<text x="{MARGIN}" y="{:.0}" font-size="14">{} — seed {}, preset {}, {} measurements, goal {}</text>"##,
+        r##"<text x="{MARGIN}" y="{:.0}" font-size="14">{heading}</text>"##,
         MARGIN - 20.0,
-        esc(&r.scenario),
-        r.seed,
-        esc(&r.preset),
-        r.measurements,
-        if r.reached_goal {
-            "reached"
-        } else {
-            "not reached"
-        }
     );
     let _ = writeln!(o, r##"<g clip-path="url(#map)">"##);
     let _ = writeln!(
@@ -421,14 +432,17 @@ fn chart(o: &mut String, r: &RunReport) {
         );
         i += tick;
     }
-    let goal = py(r.goal_semi_major_m);
-    let _ = writeln!(
-        o,
-        r##"<path class="goal" d="M{x0},{goal:.1}h{PANEL}" stroke="#2ca02c" stroke-dasharray="6 3"/><text x="{:.1}" y="{:.1}" text-anchor="end" fill="#2ca02c">ρ_d = {} m</text>"##,
-        x0 + PANEL - 4.0,
-        goal - 4.0,
-        r.goal_semi_major_m
-    );
+    // A replay has no goal (ρ_d = 0): no goal line.
+    if r.goal_semi_major_m > 0.0 {
+        let goal = py(r.goal_semi_major_m);
+        let _ = writeln!(
+            o,
+            r##"<path class="goal" d="M{x0},{goal:.1}h{PANEL}" stroke="#2ca02c" stroke-dasharray="6 3"/><text x="{:.1}" y="{:.1}" text-anchor="end" fill="#2ca02c">ρ_d = {} m</text>"##,
+            x0 + PANEL - 4.0,
+            goal - 4.0,
+            r.goal_semi_major_m
+        );
+    }
     let many = r.targets.len() > 1;
     for t in &r.targets {
         for (series, colour, class) in [

@@ -1,0 +1,139 @@
+//! A replay report → the CLI output model, so that `replay --out DIR` writes the same files
+//! as `run --out DIR`: the plot, the maps and the recorded track as an autopilot mission.
+//! The one place that knows both the replay report and the run model.
+
+use super::model::*;
+use crate::commands::replay::{FinalReport, ReplayReport};
+
+/// The preset name written for replays (the plot title says "replay" instead of a goal).
+pub const REPLAY_PRESET: &str = "replay";
+
+fn target_report(index: usize, f: &FinalReport) -> TargetReport {
+    let ellipse = match (
+        f.ellipse_center,
+        f.semi_major,
+        f.semi_minor,
+        f.orientation_deg,
+    ) {
+        (Some(center), Some(semi_major), Some(semi_minor), Some(orientation_deg)) => {
+            Some(EllipseReport {
+                center,
+                semi_major,
+                semi_minor,
+                orientation_deg,
+            })
+        }
+        _ => None,
+    };
+    TargetReport {
+        target: index,
+        name: f.target.clone(),
+        truth: None,
+        measurements: u32::try_from(f.lobs_used).unwrap_or(u32::MAX),
+        reached_goal: false,
+        reached_at_measurement: None,
+        estimate: f.estimate,
+        estimate_latlon: f.estimate_latlon,
+        semi_major: f.semi_major,
+        miss_distance: None,
+        ellipse,
+        region: f.region.clone(),
+        region_contains_truth: None,
+        ellipse_contains_truth: None,
+        inconsistent_lobs: 0,
+    }
+}
+
+/// The run model of a replay: one step per input row that has a position (in order), the
+/// final region and ellipse per target, the recorded track as the mission path. There is no
+/// truth, no goal and no planner: `preset` is [`REPLAY_PRESET`] and `goal_semi_major_m` 0.
+pub fn run_report(r: &ReplayReport) -> RunReport {
+    let names: Vec<&str> = r.targets.iter().map(|t| t.target.as_str()).collect();
+    let mut targets: Vec<TargetReport> = r
+        .targets
+        .iter()
+        .enumerate()
+        .map(|(i, t)| target_report(i, t))
+        .collect();
+    for t in &mut targets {
+        t.inconsistent_lobs = u32::try_from(
+            r.rows
+                .iter()
+                .filter(|row| row.target == t.name && row.status == "inconsistent")
+                .count(),
+        )
+        .unwrap_or(u32::MAX);
+    }
+    let located: Vec<_> = r
+        .rows
+        .iter()
+        .filter(|row| row.position.iter().all(|c| c.is_finite()))
+        .collect();
+    let steps: Vec<StepReport> = located
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let n = u32::try_from(i + 1).unwrap_or(u32::MAX);
+            // The log has no planner heading: use the recorded track (previous → this fix).
+            let heading = i
+                .checked_sub(1)
+                .map(|j| located[j].position)
+                .filter(|p| *p != row.position)
+                .map_or(0.0, |p| {
+                    (row.position[1] - p[1])
+                        .atan2(row.position[0] - p[0])
+                        .to_degrees()
+                });
+            StepReport {
+                index: n,
+                measurement: n,
+                time_s: 0.0,
+                target: names.iter().position(|t| *t == row.target).unwrap_or(0),
+                position: row.position,
+                heading,
+                bearing: row.bearing_local_deg,
+                true_bearing: None,
+                epsilon_deg: row.epsilon_deg,
+                semi_major: row.semi_major,
+                estimate: row.estimate,
+                miss_distance: None,
+                bounded: row.bounded,
+                status: row.status.clone(),
+                warnings: row.note.iter().cloned().collect(),
+            }
+        })
+        .collect();
+    let final_index = r
+        .targets
+        .iter()
+        .position(|t| t.target == r.final_.target)
+        .unwrap_or(0);
+    RunReport {
+        scenario: r.log.clone(),
+        seed: 0,
+        preset: REPLAY_PRESET.to_string(),
+        measurements: u32::try_from(steps.len()).unwrap_or(u32::MAX),
+        lobs: u32::try_from(steps.len()).unwrap_or(u32::MAX),
+        reached_goal: false,
+        time_s: 0.0,
+        goal_semi_major_m: 0.0,
+        final_: target_report(final_index, &r.final_),
+        final_position: steps.last().map_or([0.0, 0.0], |s| s.position),
+        targets,
+        steps,
+        zones: Vec::new(),
+        keep_out_m: 0.0,
+        fence: None,
+        origin: OriginReport {
+            lat_deg: r.origin[0],
+            lon_deg: r.origin[1],
+            is_default: false,
+        },
+        altitude_m: lob_scenario::defaults::ALTITUDE_M,
+        speed_mps: lob_scenario::defaults::SPEED_MPS,
+        zone_entries: 0,
+        unsafe_turns: 0,
+        stopped_at_limit: false,
+        warnings: r.warnings.clone(),
+    }
+}

@@ -1,0 +1,103 @@
+//! `lob-cli replay --out DIR`: a recorded log gives the same files as a simulated run — the
+//! plot, the maps and the recorded track as autopilot missions — and they are consistent
+//! with the replay's own JSON.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn lob(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lob-cli"))
+        .args(args)
+        .current_dir(root())
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("run lob-cli")
+}
+
+#[test]
+fn replay_out_writes_plot_maps_and_missions() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let log = "scenarios/logs/flight-1.csv";
+    let o = lob(&[
+        "replay",
+        log,
+        "--epsilon-deg",
+        "3",
+        "--out",
+        out,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let replay: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = replay["rows"].as_array().unwrap().len();
+
+    for f in [
+        "steps.csv",
+        "summary.json",
+        "plot.svg",
+        "map.geojson",
+        "map.kml",
+        "mission.waypoints",
+        "mission.plan",
+    ] {
+        assert!(dir.path().join(f).is_file(), "{f} missing");
+    }
+
+    // The summary carries the replay's final answer (same estimate, same semi-major).
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["preset"], "replay");
+    for k in ["estimate", "semi_major", "estimate_latlon"] {
+        assert_eq!(summary["final"][k], replay["final"][k], "final.{k}");
+    }
+    assert_eq!(summary["steps"].as_array().unwrap().len(), rows);
+
+    // The map has the estimate at the replay's lat/lon, in GeoJSON's [lon, lat] order.
+    let geo: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("map.geojson")).unwrap())
+            .unwrap();
+    let ll = replay["final"]["estimate_latlon"].as_array().unwrap();
+    let (lat, lon) = (ll[0].as_f64().unwrap(), ll[1].as_f64().unwrap());
+    let has_estimate = geo["features"].as_array().unwrap().iter().any(|f| {
+        f["properties"]["kind"] == "estimate" && {
+            let c = f["geometry"]["coordinates"].as_array().unwrap();
+            (c[0].as_f64().unwrap() - lon).abs() < 1e-7
+                && (c[1].as_f64().unwrap() - lat).abs() < 1e-7
+        }
+    });
+    assert!(has_estimate, "no estimate feature at [{lon}, {lat}]");
+
+    // The waypoints re-fly the recorded track: home (row 0) at the first fix, then one
+    // waypoint per later fix, 12 tab-separated fields each.
+    let wpl = std::fs::read_to_string(dir.path().join("mission.waypoints")).unwrap();
+    let lines: Vec<&str> = wpl.lines().collect();
+    assert_eq!(lines[0], "QGC WPL 110");
+    assert_eq!(lines.len(), 1 + rows, "header + home + the later fixes");
+    for l in &lines[1..] {
+        assert_eq!(l.split('\t').count(), 12, "{l}");
+    }
+    let first: Vec<&str> = lines[1].split('\t').collect();
+    assert_eq!(first[0], "0", "home is row 0");
+    let row0 = &replay["rows"][0];
+    assert!((first[8].parse::<f64>().unwrap() - row0["lat"].as_f64().unwrap()).abs() < 1e-7);
+    assert!((first[9].parse::<f64>().unwrap() - row0["lon"].as_f64().unwrap()).abs() < 1e-7);
+
+    // The plot says it is a replay and draws no goal line.
+    let svg = std::fs::read_to_string(dir.path().join("plot.svg")).unwrap();
+    assert!(svg.contains("replay of a recorded log"));
+    assert!(!svg.contains(r#"class="goal""#));
+}
