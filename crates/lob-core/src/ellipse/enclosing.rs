@@ -485,9 +485,9 @@ impl NewtonState {
         self.x_inv = x_inv;
         let mut worst = 0.0f64;
         for a in 0..k {
-            let xa = mat_vec(&x_inv, qs[a]);
+            let xa = lifted_mat_vec(&x_inv, qs[a]);
             for b in 0..=a {
-                self.kk[a][b] = dot3(xa, qs[b]);
+                self.kk[a][b] = xa[0] * qs[b][0] + xa[1] * qs[b][1] + xa[2];
             }
             self.f[a] = self.kk[a][a] - 3.0;
             worst = worst.max(math::abs(self.f[a]));
@@ -587,8 +587,7 @@ fn worst_leverage(n: usize, x_inv: &[[f64; 3]; 3], x: &impl Fn(usize) -> Point) 
     let (mut worst_i, mut worst_m) = (0usize, f64::NEG_INFINITY);
     for i in 0..n {
         let p = x(i);
-        let qi = [p.x, p.y, 1.0];
-        let m = dot3(mat_vec(x_inv, qi), qi);
+        let m = lifted_leverage(x_inv, p);
         if m > worst_m {
             worst_m = m;
             worst_i = i;
@@ -597,12 +596,22 @@ fn worst_leverage(n: usize, x_inv: &[[f64; 3]; 3], x: &impl Fn(usize) -> Point) 
     (worst_i, worst_m)
 }
 
-fn mat_vec(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
-    [dot3(m[0], v), dot3(m[1], v), dot3(m[2], v)]
+/// M·q for a lifted point q = (x, y, 1) (its third coordinate is not read).
+#[inline]
+fn lifted_mat_vec(m: &[[f64; 3]; 3], q: [f64; 3]) -> [f64; 3] {
+    let (x, y) = (q[0], q[1]);
+    [
+        m[0][0] * x + m[0][1] * y + m[0][2],
+        m[1][0] * x + m[1][1] * y + m[1][2],
+        m[2][0] * x + m[2][1] * y + m[2][2],
+    ]
 }
 
-fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+/// qᵀMq for q = (p, 1) and a symmetric M (its upper triangle is read).
+#[inline]
+fn lifted_leverage(m: &[[f64; 3]; 3], p: Point) -> f64 {
+    let (x, y) = (p.x, p.y);
+    x * (m[0][0] * x + 2.0 * (m[0][1] * y + m[0][2])) + y * (m[1][1] * y + 2.0 * m[1][2]) + m[2][2]
 }
 
 /// Solve (K∘K)·Δ = f for the k×k kernel K given by its lower triangle, by an LDLᵀ
