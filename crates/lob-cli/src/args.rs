@@ -125,12 +125,19 @@ pub enum EllipseArg {
     Enclosing,
 }
 
-/// What `replay` does at an inconsistent LOB.
+/// What `replay` does at an inconsistent LOB (SPEC §6). Every inconsistent row is flagged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum OnInconsistent {
-    /// Flag it, leave it out of the region, go on (the estimators still see it, down-weighted).
+    /// Drop the offending LOB(s) (minimal violation, bounded search; at most `--max-drops`),
+    /// the new row or earlier ones; the rest stays consistent.
     Drop,
-    /// Flag it and stop (exit code 7).
+    /// As `drop`, but a minimal-violation linear programme picks the LOB to drop.
+    DropLp,
+    /// Widen ε of the conflicting LOBs by `--inflate-factor` per round, up to
+    /// `--inflate-max-deg`, until the region is consistent; the row is used.
+    Inflate,
+    /// Refuse the row and stop (report and stop; exit code 7).
+    #[value(alias = "report-and-stop")]
     Stop,
 }
 
@@ -243,9 +250,18 @@ pub struct ReplayArgs {
     /// Ellipse fitted to the feasible region.
     #[arg(long, value_enum, default_value = "vertex")]
     pub ellipse: EllipseArg,
-    /// What to do at an inconsistent LOB.
-    #[arg(long, value_enum, default_value = "drop")]
-    pub on_inconsistent: OnInconsistent,
+    /// Integrity policy at an inconsistent LOB (SPEC §6); `--on-inconsistent` is an alias.
+    #[arg(long, value_enum, default_value = "drop", alias = "on-inconsistent")]
+    pub policy: OnInconsistent,
+    /// `--policy drop|drop-lp`: most LOBs dropped at once (1 or 2).
+    #[arg(long, default_value_t = 1)]
+    pub max_drops: u8,
+    /// `--policy inflate`: growth of ε per round (> 1).
+    #[arg(long, default_value_t = 1.5)]
+    pub inflate_factor: f64,
+    /// `--policy inflate`: cap on an inflated ε, degrees (< 90).
+    #[arg(long, default_value_t = 30.0)]
+    pub inflate_max_deg: f64,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,

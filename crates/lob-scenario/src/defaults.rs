@@ -56,6 +56,12 @@ pub const SEARCH_HALF_SIDE_M: f64 = 100_000.0;
 
 /// Integrity policy when the LOBs become inconsistent (SPEC §6).
 pub const INTEGRITY_POLICY: &str = "drop";
+/// Most LOBs dropped at once by the `drop` and `drop_lp` policies.
+pub const INTEGRITY_MAX_DROPS: u32 = 1;
+/// Growth of ε per round of the `inflate` policy.
+pub const INFLATE_FACTOR: f64 = 1.5;
+/// Cap on an ε inflated by the `inflate` policy, degrees.
+pub const INFLATE_MAX_DEG: f64 = 30.0;
 
 /// Seed of a single run (`lob-cli run` without `--seed`).
 pub const SEED: u64 = 1;

@@ -6,9 +6,9 @@ use lob_core::frame::Point;
 use lob_core::kinematics::Motion as CoreMotion;
 use lob_core::plan::{CostKind, EllipseMethod as CoreEllipse, Preset as CorePreset};
 use lob_core::sim::config::{
-    AgentConfig, BaselinePath, CircleZone, InconsistencyPolicy, MissionConfig, MultiTargetStrategy,
-    NoiseModel, PlannerConfig, Polygon, SearchAreaConfig, SensorConfig, StopConfig, TargetConfig,
-    MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
+    AgentConfig, BaselinePath, CircleZone, MissionConfig, MultiTargetStrategy, NoiseModel,
+    PlannerConfig, Polygon, SearchAreaConfig, SensorConfig, StopConfig, TargetConfig, MAX_CIRCLES,
+    MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
 };
 
 /// A resolved scenario that does not fit the core's fixed capacities.
@@ -115,7 +115,7 @@ impl Scenario {
         let baseline = match pl.path {
             PathKind::Optimized => None,
             PathKind::Straight => Some(BaselinePath::Straight),
-            PathKind::Circle { center } => Some(BaselinePath::Circle {
+            PathKind::Circle { center, .. } => Some(BaselinePath::Circle {
                 center: center.map(p),
             }),
             PathKind::Spiral {
@@ -149,6 +149,10 @@ impl Scenario {
                 Strategy::Sum => MultiTargetStrategy::Sum,
             },
             baseline,
+            orbit_radius_m: match pl.path {
+                PathKind::Circle { radius_m, .. } => radius_m,
+                _ => None,
+            },
             ..PlannerConfig::default()
         };
         let s = &self.sensor;
@@ -194,10 +198,7 @@ impl Scenario {
                 ellipse_method: core_ellipse(self.goal.ellipse),
                 max_measurements: self.goal.max_measurements,
                 max_time_s: self.goal.max_time_s,
-                on_inconsistent: match self.integrity {
-                    IntegrityPolicy::Drop => InconsistencyPolicy::SkipLob,
-                    IntegrityPolicy::ReportAndStop => InconsistencyPolicy::Stop,
-                },
+                on_inconsistent: self.integrity.mission_policy(),
             },
             search_area: match &self.search_area {
                 SearchArea::Square {
@@ -237,6 +238,9 @@ mod tests {
         expected.planner.cost = Some(CostKind::SemiMajor);
         expected.planner.cost_ellipse = Some(CoreEllipse::Vertex);
         expected.stop.max_measurements = 300;
+        // The scenario format's default integrity policy: drop the offending LOB.
+        expected.stop.on_inconsistent =
+            lob_core::sim::config::InconsistencyPolicy::DropOffending { max_drops: 1 };
         assert_eq!(c, expected);
     }
 

@@ -659,6 +659,7 @@ impl Resolver<'_> {
             thesis_filter: None,
             keep_out_m: None,
             orbit_center: None,
+            orbit_radius_m: None,
             shrink_per_turn_m: None,
         });
         let preset = self.choice(
@@ -860,15 +861,7 @@ impl Resolver<'_> {
         });
 
         // [integrity]
-        let integrity = self.choice(
-            &raw.integrity.as_ref().and_then(|i| i.policy.clone()),
-            d::INTEGRITY_POLICY,
-            "policy",
-            &[
-                ("report_and_stop", IntegrityPolicy::ReportAndStop),
-                ("drop", IntegrityPolicy::Drop),
-            ],
-        );
+        let integrity = self.integrity(raw.integrity.as_ref(), epsilon_deg);
 
         // [montecarlo]
         let (mc_runs, mc_seed) = match &raw.montecarlo {
@@ -1024,15 +1017,19 @@ impl Resolver<'_> {
                 ("spiral", 3),
             ],
         )?;
-        let extras: [(&str, Option<Range<usize>>); 2] = [
+        let extras: [(&str, Option<Range<usize>>); 3] = [
             ("orbit_center", p.orbit_center.as_ref().map(|s| s.span())),
+            (
+                "orbit_radius_m",
+                p.orbit_radius_m.as_ref().map(|s| s.span()),
+            ),
             (
                 "shrink_per_turn_m",
                 p.shrink_per_turn_m.as_ref().map(|s| s.span()),
             ),
         ];
         let allowed: &[&str] = match kind {
-            2 => &["orbit_center"],
+            2 => &["orbit_center", "orbit_radius_m"],
             3 => &["orbit_center", "shrink_per_turn_m"],
             _ => &[],
         };
@@ -1056,7 +1053,7 @@ impl Resolver<'_> {
                     None => None,
                 };
                 let c = center.or_else(|| targets.first().map(|t| t.position));
-                if let (Some(c), Some(st)) = (c, start) {
+                if let (Some(c), Some(st), None) = (c, start, &p.orbit_radius_m) {
                     if dist(c, st) < d::MIN_TARGET_DISTANCE_M {
                         let span = p.orbit_center.as_ref().map_or(0..0, |s| s.span());
                         self.problem(span, "the orbit centre is at the start: the orbit radius (the start's distance from it) would be 0", "zero radius");
@@ -1064,7 +1061,17 @@ impl Resolver<'_> {
                     }
                 }
                 if kind == 2 {
-                    Some(PathKind::Circle { center })
+                    let radius_m = match &p.orbit_radius_m {
+                        Some(_) => Some(self.num(
+                            &p.orbit_radius_m,
+                            1.0,
+                            "orbit_radius_m",
+                            |v| v > 0.0,
+                            "must be > 0",
+                        )),
+                        None => None,
+                    };
+                    Some(PathKind::Circle { center, radius_m })
                 } else {
                     if p.shrink_per_turn_m.is_none() {
                         let span = p.path.as_ref().map_or(0..0, |s| s.span());
@@ -1085,6 +1092,90 @@ impl Resolver<'_> {
                 }
             }
         }
+    }
+
+    /// `[integrity]`: the policy and its parameters; a parameter of another policy is an
+    /// error.
+    fn integrity(
+        &mut self,
+        f: Option<&IntegrityFile>,
+        epsilon_deg: f64,
+    ) -> Option<IntegrityPolicy> {
+        let kind = self.choice(
+            &f.and_then(|i| i.policy.clone()),
+            d::INTEGRITY_POLICY,
+            "policy",
+            &[
+                ("report_and_stop", 0u8),
+                ("skip", 1),
+                ("drop", 2),
+                ("drop_lp", 3),
+                ("inflate", 4),
+            ],
+        )?;
+        let Some(f) = f else {
+            return Some(IntegrityPolicy::Drop {
+                max_drops: d::INTEGRITY_MAX_DROPS as u8,
+            });
+        };
+        let extras: [(&str, Option<Range<usize>>, bool); 3] = [
+            (
+                "max_drops",
+                f.max_drops.as_ref().map(|s| s.span()),
+                kind == 2 || kind == 3,
+            ),
+            (
+                "inflate_factor",
+                f.inflate_factor.as_ref().map(|s| s.span()),
+                kind == 4,
+            ),
+            (
+                "inflate_max_deg",
+                f.inflate_max_deg.as_ref().map(|s| s.span()),
+                kind == 4,
+            ),
+        ];
+        for (key, span, allowed) in extras {
+            if let (Some(span), false) = (span, allowed) {
+                self.problem(
+                    span,
+                    format!("`{key}` does not apply to this integrity `policy`"),
+                    "not used by this policy",
+                );
+            }
+        }
+        Some(match kind {
+            0 => IntegrityPolicy::ReportAndStop,
+            1 => IntegrityPolicy::Skip,
+            2 | 3 => {
+                let max_drops = match &f.max_drops {
+                    None => d::INTEGRITY_MAX_DROPS,
+                    Some(_) => self.count_in(&f.max_drops, 1, 2, "max_drops"),
+                } as u8;
+                if kind == 2 {
+                    IntegrityPolicy::Drop { max_drops }
+                } else {
+                    IntegrityPolicy::DropLp { max_drops }
+                }
+            }
+            _ => {
+                let factor = self.num(
+                    &f.inflate_factor,
+                    d::INFLATE_FACTOR,
+                    "inflate_factor",
+                    |v| v > 1.0,
+                    "must be > 1",
+                );
+                let max_deg = self.num(
+                    &f.inflate_max_deg,
+                    d::INFLATE_MAX_DEG,
+                    "inflate_max_deg",
+                    |v| v > epsilon_deg && v < 90.0,
+                    "must satisfy ε < inflate_max_deg < 90",
+                );
+                IntegrityPolicy::Inflate { factor, max_deg }
+            }
+        })
     }
 
     fn sweep(&mut self, sw: &Spanned<SweepFile>) -> Option<Sweep> {
@@ -1214,7 +1305,16 @@ impl Scenario {
         let mut s = self.clone();
         match param {
             SweepParam::GoalSemiMajorM => s.goal.semi_major_m = value,
-            SweepParam::EpsilonDeg => s.sensor.epsilon_deg = value,
+            SweepParam::EpsilonDeg => {
+                if let IntegrityPolicy::Inflate { max_deg, .. } = s.integrity {
+                    if value >= max_deg {
+                        return Err(format!(
+                            "`epsilon_deg` = {value} must stay below the integrity `inflate_max_deg` = {max_deg}"
+                        ));
+                    }
+                }
+                s.sensor.epsilon_deg = value
+            }
             SweepParam::SpeedMps => s.agent.speed_mps = value,
             SweepParam::DtS => s.agent.dt_s = value,
             SweepParam::MaxTurnRateDegS => s.agent.max_turn_rate_deg_s = value,

@@ -152,9 +152,11 @@ pub struct PlannerFile {
     pub thesis_filter: Option<bool>,
     /// Keep-out radius around each estimated target, m (0 = none).
     pub keep_out_m: Option<Spanned<f64>>,
-    /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target); the
-    /// orbit radius is the start's distance from it.
+    /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target).
     pub orbit_center: Option<Spanned<Pair>>,
+    /// `circle` baseline: orbit radius, m (> 0; default: the start's distance from the
+    /// centre).
+    pub orbit_radius_m: Option<Spanned<f64>>,
     /// `spiral` baseline: radius lost per revolution, m.
     pub shrink_per_turn_m: Option<Spanned<f64>>,
 }
@@ -217,8 +219,15 @@ pub struct FenceFile {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegrityFile {
-    /// `drop` (skip the LOB that would empty the region, report it) or `report_and_stop`.
+    /// `drop`, `drop_lp`, `inflate`, `skip` or `report_and_stop` (see
+    /// [`crate::IntegrityPolicy`]).
     pub policy: Option<Spanned<String>>,
+    /// `drop`/`drop_lp`: most LOBs dropped at once (1 or 2).
+    pub max_drops: Option<Spanned<i64>>,
+    /// `inflate`: growth of ε per round (> 1).
+    pub inflate_factor: Option<Spanned<f64>>,
+    /// `inflate`: cap on an inflated ε, degrees (ε < cap < 90).
+    pub inflate_max_deg: Option<Spanned<f64>>,
 }
 
 /// `[montecarlo]`.

@@ -210,8 +210,37 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         EllipseArg::Area => EllipseMethod::Area,
         EllipseArg::Enclosing => EllipseMethod::Enclosing,
     };
-    let policy = match a.on_inconsistent {
-        OnInconsistent::Drop => Policy::DropOffending { max_drops: 1 },
+    let policy = match a.policy {
+        OnInconsistent::Drop | OnInconsistent::DropLp if !(1..=2).contains(&a.max_drops) => {
+            return Err(CliError::Usage(format!(
+                "--max-drops {} is out of range: must be 1 or 2",
+                a.max_drops
+            )))
+        }
+        OnInconsistent::Drop => Policy::DropOffending {
+            max_drops: a.max_drops,
+        },
+        OnInconsistent::DropLp => Policy::DropOffendingLp {
+            max_drops: a.max_drops,
+        },
+        OnInconsistent::Inflate => {
+            if !(a.inflate_factor.is_finite() && a.inflate_factor > 1.0) {
+                return Err(CliError::Usage(format!(
+                    "--inflate-factor {} is out of range: must be > 1",
+                    a.inflate_factor
+                )));
+            }
+            if !(a.inflate_max_deg > 0.0 && a.inflate_max_deg < 90.0) {
+                return Err(CliError::Usage(format!(
+                    "--inflate-max-deg {} is out of range: must satisfy 0 < cap < 90",
+                    a.inflate_max_deg
+                )));
+            }
+            Policy::InflateEpsilon {
+                factor: a.inflate_factor,
+                max_deg: a.inflate_max_deg,
+            }
+        }
         OnInconsistent::Stop => Policy::ReportAndStop,
     };
     let mut warnings = Vec::new();
@@ -327,9 +356,9 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
                 row.note = Some(format!(
                     "would empty the region (conflicts with rows {}); refused, region kept as before{}",
                     with.join(", "),
-                    if matches!(a.on_inconsistent, OnInconsistent::Stop) { "; replay stopped" } else { "" }
+                    if matches!(a.policy, OnInconsistent::Stop) { "; replay stopped" } else { "" }
                 ));
-                if matches!(a.on_inconsistent, OnInconsistent::Stop) {
+                if matches!(a.policy, OnInconsistent::Stop) {
                     stopped = true;
                 }
             }
@@ -377,6 +406,34 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
                             earlier.note = Some(format!("{note} (found at row {})", r.row));
                         }
                     }
+                } else if let Recovery::Inflated {
+                    lobs,
+                    max_half_width,
+                    ..
+                } = recovery
+                {
+                    let widened: Vec<String> = lobs
+                        .as_slice()
+                        .iter()
+                        .filter_map(|s| state.seq_rows.get(*s as usize).copied())
+                        .map(|ri| {
+                            if ri == row_index {
+                                r.row.to_string()
+                            } else {
+                                rows.get(ri).map_or(String::new(), |rr| rr.row.to_string())
+                            }
+                        })
+                        .collect();
+                    row.status = "inconsistent".to_string();
+                    row.note = Some(format!(
+                        "inconsistent with rows {}: recovered by widening ε of rows {} to at most {:.2}°; used",
+                        with.iter()
+                            .filter_map(|ri| rows.get(*ri).map(|rr| rr.row.to_string()))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        widened.join(", "),
+                        max_half_width.deg()
+                    ));
                 } else {
                     row.status = "inconsistent".to_string();
                     row.note = Some("inconsistent; recovered by the integrity policy".to_string());

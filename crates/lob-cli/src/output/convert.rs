@@ -4,12 +4,11 @@ use super::model::*;
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::frame::Point;
 use lob_core::geometry::{ConvexRegion, SearchArea as CoreSearchArea};
+use lob_core::integrity::ConsistentRegion;
 use lob_core::lob::Lob;
+use lob_core::sim::mission::{IntegrityAction, MAX_LOBS_PER_TARGET, REGION_CAPACITY};
 use lob_core::sim::{MissionSummary, StepRecord, StepStatus};
 use lob_scenario::{defaults, Scenario, SearchArea};
-
-/// Vertex capacity of the regions rebuilt for drawing.
-const DRAW_CAPACITY: usize = 128;
 
 fn xy(p: Point) -> Xy {
     [p.x, p.y]
@@ -51,8 +50,18 @@ pub fn status_name(s: StepStatus) -> &'static str {
     }
 }
 
-/// The final feasible region of `target`, rebuilt from its consistent LOBs with the core's
-/// incremental clipper (the summary carries only its vertex count).
+/// The name of what the integrity policy did with a LOB, as written in `steps[]`.
+pub fn integrity_name(a: Option<IntegrityAction>) -> Option<&'static str> {
+    a.map(|a| match a {
+        IntegrityAction::Refused => "refused",
+        IntegrityAction::Dropped { .. } => "dropped",
+        IntegrityAction::Inflated { .. } => "inflated",
+    })
+}
+
+/// The final feasible region of `target`, rebuilt from its LOBs exactly as the mission
+/// built it: the core's `ConsistentRegion` at the mission's capacity under the scenario's
+/// integrity policy (the summary carries only the vertex count).
 fn region_of(s: &Scenario, records: &[StepRecord], target: usize) -> Vec<Xy> {
     let Ok(eps) = HalfWidth::from_deg(s.sensor.epsilon_deg) else {
         return Vec::new();
@@ -76,20 +85,20 @@ fn region_of(s: &Scenario, records: &[StepRecord], target: usize) -> Vec<Xy> {
             CoreSearchArea::polygon(&poly)
         }
     };
-    let Ok(mut region) = ConvexRegion::<DRAW_CAPACITY>::from_search_area(&area) else {
+    let Ok(initial) = ConvexRegion::<REGION_CAPACITY>::from_search_area(&area) else {
         return Vec::new();
     };
+    let mut region: Box<ConsistentRegion<REGION_CAPACITY, MAX_LOBS_PER_TARGET>> =
+        Box::new(ConsistentRegion::from_region(initial));
+    let policy = s.integrity.mission_policy().integrity_policy();
     for r in records.iter().filter(|r| usize::from(r.target) == target) {
-        if r.status == StepStatus::Inconsistent {
-            continue;
-        }
         if let Ok(lob) = Lob::new(r.position, Angle::from_deg(r.measured_bearing_deg), eps) {
-            // A LOB the core kept cannot empty the region it kept; if it did here, keep
-            // the region as it was, as the core does.
-            let _ = region.add_lob(&lob);
+            // As the mission: a refusal leaves the region as it was and goes on.
+            let _ = region.add(&lob, policy);
+            region.resume();
         }
     }
-    region.vertices().iter().map(|p| xy(*p)).collect()
+    region.region().vertices().iter().map(|p| xy(*p)).collect()
 }
 
 /// Builds the report of one mission.
@@ -133,6 +142,7 @@ pub fn run_report(
                 miss_distance: estimate.zip(truth(t)).map(|(e, p)| dist(e, p)),
                 bounded: r.bounded,
                 status: status_name(r.status).to_string(),
+                integrity: integrity_name(r.integrity).map(str::to_string),
                 warnings,
             }
         })

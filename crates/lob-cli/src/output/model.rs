@@ -111,6 +111,11 @@ pub struct StepReport {
     pub bounded: bool,
     /// `acquiring`, `refining`, `baseline`, `done`, `inconsistent`.
     pub status: String,
+    /// For an `inconsistent` LOB, what the integrity policy did: `refused` (the region
+    /// stays as before it), `dropped` (LOBs were dropped), `inflated` (ε was widened);
+    /// `null` otherwise.
+    #[serde(default)]
+    pub integrity: Option<String>,
     /// Warnings on this LOB (`unsafe_turn`, `zone_entry`, `region_simplified`).
     pub warnings: Vec<String>,
 }

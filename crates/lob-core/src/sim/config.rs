@@ -276,6 +276,9 @@ pub struct PlannerConfig {
     pub multi_target: MultiTargetStrategy,
     /// Fly this open-loop path instead of planning.
     pub baseline: Option<BaselinePath>,
+    /// Radius of the `circle` baseline, metres (> 0, finite). Default (`None`): the start's
+    /// distance from the orbit centre. Ignored by the other paths.
+    pub orbit_radius_m: Option<f64>,
 }
 
 impl PlannerConfig {
@@ -312,16 +315,65 @@ impl PlannerConfig {
 }
 
 /// What to do with a LOB that would empty the feasible region (SPEC §6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+///
+/// Every LOB that empties the region is reported (`StepStatus::Inconsistent`), whatever
+/// the policy; the policy decides how the region goes on. The estimators (PLE) use every
+/// LOB. In TOML: `"skip_lob"`, `"stop"`, `{ drop_offending = { max_drops = 1 } }`,
+/// `{ drop_offending_lp = { max_drops = 1 } }`,
+/// `{ inflate_epsilon = { factor = 1.5, max_deg = 30.0 } }`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum InconsistencyPolicy {
-    /// Keep the region as it was, report the LOB as inconsistent, go on (the estimators
-    /// still use it).
+    /// Refuse the LOB: keep the region as it was and go on.
     #[default]
     SkipLob,
-    /// Report and stop the mission.
+    /// Refuse the LOB and stop the mission (report and stop).
     Stop,
+    /// Drop a minimal set of LOBs (the new one or earlier ones, at most `max_drops`, 1 or
+    /// 2) so that the rest is consistent, by the core's bounded search
+    /// ([`crate::integrity::Policy::DropOffending`]); refuse the LOB if there is none.
+    DropOffending {
+        /// Largest number of LOBs dropped at once (1 or 2).
+        max_drops: u8,
+    },
+    /// As `DropOffending`, but a minimal-violation linear programme picks the LOB to drop
+    /// (`crate::integrity::Policy::DropOffendingLp`, with the `std` feature; without it
+    /// the bounded search decides).
+    DropOffendingLp {
+        /// Largest number of LOBs dropped at once (1 or 2).
+        max_drops: u8,
+    },
+    /// Widen ε of the conflicting LOBs by `factor` per round, each capped at `max_deg`,
+    /// until the region is consistent ([`crate::integrity::Policy::InflateEpsilon`]);
+    /// refuse the LOB if the caps are reached first.
+    InflateEpsilon {
+        /// Growth of ε per round (> 1).
+        factor: f64,
+        /// Cap on any inflated ε, degrees (0 < cap < 90).
+        max_deg: f64,
+    },
+}
+
+impl InconsistencyPolicy {
+    /// The core integrity policy that implements this one (`SkipLob` is
+    /// [`crate::integrity::Policy::ReportAndStop`] followed by a resume).
+    #[must_use]
+    pub fn integrity_policy(self) -> crate::integrity::Policy {
+        use crate::integrity::Policy;
+        match self {
+            Self::SkipLob | Self::Stop => Policy::ReportAndStop,
+            Self::DropOffending { max_drops } => Policy::DropOffending { max_drops },
+            #[cfg(feature = "std")]
+            Self::DropOffendingLp { max_drops } => Policy::DropOffendingLp { max_drops },
+            #[cfg(not(feature = "std"))]
+            Self::DropOffendingLp { max_drops } => Policy::DropOffending { max_drops },
+            Self::InflateEpsilon { factor, max_deg } => Policy::InflateEpsilon { factor, max_deg },
+        }
+    }
 }
 
 /// When the mission ends (SPEC §5.7).

@@ -11,11 +11,14 @@ use crate::ellipse::{ellipse_of, Ellipse};
 use crate::estimate::PleAccumulator;
 use crate::frame::{self, Point};
 use crate::geometry::{ClipOutcome, ConvexRegion, SearchArea};
+use crate::integrity::{AddReport, ConsistentRegion, IntegrityError, Policy, Recovery};
 use crate::kinematics::{AgentState, StepPath};
 use crate::lob::Lob;
 use crate::plan::{AimPoint, Circle, PlanOutcome, Planner, Score, TargetView, Zones};
 
-use super::config::{InconsistencyPolicy, MissionConfig, MAX_CIRCLES, MAX_POLYGONS, MAX_TARGETS};
+use super::config::{
+    BaselinePath, InconsistencyPolicy, MissionConfig, MAX_CIRCLES, MAX_POLYGONS, MAX_TARGETS,
+};
 use super::noise::BearingNoise;
 use super::SimError;
 
@@ -34,7 +37,9 @@ pub enum StepStatus {
     /// This target's selected ellipse reached the goal semi-major ρ_d with this LOB.
     Done,
     /// This LOB would have emptied the region: the LOBs are inconsistent (SPEC §6). The
-    /// region was left as before the LOB.
+    /// `stop.on_inconsistent` policy either refused it (the region is as before the LOB)
+    /// or made the region consistent again (dropped LOBs or widened ε): see
+    /// [`StepRecord::integrity`].
     Inconsistent,
 }
 
@@ -48,6 +53,30 @@ pub struct StepWarnings {
     pub zone_entry: bool,
     /// The region overflowed its capacity and was simplified conservatively.
     pub region_simplified: bool,
+}
+
+/// What the integrity policy (`stop.on_inconsistent`) did with an inconsistent LOB.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum IntegrityAction {
+    /// Refused: the region is as before the LOB (`skip_lob`, `stop`, or no recovery found).
+    Refused,
+    /// `dropped` LOBs of this target (the new one and/or earlier ones) were dropped; the
+    /// rest is consistent.
+    Dropped {
+        /// How many LOBs were dropped.
+        dropped: u8,
+        /// Whether this LOB itself is among them.
+        this_lob: bool,
+    },
+    /// ε of `widened` LOBs (this one among them) was inflated to at most `max_epsilon_deg`.
+    Inflated {
+        /// How many LOBs were widened.
+        widened: u8,
+        /// The largest ε now in use among them, degrees.
+        max_epsilon_deg: f64,
+    },
 }
 
 /// One LOB of the mission, as reported to the observer.
@@ -86,6 +115,8 @@ pub struct StepRecord {
     pub status: StepStatus,
     /// Warnings.
     pub warnings: StepWarnings,
+    /// What the integrity policy did with this LOB (SPEC §6); `None` for a consistent LOB.
+    pub integrity: Option<IntegrityAction>,
 }
 
 /// The end state of one target.
@@ -189,7 +220,7 @@ pub const KEEP_OUT_PLANNING_MARGIN_M: f64 = 5.0;
 /// The running state of one target.
 struct TargetState {
     truth: Point,
-    region: ConvexRegion<REGION_CAPACITY>,
+    region: ConsistentRegion<REGION_CAPACITY, MAX_LOBS_PER_TARGET>,
     ple: PleAccumulator,
     positions: heapless::Vec<Point, MAX_LOBS_PER_TARGET>,
     estimate: Option<Point>,
@@ -328,7 +359,7 @@ pub fn run_mission(
         }
         let _ = targets.push(TargetState {
             truth: t.position,
-            region: region0.clone(),
+            region: ConsistentRegion::from_region(region0.clone()),
             ple: PleAccumulator::new(),
             positions: heapless::Vec::new(),
             estimate: None,
@@ -352,7 +383,36 @@ pub fn run_mission(
         state.heading = Angle::of_vector(d.x, d.y);
     }
     let baseline_center = config.targets[0].position;
-    let orbit_radius = (agent.start - baseline_center).norm();
+    let orbit_center = match config.planner.baseline {
+        Some(BaselinePath::Circle { center: Some(c) }) => c,
+        _ => baseline_center,
+    };
+    let orbit_radius = match config.planner.orbit_radius_m {
+        Some(r) if r.is_finite() && r > 0.0 => r,
+        Some(_) => {
+            return Err(SimError::InvalidConfig {
+                what: "planner.orbit_radius_m must be positive and finite",
+            })
+        }
+        None => (agent.start - orbit_center).norm(),
+    };
+    let integrity = stop.on_inconsistent.integrity_policy();
+    if let Policy::InflateEpsilon { factor, max_deg } = integrity {
+        if !(factor.is_finite() && factor > 1.0 && max_deg > eps.deg() && max_deg < 90.0) {
+            return Err(SimError::InvalidConfig {
+                what: "stop.on_inconsistent: inflation factor > 1 and epsilon_deg < max_deg < 90",
+            });
+        }
+    }
+    if let InconsistencyPolicy::DropOffending { max_drops }
+    | InconsistencyPolicy::DropOffendingLp { max_drops } = stop.on_inconsistent
+    {
+        if !(1..=2).contains(&max_drops) {
+            return Err(SimError::InvalidConfig {
+                what: "stop.on_inconsistent: max_drops must be 1 or 2",
+            });
+        }
+    }
     let loop_limit = kin.loop_limit_m(eps.rad());
     let mut summary = MissionSummary {
         seed,
@@ -403,23 +463,52 @@ pub fn run_mission(
                 StepStatus::Acquiring
             };
             let mut w = warnings;
-            match t.region.add_lob(&lob) {
-                Ok(ClipOutcome::ClippedAndSimplified) => w.region_simplified = true,
-                Ok(_) => {}
-                Err(_) => {
+            let mut action = None;
+            let report = t.region.add(&lob, integrity).map_err(integrity_error)?;
+            match report {
+                AddReport::Accepted {
+                    outcome: ClipOutcome::ClippedAndSimplified,
+                    ..
+                } => w.region_simplified = true,
+                AddReport::Accepted { .. } => {}
+                AddReport::Rejected { .. } => {
                     status = StepStatus::Inconsistent;
                     t.inconsistent += 1;
+                    action = Some(IntegrityAction::Refused);
+                    // `ReportAndStop` stops the region; `skip_lob` goes on.
+                    t.region.resume();
                     if stop.on_inconsistent == InconsistencyPolicy::Stop {
                         halt = true;
                     }
                 }
+                AddReport::Recovered {
+                    index, recovery, ..
+                } => {
+                    status = StepStatus::Inconsistent;
+                    t.inconsistent += 1;
+                    action = Some(match recovery {
+                        Recovery::Dropped { lobs, .. } => IntegrityAction::Dropped {
+                            dropped: lobs.len() as u8,
+                            this_lob: lobs.contains(index),
+                        },
+                        Recovery::Inflated {
+                            lobs,
+                            max_half_width,
+                            ..
+                        } => IntegrityAction::Inflated {
+                            widened: lobs.len() as u8,
+                            max_epsilon_deg: max_half_width.deg(),
+                        },
+                    });
+                }
             }
+
             t.ple.add(&lob);
             let _ = t.positions.push(state.position);
             t.lobs += 1;
             t.estimate = t.ple.position().ok();
-            t.ellipse = if t.region.is_bounded() {
-                ellipse_of(stop.ellipse_method, t.region.vertices()).ok()
+            t.ellipse = if t.region.region().is_bounded() {
+                ellipse_of(stop.ellipse_method, t.region.region().vertices()).ok()
             } else {
                 None
             };
@@ -442,13 +531,14 @@ pub fn run_mission(
                 heading_deg: state.heading.wrapped().deg(),
                 measured_bearing_deg: measured.wrapped().deg(),
                 true_bearing_deg: truth.deg(),
-                region_vertices: t.region.len() as u16,
-                bounded: t.region.is_bounded(),
+                region_vertices: t.region.region().len() as u16,
+                bounded: t.region.region().is_bounded(),
                 semi_major_m: t.ellipse.map(|e| e.semi_major_m),
                 estimate: t.ellipse.map(|e| e.center).or(t.estimate),
                 ple_estimate: t.estimate,
                 status,
                 warnings: w,
+                integrity: action,
             });
             index += 1;
             summary.lobs += 1;
@@ -526,7 +616,7 @@ pub fn run_mission(
                 };
                 if let Some(aim) = aim {
                     let _ = views.push(TargetView {
-                        region: &t.region,
+                        region: t.region.region(),
                         information: t.information_at(aim, sigma),
                         aim,
                         half_width: eps,
@@ -568,13 +658,28 @@ pub fn run_mission(
                 .or(t.estimate)
                 .map(|e| (e - t.truth).norm()),
             ple_miss_distance_m: t.estimate.map(|e| (e - t.truth).norm()),
-            region_contains_truth: t.region.contains(t.truth),
+            region_contains_truth: t.region.region().contains(t.truth),
             ellipse_contains_truth: t.ellipse.is_some_and(|e| e.contains(t.truth)),
             inconsistent_lobs: t.inconsistent,
-            region_vertices: t.region.len() as u16,
+            region_vertices: t.region.region().len() as u16,
         });
     }
     Ok(summary)
+}
+
+/// An integrity error as a mission error. `HistoryFull` and `Stopped` cannot happen
+/// (`max_measurements` ≤ the history capacity; a refusal is resumed at once) and the policy
+/// is validated before the first LOB, so this is a geometry capacity error or an LP failure.
+fn integrity_error(e: IntegrityError) -> SimError {
+    match e {
+        IntegrityError::Geometry(g) => SimError::Geometry(g),
+        IntegrityError::Lp { .. } => SimError::InvalidConfig {
+            what: "stop.on_inconsistent: the minimal-violation LP failed",
+        },
+        _ => SimError::InvalidConfig {
+            what: "stop.on_inconsistent: the integrity policy could not be applied",
+        },
+    }
 }
 
 /// The acquire rule (SPEC §5.1), from the measurements only: the region is bounded by the
@@ -584,7 +689,7 @@ fn is_trustworthy(t: &TargetState, min_lobs: u16) -> bool {
     let Some(e) = t.estimate else {
         return false;
     };
-    t.region.is_bounded()
+    t.region.region().is_bounded()
         && t.lobs >= u32::from(min_lobs)
-        && (t.region.contains(e) || t.lobs >= 2 * u32::from(min_lobs))
+        && (t.region.region().contains(e) || t.lobs >= 2 * u32::from(min_lobs))
 }
