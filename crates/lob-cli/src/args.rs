@@ -13,7 +13,7 @@ Exit codes:
   4  invalid log or saved run (bad CSV row or value; not a summary.json)
   5  I/O error (cannot read an input or write an output)
   6  the mission could not run (the core rejected the configuration)
-  7  inconsistent data stopped the run (`replay --on-inconsistent stop`)";
+  7  inconsistent data stopped the run (`replay --policy stop`)";
 
 /// lob: find radio emitters from lines of bearing, and fly the sensor that measures them.
 #[derive(Debug, Parser)]
@@ -72,7 +72,9 @@ pub enum Command {
         "Examples:\n",
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3\n",
         "  lob-cli replay log.csv --epsilon-deg 5 --bearing-convention math --origin 47.37,8.54 --format json\n",
+        "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --policy inflate --inflate-max-deg 20\n",
         "\n",
+        "Integrity policies (--policy): drop (default), drop-lp, inflate, stop (exit 7).\n",
         "Columns: lat,lon,bearing_deg and optionally time,heading_deg,epsilon_deg,sigma_deg,target\n",
         "(a header row names them, in any order). KrakenSDR DoA lines are read as well.\n",
         "Every row gets a status; inconsistent rows are flagged and recovered, never dropped silently.",

@@ -1024,3 +1024,275 @@ fn replay_keeps_one_region_per_target_and_drops_near_field_lobs() {
         .any(|w| w.as_str().unwrap().contains("near-field")));
     assert!(v["inconsistent"].as_array().unwrap().is_empty());
 }
+
+// ---------------------------------------------------------------- integrity policies
+
+/// `flight-1.toml` (σ = 1° Gaussian noise, 8 % outliers) with an `[integrity]` table.
+fn flight_1_with_policy(dir: &Path, policy: &str) -> String {
+    let text = std::fs::read_to_string(root().join("scenarios/logs/flight-1.toml")).unwrap();
+    let text = text.replace("[goal]", &format!("[integrity]\n{policy}\n\n[goal]"));
+    write(dir, "flight-policy.toml", &text)
+}
+
+/// (LOB index, `status`, `integrity`) of every inconsistent step.
+fn inconsistent_steps(v: &Value) -> Vec<(u64, String, String)> {
+    v["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["status"] == "inconsistent")
+        .map(|s| {
+            (
+                s["index"].as_u64().unwrap(),
+                s["status"].as_str().unwrap().to_string(),
+                s["integrity"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn run_under_every_integrity_policy_reports_the_outlier() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |policy: &str| {
+        let p = flight_1_with_policy(dir.path(), policy);
+        json(&lob(&["run", &p, "--format", "json"]))
+    };
+    let consistent_steps_have_no_integrity = |v: &Value| {
+        v["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|s| s["status"] != "inconsistent")
+            .all(|s| s["integrity"].is_null())
+    };
+    // LOB 33 (1-based) is the first that would empty the region.
+    let stop = run("policy = \"report_and_stop\"");
+    assert_eq!(
+        inconsistent_steps(&stop),
+        vec![(33, "inconsistent".into(), "refused".into())]
+    );
+    assert_eq!(stop["steps"].as_array().unwrap().len(), 33);
+    assert_eq!(stop["stopped_at_limit"], true);
+    assert_eq!(stop["reached_goal"], false);
+
+    let skip = run("policy = \"skip\"");
+    assert_eq!(
+        inconsistent_steps(&skip),
+        vec![(33, "inconsistent".into(), "refused".into())]
+    );
+    assert_eq!(skip["reached_goal"], true);
+
+    for policy in [
+        "policy = \"drop\"",
+        "policy = \"drop\"\nmax_drops = 2",
+        "policy = \"drop_lp\"",
+    ] {
+        let v = run(policy);
+        assert_eq!(
+            inconsistent_steps(&v),
+            vec![(33, "inconsistent".into(), "dropped".into())],
+            "{policy}"
+        );
+        assert_eq!(v["reached_goal"], true, "{policy}");
+        assert!(consistent_steps_have_no_integrity(&v), "{policy}");
+    }
+
+    let inflate = run("policy = \"inflate\"");
+    let steps = inconsistent_steps(&inflate);
+    assert!(!steps.is_empty());
+    assert_eq!(steps[0], (33, "inconsistent".into(), "inflated".into()));
+    assert!(steps.iter().all(|s| s.2 == "inflated"));
+    assert_eq!(inflate["reached_goal"], true);
+    assert_eq!(
+        inflate["final"]["inconsistent_lobs"].as_u64(),
+        Some(steps.len() as u64)
+    );
+
+    // No [integrity] table: `drop` is the default.
+    let default = json(&lob(&[
+        "run",
+        "scenarios/logs/flight-1.toml",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(
+        inconsistent_steps(&default),
+        inconsistent_steps(&run("policy = \"drop\""))
+    );
+}
+
+#[test]
+fn integrity_parameters_are_validated() {
+    let dir = tempfile::tempdir().unwrap();
+    for (policy, needle) in [
+        (
+            "policy = \"drop\"\nmax_drops = 3",
+            "`max_drops` = 3 is out of range",
+        ),
+        (
+            "policy = \"inflate\"\ninflate_factor = 1.0",
+            "inflate_factor",
+        ),
+        (
+            "policy = \"inflate\"\ninflate_max_deg = 2.0",
+            "inflate_max_deg",
+        ),
+        (
+            "policy = \"skip\"\nmax_drops = 1",
+            "does not apply to this integrity `policy`",
+        ),
+        ("policy = \"drop\"\ninflate_factor = 2.0", "does not apply"),
+        ("policy = \"sometimes\"", "policy"),
+    ] {
+        let p = flight_1_with_policy(dir.path(), policy);
+        let o = lob(&["validate", &p]);
+        assert_eq!(code(&o), 3, "{policy}: {}", stdout(&o));
+        let msg = format!("{}{}", stdout(&o), stderr(&o));
+        assert!(msg.contains(needle), "{policy}: {msg}");
+    }
+    let p = flight_1_with_policy(
+        dir.path(),
+        "policy = \"inflate\"\ninflate_factor = 2.0\ninflate_max_deg = 15.0",
+    );
+    assert_eq!(code(&lob(&["validate", &p])), 0);
+}
+
+#[test]
+fn replay_policy_inflate_flags_and_recovers_the_outlier_row() {
+    let replay = |policy: &str| {
+        json(&lob(&[
+            "replay",
+            "scenarios/logs/flight-1.csv",
+            "--epsilon-deg",
+            "3",
+            "--policy",
+            policy,
+            "--format",
+            "json",
+        ]))
+    };
+    let drop = replay("drop");
+    let inflate = replay("inflate");
+    // Flagged in both …
+    assert_eq!(inflate["inconsistent"], serde_json::json!([33]));
+    assert_eq!(drop["inconsistent"], serde_json::json!([33]));
+    let row = &inflate["rows"][32];
+    assert_eq!(row["status"], "inconsistent");
+    assert!(
+        row["note"].as_str().unwrap().contains("widening ε"),
+        "{row}"
+    );
+    // … but inflate recovers the row: it is used, with its weight, in the estimate.
+    assert_eq!(row["weight"].as_f64(), Some(1.0));
+    assert_eq!(drop["rows"][32]["weight"].as_f64(), Some(0.0));
+    assert_eq!(
+        inflate["final"]["lobs_used"].as_u64().unwrap(),
+        drop["final"]["lobs_used"].as_u64().unwrap() + 1
+    );
+    assert_eq!(inflate["stopped"], false);
+    let xy = inflate["final"]["estimate"].as_array().unwrap();
+    let (x, y) = (xy[0].as_f64().unwrap(), xy[1].as_f64().unwrap());
+    assert!((x - 1600.0).hypot(y - 400.0) < 30.0, "({x}, {y})");
+    assert!(inflate["final"]["bounded"].as_bool().unwrap());
+    // The LP variant and the alias of the old flag work too.
+    assert_eq!(replay("drop-lp")["inconsistent"], serde_json::json!([33]));
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+        "--policy",
+        "report-and-stop",
+    ]);
+    assert_eq!(code(&o), 7);
+    // Bad policy parameters are usage errors.
+    for bad in [
+        ["--policy", "inflate", "--inflate-factor", "1"],
+        ["--policy", "inflate", "--inflate-max-deg", "95"],
+        ["--policy", "drop", "--max-drops", "3"],
+    ] {
+        let mut args = vec![
+            "replay",
+            "scenarios/logs/flight-1.csv",
+            "--epsilon-deg",
+            "3",
+        ];
+        args.extend(bad);
+        assert_eq!(code(&lob(&args)), 2, "{bad:?}");
+    }
+}
+
+// ---------------------------------------------------------------- orbit radius
+
+#[test]
+fn circle_orbit_radius_is_a_scenario_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/paths-circle.toml")).unwrap();
+    let radius_of = |v: &Value| -> Vec<f64> {
+        v["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                let p = s["position"].as_array().unwrap();
+                p[0].as_f64().unwrap().hypot(p[1].as_f64().unwrap())
+            })
+            .collect()
+    };
+    let default = json(&lob(&[
+        "run",
+        "scenarios/paths-circle.toml",
+        "--format",
+        "json",
+    ]));
+    // Default: the start's distance (200 m); 10 m/s on 400 m needs 1.43 °/s < 3 °/s.
+    let wide = write(
+        dir.path(),
+        "wide.toml",
+        &text.replace(
+            "orbit_center = [0.0, 0.0]",
+            "orbit_center = [0.0, 0.0]\norbit_radius_m = 400.0",
+        ),
+    );
+    let wide = json(&lob(&["run", &wide, "--format", "json"]));
+    let (d, w) = (radius_of(&default), radius_of(&wide));
+    assert_eq!((d.len(), w.len()), (11, 11));
+    assert!(d.iter().all(|r| (r - 200.0).abs() < 5.0), "{d:?}");
+    // The orbit widens from 200 m toward 400 m: every later fix is farther out.
+    assert!(w[10] > 260.0 && w[10] > d[10] + 50.0, "{w:?}");
+    assert!(w.windows(2).all(|p| p[1] >= p[0] - 1e-9), "{w:?}");
+    // Validated: positive and finite; only for `circle`.
+    for (bad, needle) in [
+        ("orbit_radius_m = 0.0", "`orbit_radius_m`"),
+        ("orbit_radius_m = -5.0", "`orbit_radius_m`"),
+        ("orbit_radius_m = nan", "`orbit_radius_m`"),
+        ("orbit_radius_m = inf", "`orbit_radius_m`"),
+    ] {
+        let p = write(
+            dir.path(),
+            "bad.toml",
+            &text.replace(
+                "orbit_center = [0.0, 0.0]",
+                &format!("orbit_center = [0.0, 0.0]\n{bad}"),
+            ),
+        );
+        let o = lob(&["validate", &p]);
+        assert_eq!(code(&o), 3, "{bad}");
+        assert!(
+            format!("{}{}", stdout(&o), stderr(&o)).contains(needle),
+            "{bad}"
+        );
+    }
+    let straight = write(
+        dir.path(),
+        "straight.toml",
+        &text.replace(
+            "path = \"circle\"\norbit_center = [0.0, 0.0]",
+            "path = \"straight\"\norbit_radius_m = 300.0",
+        ),
+    );
+    let o = lob(&["validate", &straight]);
+    assert_eq!(code(&o), 3);
+    assert!(stdout(&o).contains("does not apply") || stderr(&o).contains("does not apply"));
+}

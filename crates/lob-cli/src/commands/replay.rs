@@ -124,7 +124,7 @@ pub struct ReplayReport {
     pub duplicate: Vec<usize>,
     /// Remarks.
     pub warnings: Vec<String>,
-    /// Did an inconsistent LOB stop the replay (`--on-inconsistent stop`)?
+    /// Did an inconsistent LOB stop the replay (`--policy stop`)?
     pub stopped: bool,
 }
 
@@ -720,7 +720,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     if report.stopped {
         let at = report.inconsistent.first().copied().unwrap_or(0);
         return Err(CliError::Inconsistent(format!(
-            "replay stopped at inconsistent row {at} (--on-inconsistent stop)"
+            "replay stopped at inconsistent row {at} (--policy stop)"
         )));
     }
     Ok(())
