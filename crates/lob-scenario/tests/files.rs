@@ -268,6 +268,8 @@ fn the_format_document_states_every_default() {
         ("keep_out_m", d::KEEP_OUT_M),
         ("semi_major_m", d::GOAL_SEMI_MAJOR_M),
         ("half_side_m", d::SEARCH_HALF_SIDE_M),
+        ("inflate_factor", d::INFLATE_FACTOR),
+        ("inflate_max_deg", d::INFLATE_MAX_DEG),
     ];
     for (key, value) in floats {
         let row = doc
@@ -296,6 +298,7 @@ fn the_format_document_states_every_default() {
     for (key, value) in [
         ("max_measurements", d::MAX_MEASUREMENTS),
         ("runs", d::MONTECARLO_RUNS),
+        ("max_drops", d::INTEGRITY_MAX_DROPS),
     ] {
         let row = doc
             .lines()
