@@ -1061,16 +1061,15 @@ impl Resolver<'_> {
                     }
                 }
                 if kind == 2 {
-                    let radius_m = match &p.orbit_radius_m {
-                        Some(_) => Some(self.num(
+                    let radius_m = p.orbit_radius_m.as_ref().map(|_| {
+                        self.num(
                             &p.orbit_radius_m,
                             1.0,
                             "orbit_radius_m",
                             |v| v > 0.0,
                             "must be > 0",
-                        )),
-                        None => None,
-                    };
+                        )
+                    });
                     Some(PathKind::Circle { center, radius_m })
                 } else {
                     if p.shrink_per_turn_m.is_none() {
