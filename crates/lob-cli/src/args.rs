@@ -73,6 +73,7 @@ pub enum Command {
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3\n",
         "  lob-cli replay log.csv --epsilon-deg 5 --bearing-convention math --origin 47.37,8.54 --format json\n",
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --policy inflate --inflate-max-deg 20\n",
+        "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --out out/flight-1   # plot, maps, missions\n",
         "\n",
         "Integrity policies (--policy): drop (default), drop-lp, inflate, stop (exit 7).\n",
         "Columns: lat,lon,bearing_deg and optionally time,heading_deg,epsilon_deg,sigma_deg,target\n",
@@ -267,6 +268,10 @@ pub struct ReplayArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
+    /// Also write steps.csv, summary.json, plot.svg, map.geojson, map.kml and the recorded
+    /// track as autopilot missions (mission.waypoints, mission.plan) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 /// `export`.
