@@ -1296,3 +1296,35 @@ fn circle_orbit_radius_is_a_scenario_key() {
     assert_eq!(code(&o), 3);
     assert!(stdout(&o).contains("does not apply") || stderr(&o).contains("does not apply"));
 }
+
+/// Eight targets, 10 % outliers, `drop_lp`: seed 4 makes the minimal-violation LP fail at
+/// one LOB; the mission falls back to the bounded search instead of ending (exit 6).
+#[test]
+fn drop_lp_solver_failure_falls_back_to_the_bounded_search() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from(
+        "[agent]\nstart = [-2000.0, -2000.0]\n\
+         [sensor]\nnoise = { kind = \"gaussian\", sigma_deg = 1.0 }\noutlier_rate = 0.1\n\
+         [integrity]\npolicy = \"drop_lp\"\nmax_drops = 2\n\
+         [goal]\nsemi_major_m = 50.0\nmax_measurements = 120\n",
+    );
+    for (x, y) in [
+        (0, 0),
+        (500, 0),
+        (0, 500),
+        (500, 500),
+        (-500, 0),
+        (0, -500),
+        (-500, 500),
+        (1000, 1000),
+    ] {
+        text.push_str(&format!("[[targets]]\nxy = [{x}.0, {y}.0]\n"));
+    }
+    let p = write(dir.path(), "eight.toml", &text);
+    let v = json(&lob(&["run", &p, "--seed", "4", "--format", "json"]));
+    assert_eq!(v["reached_goal"], true);
+    assert!(inconsistent_steps(&v)
+        .iter()
+        .all(|s| s.2 == "dropped" || s.2 == "refused"));
+    assert!(!inconsistent_steps(&v).is_empty());
+}

@@ -341,8 +341,8 @@ pub enum InconsistencyPolicy {
         max_drops: u8,
     },
     /// As `DropOffending`, but a minimal-violation linear programme picks the LOB to drop
-    /// (`crate::integrity::Policy::DropOffendingLp`, with the `std` feature; without it
-    /// the bounded search decides).
+    /// (`crate::integrity::Policy::DropOffendingLp`, with the `std` feature). Without
+    /// `std`, or when the LP solver fails, the bounded search decides.
     DropOffendingLp {
         /// Largest number of LOBs dropped at once (1 or 2).
         max_drops: u8,
