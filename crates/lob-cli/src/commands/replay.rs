@@ -28,31 +28,6 @@ const FULL_CONFIDENCE: f64 = 10.0;
 
 type Region = ConsistentRegion<REGION_VERTICES, HISTORY>;
 
-/// Add `lob` under `policy`; when the minimal-violation LP of `drop-lp` fails (a solver
-/// failure), restore the region and let the bounded search (`drop`) decide.
-fn add_lob(
-    region: &mut Box<Region>,
-    lob: &Lob,
-    policy: Policy,
-) -> Result<AddReport, lob_core::integrity::IntegrityError> {
-    if let Policy::DropOffendingLp { max_drops } = policy {
-        if !region
-            .region()
-            .admits(&lob_core::geometry::Wedge::of_lob(lob))
-        {
-            let before = region.clone();
-            return match region.add(lob, policy) {
-                Err(lob_core::integrity::IntegrityError::Lp { .. }) => {
-                    *region = before;
-                    region.add(lob, Policy::DropOffending { max_drops })
-                }
-                other => other,
-            };
-        }
-    }
-    region.add(lob, policy)
-}
-
 /// One input row in the report.
 #[derive(Debug, Clone, Serialize)]
 pub struct RowReport {
@@ -359,7 +334,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         let weight = r.confidence.map_or(1.0, |c| (c / FULL_CONFIDENCE).min(1.0));
         row.weight = weight;
         state.last = Some((Point::new(p[0], p[1]), beta, r.time.unwrap_or(f64::NAN)));
-        match add_lob(&mut state.region, &lob, policy) {
+        match state.region.add(&lob, policy) {
             Ok(AddReport::Accepted { .. }) => {
                 state.seq_rows.push(row_index);
                 state.lobs.push((row_index, lob, weight, true));

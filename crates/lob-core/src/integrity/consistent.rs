@@ -29,8 +29,8 @@ pub enum Policy {
     /// minimises the total ε-violation, one slack per LOB, picks the LOB to drop: single
     /// drops are tried in decreasing order of slack (the top four positive-slack LOBs).
     /// When none of those alone leaves a consistent rest (the LP optimum spreads the
-    /// violation over several LOBs) the bounded search decides, so as few LOBs as possible
-    /// are dropped.
+    /// violation over several LOBs), or the solver fails, the bounded search decides, so
+    /// as few LOBs as possible are dropped and a solver failure never ends a run.
     #[cfg(feature = "std")]
     DropOffendingLp {
         /// Largest number of LOBs dropped at once.
@@ -250,16 +250,14 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
         let conflict = find_conflict(&self.region, &wedge, index).unwrap_or(Conflict::bare(index));
         // Recoveries see the new LOB as part of the history.
         self.push(record);
-        let recovered = match policy {
-            Policy::ReportAndStop => None,
-            Policy::DropOffending { max_drops } => self.drop_bounded(&conflict, max_drops)?,
-            #[cfg(feature = "std")]
-            Policy::DropOffendingLp { max_drops } => match self.drop_lp()? {
-                Some(r) => Some(r),
-                None => self.drop_bounded(&conflict, max_drops)?,
-            },
-            Policy::InflateEpsilon { factor, max_deg } => {
-                self.inflate(&conflict, factor, max_deg)?
+        let recovered = match self.recover(&conflict, policy) {
+            Ok(r) => r,
+            Err(e) => {
+                // A failed recovery (e.g. the LP solver) leaves the state as it was before
+                // this LOB: the recoveries themselves only commit on success.
+                self.len -= 1;
+                self.history[self.len] = None;
+                return Err(e);
             }
         };
         match recovered {
@@ -276,6 +274,27 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
                 }
                 Ok(AddReport::Rejected { index, conflict })
             }
+        }
+    }
+
+    /// Run the recovery of `policy` for the LOB just pushed.
+    fn recover(
+        &mut self,
+        conflict: &Conflict,
+        policy: Policy,
+    ) -> Result<Option<Recovery>, IntegrityError> {
+        match policy {
+            Policy::ReportAndStop => Ok(None),
+            Policy::DropOffending { max_drops } => self.drop_bounded(conflict, max_drops),
+            #[cfg(feature = "std")]
+            Policy::DropOffendingLp { max_drops } => match self.drop_lp() {
+                Ok(Some(r)) => Ok(Some(r)),
+                // No LP-ranked single drop works, or the solver failed (numerically hard
+                // cases): the bounded search decides, so a solver failure never loses a LOB.
+                Ok(None) | Err(IntegrityError::Lp { .. }) => self.drop_bounded(conflict, max_drops),
+                Err(e) => Err(e),
+            },
+            Policy::InflateEpsilon { factor, max_deg } => self.inflate(conflict, factor, max_deg),
         }
     }
 

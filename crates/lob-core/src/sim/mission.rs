@@ -464,7 +464,7 @@ pub fn run_mission(
             };
             let mut w = warnings;
             let mut action = None;
-            let report = add_lob(&mut t.region, &lob, integrity).map_err(integrity_error)?;
+            let report = t.region.add(&lob, integrity).map_err(integrity_error)?;
             match report {
                 AddReport::Accepted {
                     outcome: ClipOutcome::ClippedAndSimplified,
@@ -665,30 +665,6 @@ pub fn run_mission(
         });
     }
     Ok(summary)
-}
-
-/// Add `lob` to `region` under `policy`. When the minimal-violation LP of
-/// `DropOffendingLp` fails (a solver failure), the region is restored and the bounded
-/// search (`DropOffending`) decides instead, so a solver failure never ends a mission.
-fn add_lob(
-    region: &mut ConsistentRegion<REGION_CAPACITY, MAX_LOBS_PER_TARGET>,
-    lob: &Lob,
-    policy: Policy,
-) -> Result<AddReport, IntegrityError> {
-    #[cfg(feature = "std")]
-    if let Policy::DropOffendingLp { max_drops } = policy {
-        if !region.region().admits(&crate::geometry::Wedge::of_lob(lob)) {
-            let before = region.clone();
-            return match region.add(lob, policy) {
-                Err(IntegrityError::Lp { .. }) => {
-                    *region = before;
-                    region.add(lob, Policy::DropOffending { max_drops })
-                }
-                other => other,
-            };
-        }
-    }
-    region.add(lob, policy)
 }
 
 /// An integrity error as a mission error. `HistoryFull` and `Stopped` cannot happen
