@@ -13,7 +13,7 @@ Exit codes:
   4  invalid log or saved run (bad CSV row or value; not a summary.json)
   5  I/O error (cannot read an input or write an output)
   6  the mission could not run (the core rejected the configuration)
-  7  inconsistent data stopped the run (`replay --on-inconsistent stop`)";
+  7  inconsistent data stopped the run (`replay --policy stop`)";
 
 /// lob: find radio emitters from lines of bearing, and fly the sensor that measures them.
 #[derive(Debug, Parser)]
@@ -72,8 +72,10 @@ pub enum Command {
         "Examples:\n",
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3\n",
         "  lob-cli replay log.csv --epsilon-deg 5 --bearing-convention math --origin 47.37,8.54 --format json\n",
+        "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --policy inflate --inflate-max-deg 20\n",
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --out out/flight-1   # plot, maps, missions\n",
         "\n",
+        "Integrity policies (--policy): drop (default), drop-lp, inflate, stop (exit 7).\n",
         "Columns: lat,lon,bearing_deg and optionally time,heading_deg,epsilon_deg,sigma_deg,target\n",
         "(a header row names them, in any order). KrakenSDR DoA lines are read as well.\n",
         "Every row gets a status; inconsistent rows are flagged and recovered, never dropped silently.",
@@ -126,12 +128,19 @@ pub enum EllipseArg {
     Enclosing,
 }
 
-/// What `replay` does at an inconsistent LOB.
+/// What `replay` does at an inconsistent LOB (SPEC §6). Every inconsistent row is flagged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum OnInconsistent {
-    /// Flag it, leave it out of the region, go on (the estimators still see it, down-weighted).
+    /// Drop the offending LOB(s) (minimal violation, bounded search; at most `--max-drops`),
+    /// the new row or earlier ones; the rest stays consistent.
     Drop,
-    /// Flag it and stop (exit code 7).
+    /// As `drop`, but a minimal-violation linear programme picks the LOB to drop.
+    DropLp,
+    /// Widen ε of the conflicting LOBs by `--inflate-factor` per round, up to
+    /// `--inflate-max-deg`, until the region is consistent; the row is used.
+    Inflate,
+    /// Refuse the row and stop (report and stop; exit code 7).
+    #[value(alias = "report-and-stop")]
     Stop,
 }
 
@@ -244,9 +253,18 @@ pub struct ReplayArgs {
     /// Ellipse fitted to the feasible region.
     #[arg(long, value_enum, default_value = "vertex")]
     pub ellipse: EllipseArg,
-    /// What to do at an inconsistent LOB.
-    #[arg(long, value_enum, default_value = "drop")]
-    pub on_inconsistent: OnInconsistent,
+    /// Integrity policy at an inconsistent LOB (SPEC §6); `--on-inconsistent` is an alias.
+    #[arg(long, value_enum, default_value = "drop", alias = "on-inconsistent")]
+    pub policy: OnInconsistent,
+    /// `--policy drop|drop-lp`: most LOBs dropped at once (1 or 2).
+    #[arg(long, default_value_t = 1)]
+    pub max_drops: u8,
+    /// `--policy inflate`: growth of ε per round (> 1).
+    #[arg(long, default_value_t = 1.5)]
+    pub inflate_factor: f64,
+    /// `--policy inflate`: cap on an inflated ε, degrees (< 90).
+    #[arg(long, default_value_t = 30.0)]
+    pub inflate_max_deg: f64,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,

@@ -99,6 +99,8 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
                 miss_distance: None,
                 bounded: row.bounded,
                 status: row.status.clone(),
+                // A replay row explains its integrity outcome in its note (below).
+                integrity: None,
                 warnings: row.note.iter().cloned().collect(),
             }
         })
