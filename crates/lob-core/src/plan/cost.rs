@@ -150,6 +150,12 @@ fn vertex_semi_major(vertices: &[Point]) -> f64 {
         sxy += d.x * d.y;
         syy += d.y * d.y;
     }
+    semi_major_of_scatter(sxx, sxy, syy, n)
+}
+
+/// √λ_max of the scatter matrix [[sxx, sxy], [sxy, syy]] / (n − 1) (n ≥ 2 vertices).
+#[inline]
+fn semi_major_of_scatter(sxx: f64, sxy: f64, syy: f64, n: usize) -> f64 {
     let w = 1.0 / (n as f64 - 1.0);
     let half_trace = 0.5 * (sxx + syy) * w;
     let half_diff = 0.5 * (sxx - syy) * w;
@@ -158,6 +164,100 @@ fn vertex_semi_major(vertices: &[Point]) -> f64 {
         math::sqrt(lambda_max)
     } else {
         f64::INFINITY
+    }
+}
+
+/// The per-step constants of one target's predicted LOBs: cos ε and sin ε, so that a
+/// predicted wedge is built by rotating the unit vector toward the aim point instead of an
+/// atan2 and two sin/cos per candidate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WedgeTrig {
+    cos_eps: f64,
+    sin_eps: f64,
+}
+
+impl WedgeTrig {
+    /// The constants of half-width `half_width`.
+    #[inline]
+    pub(crate) fn new(half_width: HalfWidth) -> Self {
+        let (sin_eps, cos_eps) = math::sin_cos(half_width.rad());
+        WedgeTrig { cos_eps, sin_eps }
+    }
+
+    /// The two half-planes (left of the ray at β − ε, right of the ray at β + ε) of the
+    /// noise-free predicted LOB from `q` toward `aim` (β its bearing), or `None` when `q`
+    /// is on the aim point (no bearing). The same wedge as
+    /// `Wedge::new(q, Angle::of_vector(aim − q), ε).half_planes()`, without trigonometry.
+    #[inline]
+    fn half_planes(&self, q: Point, aim: Point) -> Option<[HalfPlane; 2]> {
+        let d = aim - q;
+        let r2 = d.x * d.x + d.y * d.y;
+        if !(r2 > 0.0) {
+            return None;
+        }
+        let r = math::sqrt(r2);
+        let (ux, uy) = (d.x / r, d.y / r);
+        let (c, s) = (self.cos_eps, self.sin_eps);
+        // Rotations of u by −ε and +ε.
+        let lo = Point::new(ux * c + uy * s, uy * c - ux * s);
+        let hi = Point::new(ux * c - uy * s, uy * c + ux * s);
+        Some([HalfPlane::left_of(q, lo), HalfPlane::right_of(q, hi)])
+    }
+}
+
+/// What one plan step computes once per target instead of once per candidate: the wedge
+/// constants and, for the `vertex` semi-major cost, the vertex moments and cost of F (a
+/// one-step candidate is then scored by updating the moments for the few vertices its
+/// wedge removes and adds).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StepConstants {
+    trig: WedgeTrig,
+    base: Option<BaseRegion>,
+}
+
+/// F's vertex moments (about its vertex mean) and vertex semi-major.
+#[derive(Debug, Clone, Copy)]
+struct BaseRegion {
+    moments: Moments,
+    cost: f64,
+}
+
+impl StepConstants {
+    /// The constants of `target` for the cost `kind` on ellipse `method`.
+    pub(crate) fn new<const N: usize>(
+        kind: CostKind,
+        method: EllipseMethod,
+        target: &TargetView<'_, N>,
+    ) -> Self {
+        let trig = WedgeTrig::new(target.half_width);
+        let vertices = target.region.vertices();
+        let tol2 = MERGE_TOLERANCE_M * MERGE_TOLERANCE_M;
+        let n = vertices.len();
+        // The incremental update reproduces the clip only if no two neighbouring vertices
+        // of F would be merged by it (the region merges at the same tolerance).
+        let separated =
+            n >= 3 && (0..n).all(|i| (vertices[i] - vertices[(i + 1) % n]).norm_squared() > tol2);
+        let base = (method == EllipseMethod::Vertex
+            && kind != CostKind::Area
+            && !kind.is_fisher()
+            && separated
+            && n + 4 <= SCRATCH)
+            .then(|| {
+                let mut mean = Point::zeros();
+                for v in vertices {
+                    mean += v;
+                }
+                mean /= n as f64;
+                let mut moments = Moments::about(mean);
+                for v in vertices {
+                    moments.put(*v);
+                }
+                BaseRegion {
+                    moments,
+                    cost: vertex_semi_major(vertices),
+                }
+            });
+        StepConstants { trig, base }
     }
 }
 
@@ -170,6 +270,23 @@ pub fn score_target<const N: usize>(
     target: &TargetView<'_, N>,
     path: &[Point],
 ) -> Score {
+    score_target_with(
+        kind,
+        method,
+        target,
+        &StepConstants::new(kind, method, target),
+        path,
+    )
+}
+
+/// [`score_target`] with the target's per-step constants computed once by the caller.
+pub(crate) fn score_target_with<const N: usize>(
+    kind: CostKind,
+    method: EllipseMethod,
+    target: &TargetView<'_, N>,
+    constants: &StepConstants,
+    path: &[Point],
+) -> Score {
     let mut info = target.information;
     for q in path {
         // A position on top of the aim point adds no bearing (and is excluded by zones).
@@ -178,49 +295,38 @@ pub fn score_target<const N: usize>(
     let crlb = fisher_cost(CostKind::CrlbSemiMajor, &info);
     if kind.is_fisher() {
         let end = path.last().copied().unwrap_or(target.aim);
+        let primary = if kind == CostKind::CrlbSemiMajor {
+            crlb
+        } else {
+            fisher_cost(kind, &info)
+        };
         return Score {
-            primary: fisher_cost(kind, &info),
+            primary,
             secondary: (end - target.aim).norm_squared(),
         };
     }
     let vertices = target.region.vertices();
     if vertices.len() + 2 * path.len() <= SCRATCH {
-        // Fast path: clip the bare vertex list (scoring needs no edge labels). Buffers 0
-        // and 1 alternate as the current polygon; buffer 2 holds the half-way result.
-        let mut bufs = [[Point::zeros(); SCRATCH]; 3];
-        let mut current: Option<usize> = None;
-        let mut len = vertices.len();
-        for q in path {
-            let d = target.aim - *q;
-            if d.norm_squared() > 0.0 {
-                let wedge = Wedge::new(*q, Angle::of_vector(d.x, d.y), target.half_width);
-                let [low, high] = wedge.half_planes();
-                let dst = if current == Some(0) { 1 } else { 0 };
-                let (pair, rest) = bufs.split_at_mut(2);
-                let mid = &mut rest[0];
-                let src: &[Point] = match current {
-                    None => vertices,
-                    Some(i) => &pair[i][..len],
-                };
-                let n1 = clip_points(src, &low, mid);
-                let n2 = if n1 >= 3 {
-                    clip_points(&mid[..n1], &high, &mut pair[dst])
-                } else {
-                    0
-                };
-                // A predicted wedge that misses F (aim outside F) predicts nothing.
-                if n2 >= 3 {
-                    current = Some(dst);
-                    len = n2;
+        // Fast path: clip the bare vertex list (scoring needs no edge labels).
+        if let ([q], Some(base)) = (path, &constants.base) {
+            if let Some(hps) = constants.trig.half_planes(*q, target.aim) {
+                if let Some(cost) = incremental_semi_major(vertices, &hps, base) {
+                    return Score {
+                        primary: cost,
+                        secondary: crlb,
+                    };
                 }
             }
         }
-        let predicted: &[Point] = match current {
-            None => vertices,
-            Some(i) => &bufs[i][..len],
-        };
         return Score {
-            primary: region_cost(kind, method, predicted),
+            primary: predicted_region_cost(
+                kind,
+                method,
+                vertices,
+                path,
+                target.aim,
+                &constants.trig,
+            ),
             secondary: crlb,
         };
     }
@@ -239,11 +345,159 @@ pub fn score_target<const N: usize>(
     }
 }
 
-/// Capacity of the scoring scratch polygon (vertices).
-const SCRATCH: usize = 88;
+/// The vertex semi-major of F clipped by the wedge `hps`, from F's moments: subtract the
+/// vertices the wedge removes, add the points where it crosses F's edges. `None` when the
+/// two half-planes interact (an edge touches vertices removed by both, or a line crosses
+/// more than two edges): the caller then clips in full.
+///
+/// It reproduces the two-stage clip exactly (up to rounding): a crossing point is farther
+/// than the merge tolerance from the kept end of its edge, so only the two crossings of
+/// one line can merge; a crossing of one line lies between two vertices the other line
+/// keeps, so the second stage keeps it and cuts only F's own edges.
+fn incremental_semi_major(
+    vertices: &[Point],
+    hps: &[HalfPlane; 2],
+    base: &BaseRegion,
+) -> Option<f64> {
+    let tol = MERGE_TOLERANCE_M;
+    let n = vertices.len();
+    let [low, high] = hps;
+    let last = *vertices.last()?;
+    let (mut a, mut la, mut ha) = (last, low.signed_distance(last), high.signed_distance(last));
+    let mut removed = Moments::about(base.moments.origin);
+    let (mut removed_low, mut removed_high) = (0usize, 0usize);
+    let mut crossings = [[Point::zeros(); 2]; 2];
+    let mut n_cross = [0usize; 2];
+    for &b in vertices {
+        let (lb, hb) = (low.signed_distance(b), high.signed_distance(b));
+        let (out_low_b, out_high_b) = (lb > tol, hb > tol);
+        let (out_low_a, out_high_a) = (la > tol, ha > tol);
+        // Most edges have both ends inside the wedge: nothing to do.
+        if out_low_a | out_low_b | out_high_a | out_high_b {
+            // An edge touching vertices removed by both lines: the stages interact.
+            if (out_low_a | out_low_b) & (out_high_a | out_high_b) {
+                return None;
+            }
+            if out_low_b | out_high_b {
+                removed.put(b);
+                if out_low_b {
+                    removed_low += 1;
+                } else {
+                    removed_high += 1;
+                }
+            }
+            // A crossing needs one end removed (beyond tol) and the other beyond −tol.
+            let (line, da, db) = if out_low_a | out_low_b {
+                (0, la, lb)
+            } else {
+                (1, ha, hb)
+            };
+            if (da < -tol && db > tol) || (da > tol && db < -tol) {
+                let k = n_cross[line];
+                if k >= 2 {
+                    return None;
+                }
+                let t = da / (da - db);
+                crossings[line][k] = a + (b - a) * t;
+                n_cross[line] = k + 1;
+            }
+        }
+        a = b;
+        la = lb;
+        ha = hb;
+    }
+    if removed.n == 0 && n_cross == [0, 0] {
+        // The wedge contains F: the predicted region is F.
+        return Some(base.cost);
+    }
+    let mut moments = base.moments;
+    moments.remove(&removed);
+    let mut kept = [0usize; 2];
+    for line in 0..2 {
+        let [c0, c1] = crossings[line];
+        let k = n_cross[line];
+        // The two crossings of one line merge when closer than the tolerance.
+        let k = if k == 2 && (c1 - c0).norm_squared() <= tol * tol {
+            1
+        } else {
+            k
+        };
+        for c in &crossings[line][..k] {
+            moments.put(*c);
+        }
+        kept[line] = k;
+    }
+    // Each stage must keep a polygon (≥ 3 vertices), else the wedge predicts nothing.
+    let after_low = (n - removed_low) + kept[0];
+    let after_high = after_low - removed_high + kept[1];
+    if after_low < 3 || after_high < 3 {
+        return Some(base.cost);
+    }
+    Some(moments.semi_major())
+}
 
-/// Vertices closer than this are merged when scoring, metres (as the region does).
-const MERGE_TOLERANCE_M: f64 = 1e-6;
+/// The region cost of F (`vertices`, at most [`SCRATCH`] − 2·|path|) clipped by the
+/// predicted wedges from `path` toward `aim`. A wedge that would leave fewer than three
+/// vertices (it misses the polygon) predicts nothing and is skipped.
+///
+/// A one-step `vertex` semi-major cost streams the polygon through the two half-planes in
+/// one pass into the vertex moments (no polygon stored); longer paths clip into scratch
+/// polygons.
+fn predicted_region_cost(
+    kind: CostKind,
+    method: EllipseMethod,
+    vertices: &[Point],
+    path: &[Point],
+    aim: Point,
+    trig: &WedgeTrig,
+) -> f64 {
+    let moments = method == EllipseMethod::Vertex && kind != CostKind::Area;
+    let Some((last, head)) = path.split_last() else {
+        return region_cost(kind, method, vertices);
+    };
+    if head.is_empty() && moments {
+        return match trig.half_planes(*last, aim) {
+            Some(hps) => {
+                clipped_semi_major(vertices, &hps).unwrap_or_else(|| vertex_semi_major(vertices))
+            }
+            None => vertex_semi_major(vertices),
+        };
+    }
+    // Several predicted steps: clip into scratch polygons (two half-plane passes per
+    // wedge). Buffers 0 and 1 alternate as the current polygon, buffer 2 holds the
+    // half-way result.
+    let mut bufs = [[Point::zeros(); SCRATCH]; 3];
+    let mut current: Option<usize> = None;
+    let mut len = vertices.len();
+    for q in path {
+        let Some([low, high]) = trig.half_planes(*q, aim) else {
+            continue;
+        };
+        let dst = if current == Some(0) { 1 } else { 0 };
+        let (pair, rest) = bufs.split_at_mut(2);
+        let mid = &mut rest[0];
+        let src: &[Point] = match current {
+            None => vertices,
+            Some(i) => &pair[i][..len],
+        };
+        let n1 = clip_points(src, &low, mid);
+        let n2 = if n1 >= 3 {
+            clip_points(&mid[..n1], &high, &mut pair[dst])
+        } else {
+            0
+        };
+        // A predicted wedge that misses the polygon predicts nothing.
+        if n2 >= 3 {
+            current = Some(dst);
+            len = n2;
+        }
+    }
+    let polygon: &[Point] = match current {
+        None => vertices,
+        Some(i) => &bufs[i][..len],
+    };
+    region_cost(kind, method, polygon)
+}
 
 /// Sutherland–Hodgman of a convex polygon against one half-plane into `out`, merging
 /// vertices closer than [`MERGE_TOLERANCE_M`]; returns the vertex count (< 3: nothing left).
@@ -280,6 +534,213 @@ fn clip_points(src: &[Point], hp: &HalfPlane, out: &mut [Point; SCRATCH]) -> usi
     len
 }
 
+/// The vertex semi-major of `polygon` clipped by both half-planes, or `None` when the clip
+/// leaves fewer than three vertices.
+#[inline]
+fn clipped_semi_major(polygon: &[Point], hps: &[HalfPlane; 2]) -> Option<f64> {
+    let mut sink = Moments::default();
+    if clip_wedge(polygon, hps, &mut sink) {
+        Some(sink.semi_major())
+    } else {
+        None
+    }
+}
+
+/// Clip the convex `polygon` by both half-planes (Sutherland–Hodgman, one pass, the two
+/// stages chained) into `sink`; `true` when each stage kept at least three vertices.
+#[inline]
+fn clip_wedge<S: Sink>(polygon: &[Point], hps: &[HalfPlane; 2], sink: &mut S) -> bool {
+    let mut stage = Stage::new(hps[0], Stage::new(hps[1], sink));
+    for &v in polygon {
+        stage.put(v);
+    }
+    stage.finish();
+    stage.count >= 3 && stage.next.count >= 3
+}
+
+/// Capacity of the scoring scratch polygon (vertices).
+const SCRATCH: usize = 88;
+
+/// Vertices closer than this are merged when scoring, metres (as the region does).
+const MERGE_TOLERANCE_M: f64 = 1e-6;
+
+/// Where a clip stage sends its vertices.
+trait Sink {
+    /// The next vertex of the output polygon.
+    fn put(&mut self, p: Point);
+    /// The polygon is complete.
+    fn finish(&mut self);
+}
+
+impl<S: Sink> Sink for &mut S {
+    #[inline]
+    fn put(&mut self, p: Point) {
+        (**self).put(p);
+    }
+    #[inline]
+    fn finish(&mut self) {
+        (**self).finish();
+    }
+}
+
+/// The vertex moments (count, sums of x, y, x², xy, y² about the first vertex) of a
+/// polygon: enough for the thesis vertex semi-major (SPEC §4.1). The origin is the first
+/// vertex put, or a fixed point ([`Moments::about`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    origin: Point,
+    fixed: bool,
+    n: usize,
+    sx: f64,
+    sy: f64,
+    sxx: f64,
+    sxy: f64,
+    syy: f64,
+}
+
+impl Sink for Moments {
+    #[inline]
+    fn put(&mut self, p: Point) {
+        if self.n == 0 && !self.fixed {
+            self.origin = p;
+        }
+        let (x, y) = (p.x - self.origin.x, p.y - self.origin.y);
+        self.n += 1;
+        self.sx += x;
+        self.sy += y;
+        self.sxx += x * x;
+        self.sxy += x * y;
+        self.syy += y * y;
+    }
+    #[inline]
+    fn finish(&mut self) {}
+}
+
+impl Moments {
+    /// Empty moments about the fixed point `origin`.
+    fn about(origin: Point) -> Self {
+        Moments {
+            origin,
+            fixed: true,
+            ..Moments::default()
+        }
+    }
+
+    /// Take out the vertices of `other` (moments about the same origin).
+    fn remove(&mut self, other: &Moments) {
+        self.n -= other.n;
+        self.sx -= other.sx;
+        self.sy -= other.sy;
+        self.sxx -= other.sxx;
+        self.sxy -= other.sxy;
+        self.syy -= other.syy;
+    }
+
+    /// √λ_max(AᵀA/(n − 1)) of the vertices (A: vertices minus their mean).
+    fn semi_major(&self) -> f64 {
+        if self.n < 2 {
+            return f64::INFINITY;
+        }
+        let n = self.n as f64;
+        let (mx, my) = (self.sx / n, self.sy / n);
+        let sxx = self.sxx - self.sx * mx;
+        let sxy = self.sxy - self.sx * my;
+        let syy = self.syy - self.sy * my;
+        semi_major_of_scatter(sxx, sxy, syy, self.n)
+    }
+}
+
+/// One Sutherland–Hodgman stage (one half-plane) fed vertex by vertex, merging output
+/// vertices closer than [`MERGE_TOLERANCE_M`]. The output is the same polygon as a clip of
+/// the whole vertex list, started at a different vertex.
+struct Stage<S> {
+    hp: HalfPlane,
+    next: S,
+    /// The first input vertex and its signed distance (the closing edge ends there).
+    first_in: Option<(Point, f64)>,
+    prev_in: (Point, f64),
+    /// The first output vertex, and the last one, held back until it is known not to
+    /// merge with the first.
+    first_out: Point,
+    pending: Option<Point>,
+    /// Output vertices so far.
+    count: usize,
+}
+
+impl<S: Sink> Stage<S> {
+    #[inline]
+    fn new(hp: HalfPlane, next: S) -> Self {
+        Stage {
+            hp,
+            next,
+            first_in: None,
+            prev_in: (Point::zeros(), 0.0),
+            first_out: Point::zeros(),
+            pending: None,
+            count: 0,
+        }
+    }
+
+    #[inline]
+    fn emit(&mut self, p: Point) {
+        let tol = MERGE_TOLERANCE_M;
+        match self.pending {
+            None => self.first_out = p,
+            Some(l) => {
+                if (p - l).norm_squared() <= tol * tol {
+                    return;
+                }
+                self.next.put(l);
+            }
+        }
+        self.pending = Some(p);
+        self.count += 1;
+    }
+
+    #[inline]
+    fn cross(&mut self, a: Point, da: f64, b: Point, db: f64) {
+        let tol = MERGE_TOLERANCE_M;
+        if (da < -tol && db > tol) || (da > tol && db < -tol) {
+            let t = da / (da - db);
+            self.emit(a + (b - a) * t);
+        }
+    }
+}
+
+impl<S: Sink> Sink for Stage<S> {
+    #[inline]
+    fn put(&mut self, b: Point) {
+        let db = self.hp.signed_distance(b);
+        if self.first_in.is_none() {
+            self.first_in = Some((b, db));
+        } else {
+            let (a, da) = self.prev_in;
+            self.cross(a, da, b, db);
+        }
+        if db <= MERGE_TOLERANCE_M {
+            self.emit(b);
+        }
+        self.prev_in = (b, db);
+    }
+
+    #[inline]
+    fn finish(&mut self) {
+        if let Some((f, df)) = self.first_in {
+            let (a, da) = self.prev_in;
+            self.cross(a, da, f, df);
+        }
+        if let Some(l) = self.pending {
+            let tol = MERGE_TOLERANCE_M;
+            if self.count > 1 && (self.first_out - l).norm_squared() <= tol * tol {
+                self.count -= 1;
+            } else {
+                self.next.put(l);
+            }
+        }
+        self.next.finish();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,6 +771,89 @@ mod tests {
             let exact = ellipse_of(EllipseMethod::Vertex, p).unwrap().semi_major_m;
             let fast = region_cost(CostKind::SemiMajor, EllipseMethod::Vertex, p);
             assert!((exact - fast).abs() <= 1e-9 * exact, "{exact} {fast}");
+        }
+    }
+
+    /// The region's own clip (a clone of F, `add_wedge`) and the ellipse module: the
+    /// reference the fast scoring path must reproduce.
+    fn reference_cost(
+        kind: CostKind,
+        method: EllipseMethod,
+        target: &TargetView<'_, 64>,
+        path: &[Point],
+    ) -> f64 {
+        let mut region = target.region.clone();
+        for q in path {
+            let d = target.aim - *q;
+            if d.norm_squared() > 0.0 {
+                let wedge = Wedge::new(*q, Angle::of_vector(d.x, d.y), target.half_width);
+                let _ = region.add_wedge(&wedge);
+            }
+        }
+        match ellipse_of(method, region.vertices()) {
+            Ok(e) if kind == CostKind::Area => e.area_m2(),
+            Ok(e) => e.semi_major_m,
+            Err(_) => f64::INFINITY,
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// The streamed clip (trig-free wedges, one pass, vertex moments) scores the same
+        /// predicted region as clipping a copy of F, for 1–3 predicted positions, aim
+        /// inside or outside F.
+        #[test]
+        fn fast_predicted_cost_matches_clipping_the_region(
+            lobs in 3usize..10,
+            seed in 0u64..1_000_000,
+            steps in 1usize..4,
+            aim_dx in -300.0f64..300.0,
+            aim_dy in -300.0f64..300.0,
+            area_cost in proptest::bool::ANY,
+        ) {
+            use crate::geometry::SearchArea;
+            use crate::lob::Lob;
+            use crate::sim::SimRng;
+            let eps = HalfWidth::from_deg(3.0).unwrap();
+            let truth = Point::new(0.0, 0.0);
+            let mut rng = SimRng::new(seed, 7);
+            let mut region: ConvexRegion<64> =
+                ConvexRegion::from_search_area(&SearchArea::square(truth, 10_000.0)).unwrap();
+            for i in 0..lobs {
+                let a = -2.5 + 0.35 * i as f64 + 0.1 * rng.uniform();
+                let r = 800.0 + 1200.0 * rng.uniform();
+                let p = Point::new(r * math::cos(a), r * math::sin(a));
+                let d = truth - p;
+                let err = rng.uniform_range(-0.04, 0.04);
+                let lob = Lob::new(p, Angle::from_rad(math::atan2(d.y, d.x) + err), eps).unwrap();
+                let _ = region.add_lob(&lob);
+            }
+            let aim = Point::new(aim_dx, aim_dy);
+            let mut path = [Point::zeros(); 3];
+            let start = Point::new(-900.0 + 200.0 * rng.uniform(), -700.0);
+            for (k, q) in path.iter_mut().enumerate().take(steps) {
+                *q = start + Point::new(150.0 * k as f64, 40.0 * k as f64 * rng.uniform());
+            }
+            let view = TargetView {
+                region: &region,
+                information: FisherInformation::new(),
+                aim,
+                half_width: eps,
+                sigma_rad: 0.017,
+                semi_major_m: f64::INFINITY,
+            };
+            let (kind, method) = if area_cost {
+                (CostKind::Area, EllipseMethod::Area)
+            } else {
+                (CostKind::SemiMajor, EllipseMethod::Vertex)
+            };
+            let fast = score_target(kind, method, &view, &path[..steps]).primary;
+            let exact = reference_cost(kind, method, &view, &path[..steps]);
+            proptest::prop_assert!(
+                (fast - exact).abs() <= 1e-7 * exact.abs().max(1.0),
+                "fast {} reference {}", fast, exact
+            );
         }
     }
 }

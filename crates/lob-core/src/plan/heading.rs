@@ -4,7 +4,7 @@ use crate::frame::Point;
 use crate::kinematics::{AgentState, Kinematics};
 use crate::math;
 
-use super::cost::{score_target, Score, TargetView};
+use super::cost::{score_target_with, Score, StepConstants, TargetView};
 use super::lookahead::{Budget, MAX_HORIZON};
 use super::multi::{nearest, MultiTargetStrategy};
 use super::zones::Zones;
@@ -165,6 +165,13 @@ impl Planner {
             }
         };
         let chosen = &chosen[..count];
+        // Per-target constants of the predicted wedges, once per step (not per candidate).
+        let (cost, ellipse) = (self.settings.cost, self.settings.cost_ellipse);
+        let mut trig = [StepConstants::new(cost, ellipse, &targets[chosen[0]]); MAX_PLAN_TARGETS];
+        for (slot, &i) in trig.iter_mut().zip(chosen).skip(1) {
+            *slot = StepConstants::new(cost, ellipse, &targets[i]);
+        }
+        let trig = &trig[..count];
         let m = self.kinematics.max_turn_per_step_rad();
         let h = self.budget.horizon;
         let levels = self.budget.levels;
@@ -191,7 +198,8 @@ impl Planner {
             for family in 0..families {
                 self.fill_sequence(&mut turns[..h], a, family, levels);
                 evaluated = evaluated.saturating_add((h * count) as u32);
-                if let Some(score) = self.score_sequence(state, &turns[..h], targets, chosen, zones)
+                if let Some(score) =
+                    self.score_sequence(state, &turns[..h], targets, chosen, trig, zones)
                 {
                     consider(a, family, score, &mut best);
                 }
@@ -211,7 +219,7 @@ impl Planner {
             let f = |t: f64| {
                 let mut seq = [0.0f64; MAX_HORIZON];
                 self.fill_sequence(&mut seq[..h], t, family, levels);
-                self.score_sequence(state, &seq[..h], targets, chosen, zones)
+                self.score_sequence(state, &seq[..h], targets, chosen, trig, zones)
                     .unwrap_or(Score::WORST)
             };
             let (t_ref, s_ref) = golden_section(lo, hi, self.settings.refine_iterations, f);
@@ -384,6 +392,7 @@ impl Planner {
         turns: &[f64],
         targets: &[TargetView<'_, N>],
         chosen: &[usize],
+        trig: &[StepConstants],
         zones: &Zones<'_>,
     ) -> Option<Score> {
         let mut path = [Point::zeros(); MAX_HORIZON];
@@ -402,11 +411,12 @@ impl Planner {
         let path = &path[..turns.len()];
         let mut primary = self.strategy.empty();
         let mut secondary = self.strategy.empty();
-        for &i in chosen {
-            let sc = score_target(
+        for (&i, trig) in chosen.iter().zip(trig) {
+            let sc = score_target_with(
                 self.settings.cost,
                 self.settings.cost_ellipse,
                 &targets[i],
+                trig,
                 path,
             );
             primary = self.strategy.combine(primary, sc.primary);
