@@ -64,20 +64,18 @@ pub fn bias_compensated_ple_weighted(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::angle::{Angle, HalfWidth};
+    use crate::angle::HalfWidth;
     use crate::frame::Point;
-    use crate::math;
     use crate::sim::SimRng;
 
     fn lob(sensor: Point, target: Point, noise: f64, sigma: f64) -> Lob {
-        let d = target - sensor;
-        Lob::with_sigma(
+        super::super::test_support::lob_toward(
             sensor,
-            Angle::from_rad(math::atan2(d.y, d.x) + noise),
-            HalfWidth::from_rad(3.0 * sigma).unwrap(),
+            target,
+            noise,
             sigma,
+            HalfWidth::from_rad(3.0 * sigma).unwrap(),
         )
-        .unwrap()
     }
 
     #[test]

@@ -40,6 +40,8 @@ pub mod ml;
 pub mod ple;
 pub mod robust;
 pub mod stansfield;
+#[cfg(test)]
+mod test_support;
 
 pub use bias_compensated::{bias_compensated_ple, bias_compensated_ple_weighted};
 pub use ml::{ml, ml_from, ml_with, MlOptions};

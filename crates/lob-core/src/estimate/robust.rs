@@ -455,14 +455,13 @@ mod tests {
     use crate::sim::SimRng;
 
     fn lob(sensor: Point, target: Point, noise: f64, sigma: f64) -> Lob {
-        let d = target - sensor;
-        Lob::with_sigma(
+        super::super::test_support::lob_toward(
             sensor,
-            Angle::from_rad(math::atan2(d.y, d.x) + noise),
-            HalfWidth::from_deg(3.0).unwrap(),
+            target,
+            noise,
             sigma,
+            HalfWidth::from_deg(3.0).unwrap(),
         )
-        .unwrap()
     }
 
     #[test]

@@ -73,20 +73,18 @@ fn known_noise_covariance(acc: &PleAccumulator) -> Option<crate::frame::Matrix2>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::angle::{Angle, HalfWidth};
+    use crate::angle::HalfWidth;
     use crate::crlb::FisherInformation;
     use crate::frame::Point;
-    use crate::math;
 
     fn lob(sensor: Point, target: Point, noise: f64, sigma: f64) -> Lob {
-        let d = target - sensor;
-        Lob::with_sigma(
+        super::super::test_support::lob_toward(
             sensor,
-            Angle::from_rad(math::atan2(d.y, d.x) + noise),
-            HalfWidth::from_deg(3.0).unwrap(),
+            target,
+            noise,
             sigma,
+            HalfWidth::from_deg(3.0).unwrap(),
         )
-        .unwrap()
     }
 
     #[test]
