@@ -129,6 +129,11 @@ impl Resolver<'_> {
     }
 
     /// A finite number satisfying `ok`, or the default.
+    /// An optional angle offset in degrees that must lie in (−90°, 90°) (bias, noise bounds).
+    fn offset_deg(&mut self, v: &Option<Spanned<f64>>, default: f64, key: &str) -> f64 {
+        self.num(v, default, key, |x| x.abs() < 90.0, "must be in (-90, 90)")
+    }
+
     fn num(
         &mut self,
         v: &Option<Spanned<f64>>,
@@ -537,13 +542,7 @@ impl Resolver<'_> {
             }),
             Some(n) => self.noise(n),
         };
-        let bias_deg = self.num(
-            &s.bias_deg,
-            d::BIAS_DEG,
-            "bias_deg",
-            |v| v.abs() < 90.0,
-            "must be in (-90, 90)",
-        );
+        let bias_deg = self.offset_deg(&s.bias_deg, d::BIAS_DEG, "bias_deg");
         let outlier_rate = self.num(
             &s.outlier_rate,
             d::OUTLIER_RATE,
@@ -967,20 +966,8 @@ impl Resolver<'_> {
         match kind {
             "none" => Some(Noise::None),
             "uniform" => {
-                let low = self.num(
-                    &f.low_deg,
-                    d::NOISE_LOW_DEG,
-                    "low_deg",
-                    |v| v.abs() < 90.0,
-                    "must be in (-90, 90)",
-                );
-                let high = self.num(
-                    &f.high_deg,
-                    d::NOISE_HIGH_DEG,
-                    "high_deg",
-                    |v| v.abs() < 90.0,
-                    "must be in (-90, 90)",
-                );
+                let low = self.offset_deg(&f.low_deg, d::NOISE_LOW_DEG, "low_deg");
+                let high = self.offset_deg(&f.high_deg, d::NOISE_HIGH_DEG, "high_deg");
                 if !(low < high) {
                     self.problem(
                         span,

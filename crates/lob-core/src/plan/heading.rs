@@ -500,6 +500,34 @@ mod tests {
         assert!(s.primary < 1e-12);
     }
 
+    /// The thesis planner with the thesis kinematics (16 m/s, 10 s, 3°/s, chord).
+    fn thesis_planner() -> (Kinematics, Planner) {
+        use crate::kinematics::Motion;
+        let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+        let planner = Planner::new(
+            PlannerSettings::thesis(),
+            kin,
+            MultiTargetStrategy::NearestFirst,
+        )
+        .unwrap();
+        (kin, planner)
+    }
+
+    /// The target view of [`thesis_view_setup`]'s region, aimed at the origin.
+    fn thesis_view(
+        region: &crate::geometry::ConvexRegion<64>,
+        information: crate::crlb::FisherInformation,
+    ) -> TargetView<'_, 64> {
+        TargetView {
+            region,
+            information,
+            aim: Point::new(0.0, 0.0),
+            half_width: crate::angle::HalfWidth::from_deg(3.0).unwrap(),
+            sigma_rad: 0.017,
+            semi_major_m: f64::INFINITY,
+        }
+    }
+
     fn thesis_view_setup() -> (
         crate::geometry::ConvexRegion<64>,
         crate::crlb::FisherInformation,
@@ -524,24 +552,10 @@ mod tests {
 
     #[test]
     fn thesis_filter_never_ends_farther_from_the_estimate_when_it_can_help_it() {
-        use crate::angle::{Angle, HalfWidth};
-        use crate::kinematics::Motion;
+        use crate::angle::Angle;
         let (region, info) = thesis_view_setup();
-        let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
-        let planner = Planner::new(
-            PlannerSettings::thesis(),
-            kin,
-            MultiTargetStrategy::NearestFirst,
-        )
-        .unwrap();
-        let view = TargetView {
-            region: &region,
-            information: info,
-            aim: Point::new(0.0, 0.0),
-            half_width: HalfWidth::from_deg(3.0).unwrap(),
-            sigma_rad: 0.017,
-            semi_major_m: f64::INFINITY,
-        };
+        let (kin, planner) = thesis_planner();
+        let view = thesis_view(&region, info);
         // Heading west, away from the estimate: every reachable step but the sharpest
         // right turns goes farther; the filter picks the one ending nearest (−30°).
         let state = AgentState::new(Point::new(80.0, -1000.0), Angle::from_deg(180.0));
@@ -559,24 +573,10 @@ mod tests {
 
     #[test]
     fn no_safe_heading_gives_the_safest_turn_and_says_so() {
-        use crate::angle::{Angle, HalfWidth};
-        use crate::kinematics::Motion;
+        use crate::angle::Angle;
         let (region, info) = thesis_view_setup();
-        let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
-        let planner = Planner::new(
-            PlannerSettings::thesis(),
-            kin,
-            MultiTargetStrategy::NearestFirst,
-        )
-        .unwrap();
-        let view = TargetView {
-            region: &region,
-            information: info,
-            aim: Point::new(0.0, 0.0),
-            half_width: HalfWidth::from_deg(3.0).unwrap(),
-            sigma_rad: 0.017,
-            semi_major_m: f64::INFINITY,
-        };
+        let (_, planner) = thesis_planner();
+        let view = thesis_view(&region, info);
         // A fence too small for any step: every step leaves it. The safest turn is the one
         // whose end is least outside: ±30° (symmetric), so the left one.
         let fence = [
