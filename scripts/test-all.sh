@@ -7,6 +7,9 @@ export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 
 step() { printf '\n==== %s ====\n' "$*"; }
 
+step "Debian packages the tests need"
+bash scripts/system-packages.sh
+
 step "toolchain components"
 rustup component add rustfmt clippy >/dev/null 2>&1 || echo "WARNING: could not add rustfmt/clippy components"
 

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the tests need (one `apt-get update`, one install), only when
+# one of them is missing. Called by scripts/test-all.sh; each test that needs a package
+# names it here. A failure to install is a failure, never a skip.
+set -euo pipefail
+
+# Debian package -> a command or file that shows it is installed.
+declare -A PACKAGES=(
+)
+
+missing=()
+for pkg in "${!PACKAGES[@]}"; do
+  probe=${PACKAGES[$pkg]}
+  if ! command -v "$probe" >/dev/null 2>&1 && [ ! -e "$probe" ]; then
+    missing+=("$pkg")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "installing Debian packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
