@@ -46,6 +46,11 @@ pub struct MonteCarloReport {
     pub coverage_ellipse: f64,
     /// Runs that stopped at a limit.
     pub stopped_at_limit: u32,
+    /// Steps over all runs that entered a no-fly zone, the keep-out circle of the current
+    /// estimate, or left the fence.
+    pub zone_entries: u32,
+    /// Steps over all runs that entered the keep-out circle around the true target.
+    pub truth_keep_out_entries: u32,
     /// Wall time, s.
     pub wall_time_s: f64,
     /// Threads used.
@@ -143,6 +148,8 @@ pub fn report(
         coverage: stats.coverage_region,
         coverage_ellipse: stats.coverage_ellipse,
         stopped_at_limit,
+        zone_entries: stats.zone_entries,
+        truth_keep_out_entries: stats.truth_keep_out_entries,
         wall_time_s,
         jobs,
     })
@@ -221,6 +228,11 @@ pub fn text(r: &MonteCarloReport) -> String {
         "coverage: region {:.1} %, ellipse {:.1} %",
         100.0 * r.coverage,
         100.0 * r.coverage_ellipse
+    );
+    let _ = writeln!(
+        o,
+        "zone entries: {} (keep-out of the true target: {})",
+        r.zone_entries, r.truth_keep_out_entries
     );
     let _ = writeln!(o, "wall time {:.2} s", r.wall_time_s);
     let peak = m

@@ -124,6 +124,9 @@ pub fn run_report(
             if r.warnings.zone_entry {
                 warnings.push("zone_entry".to_string());
             }
+            if r.warnings.truth_keep_out_entry {
+                warnings.push("truth_keep_out_entry".to_string());
+            }
             if r.warnings.region_simplified {
                 warnings.push("region_simplified".to_string());
             }
@@ -231,6 +234,7 @@ pub fn run_report(
         altitude_m: s.agent.altitude_m,
         speed_mps: s.agent.speed_mps,
         zone_entries: summary.zone_entries,
+        truth_keep_out_entries: summary.truth_keep_out_entries,
         unsafe_turns: summary.unsafe_turns,
         stopped_at_limit: summary.stopped_at_limit,
         final_position: xy(summary.final_position),

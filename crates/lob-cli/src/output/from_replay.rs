@@ -134,6 +134,7 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
         altitude_m: lob_scenario::defaults::ALTITUDE_M,
         speed_mps: lob_scenario::defaults::SPEED_MPS,
         zone_entries: 0,
+        truth_keep_out_entries: 0,
         unsafe_turns: 0,
         stopped_at_limit: false,
         warnings: r.warnings.clone(),

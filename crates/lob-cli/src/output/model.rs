@@ -116,7 +116,7 @@ pub struct StepReport {
     /// `null` otherwise.
     #[serde(default)]
     pub integrity: Option<String>,
-    /// Warnings on this LOB (`unsafe_turn`, `zone_entry`, `region_simplified`).
+    /// Warnings on this LOB (`unsafe_turn`, `zone_entry`, `truth_keep_out_entry`, `region_simplified`).
     pub warnings: Vec<String>,
 }
 
@@ -158,8 +158,11 @@ pub struct RunReport {
     pub altitude_m: f64,
     /// Speed, m/s (autopilot cruise speed).
     pub speed_mps: f64,
-    /// Steps whose path entered a zone.
+    /// Steps whose path entered a zone (an obstacle, the keep-out circle of the current
+    /// estimate) or left the fence.
     pub zone_entries: u32,
+    /// Steps whose path entered the keep-out circle around the true target.
+    pub truth_keep_out_entries: u32,
     /// Steps flown with the safest (not a safe) turn.
     pub unsafe_turns: u32,
     /// Stopped at a limit before the goal.

@@ -72,11 +72,11 @@ pub fn run(r: &RunReport) -> String {
             );
         }
     }
-    if r.zone_entries > 0 || r.unsafe_turns > 0 {
+    if r.zone_entries > 0 || r.unsafe_turns > 0 || r.truth_keep_out_entries > 0 {
         let _ = writeln!(
             o,
-            "zone entries: {}, unsafe turns: {}",
-            r.zone_entries, r.unsafe_turns
+            "zone entries: {}, keep-out entries around the true target: {}, unsafe turns: {}",
+            r.zone_entries, r.truth_keep_out_entries, r.unsafe_turns
         );
     }
     for w in &r.warnings {

@@ -7,12 +7,21 @@ use crate::math;
 use super::cost::{score_target_with, Score, StepConstants, TargetView};
 use super::lookahead::{Budget, MAX_HORIZON};
 use super::multi::{nearest, MultiTargetStrategy};
+use super::standoff::stand_off_turn;
 use super::zones::Zones;
-use super::{PlanError, PlannerSettings};
+use super::{Guidance, PlanError, PlannerSettings};
 
 /// Clearance the planner keeps from every zone, metres (the mission counts an entry only
 /// below zero, so numerical noise never turns a planned-safe step into an entry).
 pub const SAFETY_MARGIN_M: f64 = 0.5;
+
+/// Extra clearance of the stand-off circle beyond the safety margin, metres (so that the
+/// guidance turn passes the safety check despite rounding).
+const STAND_OFF_SLACK_M: f64 = 0.25;
+
+/// Open-sky stand-off guidance hands over to the optimizer once the served target's
+/// semi-major is below this multiple of the wedge half-width at the pass-by distance.
+const PASS_BY_HANDOVER: f64 = 2.0;
 
 /// Most targets one plan step scores.
 pub const MAX_PLAN_TARGETS: usize = 8;
@@ -165,6 +174,31 @@ impl Planner {
             }
         };
         let chosen = &chosen[..count];
+        if let Guidance::StandOff { pass_by_m } = self.settings.guidance {
+            // One target served: for `sum`, the one with the largest ellipse.
+            let served = chosen.iter().copied().fold(chosen[0], |w, i| {
+                if targets[i].semi_major_m > targets[w].semi_major_m {
+                    i
+                } else {
+                    w
+                }
+            });
+            let view = &targets[served];
+            let keep_out = zones.keep_out_radius_m.is_some() && !zones.estimates.is_empty();
+            // In open sky a pass at `pass_by_m` narrows the region to about its wedge
+            // width there; a smaller region is refined by the optimizer.
+            let handover = PASS_BY_HANDOVER * pass_by_m * math::tan(view.half_width.rad());
+            if keep_out || view.semi_major_m > handover {
+                return self.stand_off(state, view.aim, zones, pass_by_m);
+            }
+        }
+        // The optimizer keeps the whole margin out.
+        let widened = Zones {
+            keep_out_radius_m: zones.keep_out_radius_m.map(|r| r + zones.keep_out_margin_m),
+            keep_out_margin_m: 0.0,
+            ..*zones
+        };
+        let zones = &widened;
         // Per-target constants of the predicted wedges, once per step (not per candidate).
         let (cost, ellipse) = (self.settings.cost, self.settings.cost_ellipse);
         let mut trig = [StepConstants::new(cost, ellipse, &targets[chosen[0]]); MAX_PLAN_TARGETS];
@@ -252,6 +286,82 @@ impl Planner {
             filtered,
             evaluated_steps: evaluated,
         }
+    }
+
+    /// Stand-off guidance around `aim` ([`super::standoff`]): tangent to the planning
+    /// keep-out circle (plus the safety margin) when there is one, else to the pass-by
+    /// circle; an unsafe guidance turn is replaced by the safe sampled turn nearest to it.
+    fn stand_off(
+        &self,
+        state: &AgentState,
+        aim: Point,
+        zones: &Zones<'_>,
+        pass_by_m: f64,
+    ) -> PlanOutcome {
+        let radius = match zones.keep_out_radius_m {
+            Some(r) if !zones.estimates.is_empty() => {
+                (r + zones.keep_out_margin_m + SAFETY_MARGIN_M + STAND_OFF_SLACK_M).max(pass_by_m)
+            }
+            _ => pass_by_m,
+        };
+        let wanted = stand_off_turn(&self.kinematics, state, aim, radius);
+        let mut evaluated = 1u32;
+        let safe = |t: f64| self.is_safe_stand_off(state, t, zones, aim, radius);
+        let mut turn = safe(wanted).then_some(wanted);
+        if turn.is_none() {
+            let mut best: Option<(f64, f64)> = None;
+            for k in 0..usize::from(self.settings.samples) {
+                let t = self.sample_turn(k);
+                evaluated += 1;
+                let gap = math::abs(t - wanted);
+                if best.is_none_or(|(_, g)| gap < g) && safe(t) {
+                    best = Some((t, gap));
+                }
+            }
+            turn = best.map(|(t, _)| t);
+        }
+        match turn {
+            Some(t) => PlanOutcome {
+                turn_rad: t,
+                safe: true,
+                score: Score::WORST,
+                filtered: false,
+                evaluated_steps: evaluated,
+            },
+            None => self.safest(state, zones, evaluated),
+        }
+    }
+
+    /// Is the stand-off turn `turn` safe: its flown step clear of every zone, with an
+    /// escape afterwards — a full-rate half circle either way ([`Planner::is_safe`]) or
+    /// half an orbit more of the same guidance around `aim`?
+    fn is_safe_stand_off(
+        &self,
+        state: &AgentState,
+        turn: f64,
+        zones: &Zones<'_>,
+        aim: Point,
+        radius: f64,
+    ) -> bool {
+        if zones.is_empty() {
+            return true;
+        }
+        if zones.clearance_m(&self.kinematics.flown_step(state, turn)) <= SAFETY_MARGIN_M {
+            return false;
+        }
+        let next = self.kinematics.step(state, turn);
+        if self.has_escape(&next, zones) {
+            return true;
+        }
+        let mut s = next;
+        for _ in 0..escape_steps(self.kinematics.max_turn_per_step_rad()) {
+            let t = stand_off_turn(&self.kinematics, &s, aim, radius);
+            if zones.clearance_m(&self.kinematics.flown_step(&s, t)) <= SAFETY_MARGIN_M {
+                return false;
+            }
+            s = self.kinematics.step(&s, t);
+        }
+        true
     }
 
     /// The sequence of family `family` with first turn `a`: family 0 holds `a` for every

@@ -8,7 +8,7 @@
 
 mod preset;
 
-pub use preset::{AimPoint, CostKind, PlannerSettings, Preset};
+pub use preset::{AimPoint, CostKind, Guidance, KeepOutMargin, PlannerSettings, Preset};
 
 pub use crate::ellipse::EllipseMethod;
 
@@ -17,6 +17,7 @@ pub mod cost;
 mod heading;
 pub mod lookahead;
 mod multi;
+pub mod standoff;
 pub mod zones;
 
 pub use baseline::BaselinePath;

@@ -81,6 +81,77 @@ pub enum AimPoint {
     RegionCenter,
 }
 
+/// How the refine phase chooses the heading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Guidance {
+    /// Sample, score, refine and look ahead (SPEC §5.2–§5.5) with the settings' cost.
+    Optimize,
+    /// Stand-off guidance ([`super::standoff`]): fly tangent to the planning keep-out
+    /// circle of the served target's estimate and orbit it at the tightest radius the turn
+    /// rate allows; in open sky pass the estimate at `pass_by_m` and turn at the full rate.
+    StandOff {
+        /// The pass-by distance in open sky, metres (> 0).
+        pass_by_m: f64,
+    },
+}
+
+/// The extra radius the planner keeps around each keep-out circle: the circles follow the
+/// estimates, which move with every LOB. Entries are counted at the keep-out radius itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum KeepOutMargin {
+    /// A fixed margin, metres.
+    Fixed {
+        /// The margin, metres (≥ 0).
+        margin_m: f64,
+    },
+    /// `factor` times the estimate's 1σ position uncertainty (the CRLB semi-major at the
+    /// estimate, SPEC §4.5), at least `min_m`: wide while the estimate still moves, tight
+    /// once it has converged.
+    Uncertainty {
+        /// k, the multiple of the 1σ semi-major (≥ 0).
+        factor: f64,
+        /// The smallest margin, metres (≥ 0).
+        min_m: f64,
+    },
+}
+
+impl KeepOutMargin {
+    /// The keep-out radius and the soft margin the planner plans with
+    /// ([`super::Zones::keep_out_radius_m`], [`super::Zones::keep_out_margin_m`]) for the
+    /// keep-out radius `keep_out_m` and the largest 1σ position uncertainty
+    /// `uncertainty_m` of the estimates the circles are centred on. A fixed margin widens
+    /// the keep-out itself; an uncertainty margin is soft and at most `keep_out_m`.
+    ///
+    /// ```
+    /// use lob_core::plan::KeepOutMargin;
+    /// let m = KeepOutMargin::Uncertainty { factor: 2.0, min_m: 1.0 };
+    /// assert_eq!(m.planning_m(300.0, 3.0), (300.0, 6.0));
+    /// assert_eq!(m.planning_m(300.0, 0.1), (300.0, 1.0));
+    /// assert_eq!(KeepOutMargin::Fixed { margin_m: 5.0 }.planning_m(300.0, 3.0), (305.0, 0.0));
+    /// ```
+    #[must_use]
+    pub fn planning_m(&self, keep_out_m: f64, uncertainty_m: f64) -> (f64, f64) {
+        match *self {
+            KeepOutMargin::Fixed { margin_m } => (keep_out_m + margin_m.max(0.0), 0.0),
+            KeepOutMargin::Uncertainty { factor, min_m } => {
+                let m = factor * uncertainty_m;
+                let m = if m.is_nan() { f64::INFINITY } else { m };
+                (keep_out_m, m.min(keep_out_m).max(min_m).max(0.0))
+            }
+        }
+    }
+
+    /// Does the margin need the estimates' uncertainty?
+    #[must_use]
+    pub fn needs_uncertainty(&self) -> bool {
+        matches!(self, KeepOutMargin::Uncertainty { .. })
+    }
+}
+
 /// The complete planner settings (the algorithm; constraints come from the scenario).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -105,6 +176,10 @@ pub struct PlannerSettings {
     pub thesis_filter: bool,
     /// LOBs needed (at least) before leaving the acquire phase.
     pub acquire_min_lobs: u16,
+    /// How the refine phase chooses the heading.
+    pub guidance: Guidance,
+    /// The extra radius kept around keep-out circles when planning.
+    pub keep_out_margin: KeepOutMargin,
 }
 
 impl PlannerSettings {
@@ -124,6 +199,8 @@ impl PlannerSettings {
             lookahead_budget: 64,
             thesis_filter: true,
             acquire_min_lobs: 3,
+            guidance: Guidance::Optimize,
+            keep_out_margin: KeepOutMargin::Fixed { margin_m: 5.0 },
         }
     }
 
@@ -142,6 +219,11 @@ impl PlannerSettings {
             lookahead_budget: 4608,
             thesis_filter: false,
             acquire_min_lobs: 3,
+            guidance: Guidance::StandOff { pass_by_m: 100.0 },
+            keep_out_margin: KeepOutMargin::Uncertainty {
+                factor: 2.0,
+                min_m: 0.5,
+            },
         }
     }
 }

@@ -23,8 +23,14 @@ pub struct Circle {
 /// polygonal obstacles, and a fence the path must stay inside. Borrowed, no allocation.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Zones<'a> {
-    /// Keep-out radius around each estimated target, metres (thesis Eq. 4.1).
+    /// Keep-out radius around each estimated target, metres (thesis Eq. 4.1): a path
+    /// closer to an estimate than this is unsafe.
     pub keep_out_radius_m: Option<f64>,
+    /// Extra radius the planner keeps around the keep-out circles where it can, metres
+    /// (≥ 0): stand-off guidance orbits outside it, the optimizer treats it as part of the
+    /// keep-out. It follows the estimates' uncertainty (see
+    /// [`super::KeepOutMargin`]); paths inside it are not unsafe.
+    pub keep_out_margin_m: f64,
     /// Current target estimates the keep-out circles are centred on.
     pub estimates: &'a [Point],
     /// Circular obstacles.

@@ -49,8 +49,13 @@ pub enum StepStatus {
 pub struct StepWarnings {
     /// No sampled heading was safe: the safest turn was taken instead (SPEC §5.6).
     pub unsafe_turn: bool,
-    /// The step flown to reach this position entered a no-fly zone or left the fence.
+    /// The step flown to reach this position entered a no-fly zone, the keep-out circle
+    /// of a current estimate, or left the fence.
     pub zone_entry: bool,
+    /// The step flown to reach this position entered the keep-out circle around a *true*
+    /// target position (simulation truth; the planner only knows the estimates).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub truth_keep_out_entry: bool,
     /// The region overflowed its capacity and was simplified conservatively.
     pub region_simplified: bool,
 }
@@ -175,8 +180,12 @@ pub struct MissionSummary {
     pub time_s: f64,
     /// Per target, in configuration order.
     pub targets: heapless::Vec<TargetSummary, MAX_TARGETS>,
-    /// Steps whose flown path entered a no-fly zone or left the fence (whole path checked).
+    /// Steps whose flown path entered a no-fly zone, the keep-out circle of a current
+    /// estimate, or left the fence (whole path checked).
     pub zone_entries: u32,
+    /// Steps whose flown path entered the keep-out circle around a true target position.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub truth_keep_out_entries: u32,
     /// Steps on which no sampled heading was safe and the safest turn was flown.
     pub unsafe_turns: u32,
     /// `Some(r)` when ρ_d is below the loop limit r ≈ (V/ω_max)·ε, metres (SPEC §5.7).
@@ -212,10 +221,6 @@ pub const REGION_CAPACITY: usize = 64;
 /// Most LOBs per target (the planner's Fisher information is re-evaluated over them at the
 /// current estimate every step). `stop.max_measurements` may not exceed it.
 pub const MAX_LOBS_PER_TARGET: usize = 512;
-
-/// Extra radius the planner keeps around each keep-out circle, metres: the circles follow
-/// the estimates, which move with every LOB (entries are still counted at the true radius).
-pub const KEEP_OUT_PLANNING_MARGIN_M: f64 = 5.0;
 
 /// The running state of one target.
 struct TargetState {
@@ -422,6 +427,7 @@ pub fn run_mission(
         time_s: 0.0,
         targets: heapless::Vec::new(),
         zone_entries: 0,
+        truth_keep_out_entries: 0,
         unsafe_turns: 0,
         loop_limit_warning_m: (stop.goal_semi_major_m < loop_limit).then_some(loop_limit),
         stopped_at_limit: false,
@@ -574,15 +580,20 @@ pub fn run_mission(
             circles: &circles,
             polygons: &polygons[..n_polygons],
             fence: config.planner.fence.as_ref().map(|f| f.as_slice()),
+            keep_out_margin_m: 0.0,
         };
         // The planner keeps a margin around the keep-out circles: they follow the
         // estimate, which moves a little with every LOB.
-        let planning_zones = Zones {
-            keep_out_radius_m: config
-                .planner
-                .keep_out_radius_m
-                .map(|r| r + KEEP_OUT_PLANNING_MARGIN_M),
-            ..zones
+        let planning_zones = match config.planner.keep_out_radius_m {
+            Some(r) => {
+                let (radius, margin) = planning_keep_out_m(&settings, r, &targets, sigma);
+                Zones {
+                    keep_out_radius_m: Some(radius),
+                    keep_out_margin_m: margin,
+                    ..zones
+                }
+            }
+            None => zones,
         };
         warnings = StepWarnings::default();
         if let (0, Some(fix)) = (epoch, agent.second_fix) {
@@ -593,6 +604,10 @@ pub fn run_mission(
             if zones.clearance_m(&path) < 0.0 {
                 summary.zone_entries += 1;
                 warnings.zone_entry = true;
+            }
+            if enters_truth_keep_out(config, &targets, &path) {
+                summary.truth_keep_out_entries += 1;
+                warnings.truth_keep_out_entry = true;
             }
             state.position = fix;
             summary.final_position = fix;
@@ -636,6 +651,10 @@ pub fn run_mission(
             summary.zone_entries += 1;
             warnings.zone_entry = true;
         }
+        if enters_truth_keep_out(config, &targets, &flown) {
+            summary.truth_keep_out_entries += 1;
+            warnings.truth_keep_out_entry = true;
+        }
         state = kin.step(&state, outcome.turn_rad);
         summary.final_position = state.position;
     }
@@ -665,6 +684,35 @@ pub fn run_mission(
         });
     }
     Ok(summary)
+}
+
+/// The keep-out radius and margin the planner plans with (SPEC §5.6): the preset's
+/// [`crate::plan::KeepOutMargin`] of `keep_out_m`, fed with the largest CRLB 1σ semi-major
+/// of the acquired targets at their estimates.
+fn planning_keep_out_m(
+    settings: &crate::plan::PlannerSettings,
+    keep_out_m: f64,
+    targets: &[TargetState],
+    sigma_rad: f64,
+) -> (f64, f64) {
+    let margin = settings.keep_out_margin;
+    let mut uncertainty: f64 = 0.0;
+    if margin.needs_uncertainty() {
+        for t in targets.iter().filter(|t| t.acquired) {
+            if let Some(e) = t.estimate {
+                uncertainty = uncertainty.max(t.information_at(e, sigma_rad).semi_major_m());
+            }
+        }
+    }
+    margin.planning_m(keep_out_m, uncertainty)
+}
+
+/// Does `path` enter the keep-out circle around any true target position?
+fn enters_truth_keep_out(config: &MissionConfig, targets: &[TargetState], path: &StepPath) -> bool {
+    let Some(r) = config.planner.keep_out_radius_m else {
+        return false;
+    };
+    targets.iter().any(|t| path.distance_to(t.truth) < r)
 }
 
 /// An integrity error as a mission error. `HistoryFull` and `Stopped` cannot happen

@@ -28,8 +28,11 @@ pub struct RunResult {
     pub region_contains_truth: bool,
     /// Does every target's final selected ellipse contain its truth?
     pub ellipse_contains_truth: bool,
-    /// Zone entries of the run.
+    /// Zone entries of the run (zones, fence, keep-out circles of the estimates).
     pub zone_entries: u32,
+    /// Entries of the run into the keep-out circles around the true targets.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub truth_keep_out_entries: u32,
 }
 
 impl RunResult {
@@ -46,6 +49,7 @@ impl RunResult {
             region_contains_truth: summary.targets.iter().all(|t| t.region_contains_truth),
             ellipse_contains_truth: summary.targets.iter().all(|t| t.ellipse_contains_truth),
             zone_entries: summary.zone_entries,
+            truth_keep_out_entries: summary.truth_keep_out_entries,
         }
     }
 }
@@ -108,6 +112,9 @@ pub struct MonteCarloStats {
     pub coverage_ellipse: f64,
     /// Zone entries over all runs.
     pub zone_entries: u32,
+    /// Entries into the keep-out circles around the true targets over all runs.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub truth_keep_out_entries: u32,
 }
 
 /// An order-independent Monte Carlo aggregate.
@@ -209,6 +216,7 @@ impl MonteCarlo {
             coverage_region: count(|r| r.region_contains_truth) as f64 / n as f64,
             coverage_ellipse: count(|r| r.ellipse_contains_truth) as f64 / n as f64,
             zone_entries: runs.iter().map(|r| r.zone_entries).sum(),
+            truth_keep_out_entries: runs.iter().map(|r| r.truth_keep_out_entries).sum(),
         })
     }
 }
@@ -240,6 +248,7 @@ mod tests {
             region_contains_truth: true,
             ellipse_contains_truth: seed % 2 == 0,
             zone_entries: 0,
+            truth_keep_out_entries: 0,
         }
     }
 

@@ -1,0 +1,151 @@
+//! Stand-off guidance (SPEC §5.2, §5.6): the `default` preset's refine phase.
+//!
+//! A wedge of half-width ε taken at range r is about 2·r·tan ε wide, so the feasible region
+//! shrinks fastest when the LOBs are taken close to the target and from many directions.
+//! The guidance flies each step so that its path is tangent to a circle around the aim
+//! point (the current estimate) and then keeps turning around it:
+//!
+//! * with a keep-out circle (thesis Eq. 4.1) the circle is the planning keep-out radius
+//!   (the keep-out radius plus the uncertainty margin, see [`super::KeepOutMargin`]) plus
+//!   the planner's [`super::SAFETY_MARGIN_M`]: the agent approaches on a tangent and holds
+//!   the tightest orbit outside the keep-out that the turn rate allows;
+//! * in open sky the circle is the pass-by radius: the agent flies past the target at that
+//!   distance and then turns at the full rate, crossing the bearings of the earlier LOBs.
+//!
+//! Of the two tangents the one nearer the current heading is flown, so the orbit keeps its
+//! direction. The chosen turn is then checked like every planned turn (whole flown step and
+//! a full-rate escape, [`super::Planner::is_safe`]); an unsafe one is replaced by the safe
+//! sampled turn nearest to it.
+
+use crate::frame::Point;
+use crate::kinematics::{AgentState, Kinematics, Motion};
+use crate::math;
+
+/// The chord direction (radians, math convention) from `position` that is tangent to the
+/// circle of `radius_m` around `center`, on the side nearer `heading_rad`. Inside the
+/// circle (or on it) it points along the circle and outward, away from the centre.
+#[must_use]
+pub fn tangent_direction_rad(
+    position: Point,
+    heading_rad: f64,
+    center: Point,
+    radius_m: f64,
+) -> f64 {
+    let d = center - position;
+    let dist = d.norm();
+    let bearing = math::atan2(d.y, d.x);
+    // The angle between the bearing to the centre and the tangent.
+    let off = if dist > radius_m {
+        math::asin(radius_m / dist)
+    } else {
+        // On or inside the circle: along it, and outward the deeper inside.
+        let depth = if radius_m > 0.0 {
+            1.0 - dist / radius_m
+        } else {
+            0.0
+        };
+        0.5 * math::PI * (1.0 + 0.5 * depth.clamp(0.0, 1.0))
+    };
+    let left = bearing + off; // the centre on the right: a clockwise orbit
+    let right = bearing - off; // the centre on the left: a counter-clockwise orbit
+    if math::abs(wrap(left - heading_rad)) <= math::abs(wrap(right - heading_rad)) {
+        left
+    } else {
+        right
+    }
+}
+
+/// The heading change that flies the next step tangent to the circle of `radius_m` around
+/// `center` (clamped to ±ω_maxΔt). Chord motion flies the chord along the tangent; arc
+/// motion aims its chord (direction ψ + Δψ/2) at the tangent of the circle widened by the
+/// arc's sagitta.
+#[must_use]
+pub fn stand_off_turn(
+    kinematics: &Kinematics,
+    state: &AgentState,
+    center: Point,
+    radius_m: f64,
+) -> f64 {
+    let psi = state.heading.rad();
+    match kinematics.motion() {
+        Motion::Chord => {
+            let chord = tangent_direction_rad(state.position, psi, center, radius_m);
+            kinematics.clamp_turn(wrap(chord - psi))
+        }
+        Motion::Arc => {
+            let chord = tangent_direction_rad(state.position, psi, center, radius_m);
+            let turn = kinematics.clamp_turn(2.0 * wrap(chord - psi));
+            // An arc bulges past its chord by its sagitta: aim at a wider circle.
+            let sagitta = if math::abs(turn) > 1e-9 {
+                let r = kinematics.step_length_m() / math::abs(turn);
+                r * (1.0 - math::cos(0.5 * turn))
+            } else {
+                0.0
+            };
+            let chord = tangent_direction_rad(state.position, psi, center, radius_m + sagitta);
+            kinematics.clamp_turn(2.0 * wrap(chord - psi))
+        }
+    }
+}
+
+/// Wrap an angle to (−π, π].
+#[inline]
+fn wrap(a: f64) -> f64 {
+    crate::angle::Angle::from_rad(a).wrapped().rad()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::angle::Angle;
+
+    fn kin(motion: Motion) -> Kinematics {
+        Kinematics::new(16.0, 10.0, 3f64.to_radians(), motion).unwrap()
+    }
+
+    #[test]
+    fn a_far_agent_flies_a_tangent_on_the_side_of_its_heading() {
+        let c = Point::new(0.0, 0.0);
+        let p = Point::new(-2000.0, 0.0);
+        let t = tangent_direction_rad(p, 0.1, c, 300.0);
+        assert!((t - math::asin(300.0 / 2000.0)).abs() < 1e-12, "{t}");
+        let t = tangent_direction_rad(p, -0.1, c, 300.0);
+        assert!((t + math::asin(300.0 / 2000.0)).abs() < 1e-12, "{t}");
+    }
+
+    #[test]
+    fn chord_orbit_keeps_every_step_outside_the_circle() {
+        // Start on a tangent at 400 m: the guidance closes in and then circles with every
+        // chord at least the radius from the centre and never more than a few metres out.
+        let k = kin(Motion::Chord);
+        let c = Point::new(0.0, 0.0);
+        let r = 305.0;
+        let mut s = AgentState::new(Point::new(-1500.0, -400.0), Angle::ZERO);
+        let mut closest = f64::INFINITY;
+        for i in 0..80 {
+            let t = stand_off_turn(&k, &s, c, r);
+            let d = k.flown_step(&s, t).distance_to(c);
+            assert!(d >= r - 1e-6, "step {i}: {d}");
+            if i > 30 {
+                closest = closest.min(d);
+                assert!(d < r + 10.0, "step {i}: {d}");
+            }
+            s = k.step(&s, t);
+        }
+        assert!(closest < r + 1.0, "{closest}");
+    }
+
+    #[test]
+    fn arc_orbit_stays_outside_the_circle() {
+        let k = kin(Motion::Arc);
+        let c = Point::new(0.0, 0.0);
+        let r = 305.0;
+        let mut s = AgentState::new(Point::new(-1500.0, -400.0), Angle::ZERO);
+        for i in 0..80 {
+            let t = stand_off_turn(&k, &s, c, r);
+            let d = k.flown_step(&s, t).distance_to(c);
+            assert!(d >= r - 1e-6, "step {i}: {d}");
+            s = k.step(&s, t);
+        }
+    }
+}
