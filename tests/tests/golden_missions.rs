@@ -26,8 +26,8 @@ fn thesis_single_fixed_seeds() {
     assert_eq!(run(&thesis, 1).measurements, 51);
     let default = MissionConfig::thesis_single(Preset::Default);
     let s = run(&default, 0);
-    assert_eq!((s.measurements, s.reached_goal), (23, true));
-    assert_eq!(run(&default, 1).measurements, 22);
+    assert_eq!((s.measurements, s.reached_goal), (20, true));
+    assert_eq!(run(&default, 1).measurements, 20);
     let t = s.final_target().unwrap();
     assert!(t.semi_major_m.unwrap() <= 10.0);
     assert!(t.region_contains_truth);
@@ -41,8 +41,8 @@ fn thesis_single_fixed_seeds() {
 fn thesis_multi_fixed_seed_both_targets() {
     let s = run(&MissionConfig::thesis_multi(Preset::Default), 0);
     assert!(s.reached_goal);
-    assert_eq!(s.measurements, 36);
-    assert_eq!(reached_at(&s), vec![Some(22), Some(36)]);
+    assert_eq!(s.measurements, 33);
+    assert_eq!(reached_at(&s), vec![Some(20), Some(33)]);
     // nearest_first: the near target finishes first.
     let s = run(&MissionConfig::thesis_multi(Preset::Thesis), 0);
     assert_eq!(reached_at(&s), vec![Some(54), Some(83)]);
@@ -51,7 +51,7 @@ fn thesis_multi_fixed_seed_both_targets() {
 #[test]
 fn thesis_sample_fixed_seed() {
     let s = run(&MissionConfig::thesis_sample(Preset::Default), 1);
-    assert_eq!((s.measurements, s.reached_goal), (24, true));
+    assert_eq!((s.measurements, s.reached_goal), (50, true));
     // The thesis planner loops below the loop limit and never reaches 5 m.
     let s = run(&MissionConfig::thesis_sample(Preset::Thesis), 1);
     assert!(!s.reached_goal && s.stopped_at_limit);
@@ -61,8 +61,8 @@ fn thesis_sample_fixed_seed() {
 #[test]
 fn zones_are_never_entered_and_the_goal_is_reached() {
     for (config, expected) in [
-        (MissionConfig::thesis_nofly(Preset::Default), 102),
-        (MissionConfig::thesis_obstacles(Preset::Default), 80),
+        (MissionConfig::thesis_nofly(Preset::Default), 47),
+        (MissionConfig::thesis_obstacles(Preset::Default), 47),
     ] {
         let s = run(&config, 1);
         assert_eq!(s.zone_entries, 0);

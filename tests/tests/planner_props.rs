@@ -111,3 +111,50 @@ proptest! {
         prop_assert!(s.zone_entries <= s.unsafe_turns, "{} entries, {} unsafe", s.zone_entries, s.unsafe_turns);
     }
 }
+
+/// The default preset's stand-off guidance never lets a flown step come closer to the
+/// estimate it planned against than the keep-out radius (the keep-out moves with the
+/// estimate), and the missions reach the goal. Checked from the reported positions and
+/// PLE estimates, independently of the mission's own entry counter.
+#[test]
+fn default_preset_never_enters_the_keep_out_of_the_moving_estimate() {
+    use lob_core::kinematics::segment_distance;
+    use lob_core::sim::mission::StepStatus;
+    for config in [
+        MissionConfig::thesis_nofly(Preset::Default),
+        MissionConfig::thesis_obstacles(Preset::Default),
+    ] {
+        let keep_out = config.planner.keep_out_radius_m.unwrap();
+        for seed in 1..5 {
+            let mut records = Vec::new();
+            let s = run_mission(&config, seed, &mut |r| records.push(*r)).unwrap();
+            assert!(s.reached_goal, "seed {seed}: goal not reached");
+            assert_eq!(s.zone_entries, 0, "seed {seed}");
+            assert_eq!(s.unsafe_turns, 0, "seed {seed}");
+            let mut planned = 0;
+            for w in records.windows(2) {
+                let (a, b) = (&w[0], &w[1]);
+                if a.status != StepStatus::Refining {
+                    continue;
+                }
+                let estimate = a.ple_estimate.unwrap();
+                let d = segment_distance(a.position, b.position, estimate);
+                assert!(
+                    d >= keep_out,
+                    "seed {seed}, LOB {}: {d} m from the estimate",
+                    a.index
+                );
+                for z in &config.planner.obstacles {
+                    let d = segment_distance(a.position, b.position, z.center);
+                    assert!(
+                        d >= z.radius_m,
+                        "seed {seed}, LOB {}: inside an obstacle",
+                        a.index
+                    );
+                }
+                planned += 1;
+            }
+            assert!(planned > 10, "seed {seed}: only {planned} planned steps");
+        }
+    }
+}

@@ -58,7 +58,7 @@ pub fn tangent_direction_rad(
 /// The heading change that flies the next step tangent to the circle of `radius_m` around
 /// `center` (clamped to ±ω_maxΔt). Chord motion flies the chord along the tangent; arc
 /// motion aims its chord (direction ψ + Δψ/2) at the tangent of the circle widened by the
-/// arc's sagitta.
+/// arc's sagitta, then bisects toward the outward turn if the arc still cuts the circle.
 #[must_use]
 pub fn stand_off_turn(
     kinematics: &Kinematics,
@@ -83,7 +83,31 @@ pub fn stand_off_turn(
                 0.0
             };
             let chord = tangent_direction_rad(state.position, psi, center, radius_m + sagitta);
-            kinematics.clamp_turn(2.0 * wrap(chord - psi))
+            let turn = kinematics.clamp_turn(2.0 * wrap(chord - psi));
+            // Still inside (the correction is first order): bisect toward the outward
+            // turn for the arc that just touches the circle.
+            let clear = |t: f64| kinematics.flown_step(state, t).distance_to(center) >= radius_m;
+            if (state.position - center).norm() <= radius_m || clear(turn) {
+                return turn;
+            }
+            let (s, c) = state.heading.sin_cos();
+            let d = center - state.position;
+            let left = c * d.y - s * d.x > 0.0; // the centre on the left: inward is +
+            let m = kinematics.max_turn_per_step_rad();
+            let outward = if left { -m } else { m };
+            if !clear(outward) {
+                return outward;
+            }
+            let (mut inside, mut outside) = (turn, outward);
+            for _ in 0..24 {
+                let mid = 0.5 * (inside + outside);
+                if clear(mid) {
+                    outside = mid;
+                } else {
+                    inside = mid;
+                }
+            }
+            outside
         }
     }
 }
@@ -136,10 +160,11 @@ mod tests {
     }
 
     #[test]
-    fn arc_orbit_stays_outside_the_circle() {
+    fn arc_orbit_stays_outside_a_circle_wider_than_the_turn_radius() {
+        // Arcs cannot hold a circle tighter than V/ω (305.6 m): test one they can.
         let k = kin(Motion::Arc);
         let c = Point::new(0.0, 0.0);
-        let r = 305.0;
+        let r = 320.0;
         let mut s = AgentState::new(Point::new(-1500.0, -400.0), Angle::ZERO);
         for i in 0..80 {
             let t = stand_off_turn(&k, &s, c, r);
