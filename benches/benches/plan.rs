@@ -10,7 +10,7 @@ use lob_core::geometry::{ConvexRegion, SearchArea};
 use lob_core::kinematics::{AgentState, Kinematics, Motion};
 use lob_core::lob::Lob;
 use lob_core::plan::{
-    CostKind, MultiTargetStrategy, Planner, PlannerSettings, Preset, TargetView, Zones,
+    CostKind, Guidance, MultiTargetStrategy, Planner, PlannerSettings, Preset, TargetView, Zones,
 };
 use lob_core::sim::montecarlo::run_monte_carlo;
 use lob_core::sim::{run_mission, MissionConfig};
@@ -87,6 +87,9 @@ fn plan_step(c: &mut Criterion) {
             cost: CostKind::CrlbSemiMajor,
             lookahead_levels: 5,
             lookahead_budget: 1 << 20,
+            // The optimizer itself (the preset's stand-off guidance is timed in the
+            // missions below).
+            guidance: Guidance::Optimize,
             ..PlannerSettings::lob_default()
         };
         let planner = Planner::new(settings, kin, MultiTargetStrategy::NearestFirst)
@@ -101,15 +104,22 @@ fn plan_step(c: &mut Criterion) {
 }
 
 fn mission(c: &mut Criterion) {
-    let mut group = c.benchmark_group("mission_thesis_single");
-    group.sample_size(20);
-    for preset in [Preset::Thesis, Preset::Default] {
-        let config = MissionConfig::thesis_single(preset);
-        group.bench_function(format!("{preset:?}"), |b| {
-            b.iter(|| black_box(run_mission(&config, black_box(1), &mut |_| {})))
-        });
+    let scenarios: [(&str, fn(Preset) -> MissionConfig); 3] = [
+        ("mission_thesis_single", MissionConfig::thesis_single),
+        ("mission_thesis_nofly", MissionConfig::thesis_nofly),
+        ("mission_thesis_obstacles", MissionConfig::thesis_obstacles),
+    ];
+    for (name, make) in scenarios {
+        let mut group = c.benchmark_group(name);
+        group.sample_size(20);
+        for preset in [Preset::Thesis, Preset::Default] {
+            let config = make(preset);
+            group.bench_function(format!("{preset:?}"), |b| {
+                b.iter(|| black_box(run_mission(&config, black_box(1), &mut |_| {})))
+            });
+        }
+        group.finish();
     }
-    group.finish();
     let mut group = c.benchmark_group("montecarlo_100_thesis_single");
     group.sample_size(10);
     for preset in [Preset::Thesis, Preset::Default] {

@@ -560,7 +560,7 @@ fn prefer_turn(candidate: f64, incumbent: f64) -> bool {
 
 /// Golden-section search for the minimum of `f` on [lo, hi] with `iterations` shrinks.
 /// Returns the best point seen (ends included) and its score.
-pub fn golden_section(lo: f64, hi: f64, iterations: u8, f: impl Fn(f64) -> Score) -> (f64, Score) {
+fn golden_section(lo: f64, hi: f64, iterations: u8, f: impl Fn(f64) -> Score) -> (f64, Score) {
     const INV_PHI: f64 = 0.618_033_988_749_894_9;
     let (mut a, mut b) = (lo, hi);
     let mut c = b - INV_PHI * (b - a);

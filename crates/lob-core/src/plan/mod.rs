@@ -22,7 +22,7 @@ pub mod zones;
 
 pub use baseline::BaselinePath;
 pub use cost::{Score, TargetView};
-pub use heading::{golden_section, PlanOutcome, Planner, SAFETY_MARGIN_M};
+pub use heading::{PlanOutcome, Planner, SAFETY_MARGIN_M};
 pub use multi::{nearest, MultiTargetStrategy};
 pub use zones::{Circle, Zones};
 
