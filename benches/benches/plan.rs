@@ -103,8 +103,11 @@ fn plan_step(c: &mut Criterion) {
     group.finish();
 }
 
+/// A reference scenario (SPEC §8) for a preset.
+type Scenario = fn(Preset) -> MissionConfig;
+
 fn mission(c: &mut Criterion) {
-    let scenarios: [(&str, fn(Preset) -> MissionConfig); 3] = [
+    let scenarios: [(&str, Scenario); 3] = [
         ("mission_thesis_single", MissionConfig::thesis_single),
         ("mission_thesis_nofly", MissionConfig::thesis_nofly),
         ("mission_thesis_obstacles", MissionConfig::thesis_obstacles),
