@@ -26,6 +26,7 @@ step "no_std build for thumbv7em-none-eabihf"
 if rustup target add thumbv7em-none-eabihf >/dev/null 2>&1; then
   cargo build -p lob-core --no-default-features --features libm --target thumbv7em-none-eabihf
   cargo build -p lob-core --no-default-features --features libm,serde --target thumbv7em-none-eabihf
+  cargo build -p lob-core --no-default-features --features libm,serde,sim --target thumbv7em-none-eabihf
 else
   echo "!!!! WARNING: rustup could not install thumbv7em-none-eabihf; SKIPPING the no_std build !!!!"
 fi

@@ -135,14 +135,14 @@ fn bench_region(c: &mut Criterion) {
         let mut consistent: ConsistentRegion<64, 1200> =
             ConsistentRegion::new(&search_area()).expect("valid area");
         for l in &all[..n] {
-            let _ = consistent.add(l, Policy::ReportAndStop).expect("room");
+            let _ = consistent.add(l, Policy::SkipLob).expect("room");
         }
         g.bench_with_input(BenchmarkId::new("consistent_stream", n), &n, |b, _| {
             b.iter_batched_ref(
                 || consistent.clone(),
                 |r| {
                     for l in &all[n..n + STREAM] {
-                        let _ = black_box(r.add(black_box(l), Policy::ReportAndStop));
+                        let _ = black_box(r.add(black_box(l), Policy::SkipLob));
                     }
                 },
                 BatchSize::LargeInput,

@@ -100,7 +100,7 @@ fn records_match_the_summary_and_follow_the_rules() {
     for w in records.windows(2) {
         for i in 0..=20 {
             let p = w[0].position + (w[1].position - w[0].position) * (f64::from(i) / 20.0);
-            for z in &config.planner.obstacles {
+            for z in &config.zones.obstacles {
                 assert!((p - z.center).norm() >= z.radius_m);
             }
         }
@@ -218,6 +218,7 @@ fn scenario_toml_parses_and_rejects_unknown_keys() {
         position = [0.0, 0.0]
         [planner]
         preset = "thesis"
+        [zones]
         keep_out_radius_m = 300.0
         obstacles = [{ center = [0.0, -2000.0], radius_m = 300.0 }]
         [stop]
@@ -226,7 +227,7 @@ fn scenario_toml_parses_and_rejects_unknown_keys() {
     let c: MissionConfig = toml::from_str(text).unwrap();
     assert_eq!(c.targets.len(), 1);
     assert_eq!(c.planner.preset, Preset::Thesis);
-    assert_eq!(c.planner.obstacles[0].center, Point::new(0.0, -2000.0));
+    assert_eq!(c.zones.obstacles[0].center, Point::new(0.0, -2000.0));
     let s = run(&c, 0);
     assert!(s.reached_goal);
     assert_eq!(s.zone_entries, 0);
@@ -261,7 +262,7 @@ fn max_and_sum_strategies_finish_every_target() {
     use lob_core::plan::MultiTargetStrategy;
     for strategy in [MultiTargetStrategy::Max, MultiTargetStrategy::Sum] {
         let mut c = MissionConfig::thesis_multi(Preset::Default);
-        c.planner.multi_target = strategy;
+        c.multi_target = strategy;
         let s = run(&c, 2);
         assert!(s.reached_goal, "{strategy:?}");
         assert!(s.targets.iter().all(|t| t.reached_goal));
@@ -270,7 +271,7 @@ fn max_and_sum_strategies_finish_every_target() {
 
 #[test]
 fn outliers_are_flagged_inconsistent_and_the_stop_policy_halts() {
-    use lob_core::sim::config::{InconsistencyPolicy, NoiseModel};
+    use lob_core::sim::config::{NoiseModel, Policy};
     let mut c = MissionConfig::thesis_single(Preset::Default);
     c.sensor.noise = NoiseModel::Gaussian { sigma_deg: 1.0 };
     c.sensor.outlier_rate = 0.2;
@@ -284,7 +285,7 @@ fn outliers_are_flagged_inconsistent_and_the_stop_policy_halts() {
     .unwrap();
     assert!(inconsistent > 0);
     assert_eq!(s.targets[0].inconsistent_lobs, inconsistent);
-    c.stop.on_inconsistent = InconsistencyPolicy::Stop;
+    c.stop.on_inconsistent = Policy::Stop;
     let stopped = run(&c, 4);
     assert!(stopped.stopped_at_limit && !stopped.reached_goal);
     assert!(stopped.measurements < s.measurements);

@@ -4,11 +4,12 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use lob_core::plan::Preset;
-use lob_core::sim::config::{InconsistencyPolicy, NoiseModel};
-use lob_core::sim::mission::{run_mission, IntegrityAction, MissionSummary, StepRecord};
+use lob_core::sim::config::{NoiseModel, Policy};
+use lob_core::sim::mission::{run_mission, MissionSummary, StepRecord};
 use lob_core::sim::{MissionConfig, StepStatus};
+use lob_core::track::IntegrityAction;
 
-fn outlier_config(policy: InconsistencyPolicy) -> MissionConfig {
+fn outlier_config(policy: Policy) -> MissionConfig {
     let mut c = MissionConfig::thesis_single(Preset::Default);
     c.sensor.noise = NoiseModel::Gaussian { sigma_deg: 1.0 };
     c.sensor.outlier_rate = 0.2;
@@ -17,7 +18,7 @@ fn outlier_config(policy: InconsistencyPolicy) -> MissionConfig {
     c
 }
 
-fn run(policy: InconsistencyPolicy, seed: u64) -> (Vec<StepRecord>, MissionSummary) {
+fn run(policy: Policy, seed: u64) -> (Vec<StepRecord>, MissionSummary) {
     let mut records = Vec::new();
     let s = run_mission(&outlier_config(policy), seed, &mut |r| records.push(*r)).unwrap();
     (records, s)
@@ -30,12 +31,12 @@ fn actions(records: &[StepRecord]) -> Vec<IntegrityAction> {
 #[test]
 fn every_policy_reports_each_inconsistent_lob_with_its_action() {
     let policies = [
-        InconsistencyPolicy::SkipLob,
-        InconsistencyPolicy::Stop,
-        InconsistencyPolicy::DropOffending { max_drops: 1 },
-        InconsistencyPolicy::DropOffending { max_drops: 2 },
-        InconsistencyPolicy::DropOffendingLp { max_drops: 1 },
-        InconsistencyPolicy::InflateEpsilon {
+        Policy::SkipLob,
+        Policy::Stop,
+        Policy::DropOffending { max_drops: 1 },
+        Policy::DropOffending { max_drops: 2 },
+        Policy::DropOffendingLp { max_drops: 1 },
+        Policy::InflateEpsilon {
             factor: 1.5,
             max_deg: 30.0,
         },
@@ -57,54 +58,59 @@ fn every_policy_reports_each_inconsistent_lob_with_its_action() {
         );
         let a = actions(&records);
         match policy {
-            InconsistencyPolicy::SkipLob => {
+            Policy::SkipLob => {
                 assert!(a.iter().all(|x| *x == IntegrityAction::Refused));
                 // A refusal does not stop the mission: LOBs follow the first one.
                 let first = records.iter().position(|r| r.integrity.is_some()).unwrap();
                 assert!(records.len() > first + 1);
             }
-            InconsistencyPolicy::Stop => {
+            Policy::Stop => {
                 assert_eq!(a, vec![IntegrityAction::Refused]);
                 assert_eq!(records.last().unwrap().status, StepStatus::Inconsistent);
                 assert!(s.stopped_at_limit && !s.reached_goal);
             }
-            InconsistencyPolicy::DropOffending { max_drops }
-            | InconsistencyPolicy::DropOffendingLp { max_drops } => {
+            Policy::DropOffending { max_drops } | Policy::DropOffendingLp { max_drops } => {
                 assert!(a
                     .iter()
                     .any(|x| matches!(x, IntegrityAction::Dropped { .. })));
                 for x in &a {
-                    if let IntegrityAction::Dropped { dropped, .. } = x {
-                        assert!((1..=max_drops).contains(dropped), "{x:?}");
+                    if let IntegrityAction::Dropped { lobs, .. } = x {
+                        assert!((1..=usize::from(max_drops)).contains(&lobs.len()), "{x:?}");
                     }
                 }
             }
-            InconsistencyPolicy::InflateEpsilon { max_deg, .. } => {
+            Policy::InflateEpsilon { max_deg, .. } => {
                 assert!(a
                     .iter()
                     .any(|x| matches!(x, IntegrityAction::Inflated { .. })));
                 for x in &a {
                     if let IntegrityAction::Inflated {
-                        widened,
+                        lobs,
                         max_epsilon_deg,
                     } = x
                     {
-                        assert!(*widened >= 1);
+                        assert!(!lobs.is_empty());
                         assert!(*max_epsilon_deg > 3.0 && *max_epsilon_deg <= max_deg + 1e-9);
                     }
                 }
             }
+            other => panic!("policy {other:?} not covered by this test"),
         }
     }
 }
 
 #[test]
-fn skip_is_the_core_default_and_refusal_keeps_the_region() {
+fn drop_is_the_default_and_a_skip_refusal_keeps_the_region() {
+    // One default for the core, the simulator and the scenario format.
     assert_eq!(
         MissionConfig::default().stop.on_inconsistent,
-        InconsistencyPolicy::SkipLob
+        Policy::DropOffending { max_drops: 1 }
     );
-    let (records, _) = run(InconsistencyPolicy::SkipLob, 4);
+    assert_eq!(
+        MissionConfig::default().stop.on_inconsistent,
+        Policy::default()
+    );
+    let (records, _) = run(Policy::SkipLob, 4);
     // A refused LOB leaves the region as it was: same vertex count and boundedness.
     for w in records.windows(2) {
         if w[1].integrity == Some(IntegrityAction::Refused) {
@@ -117,14 +123,14 @@ fn skip_is_the_core_default_and_refusal_keeps_the_region() {
 #[test]
 fn invalid_policy_parameters_are_config_errors() {
     for policy in [
-        InconsistencyPolicy::DropOffending { max_drops: 0 },
-        InconsistencyPolicy::DropOffending { max_drops: 3 },
-        InconsistencyPolicy::InflateEpsilon {
+        Policy::DropOffending { max_drops: 0 },
+        Policy::DropOffending { max_drops: 3 },
+        Policy::InflateEpsilon {
             factor: 1.0,
             max_deg: 30.0,
         },
         // The cap must exceed ε (3°).
-        InconsistencyPolicy::InflateEpsilon {
+        Policy::InflateEpsilon {
             factor: 2.0,
             max_deg: 2.0,
         },
@@ -147,7 +153,7 @@ fn orbit_radius_sets_the_circle_baseline() {
         r
     };
     let default = radii(&c);
-    c.planner.orbit_radius_m = Some(400.0);
+    c.orbit_radius_m = Some(400.0);
     let wide = radii(&c);
     assert!(
         default.iter().all(|r| (r - 200.0).abs() < 5.0),
@@ -155,7 +161,47 @@ fn orbit_radius_sets_the_circle_baseline() {
     );
     assert!(wide[10] > default[10] + 50.0, "{wide:?}");
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        c.planner.orbit_radius_m = Some(bad);
+        c.orbit_radius_m = Some(bad);
         assert!(run_mission(&c, 1, &mut |_| {}).is_err(), "{bad}");
+    }
+}
+
+/// The one serde form of the integrity policy: the same flat table as a scenario's
+/// `[integrity]`, read back through the one validator.
+#[test]
+fn policy_serde_is_the_flat_integrity_table() {
+    for p in [
+        Policy::SkipLob,
+        Policy::Stop,
+        Policy::DropOffending { max_drops: 2 },
+        Policy::DropOffendingLp { max_drops: 1 },
+        Policy::InflateEpsilon {
+            factor: 1.5,
+            max_deg: 20.0,
+        },
+    ] {
+        let json = serde_json::to_string(&p).unwrap();
+        assert!(
+            json.contains(&format!("\"policy\":\"{}\"", p.name())),
+            "{json}"
+        );
+        assert_eq!(serde_json::from_str::<Policy>(&json).unwrap(), p);
+        let toml_text = toml::to_string(&p).unwrap();
+        assert_eq!(toml::from_str::<Policy>(&toml_text).unwrap(), p);
+    }
+    assert_eq!(
+        toml::from_str::<Policy>("policy = \"inflate\"\ninflate_max_deg = 25.0").unwrap(),
+        Policy::InflateEpsilon {
+            factor: 1.5,
+            max_deg: 25.0
+        }
+    );
+    for bad in [
+        "policy = \"drop\"\nmax_drops = 3",
+        "policy = \"skip\"\nmax_drops = 1",
+        "policy = \"report_and_stop\"",
+        "policy = \"drop\"\nmaxdrops = 1",
+    ] {
+        assert!(toml::from_str::<Policy>(bad).is_err(), "{bad}");
     }
 }

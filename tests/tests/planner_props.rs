@@ -91,12 +91,12 @@ proptest! {
         let mut c = MissionConfig::thesis_single(Preset::Thesis);
         c.stop.max_measurements = 40;
         c.agent.motion = if arc { Motion::Arc } else { Motion::Chord };
-        c.planner.keep_out_radius_m = Some(300.0);
+        c.zones.keep_out_radius_m = Some(300.0);
         for (x, y, r) in obstacles {
             // Keep the start and the target out of the obstacles.
             let center = Point::new(x, y);
             if (center - c.agent.start).norm() > r + 500.0 && center.norm() > r + 400.0 {
-                c.planner.obstacles.push(CircleZone { center, radius_m: r }).unwrap();
+                c.zones.obstacles.push(CircleZone { center, radius_m: r }).unwrap();
             }
         }
         let kin = c.agent.kinematics().unwrap();

@@ -1067,7 +1067,7 @@ fn run_under_every_integrity_policy_reports_the_outlier() {
             .all(|s| s["integrity"].is_null())
     };
     // LOB 33 (1-based) is the first that would empty the region.
-    let stop = run("policy = \"report_and_stop\"");
+    let stop = run("policy = \"stop\"");
     assert_eq!(
         inconsistent_steps(&stop),
         vec![(33, "inconsistent".into(), "refused".into())]
@@ -1250,18 +1250,22 @@ fn circle_orbit_radius_is_a_scenario_key() {
     let wide = write(
         dir.path(),
         "wide.toml",
-        &text.replace(
-            "orbit_center = [0.0, 0.0]",
-            "orbit_center = [0.0, 0.0]\norbit_radius_m = 400.0",
-        ),
+        &text.replace("orbit_radius_m = 200.0", "orbit_radius_m = 400.0"),
     );
-    let wide = json(&lob(&["run", &wide, "--format", "json"]));
-    let (d, w) = (radius_of(&default), radius_of(&wide));
+    let wide_json = json(&lob(&["run", &wide, "--format", "json"]));
+    let (d, w) = (radius_of(&default), radius_of(&wide_json));
     assert_eq!((d.len(), w.len()), (11, 11));
     assert!(d.iter().all(|r| (r - 200.0).abs() < 5.0), "{d:?}");
     // The orbit widens from 200 m toward 400 m: every later fix is farther out.
     assert!(w[10] > 260.0 && w[10] > d[10] + 50.0, "{w:?}");
     assert!(w.windows(2).all(|p| p[1] >= p[0] - 1e-9), "{w:?}");
+    // A forced preset changes the algorithm, never a scenario property: the radius stays.
+    for preset in ["thesis", "default"] {
+        let forced = json(&lob(&[
+            "run", &wide, "--preset", preset, "--format", "json",
+        ]));
+        assert_eq!(radius_of(&forced), w, "--preset {preset}");
+    }
     // Validated: positive and finite; only for `circle`.
     for (bad, needle) in [
         ("orbit_radius_m = 0.0", "`orbit_radius_m`"),
@@ -1272,10 +1276,7 @@ fn circle_orbit_radius_is_a_scenario_key() {
         let p = write(
             dir.path(),
             "bad.toml",
-            &text.replace(
-                "orbit_center = [0.0, 0.0]",
-                &format!("orbit_center = [0.0, 0.0]\n{bad}"),
-            ),
+            &text.replace("orbit_radius_m = 200.0", bad),
         );
         let o = lob(&["validate", &p]);
         assert_eq!(code(&o), 3, "{bad}");
@@ -1289,7 +1290,7 @@ fn circle_orbit_radius_is_a_scenario_key() {
         "straight.toml",
         &text.replace(
             "path = \"circle\"\norbit_center = [0.0, 0.0]",
-            "path = \"straight\"\norbit_radius_m = 300.0",
+            "path = \"straight\"",
         ),
     );
     let o = lob(&["validate", &straight]);

@@ -35,7 +35,7 @@ pub mod crlb;
 pub mod ellipse;
 pub mod estimate;
 pub mod frame;
-#[cfg(feature = "std")]
+#[cfg(feature = "geodesy")]
 pub mod geodesy;
 pub mod geometry;
 pub mod integrity;
@@ -45,7 +45,9 @@ pub mod math;
 pub mod plan;
 #[cfg(feature = "alloc")]
 pub mod reference;
+#[cfg(feature = "sim")]
 pub mod sim;
+pub mod track;
 
 /// The types most users need, in one import.
 pub mod prelude {
@@ -57,4 +59,5 @@ pub mod prelude {
     };
     pub use crate::integrity::{AddReport, ConsistentRegion, IntegrityError, Policy};
     pub use crate::lob::{InputError, Lob};
+    pub use crate::track::{LobFate, LobOutcome, Observation, Track, TrackConfig};
 }

@@ -5,6 +5,8 @@ use crate::frame::{self, Point};
 
 /// Errors in input data: what was wrong and which value.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 #[non_exhaustive]
 pub enum InputError {
     /// A number that must be finite was NaN or infinite.

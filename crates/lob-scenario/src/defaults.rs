@@ -54,14 +54,17 @@ pub const MAX_MEASUREMENTS: u32 = 500;
 /// Half side of the square prior search area around the first fix, m (SPEC §3: ±100 km).
 pub const SEARCH_HALF_SIDE_M: f64 = 100_000.0;
 
-/// Integrity policy when the LOBs become inconsistent (SPEC §6).
-pub const INTEGRITY_POLICY: &str = "drop";
+/// Integrity policy when the LOBs become inconsistent (SPEC §6): the core's default.
+pub const INTEGRITY_POLICY: &str = lob_core::integrity::Policy::DropOffending {
+    max_drops: lob_core::integrity::DEFAULT_MAX_DROPS,
+}
+.name();
 /// Most LOBs dropped at once by the `drop` and `drop_lp` policies.
-pub const INTEGRITY_MAX_DROPS: u32 = 1;
+pub const INTEGRITY_MAX_DROPS: u32 = lob_core::integrity::DEFAULT_MAX_DROPS as u32;
 /// Growth of ε per round of the `inflate` policy.
-pub const INFLATE_FACTOR: f64 = 1.5;
+pub const INFLATE_FACTOR: f64 = lob_core::integrity::DEFAULT_INFLATE_FACTOR;
 /// Cap on an ε inflated by the `inflate` policy, degrees.
-pub const INFLATE_MAX_DEG: f64 = 30.0;
+pub const INFLATE_MAX_DEG: f64 = lob_core::integrity::DEFAULT_INFLATE_MAX_DEG;
 
 /// Seed of a single run (`lob-cli run` without `--seed`).
 pub const SEED: u64 = 1;

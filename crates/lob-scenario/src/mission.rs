@@ -7,8 +7,8 @@ use lob_core::kinematics::Motion as CoreMotion;
 use lob_core::plan::{CostKind, EllipseMethod as CoreEllipse, Preset as CorePreset};
 use lob_core::sim::config::{
     AgentConfig, BaselinePath, CircleZone, MissionConfig, MultiTargetStrategy, NoiseModel,
-    PlannerConfig, Polygon, SearchAreaConfig, SensorConfig, StopConfig, TargetConfig, MAX_CIRCLES,
-    MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
+    PlannerConfig, Polygon, SearchAreaConfig, SensorConfig, StopConfig, TargetConfig, ZoneConfig,
+    MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
 };
 
 /// A resolved scenario that does not fit the core's fixed capacities.
@@ -139,21 +139,22 @@ impl Scenario {
             samples: pl.samples.map(|k| k.min(u32::from(u16::MAX)) as u16),
             horizon: pl.horizon.map(|h| h.min(u32::from(u8::MAX)) as u8),
             thesis_filter: pl.thesis_filter,
+            ..PlannerConfig::default()
+        };
+        let zones = ZoneConfig {
             keep_out_radius_m: (pl.keep_out_m > 0.0).then_some(pl.keep_out_m),
             obstacles,
             polygon_obstacles,
             fence,
-            multi_target: match pl.strategy {
-                Strategy::NearestFirst => MultiTargetStrategy::NearestFirst,
-                Strategy::Max => MultiTargetStrategy::Max,
-                Strategy::Sum => MultiTargetStrategy::Sum,
-            },
-            baseline,
-            orbit_radius_m: match pl.path {
-                PathKind::Circle { radius_m, .. } => radius_m,
-                _ => None,
-            },
-            ..PlannerConfig::default()
+        };
+        let multi_target = match pl.strategy {
+            Strategy::NearestFirst => MultiTargetStrategy::NearestFirst,
+            Strategy::Max => MultiTargetStrategy::Max,
+            Strategy::Sum => MultiTargetStrategy::Sum,
+        };
+        let orbit_radius_m = match pl.path {
+            PathKind::Circle { radius_m, .. } => radius_m,
+            _ => None,
         };
         let s = &self.sensor;
         let config = MissionConfig {
@@ -193,12 +194,16 @@ impl Scenario {
             },
             targets,
             planner,
+            zones,
+            multi_target,
+            baseline,
+            orbit_radius_m,
             stop: StopConfig {
                 goal_semi_major_m: self.goal.semi_major_m,
                 ellipse_method: core_ellipse(self.goal.ellipse),
                 max_measurements: self.goal.max_measurements,
                 max_time_s: self.goal.max_time_s,
-                on_inconsistent: self.integrity.mission_policy(),
+                on_inconsistent: self.integrity,
             },
             search_area: match &self.search_area {
                 SearchArea::Square {
@@ -226,22 +231,54 @@ impl Scenario {
 mod tests {
     use super::*;
 
+    fn load(name: &str) -> Scenario {
+        let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        crate::load(std::path::Path::new(&path)).unwrap()
+    }
+
+    /// Every `thesis-*` reference file resolves to the core builder of the same scenario
+    /// (SPEC §8), up to the planner overrides it spells out and its measurement limit.
+    #[test]
+    fn reference_files_are_the_core_builders() {
+        type Builder = fn(CorePreset) -> MissionConfig;
+        let builders: [(&str, Builder); 5] = [
+            ("thesis-single", MissionConfig::thesis_single),
+            ("thesis-sample", MissionConfig::thesis_sample),
+            ("thesis-multi", MissionConfig::thesis_multi),
+            ("thesis-nofly", MissionConfig::thesis_nofly),
+            ("thesis-obstacles", MissionConfig::thesis_obstacles),
+        ];
+        for (name, builder) in builders {
+            let c = load(name).mission_config(None).unwrap();
+            let mut expected = builder(c.planner.preset);
+            expected.planner = c.planner;
+            expected.stop.max_measurements = c.stop.max_measurements;
+            assert_eq!(c, expected, "{name}");
+        }
+    }
+
     #[test]
     fn thesis_single_file_is_the_core_thesis_single() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenarios/thesis-single.toml"
-        );
-        let s = crate::load(std::path::Path::new(path)).unwrap();
-        let c = s.mission_config(None).unwrap();
+        let c = load("thesis-single").mission_config(None).unwrap();
         let mut expected = MissionConfig::thesis_single(CorePreset::Thesis);
         expected.planner.cost = Some(CostKind::SemiMajor);
         expected.planner.cost_ellipse = Some(CoreEllipse::Vertex);
         expected.stop.max_measurements = 300;
-        // The scenario format's default integrity policy: drop the offending LOB.
-        expected.stop.on_inconsistent =
-            lob_core::sim::config::InconsistencyPolicy::DropOffending { max_drops: 1 };
         assert_eq!(c, expected);
+    }
+
+    /// `--preset` never drops a scenario property: `paths-circle` keeps its orbit radius.
+    #[test]
+    fn forced_preset_keeps_the_orbit_radius() {
+        let s = load("paths-circle");
+        let own = s.mission_config(None).unwrap();
+        assert!(own.orbit_radius_m.is_some());
+        for preset in [Preset::Thesis, Preset::Default] {
+            let forced = s.mission_config(Some(preset)).unwrap();
+            assert_eq!(forced.orbit_radius_m, own.orbit_radius_m);
+            assert_eq!(forced.baseline, own.baseline);
+            assert_eq!(forced.zones, own.zones);
+        }
     }
 
     #[test]
@@ -254,7 +291,7 @@ mod tests {
         let c = s.mission_config(Some(Preset::Default)).unwrap();
         assert_eq!(c.planner.preset, CorePreset::Default);
         assert_eq!(c.planner.cost, None);
-        assert_eq!(c.planner.obstacles.len(), 3);
-        assert_eq!(c.planner.keep_out_radius_m, Some(300.0));
+        assert_eq!(c.zones.obstacles.len(), 3);
+        assert_eq!(c.zones.keep_out_radius_m, Some(300.0));
     }
 }

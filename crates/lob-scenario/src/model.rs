@@ -283,52 +283,6 @@ pub enum Zone {
     },
 }
 
-/// Bad-data policy (SPEC §6): what the mission does at a LOB that would empty the region.
-/// Every such LOB is reported (status `inconsistent`) under every policy.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "policy", rename_all = "snake_case")]
-pub enum IntegrityPolicy {
-    /// Refuse the LOB (the region stays as before it) and stop the mission.
-    ReportAndStop,
-    /// Refuse the LOB (the region stays as before it) and go on.
-    Skip,
-    /// Drop the offending LOB(s): the least number (at most `max_drops`) of LOBs, the new
-    /// one or earlier ones, of least total violation, found by the core's bounded search;
-    /// the rest stays consistent. Refuse the LOB when no such set exists.
-    Drop {
-        /// Most LOBs dropped at once (1 or 2).
-        max_drops: u8,
-    },
-    /// As `Drop`, but a minimal-violation linear programme (clarabel) picks the LOB.
-    DropLp {
-        /// Most LOBs dropped at once (1 or 2).
-        max_drops: u8,
-    },
-    /// Widen ε of the conflicting LOBs by `factor` per round, up to `max_deg`, until the
-    /// region is consistent again; refuse the LOB when the cap is reached first.
-    Inflate {
-        /// Growth per round (> 1).
-        factor: f64,
-        /// Cap on an inflated ε, degrees.
-        max_deg: f64,
-    },
-}
-
-impl IntegrityPolicy {
-    /// The mission's policy (`lob_core::sim::config::InconsistencyPolicy`).
-    #[must_use]
-    pub fn mission_policy(self) -> lob_core::sim::config::InconsistencyPolicy {
-        use lob_core::sim::config::InconsistencyPolicy as P;
-        match self {
-            IntegrityPolicy::ReportAndStop => P::Stop,
-            IntegrityPolicy::Skip => P::SkipLob,
-            IntegrityPolicy::Drop { max_drops } => P::DropOffending { max_drops },
-            IntegrityPolicy::DropLp { max_drops } => P::DropOffendingLp { max_drops },
-            IntegrityPolicy::Inflate { factor, max_deg } => P::InflateEpsilon { factor, max_deg },
-        }
-    }
-}
-
 /// A parameter a sweep can vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -437,7 +391,7 @@ pub struct Scenario {
     /// Operating fence.
     pub fence: Option<Vec<Xy>>,
     /// Integrity policy.
-    pub integrity: IntegrityPolicy,
+    pub integrity: lob_core::integrity::Policy,
     /// Monte Carlo runs.
     pub montecarlo_runs: u32,
     /// Monte Carlo first seed.

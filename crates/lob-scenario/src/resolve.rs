@@ -6,6 +6,7 @@ use crate::error::{Problem, ProblemKind, ScenarioError};
 use crate::geo::GeoFrame;
 use crate::model::*;
 use crate::schema::*;
+use lob_core::integrity::Policy;
 use lob_core::sim::config::{MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS};
 use lob_core::sim::mission::MAX_LOBS_PER_TARGET;
 use miette::NamedSource;
@@ -1082,27 +1083,23 @@ impl Resolver<'_> {
 
     /// `[integrity]`: the policy and its parameters; a parameter of another policy is an
     /// error.
-    fn integrity(
-        &mut self,
-        f: Option<&IntegrityFile>,
-        epsilon_deg: f64,
-    ) -> Option<IntegrityPolicy> {
+    fn integrity(&mut self, f: Option<&IntegrityFile>, epsilon_deg: f64) -> Option<Policy> {
+        // The choices are the core's policy names, in its order (0 skip … 4 inflate).
+        let choices: [(&str, u8); 5] = [
+            (Policy::NAMES[0], 0),
+            (Policy::NAMES[1], 1),
+            (Policy::NAMES[2], 2),
+            (Policy::NAMES[3], 3),
+            (Policy::NAMES[4], 4),
+        ];
         let kind = self.choice(
             &f.and_then(|i| i.policy.clone()),
             d::INTEGRITY_POLICY,
             "policy",
-            &[
-                ("report_and_stop", 0u8),
-                ("skip", 1),
-                ("drop", 2),
-                ("drop_lp", 3),
-                ("inflate", 4),
-            ],
+            &choices,
         )?;
         let Some(f) = f else {
-            return Some(IntegrityPolicy::Drop {
-                max_drops: d::INTEGRITY_MAX_DROPS as u8,
-            });
+            return Some(Policy::default());
         };
         let extras: [(&str, Option<Range<usize>>, bool); 3] = [
             (
@@ -1131,17 +1128,17 @@ impl Resolver<'_> {
             }
         }
         Some(match kind {
-            0 => IntegrityPolicy::ReportAndStop,
-            1 => IntegrityPolicy::Skip,
+            0 => Policy::SkipLob,
+            1 => Policy::Stop,
             2 | 3 => {
                 let max_drops = match &f.max_drops {
                     None => d::INTEGRITY_MAX_DROPS,
                     Some(_) => self.count_in(&f.max_drops, 1, 2, "max_drops"),
                 } as u8;
                 if kind == 2 {
-                    IntegrityPolicy::Drop { max_drops }
+                    Policy::DropOffending { max_drops }
                 } else {
-                    IntegrityPolicy::DropLp { max_drops }
+                    Policy::DropOffendingLp { max_drops }
                 }
             }
             _ => {
@@ -1159,7 +1156,7 @@ impl Resolver<'_> {
                     |v| v > epsilon_deg && v < 90.0,
                     "must satisfy ε < inflate_max_deg < 90",
                 );
-                IntegrityPolicy::Inflate { factor, max_deg }
+                Policy::InflateEpsilon { factor, max_deg }
             }
         })
     }
@@ -1292,7 +1289,7 @@ impl Scenario {
         match param {
             SweepParam::GoalSemiMajorM => s.goal.semi_major_m = value,
             SweepParam::EpsilonDeg => {
-                if let IntegrityPolicy::Inflate { max_deg, .. } = s.integrity {
+                if let Policy::InflateEpsilon { max_deg, .. } = s.integrity {
                     if value >= max_deg {
                         return Err(format!(
                             "`epsilon_deg` = {value} must stay below the integrity `inflate_max_deg` = {max_deg}"

@@ -219,7 +219,7 @@ pub struct FenceFile {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegrityFile {
-    /// `drop`, `drop_lp`, `inflate`, `skip` or `report_and_stop` (see
+    /// `skip`, `stop`, `drop`, `drop_lp` or `inflate` (see
     /// [`crate::IntegrityPolicy`]).
     pub policy: Option<Spanned<String>>,
     /// `drop`/`drop_lp`: most LOBs dropped at once (1 or 2).

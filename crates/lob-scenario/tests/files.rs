@@ -53,7 +53,7 @@ fn reference_values_are_the_spec_values() {
     assert_eq!(s.goal.semi_major_m, 5.0);
     let s = lob_scenario::load(&scenarios_dir().join("paths-circle.toml")).unwrap();
     assert!(
-        matches!(s.planner.path, PathKind::Circle { center: Some([x, y]), radius_m: None } if x == 0.0 && y == 0.0)
+        matches!(s.planner.path, PathKind::Circle { center: Some([x, y]), radius_m: Some(r) } if x == 0.0 && y == 0.0 && r == 200.0)
     );
     assert_eq!(s.sensor.noise, Noise::None);
     let s = lob_scenario::load(&scenarios_dir().join("sweep-goal.toml")).unwrap();

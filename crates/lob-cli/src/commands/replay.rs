@@ -242,7 +242,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
                 max_deg: a.inflate_max_deg,
             }
         }
-        OnInconsistent::Stop => Policy::ReportAndStop,
+        OnInconsistent::Stop => Policy::Stop,
     };
     let mut warnings = Vec::new();
     let mut states: BTreeMap<String, TargetState> = BTreeMap::new();

@@ -4,18 +4,35 @@ use crate::args::{Format, RunArgs};
 use crate::error::CliError;
 use crate::output::{self, convert, model::RunReport};
 use crate::resolve::{self, Resolved};
-use lob_core::sim::{mission::run_mission, StepRecord};
+use lob_core::sim::{run_mission_inspect, StepRecord};
 
-/// Runs one mission of a resolved scenario and builds its report.
+/// Runs one mission of a resolved scenario and builds its report, with each target's
+/// final region read from its track.
 pub fn mission(r: &Resolved, seed: u64, map_outputs: bool) -> Result<RunReport, CliError> {
     let mut records: Vec<StepRecord> = Vec::new();
-    let summary = run_mission(&r.config, seed, &mut |rec: &StepRecord| records.push(*rec))
-        .map_err(|e| CliError::Mission(e.to_string()))?;
+    let mut regions: Vec<Vec<[f64; 2]>> = Vec::new();
+    let summary = run_mission_inspect(
+        &r.config,
+        seed,
+        &mut |rec: &StepRecord| records.push(*rec),
+        |_, track| {
+            regions.push(
+                track
+                    .region()
+                    .vertices()
+                    .iter()
+                    .map(|p| [p.x, p.y])
+                    .collect(),
+            );
+        },
+    )
+    .map_err(|e| CliError::Mission(e.to_string()))?;
     Ok(convert::run_report(
         &r.scenario,
         r.preset.name(),
         &records,
         &summary,
+        &regions,
         map_outputs,
     ))
 }

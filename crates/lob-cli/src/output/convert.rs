@@ -1,14 +1,9 @@
 //! Core mission records → the CLI output model: the one place that knows both.
 
 use super::model::*;
-use lob_core::angle::{Angle, HalfWidth};
 use lob_core::frame::Point;
-use lob_core::geometry::{ConvexRegion, SearchArea as CoreSearchArea};
-use lob_core::integrity::ConsistentRegion;
-use lob_core::lob::Lob;
-use lob_core::sim::mission::{IntegrityAction, MAX_LOBS_PER_TARGET, REGION_CAPACITY};
-use lob_core::sim::{MissionSummary, StepRecord, StepStatus};
-use lob_scenario::{defaults, Scenario, SearchArea};
+use lob_core::sim::{IntegrityAction, MissionSummary, StepRecord, StepStatus};
+use lob_scenario::{defaults, Scenario};
 
 fn xy(p: Point) -> Xy {
     [p.x, p.y]
@@ -52,61 +47,17 @@ pub fn status_name(s: StepStatus) -> &'static str {
 
 /// The name of what the integrity policy did with a LOB, as written in `steps[]`.
 pub fn integrity_name(a: Option<IntegrityAction>) -> Option<&'static str> {
-    a.map(|a| match a {
-        IntegrityAction::Refused => "refused",
-        IntegrityAction::Dropped { .. } => "dropped",
-        IntegrityAction::Inflated { .. } => "inflated",
-    })
+    a.map(|a| a.name())
 }
 
-/// The final feasible region of `target`, rebuilt from its LOBs exactly as the mission
-/// built it: the core's `ConsistentRegion` at the mission's capacity under the scenario's
-/// integrity policy (the summary carries only the vertex count).
-fn region_of(s: &Scenario, records: &[StepRecord], target: usize) -> Vec<Xy> {
-    let Ok(eps) = HalfWidth::from_deg(s.sensor.epsilon_deg) else {
-        return Vec::new();
-    };
-    let first = records
-        .first()
-        .map_or(Point::new(s.agent.start[0], s.agent.start[1]), |r| {
-            r.position
-        });
-    let poly: Vec<Point>;
-    let area = match &s.search_area {
-        SearchArea::Square {
-            center,
-            half_side_m,
-        } => CoreSearchArea::square(
-            center.map_or(first, |c| Point::new(c[0], c[1])),
-            *half_side_m,
-        ),
-        SearchArea::Polygon { vertices } => {
-            poly = vertices.iter().map(|v| Point::new(v[0], v[1])).collect();
-            CoreSearchArea::polygon(&poly)
-        }
-    };
-    let Ok(initial) = ConvexRegion::<REGION_CAPACITY>::from_search_area(&area) else {
-        return Vec::new();
-    };
-    let mut region: Box<ConsistentRegion<REGION_CAPACITY, MAX_LOBS_PER_TARGET>> =
-        Box::new(ConsistentRegion::from_region(initial));
-    let policy = s.integrity.mission_policy().integrity_policy();
-    for r in records.iter().filter(|r| usize::from(r.target) == target) {
-        if let Ok(lob) = Lob::new(r.position, Angle::from_deg(r.measured_bearing_deg), eps) {
-            // As the mission: a refusal leaves the region as it was and goes on.
-            let _ = region.add(&lob, policy);
-            region.resume();
-        }
-    }
-    region.region().vertices().iter().map(|p| xy(*p)).collect()
-}
-
-/// Builds the report of one mission.
+/// Builds the report of one mission; `regions[t]` is target `t`'s final feasible region
+/// as its track holds it (metres, counter-clockwise).
 pub fn run_report(
     s: &Scenario,
     preset: &str,
     records: &[StepRecord],
     summary: &MissionSummary,
+    regions: &[Vec<Xy>],
     frame_warning: bool,
 ) -> RunReport {
     let origin = origin_of(s);
@@ -185,7 +136,7 @@ pub fn run_report(
                 semi_major: ts.semi_major_m,
                 miss_distance: ts.miss_distance_m,
                 ellipse,
-                region: region_of(s, records, t),
+                region: regions.get(t).cloned().unwrap_or_default(),
                 region_contains_truth: Some(ts.region_contains_truth),
                 ellipse_contains_truth: Some(ts.ellipse_contains_truth),
                 inconsistent_lobs: ts.inconsistent_lobs,

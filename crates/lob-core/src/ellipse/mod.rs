@@ -8,7 +8,7 @@
 //! * [`EllipseMethod::Vertex`] — the thesis method (SPEC §4.1), [`vertex`];
 //! * [`EllipseMethod::Area`] — the uniform-density moments of F (SPEC §4.2), [`area`];
 //! * [`EllipseMethod::Enclosing`] — the minimum-area enclosing ellipse (SPEC §4.3),
-//!   [`enclosing`] (Khachiyan); cross-checked by `socp` under `std`.
+//!   [`enclosing`] (Khachiyan); cross-checked by `socp` under the `lp` feature.
 //!
 //! Related tools: the Chebyshev centre (largest inscribed circle, [`chebyshev`]), Gaussian
 //! confidence scaling k(p) and the CEP50 ([`confidence`]), and under `std` independent
@@ -39,12 +39,12 @@ pub mod area;
 pub mod chebyshev;
 pub mod confidence;
 pub mod enclosing;
-#[cfg(feature = "std")]
+#[cfg(feature = "lp")]
 pub mod socp;
 pub mod vertex;
 
 #[cfg(test)]
-#[cfg(feature = "std")]
+#[cfg(feature = "lp")]
 mod proptests;
 
 use crate::angle::Angle;

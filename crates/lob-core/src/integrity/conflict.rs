@@ -81,11 +81,32 @@ impl Conflict {
 /// Capacity of a [`LobSet`].
 pub const LOB_SET_CAPACITY: usize = 16;
 
-/// A small fixed-capacity set of LOB sequence numbers, kept sorted.
+/// A small fixed-capacity set of LOB numbers (sequence numbers or a track's LOB ids), kept
+/// sorted. Serialized as a list of numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct LobSet {
     items: [u32; LOB_SET_CAPACITY],
     len: u8,
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for LobSet {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.as_slice())
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for LobSet {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let items: heapless::Vec<u32, LOB_SET_CAPACITY> =
+            serde::Deserialize::deserialize(deserializer)?;
+        let mut set = LobSet::new();
+        for i in items {
+            set.insert(i);
+        }
+        Ok(set)
+    }
 }
 
 impl LobSet {

@@ -8,44 +8,204 @@ use crate::geometry::{ClipOutcome, ConvexRegion, GeometryError, SearchArea, Wedg
 use crate::lob::Lob;
 use crate::math;
 
-/// What to do when a LOB would empty F (SPEC §6).
+/// What to do when a LOB would empty F (SPEC §6): the one integrity-policy vocabulary of
+/// lob (the scenario format, the CLI, Python and the simulator all use it).
+///
+/// Every LOB that would empty F is detected and reported whatever the policy; the policy
+/// decides how F goes on. Serde form (internally tagged, as in a scenario's `[integrity]`
+/// table): `{ policy = "skip" }`, `{ policy = "stop" }`, `{ policy = "drop", max_drops = 1 }`,
+/// `{ policy = "drop_lp", max_drops = 1 }`,
+/// `{ policy = "inflate", inflate_factor = 1.5, inflate_max_deg = 30.0 }`.
+/// [`Policy::from_parts`] builds one from those flat parts (CLI flags, Python keywords) and
+/// [`Policy::validate`] is the one validator of its parameters.
+///
+/// ```
+/// use lob_core::integrity::Policy;
+/// assert!(Policy::DropOffending { max_drops: 3 }.validate().is_err());
+/// assert_eq!(Policy::default(), Policy::DropOffending { max_drops: 1 });
+/// assert_eq!(Policy::from_parts("drop_lp", Some(2), None, None)?, Policy::DropOffendingLp { max_drops: 2 });
+/// assert!(Policy::from_parts("drop-lp", None, None, None).is_err());
+/// # Ok::<(), lob_core::integrity::IntegrityError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "policy", rename_all = "snake_case"))]
 #[non_exhaustive]
 pub enum Policy {
-    /// Refuse the LOB, keep F, and stop: later adds fail with
+    /// Refuse the LOB, keep F as it was, and go on with the next LOB (`skip`).
+    #[cfg_attr(feature = "serde", serde(rename = "skip"))]
+    SkipLob,
+    /// Refuse the LOB, keep F, and stop (`stop`, report and stop): later adds fail with
     /// [`IntegrityError::Stopped`] until [`ConsistentRegion::resume`].
-    ReportAndStop,
+    Stop,
     /// Drop a minimal set of LOBs (at most `max_drops`, 1 or 2) so that the rest is
     /// consistent, found by a bounded search over the conflict sets: every single LOB of
     /// the conflict, then pairs with the LOBs of the conflict that remains. Among the
     /// feasible sets of the least size, the one of least total angular violation wins
     /// (how far each dropped wedge misses the rebuilt region). Bounded work: at most
-    /// 3 + 9 rebuilds of F from the history. If no such set exists the LOB is refused.
+    /// 3 + 9 rebuilds of F from the history. If no such set exists the LOB is refused
+    /// (`drop`; the default, with one drop).
+    #[cfg_attr(feature = "serde", serde(rename = "drop"))]
     DropOffending {
         /// Largest number of LOBs dropped at once (1 or 2).
         max_drops: u8,
     },
-    /// Like [`Policy::DropOffending`] but a linear programme (with clarabel) that
-    /// minimises the total ε-violation, one slack per LOB, picks the LOB to drop: single
-    /// drops are tried in decreasing order of slack (the top four positive-slack LOBs).
-    /// When none of those alone leaves a consistent rest (the LP optimum spreads the
-    /// violation over several LOBs), or the solver fails, the bounded search decides, so
-    /// as few LOBs as possible are dropped and a solver failure never ends a run.
-    #[cfg(feature = "std")]
+    /// Like [`Policy::DropOffending`] but a linear programme (with clarabel, feature
+    /// `lp`) that minimises the total ε-violation, one slack per LOB, picks the LOB to
+    /// drop: single drops are tried in decreasing order of slack (the top four
+    /// positive-slack LOBs). When none of those alone leaves a consistent rest, the solver
+    /// fails, or the `lp` feature is off, the bounded search decides, so as few LOBs as
+    /// possible are dropped and a solver failure never ends a run (`drop_lp`).
+    #[cfg_attr(feature = "serde", serde(rename = "drop_lp"))]
     DropOffendingLp {
-        /// Largest number of LOBs dropped at once.
+        /// Largest number of LOBs dropped at once (1 or 2).
         max_drops: u8,
     },
     /// Widen ε of the conflicting LOBs (the new one and those the conflict names) by
     /// `factor` per round, each capped at `max_deg`, until F is consistent again; if the
     /// caps are reached first the LOB is refused. Consistency is guaranteed, containment
-    /// of the truth only when the widened ε reaches the bad LOB's actual error.
+    /// of the truth only when the widened ε reaches the bad LOB's actual error (`inflate`).
+    #[cfg_attr(feature = "serde", serde(rename = "inflate"))]
     InflateEpsilon {
-        /// Growth per round (> 1).
+        /// Growth per round (> 1); serde `inflate_factor`.
+        #[cfg_attr(feature = "serde", serde(rename = "inflate_factor"))]
         factor: f64,
-        /// Cap on any inflated ε, degrees (< 90).
+        /// Cap on any inflated ε, degrees (< 90); serde `inflate_max_deg`.
+        #[cfg_attr(feature = "serde", serde(rename = "inflate_max_deg"))]
         max_deg: f64,
     },
+}
+
+/// The flat serde form of a [`Policy`], read without allocation and validated by
+/// [`Policy::from_parts`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PolicyParts {
+    policy: heapless::String<16>,
+    max_drops: Option<u8>,
+    inflate_factor: Option<f64>,
+    inflate_max_deg: Option<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for Policy {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let p = PolicyParts::deserialize(deserializer)?;
+        Policy::from_parts(&p.policy, p.max_drops, p.inflate_factor, p.inflate_max_deg)
+            .map_err(serde::de::Error::custom)
+    }
+}
+
+impl Default for Policy {
+    /// `drop` with one drop: the least data lost while F stays consistent.
+    fn default() -> Self {
+        Policy::DropOffending {
+            max_drops: DEFAULT_MAX_DROPS,
+        }
+    }
+}
+
+/// `max_drops` of `drop` / `drop_lp` when not given.
+pub const DEFAULT_MAX_DROPS: u8 = 1;
+/// `inflate_factor` of `inflate` when not given.
+pub const DEFAULT_INFLATE_FACTOR: f64 = 1.5;
+/// `inflate_max_deg` of `inflate` when not given, degrees.
+pub const DEFAULT_INFLATE_MAX_DEG: f64 = 30.0;
+
+impl Policy {
+    /// Every policy name (the serde tag), in declaration order.
+    pub const NAMES: [&'static str; 5] = ["skip", "stop", "drop", "drop_lp", "inflate"];
+
+    /// The name of the policy (its serde tag: `skip`, `stop`, `drop`, `drop_lp`, `inflate`).
+    #[must_use]
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Policy::SkipLob => "skip",
+            Policy::Stop => "stop",
+            Policy::DropOffending { .. } => "drop",
+            Policy::DropOffendingLp { .. } => "drop_lp",
+            Policy::InflateEpsilon { .. } => "inflate",
+        }
+    }
+
+    /// A policy from its name and flat parameters (the scenario's `[integrity]` keys, CLI
+    /// flags, Python keywords): defaults [`DEFAULT_MAX_DROPS`], [`DEFAULT_INFLATE_FACTOR`],
+    /// [`DEFAULT_INFLATE_MAX_DEG`]; a parameter of another policy is an error; the result
+    /// is validated.
+    pub fn from_parts(
+        name: &str,
+        max_drops: Option<u8>,
+        inflate_factor: Option<f64>,
+        inflate_max_deg: Option<f64>,
+    ) -> Result<Self, IntegrityError> {
+        let drops = matches!(name, "drop" | "drop_lp");
+        let inflate = name == "inflate";
+        if max_drops.is_some() && !drops {
+            return Err(IntegrityError::InvalidPolicy {
+                reason: "max_drops applies only to the drop and drop_lp policies",
+            });
+        }
+        if (inflate_factor.is_some() || inflate_max_deg.is_some()) && !inflate {
+            return Err(IntegrityError::InvalidPolicy {
+                reason: "inflate_factor and inflate_max_deg apply only to the inflate policy",
+            });
+        }
+        let max_drops = max_drops.unwrap_or(DEFAULT_MAX_DROPS);
+        let policy = match name {
+            "skip" => Policy::SkipLob,
+            "stop" => Policy::Stop,
+            "drop" => Policy::DropOffending { max_drops },
+            "drop_lp" => Policy::DropOffendingLp { max_drops },
+            "inflate" => Policy::InflateEpsilon {
+                factor: inflate_factor.unwrap_or(DEFAULT_INFLATE_FACTOR),
+                max_deg: inflate_max_deg.unwrap_or(DEFAULT_INFLATE_MAX_DEG),
+            },
+            _ => {
+                return Err(IntegrityError::InvalidPolicy {
+                    reason: "unknown policy (expected skip, stop, drop, drop_lp or inflate)",
+                })
+            }
+        };
+        policy.validate()?;
+        Ok(policy)
+    }
+
+    /// Check the parameters: `max_drops` 1 or 2; inflation `factor` > 1 (finite) and
+    /// 0 < `max_deg` < 90. The one validator every front end calls.
+    pub fn validate(&self) -> Result<(), IntegrityError> {
+        match *self {
+            Policy::SkipLob | Policy::Stop => Ok(()),
+            Policy::DropOffending { max_drops } | Policy::DropOffendingLp { max_drops } => {
+                if (1..=2).contains(&max_drops) {
+                    Ok(())
+                } else {
+                    Err(IntegrityError::InvalidPolicy {
+                        reason: "max_drops must be 1 or 2",
+                    })
+                }
+            }
+            Policy::InflateEpsilon { factor, max_deg } => {
+                if !(factor.is_finite() && factor > 1.0) {
+                    Err(IntegrityError::InvalidPolicy {
+                        reason: "inflate_factor must be finite and > 1",
+                    })
+                } else if !(max_deg > 0.0 && max_deg < 90.0) {
+                    Err(IntegrityError::InvalidPolicy {
+                        reason: "inflate_max_deg must satisfy 0 < inflate_max_deg < 90",
+                    })
+                } else {
+                    Ok(())
+                }
+            }
+        }
+    }
+
+    /// Does a refusal under this policy stop the region?
+    #[must_use]
+    pub const fn stops(&self) -> bool {
+        matches!(self, Policy::Stop)
+    }
 }
 
 /// What happened to a LOB in the history.
@@ -210,7 +370,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
         self.len == 0
     }
 
-    /// `Some(index)` when a [`Policy::ReportAndStop`] refusal stopped the region at LOB
+    /// `Some(index)` when a [`Policy::Stop`] refusal stopped the region at LOB
     /// `index`.
     #[must_use]
     pub fn stopped_at(&self) -> Option<u32> {
@@ -269,7 +429,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
             None => {
                 record.status = LobStatus::Rejected;
                 self.history[index as usize] = Some(record);
-                if policy == Policy::ReportAndStop {
+                if policy.stops() {
                     self.stopped_at = Some(index);
                 }
                 Ok(AddReport::Rejected { index, conflict })
@@ -284,9 +444,11 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
         policy: Policy,
     ) -> Result<Option<Recovery>, IntegrityError> {
         match policy {
-            Policy::ReportAndStop => Ok(None),
+            Policy::SkipLob | Policy::Stop => Ok(None),
             Policy::DropOffending { max_drops } => self.drop_bounded(conflict, max_drops),
-            #[cfg(feature = "std")]
+            #[cfg(not(feature = "lp"))]
+            Policy::DropOffendingLp { max_drops } => self.drop_bounded(conflict, max_drops),
+            #[cfg(feature = "lp")]
             Policy::DropOffendingLp { max_drops } => match self.drop_lp() {
                 Ok(Some(r)) => Ok(Some(r)),
                 // No LP-ranked single drop works, or the solver failed (numerically hard
@@ -433,7 +595,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
 
     /// Single drops in decreasing order of LP slack (the top four positive-slack LOBs);
     /// `None` when none of them alone leaves a consistent rest.
-    #[cfg(feature = "std")]
+    #[cfg(feature = "lp")]
     fn drop_lp(&mut self) -> Result<Option<Recovery>, IntegrityError> {
         /// Candidates considered from the top of the LP ranking.
         const TOP: usize = 4;
@@ -544,33 +706,7 @@ pub(crate) enum RebuildError {
 }
 
 fn validate(policy: Policy) -> Result<(), IntegrityError> {
-    match policy {
-        Policy::DropOffending { max_drops } if !(1..=2).contains(&max_drops) => {
-            Err(IntegrityError::InvalidPolicy {
-                reason: "max_drops must be 1 or 2",
-            })
-        }
-        Policy::InflateEpsilon { factor, max_deg } => {
-            if !(factor.is_finite() && factor > 1.0) {
-                Err(IntegrityError::InvalidPolicy {
-                    reason: "inflation factor must be finite and > 1",
-                })
-            } else if !(max_deg > 0.0 && max_deg < 90.0) {
-                Err(IntegrityError::InvalidPolicy {
-                    reason: "inflation cap must satisfy 0 < max_deg < 90",
-                })
-            } else {
-                Ok(())
-            }
-        }
-        #[cfg(feature = "std")]
-        Policy::DropOffendingLp { max_drops } if !(1..=2).contains(&max_drops) => {
-            Err(IntegrityError::InvalidPolicy {
-                reason: "max_drops must be 1 or 2",
-            })
-        }
-        _ => Ok(()),
-    }
+    policy.validate()
 }
 
 /// By how much (radians) ε of `lob` must grow for its wedge to reach `f`: 0 when the

@@ -9,14 +9,15 @@
 
 mod conflict;
 mod consistent;
-#[cfg(feature = "std")]
+#[cfg(feature = "lp")]
 mod lp;
 
 pub use conflict::{find_conflict, Conflict, LobSet, LOB_SET_CAPACITY};
 pub use consistent::{
     angular_excess, AddReport, ConsistentRegion, LobRecord, LobStatus, Policy, Recovery,
+    DEFAULT_INFLATE_FACTOR, DEFAULT_INFLATE_MAX_DEG, DEFAULT_MAX_DROPS,
 };
-#[cfg(feature = "std")]
+#[cfg(feature = "lp")]
 pub use lp::{min_violation, ViolationLp, SLACK_THRESHOLD_RAD};
 
 use crate::geometry::GeometryError;
@@ -31,7 +32,7 @@ pub enum IntegrityError {
         /// The capacity L.
         capacity: usize,
     },
-    /// A [`Policy::ReportAndStop`] refusal stopped the region; call `resume` to go on.
+    /// A [`Policy::Stop`] refusal stopped the region; call `resume` to go on.
     #[error("stopped at inconsistent LOB #{at_lob}")]
     Stopped {
         /// The refused LOB.

@@ -66,12 +66,11 @@ fn detects_the_emptying_lob_and_names_a_minimal_conflict() {
     let mut f = Region::new(&area()).unwrap();
     for l in &lobs[..3] {
         assert!(matches!(
-            f.add(l, Policy::ReportAndStop).unwrap(),
+            f.add(l, Policy::Stop).unwrap(),
             AddReport::Accepted { .. }
         ));
     }
-    let AddReport::Rejected { index, conflict } = f.add(&lobs[3], Policy::ReportAndStop).unwrap()
-    else {
+    let AddReport::Rejected { index, conflict } = f.add(&lobs[3], Policy::Stop).unwrap() else {
         panic!("LOB 3 must be refused");
     };
     assert_eq!(index, 3);
@@ -112,11 +111,11 @@ fn report_and_stop_keeps_the_state_and_stops() {
     let truth = Point::new(100.0, -50.0);
     let mut f = Region::new(&area()).unwrap();
     for l in good_lobs(truth) {
-        let _ = f.add(&l, Policy::ReportAndStop).unwrap();
+        let _ = f.add(&l, Policy::Stop).unwrap();
     }
     let before = vertices_bits(f.region());
     let bad = lob_toward(Point::new(2500.0, 2500.0), truth, 12.0, 3.0);
-    let report = f.add(&bad, Policy::ReportAndStop).unwrap();
+    let report = f.add(&bad, Policy::Stop).unwrap();
     assert!(
         matches!(report, AddReport::Rejected { index: 8, .. }),
         "{report:?}"
@@ -126,12 +125,12 @@ fn report_and_stop_keeps_the_state_and_stops() {
     assert_eq!(f.record(8).unwrap().status, LobStatus::Rejected);
     let good = lob_toward(Point::new(-3000.0, 100.0), truth, 0.0, 3.0);
     assert_eq!(
-        f.add(&good, Policy::ReportAndStop),
+        f.add(&good, Policy::Stop),
         Err(IntegrityError::Stopped { at_lob: 8 })
     );
     f.resume();
     assert!(matches!(
-        f.add(&good, Policy::ReportAndStop).unwrap(),
+        f.add(&good, Policy::Stop).unwrap(),
         AddReport::Accepted { index: 9, .. }
     ));
     assert!(f.region().contains(truth));
@@ -170,7 +169,7 @@ fn drop_offending_drops_the_bad_lob() {
     assert_eq!(f.record(8).unwrap().status, LobStatus::Rejected);
 }
 
-#[cfg(feature = "std")]
+#[cfg(feature = "lp")]
 #[test]
 fn drop_offending_lp_agrees() {
     let (f, report, before, truth) = recover_with(Policy::DropOffendingLp { max_drops: 2 }, 12.0);
@@ -254,16 +253,16 @@ fn typed_errors() {
         ),
         Err(IntegrityError::InvalidPolicy { .. })
     ));
-    let _ = f.add(&l, Policy::ReportAndStop).unwrap();
-    let _ = f.add(&l, Policy::ReportAndStop).unwrap();
+    let _ = f.add(&l, Policy::Stop).unwrap();
+    let _ = f.add(&l, Policy::Stop).unwrap();
     assert_eq!(
-        f.add(&l, Policy::ReportAndStop),
+        f.add(&l, Policy::Stop),
         Err(IntegrityError::HistoryFull { capacity: 2 })
     );
     assert_eq!(f.len(), 2);
 }
 
-#[cfg(feature = "std")]
+#[cfg(feature = "lp")]
 mod lp_agreement {
     use super::*;
 
@@ -341,7 +340,7 @@ fn monte_carlo_empty_rate_is_consistent_with_three_sigma() {
             let err = sigma_deg * rng.gaussian();
             exceeded |= err.abs() > 3.0 * sigma_deg;
             let l = lob_toward(p, truth, err, 3.0 * sigma_deg);
-            match f.add(&l, Policy::ReportAndStop) {
+            match f.add(&l, Policy::Stop) {
                 Ok(AddReport::Accepted { .. }) => {}
                 Ok(AddReport::Rejected { .. }) => {
                     empty = true;

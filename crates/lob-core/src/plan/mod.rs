@@ -17,12 +17,14 @@ pub mod cost;
 mod heading;
 pub mod lookahead;
 mod multi;
+mod target;
 pub mod zones;
 
 pub use baseline::BaselinePath;
 pub use cost::{Score, TargetView};
-pub use heading::{golden_section, PlanOutcome, Planner, SAFETY_MARGIN_M};
+pub use heading::{golden_section, PlanOutcome, Planner, MAX_PLAN_TARGETS, SAFETY_MARGIN_M};
 pub use multi::{nearest, MultiTargetStrategy};
+pub use target::{keep_out_centers, PlanTarget};
 pub use zones::{Circle, Zones};
 
 /// Errors of the planner area.
@@ -34,5 +36,11 @@ pub enum PlanError {
     InvalidSettings {
         /// What is wrong.
         what: &'static str,
+    },
+    /// More targets to serve than the planner's fixed capacity.
+    #[error("more than {capacity} targets to plan for")]
+    TooManyTargets {
+        /// The capacity ([`heading::MAX_PLAN_TARGETS`]).
+        capacity: usize,
     },
 }

@@ -22,6 +22,8 @@
 //!
 //! [planner]
 //! preset = "thesis"              # or "default"
+//!
+//! [zones]
 //! keep_out_radius_m = 300.0
 //! obstacles = [{ center = [0.0, -2000.0], radius_m = 300.0 }]
 //!
@@ -39,12 +41,14 @@
 //! `lookahead_levels`, `lookahead_budget`, `thesis_filter`) override that preset's
 //! [`PlannerSettings`] field by field. A preset forced from outside (the CLI's `--preset`)
 //! replaces the scenario's preset *and discards these overrides*, so `--preset thesis` is
-//! always exactly the thesis method: see [`MissionConfig::resolved_planner`]. Constraints
-//! (keep-out radius, obstacles, fence), the multi-target strategy and the baseline path
-//! are properties of the scenario and are never changed by a preset.
+//! always exactly the thesis method: see [`MissionConfig::resolved_planner`]. The zones
+//! ([`ZoneConfig`]: keep-out radius, obstacles, fence), the multi-target strategy, the
+//! baseline path and its orbit radius are properties of the scenario and live outside
+//! [`PlannerConfig`], so a preset can never drop one.
 
 use crate::angle::HalfWidth;
 use crate::frame::Point;
+pub use crate::integrity::Policy;
 use crate::kinematics::{Kinematics, Motion};
 pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 use crate::plan::{CostKind, EllipseMethod, PlannerSettings, Preset};
@@ -74,8 +78,17 @@ pub struct MissionConfig {
     pub sensor: SensorConfig,
     /// The true emitter positions (simulation truth), at most [`MAX_TARGETS`].
     pub targets: heapless::Vec<TargetConfig, MAX_TARGETS>,
-    /// Planner preset, overrides, constraints, multi-target strategy, baseline path.
+    /// Planner preset and algorithm overrides.
     pub planner: PlannerConfig,
+    /// Where the path may not go: keep-out circles, obstacles, fence.
+    pub zones: ZoneConfig,
+    /// How several targets are served. Default `nearest_first`.
+    pub multi_target: MultiTargetStrategy,
+    /// Fly this open-loop path instead of planning.
+    pub baseline: Option<BaselinePath>,
+    /// Radius of the `circle` baseline, metres (> 0, finite). Default (`None`): the start's
+    /// distance from the orbit centre. Ignored by the other paths.
+    pub orbit_radius_m: Option<f64>,
     /// When the mission ends.
     pub stop: StopConfig,
     /// The prior search area that bounds each region before the LOBs do.
@@ -240,9 +253,9 @@ pub struct CircleZone {
     pub radius_m: f64,
 }
 
-/// The planner part of a scenario: the preset, optional overrides of its settings, the
-/// constraints, the multi-target strategy and an optional baseline path.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// The planner algorithm of a scenario: the preset and optional overrides of its settings.
+/// Everything about *where* the agent may fly is in [`ZoneConfig`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct PlannerConfig {
@@ -264,6 +277,14 @@ pub struct PlannerConfig {
     pub lookahead_budget: Option<u32>,
     /// Override: the thesis filter on/off.
     pub thesis_filter: Option<bool>,
+}
+
+/// The zones of a scenario (SPEC §5.6): a keep-out circle around each *estimated* target,
+/// circular and polygonal no-fly zones, and a fence the path must stay inside.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct ZoneConfig {
     /// Keep-out radius around each *estimated* target, metres (thesis Eq. 4.1: 300).
     pub keep_out_radius_m: Option<f64>,
     /// Circular no-fly zones.
@@ -272,13 +293,6 @@ pub struct PlannerConfig {
     pub polygon_obstacles: heapless::Vec<Polygon, MAX_POLYGONS>,
     /// The operating area the path must stay inside (a simple polygon).
     pub fence: Option<Polygon>,
-    /// How several targets are served. Default `nearest_first`.
-    pub multi_target: MultiTargetStrategy,
-    /// Fly this open-loop path instead of planning.
-    pub baseline: Option<BaselinePath>,
-    /// Radius of the `circle` baseline, metres (> 0, finite). Default (`None`): the start's
-    /// distance from the orbit centre. Ignored by the other paths.
-    pub orbit_radius_m: Option<f64>,
 }
 
 impl PlannerConfig {
@@ -314,68 +328,6 @@ impl PlannerConfig {
     }
 }
 
-/// What to do with a LOB that would empty the feasible region (SPEC §6).
-///
-/// Every LOB that empties the region is reported (`StepStatus::Inconsistent`), whatever
-/// the policy; the policy decides how the region goes on. The estimators (PLE) use every
-/// LOB. In TOML: `"skip_lob"`, `"stop"`, `{ drop_offending = { max_drops = 1 } }`,
-/// `{ drop_offending_lp = { max_drops = 1 } }`,
-/// `{ inflate_epsilon = { factor = 1.5, max_deg = 30.0 } }`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(
-    feature = "serde",
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
-pub enum InconsistencyPolicy {
-    /// Refuse the LOB: keep the region as it was and go on.
-    #[default]
-    SkipLob,
-    /// Refuse the LOB and stop the mission (report and stop).
-    Stop,
-    /// Drop a minimal set of LOBs (the new one or earlier ones, at most `max_drops`, 1 or
-    /// 2) so that the rest is consistent, by the core's bounded search
-    /// ([`crate::integrity::Policy::DropOffending`]); refuse the LOB if there is none.
-    DropOffending {
-        /// Largest number of LOBs dropped at once (1 or 2).
-        max_drops: u8,
-    },
-    /// As `DropOffending`, but a minimal-violation linear programme picks the LOB to drop
-    /// (`crate::integrity::Policy::DropOffendingLp`, with the `std` feature). Without
-    /// `std`, or when the LP solver fails, the bounded search decides.
-    DropOffendingLp {
-        /// Largest number of LOBs dropped at once (1 or 2).
-        max_drops: u8,
-    },
-    /// Widen ε of the conflicting LOBs by `factor` per round, each capped at `max_deg`,
-    /// until the region is consistent ([`crate::integrity::Policy::InflateEpsilon`]);
-    /// refuse the LOB if the caps are reached first.
-    InflateEpsilon {
-        /// Growth of ε per round (> 1).
-        factor: f64,
-        /// Cap on any inflated ε, degrees (0 < cap < 90).
-        max_deg: f64,
-    },
-}
-
-impl InconsistencyPolicy {
-    /// The core integrity policy that implements this one (`SkipLob` is
-    /// [`crate::integrity::Policy::ReportAndStop`] followed by a resume).
-    #[must_use]
-    pub fn integrity_policy(self) -> crate::integrity::Policy {
-        use crate::integrity::Policy;
-        match self {
-            Self::SkipLob | Self::Stop => Policy::ReportAndStop,
-            Self::DropOffending { max_drops } => Policy::DropOffending { max_drops },
-            #[cfg(feature = "std")]
-            Self::DropOffendingLp { max_drops } => Policy::DropOffendingLp { max_drops },
-            #[cfg(not(feature = "std"))]
-            Self::DropOffendingLp { max_drops } => Policy::DropOffending { max_drops },
-            Self::InflateEpsilon { factor, max_deg } => Policy::InflateEpsilon { factor, max_deg },
-        }
-    }
-}
-
 /// When the mission ends (SPEC §5.7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -389,8 +341,8 @@ pub struct StopConfig {
     pub max_measurements: u32,
     /// Most mission time, s (none by default).
     pub max_time_s: Option<f64>,
-    /// What to do with an inconsistent LOB. Default `skip_lob`.
-    pub on_inconsistent: InconsistencyPolicy,
+    /// What to do with an inconsistent LOB (SPEC §6). Default `drop` (one drop).
+    pub on_inconsistent: Policy,
 }
 
 impl Default for StopConfig {
@@ -400,7 +352,7 @@ impl Default for StopConfig {
             ellipse_method: EllipseMethod::Vertex,
             max_measurements: 200,
             max_time_s: None,
-            on_inconsistent: InconsistencyPolicy::SkipLob,
+            on_inconsistent: Policy::default(),
         }
     }
 }
@@ -458,7 +410,7 @@ impl MissionConfig {
         let _ = c.targets.push(TargetConfig {
             position: Point::new(0.0, 2000.0),
         });
-        c.planner.multi_target = MultiTargetStrategy::NearestFirst;
+        c.multi_target = MultiTargetStrategy::NearestFirst;
         c
     }
 
@@ -466,7 +418,7 @@ impl MissionConfig {
     #[must_use]
     pub fn thesis_nofly(preset: Preset) -> Self {
         let mut c = Self::thesis_single(preset);
-        c.planner.keep_out_radius_m = Some(300.0);
+        c.zones.keep_out_radius_m = Some(300.0);
         c
     }
 
@@ -480,7 +432,7 @@ impl MissionConfig {
             (1000.0, -1000.0, 500.0),
             (700.0, -200.0, 200.0),
         ] {
-            let _ = c.planner.obstacles.push(CircleZone {
+            let _ = c.zones.obstacles.push(CircleZone {
                 center: Point::new(x, y),
                 radius_m: r,
             });
@@ -503,7 +455,7 @@ impl MissionConfig {
         c.sensor.noise = NoiseModel::None;
         c.stop.goal_semi_major_m = 1e-3;
         c.stop.max_measurements = 11;
-        c.planner.baseline = Some(baseline);
+        c.baseline = Some(baseline);
         c
     }
 
@@ -518,21 +470,31 @@ impl MissionConfig {
     }
 
     /// The same mission with the preset forced (as `--preset` does): the preset replaces
-    /// the scenario's, and the scenario's algorithm overrides are dropped.
+    /// the scenario's, and the scenario's algorithm overrides are dropped. Zones, targets,
+    /// the multi-target strategy and the baseline path are not planner settings and stay.
     #[must_use]
     pub fn with_forced_preset(&self, preset: Preset) -> Self {
         let mut c = self.clone();
         c.planner = PlannerConfig {
             preset,
-            keep_out_radius_m: self.planner.keep_out_radius_m,
-            obstacles: self.planner.obstacles.clone(),
-            polygon_obstacles: self.planner.polygon_obstacles.clone(),
-            fence: self.planner.fence.clone(),
-            multi_target: self.planner.multi_target,
-            baseline: self.planner.baseline,
             ..PlannerConfig::default()
         };
         c
+    }
+
+    /// The track settings of every target of this mission (SPEC §10): the integrity
+    /// policy, the stop ellipse and goal, the acquire rule of the planner settings in
+    /// force, the PLE estimator (the thesis's aim point).
+    #[must_use]
+    pub fn track_config(&self) -> crate::track::TrackConfig {
+        crate::track::TrackConfig {
+            policy: self.stop.on_inconsistent,
+            estimator: crate::estimate::Estimator::Ple,
+            ellipse: self.stop.ellipse_method,
+            acquire_min_lobs: self.resolved_planner(None).acquire_min_lobs,
+            goal_semi_major_m: Some(self.stop.goal_semi_major_m),
+            position_sigma_k: crate::track::DEFAULT_POSITION_SIGMA_K,
+        }
     }
 }
 
@@ -544,7 +506,8 @@ mod tests {
     fn forced_preset_drops_overrides_but_keeps_constraints() {
         let mut c = MissionConfig::thesis_single(Preset::Default);
         c.planner.cost = Some(CostKind::Area);
-        c.planner.keep_out_radius_m = Some(300.0);
+        c.zones.keep_out_radius_m = Some(300.0);
+        c.orbit_radius_m = Some(400.0);
         assert_eq!(c.resolved_planner(None).cost, CostKind::Area);
         assert_eq!(
             c.resolved_planner(Some(Preset::Thesis)),
@@ -552,7 +515,8 @@ mod tests {
         );
         let forced = c.with_forced_preset(Preset::Thesis);
         assert_eq!(forced.planner.cost, None);
-        assert_eq!(forced.planner.keep_out_radius_m, Some(300.0));
+        assert_eq!(forced.zones, c.zones);
+        assert_eq!(forced.orbit_radius_m, Some(400.0));
         assert_eq!(forced.resolved_planner(None), PlannerSettings::thesis());
     }
 }

@@ -1,24 +1,24 @@
-//! One simulated mission (SPEC §5, §7): the agent flies, measures a LOB to each unfinished
-//! target every Δt, updates one feasible region and one estimate per target, and plans its
-//! next heading, until every target's selected ellipse has a semi-major ≤ ρ_d or a limit.
+//! One simulated mission (SPEC §5, §7): truth, noise and kinematics around the engine.
+//!
+//! Every Δt the agent measures a LOB to each unfinished target (the true bearing plus the
+//! simulated error), feeds it to that target's [`Track`] (SPEC §10), and the planner
+//! chooses the next heading from the tracks ([`Planner::plan_tracks`]), until every
+//! track's selected ellipse has a semi-major ≤ ρ_d or a limit is reached. The simulator
+//! owns only what a real vehicle would not have: the true targets, the noise and the
+//! flown path (zone entries are counted against the true path).
 //!
 //! [`StepRecord`] is reported per LOB (one per target per epoch) to an observer closure;
 //! [`MissionSummary`] is returned at the end.
 
-use crate::angle::Angle;
-use crate::crlb::FisherInformation;
-use crate::ellipse::{ellipse_of, Ellipse};
-use crate::estimate::PleAccumulator;
+use crate::angle::{Angle, HalfWidth};
 use crate::frame::{self, Point};
-use crate::geometry::{ClipOutcome, ConvexRegion, SearchArea};
-use crate::integrity::{AddReport, ConsistentRegion, IntegrityError, Policy, Recovery};
-use crate::kinematics::{AgentState, StepPath};
-use crate::lob::Lob;
-use crate::plan::{AimPoint, Circle, PlanOutcome, Planner, Score, TargetView, Zones};
+use crate::geometry::{ConvexRegion, SearchArea};
+use crate::integrity::{LobSet, Policy};
+use crate::kinematics::{AgentState, Kinematics, StepPath};
+use crate::plan::{keep_out_centers, Circle, PlanOutcome, Planner, Score, Zones};
+use crate::track::{IntegrityAction, LobFate, Observation, RejectReason, Track, TrackError};
 
-use super::config::{
-    BaselinePath, InconsistencyPolicy, MissionConfig, MAX_CIRCLES, MAX_POLYGONS, MAX_TARGETS,
-};
+use super::config::{MissionConfig, MAX_CIRCLES, MAX_POLYGONS, MAX_TARGETS};
 use super::noise::BearingNoise;
 use super::SimError;
 
@@ -53,30 +53,6 @@ pub struct StepWarnings {
     pub zone_entry: bool,
     /// The region overflowed its capacity and was simplified conservatively.
     pub region_simplified: bool,
-}
-
-/// What the integrity policy (`stop.on_inconsistent`) did with an inconsistent LOB.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
-pub enum IntegrityAction {
-    /// Refused: the region is as before the LOB (`skip_lob`, `stop`, or no recovery found).
-    Refused,
-    /// `dropped` LOBs of this target (the new one and/or earlier ones) were dropped; the
-    /// rest is consistent.
-    Dropped {
-        /// How many LOBs were dropped.
-        dropped: u8,
-        /// Whether this LOB itself is among them.
-        this_lob: bool,
-    },
-    /// ε of `widened` LOBs (this one among them) was inflated to at most `max_epsilon_deg`.
-    Inflated {
-        /// How many LOBs were widened.
-        widened: u8,
-        /// The largest ε now in use among them, degrees.
-        max_epsilon_deg: f64,
-    },
 }
 
 /// One LOB of the mission, as reported to the observer.
@@ -117,6 +93,8 @@ pub struct StepRecord {
     pub warnings: StepWarnings,
     /// What the integrity policy did with this LOB (SPEC §6); `None` for a consistent LOB.
     pub integrity: Option<IntegrityAction>,
+    /// The earlier LOBs (mission LOB numbers) an inconsistent LOB conflicts with.
+    pub conflicts_with: LobSet,
 }
 
 /// The end state of one target.
@@ -213,33 +191,177 @@ pub const REGION_CAPACITY: usize = 64;
 /// current estimate every step). `stop.max_measurements` may not exceed it.
 pub const MAX_LOBS_PER_TARGET: usize = 512;
 
+/// The track type of every simulated target.
+pub type MissionTrack = Track<REGION_CAPACITY, MAX_LOBS_PER_TARGET>;
+
 /// Extra radius the planner keeps around each keep-out circle, metres: the circles follow
 /// the estimates, which move with every LOB (entries are still counted at the true radius).
 pub const KEEP_OUT_PLANNING_MARGIN_M: f64 = 5.0;
 
-/// The running state of one target.
-struct TargetState {
+/// One simulated target: the truth and the track that localizes it.
+struct SimTarget {
     truth: Point,
-    region: ConsistentRegion<REGION_CAPACITY, MAX_LOBS_PER_TARGET>,
-    ple: PleAccumulator,
-    positions: heapless::Vec<Point, MAX_LOBS_PER_TARGET>,
-    estimate: Option<Point>,
-    ellipse: Option<Ellipse>,
-    acquired: bool,
-    done: bool,
+    track: MissionTrack,
+    /// Epoch (1-based) at which the goal was reached.
     reached_at: Option<u32>,
-    lobs: u32,
-    inconsistent: u32,
 }
 
-impl TargetState {
-    /// The Fisher information of the LOBs so far at `at`.
-    fn information_at(&self, at: Point, sigma_rad: f64) -> FisherInformation {
-        let mut j = FisherInformation::new();
-        for p in &self.positions {
-            let _ = j.add(*p, at, sigma_rad);
+/// The validated, borrowed pieces of a configuration a mission runs with.
+struct Setup<'a> {
+    config: &'a MissionConfig,
+    kin: Kinematics,
+    eps: HalfWidth,
+    sigma_rad: f64,
+    planner: Planner,
+    circles: heapless::Vec<Circle, MAX_CIRCLES>,
+    polygons: [&'a [Point]; MAX_POLYGONS],
+    n_polygons: usize,
+    orbit_center: Point,
+    orbit_radius_m: f64,
+}
+
+impl<'a> Setup<'a> {
+    /// Check every value of `config` a mission depends on.
+    fn new(config: &'a MissionConfig) -> Result<Self, SimError> {
+        let kin = config.agent.kinematics()?;
+        let eps = config.sensor.half_width()?;
+        let sigma_rad = config.sensor.sigma_rad();
+        if !(sigma_rad.is_finite() && sigma_rad > 0.0) {
+            return Err(invalid("sensor.sigma_deg must be positive"));
         }
-        j
+        let stop = &config.stop;
+        if !(stop.goal_semi_major_m.is_finite() && stop.goal_semi_major_m > 0.0) {
+            return Err(invalid("stop.goal_semi_major_m must be positive"));
+        }
+        if stop.max_measurements as usize > MAX_LOBS_PER_TARGET {
+            return Err(invalid("stop.max_measurements must be at most 512"));
+        }
+        if config.targets.is_empty() {
+            return Err(invalid("targets: at least one target is needed"));
+        }
+        if config.targets.iter().any(|t| !frame::is_finite(t.position)) {
+            return Err(invalid("targets: positions must be finite"));
+        }
+        let agent = &config.agent;
+        if !(frame::is_finite(agent.start) && agent.initial_heading_deg.is_finite()) {
+            return Err(invalid(
+                "agent.start and agent.initial_heading_deg must be finite",
+            ));
+        }
+        if let Some(fix) = agent.second_fix {
+            if !(frame::is_finite(fix) && (fix - agent.start).norm() > 0.0) {
+                return Err(invalid(
+                    "agent.second_fix must be finite and differ from agent.start",
+                ));
+            }
+        }
+        let settings = config.resolved_planner(None);
+        let planner = Planner::new(settings, kin, config.multi_target)
+            .map_err(|_| invalid("planner: samples must be >= 2 and 1 <= horizon <= 8"))?;
+        let policy_error = match stop.on_inconsistent {
+            Policy::InflateEpsilon { max_deg, .. } => (stop.on_inconsistent.validate().is_err()
+                || !(max_deg > eps.deg()))
+            .then_some("stop.on_inconsistent: inflation factor > 1 and epsilon_deg < max_deg < 90"),
+            p => p
+                .validate()
+                .is_err()
+                .then_some("stop.on_inconsistent: max_drops must be 1 or 2"),
+        };
+        if let Some(what) = policy_error {
+            return Err(invalid(what));
+        }
+        config.track_config().validate().map_err(track_error)?;
+        let zones = &config.zones;
+        let mut circles = heapless::Vec::new();
+        for z in &zones.obstacles {
+            if !(frame::is_finite(z.center) && z.radius_m.is_finite() && z.radius_m > 0.0) {
+                return Err(invalid("zones.obstacles: centre finite and radius_m > 0"));
+            }
+            // Same capacity as the configuration's.
+            let _ = circles.push(Circle {
+                center: z.center,
+                radius_m: z.radius_m,
+            });
+        }
+        let mut polygons: [&[Point]; MAX_POLYGONS] = [&[]; MAX_POLYGONS];
+        for (slot, poly) in polygons.iter_mut().zip(zones.polygon_obstacles.iter()) {
+            if poly.len() < 3 || poly.iter().any(|p| !frame::is_finite(*p)) {
+                return Err(invalid(
+                    "zones.polygon_obstacles: at least 3 finite vertices each",
+                ));
+            }
+            *slot = poly.as_slice();
+        }
+        if let Some(f) = &zones.fence {
+            if f.len() < 3 || f.iter().any(|p| !frame::is_finite(*p)) {
+                return Err(invalid("zones.fence: at least 3 finite vertices"));
+            }
+        }
+        if let Some(r) = zones.keep_out_radius_m {
+            if !(r.is_finite() && r >= 0.0) {
+                return Err(invalid("zones.keep_out_radius_m must be >= 0"));
+            }
+        }
+        let orbit_center = match config.baseline {
+            Some(super::config::BaselinePath::Circle { center: Some(c) }) => c,
+            _ => config.targets[0].position,
+        };
+        let orbit_radius_m = match config.orbit_radius_m {
+            Some(r) if r.is_finite() && r > 0.0 => r,
+            Some(_) => return Err(invalid("orbit_radius_m must be positive and finite")),
+            None => (agent.start - orbit_center).norm(),
+        };
+        Ok(Setup {
+            config,
+            kin,
+            eps,
+            sigma_rad,
+            planner,
+            circles,
+            polygons,
+            n_polygons: zones.polygon_obstacles.len(),
+            orbit_center,
+            orbit_radius_m,
+        })
+    }
+
+    /// The zones with keep-out circles around `centers`, at the true radius plus `margin_m`.
+    fn zones<'z>(&'z self, centers: &'z [Point], margin_m: f64) -> Zones<'z> {
+        let z = &self.config.zones;
+        Zones {
+            keep_out_radius_m: z.keep_out_radius_m.map(|r| r + margin_m),
+            estimates: centers,
+            circles: &self.circles,
+            polygons: &self.polygons[..self.n_polygons],
+            fence: z.fence.as_ref().map(|f| f.as_slice()),
+        }
+    }
+
+    /// One empty track per target, pushed onto `targets` (built in place: a track is large).
+    fn push_targets<const T: usize>(
+        &self,
+        targets: &mut heapless::Vec<SimTarget, T>,
+    ) -> Result<(), SimError> {
+        let c = self.config;
+        let area_center = c.search_area.center.unwrap_or(c.agent.start);
+        let area = match &c.search_area.polygon {
+            Some(p) => SearchArea::polygon(p.as_slice()),
+            None => SearchArea::square(area_center, c.search_area.half_side_m),
+        };
+        let region0: ConvexRegion<REGION_CAPACITY> =
+            ConvexRegion::from_search_area(&area).map_err(SimError::Geometry)?;
+        let track_config = c.track_config();
+        for t in &c.targets {
+            let track = Track::from_region(region0.clone(), track_config).map_err(track_error)?;
+            targets
+                .push(SimTarget {
+                    truth: t.position,
+                    track,
+                    reached_at: None,
+                })
+                .map_err(|_| invalid("targets: more than the mission's target capacity"))?;
+        }
+        Ok(())
     }
 }
 
@@ -247,7 +369,8 @@ impl TargetState {
 ///
 /// No allocation; bounded work per step. The same configuration and seed give the same
 /// records and summary. The planner settings are `config.resolved_planner(None)` (use
-/// [`MissionConfig::with_forced_preset`] to force a preset).
+/// [`MissionConfig::with_forced_preset`] to force a preset). To look at the tracks at the
+/// end (their regions and histories), drive a [`Mission`] instead.
 ///
 /// ```
 /// use lob_core::plan::Preset;
@@ -263,433 +386,398 @@ pub fn run_mission(
     seed: u64,
     observer: &mut impl FnMut(&StepRecord),
 ) -> Result<MissionSummary, SimError> {
-    let kin = config.agent.kinematics()?;
-    let eps = config.sensor.half_width()?;
-    let sigma = config.sensor.sigma_rad();
-    if !(sigma.is_finite() && sigma > 0.0) {
-        return Err(SimError::InvalidConfig {
-            what: "sensor.sigma_deg must be positive",
-        });
-    }
-    let stop = &config.stop;
-    if !(stop.goal_semi_major_m.is_finite() && stop.goal_semi_major_m > 0.0) {
-        return Err(SimError::InvalidConfig {
-            what: "stop.goal_semi_major_m must be positive",
-        });
-    }
-    if stop.max_measurements as usize > MAX_LOBS_PER_TARGET {
-        return Err(SimError::InvalidConfig {
-            what: "stop.max_measurements must be at most 512",
-        });
-    }
-    if config.targets.is_empty() {
-        return Err(SimError::InvalidConfig {
-            what: "targets: at least one target is needed",
-        });
-    }
-    let agent = &config.agent;
-    if !(frame::is_finite(agent.start) && agent.initial_heading_deg.is_finite()) {
-        return Err(SimError::InvalidConfig {
-            what: "agent.start and agent.initial_heading_deg must be finite",
-        });
-    }
-    let settings = config.resolved_planner(None);
-    let planner = Planner::new(settings, kin, config.planner.multi_target).map_err(|_| {
-        SimError::InvalidConfig {
-            what: "planner: samples must be >= 2 and 1 <= horizon <= 8",
-        }
-    })?;
-    let mut noise = BearingNoise::new(&config.sensor, seed)?;
+    run_mission_inspect(config, seed, observer, |_, _| {})
+}
 
-    // Zones that do not move.
-    let mut circles: heapless::Vec<Circle, MAX_CIRCLES> = heapless::Vec::new();
-    for z in &config.planner.obstacles {
-        if !(frame::is_finite(z.center) && z.radius_m.is_finite() && z.radius_m > 0.0) {
-            return Err(SimError::InvalidConfig {
-                what: "planner.obstacles: centre finite and radius_m > 0",
-            });
-        }
-        let _ = circles.push(Circle {
-            center: z.center,
-            radius_m: z.radius_m,
-        });
+/// [`run_mission`], then `inspect(target, track)` for every target's final track (its
+/// region, history, estimate) before the mission is dropped.
+///
+/// The mission is sized for the configuration's number of targets (1, 2, 4 or
+/// [`MAX_TARGETS`] tracks), so a one-target mission holds one [`MissionTrack`].
+pub fn run_mission_inspect(
+    config: &MissionConfig,
+    seed: u64,
+    observer: &mut impl FnMut(&StepRecord),
+    inspect: impl FnMut(usize, &MissionTrack),
+) -> Result<MissionSummary, SimError> {
+    match config.targets.len() {
+        0 | 1 => drive::<1>(config, seed, observer, inspect),
+        2 => drive::<2>(config, seed, observer, inspect),
+        3 | 4 => drive::<4>(config, seed, observer, inspect),
+        _ => drive::<MAX_TARGETS>(config, seed, observer, inspect),
     }
-    let mut polygons: [&[Point]; MAX_POLYGONS] = [&[]; MAX_POLYGONS];
-    let n_polygons = config.planner.polygon_obstacles.len();
-    for (slot, poly) in polygons
-        .iter_mut()
-        .zip(config.planner.polygon_obstacles.iter())
-    {
-        if poly.len() < 3 || poly.iter().any(|p| !frame::is_finite(*p)) {
-            return Err(SimError::InvalidConfig {
-                what: "planner.polygon_obstacles: at least 3 finite vertices each",
-            });
-        }
-        *slot = poly.as_slice();
-    }
-    if let Some(f) = &config.planner.fence {
-        if f.len() < 3 || f.iter().any(|p| !frame::is_finite(*p)) {
-            return Err(SimError::InvalidConfig {
-                what: "planner.fence: at least 3 finite vertices",
-            });
-        }
-    }
-    if let Some(r) = config.planner.keep_out_radius_m {
-        if !(r.is_finite() && r >= 0.0) {
-            return Err(SimError::InvalidConfig {
-                what: "planner.keep_out_radius_m must be >= 0",
-            });
-        }
-    }
+}
 
-    // Regions start from the search area.
-    let area_center = config.search_area.center.unwrap_or(agent.start);
-    let area = match &config.search_area.polygon {
-        Some(p) => SearchArea::polygon(p.as_slice()),
-        None => SearchArea::square(area_center, config.search_area.half_side_m),
-    };
-    let region0: ConvexRegion<REGION_CAPACITY> =
-        ConvexRegion::from_search_area(&area).map_err(SimError::Geometry)?;
-    let mut targets: heapless::Vec<TargetState, MAX_TARGETS> = heapless::Vec::new();
-    for t in &config.targets {
-        if !frame::is_finite(t.position) {
-            return Err(SimError::InvalidConfig {
-                what: "targets: positions must be finite",
-            });
+fn drive<const T: usize>(
+    config: &MissionConfig,
+    seed: u64,
+    observer: &mut impl FnMut(&StepRecord),
+    mut inspect: impl FnMut(usize, &MissionTrack),
+) -> Result<MissionSummary, SimError> {
+    let mut mission = Mission::<T>::new(config, seed)?;
+    while mission.step(observer)? {}
+    for (i, t) in mission.tracks().enumerate() {
+        inspect(i, t);
+    }
+    Ok(mission.summary())
+}
+
+/// One simulated mission, epoch by epoch: measure every unfinished target, then fly the
+/// next step. [`run_mission`] is `while mission.step(observer)? {}`. `T` is the capacity
+/// in targets (at most [`MAX_TARGETS`]); each holds one [`MissionTrack`].
+///
+/// ```
+/// use lob_core::plan::Preset;
+/// use lob_core::sim::{Mission, MissionConfig};
+/// let config = MissionConfig::thesis_single(Preset::Thesis);
+/// let mut mission = Mission::<1>::new(&config, 1)?;
+/// while mission.step(&mut |_| {})? {}
+/// let track = mission.tracks().next().unwrap();
+/// assert!(track.reached_goal());
+/// assert!(track.region().contains(config.targets[0].position));
+/// # Ok::<(), lob_core::sim::SimError>(())
+/// ```
+pub struct Mission<'a, const T: usize> {
+    setup: Setup<'a>,
+    noise: BearingNoise,
+    targets: heapless::Vec<SimTarget, T>,
+    state: AgentState,
+    summary: MissionSummary,
+    warnings: StepWarnings,
+    index: u32,
+    epoch: u32,
+    finished: bool,
+}
+
+impl<'a, const T: usize> Mission<'a, T> {
+    /// A mission at its start, with every value of `config` checked. Errors when the
+    /// configuration has more than `T` targets.
+    pub fn new(config: &'a MissionConfig, seed: u64) -> Result<Self, SimError> {
+        let setup = Setup::new(config)?;
+        let noise = BearingNoise::new(&config.sensor, seed)?;
+        let agent = &config.agent;
+        let mut state = AgentState::new(agent.start, Angle::from_deg(agent.initial_heading_deg));
+        if let Some(fix) = agent.second_fix {
+            let d = fix - agent.start;
+            state.heading = Angle::of_vector(d.x, d.y);
         }
-        let _ = targets.push(TargetState {
-            truth: t.position,
-            region: ConsistentRegion::from_region(region0.clone()),
-            ple: PleAccumulator::new(),
-            positions: heapless::Vec::new(),
-            estimate: None,
-            ellipse: None,
-            acquired: false,
-            done: false,
-            reached_at: None,
+        let stop = &config.stop;
+        let loop_limit = setup.kin.loop_limit_m(setup.eps.rad());
+        let summary = MissionSummary {
+            seed,
+            measurements: 0,
             lobs: 0,
-            inconsistent: 0,
-        });
+            reached_goal: false,
+            time_s: 0.0,
+            targets: heapless::Vec::new(),
+            zone_entries: 0,
+            unsafe_turns: 0,
+            loop_limit_warning_m: (stop.goal_semi_major_m < loop_limit).then_some(loop_limit),
+            stopped_at_limit: false,
+            final_position: state.position,
+        };
+        let mut mission = Mission {
+            setup,
+            noise,
+            targets: heapless::Vec::new(),
+            state,
+            summary,
+            warnings: StepWarnings::default(),
+            index: 0,
+            epoch: 0,
+            finished: stop.max_measurements == 0,
+        };
+        mission.setup.push_targets(&mut mission.targets)?;
+        Ok(mission)
     }
 
-    let mut state = AgentState::new(agent.start, Angle::from_deg(agent.initial_heading_deg));
-    if let Some(fix) = agent.second_fix {
-        let d = fix - agent.start;
-        if !(frame::is_finite(fix) && d.norm() > 0.0) {
-            return Err(SimError::InvalidConfig {
-                what: "agent.second_fix must be finite and differ from agent.start",
-            });
+    /// One epoch: a LOB to each unfinished target (each reported to `observer`), then,
+    /// unless the mission ends here, the next step flown. Returns whether the mission goes
+    /// on; once it has ended, further calls do nothing and return `false`.
+    pub fn step(&mut self, observer: &mut impl FnMut(&StepRecord)) -> Result<bool, SimError> {
+        if self.finished {
+            return Ok(false);
         }
-        state.heading = Angle::of_vector(d.x, d.y);
-    }
-    let baseline_center = config.targets[0].position;
-    let orbit_center = match config.planner.baseline {
-        Some(BaselinePath::Circle { center: Some(c) }) => c,
-        _ => baseline_center,
-    };
-    let orbit_radius = match config.planner.orbit_radius_m {
-        Some(r) if r.is_finite() && r > 0.0 => r,
-        Some(_) => {
-            return Err(SimError::InvalidConfig {
-                what: "planner.orbit_radius_m must be positive and finite",
-            })
-        }
-        None => (agent.start - orbit_center).norm(),
-    };
-    let integrity = stop.on_inconsistent.integrity_policy();
-    if let Policy::InflateEpsilon { factor, max_deg } = integrity {
-        if !(factor.is_finite() && factor > 1.0 && max_deg > eps.deg() && max_deg < 90.0) {
-            return Err(SimError::InvalidConfig {
-                what: "stop.on_inconsistent: inflation factor > 1 and epsilon_deg < max_deg < 90",
-            });
-        }
-    }
-    if let InconsistencyPolicy::DropOffending { max_drops }
-    | InconsistencyPolicy::DropOffendingLp { max_drops } = stop.on_inconsistent
-    {
-        if !(1..=2).contains(&max_drops) {
-            return Err(SimError::InvalidConfig {
-                what: "stop.on_inconsistent: max_drops must be 1 or 2",
-            });
-        }
-    }
-    let loop_limit = kin.loop_limit_m(eps.rad());
-    let mut summary = MissionSummary {
-        seed,
-        measurements: 0,
-        lobs: 0,
-        reached_goal: false,
-        time_s: 0.0,
-        targets: heapless::Vec::new(),
-        zone_entries: 0,
-        unsafe_turns: 0,
-        loop_limit_warning_m: (stop.goal_semi_major_m < loop_limit).then_some(loop_limit),
-        stopped_at_limit: false,
-        final_position: state.position,
-    };
-    let mut warnings = StepWarnings::default();
-    let mut index: u32 = 0;
-
-    for epoch in 0..stop.max_measurements {
-        let time_s = f64::from(epoch) * kin.dt_s();
+        let stop = &self.setup.config.stop;
+        let epoch = self.epoch;
+        let time_s = f64::from(epoch) * self.setup.kin.dt_s();
         if stop.max_time_s.is_some_and(|t| time_s > t) {
-            summary.stopped_at_limit = true;
-            break;
+            return Ok(self.finish(true));
         }
-        summary.measurements = epoch + 1;
-        summary.time_s = time_s;
-        let mut halt = false;
-        for (ti, t) in targets.iter_mut().enumerate() {
-            if t.done {
-                continue;
-            }
-            let d = t.truth - state.position;
-            if !(d.norm() > 0.0) {
-                return Err(SimError::InvalidConfig {
-                    what: "the agent flew onto a target (bearing undefined)",
-                });
-            }
-            let truth = Angle::of_vector(d.x, d.y);
-            let (err, _outlier) = noise.next_error();
-            let measured = Angle::from_rad(truth.rad() + err);
-            let lob =
-                Lob::with_sigma(state.position, measured, eps, sigma).map_err(SimError::Input)?;
-            let was_acquired = t.acquired;
-            let mut status = if config.planner.baseline.is_some() {
-                StepStatus::Baseline
-            } else if was_acquired {
-                StepStatus::Refining
-            } else {
-                StepStatus::Acquiring
-            };
-            let mut w = warnings;
-            let mut action = None;
-            let report = t.region.add(&lob, integrity).map_err(integrity_error)?;
-            match report {
-                AddReport::Accepted {
-                    outcome: ClipOutcome::ClippedAndSimplified,
-                    ..
-                } => w.region_simplified = true,
-                AddReport::Accepted { .. } => {}
-                AddReport::Rejected { .. } => {
-                    status = StepStatus::Inconsistent;
-                    t.inconsistent += 1;
-                    action = Some(IntegrityAction::Refused);
-                    // `ReportAndStop` stops the region; `skip_lob` goes on.
-                    t.region.resume();
-                    if stop.on_inconsistent == InconsistencyPolicy::Stop {
-                        halt = true;
-                    }
-                }
-                AddReport::Recovered {
-                    index, recovery, ..
-                } => {
-                    status = StepStatus::Inconsistent;
-                    t.inconsistent += 1;
-                    action = Some(match recovery {
-                        Recovery::Dropped { lobs, .. } => IntegrityAction::Dropped {
-                            dropped: lobs.len() as u8,
-                            this_lob: lobs.contains(index),
-                        },
-                        Recovery::Inflated {
-                            lobs,
-                            max_half_width,
-                            ..
-                        } => IntegrityAction::Inflated {
-                            widened: lobs.len() as u8,
-                            max_epsilon_deg: max_half_width.deg(),
-                        },
-                    });
-                }
-            }
-
-            t.ple.add(&lob);
-            let _ = t.positions.push(state.position);
-            t.lobs += 1;
-            t.estimate = t.ple.position().ok();
-            t.ellipse = if t.region.region().is_bounded() {
-                ellipse_of(stop.ellipse_method, t.region.region().vertices()).ok()
-            } else {
-                None
-            };
-            if !t.acquired {
-                t.acquired = is_trustworthy(t, settings.acquire_min_lobs);
-            }
-            if let Some(e) = t.ellipse {
-                if e.semi_major_m <= stop.goal_semi_major_m && status != StepStatus::Inconsistent {
-                    t.done = true;
-                    t.reached_at = Some(epoch + 1);
-                    status = StepStatus::Done;
-                }
-            }
-            observer(&StepRecord {
-                index,
-                epoch,
-                time_s,
-                target: ti as u8,
-                position: state.position,
-                heading_deg: state.heading.wrapped().deg(),
-                measured_bearing_deg: measured.wrapped().deg(),
-                true_bearing_deg: truth.deg(),
-                region_vertices: t.region.region().len() as u16,
-                bounded: t.region.region().is_bounded(),
-                semi_major_m: t.ellipse.map(|e| e.semi_major_m),
-                estimate: t.ellipse.map(|e| e.center).or(t.estimate),
-                ple_estimate: t.estimate,
-                status,
-                warnings: w,
-                integrity: action,
-            });
-            index += 1;
-            summary.lobs += 1;
-            if halt {
-                break;
-            }
+        self.summary.measurements = epoch + 1;
+        self.summary.time_s = time_s;
+        let clock = Epoch {
+            epoch,
+            time_s,
+            warnings: self.warnings,
+        };
+        let halted = measure_epoch(
+            &self.setup,
+            &mut self.targets,
+            &self.state,
+            &mut self.noise,
+            &clock,
+            &mut self.index,
+            &mut self.summary,
+            observer,
+        )?;
+        if halted {
+            return Ok(self.finish(true));
         }
-        if halt {
-            summary.stopped_at_limit = true;
-            break;
-        }
-        if targets.iter().all(|t| t.done) {
-            summary.reached_goal = true;
-            break;
+        if self.targets.iter().all(|t| t.track.reached_goal()) {
+            self.summary.reached_goal = true;
+            return Ok(self.finish(false));
         }
         if epoch + 1 == stop.max_measurements {
-            summary.stopped_at_limit = true;
-            break;
+            return Ok(self.finish(true));
         }
+        self.warnings = fly_step(
+            &self.setup,
+            &self.targets,
+            &mut self.state,
+            epoch,
+            &mut self.summary,
+        )?;
+        self.epoch += 1;
+        Ok(true)
+    }
 
-        // Choose and fly the next step.
-        let mut estimates = [Point::zeros(); MAX_TARGETS];
-        let mut n_est = 0;
-        for t in targets.iter().filter(|t| t.acquired) {
-            if let Some(e) = t.estimate {
-                estimates[n_est] = e;
-                n_est += 1;
-            }
+    fn finish(&mut self, at_limit: bool) -> bool {
+        self.summary.stopped_at_limit = at_limit;
+        self.finished = true;
+        false
+    }
+
+    /// The tracks, one per target in configuration order.
+    pub fn tracks(&self) -> impl Iterator<Item = &MissionTrack> + '_ {
+        self.targets.iter().map(|t| &t.track)
+    }
+
+    /// The agent now.
+    #[must_use]
+    pub fn agent(&self) -> &AgentState {
+        &self.state
+    }
+
+    /// Has the mission ended (goal, limit or a `stop` policy)?
+    #[must_use]
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+
+    /// The summary so far (final once [`Mission::step`] returned `false`).
+    #[must_use]
+    pub fn summary(&self) -> MissionSummary {
+        let mut summary = self.summary.clone();
+        for (ti, t) in self.targets.iter().enumerate() {
+            let _ = summary.targets.push(target_summary(ti as u8, t));
         }
-        let zones = Zones {
-            keep_out_radius_m: config.planner.keep_out_radius_m,
-            estimates: &estimates[..n_est],
-            circles: &circles,
-            polygons: &polygons[..n_polygons],
-            fence: config.planner.fence.as_ref().map(|f| f.as_slice()),
-        };
-        // The planner keeps a margin around the keep-out circles: they follow the
-        // estimate, which moves a little with every LOB.
-        let planning_zones = Zones {
-            keep_out_radius_m: config
-                .planner
-                .keep_out_radius_m
-                .map(|r| r + KEEP_OUT_PLANNING_MARGIN_M),
-            ..zones
-        };
-        warnings = StepWarnings::default();
-        if let (0, Some(fix)) = (epoch, agent.second_fix) {
-            let path = StepPath::Segment {
-                start: state.position,
-                end: fix,
-            };
-            if zones.clearance_m(&path) < 0.0 {
-                summary.zone_entries += 1;
-                warnings.zone_entry = true;
-            }
-            state.position = fix;
-            summary.final_position = fix;
+        summary
+    }
+}
+
+/// The clock of one measurement epoch and the warnings of the step flown to reach it.
+struct Epoch {
+    epoch: u32,
+    time_s: f64,
+    warnings: StepWarnings,
+}
+
+/// Measure one LOB to each unfinished target, add it to its track and report it. Returns
+/// `true` when a `stop` policy halted the mission.
+#[allow(clippy::too_many_arguments)]
+fn measure_epoch<const T: usize>(
+    setup: &Setup<'_>,
+    targets: &mut heapless::Vec<SimTarget, T>,
+    state: &AgentState,
+    noise: &mut BearingNoise,
+    clock: &Epoch,
+    index: &mut u32,
+    summary: &mut MissionSummary,
+    observer: &mut impl FnMut(&StepRecord),
+) -> Result<bool, SimError> {
+    for (ti, t) in targets.iter_mut().enumerate() {
+        if t.track.reached_goal() {
             continue;
         }
-        let outcome = if let Some(path) = &config.planner.baseline {
-            PlanOutcome {
-                turn_rad: path.turn(&kin, &state, baseline_center, orbit_radius),
-                safe: true,
-                score: Score::WORST,
-                filtered: false,
-                evaluated_steps: 0,
-            }
-        } else {
-            let mut views: heapless::Vec<TargetView<'_, REGION_CAPACITY>, MAX_TARGETS> =
-                heapless::Vec::new();
-            for t in targets.iter().filter(|t| t.acquired && !t.done) {
-                let aim = match settings.aim {
-                    AimPoint::Ple => t.estimate,
-                    AimPoint::RegionCenter => t.ellipse.map(|e| e.center).or(t.estimate),
-                };
-                if let Some(aim) = aim {
-                    let _ = views.push(TargetView {
-                        region: t.region.region(),
-                        information: t.information_at(aim, sigma),
-                        aim,
-                        half_width: eps,
-                        sigma_rad: sigma,
-                        semi_major_m: t.ellipse.map_or(f64::INFINITY, |e| e.semi_major_m),
-                    });
-                }
-            }
-            planner.plan(&state, &views, &planning_zones)
-        };
-        if !outcome.safe {
-            summary.unsafe_turns += 1;
-            warnings.unsafe_turn = true;
+        let d = t.truth - state.position;
+        if !(d.norm() > 0.0) {
+            return Err(invalid("the agent flew onto a target (bearing undefined)"));
         }
-        let flown = kin.flown_step(&state, outcome.turn_rad);
-        if zones.clearance_m(&flown) < 0.0 {
+        let truth = Angle::of_vector(d.x, d.y);
+        let (err, _outlier) = noise.next_error();
+        let measured = Angle::from_rad(truth.rad() + err);
+        let mut status = if setup.config.baseline.is_some() {
+            StepStatus::Baseline
+        } else if t.track.is_acquired() {
+            StepStatus::Refining
+        } else {
+            StepStatus::Acquiring
+        };
+        let obs = Observation::new(*index, state.position, measured, setup.eps)
+            .with_sigma_rad(setup.sigma_rad)
+            .with_time_s(clock.time_s);
+        let outcome = t.track.add(&obs).map_err(track_error)?;
+        let mut w = clock.warnings;
+        w.region_simplified = outcome.region_simplified;
+        let mut integrity = None;
+        let mut conflicts_with = LobSet::new();
+        let mut halt = false;
+        match outcome.fate {
+            LobFate::Used | LobFate::Unbounded => {}
+            LobFate::Inconsistent {
+                conflicts_with: c,
+                action,
+            } => {
+                status = StepStatus::Inconsistent;
+                integrity = Some(action);
+                conflicts_with = c;
+                halt = t.track.is_stopped();
+            }
+            LobFate::Rejected { reason } => return Err(rejected_error(reason)),
+        }
+        if outcome.reached_goal {
+            t.reached_at = Some(clock.epoch + 1);
+            status = StepStatus::Done;
+        }
+        let track = &t.track;
+        observer(&StepRecord {
+            index: *index,
+            epoch: clock.epoch,
+            time_s: clock.time_s,
+            target: ti as u8,
+            position: state.position,
+            heading_deg: state.heading.wrapped().deg(),
+            measured_bearing_deg: measured.wrapped().deg(),
+            true_bearing_deg: truth.deg(),
+            region_vertices: track.region().len() as u16,
+            bounded: track.is_bounded(),
+            semi_major_m: track.semi_major_m(),
+            estimate: track.estimate(),
+            ple_estimate: track.point_estimate().map(|p| p.position),
+            status,
+            warnings: w,
+            integrity,
+            conflicts_with,
+        });
+        *index += 1;
+        summary.lobs += 1;
+        if halt {
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
+
+/// Choose the next step (the second fix, the baseline path or the planner from the
+/// tracks), fly it, and count zone entries of the flown path. Returns the warnings of the
+/// step for the next epoch's records.
+fn fly_step<const T: usize>(
+    setup: &Setup<'_>,
+    targets: &heapless::Vec<SimTarget, T>,
+    state: &mut AgentState,
+    epoch: u32,
+    summary: &mut MissionSummary,
+) -> Result<StepWarnings, SimError> {
+    let mut warnings = StepWarnings::default();
+    let mut tracks: heapless::Vec<&MissionTrack, T> = heapless::Vec::new();
+    for t in targets {
+        let _ = tracks.push(&t.track);
+    }
+    let centers = keep_out_centers(&tracks).map_err(|_| invalid("too many targets"))?;
+    let zones = setup.zones(&centers, 0.0);
+    if let (0, Some(fix)) = (epoch, setup.config.agent.second_fix) {
+        let path = StepPath::Segment {
+            start: state.position,
+            end: fix,
+        };
+        if zones.clearance_m(&path) < 0.0 {
             summary.zone_entries += 1;
             warnings.zone_entry = true;
         }
-        state = kin.step(&state, outcome.turn_rad);
-        summary.final_position = state.position;
+        state.position = fix;
+        summary.final_position = fix;
+        return Ok(warnings);
     }
-
-    for (ti, t) in targets.iter().enumerate() {
-        let _ = summary.targets.push(TargetSummary {
-            target: ti as u8,
-            measurements: t.lobs,
-            reached_goal: t.done,
-            reached_at_measurement: t.reached_at,
-            estimate: t.ellipse.map(|e| e.center).or(t.estimate),
-            ple_estimate: t.estimate,
-            ellipse_center: t.ellipse.map(|e| e.center),
-            semi_major_m: t.ellipse.map(|e| e.semi_major_m),
-            semi_minor_m: t.ellipse.map(|e| e.semi_minor_m),
-            orientation_deg: t.ellipse.map(|e| e.orientation.deg()),
-            miss_distance_m: t
-                .ellipse
-                .map(|e| e.center)
-                .or(t.estimate)
-                .map(|e| (e - t.truth).norm()),
-            ple_miss_distance_m: t.estimate.map(|e| (e - t.truth).norm()),
-            region_contains_truth: t.region.region().contains(t.truth),
-            ellipse_contains_truth: t.ellipse.is_some_and(|e| e.contains(t.truth)),
-            inconsistent_lobs: t.inconsistent,
-            region_vertices: t.region.region().len() as u16,
-        });
-    }
-    Ok(summary)
-}
-
-/// An integrity error as a mission error. `HistoryFull` and `Stopped` cannot happen
-/// (`max_measurements` ≤ the history capacity; a refusal is resumed at once) and the policy
-/// is validated before the first LOB, so this is a geometry capacity error or an LP failure.
-fn integrity_error(e: IntegrityError) -> SimError {
-    match e {
-        IntegrityError::Geometry(g) => SimError::Geometry(g),
-        IntegrityError::Lp { .. } => SimError::InvalidConfig {
-            what: "stop.on_inconsistent: the minimal-violation LP failed",
-        },
-        _ => SimError::InvalidConfig {
-            what: "stop.on_inconsistent: the integrity policy could not be applied",
-        },
-    }
-}
-
-/// The acquire rule (SPEC §5.1), from the measurements only: the region is bounded by the
-/// LOBs, there are at least `min_lobs` of them, and the PLE estimate exists and lies in the
-/// region (or twice `min_lobs` LOBs have been taken, for biased noise).
-fn is_trustworthy(t: &TargetState, min_lobs: u16) -> bool {
-    let Some(e) = t.estimate else {
-        return false;
+    let outcome = if let Some(path) = &setup.config.baseline {
+        PlanOutcome {
+            turn_rad: path.turn(&setup.kin, state, setup.orbit_center, setup.orbit_radius_m),
+            safe: true,
+            score: Score::WORST,
+            filtered: false,
+            evaluated_steps: 0,
+        }
+    } else {
+        // The planner keeps a margin around the keep-out circles: they follow the
+        // estimates, which move a little with every LOB.
+        let planning_zones = setup.zones(&centers, KEEP_OUT_PLANNING_MARGIN_M);
+        setup
+            .planner
+            .plan_tracks(state, &tracks, &planning_zones)
+            .map_err(|_| invalid("too many targets"))?
     };
-    t.region.region().is_bounded()
-        && t.lobs >= u32::from(min_lobs)
-        && (t.region.region().contains(e) || t.lobs >= 2 * u32::from(min_lobs))
+    if !outcome.safe {
+        summary.unsafe_turns += 1;
+        warnings.unsafe_turn = true;
+    }
+    let flown = setup.kin.flown_step(state, outcome.turn_rad);
+    if zones.clearance_m(&flown) < 0.0 {
+        summary.zone_entries += 1;
+        warnings.zone_entry = true;
+    }
+    *state = setup.kin.step(state, outcome.turn_rad);
+    summary.final_position = state.position;
+    Ok(warnings)
+}
+
+/// The end state of one target.
+fn target_summary(target: u8, t: &SimTarget) -> TargetSummary {
+    let track = &t.track;
+    let ellipse = track.ellipse();
+    let ple = track.point_estimate().map(|p| p.position);
+    let estimate = track.estimate();
+    TargetSummary {
+        target,
+        measurements: track.submitted(),
+        reached_goal: track.reached_goal(),
+        reached_at_measurement: t.reached_at,
+        estimate,
+        ple_estimate: ple,
+        ellipse_center: ellipse.map(|e| e.center),
+        semi_major_m: ellipse.map(|e| e.semi_major_m),
+        semi_minor_m: ellipse.map(|e| e.semi_minor_m),
+        orientation_deg: ellipse.map(|e| e.orientation.deg()),
+        miss_distance_m: estimate.map(|e| (e - t.truth).norm()),
+        ple_miss_distance_m: ple.map(|e| (e - t.truth).norm()),
+        region_contains_truth: track.region().contains(t.truth),
+        ellipse_contains_truth: ellipse.is_some_and(|e| e.contains(t.truth)),
+        inconsistent_lobs: track.inconsistent(),
+        region_vertices: track.region().len() as u16,
+    }
+}
+
+fn invalid(what: &'static str) -> SimError {
+    SimError::InvalidConfig { what }
+}
+
+/// A track failure as a mission error: a geometry capacity error or an LP failure (the
+/// configuration was validated before the first LOB).
+fn track_error(e: TrackError) -> SimError {
+    match e {
+        TrackError::InvalidConfig { what } => invalid(what),
+        TrackError::Integrity(crate::integrity::IntegrityError::Geometry(g)) => {
+            SimError::Geometry(g)
+        }
+        _ => invalid("stop.on_inconsistent: the integrity policy could not be applied"),
+    }
+}
+
+/// A rejected simulated LOB: invalid input (e.g. a non-finite position) or a capacity
+/// (`max_measurements` ≤ the history capacity makes `HistoryFull` impossible; a stop ends
+/// the mission before another LOB).
+fn rejected_error(reason: RejectReason) -> SimError {
+    match reason {
+        RejectReason::Input(e) => SimError::Input(e),
+        _ => invalid("a LOB was rejected by its track"),
+    }
 }

@@ -13,9 +13,11 @@ pub mod montecarlo;
 pub mod noise;
 pub mod rng;
 
+pub use crate::track::IntegrityAction;
 pub use config::MissionConfig;
 pub use mission::{
-    run_mission, MissionSummary, StepRecord, StepStatus, StepWarnings, TargetSummary,
+    run_mission, run_mission_inspect, Mission, MissionSummary, MissionTrack, StepRecord,
+    StepStatus, StepWarnings, TargetSummary,
 };
 pub use rng::SimRng;
 
