@@ -10,6 +10,7 @@ use lob_core::ellipse::{chebyshev, ellipse_of, EllipseMethod};
 use lob_core::prelude::*;
 use lob_core::reference::thesis_reference;
 use lob_core::sim::SimRng;
+use lob_core::vocabulary::Named;
 use std::hint::black_box;
 
 fn orbit_lobs(n: usize) -> Vec<Lob> {
@@ -45,7 +46,7 @@ fn bench_ellipses(c: &mut Criterion) {
     for n in [10usize, 100, 1000] {
         let region = region_of(&all[..n]);
         eprintln!("N = {n}: region has V = {} vertices", region.len());
-        for method in EllipseMethod::ALL {
+        for &method in EllipseMethod::ALL {
             group.bench_function(format!("{}/N={n}", method.name()), |b| {
                 b.iter(|| ellipse_of(method, black_box(region.vertices())))
             });

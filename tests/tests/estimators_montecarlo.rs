@@ -15,6 +15,7 @@ use lob_core::estimate::{self, Estimator, PointEstimate};
 use lob_core::frame::Point;
 use lob_core::lob::Lob;
 use lob_core::sim::SimRng;
+use lob_core::vocabulary::Named;
 
 const N_LOBS: usize = 31;
 const TARGET: Point = Point::new(250.0, 400.0);
@@ -83,14 +84,14 @@ fn every_estimator_recovers_the_truth_without_noise() {
     // σ is declared tiny (consistent with noise-free data): the bias-compensated PLE
     // subtracts a correction proportional to the declared σ².
     let lobs = lobs_with_errors(&[0.0; N_LOBS], 1e-9);
-    for e in Estimator::ALL {
+    for &e in Estimator::ALL {
         let est = e.estimate(&lobs).unwrap();
         let miss = (est.position - TARGET).norm();
         assert!(miss < 1e-6, "{e}: miss {miss} m");
     }
     // With a realistic declared σ, all but the bias-compensated PLE are still exact.
     let lobs = lobs_with_errors(&[0.0; N_LOBS], 1.0_f64.to_radians());
-    for e in Estimator::ALL {
+    for &e in Estimator::ALL {
         if e == Estimator::BiasCompensatedPle {
             continue;
         }
@@ -240,7 +241,7 @@ fn robust_estimators_resist_ten_percent_outliers() {
 
 #[test]
 fn estimator_names_serialize_in_snake_case() {
-    for e in Estimator::ALL {
+    for &e in Estimator::ALL {
         let json = serde_json::to_string(&e).unwrap();
         assert_eq!(json, format!("\"{}\"", e.name()));
         let back: Estimator = serde_json::from_str(&json).unwrap();

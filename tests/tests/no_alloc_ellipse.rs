@@ -3,6 +3,7 @@
 
 use lob_core::ellipse::{chebyshev, confidence, ellipse_of, Ellipse, EllipseMethod};
 use lob_core::prelude::*;
+use lob_core::vocabulary::Named;
 
 use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
 
@@ -37,7 +38,7 @@ fn ellipse_extraction_allocates_nothing() {
         let region = region_after(n);
         let (count, results) = allocations_in(|| {
             let mut out: [Option<Ellipse>; 3] = [None; 3];
-            for (slot, method) in out.iter_mut().zip(EllipseMethod::ALL) {
+            for (slot, method) in out.iter_mut().zip(EllipseMethod::ALL.iter().copied()) {
                 *slot = ellipse_of(method, region.vertices()).ok();
             }
             let circle = chebyshev::chebyshev_center(region.vertices()).ok();
@@ -48,7 +49,7 @@ fn ellipse_extraction_allocates_nothing() {
         });
         assert_eq!(count, 0, "N = {n}: {count} allocations");
         let (ellipses, circle, cep) = results;
-        for (e, m) in ellipses.iter().zip(EllipseMethod::ALL) {
+        for (e, m) in ellipses.iter().zip(EllipseMethod::ALL.iter().copied()) {
             let e = e.unwrap_or_else(|| panic!("{} failed at N = {n}", m.name()));
             assert!(e.is_finite() && e.semi_major_m > 0.0);
         }

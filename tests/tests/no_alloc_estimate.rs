@@ -5,6 +5,7 @@
 use lob_core::crlb::FisherInformation;
 use lob_core::estimate::{self, Estimator, PleAccumulator, ROBUST_STACK_CAPACITY};
 use lob_core::prelude::*;
+use lob_core::vocabulary::Named;
 
 use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
 
@@ -32,7 +33,7 @@ fn estimators_do_not_allocate() {
     let lobs = arc_lobs(ROBUST_STACK_CAPACITY);
     // Warm up anything lazily initialised (none expected, but be fair).
     let _ = Estimator::Ml.estimate(&lobs);
-    for e in Estimator::ALL {
+    for &e in Estimator::ALL {
         let (n, r) = allocations_in(|| e.estimate(&lobs));
         assert!(r.is_ok(), "{e}: {r:?}");
         assert_eq!(n, 0, "{e} allocated {n} times");

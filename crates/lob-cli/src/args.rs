@@ -1,6 +1,9 @@
 //! Command-line arguments (clap derive types only; no behaviour here).
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use lob_core::ellipse::EllipseMethod;
+use lob_core::plan::Preset;
+use lob_core::vocabulary::Named;
 use std::path::PathBuf;
 
 /// Exit codes, shown in `--help` and documented in docs/cli.md.
@@ -99,13 +102,17 @@ pub enum Format {
     Json,
 }
 
-/// A planner preset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum PresetArg {
-    /// The thesis method (SPEC §5.10).
-    Thesis,
-    /// lob's best planner.
-    Default,
+/// A core vocabulary value by its name (the core enum's names, SPEC §9): the one parser of
+/// presets, ellipse methods, estimators, costs and strategies on the command line.
+pub fn named<T: Named>(s: &str) -> Result<T, String> {
+    T::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = T::names().collect();
+        format!(
+            "unknown {} `{s}` (expected one of {})",
+            T::CONCEPT,
+            names.join(", ")
+        )
+    })
 }
 
 /// Bearing convention of a log.
@@ -115,17 +122,6 @@ pub enum BearingConvention {
     Azimuth,
     /// Degrees counter-clockwise from east (the core's convention).
     Math,
-}
-
-/// Ellipse method (SPEC §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum EllipseArg {
-    /// Vertex covariance (the thesis).
-    Vertex,
-    /// Area moments of the region.
-    Area,
-    /// Minimum-area enclosing ellipse (contains the whole region).
-    Enclosing,
 }
 
 /// What `replay` does at an inconsistent LOB (SPEC §6). Every inconsistent row is flagged.
@@ -148,8 +144,8 @@ pub enum OnInconsistent {
 #[derive(Debug, Clone, Args)]
 pub struct SimOptions {
     /// Planner preset, overriding the scenario's (`thesis` = the thesis method, `default` = lob's best).
-    #[arg(long, value_enum)]
-    pub preset: Option<PresetArg>,
+    #[arg(long, value_parser = named::<Preset>, value_name = "thesis|default")]
+    pub preset: Option<Preset>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
@@ -251,8 +247,8 @@ pub struct ReplayArgs {
     #[arg(long, default_value_t = 1.0)]
     pub min_confidence: f64,
     /// Ellipse fitted to the feasible region.
-    #[arg(long, value_enum, default_value = "vertex")]
-    pub ellipse: EllipseArg,
+    #[arg(long, value_parser = named::<EllipseMethod>, default_value = "vertex", value_name = "vertex|area|enclosing")]
+    pub ellipse: EllipseMethod,
     /// Integrity policy at an inconsistent LOB (SPEC §6); `--on-inconsistent` is an alias.
     #[arg(long, value_enum, default_value = "drop", alias = "on-inconsistent")]
     pub policy: OnInconsistent,

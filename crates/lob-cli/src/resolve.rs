@@ -1,6 +1,5 @@
 //! Arguments + files → the core's inputs.
 
-use crate::args::PresetArg;
 use crate::error::CliError;
 use lob_core::sim::MissionConfig;
 use lob_scenario::{Preset, Scenario};
@@ -16,23 +15,15 @@ pub struct Resolved {
     pub preset: Preset,
 }
 
-/// The preset named on the command line.
-pub fn preset_arg(p: Option<PresetArg>) -> Option<Preset> {
-    p.map(|p| match p {
-        PresetArg::Thesis => Preset::Thesis,
-        PresetArg::Default => Preset::Default,
-    })
-}
-
 /// Loads a scenario and builds its mission configuration.
-pub fn scenario(path: &Path, preset: Option<PresetArg>) -> Result<Resolved, CliError> {
+pub fn scenario(path: &Path, preset: Option<Preset>) -> Result<Resolved, CliError> {
     let scenario = lob_scenario::load(path)?;
     from_scenario(scenario, preset)
 }
 
 /// Builds the mission configuration of a loaded scenario.
-pub fn from_scenario(scenario: Scenario, preset: Option<PresetArg>) -> Result<Resolved, CliError> {
-    let forced = preset_arg(preset);
+pub fn from_scenario(scenario: Scenario, preset: Option<Preset>) -> Result<Resolved, CliError> {
+    let forced = preset;
     let config = scenario
         .mission_config(forced)
         .map_err(|e| CliError::Mission(e.to_string()))?;

@@ -48,6 +48,7 @@ pub mod reference;
 #[cfg(feature = "sim")]
 pub mod sim;
 pub mod track;
+pub mod vocabulary;
 
 /// The types most users need, in one import.
 pub mod prelude {

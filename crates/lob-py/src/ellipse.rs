@@ -3,6 +3,7 @@
 
 use lob_core::angle::Angle;
 use lob_core::ellipse::{confidence, ellipse_of, Ellipse, EllipseMethod};
+use lob_core::vocabulary::Named;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::IntoPyObjectExt;

@@ -5,6 +5,7 @@ use lob_core::crlb::FisherInformation;
 use lob_core::estimate::{Estimator, PointEstimate};
 use lob_core::frame::Matrix2;
 use lob_core::lob::Lob;
+use lob_core::vocabulary::Named;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 

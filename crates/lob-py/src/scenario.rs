@@ -7,6 +7,7 @@
 
 use lob_core::sim::mission::{run_mission, StepRecord, StepStatus};
 use lob_core::sim::MissionConfig;
+use lob_core::vocabulary::Named;
 use lob_scenario::{Preset, Scenario};
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
@@ -30,9 +31,12 @@ fn to_json(scenario: &Scenario) -> PyResult<String> {
 fn preset(name: Option<&str>) -> PyResult<Option<Preset>> {
     match name {
         None => Ok(None),
-        Some(n) => Preset::parse(n).map(Some).ok_or_else(|| {
+        Some(n) => Preset::from_name(n).map(Some).ok_or_else(|| {
+            let names: Vec<&str> = Preset::names().collect();
             input_error(format!(
-                "unknown preset {n:?} (expected \"thesis\" or \"default\")"
+                "unknown {} {n:?} (expected one of {})",
+                Preset::CONCEPT,
+                names.join(", ")
             ))
         }),
     }

@@ -3,12 +3,10 @@
 
 use crate::model::*;
 use lob_core::frame::Point;
-use lob_core::kinematics::Motion as CoreMotion;
-use lob_core::plan::{CostKind, EllipseMethod as CoreEllipse, Preset as CorePreset};
 use lob_core::sim::config::{
-    AgentConfig, BaselinePath, CircleZone, MissionConfig, MultiTargetStrategy, NoiseModel,
-    PlannerConfig, Polygon, SearchAreaConfig, SensorConfig, StopConfig, TargetConfig, ZoneConfig,
-    MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
+    AgentConfig, BaselinePath, CircleZone, MissionConfig, PlannerConfig, Polygon, SearchAreaConfig,
+    SensorConfig, StopConfig, TargetConfig, ZoneConfig, MAX_CIRCLES, MAX_POLYGONS,
+    MAX_POLYGON_VERTICES, MAX_TARGETS,
 };
 
 /// A resolved scenario that does not fit the core's fixed capacities.
@@ -41,22 +39,6 @@ fn polygon(vertices: &[Xy], what: &'static str) -> Result<Polygon, CapacityError
         })?;
     }
     Ok(out)
-}
-
-/// The core's preset for a file preset.
-pub fn core_preset(preset: Preset) -> CorePreset {
-    match preset {
-        Preset::Thesis => CorePreset::Thesis,
-        Preset::Default => CorePreset::Default,
-    }
-}
-
-fn core_ellipse(e: EllipseMethod) -> CoreEllipse {
-    match e {
-        EllipseMethod::Vertex => CoreEllipse::Vertex,
-        EllipseMethod::Area => CoreEllipse::Area,
-        EllipseMethod::Enclosing => CoreEllipse::Enclosing,
-    }
 }
 
 impl Scenario {
@@ -127,15 +109,9 @@ impl Scenario {
             }),
         };
         let planner = PlannerConfig {
-            preset: core_preset(pl.preset),
-            cost: pl.cost.map(|c| match c {
-                Cost::SemiMajor => CostKind::SemiMajor,
-                Cost::Area => CostKind::Area,
-                Cost::CrlbSemiMajor => CostKind::CrlbSemiMajor,
-                Cost::CrlbDet => CostKind::CrlbDet,
-                Cost::CrlbTrace => CostKind::CrlbTrace,
-            }),
-            cost_ellipse: pl.ellipse.map(core_ellipse),
+            preset: pl.preset,
+            cost: pl.cost,
+            cost_ellipse: pl.ellipse,
             samples: pl.samples.map(|k| k.min(u32::from(u16::MAX)) as u16),
             horizon: pl.horizon.map(|h| h.min(u32::from(u8::MAX)) as u8),
             thesis_filter: pl.thesis_filter,
@@ -147,11 +123,7 @@ impl Scenario {
             polygon_obstacles,
             fence,
         };
-        let multi_target = match pl.strategy {
-            Strategy::NearestFirst => MultiTargetStrategy::NearestFirst,
-            Strategy::Max => MultiTargetStrategy::Max,
-            Strategy::Sum => MultiTargetStrategy::Sum,
-        };
+        let multi_target = pl.strategy;
         let orbit_radius_m = match pl.path {
             PathKind::Circle { radius_m, .. } => radius_m,
             _ => None,
@@ -164,25 +136,13 @@ impl Scenario {
                 speed_mps: self.agent.speed_mps,
                 dt_s: self.agent.dt_s,
                 max_turn_rate_deg_s: self.agent.max_turn_rate_deg_s,
-                motion: match self.agent.motion {
-                    Motion::Chord => CoreMotion::Chord,
-                    Motion::Arc => CoreMotion::Arc,
-                },
+                motion: self.agent.motion,
                 second_fix: self.agent.second_fix.map(p),
             },
             sensor: SensorConfig {
                 epsilon_deg: s.epsilon_deg,
                 sigma_deg: s.sigma_deg,
-                noise: match s.noise {
-                    Noise::None => NoiseModel::None,
-                    Noise::Uniform { low_deg, high_deg } => {
-                        NoiseModel::Uniform { low_deg, high_deg }
-                    }
-                    Noise::Gaussian { sigma_deg } => NoiseModel::Gaussian { sigma_deg },
-                    Noise::TruncatedGaussian { sigma_deg, k } => {
-                        NoiseModel::TruncatedGaussian { sigma_deg, k }
-                    }
-                },
+                noise: s.noise,
                 bias_deg: s.bias_deg,
                 outlier_rate: s.outlier_rate,
                 // The magnitude only matters with outliers; 0 keeps the config canonical.
@@ -200,7 +160,7 @@ impl Scenario {
             orbit_radius_m,
             stop: StopConfig {
                 goal_semi_major_m: self.goal.semi_major_m,
-                ellipse_method: core_ellipse(self.goal.ellipse),
+                ellipse_method: self.goal.ellipse,
                 max_measurements: self.goal.max_measurements,
                 max_time_s: self.goal.max_time_s,
                 on_inconsistent: self.integrity,
@@ -221,7 +181,7 @@ impl Scenario {
             },
         };
         Ok(match forced {
-            Some(f) => config.with_forced_preset(core_preset(f)),
+            Some(f) => config.with_forced_preset(f),
             None => config,
         })
     }
@@ -240,7 +200,7 @@ mod tests {
     /// (SPEC §8), up to the planner overrides it spells out and its measurement limit.
     #[test]
     fn reference_files_are_the_core_builders() {
-        type Builder = fn(CorePreset) -> MissionConfig;
+        type Builder = fn(Preset) -> MissionConfig;
         let builders: [(&str, Builder); 5] = [
             ("thesis-single", MissionConfig::thesis_single),
             ("thesis-sample", MissionConfig::thesis_sample),
@@ -260,9 +220,9 @@ mod tests {
     #[test]
     fn thesis_single_file_is_the_core_thesis_single() {
         let c = load("thesis-single").mission_config(None).unwrap();
-        let mut expected = MissionConfig::thesis_single(CorePreset::Thesis);
+        let mut expected = MissionConfig::thesis_single(Preset::Thesis);
         expected.planner.cost = Some(CostKind::SemiMajor);
-        expected.planner.cost_ellipse = Some(CoreEllipse::Vertex);
+        expected.planner.cost_ellipse = Some(EllipseMethod::Vertex);
         expected.stop.max_measurements = 300;
         assert_eq!(c, expected);
     }
@@ -289,7 +249,7 @@ mod tests {
         );
         let s = crate::load(std::path::Path::new(path)).unwrap();
         let c = s.mission_config(Some(Preset::Default)).unwrap();
-        assert_eq!(c.planner.preset, CorePreset::Default);
+        assert_eq!(c.planner.preset, Preset::Default);
         assert_eq!(c.planner.cost, None);
         assert_eq!(c.zones.obstacles.len(), 3);
         assert_eq!(c.zones.keep_out_radius_m, Some(300.0));

@@ -3,6 +3,10 @@
 //! convention in the name; the conversion into the core's mission configuration is in
 //! [`crate::mission`].
 
+pub use lob_core::ellipse::EllipseMethod;
+pub use lob_core::kinematics::Motion;
+pub use lob_core::plan::{CostKind, MultiTargetStrategy, Preset};
+pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
 /// A point in the local frame, metres `[x, y]`.
@@ -15,16 +19,6 @@ pub struct LatLonDeg {
     pub lat_deg: f64,
     /// Longitude, degrees.
     pub lon_deg: f64,
-}
-
-/// Motion model between two LOBs (SPEC §5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Motion {
-    /// Straight chord at the new heading (thesis).
-    Chord,
-    /// Constant turn rate over Δt.
-    Arc,
 }
 
 /// The vehicle.
@@ -48,53 +42,13 @@ pub struct Agent {
     pub altitude_m: f64,
 }
 
-/// Simulated bearing noise (SPEC §7).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum Noise {
-    /// Noise-free.
-    None,
-    /// β_true + U[low, high) (the thesis: [0°, 1°)).
-    Uniform {
-        /// Lower bound, degrees.
-        low_deg: f64,
-        /// Upper bound, degrees.
-        high_deg: f64,
-    },
-    /// β_true + N(0, σ²).
-    Gaussian {
-        /// σ, degrees.
-        sigma_deg: f64,
-    },
-    /// Gaussian truncated at ±kσ.
-    TruncatedGaussian {
-        /// σ, degrees.
-        sigma_deg: f64,
-        /// Truncation in σ.
-        k: f64,
-    },
-}
-
-impl Noise {
-    /// The 1-σ of the noise when it has one, degrees (uniform: its standard deviation).
-    pub fn sigma_deg(&self) -> Option<f64> {
-        match *self {
-            Noise::None => None,
-            Noise::Uniform { low_deg, high_deg } => Some((high_deg - low_deg) / 12f64.sqrt()),
-            Noise::Gaussian { sigma_deg } | Noise::TruncatedGaussian { sigma_deg, .. } => {
-                Some(sigma_deg)
-            }
-        }
-    }
-}
-
 /// The direction finder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sensor {
     /// ε, degrees.
     pub epsilon_deg: f64,
     /// Noise model.
-    pub noise: Noise,
+    pub noise: NoiseModel,
     /// Bias, degrees.
     pub bias_deg: f64,
     /// Outlier probability.
@@ -112,34 +66,6 @@ pub struct Target {
     pub name: String,
     /// Position, m.
     pub position: Xy,
-}
-
-/// Planner preset (SPEC §5.10, §9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Preset {
-    /// The thesis method.
-    Thesis,
-    /// lob's best.
-    Default,
-}
-
-impl Preset {
-    /// Parses `thesis` / `default`.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "thesis" => Some(Preset::Thesis),
-            "default" => Some(Preset::Default),
-            _ => None,
-        }
-    }
-    /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Preset::Thesis => "thesis",
-            Preset::Default => "default",
-        }
-    }
 }
 
 /// The path the agent flies (SPEC §5.9).
@@ -167,46 +93,6 @@ pub enum PathKind {
     },
 }
 
-/// Planner cost (SPEC §5.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Cost {
-    /// Largest semi-major axis (thesis J).
-    SemiMajor,
-    /// Region area.
-    Area,
-    /// CRLB semi-major axis.
-    CrlbSemiMajor,
-    /// Determinant of the CRLB.
-    CrlbDet,
-    /// Trace of the CRLB.
-    CrlbTrace,
-}
-
-/// Ellipse method (SPEC §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EllipseMethod {
-    /// Vertex covariance (thesis).
-    Vertex,
-    /// Area moments.
-    Area,
-    /// Minimum enclosing ellipse.
-    Enclosing,
-}
-
-/// Multi-target strategy (SPEC §5.8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Strategy {
-    /// Finish the nearest target first (thesis).
-    NearestFirst,
-    /// Minimize the largest semi-major.
-    Max,
-    /// Minimize the sum of semi-majors.
-    Sum,
-}
-
 /// Planner settings; `None` = the preset decides.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Planner {
@@ -215,11 +101,11 @@ pub struct Planner {
     /// Path.
     pub path: PathKind,
     /// Cost override.
-    pub cost: Option<Cost>,
+    pub cost: Option<CostKind>,
     /// Ellipse override.
     pub ellipse: Option<EllipseMethod>,
-    /// Strategy.
-    pub strategy: Strategy,
+    /// Multi-target strategy.
+    pub strategy: MultiTargetStrategy,
     /// Sampled headings override.
     pub samples: Option<u32>,
     /// Lookahead horizon override, steps.

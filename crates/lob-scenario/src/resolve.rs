@@ -9,6 +9,7 @@ use crate::schema::*;
 use lob_core::integrity::Policy;
 use lob_core::sim::config::{MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS};
 use lob_core::sim::mission::MAX_LOBS_PER_TARGET;
+use lob_core::vocabulary::Named;
 use miette::NamedSource;
 use std::ops::Range;
 use toml::Spanned;
@@ -83,12 +84,6 @@ fn invalid(file: &str, text: &str, problems: Vec<Problem>) -> ScenarioError {
         problems,
     }
 }
-
-const ELLIPSES: &[(&str, EllipseMethod)] = &[
-    ("vertex", EllipseMethod::Vertex),
-    ("area", EllipseMethod::Area),
-    ("enclosing", EllipseMethod::Enclosing),
-];
 
 struct Resolver<'a> {
     file: &'a str,
@@ -223,7 +218,20 @@ impl Resolver<'_> {
         }
     }
 
-    fn choice<T: Copy>(
+    /// A core vocabulary value ([`Named`]) by its name: the accepted names are the enum's.
+    fn choice<T: Named>(
+        &mut self,
+        v: &Option<Spanned<String>>,
+        default: &str,
+        key: &str,
+        options: &[T],
+    ) -> Option<T> {
+        let named: Vec<(&str, T)> = options.iter().map(|o| (o.name(), *o)).collect();
+        self.choice_of(v, default, key, &named)
+    }
+
+    /// One of `options` (name, value) by its name.
+    fn choice_of<T: Copy>(
         &mut self,
         v: &Option<Spanned<String>>,
         default: &str,
@@ -506,12 +514,7 @@ impl Resolver<'_> {
             |v| v > 0.0 && v <= 360.0,
             "must be in (0, 360]",
         );
-        let motion = self.choice(
-            &a.motion,
-            d::MOTION,
-            "motion",
-            &[("chord", Motion::Chord), ("arc", Motion::Arc)],
-        );
+        let motion = self.choice(&a.motion, d::MOTION, "motion", Motion::ALL);
         let altitude_m = self.num(
             &a.altitude_m,
             d::ALTITUDE_M,
@@ -537,7 +540,7 @@ impl Resolver<'_> {
             "must satisfy 0 < ε < 90",
         );
         let noise = match &s.noise {
-            None => Some(Noise::Uniform {
+            None => Some(NoiseModel::Uniform {
                 low_deg: d::NOISE_LOW_DEG,
                 high_deg: d::NOISE_HIGH_DEG,
             }),
@@ -662,43 +665,23 @@ impl Resolver<'_> {
             orbit_radius_m: None,
             shrink_per_turn_m: None,
         });
-        let preset = self.choice(
-            &p.preset,
-            d::PRESET,
-            "preset",
-            &[("thesis", Preset::Thesis), ("default", Preset::Default)],
-        );
+        let preset = self.choice(&p.preset, d::PRESET, "preset", Preset::ALL);
         let path = self.path(&p, start, &targets);
         let cost = match &p.cost {
             None => Some(None),
-            Some(_) => self
-                .choice(
-                    &p.cost,
-                    "",
-                    "cost",
-                    &[
-                        ("semi_major", Cost::SemiMajor),
-                        ("area", Cost::Area),
-                        ("crlb_semi_major", Cost::CrlbSemiMajor),
-                        ("crlb_det", Cost::CrlbDet),
-                        ("crlb_trace", Cost::CrlbTrace),
-                    ],
-                )
-                .map(Some),
+            Some(_) => self.choice(&p.cost, "", "cost", CostKind::ALL).map(Some),
         };
         let ellipse = match &p.ellipse {
             None => Some(None),
-            Some(_) => self.choice(&p.ellipse, "", "ellipse", ELLIPSES).map(Some),
+            Some(_) => self
+                .choice(&p.ellipse, "", "ellipse", EllipseMethod::ALL)
+                .map(Some),
         };
         let strategy = self.choice(
             &p.strategy,
             d::STRATEGY,
             "strategy",
-            &[
-                ("nearest_first", Strategy::NearestFirst),
-                ("max", Strategy::Max),
-                ("sum", Strategy::Sum),
-            ],
+            MultiTargetStrategy::ALL,
         );
         let samples = p
             .samples
@@ -723,7 +706,7 @@ impl Resolver<'_> {
             max_time_s: None,
             ellipse: None,
         });
-        let goal_ellipse = self.choice(&g.ellipse, d::GOAL_ELLIPSE, "ellipse", ELLIPSES);
+        let goal_ellipse = self.choice(&g.ellipse, d::GOAL_ELLIPSE, "ellipse", EllipseMethod::ALL);
         let goal = Goal {
             semi_major_m: self.num(
                 &g.semi_major_m,
@@ -923,7 +906,7 @@ impl Resolver<'_> {
         Some(with_warnings(scenario))
     }
 
-    fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<Noise> {
+    fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<NoiseModel> {
         let span = n.span();
         let f = n.get_ref();
         let kind = f.kind.get_ref().as_str();
@@ -965,7 +948,7 @@ impl Resolver<'_> {
             r.num(&f.sigma_deg, 1.0, "sigma_deg", |v| v > 0.0, "must be > 0")
         };
         match kind {
-            "none" => Some(Noise::None),
+            "none" => Some(NoiseModel::None),
             "uniform" => {
                 let low = self.offset_deg(&f.low_deg, d::NOISE_LOW_DEG, "low_deg");
                 let high = self.offset_deg(&f.high_deg, d::NOISE_HIGH_DEG, "high_deg");
@@ -977,24 +960,24 @@ impl Resolver<'_> {
                     );
                     return None;
                 }
-                Some(Noise::Uniform {
+                Some(NoiseModel::Uniform {
                     low_deg: low,
                     high_deg: high,
                 })
             }
-            "gaussian" => Some(Noise::Gaussian {
+            "gaussian" => Some(NoiseModel::Gaussian {
                 sigma_deg: sigma(self),
             }),
             _ => {
                 let s = sigma(self);
                 let k = self.num(&f.k, d::NOISE_TRUNCATION_K, "k", |v| v > 0.0, "must be > 0");
-                Some(Noise::TruncatedGaussian { sigma_deg: s, k })
+                Some(NoiseModel::TruncatedGaussian { sigma_deg: s, k })
             }
         }
     }
 
     fn path(&mut self, p: &PlannerFile, start: Option<Xy>, targets: &[Target]) -> Option<PathKind> {
-        let kind = self.choice(
+        let kind = self.choice_of(
             &p.path,
             d::PATH,
             "path",
@@ -1092,7 +1075,7 @@ impl Resolver<'_> {
             (Policy::NAMES[3], 3),
             (Policy::NAMES[4], 4),
         ];
-        let kind = self.choice(
+        let kind = self.choice_of(
             &f.and_then(|i| i.policy.clone()),
             d::INTEGRITY_POLICY,
             "policy",
@@ -1269,7 +1252,7 @@ pub fn warnings(s: &Scenario) -> Vec<String> {
             s.goal.semi_major_m, limit
         ));
     }
-    if let (Some(sig), Noise::Gaussian { .. }) = (s.sensor.noise.sigma_deg(), s.sensor.noise) {
+    if let (Some(sig), NoiseModel::Gaussian { .. }) = (s.sensor.noise.sigma_deg(), s.sensor.noise) {
         if s.sensor.epsilon_deg < 3.0 * sig {
             w.push(format!(
                 "ε = {}° is below 3σ = {:.2}°: wedges will often miss the target",
@@ -1303,9 +1286,8 @@ impl Scenario {
             SweepParam::MaxTurnRateDegS => s.agent.max_turn_rate_deg_s = value,
             SweepParam::KeepOutM => s.planner.keep_out_m = value,
             SweepParam::SigmaDeg => match &mut s.sensor.noise {
-                Noise::Gaussian { sigma_deg } | Noise::TruncatedGaussian { sigma_deg, .. } => {
-                    *sigma_deg = value
-                }
+                NoiseModel::Gaussian { sigma_deg }
+                | NoiseModel::TruncatedGaussian { sigma_deg, .. } => *sigma_deg = value,
                 _ => return Err("`sigma_deg` can only be swept for gaussian noise".to_string()),
             },
         }

@@ -1,7 +1,7 @@
 //! Every shipped scenario resolves; every documented error says what and where.
 #![allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
 
-use lob_scenario::{parse_str, Noise, PathKind, ProblemKind, SweepParam, Zone};
+use lob_scenario::{parse_str, NoiseModel, PathKind, ProblemKind, SweepParam, Zone};
 use std::path::PathBuf;
 
 fn scenarios_dir() -> PathBuf {
@@ -55,7 +55,7 @@ fn reference_values_are_the_spec_values() {
     assert!(
         matches!(s.planner.path, PathKind::Circle { center: Some([x, y]), radius_m: Some(r) } if x == 0.0 && y == 0.0 && r == 200.0)
     );
-    assert_eq!(s.sensor.noise, Noise::None);
+    assert_eq!(s.sensor.noise, NoiseModel::None);
     let s = lob_scenario::load(&scenarios_dir().join("sweep-goal.toml")).unwrap();
     let sw = s.sweep.unwrap();
     assert_eq!(sw.param, SweepParam::GoalSemiMajorM);

@@ -8,6 +8,7 @@ use crate::resolve;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use lob_core::sim::montecarlo::{MeasurementStats, MonteCarlo, MonteCarloStats};
 use lob_core::sim::{mission::run_mission, MissionConfig, MissionSummary};
+use lob_core::vocabulary::Named;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::io::IsTerminal;

@@ -3,7 +3,7 @@
 //! near-field and low-confidence LOBs are dropped (and said so), nothing is dropped
 //! silently.
 
-use crate::args::{BearingConvention, EllipseArg, Format, OnInconsistent, ReplayArgs};
+use crate::args::{BearingConvention, Format, OnInconsistent, ReplayArgs};
 use crate::error::CliError;
 use crate::log::{self, LogFormat, LogRow};
 use crate::output;
@@ -206,11 +206,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         }
     };
     let frame = GeoFrame::new(origin);
-    let method = match a.ellipse {
-        EllipseArg::Vertex => EllipseMethod::Vertex,
-        EllipseArg::Area => EllipseMethod::Area,
-        EllipseArg::Enclosing => EllipseMethod::Enclosing,
-    };
+    let method = a.ellipse;
     let policy = match a.policy {
         OnInconsistent::Drop | OnInconsistent::DropLp if !(1..=2).contains(&a.max_drops) => {
             return Err(CliError::Usage(format!(

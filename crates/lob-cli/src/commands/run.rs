@@ -5,6 +5,7 @@ use crate::error::CliError;
 use crate::output::{self, convert, model::RunReport};
 use crate::resolve::{self, Resolved};
 use lob_core::sim::{run_mission_inspect, StepRecord};
+use lob_core::vocabulary::Named;
 
 /// Runs one mission of a resolved scenario and builds its report, with each target's
 /// final region read from its track.

@@ -4,6 +4,7 @@ use super::montecarlo::{self, MonteCarloReport};
 use crate::args::{Format, SweepArgs};
 use crate::error::CliError;
 use crate::resolve;
+use lob_core::vocabulary::Named;
 use lob_scenario::{Sweep, SweepParam};
 use serde::Serialize;
 use std::time::Instant;

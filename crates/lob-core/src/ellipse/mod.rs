@@ -128,29 +128,6 @@ pub enum EllipseMethod {
 }
 
 impl EllipseMethod {
-    /// All methods, in declaration order.
-    pub const ALL: [EllipseMethod; 3] = [
-        EllipseMethod::Vertex,
-        EllipseMethod::Area,
-        EllipseMethod::Enclosing,
-    ];
-
-    /// The snake-case name (`"vertex"`, `"area"`, `"enclosing"`).
-    #[must_use]
-    pub const fn name(self) -> &'static str {
-        match self {
-            EllipseMethod::Vertex => "vertex",
-            EllipseMethod::Area => "area",
-            EllipseMethod::Enclosing => "enclosing",
-        }
-    }
-
-    /// Parse a snake-case name.
-    #[must_use]
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
-    }
-
     /// The ellipse of this method for the region with these vertices (see [`ellipse_of`]).
     pub fn ellipse(self, vertices: &[Point]) -> Result<Ellipse, EllipseError> {
         ellipse_of(self, vertices)
@@ -458,6 +435,7 @@ pub(crate) fn check_finite(vertices: &[Point]) -> Result<(), EllipseError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vocabulary::Named;
 
     #[test]
     fn eigen_of_diagonal_and_rotated() {
@@ -515,7 +493,7 @@ mod tests {
     fn method_serde_names_are_snake_case() {
         use serde::de::value::{Error, StrDeserializer};
         use serde::Deserialize;
-        for m in EllipseMethod::ALL {
+        for &m in EllipseMethod::ALL {
             let de = StrDeserializer::<Error>::new(m.name());
             assert_eq!(EllipseMethod::deserialize(de).unwrap(), m);
         }
@@ -525,7 +503,7 @@ mod tests {
 
     #[test]
     fn method_names_round_trip() {
-        for m in EllipseMethod::ALL {
+        for &m in EllipseMethod::ALL {
             assert_eq!(EllipseMethod::from_name(m.name()), Some(m));
         }
         assert_eq!(EllipseMethod::from_name("nope"), None);

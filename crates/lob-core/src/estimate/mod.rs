@@ -91,29 +91,6 @@ pub enum Estimator {
 }
 
 impl Estimator {
-    /// Every estimator, in declaration order.
-    pub const ALL: [Estimator; 6] = [
-        Estimator::Ple,
-        Estimator::BiasCompensatedPle,
-        Estimator::Ml,
-        Estimator::Huber,
-        Estimator::Andrews,
-        Estimator::Stansfield,
-    ];
-
-    /// The snake_case name (as in configuration files).
-    #[must_use]
-    pub const fn name(self) -> &'static str {
-        match self {
-            Estimator::Ple => "ple",
-            Estimator::BiasCompensatedPle => "bias_compensated_ple",
-            Estimator::Ml => "ml",
-            Estimator::Huber => "huber",
-            Estimator::Andrews => "andrews",
-            Estimator::Stansfield => "stansfield",
-        }
-    }
-
     /// Run this estimator with its default options over `lobs`.
     pub fn estimate(self, lobs: &[Lob]) -> Result<PointEstimate, EstimateError> {
         match self {
@@ -131,10 +108,7 @@ impl core::str::FromStr for Estimator {
     type Err = EstimateError;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Estimator::ALL
-            .into_iter()
-            .find(|e| e.name() == s)
-            .ok_or(EstimateError::InvalidOption {
+        <Estimator as crate::vocabulary::Named>::from_name(s).ok_or(EstimateError::InvalidOption {
                 what: "unknown estimator name (expected ple, bias_compensated_ple, ml, huber, andrews or stansfield)",
             })
     }
@@ -142,7 +116,7 @@ impl core::str::FromStr for Estimator {
 
 impl core::fmt::Display for Estimator {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(self.name())
+        f.write_str(crate::vocabulary::Named::name(self))
     }
 }
 
@@ -211,6 +185,7 @@ mod tests {
     use super::*;
     use crate::angle::{Angle, HalfWidth};
     use crate::math;
+    use crate::vocabulary::Named;
 
     fn lob(sensor: Point, target: Point) -> Lob {
         let d = target - sensor;
@@ -233,7 +208,7 @@ mod tests {
                 target,
             )
         });
-        for e in Estimator::ALL {
+        for &e in Estimator::ALL {
             let est = estimate(e, &lobs).unwrap();
             assert!((est.position - target).norm() < 1e-6, "{e}");
         }
@@ -245,7 +220,7 @@ mod tests {
         let one = [lob(Point::zeros(), target)];
         let parallel: [Lob; 4] =
             core::array::from_fn(|i| lob(Point::new(0.0, -100.0 * i as f64), target));
-        for e in Estimator::ALL {
+        for &e in Estimator::ALL {
             assert!(
                 matches!(e.estimate(&one), Err(EstimateError::TooFewLobs { .. })),
                 "{e}"
@@ -262,7 +237,7 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for e in Estimator::ALL {
+        for &e in Estimator::ALL {
             assert_eq!(e.name().parse::<Estimator>().unwrap(), e);
         }
         assert!("kalman".parse::<Estimator>().is_err());

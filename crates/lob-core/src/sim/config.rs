@@ -68,8 +68,10 @@ pub const MAX_POLYGON_VERTICES: usize = 32;
 pub type Polygon = heapless::Vec<Point, MAX_POLYGON_VERTICES>;
 
 /// The whole mission: agent, sensor, targets, planner, stopping rule and search area.
+/// (Reading it with serde needs `alloc`, for the tagged [`NoiseModel`].)
 #[derive(Debug, Clone, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(all(feature = "serde", feature = "alloc"), derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct MissionConfig {
     /// The vehicle.
@@ -145,12 +147,15 @@ impl AgentConfig {
     }
 }
 
-/// The simulated bearing error model (SPEC §7), before bias and outliers.
+/// The simulated bearing error model (SPEC §7), before bias and outliers: the one noise
+/// vocabulary (the scenario format's `noise = { kind = "gaussian", sigma_deg = 1.0 }`).
+/// Reading it back (serde `Deserialize`) needs the `alloc` feature (a tagged table).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(all(feature = "serde", feature = "alloc"), derive(serde::Deserialize))]
 #[cfg_attr(
     feature = "serde",
-    serde(rename_all = "snake_case", deny_unknown_fields)
+    serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)
 )]
 pub enum NoiseModel {
     /// No error (noise-free bearings, e.g. Table 2).
@@ -176,6 +181,36 @@ pub enum NoiseModel {
     },
 }
 
+impl NoiseModel {
+    /// Every kind name (the serde tag), in declaration order.
+    pub const NAMES: [&'static str; 4] = ["none", "uniform", "gaussian", "truncated_gaussian"];
+
+    /// The kind name (`none`, `uniform`, `gaussian`, `truncated_gaussian`).
+    #[must_use]
+    pub const fn name(&self) -> &'static str {
+        match self {
+            NoiseModel::None => "none",
+            NoiseModel::Uniform { .. } => "uniform",
+            NoiseModel::Gaussian { .. } => "gaussian",
+            NoiseModel::TruncatedGaussian { .. } => "truncated_gaussian",
+        }
+    }
+
+    /// The 1σ of the error when it has one, degrees (uniform: its standard deviation
+    /// (high − low)/√12; truncated Gaussian: the σ of the untruncated Gaussian).
+    #[must_use]
+    pub fn sigma_deg(&self) -> Option<f64> {
+        match *self {
+            NoiseModel::None => None,
+            NoiseModel::Uniform { low_deg, high_deg } => {
+                Some((high_deg - low_deg) / crate::math::sqrt(12.0))
+            }
+            NoiseModel::Gaussian { sigma_deg }
+            | NoiseModel::TruncatedGaussian { sigma_deg, .. } => Some(sigma_deg),
+        }
+    }
+}
+
 impl Default for NoiseModel {
     /// The thesis noise: uniform on [0°, 1°).
     fn default() -> Self {
@@ -188,7 +223,8 @@ impl Default for NoiseModel {
 
 /// The direction finder: wedge half-width ε and the simulated errors.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(all(feature = "serde", feature = "alloc"), derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct SensorConfig {
     /// Wedge half-width ε, degrees (0 < ε < 90). Default 3.

@@ -1,6 +1,7 @@
 use super::*;
 use crate::angle::Angle;
 use crate::integrity::Policy;
+use crate::vocabulary::Named;
 
 fn eps() -> HalfWidth {
     HalfWidth::from_deg(3.0).unwrap()
@@ -226,7 +227,7 @@ fn goal_is_latched_at_the_first_lob_that_meets_it() {
 #[test]
 fn every_estimator_runs_over_the_active_lobs() {
     let target = Point::new(120.0, 80.0);
-    for estimator in Estimator::ALL {
+    for &estimator in Estimator::ALL {
         let cfg = TrackConfig {
             estimator,
             ..TrackConfig::default()
@@ -280,5 +281,7 @@ fn documented_sizes() {
     assert!(small < t128 && t128 < t512);
     // Per LOB of history: the region's record plus the track's metadata.
     let per_lob = (t512 - t128) / (512 - 128);
-    assert!(per_lob <= 128, "{per_lob} bytes per LOB");
+    assert_eq!(per_lob, 104, "bytes per LOB of history");
+    #[cfg(target_pointer_width = "64")]
+    assert_eq!((small, t128, t512), (8_736, 16_992, 56_928));
 }
