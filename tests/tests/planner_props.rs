@@ -91,12 +91,12 @@ proptest! {
         let mut c = MissionConfig::thesis_single(Preset::Thesis);
         c.stop.max_measurements = 40;
         c.agent.motion = if arc { Motion::Arc } else { Motion::Chord };
-        c.planner.keep_out_radius_m = Some(300.0);
+        c.zones.keep_out_radius_m = Some(300.0);
         for (x, y, r) in obstacles {
             // Keep the start and the target out of the obstacles.
             let center = Point::new(x, y);
             if (center - c.agent.start).norm() > r + 500.0 && center.norm() > r + 400.0 {
-                c.planner.obstacles.push(CircleZone { center, radius_m: r }).unwrap();
+                c.zones.obstacles.push(CircleZone { center, radius_m: r }).unwrap();
             }
         }
         let kin = c.agent.kinematics().unwrap();
@@ -124,7 +124,7 @@ fn default_preset_never_enters_the_keep_out_of_the_moving_estimate() {
         MissionConfig::thesis_nofly(Preset::Default),
         MissionConfig::thesis_obstacles(Preset::Default),
     ] {
-        let keep_out = config.planner.keep_out_radius_m.unwrap();
+        let keep_out = config.zones.keep_out_radius_m.unwrap();
         for seed in 1..5 {
             let mut records = Vec::new();
             let s = run_mission(&config, seed, &mut |r| records.push(*r)).unwrap();
@@ -144,7 +144,7 @@ fn default_preset_never_enters_the_keep_out_of_the_moving_estimate() {
                     "seed {seed}, LOB {}: {d} m from the estimate",
                     a.index
                 );
-                for z in &config.planner.obstacles {
+                for z in &config.zones.obstacles {
                     let d = segment_distance(a.position, b.position, z.center);
                     assert!(
                         d >= z.radius_m,

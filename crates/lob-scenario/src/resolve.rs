@@ -6,8 +6,10 @@ use crate::error::{Problem, ProblemKind, ScenarioError};
 use crate::geo::GeoFrame;
 use crate::model::*;
 use crate::schema::*;
+use lob_core::integrity::Policy;
 use lob_core::sim::config::{MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS};
 use lob_core::sim::mission::MAX_LOBS_PER_TARGET;
+use lob_core::vocabulary::Named;
 use miette::NamedSource;
 use std::ops::Range;
 use toml::Spanned;
@@ -82,12 +84,6 @@ fn invalid(file: &str, text: &str, problems: Vec<Problem>) -> ScenarioError {
         problems,
     }
 }
-
-const ELLIPSES: &[(&str, EllipseMethod)] = &[
-    ("vertex", EllipseMethod::Vertex),
-    ("area", EllipseMethod::Area),
-    ("enclosing", EllipseMethod::Enclosing),
-];
 
 struct Resolver<'a> {
     file: &'a str,
@@ -222,7 +218,20 @@ impl Resolver<'_> {
         }
     }
 
-    fn choice<T: Copy>(
+    /// A core vocabulary value ([`Named`]) by its name: the accepted names are the enum's.
+    fn choice<T: Named>(
+        &mut self,
+        v: &Option<Spanned<String>>,
+        default: &str,
+        key: &str,
+        options: &[T],
+    ) -> Option<T> {
+        let named: Vec<(&str, T)> = options.iter().map(|o| (o.name(), *o)).collect();
+        self.choice_of(v, default, key, &named)
+    }
+
+    /// One of `options` (name, value) by its name.
+    fn choice_of<T: Copy>(
         &mut self,
         v: &Option<Spanned<String>>,
         default: &str,
@@ -505,12 +514,7 @@ impl Resolver<'_> {
             |v| v > 0.0 && v <= 360.0,
             "must be in (0, 360]",
         );
-        let motion = self.choice(
-            &a.motion,
-            d::MOTION,
-            "motion",
-            &[("chord", Motion::Chord), ("arc", Motion::Arc)],
-        );
+        let motion = self.choice(&a.motion, d::MOTION, "motion", Motion::ALL);
         let altitude_m = self.num(
             &a.altitude_m,
             d::ALTITUDE_M,
@@ -536,7 +540,7 @@ impl Resolver<'_> {
             "must satisfy 0 < ε < 90",
         );
         let noise = match &s.noise {
-            None => Some(Noise::Uniform {
+            None => Some(NoiseModel::Uniform {
                 low_deg: d::NOISE_LOW_DEG,
                 high_deg: d::NOISE_HIGH_DEG,
             }),
@@ -661,43 +665,23 @@ impl Resolver<'_> {
             orbit_radius_m: None,
             shrink_per_turn_m: None,
         });
-        let preset = self.choice(
-            &p.preset,
-            d::PRESET,
-            "preset",
-            &[("thesis", Preset::Thesis), ("default", Preset::Default)],
-        );
+        let preset = self.choice(&p.preset, d::PRESET, "preset", Preset::ALL);
         let path = self.path(&p, start, &targets);
         let cost = match &p.cost {
             None => Some(None),
-            Some(_) => self
-                .choice(
-                    &p.cost,
-                    "",
-                    "cost",
-                    &[
-                        ("semi_major", Cost::SemiMajor),
-                        ("area", Cost::Area),
-                        ("crlb_semi_major", Cost::CrlbSemiMajor),
-                        ("crlb_det", Cost::CrlbDet),
-                        ("crlb_trace", Cost::CrlbTrace),
-                    ],
-                )
-                .map(Some),
+            Some(_) => self.choice(&p.cost, "", "cost", CostKind::ALL).map(Some),
         };
         let ellipse = match &p.ellipse {
             None => Some(None),
-            Some(_) => self.choice(&p.ellipse, "", "ellipse", ELLIPSES).map(Some),
+            Some(_) => self
+                .choice(&p.ellipse, "", "ellipse", EllipseMethod::ALL)
+                .map(Some),
         };
         let strategy = self.choice(
             &p.strategy,
             d::STRATEGY,
             "strategy",
-            &[
-                ("nearest_first", Strategy::NearestFirst),
-                ("max", Strategy::Max),
-                ("sum", Strategy::Sum),
-            ],
+            MultiTargetStrategy::ALL,
         );
         let samples = p
             .samples
@@ -722,7 +706,7 @@ impl Resolver<'_> {
             max_time_s: None,
             ellipse: None,
         });
-        let goal_ellipse = self.choice(&g.ellipse, d::GOAL_ELLIPSE, "ellipse", ELLIPSES);
+        let goal_ellipse = self.choice(&g.ellipse, d::GOAL_ELLIPSE, "ellipse", EllipseMethod::ALL);
         let goal = Goal {
             semi_major_m: self.num(
                 &g.semi_major_m,
@@ -922,7 +906,7 @@ impl Resolver<'_> {
         Some(with_warnings(scenario))
     }
 
-    fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<Noise> {
+    fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<NoiseModel> {
         let span = n.span();
         let f = n.get_ref();
         let kind = f.kind.get_ref().as_str();
@@ -964,7 +948,7 @@ impl Resolver<'_> {
             r.num(&f.sigma_deg, 1.0, "sigma_deg", |v| v > 0.0, "must be > 0")
         };
         match kind {
-            "none" => Some(Noise::None),
+            "none" => Some(NoiseModel::None),
             "uniform" => {
                 let low = self.offset_deg(&f.low_deg, d::NOISE_LOW_DEG, "low_deg");
                 let high = self.offset_deg(&f.high_deg, d::NOISE_HIGH_DEG, "high_deg");
@@ -976,24 +960,24 @@ impl Resolver<'_> {
                     );
                     return None;
                 }
-                Some(Noise::Uniform {
+                Some(NoiseModel::Uniform {
                     low_deg: low,
                     high_deg: high,
                 })
             }
-            "gaussian" => Some(Noise::Gaussian {
+            "gaussian" => Some(NoiseModel::Gaussian {
                 sigma_deg: sigma(self),
             }),
             _ => {
                 let s = sigma(self);
                 let k = self.num(&f.k, d::NOISE_TRUNCATION_K, "k", |v| v > 0.0, "must be > 0");
-                Some(Noise::TruncatedGaussian { sigma_deg: s, k })
+                Some(NoiseModel::TruncatedGaussian { sigma_deg: s, k })
             }
         }
     }
 
     fn path(&mut self, p: &PlannerFile, start: Option<Xy>, targets: &[Target]) -> Option<PathKind> {
-        let kind = self.choice(
+        let kind = self.choice_of(
             &p.path,
             d::PATH,
             "path",
@@ -1082,27 +1066,23 @@ impl Resolver<'_> {
 
     /// `[integrity]`: the policy and its parameters; a parameter of another policy is an
     /// error.
-    fn integrity(
-        &mut self,
-        f: Option<&IntegrityFile>,
-        epsilon_deg: f64,
-    ) -> Option<IntegrityPolicy> {
-        let kind = self.choice(
+    fn integrity(&mut self, f: Option<&IntegrityFile>, epsilon_deg: f64) -> Option<Policy> {
+        // The choices are the core's policy names, in its order (0 skip … 4 inflate).
+        let choices: [(&str, u8); 5] = [
+            (Policy::NAMES[0], 0),
+            (Policy::NAMES[1], 1),
+            (Policy::NAMES[2], 2),
+            (Policy::NAMES[3], 3),
+            (Policy::NAMES[4], 4),
+        ];
+        let kind = self.choice_of(
             &f.and_then(|i| i.policy.clone()),
             d::INTEGRITY_POLICY,
             "policy",
-            &[
-                ("report_and_stop", 0u8),
-                ("skip", 1),
-                ("drop", 2),
-                ("drop_lp", 3),
-                ("inflate", 4),
-            ],
+            &choices,
         )?;
         let Some(f) = f else {
-            return Some(IntegrityPolicy::Drop {
-                max_drops: d::INTEGRITY_MAX_DROPS as u8,
-            });
+            return Some(Policy::default());
         };
         let extras: [(&str, Option<Range<usize>>, bool); 3] = [
             (
@@ -1131,17 +1111,17 @@ impl Resolver<'_> {
             }
         }
         Some(match kind {
-            0 => IntegrityPolicy::ReportAndStop,
-            1 => IntegrityPolicy::Skip,
+            0 => Policy::SkipLob,
+            1 => Policy::Stop,
             2 | 3 => {
                 let max_drops = match &f.max_drops {
                     None => d::INTEGRITY_MAX_DROPS,
                     Some(_) => self.count_in(&f.max_drops, 1, 2, "max_drops"),
                 } as u8;
                 if kind == 2 {
-                    IntegrityPolicy::Drop { max_drops }
+                    Policy::DropOffending { max_drops }
                 } else {
-                    IntegrityPolicy::DropLp { max_drops }
+                    Policy::DropOffendingLp { max_drops }
                 }
             }
             _ => {
@@ -1159,7 +1139,7 @@ impl Resolver<'_> {
                     |v| v > epsilon_deg && v < 90.0,
                     "must satisfy ε < inflate_max_deg < 90",
                 );
-                IntegrityPolicy::Inflate { factor, max_deg }
+                Policy::InflateEpsilon { factor, max_deg }
             }
         })
     }
@@ -1272,7 +1252,7 @@ pub fn warnings(s: &Scenario) -> Vec<String> {
             s.goal.semi_major_m, limit
         ));
     }
-    if let (Some(sig), Noise::Gaussian { .. }) = (s.sensor.noise.sigma_deg(), s.sensor.noise) {
+    if let (Some(sig), NoiseModel::Gaussian { .. }) = (s.sensor.noise.sigma_deg(), s.sensor.noise) {
         if s.sensor.epsilon_deg < 3.0 * sig {
             w.push(format!(
                 "ε = {}° is below 3σ = {:.2}°: wedges will often miss the target",
@@ -1292,7 +1272,7 @@ impl Scenario {
         match param {
             SweepParam::GoalSemiMajorM => s.goal.semi_major_m = value,
             SweepParam::EpsilonDeg => {
-                if let IntegrityPolicy::Inflate { max_deg, .. } = s.integrity {
+                if let Policy::InflateEpsilon { max_deg, .. } = s.integrity {
                     if value >= max_deg {
                         return Err(format!(
                             "`epsilon_deg` = {value} must stay below the integrity `inflate_max_deg` = {max_deg}"
@@ -1306,9 +1286,8 @@ impl Scenario {
             SweepParam::MaxTurnRateDegS => s.agent.max_turn_rate_deg_s = value,
             SweepParam::KeepOutM => s.planner.keep_out_m = value,
             SweepParam::SigmaDeg => match &mut s.sensor.noise {
-                Noise::Gaussian { sigma_deg } | Noise::TruncatedGaussian { sigma_deg, .. } => {
-                    *sigma_deg = value
-                }
+                NoiseModel::Gaussian { sigma_deg }
+                | NoiseModel::TruncatedGaussian { sigma_deg, .. } => *sigma_deg = value,
                 _ => return Err("`sigma_deg` can only be swept for gaussian noise".to_string()),
             },
         }

@@ -189,7 +189,16 @@ impl Planner {
             // width there; a smaller region is refined by the optimizer.
             let handover = PASS_BY_HANDOVER * pass_by_m * math::tan(view.half_width.rad());
             if keep_out || view.semi_major_m > handover {
-                return self.stand_off(state, view.aim, zones, pass_by_m);
+                // In open sky pass the estimate if the region holds it, else the region's
+                // vertex mean (an outlier can throw the PLE far off); with a keep-out the
+                // circle is centred on the estimate.
+                let vertices = view.region.vertices();
+                let aim = if keep_out || vertices.is_empty() || view.region.contains(view.aim) {
+                    view.aim
+                } else {
+                    vertices.iter().fold(Point::zeros(), |a, v| a + v) / vertices.len() as f64
+                };
+                return self.stand_off(state, aim, zones, pass_by_m);
             }
         }
         // The optimizer keeps the whole margin out.
