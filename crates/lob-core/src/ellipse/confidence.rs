@@ -33,6 +33,36 @@ pub fn confidence_scale(p: f64) -> Result<f64, EllipseError> {
     Ok(math::sqrt(-2.0 * ln_1m(p)))
 }
 
+/// The scale k that turns the 1σ ellipse of an estimate whose bearing σ was itself estimated
+/// from residuals with `dof` degrees of freedom (n − 2 for n bearings) into the ellipse
+/// holding probability p (SPEC §4.6, §6; Lenth 1981): k² = 2·F₂,ₘ(p), the F quantile with
+/// (2, m = `dof`) degrees of freedom, which for two numerator degrees of freedom is
+/// F₂,ₘ(p) = (m/2)·((1 − p)^(−2/m) − 1). It tends to [`confidence_scale`] as m → ∞.
+///
+/// ```
+/// use lob_core::ellipse::confidence::{confidence_scale, small_sample_scale};
+/// // One residual degree of freedom (3 bearings): k ≈ 19.97 at 95 %.
+/// assert!((small_sample_scale(0.95, 1)? - 399.0_f64.sqrt()).abs() < 1e-9);
+/// assert!((small_sample_scale(0.95, 100_000)? - confidence_scale(0.95)?).abs() < 1e-4);
+/// # Ok::<(), lob_core::ellipse::EllipseError>(())
+/// ```
+pub fn small_sample_scale(p: f64, dof: u32) -> Result<f64, EllipseError> {
+    if !(0.0..1.0).contains(&p) {
+        return Err(EllipseError::InvalidParameter {
+            what: "confidence probability",
+            value: p,
+        });
+    }
+    if dof == 0 {
+        return Err(EllipseError::InvalidParameter {
+            what: "residual degrees of freedom",
+            value: 0.0,
+        });
+    }
+    let m = f64::from(dof);
+    Ok(math::sqrt(m * (math::exp(-2.0 / m * ln_1m(p)) - 1.0)))
+}
+
 /// The probability inside the k-scaled 1σ ellipse of a 2-D Gaussian: 1 − exp(−k²/2).
 #[must_use]
 pub fn probability_of_scale(k: f64) -> f64 {
@@ -166,6 +196,25 @@ mod tests {
         for bad in [-0.1, 1.0, f64::NAN] {
             assert!(confidence_scale(bad).is_err());
         }
+    }
+
+    #[test]
+    fn small_sample_scale_is_the_f_quantile() {
+        // 2·F(2, m; 0.95) from tables: m = 1: 399.0, m = 2: 38.0, m = 3: 2·9.552, m = 10: 2·4.103.
+        for (m, two_f) in [(1, 399.0), (2, 38.0), (3, 19.1045), (10, 8.2057)] {
+            let k = small_sample_scale(0.95, m).unwrap();
+            assert!((k * k - two_f).abs() < 2e-4 * two_f, "m = {m}: {}", k * k);
+        }
+        // Decreasing in m toward the χ²₂ scale.
+        let chi = confidence_scale(0.95).unwrap();
+        let mut last = f64::INFINITY;
+        for m in [1, 2, 5, 20, 1000] {
+            let k = small_sample_scale(0.95, m).unwrap();
+            assert!(k < last && k > chi);
+            last = k;
+        }
+        assert!(small_sample_scale(0.95, 0).is_err());
+        assert!(small_sample_scale(1.0, 3).is_err());
     }
 
     #[test]

@@ -15,6 +15,8 @@
 //!   prior. Module [`mod@stansfield`].
 //!
 //! [`Estimator`] names them (for configuration files) and [`Estimator::estimate`] dispatches.
+//! [`confidence::fix_confidence`] turns a fix into a calibrated confidence ellipse at a
+//! stated level, or a verdict that the fix cannot be trusted (SPEC §4.6, §6).
 //!
 //! ```
 //! use lob_core::prelude::*;
@@ -36,6 +38,7 @@
 //! ```
 
 pub mod bias_compensated;
+pub mod confidence;
 pub mod ml;
 pub mod ple;
 pub mod robust;
