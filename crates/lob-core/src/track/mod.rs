@@ -54,7 +54,11 @@ pub use outcome::{IntegrityAction, LobFate, LobOutcome, RejectReason, TrackError
 use crate::angle::HalfWidth;
 use crate::crlb::FisherInformation;
 use crate::ellipse::{ellipse_of, Ellipse};
-use crate::estimate::{Estimator, PleAccumulator, PointEstimate};
+use crate::estimate::confidence::{
+    effective_sigma_rad, fix_confidence_at, ConfidenceEllipse, ConfidenceError, ConfidenceOptions,
+    SigmaSource,
+};
+use crate::estimate::{EstimateError, Estimator, PleAccumulator, PointEstimate};
 use crate::frame::{self, Point};
 use crate::geometry::{ClipOutcome, ConvexRegion, SearchArea};
 use crate::integrity::{
@@ -336,8 +340,8 @@ impl<const N: usize, const L: usize> Track<N, L> {
         for (seq, rec) in self.region.active_lobs() {
             if let Some(m) = self.meta.get(seq as usize) {
                 let r = (at - m.position).norm();
-                let sigma =
-                    effective_sigma(rec.sigma_rad, m.position_sigma_m, r) / math::sqrt(m.weight);
+                let sigma = effective_sigma_rad(rec.sigma_rad, m.position_sigma_m, r)
+                    / math::sqrt(m.weight);
                 // A sensor on top of `at` carries no bearing information: skipped.
                 let _ = j.add(m.position, at, sigma);
             }
@@ -349,6 +353,55 @@ impl<const N: usize, const L: usize> Track<N, L> {
     #[must_use]
     pub fn crlb(&self) -> Option<FisherInformation> {
         self.point.map(|p| self.information_at(p.position))
+    }
+
+    /// The calibrated confidence ellipse of the configured estimator's fix over the active
+    /// LOBs at probability `level` (e.g. 0.95), with σ as stated by the LOBs or estimated
+    /// from the residuals (SPEC §4.6, §6; see [`crate::estimate::confidence`]): each LOB's
+    /// effective bearing variance includes its sensor-position error, σ_eff² = (σ² +
+    /// (σ_pos/r)²)/w as in [`Track::information_at`]. A fix that cannot be trusted — too few LOBs, (near-)parallel bearings,
+    /// no convergence, the fix behind the sensors, non-finite values — is the error that
+    /// says so. O(L) on demand; no allocation.
+    ///
+    /// ```
+    /// use lob_core::prelude::*;
+    /// use lob_core::estimate::{confidence::SigmaSource, Estimator};
+    /// use lob_core::track::{Observation, Track, TrackConfig};
+    ///
+    /// let eps = HalfWidth::from_deg(30.0)?;
+    /// let config = TrackConfig { estimator: Estimator::Ml, ..TrackConfig::default() };
+    /// let mut track: Track<32, 64> = Track::new(&SearchArea::square(Point::zeros(), 5_000.0), config)?;
+    /// let sensors = [(-300.0, 0.0), (0.0, -400.0), (350.0, 100.0), (100.0, 500.0)];
+    /// for (id, ((x, y), e)) in sensors.into_iter().zip([3.0, -6.0, 8.0, -2.0]).enumerate() {
+    ///     let p = Point::new(x, y);
+    ///     let bearing = Angle::of_vector(-p.x, -p.y) + Angle::from_deg(e);
+    ///     let obs = Observation::new(id as u32, p, bearing, eps)
+    ///         .with_sigma_rad(10f64.to_radians())
+    ///         .with_position_sigma_m(5.0);
+    ///     track.add(&obs)?;
+    /// }
+    /// let c = track.confidence_ellipse(0.95, SigmaSource::Given)?;
+    /// assert!(c.ellipse.contains(Point::zeros()));
+    /// let c = track.confidence_ellipse(0.95, SigmaSource::Estimated)?;
+    /// assert_eq!(c.dof, Some(2));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn confidence_ellipse(
+        &self,
+        level: f64,
+        sigma: SigmaSource,
+    ) -> Result<ConfidenceEllipse, ConfidenceError> {
+        let options = ConfidenceOptions { level, sigma };
+        options.validate()?;
+        let (lobs, position_sigmas) = self.estimator_lobs();
+        let fix = self.fix(&lobs)?;
+        fix_confidence_at(
+            &lobs,
+            &position_sigmas,
+            fix.position,
+            self.config.estimator,
+            &options,
+        )
     }
 
     /// ε and σ of the latest LOB (what a predicted LOB of the planner uses).
@@ -441,26 +494,43 @@ impl<const N: usize, const L: usize> Track<N, L> {
         self.ple = ple;
     }
 
+    /// The active LOBs as the estimators see them (sensor position as measured, σ/√w: the
+    /// weight scales the information), with each one's sensor-position σ over √w (so that
+    /// the effective variance is (σ² + (σ_pos/r)²)/w, as in [`Track::information_at`]).
+    fn estimator_lobs(&self) -> (heapless::Vec<Lob, L>, heapless::Vec<f64, L>) {
+        let mut lobs: heapless::Vec<Lob, L> = heapless::Vec::new();
+        let mut position_sigmas: heapless::Vec<f64, L> = heapless::Vec::new();
+        for (seq, rec) in self.region.active_lobs() {
+            if let Some(m) = self.meta.get(seq as usize) {
+                // Both have capacity L, the history's: a push cannot fail.
+                let _ = lobs.push(Lob {
+                    position: m.position,
+                    sigma_rad: rec.sigma_rad / math::sqrt(m.weight),
+                    ..*rec
+                });
+                let _ = position_sigmas.push(m.position_sigma_m / math::sqrt(m.weight));
+            }
+        }
+        (lobs, position_sigmas)
+    }
+
+    /// The configured estimator over the active LOBs (the incremental PLE for `ple`).
+    fn fix(&self, lobs: &[Lob]) -> Result<PointEstimate, EstimateError> {
+        let est = match self.config.estimator {
+            Estimator::Ple => self.ple.estimate()?,
+            other => other.estimate(lobs)?,
+        };
+        if frame::is_finite(est.position) {
+            Ok(est)
+        } else {
+            Err(EstimateError::NonFinite { what: "estimate" })
+        }
+    }
+
     fn update_estimates(&mut self) {
         self.point = match self.config.estimator {
-            Estimator::Ple => self.ple.estimate().ok(),
-            other => {
-                let mut lobs: heapless::Vec<Lob, L> = heapless::Vec::new();
-                for (seq, rec) in self.region.active_lobs() {
-                    if let Some(m) = self.meta.get(seq as usize) {
-                        // The weight scales the information: σ/√w.
-                        let _ = lobs.push(Lob {
-                            position: m.position,
-                            sigma_rad: rec.sigma_rad / math::sqrt(m.weight),
-                            ..*rec
-                        });
-                    }
-                }
-                other
-                    .estimate(&lobs)
-                    .ok()
-                    .filter(|e| frame::is_finite(e.position))
-            }
+            Estimator::Ple => self.fix(&[]).ok(),
+            _ => self.fix(&self.estimator_lobs().0).ok(),
         };
         self.ellipse = if self.region.region().is_bounded() {
             ellipse_of(self.config.ellipse, self.region.region().vertices()).ok()
@@ -503,16 +573,6 @@ fn track_lob(rec: &LobRecord, m: &LobMeta) -> TrackLob {
         position_sigma_m: m.position_sigma_m,
         status: rec.status,
     }
-}
-
-/// σ_eff = √(σ² + (σ_pos / r)²) (SPEC §6); r below 1 m is taken as 1 m.
-fn effective_sigma(sigma_rad: f64, position_sigma_m: f64, range_m: f64) -> f64 {
-    if !(position_sigma_m > 0.0) {
-        return sigma_rad;
-    }
-    let r = range_m.max(1.0);
-    let pos = position_sigma_m / r;
-    math::sqrt(sigma_rad * sigma_rad + pos * pos)
 }
 
 /// The LOB of an observation, or what is wrong with it.

@@ -282,3 +282,107 @@ fn documented_sizes() {
     let per_lob = (t512 - t128) / (512 - 128);
     assert!(per_lob <= 128, "{per_lob} bytes per LOB");
 }
+
+mod confidence {
+    use super::super::*;
+    use crate::angle::Angle;
+    use crate::estimate::confidence::{fix_confidence, SigmaUsed};
+
+    fn track_of(estimator: Estimator, obs: &[Observation]) -> Track<32, 64> {
+        let config = TrackConfig {
+            estimator,
+            ..TrackConfig::default()
+        };
+        let mut t: Track<32, 64> =
+            Track::new(&SearchArea::square(Point::zeros(), 5_000.0), config).unwrap();
+        for o in obs {
+            assert!(t.add(o).unwrap().is_used());
+        }
+        t
+    }
+
+    fn observations() -> [Observation; 5] {
+        let eps = HalfWidth::from_deg(40.0).unwrap();
+        let sensors = [
+            (-300.0, 0.0),
+            (0.0, -400.0),
+            (350.0, 100.0),
+            (100.0, 500.0),
+            (-250.0, 300.0),
+        ];
+        let noise = [3.0, -6.0, 8.0, -2.0, 5.0];
+        core::array::from_fn(|i| {
+            let p = Point::new(sensors[i].0, sensors[i].1);
+            Observation::new(
+                i as u32,
+                p,
+                Angle::of_vector(-p.x, -p.y) + Angle::from_deg(noise[i]),
+                eps,
+            )
+            .with_sigma_rad(10f64.to_radians())
+        })
+    }
+
+    #[test]
+    fn the_track_ellipse_is_the_free_functions_over_the_active_lobs() {
+        let obs = observations();
+        for estimator in [Estimator::Ml, Estimator::Andrews, Estimator::Stansfield] {
+            let t = track_of(estimator, &obs);
+            let lobs: [Lob; 5] = core::array::from_fn(|i| {
+                Lob::with_sigma(
+                    obs[i].position,
+                    obs[i].bearing,
+                    obs[i].half_width,
+                    obs[i].sigma_rad,
+                )
+                .unwrap()
+            });
+            for sigma in [SigmaSource::Given, SigmaSource::Estimated] {
+                let options = ConfidenceOptions { level: 0.9, sigma };
+                let free = fix_confidence(&lobs, &[], estimator, &options).unwrap();
+                let c = t.confidence_ellipse(0.9, sigma).unwrap();
+                assert_eq!(c, free, "{estimator} {sigma:?}");
+                assert_eq!(
+                    Some(c.ellipse.center),
+                    t.point_estimate().map(|p| p.position)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn weights_and_position_errors_enter_as_in_the_information() {
+        let obs = observations().map(|o| o.with_weight(0.5).with_position_sigma_m(20.0));
+        let t = track_of(Estimator::Ml, &obs);
+        let c = t.confidence_ellipse(0.95, SigmaSource::Given).unwrap();
+        let info = t.information_at(c.ellipse.center).covariance().unwrap();
+        assert!((c.covariance - info).norm() < 1e-9 * info.norm());
+        // Estimated σ with the PLE's incremental fix: 3 dof, a σ estimate near 5°.
+        let t = track_of(Estimator::Ple, &observations());
+        let c = t.confidence_ellipse(0.95, SigmaSource::Estimated).unwrap();
+        assert_eq!(c.dof, Some(3));
+        assert!(
+            matches!(c.sigma, SigmaUsed::Estimated { sigma_rad, .. } if sigma_rad > 0.02 && sigma_rad < 0.2)
+        );
+    }
+
+    #[test]
+    fn verdicts_from_the_track() {
+        let obs = observations();
+        let t = track_of(Estimator::Ml, &obs[..2]);
+        assert!(matches!(
+            t.confidence_ellipse(0.95, SigmaSource::Estimated),
+            Err(ConfidenceError::TooFewLobs { needed: 3, got: 2 })
+        ));
+        assert!(t.confidence_ellipse(0.95, SigmaSource::Given).is_ok());
+        assert!(matches!(
+            t.confidence_ellipse(1.5, SigmaSource::Given),
+            Err(ConfidenceError::InvalidLevel { .. })
+        ));
+        let empty = track_of(Estimator::Ml, &[]);
+        assert!(matches!(
+            empty.confidence_ellipse(0.95, SigmaSource::Given),
+            Err(ConfidenceError::TooFewLobs { .. })
+        ));
+    }
+}
