@@ -12,14 +12,15 @@
 //!   k = √(−2 ln(1 − p)), the χ²₂ scale ([`confidence_scale`]; 2.448 at 95 %);
 //! * [`SigmaSource::Estimated`]: the stated σᵢ are only relative (the log does not give σ);
 //!   the common factor f is estimated from the angular residuals uᵢ = β̃ᵢ − hᵢ(p̂) at the fix
-//!   (Lenth 1981) and k² = 2·F₂,ₙ₋₂(p) ([`small_sample_scale`]; k = 19.97 for n = 3,
-//!   6.16 for n = 4, 4.37 for n = 5 at 95 %), which accounts for the uncertainty of the
-//!   estimated σ. For the least-squares estimators (PLE, bias-compensated PLE, ML,
-//!   Stansfield) f solves Σ uᵢ² / (f·σᵢ² + (σ_pos,ᵢ/rᵢ)²) = n − 2 (without position error:
-//!   f = Σ (uᵢ/σᵢ)² / (n − 2), the residual variance); for the M-estimators (Huber, Andrews)
-//!   f = s²·[Σψ(zᵢ)²/(n − 2)]/[Σψ′(zᵢ)/n]², Huber's robust variance with the MAD scale
-//!   s = 1.4826·MAD(uᵢ/σᵢ) and zᵢ = uᵢ/(σᵢ s) — the same scale and sandwich the M-estimators
-//!   use for their own covariance ([`super::robust`]).
+//!   (Lenth 1981): f solves Σ uᵢ² / (f·σᵢ² + (σ_pos,ᵢ/rᵢ)²) = n − 2, which without position
+//!   error is the residual variance f = Σ (uᵢ/σᵢ)² / (n − 2). The scale is
+//!   k² = 2·F₂,ₙ₋₂(p) ([`small_sample_scale`]; k = 19.97 for n = 3, 6.16 for n = 4, 4.37 for
+//!   n = 5 at 95 %), which accounts for the uncertainty of the estimated σ. Every estimator
+//!   uses this one residual variance, the M-estimators (Huber, Andrews) included: at 3–5
+//!   bearings a reflection cannot be told from a bearing with a large error, and a scale
+//!   that discounts it (the MAD of 3–5 residuals) leaves the ellipse too small — the
+//!   residual variance grows with the reflection, so the ellipse stays honest while the
+//!   M-estimator keeps the point close (`docs/confidence.md` has the numbers).
 //!
 //! A fix that cannot be trusted is an error ([`ConfidenceError`]) instead of a number: too
 //! few bearings (two for a given σ, three for an estimated one), (near-)parallel bearings
@@ -28,8 +29,8 @@
 //! range along the bearing for more than half of the LOBs), a fix on a sensor, non-finite
 //! values. [`ConfidenceError::status`] names each for reports.
 //!
-//! Nothing here allocates: the M-estimators' median works in a stack buffer of
-//! [`super::ROBUST_STACK_CAPACITY`] values. The calibration (how often the 95 % ellipse
+//! Nothing here allocates (the estimators themselves do not either, see
+//! [`super::robust`] for the M-estimators' stack buffer). The calibration (how often the 95 % ellipse
 //! covers the truth for hand-held fixes of 3–5 bearings) is measured in
 //! `crates/lob-core/tests/confidence_calibration.rs` and written down in
 //! `docs/confidence.md`.
@@ -71,7 +72,6 @@
 //! [`small_sample_scale`]: crate::ellipse::confidence::small_sample_scale
 
 use super::ple::inverse_symmetric;
-use super::robust::{median_in_place, RobustLoss, MAD_TO_SIGMA, ROBUST_STACK_CAPACITY};
 use super::{EstimateError, Estimator};
 use crate::angle::wrap_pi;
 use crate::crlb::FisherInformation;
@@ -374,11 +374,7 @@ pub fn fix_confidence_at(
         SigmaSource::Given => (1.0, None, SigmaUsed::Given),
         SigmaSource::Estimated => {
             let dof = (n - 2) as u32;
-            let f = match estimator {
-                Estimator::Huber => robust_factor(lobs, position, RobustLoss::HUBER)?,
-                Estimator::Andrews => robust_factor(lobs, position, RobustLoss::ANDREWS)?,
-                _ => least_squares_factor(lobs, position, &pos_sigma)?,
-            };
+            let f = residual_variance_factor(lobs, position, &pos_sigma)?;
             let rms =
                 math::sqrt(lobs.iter().map(|l| l.sigma_rad * l.sigma_rad).sum::<f64>() / n as f64);
             let scale = math::sqrt(f);
@@ -460,7 +456,7 @@ fn angular_residual(lob: &Lob, p: Point) -> f64 {
 
 /// f solving Σ uᵢ² / (f σᵢ² + qᵢ²) = n − 2 (qᵢ = σ_pos,ᵢ/rᵢ), f ≥ 0 (Lenth's residual
 /// variance with the known position term; without it f = Σ(uᵢ/σᵢ)²/(n − 2)).
-fn least_squares_factor(
+fn residual_variance_factor(
     lobs: &[Lob],
     p: Point,
     pos_sigma: &impl Fn(usize) -> f64,
@@ -517,57 +513,6 @@ fn least_squares_factor(
         }
     }
     Ok(hi)
-}
-
-/// Huber's robust variance factor s²·[Σψ(zᵢ)²/(n − 2)]/[Σψ′(zᵢ)/n]² with the MAD scale
-/// s = 1.4826·MAD(uᵢ/σᵢ), zᵢ = uᵢ/(σᵢ s).
-fn robust_factor(lobs: &[Lob], p: Point, loss: RobustLoss) -> Result<f64, ConfidenceError> {
-    let n = lobs.len();
-    if n > ROBUST_STACK_CAPACITY {
-        return Err(ConfidenceError::Estimator(EstimateError::Capacity {
-            capacity: ROBUST_STACK_CAPACITY,
-            got: n,
-        }));
-    }
-    let mut scratch = [0.0_f64; ROBUST_STACK_CAPACITY];
-    let values = &mut scratch[..n];
-    for (slot, lob) in values.iter_mut().zip(lobs) {
-        *slot = angular_residual(lob, p) / lob.sigma_rad;
-    }
-    let med = median_in_place(values);
-    for v in values.iter_mut() {
-        *v = math::abs(*v - med);
-    }
-    let s = MAD_TO_SIGMA * median_in_place(values);
-    if !s.is_finite() {
-        return Err(ConfidenceError::NonFinite {
-            what: "robust scale",
-        });
-    }
-    if !(s > 0.0) {
-        return Ok(0.0);
-    }
-    let (mut sum_psi2, mut sum_dpsi) = (0.0, 0.0);
-    for lob in lobs {
-        let z = angular_residual(lob, p) / (lob.sigma_rad * s);
-        let psi = loss.psi(z);
-        sum_psi2 += psi * psi;
-        sum_dpsi += loss.psi_prime(z);
-    }
-    let mean_dpsi = sum_dpsi / n as f64;
-    if !(mean_dpsi > 0.0) {
-        return Err(ConfidenceError::NonFinite {
-            what: "robust scale (every residual beyond the loss's cut-off)",
-        });
-    }
-    let f = s * s * (sum_psi2 / (n - 2) as f64) / (mean_dpsi * mean_dpsi);
-    if f.is_finite() {
-        Ok(f)
-    } else {
-        Err(ConfidenceError::NonFinite {
-            what: "robust variance",
-        })
-    }
 }
 
 #[cfg(test)]
@@ -656,42 +601,20 @@ mod tests {
     }
 
     #[test]
-    fn robust_sigma_is_the_mad_sandwich_and_ignores_an_outlier() {
-        let mut lobs = scene();
-        let clean = fix_confidence(
-            &lobs,
-            &[],
-            Estimator::Andrews,
-            &ConfidenceOptions::default(),
-        )
-        .unwrap();
+    fn an_outlier_widens_the_estimated_sigma_for_every_estimator() {
+        let clean = scene();
+        let mut lobs = clean;
         lobs[2].bearing = lobs[2].bearing + Angle::from_deg(60.0);
-        let c = fix_confidence(
-            &lobs,
-            &[],
-            Estimator::Andrews,
-            &ConfidenceOptions::default(),
-        )
-        .unwrap();
-        let ls = fix_confidence_at(
-            &lobs,
-            &[],
-            c.ellipse.center,
-            Estimator::Ml,
-            &ConfidenceOptions::default(),
-        )
-        .unwrap();
-        let (SigmaUsed::Estimated { scale: robust, .. }, SigmaUsed::Estimated { scale: plain, .. }) =
-            (c.sigma, ls.sigma)
-        else {
-            panic!()
-        };
-        // The least-squares σ is inflated by the 60° outlier; the MAD-based one is not.
-        assert!(plain > 3.0 * robust, "{plain} {robust}");
-        let SigmaUsed::Estimated { scale: before, .. } = clean.sigma else {
-            panic!()
-        };
-        assert!(robust < 3.0 * before, "{robust} {before}");
+        for e in [Estimator::Ml, Estimator::Huber, Estimator::Andrews] {
+            let scale = |l: &[Lob]| match fix_confidence(l, &[], e, &ConfidenceOptions::default())
+                .unwrap()
+                .sigma
+            {
+                SigmaUsed::Estimated { scale, .. } => scale,
+                SigmaUsed::Given => panic!(),
+            };
+            assert!(scale(&lobs) > 2.0 * scale(&clean), "{e}");
+        }
     }
 
     #[test]

@@ -42,7 +42,7 @@ use crate::math;
 pub const ROBUST_STACK_CAPACITY: usize = 128;
 
 /// 1/Φ⁻¹(3/4): makes the MAD a consistent estimate of σ for Gaussian residuals.
-pub(crate) const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
+const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
 
 /// The ρ-function of an M-estimator, with its tuning constant c (in units of the scale s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -400,7 +400,7 @@ fn robust_scale(
 }
 
 /// The median of `values` (reorders them). `values` must be non-empty.
-pub(crate) fn median_in_place(values: &mut [f64]) -> f64 {
+fn median_in_place(values: &mut [f64]) -> f64 {
     let n = values.len();
     if n == 0 {
         return 0.0;
