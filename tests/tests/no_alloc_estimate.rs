@@ -83,3 +83,35 @@ fn fisher_information_does_not_allocate() {
     assert!(best.is_finite());
     assert_eq!(n, 0, "FisherInformation allocated {n} times");
 }
+
+#[test]
+fn confidence_ellipses_do_not_allocate() {
+    use lob_core::estimate::confidence::{fix_confidence, ConfidenceOptions, SigmaSource};
+    use lob_core::track::{Observation, Track, TrackConfig};
+    let lobs = arc_lobs(60);
+    let gps = vec![3.0; lobs.len()];
+    let mut track: Track<32, 64> = Track::new(
+        &SearchArea::square(Point::zeros(), 10_000.0),
+        TrackConfig {
+            estimator: Estimator::Ml,
+            ..TrackConfig::default()
+        },
+    )
+    .unwrap();
+    for (i, lob) in lobs.iter().enumerate() {
+        let obs = Observation::new(i as u32, lob.position, lob.bearing, lob.half_width)
+            .with_position_sigma_m(3.0);
+        track.add(&obs).unwrap();
+    }
+    for sigma in [SigmaSource::Given, SigmaSource::Estimated] {
+        let options = ConfidenceOptions { level: 0.95, sigma };
+        for e in Estimator::ALL {
+            let (n, r) = allocations_in(|| fix_confidence(&lobs, &gps, e, &options));
+            assert!(r.is_ok(), "{e}: {r:?}");
+            assert_eq!(n, 0, "fix_confidence({e}) allocated {n} times");
+        }
+        let (n, r) = allocations_in(|| track.confidence_ellipse(0.95, sigma));
+        assert!(r.is_ok(), "{r:?}");
+        assert_eq!(n, 0, "Track::confidence_ellipse allocated {n} times");
+    }
+}

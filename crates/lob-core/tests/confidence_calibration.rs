@@ -12,6 +12,9 @@
 //! Short run (always on, 3,000 fixes per case): `cargo test -p lob-core --test confidence_calibration`.
 //! Long run (30,000 fixes): the same with `--release -- --ignored --nocapture`.
 
+// The helpers below are test code outside `#[test]` functions.
+#![allow(clippy::unwrap_used)]
+
 use lob_core::estimate::confidence::{
     fix_confidence, fix_confidence_at, ConfidenceError, ConfidenceOptions, SigmaSource,
 };
