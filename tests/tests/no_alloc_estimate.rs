@@ -106,7 +106,7 @@ fn confidence_ellipses_do_not_allocate() {
     }
     for sigma in [SigmaSource::Given, SigmaSource::Estimated] {
         let options = ConfidenceOptions { level: 0.95, sigma };
-        for e in Estimator::ALL {
+        for &e in Estimator::ALL {
             let (n, r) = allocations_in(|| fix_confidence(&lobs, &gps, e, &options));
             assert!(r.is_ok(), "{e}: {r:?}");
             assert_eq!(n, 0, "fix_confidence({e}) allocated {n} times");

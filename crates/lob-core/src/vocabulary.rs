@@ -16,6 +16,7 @@
 //! ```
 
 use crate::ellipse::EllipseMethod;
+use crate::estimate::confidence::SigmaSource;
 use crate::estimate::Estimator;
 use crate::kinematics::Motion;
 use crate::plan::{AimPoint, CostKind, MultiTargetStrategy, Preset};
@@ -85,6 +86,7 @@ named!(Estimator, "estimator", [
     Andrews => "andrews",
     Stansfield => "stansfield",
 ]);
+named!(SigmaSource, "sigma source", [Given => "given", Estimated => "estimated"]);
 
 #[cfg(test)]
 #[cfg(feature = "serde")]
@@ -110,5 +112,6 @@ mod tests {
         check::<MultiTargetStrategy>();
         check::<AimPoint>();
         check::<Estimator>();
+        check::<SigmaSource>();
     }
 }

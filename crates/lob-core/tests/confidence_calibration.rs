@@ -21,6 +21,7 @@ use lob_core::estimate::confidence::{
 use lob_core::estimate::Estimator;
 use lob_core::prelude::*;
 use lob_core::sim::SimRng;
+use lob_core::vocabulary::Named;
 
 const SIGMA_DEG: f64 = 10.0;
 const LEVEL: f64 = 0.95;

@@ -89,7 +89,7 @@ pub const MIN_POSITION_RANGE_M: f64 = 1.0;
 
 /// Where the bearing σ of a confidence ellipse comes from.
 ///
-/// With the `serde` feature: `"given"`, `"estimated"`.
+/// Names (serde and [`crate::vocabulary::Named`]): `"given"`, `"estimated"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -102,17 +102,6 @@ pub enum SigmaSource {
     /// default: a log without a σ column has only a guessed σ.
     #[default]
     Estimated,
-}
-
-impl SigmaSource {
-    /// The snake_case name.
-    #[must_use]
-    pub const fn name(self) -> &'static str {
-        match self {
-            SigmaSource::Given => "given",
-            SigmaSource::Estimated => "estimated",
-        }
-    }
 }
 
 /// How a confidence ellipse was computed: at which level, from which σ.
@@ -519,6 +508,7 @@ fn residual_variance_factor(
 mod tests {
     use super::*;
     use crate::angle::{Angle, HalfWidth};
+    use crate::vocabulary::Named;
 
     const SIGMA: f64 = 0.1;
 
@@ -679,7 +669,7 @@ mod tests {
         let parallel: [Lob; 4] = core::array::from_fn(|i| {
             lob_with(Point::new(0.0, -100.0 * i as f64), target, 0.0, SIGMA)
         });
-        for e in Estimator::ALL {
+        for &e in Estimator::ALL {
             let v = fix_confidence(&parallel, &[], e, &GIVEN).unwrap_err();
             assert!(
                 matches!(v, ConfidenceError::IllConditioned { .. }),
@@ -739,7 +729,8 @@ mod tests {
         });
         // (The bias-compensated PLE moves exact data by the bias its σ predicts.)
         for e in Estimator::ALL
-            .into_iter()
+            .iter()
+            .copied()
             .filter(|e| *e != Estimator::BiasCompensatedPle)
         {
             let c = fix_confidence(&lobs, &[], e, &ConfidenceOptions::default()).unwrap();
