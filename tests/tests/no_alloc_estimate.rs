@@ -102,7 +102,7 @@ fn confidence_ellipses_do_not_allocate() {
     for (i, lob) in lobs.iter().enumerate() {
         let obs = Observation::new(i as u32, lob.position, lob.bearing, lob.half_width)
             .with_position_sigma_m(3.0);
-        track.add(&obs).unwrap();
+        let _outcome = track.add(&obs).unwrap();
     }
     for sigma in [SigmaSource::Given, SigmaSource::Estimated] {
         let options = ConfidenceOptions { level: 0.95, sigma };
