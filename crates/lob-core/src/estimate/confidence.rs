@@ -30,7 +30,7 @@
 //! values. [`ConfidenceError::status`] names each for reports.
 //!
 //! Nothing here allocates (the estimators themselves do not either, see
-//! [`super::robust`] for the M-estimators' stack buffer). The calibration (how often the 95 % ellipse
+//! [`mod@super::robust`] for the M-estimators' stack buffer). The calibration (how often the 95 % ellipse
 //! covers the truth for hand-held fixes of 3–5 bearings) is measured in
 //! `crates/lob-core/tests/confidence_calibration.rs` and written down in
 //! `docs/confidence.md`.
@@ -138,7 +138,7 @@ impl ConfidenceOptions {
 /// The σ a confidence ellipse used.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", tag = "source"))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum SigmaUsed {
     /// The LOBs' stated σ.
     Given,

@@ -3,7 +3,7 @@
 //! A [`Track`] is the single implementation every front end drives — the simulator, the
 //! replay of a recorded log (CLI and Python), the firmware, a live loop. Each LOB goes in
 //! through [`Track::add`], which checks it against the feasible region (SPEC §3), detects
-//! and recovers inconsistencies by the configured [`Policy`] (SPEC §6), updates the point
+//! and recovers inconsistencies by the configured [`Policy`](crate::integrity::Policy) (SPEC §6), updates the point
 //! estimate (SPEC §4.4; incremental for the PLE), and answers what happened to it
 //! ([`LobOutcome`]). The track then answers its region, estimate and covariance, the CRLB
 //! at the estimate (SPEC §4.5), the selected ellipse (SPEC §4.1–4.3), and whether it is
