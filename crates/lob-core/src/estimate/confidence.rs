@@ -738,4 +738,57 @@ mod tests {
             assert!(c.ellipse.contains(target) || (c.ellipse.center - target).norm() < 1e-6);
         }
     }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(128))]
+
+            /// Moving and rotating the whole scene moves and rotates the ellipse: the axes,
+            /// the σ estimate and the verdicts do not change.
+            #[test]
+            fn rigid_motion_equivariant(
+                noise in proptest::collection::vec(-0.3..0.3f64, 3..7),
+                shift_x in -50_000.0..50_000.0f64,
+                shift_y in -50_000.0..50_000.0f64,
+                turn in -3.0..3.0f64,
+                given in any::<bool>(),
+            ) {
+                let target = Point::new(40.0, 90.0);
+                let (st, ct) = (turn.sin(), turn.cos());
+                let shift = Point::new(shift_x, shift_y);
+                let moved = |p: Point| Point::new(ct * p.x - st * p.y, st * p.x + ct * p.y) + shift;
+                let mut here = [lob_with(Point::zeros(), target, 0.0, SIGMA); 6];
+                let mut there = here;
+                for (i, e) in noise.iter().enumerate() {
+                    let a = 1.7 * i as f64;
+                    let s = Point::new(400.0 * a.cos(), 300.0 * a.sin() - 200.0);
+                    here[i] = lob_with(s, target, *e, SIGMA);
+                    there[i] = lob_with(moved(s), moved(target), *e, SIGMA);
+                }
+                let n = noise.len();
+                let options = ConfidenceOptions {
+                    level: 0.9,
+                    sigma: if given { SigmaSource::Given } else { SigmaSource::Estimated },
+                };
+                let a = fix_confidence(&here[..n], &[5.0; 6][..n], Estimator::Ml, &options);
+                let b = fix_confidence(&there[..n], &[5.0; 6][..n], Estimator::Ml, &options);
+                match (a, b) {
+                    (Ok(a), Ok(b)) => {
+                        // The ML stops at a relative cost change of 1e-12: positions agree
+                        // to about 1e-6 of the ellipse's size.
+                        let tol = 1e-5 * a.ellipse.semi_major_m.max(1.0);
+                        prop_assert!((moved(a.ellipse.center) - b.ellipse.center).norm() < tol);
+                        prop_assert!((a.ellipse.semi_major_m - b.ellipse.semi_major_m).abs() < tol);
+                        prop_assert!((a.ellipse.semi_minor_m - b.ellipse.semi_minor_m).abs() < tol);
+                        prop_assert_eq!(a.dof, b.dof);
+                    }
+                    (Err(a), Err(b)) => prop_assert_eq!(a.status(), b.status()),
+                    (a, b) => prop_assert!(false, "{:?} vs {:?}", a, b),
+                }
+            }
+        }
+    }
 }
