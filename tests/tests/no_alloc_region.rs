@@ -86,3 +86,38 @@ fn consistent_region_add_does_not_allocate() {
     );
     assert!(f.region().contains(Point::zeros()));
 }
+
+/// The engine does not allocate either (SPEC §10): every estimator, the integrity recovery
+/// and the ellipse, LOB by LOB.
+#[test]
+fn track_add_does_not_allocate() {
+    use lob_core::estimate::Estimator;
+    use lob_core::track::{Observation, Track, TrackConfig};
+    use lob_core::vocabulary::Named;
+    let mut lobs = converging_lobs(200);
+    // A few bad LOBs so the integrity policy works too.
+    for k in [40, 90, 150] {
+        lobs[k].bearing = lobs[k].bearing + Angle::from_deg(25.0);
+    }
+    for &estimator in Estimator::ALL {
+        let config = TrackConfig {
+            estimator,
+            ..TrackConfig::default()
+        };
+        let mut track: Track<64, 256> =
+            Track::new(&SearchArea::default_around(lobs[0].position), config).unwrap();
+        let (n, inconsistent) = allocations_in(|| {
+            lobs.iter()
+                .enumerate()
+                .map(|(i, l)| {
+                    let obs = Observation::new(i as u32, l.position, l.bearing, l.half_width);
+                    track.add(&obs).unwrap()
+                })
+                .filter(|o| o.is_inconsistent())
+                .count()
+        });
+        assert_eq!(n, 0, "{}: Track::add allocated {n} times", estimator.name());
+        assert!(inconsistent >= 1, "{}", estimator.name());
+        assert!(track.ellipse().is_some());
+    }
+}

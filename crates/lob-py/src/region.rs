@@ -313,7 +313,7 @@ impl PyRegion {
 
     /// Where each edge comes from: `edge_sources[i]` belongs to the edge from vertex i to
     /// vertex i + 1, as a tuple `("search_area",)`, `("lob", index, "low" | "high")`,
-    /// `("simplified",)` or `("extra",)`.
+    /// or `("extra",)`.
     #[getter]
     fn edge_sources<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyTuple>>> {
         let sources = self
@@ -335,7 +335,6 @@ impl PyRegion {
                         }
                         .into_py_any(py)?,
                     ],
-                    EdgeSource::Simplified => vec!["simplified".into_py_any(py)?],
                     EdgeSource::Extra => vec!["extra".into_py_any(py)?],
                 };
                 PyTuple::new(py, items)

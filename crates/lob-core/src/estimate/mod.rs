@@ -120,11 +120,6 @@ impl core::fmt::Display for Estimator {
     }
 }
 
-/// Run `estimator` over `lobs` (same as [`Estimator::estimate`]).
-pub fn estimate(estimator: Estimator, lobs: &[Lob]) -> Result<PointEstimate, EstimateError> {
-    estimator.estimate(lobs)
-}
-
 /// Errors of the estimators.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -209,7 +204,7 @@ mod tests {
             )
         });
         for &e in Estimator::ALL {
-            let est = estimate(e, &lobs).unwrap();
+            let est = e.estimate(&lobs).unwrap();
             assert!((est.position - target).norm() < 1e-6, "{e}");
         }
     }

@@ -23,17 +23,15 @@ pub enum WedgeSide {
 pub enum EdgeSource {
     /// The search area (an edge of it means F is not yet bounded by the LOBs).
     SearchArea,
-    /// A boundary ray of LOB number `index` (0-based, in the order added).
+    /// A boundary ray of LOB number `index` (0-based, in the order added). A conservative
+    /// simplification after a capacity overflow only extends existing edges, which keep
+    /// their sources ([`ConvexRegion::is_simplified`] says whether it happened).
     Lob {
         /// The LOB's sequence number.
         index: u32,
         /// Which boundary ray.
         side: WedgeSide,
     },
-    /// An edge made by conservative simplification after a capacity overflow. (Reserved:
-    /// the current simplification only extends existing edges, which keep their sources;
-    /// [`ConvexRegion::is_simplified`] says whether it happened.)
-    Simplified,
     /// An extra half-plane added with [`ConvexRegion::clip`].
     Extra,
 }

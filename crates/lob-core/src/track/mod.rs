@@ -54,6 +54,7 @@ pub use outcome::{IntegrityAction, LobFate, LobOutcome, RejectReason, TrackError
 use crate::angle::HalfWidth;
 use crate::crlb::FisherInformation;
 use crate::ellipse::{ellipse_of, Ellipse};
+use crate::estimate::robust::{robust_with_scratch, RobustLoss, RobustOptions};
 use crate::estimate::{Estimator, PleAccumulator, PointEstimate};
 use crate::frame::{self, Point};
 use crate::geometry::{ClipOutcome, ConvexRegion, SearchArea};
@@ -456,10 +457,21 @@ impl<const N: usize, const L: usize> Track<N, L> {
                         });
                     }
                 }
-                other
-                    .estimate(&lobs)
-                    .ok()
-                    .filter(|e| frame::is_finite(e.position))
+                let result = match other {
+                    // The M-estimators' working buffer is sized by the history, so the
+                    // result never depends on the `alloc` feature.
+                    Estimator::Huber | Estimator::Andrews => {
+                        let loss = if other == Estimator::Huber {
+                            RobustLoss::HUBER
+                        } else {
+                            RobustLoss::ANDREWS
+                        };
+                        let mut scratch = [0.0_f64; L];
+                        robust_with_scratch(&lobs, loss, &RobustOptions::default(), &mut scratch)
+                    }
+                    _ => other.estimate(&lobs),
+                };
+                result.ok().filter(|e| frame::is_finite(e.position))
             }
         };
         self.ellipse = if self.region.region().is_bounded() {
