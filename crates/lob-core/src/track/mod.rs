@@ -58,6 +58,7 @@ use crate::estimate::confidence::{
     effective_sigma_rad, fix_confidence_at, ConfidenceEllipse, ConfidenceError, ConfidenceOptions,
     SigmaSource,
 };
+use crate::estimate::robust::{robust_with_scratch, RobustLoss, RobustOptions};
 use crate::estimate::{EstimateError, Estimator, PleAccumulator, PointEstimate};
 use crate::frame::{self, Point};
 use crate::geometry::{ClipOutcome, ConvexRegion, SearchArea};
@@ -514,10 +515,22 @@ impl<const N: usize, const L: usize> Track<N, L> {
         (lobs, position_sigmas)
     }
 
-    /// The configured estimator over the active LOBs (the incremental PLE for `ple`).
+    /// The configured estimator over the active LOBs `lobs` (from [`Self::estimator_lobs`];
+    /// the incremental PLE for `ple`).
     fn fix(&self, lobs: &[Lob]) -> Result<PointEstimate, EstimateError> {
         let est = match self.config.estimator {
             Estimator::Ple => self.ple.estimate()?,
+            // The M-estimators' working buffer is sized by the history, so the result never
+            // depends on the `alloc` feature.
+            other @ (Estimator::Huber | Estimator::Andrews) => {
+                let loss = if other == Estimator::Huber {
+                    RobustLoss::HUBER
+                } else {
+                    RobustLoss::ANDREWS
+                };
+                let mut scratch = [0.0_f64; L];
+                robust_with_scratch(lobs, loss, &RobustOptions::default(), &mut scratch)?
+            }
             other => other.estimate(lobs)?,
         };
         if frame::is_finite(est.position) {
