@@ -1,4 +1,4 @@
-//! Prints the fixed-seed golden values used by `tests/tests/golden_missions.rs`.
+//! Prints the fixed-seed golden values used by `crates/lob-core/tests/golden_missions.rs`.
 //!
 //! `cargo run --release -p lob-core --example golden_values`
 

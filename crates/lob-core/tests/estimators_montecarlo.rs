@@ -7,7 +7,8 @@
 //! ≈ 40 m × 20 m at σ = 1°). Noise: Gaussian from the seeded `SimRng`.
 //!
 //! Run counts are chosen so the whole file takes a few seconds in debug; every number is
-//! printed (`cargo test -p lob-tests --release --test estimators_montecarlo -- --nocapture`).
+//! printed (`cargo test -p lob-core --release --test estimators_montecarlo -- --nocapture`).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::crlb::FisherInformation;

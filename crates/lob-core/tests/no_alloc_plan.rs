@@ -1,4 +1,5 @@
 //! One plan step, and a whole mission, allocate nothing (a counting global allocator).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::crlb::FisherInformation;
@@ -10,7 +11,8 @@ use lob_core::plan::Preset;
 use lob_core::plan::{Circle, MultiTargetStrategy, Planner, PlannerSettings, TargetView, Zones};
 use lob_core::sim::{run_mission, MissionConfig};
 
-use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
+mod support;
+use support::alloc_counter::{allocations_in, CountingAllocator};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

@@ -1,13 +1,15 @@
 //! The estimators and the Fisher information do not allocate (SPEC §4.4, §4.5): a counting
 //! global allocator wraps the system one and counts, per thread, every allocation made
 //! while an estimate is computed.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::crlb::FisherInformation;
 use lob_core::estimate::{self, Estimator, PleAccumulator, ROBUST_STACK_CAPACITY};
 use lob_core::prelude::*;
 use lob_core::vocabulary::Named;
 
-use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
+mod support;
+use support::alloc_counter::{allocations_in, CountingAllocator};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

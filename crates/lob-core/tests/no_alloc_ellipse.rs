@@ -1,11 +1,13 @@
 //! Extracting the ellipses from a `ConvexRegion<64>` allocates nothing (SPEC §3–§4: no
 //! allocation on the hot path). A counting global allocator wraps the system one.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::ellipse::{chebyshev, confidence, ellipse_of, Ellipse, EllipseMethod};
 use lob_core::prelude::*;
 use lob_core::vocabulary::Named;
 
-use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
+mod support;
+use support::alloc_counter::{allocations_in, CountingAllocator};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

@@ -1,6 +1,7 @@
 //! Property tests of the planner and kinematics (SPEC §5): the heading change never exceeds
 //! ω_maxΔt, the flown path never enters a zone unless the planner reported that no safe
 //! heading existed, and plan steps are deterministic.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::crlb::FisherInformation;

@@ -3,6 +3,7 @@
 //!
 //! The fixed-seed numbers come from `cargo run --release -p lob-core --example
 //! golden_values`; if a deliberate planner change moves them, update both.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::angle::Angle;
 use lob_core::frame::Point;
@@ -213,7 +214,7 @@ fn scenario_toml_parses_and_rejects_unknown_keys() {
         motion = "arc"
         [sensor]
         epsilon_deg = 3.0
-        noise = { truncated_gaussian = { sigma_deg = 1.0, k = 3.0 } }
+        noise = { kind = "truncated_gaussian", sigma_deg = 1.0, k = 3.0 }
         [[targets]]
         position = [0.0, 0.0]
         [planner]

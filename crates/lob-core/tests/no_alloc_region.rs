@@ -1,10 +1,12 @@
 //! The region's hot path does not allocate (SPEC §3): a counting global allocator wraps
 //! the system one and counts, per thread, every allocation made while a LOB is added.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::integrity::{find_conflict, AddReport, ConsistentRegion, Policy};
 use lob_core::prelude::*;
 
-use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
+mod support;
+use support::alloc_counter::{allocations_in, CountingAllocator};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

@@ -1,3 +1,0 @@
-//! Cross-crate tests live in `tests/tests/`; helpers they share live here.
-
-pub mod alloc_counter;
