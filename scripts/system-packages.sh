@@ -6,6 +6,8 @@ set -euo pipefail
 
 # Debian package -> a command or file that shows it is installed.
 declare -A PACKAGES=(
+  # scripts/test-firmware.sh: runs the Cortex-M4F firmware under emulation.
+  [qemu-system-arm]=qemu-system-arm
 )
 
 missing=()

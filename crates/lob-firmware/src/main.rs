@@ -1,0 +1,258 @@
+//! The firmware: flies `thesis-single` (seed 1) with the `thesis` and the `default` preset
+//! on a Cortex-M4F, prints every step over semihosting, measures the work of every LOB
+//! update and plan step and the stack high-water mark, then exits the emulator.
+//!
+//! Output (one line each, see `lob_firmware::report` for `STEP`/`FINAL`):
+//!
+//! ```text
+//! CALIBRATION instr=… ticks=… instr_per_tick=…
+//! STEP …                                   one per LOB
+//! COST preset=P lob=I update_instr=U plan_instr=Q|-
+//! FINAL …
+//! STACK preset=P peak_bytes=S stack_bytes=T
+//! RAM static_bytes=… stack_region_bytes=…
+//! END ok
+//! ```
+#![cfg_attr(target_os = "none", no_std, no_main)]
+
+#[cfg(not(target_os = "none"))]
+fn main() {
+    eprintln!(
+        "lob-firmware runs on thumbv7em-none-eabihf (see crates/lob-firmware/.cargo/config.toml);\n\
+         the host program is `cargo run --target x86_64-unknown-linux-gnu --features host --bin lob-firmware-host`"
+    );
+    std::process::exit(2);
+}
+
+#[cfg(target_os = "none")]
+mod firmware {
+    use core::sync::atomic::{AtomicU32, Ordering};
+
+    use cortex_m::peripheral::syst::SystClkSource;
+    use cortex_m::peripheral::SYST;
+    use cortex_m_rt::{entry, exception};
+    use cortex_m_semihosting::{debug, hprintln};
+
+    use lob_firmware::mission::{fly, Counter, Event};
+    use lob_firmware::report::{preset_name, FinalLine, StepLine};
+    use lob_firmware::{PRESETS, SEED};
+
+    /// SysTick reload: the full 24-bit range.
+    const RELOAD: u32 = 0x00FF_FFFF;
+
+    /// SysTick wraps so far (the exception counts them).
+    static WRAPS: AtomicU32 = AtomicU32::new(0);
+
+    #[exception]
+    fn SysTick() {
+        WRAPS.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Emulated instructions, from SysTick ticks on the core clock. Under `-icount shift=0`
+    /// QEMU advances virtual time by 1 ns per instruction; the MPS2's core clock ticks at
+    /// 25 MHz, so one tick is a fixed number of instructions (measured at start-up by
+    /// [`calibrate`] against a loop of known length).
+    struct SysTickCounter {
+        syst: SYST,
+        instr_per_tick: u64,
+    }
+
+    impl SysTickCounter {
+        /// Ticks since the counter was started (wraps included).
+        fn ticks(&self) -> u64 {
+            loop {
+                let before = WRAPS.load(Ordering::SeqCst);
+                let current = SYST::get_current();
+                let after = WRAPS.load(Ordering::SeqCst);
+                if before == after {
+                    return u64::from(before) * (u64::from(RELOAD) + 1)
+                        + u64::from(RELOAD - current);
+                }
+            }
+        }
+    }
+
+    impl Counter for SysTickCounter {
+        fn now(&mut self) -> u64 {
+            self.ticks() * self.instr_per_tick
+        }
+    }
+
+    /// Instructions per SysTick tick: `cortex_m::asm::delay(n)` runs n + 1 iterations of a
+    /// two-instruction loop (`subs`, `bne`).
+    fn calibrate(counter: &mut SysTickCounter) {
+        const N: u32 = 10_000_000;
+        let instr = 2 * (u64::from(N) + 1);
+        let t0 = counter.ticks();
+        cortex_m::asm::delay(N);
+        let ticks = counter.ticks() - t0;
+        // Round to the nearest integer: the calibration's own overhead is a few instructions.
+        counter.instr_per_tick = (instr + ticks / 2) / ticks.max(1);
+        hprintln!(
+            "CALIBRATION instr={} ticks={} instr_per_tick={}",
+            instr,
+            ticks,
+            counter.instr_per_tick
+        );
+    }
+
+    /// The value cortex-m-rt paints the stack with at reset (`paint-stack`).
+    const PAINT: u32 = 0xCCCC_CCCC;
+
+    extern "C" {
+        static _stack_start: u32;
+        static _stack_end: u32;
+        static __sdata: u32;
+    }
+
+    /// (lowest stack address, top of stack, start of RAM) from the linker script.
+    fn stack_bounds() -> (usize, usize, usize) {
+        let end = &raw const _stack_end as usize;
+        let start = &raw const _stack_start as usize;
+        let ram = &raw const __sdata as usize;
+        (end, start, ram)
+    }
+
+    /// Bytes of stack ever used: from the top down to the lowest word whose paint is gone.
+    #[allow(unsafe_code)]
+    fn stack_high_water() -> usize {
+        let (end, start, _) = stack_bounds();
+        let mut addr = end;
+        while addr < start {
+            // SAFETY: `addr` is a word-aligned address inside the stack region
+            // [_stack_end, _stack_start) that the linker script reserves in RAM.
+            let word = unsafe { core::ptr::read_volatile(addr as *const u32) };
+            if word != PAINT {
+                break;
+            }
+            addr += 4;
+        }
+        start - addr
+    }
+
+    /// Paint again everything below the current stack pointer (less a margin for an
+    /// exception frame), so the next mission's high-water mark is its own.
+    #[allow(unsafe_code)]
+    fn repaint_below_sp() {
+        let (end, _, _) = stack_bounds();
+        let sp = cortex_m::register::msp::read() as usize;
+        let limit = (sp.saturating_sub(256)) & !3;
+        let mut addr = end;
+        while addr < limit {
+            // SAFETY: [_stack_end, sp − 256) is below every live frame: nothing reads it
+            // until it is pushed again (an exception frame takes 104 bytes at most).
+            unsafe { core::ptr::write_volatile(addr as *mut u32, PAINT) };
+            addr += 4;
+        }
+    }
+
+    #[entry]
+    fn main() -> ! {
+        let Some(peripherals) = cortex_m::Peripherals::take() else {
+            hprintln!("END error=peripherals");
+            debug::exit(debug::EXIT_FAILURE);
+            loop {}
+        };
+        let mut syst = peripherals.SYST;
+        syst.set_clock_source(SystClkSource::Core);
+        syst.set_reload(RELOAD);
+        syst.clear_current();
+        syst.enable_interrupt();
+        syst.enable_counter();
+        // The counter holds 0 until the first tick loads the reload value.
+        while SYST::get_current() == 0 {}
+        let mut counter = SysTickCounter {
+            syst,
+            instr_per_tick: 1,
+        };
+        calibrate(&mut counter);
+
+        let (end, start, ram) = stack_bounds();
+        let mut ok = true;
+        for (i, preset) in PRESETS.into_iter().enumerate() {
+            if i > 0 {
+                repaint_below_sp();
+            }
+            let name = preset_name(preset);
+            let mut update_cost = 0u64;
+            let mut last = 0u32;
+            let result = fly(preset, SEED, &mut counter, &mut |event| match *event {
+                Event::Lob { step, cost } => {
+                    hprintln!("{}", StepLine { preset, step: &step });
+                    update_cost = cost;
+                    last = step.index;
+                }
+                Event::Plan { index, cost } => {
+                    hprintln!(
+                        "COST preset={} lob={} update_instr={} plan_instr={}",
+                        name,
+                        index,
+                        update_cost,
+                        cost
+                    );
+                }
+            });
+            match result {
+                Ok(end_state) => {
+                    hprintln!(
+                        "COST preset={} lob={} update_instr={} plan_instr=-",
+                        name,
+                        last,
+                        update_cost
+                    );
+                    hprintln!(
+                        "{}",
+                        FinalLine {
+                            preset,
+                            end: &end_state
+                        }
+                    );
+                }
+                Err(e) => {
+                    hprintln!("FINAL preset={} error={}", name, e);
+                    ok = false;
+                }
+            }
+            hprintln!(
+                "STACK preset={} peak_bytes={} stack_bytes={}",
+                name,
+                stack_high_water(),
+                start - end
+            );
+        }
+        hprintln!(
+            "RAM static_bytes={} stack_region_bytes={}",
+            end - ram,
+            start - end
+        );
+        // A stack that reached the bottom of its region has overwritten static data.
+        if stack_high_water() >= start - end {
+            hprintln!("END error=stack-overflow");
+            ok = false;
+        }
+        let _ = &counter.syst;
+        if ok {
+            hprintln!("END ok");
+            debug::exit(debug::EXIT_SUCCESS);
+        } else {
+            hprintln!("END error");
+            debug::exit(debug::EXIT_FAILURE);
+        }
+        loop {}
+    }
+
+    #[exception]
+    #[allow(unsafe_code)]
+    unsafe fn HardFault(frame: &cortex_m_rt::ExceptionFrame) -> ! {
+        hprintln!("END error=hardfault pc={:#010x}", frame.pc());
+        debug::exit(debug::EXIT_FAILURE);
+        loop {}
+    }
+
+    #[panic_handler]
+    fn panic(info: &core::panic::PanicInfo) -> ! {
+        hprintln!("END error=panic {}", info);
+        debug::exit(debug::EXIT_FAILURE);
+        loop {}
+    }
+}
