@@ -8,6 +8,8 @@ set -euo pipefail
 declare -A PACKAGES=(
   # scripts/test-firmware.sh: runs the Cortex-M4F firmware under emulation.
   [qemu-system-arm]=qemu-system-arm
+  # scripts/test-firmware.sh: flash and static RAM of the firmware ELF.
+  [binutils-arm-none-eabi]=arm-none-eabi-size
 )
 
 missing=()

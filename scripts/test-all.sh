@@ -30,6 +30,9 @@ else
   echo "!!!! WARNING: rustup could not install thumbv7em-none-eabihf; SKIPPING the no_std build !!!!"
 fi
 
+step "firmware: thesis-single on an emulated Cortex-M4F (QEMU), compared with the host"
+bash scripts/test-firmware.sh
+
 step "README main-job command"
 main_cmd=$(sed -n '/<!-- main-job -->/,/<!-- \/main-job -->/p' README.md | grep -v '^<!--' | grep -v '^```' | head -n 1)
 echo "+ $main_cmd"

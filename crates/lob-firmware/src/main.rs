@@ -150,8 +150,7 @@ mod firmware {
     fn main() -> ! {
         let Some(peripherals) = cortex_m::Peripherals::take() else {
             hprintln!("END error=peripherals");
-            debug::exit(debug::EXIT_FAILURE);
-            loop {}
+            finish(false);
         };
         let mut syst = peripherals.SYST;
         syst.set_clock_source(SystClkSource::Core);
@@ -178,7 +177,13 @@ mod firmware {
             let mut last = 0u32;
             let result = fly(preset, SEED, &mut counter, &mut |event| match *event {
                 Event::Lob { step, cost } => {
-                    hprintln!("{}", StepLine { preset, step: &step });
+                    hprintln!(
+                        "{}",
+                        StepLine {
+                            preset,
+                            step: &step
+                        }
+                    );
                     update_cost = cost;
                     last = step.index;
                 }
@@ -231,28 +236,33 @@ mod firmware {
             ok = false;
         }
         let _ = &counter.syst;
-        if ok {
-            hprintln!("END ok");
-            debug::exit(debug::EXIT_SUCCESS);
+        hprintln!("{}", if ok { "END ok" } else { "END error" });
+        finish(ok)
+    }
+
+    /// Exit the emulator (semihosting) with success or failure; on a board without a
+    /// debugger attached, sleep.
+    fn finish(ok: bool) -> ! {
+        debug::exit(if ok {
+            debug::EXIT_SUCCESS
         } else {
-            hprintln!("END error");
-            debug::exit(debug::EXIT_FAILURE);
+            debug::EXIT_FAILURE
+        });
+        loop {
+            cortex_m::asm::wfi();
         }
-        loop {}
     }
 
     #[exception]
     #[allow(unsafe_code)]
     unsafe fn HardFault(frame: &cortex_m_rt::ExceptionFrame) -> ! {
         hprintln!("END error=hardfault pc={:#010x}", frame.pc());
-        debug::exit(debug::EXIT_FAILURE);
-        loop {}
+        finish(false)
     }
 
     #[panic_handler]
     fn panic(info: &core::panic::PanicInfo) -> ! {
         hprintln!("END error=panic {}", info);
-        debug::exit(debug::EXIT_FAILURE);
-        loop {}
+        finish(false)
     }
 }

@@ -184,7 +184,9 @@ pub fn fly(
         return Err(FlyError::Unsupported("baseline paths and a second fix"));
     }
     if config.stop.on_inconsistent != InconsistencyPolicy::SkipLob {
-        return Err(FlyError::Unsupported("an integrity policy other than skip_lob"));
+        return Err(FlyError::Unsupported(
+            "an integrity policy other than skip_lob",
+        ));
     }
     let truth = target.position;
     let kin = config.agent.kinematics().map_err(FlyError::Sim)?;
