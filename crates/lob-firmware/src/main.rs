@@ -6,6 +6,7 @@
 //!
 //! ```text
 //! CALIBRATION instr=… ticks=… instr_per_tick=…
+//! OPCOST op=… instr_per_call=…             f64 add/mul/div, sqrt, sin_cos, atan2
 //! STEP …                                   one per LOB
 //! COST preset=P lob=I update_instr=U plan_instr=Q|-
 //! FINAL …
@@ -96,6 +97,45 @@ mod firmware {
         );
     }
 
+    /// Instructions per call of the float operations that dominate the core's work on a
+    /// Cortex-M4F (its FPU is single precision: every `f64` operation is a software
+    /// routine), net of the loop around them.
+    fn op_costs(counter: &mut SysTickCounter) {
+        use core::hint::black_box;
+        use lob_core::math;
+        const CALLS: u32 = 2000;
+        let mut measure = |f: &dyn Fn(f64) -> f64| {
+            let t0 = counter.now();
+            for i in 0..CALLS {
+                black_box(f(black_box(0.5 + f64::from(i) * 1e-3)));
+            }
+            counter.now() - t0
+        };
+        let base = measure(&|x| x);
+        let ops: [(&str, &dyn Fn(f64) -> f64); 6] = [
+            ("f64_add", &|x| x + 1.25),
+            ("f64_mul", &|x| x * 1.25),
+            ("f64_div", &|x| 1.25 / x),
+            ("sqrt", &math::sqrt),
+            ("sin_cos", &|x| {
+                let (s, c) = math::sin_cos(x);
+                s + c
+            }),
+            ("atan2", &|x| math::atan2(x, 0.75)),
+            ("f32_mul_add", &|x| {
+                f64::from(black_box(x as f32) * 1.25 + 0.5)
+            }),
+        ];
+        for (name, f) in ops {
+            let net = measure(f).saturating_sub(base);
+            hprintln!(
+                "OPCOST op={} instr_per_call={}",
+                name,
+                net / u64::from(CALLS)
+            );
+        }
+    }
+
     /// The value cortex-m-rt paints the stack with at reset (`paint-stack`).
     const PAINT: u32 = 0xCCCC_CCCC;
 
@@ -165,6 +205,7 @@ mod firmware {
             instr_per_tick: 1,
         };
         calibrate(&mut counter);
+        op_costs(&mut counter);
 
         let (end, start, ram) = stack_bounds();
         let mut ok = true;
