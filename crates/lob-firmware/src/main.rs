@@ -122,9 +122,6 @@ mod firmware {
                 s + c
             }),
             ("atan2", &|x| math::atan2(x, 0.75)),
-            ("f32_mul_add", &|x| {
-                f64::from(black_box(x as f32) * 1.25 + 0.5)
-            }),
         ];
         for (name, f) in ops {
             let net = measure(f).saturating_sub(base);
