@@ -7,6 +7,8 @@
 //! ```text
 //! CALIBRATION instr=… ticks=… instr_per_tick=…
 //! OPCOST op=… instr_per_call=…             f64 add/mul/div, sqrt, sin_cos, atan2
+//! CAPACITY region_vertices=N lob_history=L
+//! SIZE bytes=… what=…                      size_of the mission state's parts
 //! STEP …                                   one per LOB
 //! COST preset=P lob=I update_instr=U plan_instr=Q|-
 //! FINAL …
@@ -34,7 +36,7 @@ mod firmware {
     use cortex_m_rt::{entry, exception};
     use cortex_m_semihosting::{debug, hprintln};
 
-    use lob_firmware::mission::{fly, Counter, Event};
+    use lob_firmware::mission::{fly, state_sizes, Counter, Event, LOB_HISTORY, REGION_VERTICES};
     use lob_firmware::report::{preset_name, FinalLine, StepLine};
     use lob_firmware::{PRESETS, SEED};
 
@@ -203,6 +205,14 @@ mod firmware {
         };
         calibrate(&mut counter);
         op_costs(&mut counter);
+        hprintln!(
+            "CAPACITY region_vertices={} lob_history={}",
+            REGION_VERTICES,
+            LOB_HISTORY
+        );
+        for (what, bytes) in state_sizes() {
+            hprintln!("SIZE bytes={} what={}", bytes, what);
+        }
 
         let (end, start, ram) = stack_bounds();
         let mut ok = true;

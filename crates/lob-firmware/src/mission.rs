@@ -33,6 +33,28 @@ pub const REGION_VERTICES: usize = 32;
 /// planner's Fisher information is summed over it). The mission stops at L measurements.
 pub const LOB_HISTORY: usize = 128;
 
+/// `core::mem::size_of` of the mission state, largest parts first: (what, bytes). On the
+/// target this is the state the stack holds for one target.
+#[must_use]
+pub fn state_sizes() -> [(&'static str, usize); 5] {
+    [
+        (
+            "ConsistentRegion<N, L> (region + LOB history)",
+            core::mem::size_of::<ConsistentRegion<REGION_VERTICES, LOB_HISTORY>>(),
+        ),
+        (
+            "ConvexRegion<N> (one region)",
+            core::mem::size_of::<ConvexRegion<REGION_VERTICES>>(),
+        ),
+        (
+            "sensor positions [Point; L] (Fisher information)",
+            core::mem::size_of::<[Point; LOB_HISTORY]>(),
+        ),
+        ("Planner", core::mem::size_of::<Planner>()),
+        ("PleAccumulator", core::mem::size_of::<PleAccumulator>()),
+    ]
+}
+
 /// The reference scenario the firmware flies: `thesis-single` (SPEC §8).
 pub const SCENARIO: &str = "thesis-single";
 
