@@ -1,27 +1,25 @@
-//! The onboard mission loop: every Δt read a bearing, update the target's localization,
-//! plan the next heading, fly it.
+//! The onboard mission loop: every Δt read a bearing, update the target's track, plan the
+//! next heading from the track, fly it.
 //!
-//! Here the bearing comes from the simulator's truth and noise (`sim::noise::BearingNoise`
-//! with the scenario's seed) and the flight from the kinematics model, so the run can be
-//! compared with the host; on a real board those two lines are the direction finder and
-//! the autopilot. The localization and the planning are the same calls a live loop makes.
+//! The localization is [`lob_core::track::Track`] and the planning
+//! [`Planner::plan_tracks`] — the public engine every front end drives. Here the bearing
+//! comes from the simulator's truth and noise (`sim::noise::BearingNoise` with the
+//! scenario's seed) and the flight from the kinematics model, so the run can be compared
+//! with the host; on a real board those two lines are the direction finder and the
+//! autopilot. The loop never calls `sim::run_mission`.
 //!
 //! No allocation: the whole mission state lives in this function's frame, sized by
 //! [`REGION_VERTICES`] and [`LOB_HISTORY`].
 
 use lob_core::angle::Angle;
-use lob_core::crlb::FisherInformation;
-use lob_core::ellipse::{ellipse_of, Ellipse};
-use lob_core::estimate::PleAccumulator;
 use lob_core::frame::Point;
 use lob_core::geometry::{ConvexRegion, SearchArea};
-use lob_core::integrity::{AddReport, ConsistentRegion, IntegrityError};
 use lob_core::kinematics::AgentState;
-use lob_core::lob::Lob;
-use lob_core::plan::{AimPoint, Planner, Preset, TargetView, Zones};
-use lob_core::sim::config::{InconsistencyPolicy, MissionConfig};
+use lob_core::plan::{PlanError, Planner, Preset, Zones};
+use lob_core::sim::config::MissionConfig;
 use lob_core::sim::noise::BearingNoise;
 use lob_core::sim::SimError;
+use lob_core::track::{LobFate, Observation, RejectReason, Track, TrackError};
 
 /// N: vertex capacity of the feasible region. A region of the thesis mission has at most
 /// a few tens of vertices; on overflow the region is simplified conservatively (it still
@@ -29,31 +27,29 @@ use lob_core::sim::SimError;
 /// its honesty.
 pub const REGION_VERTICES: usize = 32;
 
-/// L: most LOBs kept in the history (the integrity check's recovery works on it, and the
+/// L: most LOBs kept in the track's history (the integrity recovery works on it, and the
 /// planner's Fisher information is summed over it). The mission stops at L measurements.
 pub const LOB_HISTORY: usize = 128;
 
 /// `core::mem::size_of` of the mission state, largest parts first: (what, bytes). On the
 /// target this is the state the stack holds for one target.
 #[must_use]
-pub fn state_sizes() -> [(&'static str, usize); 5] {
+pub fn state_sizes() -> [(&'static str, usize); 3] {
     [
         (
-            "ConsistentRegion<N, L> (region + LOB history)",
-            core::mem::size_of::<ConsistentRegion<REGION_VERTICES, LOB_HISTORY>>(),
+            "Track<N, L> (region, LOB history, estimate, ellipse)",
+            core::mem::size_of::<OnboardTrack>(),
         ),
         (
-            "ConvexRegion<N> (one region)",
+            "ConvexRegion<N> (one region; the planner scores copies)",
             core::mem::size_of::<ConvexRegion<REGION_VERTICES>>(),
         ),
-        (
-            "sensor positions [Point; L] (Fisher information)",
-            core::mem::size_of::<[Point; LOB_HISTORY]>(),
-        ),
         ("Planner", core::mem::size_of::<Planner>()),
-        ("PleAccumulator", core::mem::size_of::<PleAccumulator>()),
     ]
 }
+
+/// The firmware's track: [`REGION_VERTICES`] vertices, [`LOB_HISTORY`] LOBs.
+pub type OnboardTrack = Track<REGION_VERTICES, LOB_HISTORY>;
 
 /// The reference scenario the firmware flies: `thesis-single` (SPEC §8).
 pub const SCENARIO: &str = "thesis-single";
@@ -67,7 +63,8 @@ pub enum Status {
     Refining,
     /// The goal semi-major ρ_d was reached with this LOB.
     Done,
-    /// The LOB would have emptied the region and was refused (the region is as before).
+    /// The LOB would have emptied the region; the track's integrity policy refused it or
+    /// made the region consistent again.
     Inconsistent,
 }
 
@@ -164,10 +161,12 @@ impl Counter for NoCounter {
 pub enum FlyError {
     /// The scenario configuration is invalid.
     Sim(SimError),
-    /// The integrity layer failed (capacity).
-    Integrity(IntegrityError),
-    /// A LOB could not be formed (non-finite input).
-    Input(lob_core::lob::InputError),
+    /// The track failed (configuration, geometry capacity).
+    Track(TrackError),
+    /// The track refused a LOB (invalid input, full history).
+    Rejected(RejectReason),
+    /// The planner could not plan.
+    Plan(PlanError),
     /// The scenario asks for something this loop does not fly.
     Unsupported(&'static str),
 }
@@ -176,8 +175,9 @@ impl core::fmt::Display for FlyError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             FlyError::Sim(e) => write!(f, "scenario: {e}"),
-            FlyError::Integrity(e) => write!(f, "integrity: {e}"),
-            FlyError::Input(e) => write!(f, "LOB: {e}"),
+            FlyError::Track(e) => write!(f, "track: {e}"),
+            FlyError::Rejected(r) => write!(f, "LOB rejected: {r:?}"),
+            FlyError::Plan(e) => write!(f, "planner: {e}"),
             FlyError::Unsupported(what) => write!(f, "not supported onboard: {what}"),
         }
     }
@@ -202,23 +202,24 @@ pub fn fly(
     let [target] = config.targets.as_slice() else {
         return Err(FlyError::Unsupported("exactly one target"));
     };
-    if config.planner.baseline.is_some() || config.agent.second_fix.is_some() {
+    if config.baseline.is_some() || config.agent.second_fix.is_some() {
         return Err(FlyError::Unsupported("baseline paths and a second fix"));
     }
-    if config.stop.on_inconsistent != InconsistencyPolicy::SkipLob {
-        return Err(FlyError::Unsupported(
-            "an integrity policy other than skip_lob",
-        ));
+    let z = &config.zones;
+    if z.keep_out_radius_m.is_some()
+        || !z.obstacles.is_empty()
+        || !z.polygon_obstacles.is_empty()
+        || z.fence.is_some()
+    {
+        return Err(FlyError::Unsupported("zones"));
     }
     let truth = target.position;
     let kin = config.agent.kinematics().map_err(FlyError::Sim)?;
     let eps = config.sensor.half_width().map_err(FlyError::Sim)?;
     let sigma = config.sensor.sigma_rad();
-    let settings = config.resolved_planner(None);
-    let planner = Planner::new(settings, kin, config.planner.multi_target)
-        .map_err(|_| FlyError::Unsupported("planner settings"))?;
+    let planner = Planner::new(config.resolved_planner(None), kin, config.multi_target)
+        .map_err(FlyError::Plan)?;
     let mut noise = BearingNoise::new(&config.sensor, seed).map_err(FlyError::Sim)?;
-    let policy = config.stop.on_inconsistent.integrity_policy();
     let zones = Zones::default();
 
     let start = config.agent.start;
@@ -226,117 +227,70 @@ pub fn fly(
         config.search_area.center.unwrap_or(start),
         config.search_area.half_side_m,
     );
-    let region0: ConvexRegion<REGION_VERTICES> = ConvexRegion::from_search_area(&area)
-        .map_err(|e| FlyError::Integrity(IntegrityError::Geometry(e)))?;
-    let mut region: ConsistentRegion<REGION_VERTICES, LOB_HISTORY> =
-        ConsistentRegion::from_region(region0);
-    let mut ple = PleAccumulator::new();
-    let mut positions: [Point; LOB_HISTORY] = [Point::zeros(); LOB_HISTORY];
-    let mut estimate: Option<Point> = None;
-    let mut ellipse: Option<Ellipse> = None;
-    let mut acquired = false;
-    let mut done = false;
-    let mut max_vertices: u16 = 0;
-
+    let mut track = OnboardTrack::new(&area, config.track_config()).map_err(FlyError::Track)?;
     let mut state = AgentState::new(start, Angle::from_deg(config.agent.initial_heading_deg));
     let max_lobs = (config.stop.max_measurements as usize).min(LOB_HISTORY);
-    let mut lobs: u32 = 0;
+    let mut max_vertices: u16 = 0;
     for n in 0..max_lobs {
         let index = n as u32;
-        // Read a bearing (here: truth + the simulator's noise).
+        // 1. Read a bearing (here: truth + the simulator's noise).
         let d = truth - state.position;
         let measured = Angle::from_rad(Angle::of_vector(d.x, d.y).rad() + noise.next_error().0);
-        let lob = Lob::with_sigma(state.position, measured, eps, sigma).map_err(FlyError::Input)?;
+        let obs = Observation::new(index, state.position, measured, eps)
+            .with_sigma_rad(sigma)
+            .with_time_s(f64::from(index) * kin.dt_s());
 
-        // Update the localization.
+        // 2. Update the track.
         let t0 = counter.now();
-        let mut status = if acquired {
+        let mut status = if track.is_acquired() {
             Status::Refining
         } else {
             Status::Acquiring
         };
-        match region.add(&lob, policy).map_err(FlyError::Integrity)? {
-            AddReport::Accepted { .. } => {}
-            _ => {
-                status = Status::Inconsistent;
-                region.resume();
-            }
+        let outcome = track.add(&obs).map_err(FlyError::Track)?;
+        match outcome.fate {
+            LobFate::Used | LobFate::Unbounded => {}
+            LobFate::Inconsistent { .. } => status = Status::Inconsistent,
+            LobFate::Rejected { reason } => return Err(FlyError::Rejected(reason)),
         }
-        ple.add(&lob);
-        positions[n] = state.position;
-        lobs += 1;
-        estimate = ple.position().ok();
-        let f = region.region();
-        ellipse = if f.is_bounded() {
-            ellipse_of(config.stop.ellipse_method, f.vertices()).ok()
-        } else {
-            None
-        };
-        if !acquired {
-            let min = u32::from(settings.acquire_min_lobs);
-            acquired = estimate.is_some_and(|e| {
-                f.is_bounded() && lobs >= min && (f.contains(e) || lobs >= 2 * min)
-            });
-        }
-        if let Some(e) = ellipse {
-            if e.semi_major_m <= config.stop.goal_semi_major_m && status != Status::Inconsistent {
-                done = true;
-                status = Status::Done;
-            }
+        if outcome.reached_goal {
+            status = Status::Done;
         }
         let cost = counter.now().saturating_sub(t0);
-        max_vertices = max_vertices.max(f.len() as u16);
+        let vertices = track.region().len() as u16;
+        max_vertices = max_vertices.max(vertices);
         observer(&Event::Lob {
             step: Step {
                 index,
                 position: state.position,
                 heading_deg: state.heading.wrapped().deg(),
-                estimate: ellipse.map(|e| e.center).or(estimate),
-                semi_major_m: ellipse.map(|e| e.semi_major_m),
-                region_vertices: f.len() as u16,
+                estimate: track.estimate(),
+                semi_major_m: track.semi_major_m(),
+                region_vertices: vertices,
                 status,
             },
             cost,
         });
-        if done || n + 1 == max_lobs {
+        if track.reached_goal() || track.is_stopped() || n + 1 == max_lobs {
             break;
         }
 
-        // Plan the next heading and fly it.
+        // 3. Plan the next heading from the track; 4. fly it (here: the kinematics model).
         let t0 = counter.now();
-        let aim = match settings.aim {
-            AimPoint::Ple => estimate,
-            AimPoint::RegionCenter => ellipse.map(|e| e.center).or(estimate),
-        };
-        let outcome = match aim.filter(|_| acquired) {
-            Some(aim) => {
-                let mut information = FisherInformation::new();
-                for p in &positions[..=n] {
-                    let _ = information.add(*p, aim, sigma);
-                }
-                let view = TargetView {
-                    region: region.region(),
-                    information,
-                    aim,
-                    half_width: eps,
-                    sigma_rad: sigma,
-                    semi_major_m: ellipse.map_or(f64::INFINITY, |e| e.semi_major_m),
-                };
-                planner.plan(&state, &[view], &zones)
-            }
-            None => planner.plan::<REGION_VERTICES>(&state, &[], &zones),
-        };
+        let outcome = planner
+            .plan_tracks(&state, &[&track], &zones)
+            .map_err(FlyError::Plan)?;
         state = kin.step(&state, outcome.turn_rad);
         let cost = counter.now().saturating_sub(t0);
         observer(&Event::Plan { index, cost });
     }
 
-    let estimate = ellipse.map(|e| e.center).or(estimate);
+    let estimate = track.estimate();
     Ok(Final {
-        lobs,
-        reached_goal: done,
+        lobs: track.submitted(),
+        reached_goal: track.reached_goal(),
         estimate,
-        semi_major_m: ellipse.map(|e| e.semi_major_m),
+        semi_major_m: track.semi_major_m(),
         miss_distance_m: estimate.map(|e| (e - truth).norm()),
         max_region_vertices: max_vertices,
     })
