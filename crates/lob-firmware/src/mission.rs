@@ -34,11 +34,19 @@ pub const LOB_HISTORY: usize = 128;
 /// `core::mem::size_of` of the mission state, largest parts first: (what, bytes). On the
 /// target this is the state the stack holds for one target.
 #[must_use]
-pub fn state_sizes() -> [(&'static str, usize); 3] {
+pub fn state_sizes() -> [(&'static str, usize); 5] {
     [
         (
             "Track<N, L> (region, LOB history, estimate, ellipse)",
             core::mem::size_of::<OnboardTrack>(),
+        ),
+        (
+            "Track<N, L/2> (for the cost of one LOB of history)",
+            core::mem::size_of::<Track<REGION_VERTICES, { LOB_HISTORY / 2 }>>(),
+        ),
+        (
+            "Track<N/2, L> (for the cost of one vertex)",
+            core::mem::size_of::<Track<{ REGION_VERTICES / 2 }, LOB_HISTORY>>(),
         ),
         (
             "ConvexRegion<N> (one region; the planner scores copies)",

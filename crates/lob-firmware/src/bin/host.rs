@@ -312,8 +312,14 @@ fn compare(text: &str) -> ExitCode {
         println!("\nfirmware == host: every step within the tolerance");
         ExitCode::SUCCESS
     } else {
-        for f in &failures {
+        // The first differences say what went wrong; once a mission diverges every later
+        // line differs.
+        const SHOWN: usize = 12;
+        for f in failures.iter().take(SHOWN) {
             eprintln!("MISMATCH {f}");
+        }
+        if failures.len() > SHOWN {
+            eprintln!("… and {} more", failures.len() - SHOWN);
         }
         eprintln!("{} mismatches", failures.len());
         ExitCode::FAILURE
