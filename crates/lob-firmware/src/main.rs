@@ -1,5 +1,6 @@
-//! The firmware: flies `thesis-single` (seed 1) with the `thesis` and the `default` preset
-//! on a Cortex-M4F, prints every step over semihosting, measures the work of every LOB
+//! The firmware: flies `thesis-single` (seed 1) with the `thesis` and the `default` preset,
+//! and with the `thesis` preset and injected outliers, on a Cortex-M4F; prints every step
+//! over semihosting, measures the work of every LOB
 //! update and plan step and the stack high-water mark, then exits the emulator.
 //!
 //! Output (one line each, see `lob_firmware::report` for `STEP`/`FINAL`):
@@ -10,9 +11,9 @@
 //! CAPACITY region_vertices=N lob_history=L
 //! SIZE bytes=… what=…                      size_of the mission state's parts
 //! STEP …                                   one per LOB
-//! COST preset=P lob=I update_instr=U plan_instr=Q|-
+//! COST mission=M lob=I update_instr=U plan_instr=Q|-
 //! FINAL …
-//! STACK preset=P peak_bytes=S stack_bytes=T
+//! STACK mission=M peak_bytes=S stack_bytes=T
 //! RAM static_bytes=… stack_region_bytes=…
 //! END ok
 //! ```
@@ -37,8 +38,8 @@ mod firmware {
     use cortex_m_semihosting::{debug, hprintln};
 
     use lob_firmware::mission::{fly, state_sizes, Counter, Event, LOB_HISTORY, REGION_VERTICES};
-    use lob_firmware::report::{preset_name, FinalLine, StepLine};
-    use lob_firmware::{PRESETS, SEED};
+    use lob_firmware::report::{FinalLine, StepLine};
+    use lob_firmware::{MISSIONS, SEED};
 
     /// SysTick reload: the full 24-bit range.
     const RELOAD: u32 = 0x00FF_FFFF;
@@ -216,19 +217,19 @@ mod firmware {
 
         let (end, start, ram) = stack_bounds();
         let mut ok = true;
-        for (i, preset) in PRESETS.into_iter().enumerate() {
+        for (i, mission) in MISSIONS.into_iter().enumerate() {
             if i > 0 {
                 repaint_below_sp();
             }
-            let name = preset_name(preset);
+            let name = mission.name;
             let mut update_cost = 0u64;
             let mut last = 0u32;
-            let result = fly(preset, SEED, &mut counter, &mut |event| match *event {
+            let result = fly(mission, SEED, &mut counter, &mut |event| match *event {
                 Event::Lob { step, cost } => {
                     hprintln!(
                         "{}",
                         StepLine {
-                            preset,
+                            mission,
                             step: &step
                         }
                     );
@@ -237,7 +238,7 @@ mod firmware {
                 }
                 Event::Plan { index, cost } => {
                     hprintln!(
-                        "COST preset={} lob={} update_instr={} plan_instr={}",
+                        "COST mission={} lob={} update_instr={} plan_instr={}",
                         name,
                         index,
                         update_cost,
@@ -248,7 +249,7 @@ mod firmware {
             match result {
                 Ok(end_state) => {
                     hprintln!(
-                        "COST preset={} lob={} update_instr={} plan_instr=-",
+                        "COST mission={} lob={} update_instr={} plan_instr=-",
                         name,
                         last,
                         update_cost
@@ -256,18 +257,18 @@ mod firmware {
                     hprintln!(
                         "{}",
                         FinalLine {
-                            preset,
+                            mission,
                             end: &end_state
                         }
                     );
                 }
                 Err(e) => {
-                    hprintln!("FINAL preset={} error={}", name, e);
+                    hprintln!("FINAL mission={} error={}", name, e);
                     ok = false;
                 }
             }
             hprintln!(
-                "STACK preset={} peak_bytes={} stack_bytes={}",
+                "STACK mission={} peak_bytes={} stack_bytes={}",
                 name,
                 stack_high_water(),
                 start - end

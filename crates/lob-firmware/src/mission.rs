@@ -15,7 +15,9 @@ use lob_core::angle::Angle;
 use lob_core::frame::Point;
 use lob_core::geometry::{ConvexRegion, SearchArea};
 use lob_core::kinematics::AgentState;
-use lob_core::plan::{PlanError, Planner, Preset, Zones};
+use lob_core::plan::{PlanError, Planner, Zones};
+
+use crate::{Mission, OUTLIER_MAGNITUDE_DEG};
 use lob_core::sim::config::MissionConfig;
 use lob_core::sim::noise::BearingNoise;
 use lob_core::sim::SimError;
@@ -191,22 +193,25 @@ impl core::fmt::Display for FlyError {
     }
 }
 
-/// The scenario flown for `preset`: `thesis-single` with the preset forced (as
-/// `lob-cli run scenarios/thesis-single.toml --preset P` does).
+/// The scenario flown for `mission`: `thesis-single` with the mission's preset (as
+/// `lob-cli run scenarios/thesis-single.toml --preset P` does) and outlier rate.
 #[must_use]
-pub fn scenario(preset: Preset) -> MissionConfig {
-    MissionConfig::thesis_single(preset)
+pub fn scenario(mission: Mission) -> MissionConfig {
+    let mut c = MissionConfig::thesis_single(mission.preset);
+    c.sensor.outlier_rate = mission.outlier_rate;
+    c.sensor.outlier_magnitude_deg = OUTLIER_MAGNITUDE_DEG;
+    c
 }
 
-/// Fly `thesis-single` with `preset` and `seed`, reporting every LOB and plan step to
+/// Fly `mission` with `seed`, reporting every LOB and plan step to
 /// `observer`, with the work of each measured by `counter`.
 pub fn fly(
-    preset: Preset,
+    mission: Mission,
     seed: u64,
     counter: &mut impl Counter,
     observer: &mut impl FnMut(&Event),
 ) -> Result<Final, FlyError> {
-    let config = scenario(preset);
+    let config = scenario(mission);
     let [target] = config.targets.as_slice() else {
         return Err(FlyError::Unsupported("exactly one target"));
     };

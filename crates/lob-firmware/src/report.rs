@@ -2,8 +2,8 @@
 //! stdout, byte for byte the same format, so the two runs can be compared line by line.
 //!
 //! ```text
-//! STEP preset=thesis lob=0 x=-2000.0 y=-2000.0 heading_deg=0.0 est_x=- est_y=- semi_major_m=- vertices=4 status=acquiring
-//! FINAL preset=thesis lobs=41 reached_goal=true est_x=… est_y=… semi_major_m=… miss_m=… max_vertices=…
+//! STEP mission=thesis preset=thesis lob=0 x=-2000.0 y=-2000.0 heading_deg=0.0 est_x=- est_y=- semi_major_m=- vertices=4 status=acquiring
+//! FINAL mission=thesis preset=thesis lobs=51 reached_goal=true est_x=… est_y=… semi_major_m=… miss_m=… max_vertices=…
 //! ```
 //!
 //! Floats are printed with `{:?}`: the shortest decimal that reads back as the same `f64`,
@@ -14,6 +14,7 @@ use core::fmt;
 use lob_core::plan::Preset;
 
 use crate::mission::{Final, Step};
+use crate::Mission;
 
 /// The name of a preset as the CLI spells it (`--preset thesis|default`).
 #[must_use]
@@ -39,8 +40,8 @@ impl fmt::Display for Opt {
 /// The `STEP` line of one LOB.
 #[derive(Debug, Clone, Copy)]
 pub struct StepLine<'a> {
-    /// The preset flown.
-    pub preset: Preset,
+    /// The mission flown.
+    pub mission: Mission,
     /// The step.
     pub step: &'a Step,
 }
@@ -50,8 +51,9 @@ impl fmt::Display for StepLine<'_> {
         let s = self.step;
         write!(
             f,
-            "STEP preset={} lob={} x={:?} y={:?} heading_deg={:?} est_x={} est_y={} semi_major_m={} vertices={} status={}",
-            preset_name(self.preset),
+            "STEP mission={} preset={} lob={} x={:?} y={:?} heading_deg={:?} est_x={} est_y={} semi_major_m={} vertices={} status={}",
+            self.mission.name,
+            preset_name(self.mission.preset),
             s.index,
             s.position.x,
             s.position.y,
@@ -68,8 +70,8 @@ impl fmt::Display for StepLine<'_> {
 /// The `FINAL` line of a mission.
 #[derive(Debug, Clone, Copy)]
 pub struct FinalLine<'a> {
-    /// The preset flown.
-    pub preset: Preset,
+    /// The mission flown.
+    pub mission: Mission,
     /// The end of the mission.
     pub end: &'a Final,
 }
@@ -79,8 +81,9 @@ impl fmt::Display for FinalLine<'_> {
         let e = self.end;
         write!(
             f,
-            "FINAL preset={} lobs={} reached_goal={} est_x={} est_y={} semi_major_m={} miss_m={} max_vertices={}",
-            preset_name(self.preset),
+            "FINAL mission={} preset={} lobs={} reached_goal={} est_x={} est_y={} semi_major_m={} miss_m={} max_vertices={}",
+            self.mission.name,
+            preset_name(self.mission.preset),
             e.lobs,
             e.reached_goal,
             Opt(e.estimate.map(|p| p.x)),

@@ -1,7 +1,7 @@
 //! The host side of the firmware check.
 //!
 //! ```text
-//! lob-firmware-host print            the step lines of both presets, as the firmware prints them
+//! lob-firmware-host print            the step lines of every mission, as the firmware prints them
 //! lob-firmware-host compare LOG      compare the firmware's output (QEMU) with the host run and
 //!                                    with the simulator (`sim::run_mission`); print the budget
 //! ```
@@ -15,8 +15,8 @@ use std::process::ExitCode;
 
 use lob_core::sim::run_mission;
 use lob_firmware::mission::{fly, scenario, Event, Final, NoCounter, Step};
-use lob_firmware::report::{preset_name, FinalLine, StepLine};
-use lob_firmware::{Preset, PRESETS, SEED};
+use lob_firmware::report::{FinalLine, StepLine};
+use lob_firmware::{Mission, MISSIONS, SEED};
 
 /// Relative tolerance of a float compared between the firmware and the host.
 const REL_TOL: f64 = 1e-9;
@@ -63,26 +63,26 @@ fn main() -> ExitCode {
 }
 
 /// One mission on the host: its steps and end.
-fn host_mission(preset: Preset) -> Result<(Vec<Step>, Final), String> {
+fn host_mission(mission: Mission) -> Result<(Vec<Step>, Final), String> {
     let mut steps = Vec::new();
-    let end = fly(preset, SEED, &mut NoCounter, &mut |e| {
+    let end = fly(mission, SEED, &mut NoCounter, &mut |e| {
         if let Event::Lob { step, .. } = e {
             steps.push(*step);
         }
     })
-    .map_err(|e| format!("{} preset: {e}", preset_name(preset)))?;
+    .map_err(|e| format!("mission {}: {e}", mission.name))?;
     Ok((steps, end))
 }
 
-/// The STEP and FINAL lines of both presets on the host.
+/// The STEP and FINAL lines of every mission on the host.
 fn host_lines() -> Result<Vec<String>, String> {
     let mut lines = Vec::new();
-    for preset in PRESETS {
-        let (steps, end) = host_mission(preset)?;
+    for mission in MISSIONS {
+        let (steps, end) = host_mission(mission)?;
         for s in &steps {
-            lines.push(StepLine { preset, step: s }.to_string());
+            lines.push(StepLine { mission, step: s }.to_string());
         }
-        lines.push(FinalLine { preset, end: &end }.to_string());
+        lines.push(FinalLine { mission, end: &end }.to_string());
     }
     Ok(lines)
 }
@@ -128,7 +128,7 @@ fn compare_line(fw: &str, host: &str, worst: &mut BTreeMap<String, Worst>) -> Ve
                         rel,
                         at: format!(
                             "{} lob={}",
-                            ff.get("preset").unwrap_or(&"?"),
+                            ff.get("mission").unwrap_or(&"?"),
                             ff.get("lob").unwrap_or(&"-")
                         ),
                     };
@@ -149,13 +149,13 @@ fn compare_line(fw: &str, host: &str, worst: &mut BTreeMap<String, Worst>) -> Ve
 }
 
 /// The simulator's own run of the same mission agrees with the onboard loop on the host.
-fn check_against_simulator(preset: Preset, steps: &[Step], end: &Final) -> Vec<String> {
+fn check_against_simulator(mission: Mission, steps: &[Step], end: &Final) -> Vec<String> {
     let mut records = Vec::new();
-    let summary = match run_mission(&scenario(preset), SEED, &mut |r| records.push(*r)) {
+    let summary = match run_mission(&scenario(mission), SEED, &mut |r| records.push(*r)) {
         Ok(s) => s,
         Err(e) => return vec![format!("run_mission: {e}")],
     };
-    let name = preset_name(preset);
+    let name = mission.name;
     let mut failures = Vec::new();
     if records.len() != steps.len() || summary.lobs != end.lobs {
         failures.push(format!(
@@ -200,7 +200,7 @@ fn median_max(v: &mut [u64]) -> (u64, u64) {
 
 /// Print the budget measured by the firmware (COST, STACK, RAM lines) as a Markdown table.
 fn print_budget(fw_lines: &[&str]) {
-    // Per preset: update and plan counts, and the largest update + plan of one LOB.
+    // Per mission: update and plan counts, and the largest update + plan of one LOB.
     let mut rows: BTreeMap<&str, (Vec<u64>, Vec<u64>, u64)> = BTreeMap::new();
     let mut stack: BTreeMap<String, String> = BTreeMap::new();
     let mut static_bytes = String::from("?");
@@ -210,10 +210,10 @@ fn print_budget(fw_lines: &[&str]) {
         };
         match kind {
             "COST" => {
-                let Some(preset) = f.get("preset").copied() else {
+                let Some(mission) = f.get("mission").copied() else {
                     continue;
                 };
-                let e = rows.entry(preset).or_default();
+                let e = rows.entry(mission).or_default();
                 let u: u64 = f
                     .get("update_instr")
                     .and_then(|v| v.parse().ok())
@@ -224,7 +224,7 @@ fn print_budget(fw_lines: &[&str]) {
                 e.2 = e.2.max(u + p.unwrap_or(0));
             }
             "STACK" => {
-                if let (Some(p), Some(b)) = (f.get("preset"), f.get("peak_bytes")) {
+                if let (Some(p), Some(b)) = (f.get("mission"), f.get("peak_bytes")) {
                     stack.insert((*p).to_string(), (*b).to_string());
                 }
             }
@@ -238,17 +238,17 @@ fn print_budget(fw_lines: &[&str]) {
     }
     let ms = |instr: u64| instr as f64 / PROJECTED_HZ * 1e3;
     println!("\nbudget (instructions counted by QEMU -icount; projection at 168 MHz, 1 instruction per cycle):\n");
-    println!("| preset | LOB updates | update median / max (instr) | plan steps | plan median / max (instr) | worst LOB update + plan at 168 MHz | share of Δt = 10 s | peak stack (B) | static RAM (B) |");
+    println!("| mission | LOB updates | update median / max (instr) | plan steps | plan median / max (instr) | worst LOB update + plan at 168 MHz | share of Δt = 10 s | peak stack (B) | static RAM (B) |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    for (preset, (mut upd, mut plan, step_max)) in rows {
+    for (mission, (mut upd, mut plan, step_max)) in rows {
         let (nu, np) = (upd.len(), plan.len());
         let (um, ux) = median_max(&mut upd);
         let (pm, px) = median_max(&mut plan);
         let worst = ms(step_max);
         println!(
-            "| {preset} | {nu} | {um} / {ux} | {np} | {pm} / {px} | {worst:.1} ms | {:.2} % | {} | {static_bytes} |",
+            "| {mission} | {nu} | {um} / {ux} | {np} | {pm} / {px} | {worst:.1} ms | {:.2} % | {} | {static_bytes} |",
             worst / (INTERVAL_S * 1e3) * 100.0,
-            stack.get(preset).map_or("?", String::as_str),
+            stack.get(mission).map_or("?", String::as_str),
         );
     }
 }
@@ -264,22 +264,22 @@ fn compare(text: &str) -> ExitCode {
         }
     }
     let mut worst = BTreeMap::new();
-    for preset in PRESETS {
-        let name = preset_name(preset);
-        let (steps, end) = match host_mission(preset) {
+    for mission in MISSIONS {
+        let name = mission.name;
+        let (steps, end) = match host_mission(mission) {
             Ok(m) => m,
             Err(e) => {
                 failures.push(e);
                 continue;
             }
         };
-        failures.extend(check_against_simulator(preset, &steps, &end));
+        failures.extend(check_against_simulator(mission, &steps, &end));
         let mut host: Vec<String> = steps
             .iter()
-            .map(|s| StepLine { preset, step: s }.to_string())
+            .map(|s| StepLine { mission, step: s }.to_string())
             .collect();
-        host.push(FinalLine { preset, end: &end }.to_string());
-        let tag = format!("preset={name} ");
+        host.push(FinalLine { mission, end: &end }.to_string());
+        let tag = format!("mission={name} ");
         let fw: Vec<&str> = fw_lines
             .iter()
             .copied()
@@ -332,30 +332,34 @@ mod tests {
 
     #[test]
     fn a_float_beyond_the_tolerance_fails_and_one_within_passes() {
-        let host = "STEP preset=thesis lob=3 x=100.0 y=-5.0 status=refining";
+        let host = "STEP mission=thesis preset=thesis lob=3 x=100.0 y=-5.0 status=refining";
         let mut worst = BTreeMap::new();
-        let near = "STEP preset=thesis lob=3 x=100.00000000001 y=-5.0 status=refining";
+        let near =
+            "STEP mission=thesis preset=thesis lob=3 x=100.00000000001 y=-5.0 status=refining";
         assert!(compare_line(near, host, &mut worst).is_empty());
-        let far = "STEP preset=thesis lob=3 x=100.001 y=-5.0 status=refining";
+        let far = "STEP mission=thesis preset=thesis lob=3 x=100.001 y=-5.0 status=refining";
         assert_eq!(compare_line(far, host, &mut worst).len(), 1);
         assert!(worst["STEP.x"].abs > 1e-4);
     }
 
     #[test]
     fn a_different_status_or_missing_value_fails() {
-        let host = "STEP preset=thesis lob=3 x=1.0 est_x=2.0 status=refining";
+        let host = "STEP mission=thesis preset=thesis lob=3 x=1.0 est_x=2.0 status=refining";
         let mut worst = BTreeMap::new();
-        let status = "STEP preset=thesis lob=3 x=1.0 est_x=2.0 status=done";
+        let status = "STEP mission=thesis preset=thesis lob=3 x=1.0 est_x=2.0 status=done";
         assert_eq!(compare_line(status, host, &mut worst).len(), 1);
-        let missing = "STEP preset=thesis lob=3 x=1.0 est_x=- status=refining";
+        let missing = "STEP mission=thesis preset=thesis lob=3 x=1.0 est_x=- status=refining";
         assert_eq!(compare_line(missing, host, &mut worst).len(), 1);
-        let other_field = "STEP preset=thesis lob=3 x=1.0 est_y=2.0 status=refining";
+        let other_field = "STEP mission=thesis preset=thesis lob=3 x=1.0 est_y=2.0 status=refining";
         assert_eq!(compare_line(other_field, host, &mut worst).len(), 1);
     }
 
     #[test]
     fn a_log_without_end_ok_fails() {
-        assert_eq!(compare("STEP preset=thesis lob=0\n"), ExitCode::FAILURE);
+        assert_eq!(
+            compare("STEP mission=thesis preset=thesis lob=0\n"),
+            ExitCode::FAILURE
+        );
     }
 
     #[test]
@@ -367,10 +371,10 @@ mod tests {
 
     #[test]
     fn the_onboard_loop_flies_the_simulators_mission_on_the_host() {
-        for preset in PRESETS {
-            let (steps, end) = host_mission(preset).expect("mission");
+        for mission in MISSIONS {
+            let (steps, end) = host_mission(mission).expect("mission");
             assert!(end.reached_goal);
-            assert!(check_against_simulator(preset, &steps, &end).is_empty());
+            assert!(check_against_simulator(mission, &steps, &end).is_empty());
         }
     }
 }
