@@ -11,9 +11,7 @@
 //!
 //! Short run (always on, 3,000 fixes per case): `cargo test -p lob-core --test confidence_calibration`.
 //! Long run (30,000 fixes): the same with `--release -- --ignored --nocapture`.
-
-// The helpers below are test code outside `#[test]` functions.
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::estimate::confidence::{
     fix_confidence, fix_confidence_at, ConfidenceError, ConfidenceOptions, SigmaSource,
