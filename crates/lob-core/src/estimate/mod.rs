@@ -15,6 +15,8 @@
 //!   prior. Module [`mod@stansfield`].
 //!
 //! [`Estimator`] names them (for configuration files) and [`Estimator::estimate`] dispatches.
+//! [`confidence::fix_confidence`] turns a fix into a calibrated confidence ellipse at a
+//! stated level, or a verdict that the fix cannot be trusted (SPEC §4.6, §6).
 //!
 //! ```
 //! use lob_core::prelude::*;
@@ -36,6 +38,7 @@
 //! ```
 
 pub mod bias_compensated;
+pub mod confidence;
 pub mod ml;
 pub mod ple;
 pub mod robust;
@@ -118,11 +121,6 @@ impl core::fmt::Display for Estimator {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(crate::vocabulary::Named::name(self))
     }
-}
-
-/// Run `estimator` over `lobs` (same as [`Estimator::estimate`]).
-pub fn estimate(estimator: Estimator, lobs: &[Lob]) -> Result<PointEstimate, EstimateError> {
-    estimator.estimate(lobs)
 }
 
 /// Errors of the estimators.
@@ -209,7 +207,7 @@ mod tests {
             )
         });
         for &e in Estimator::ALL {
-            let est = estimate(e, &lobs).unwrap();
+            let est = e.estimate(&lobs).unwrap();
             assert!((est.position - target).norm() < 1e-6, "{e}");
         }
     }
