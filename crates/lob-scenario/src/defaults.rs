@@ -18,6 +18,17 @@ pub const MOTION: &str = "chord";
 /// Flight altitude written into autopilot missions, m above home.
 pub const ALTITUDE_M: f64 = 100.0;
 
+/// `[vehicle] type`: the airframe the missions are written for (the thesis flies a UAV at
+/// constant speed).
+pub const VEHICLE_TYPE: &str = "fixed_wing";
+/// `[vehicle] firmware`: the autopilot family the missions are written for.
+pub const VEHICLE_FIRMWARE: &str = "ardupilot";
+/// `[vehicle] home_altitude_amsl_m`: altitude of home above mean sea level, m.
+pub const HOME_ALTITUDE_AMSL_M: f64 = 0.0;
+/// Nominal UTC start of a mission without `[vehicle] start_time`, as Unix seconds
+/// (2000-01-01T00:00:00Z): map and track time stamps count from it.
+pub const NOMINAL_START_UNIX_S: f64 = 946_684_800.0;
+
 /// Wedge half-width ε, degrees (thesis: 3° = 3σ with σ = 1°).
 pub const EPSILON_DEG: f64 = 3.0;
 /// Noise model: the thesis's biased uniform noise β_true + U[0°, 1°) (SPEC §7).

@@ -27,6 +27,7 @@ pub mod mission;
 pub mod model;
 pub mod resolve;
 pub mod schema;
+pub mod time;
 
 pub use error::{Problem, ProblemKind, ScenarioError};
 pub use geo::GeoFrame;

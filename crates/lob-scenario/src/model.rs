@@ -48,6 +48,49 @@ pub struct Agent {
     pub altitude_m: f64,
 }
 
+/// The airframe a mission is written for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VehicleType {
+    /// Fixed-wing aircraft.
+    FixedWing,
+    /// Multirotor.
+    Multirotor,
+    /// Vertical take-off fixed-wing.
+    Vtol,
+    /// Ground rover.
+    Rover,
+}
+
+/// The autopilot family a mission is written for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Firmware {
+    /// ArduPilot (Mission Planner).
+    Ardupilot,
+    /// PX4.
+    Px4,
+    /// Any MAVLink autopilot.
+    Generic,
+}
+
+/// `[vehicle]`: what the autopilot missions are written for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Vehicle {
+    /// Airframe.
+    #[serde(rename = "type")]
+    pub kind: VehicleType,
+    /// Autopilot family.
+    pub firmware: Firmware,
+    /// Home (launch) altitude above mean sea level, m.
+    pub home_altitude_amsl_m: f64,
+    /// Take-off climb altitude above home, m.
+    pub takeoff_altitude_m: f64,
+    /// UTC start as Unix seconds; `None`: the nominal start
+    /// ([`crate::defaults::NOMINAL_START_UNIX_S`]).
+    pub start_unix_s: Option<f64>,
+}
+
 /// Simulated bearing noise (SPEC §7).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -422,6 +465,8 @@ pub struct Scenario {
     pub origin: Option<LatLonDeg>,
     /// Vehicle.
     pub agent: Agent,
+    /// Autopilot the missions are written for.
+    pub vehicle: Vehicle,
     /// Sensor.
     pub sensor: Sensor,
     /// Truth targets (at least one).

@@ -519,6 +519,9 @@ impl Resolver<'_> {
             "must be > 0",
         );
 
+        // [vehicle]
+        let vehicle = self.vehicle(raw.vehicle.as_ref(), altitude_m);
+
         // [sensor]
         let s = raw.sensor.unwrap_or(SensorFile {
             epsilon_deg: None,
@@ -889,6 +892,7 @@ impl Resolver<'_> {
                 motion: motion?,
                 altitude_m,
             },
+            vehicle: vehicle?,
             sensor: Sensor {
                 epsilon_deg,
                 noise: noise?,
@@ -920,6 +924,76 @@ impl Resolver<'_> {
             warnings: Vec::new(),
         };
         Some(with_warnings(scenario))
+    }
+
+    fn vehicle(&mut self, v: Option<&VehicleFile>, altitude_m: f64) -> Option<Vehicle> {
+        let none = VehicleFile {
+            kind: None,
+            firmware: None,
+            home_altitude_amsl_m: None,
+            takeoff_altitude_m: None,
+            start_time: None,
+        };
+        let v = v.unwrap_or(&none);
+        let kind = self.choice(
+            &v.kind,
+            d::VEHICLE_TYPE,
+            "type",
+            &[
+                ("fixed_wing", VehicleType::FixedWing),
+                ("multirotor", VehicleType::Multirotor),
+                ("vtol", VehicleType::Vtol),
+                ("rover", VehicleType::Rover),
+            ],
+        );
+        let firmware = self.choice(
+            &v.firmware,
+            d::VEHICLE_FIRMWARE,
+            "firmware",
+            &[
+                ("ardupilot", Firmware::Ardupilot),
+                ("px4", Firmware::Px4),
+                ("generic", Firmware::Generic),
+            ],
+        );
+        let home_altitude_amsl_m = self.num(
+            &v.home_altitude_amsl_m,
+            d::HOME_ALTITUDE_AMSL_M,
+            "home_altitude_amsl_m",
+            |h| (-500.0..=9000.0).contains(&h),
+            "must be in [-500, 9000] m",
+        );
+        let takeoff_altitude_m = self.num(
+            &v.takeoff_altitude_m,
+            altitude_m,
+            "takeoff_altitude_m",
+            |h| h > 0.0,
+            "must be > 0",
+        );
+        let start_unix_s = match &v.start_time {
+            None => None,
+            Some(t) => match crate::time::parse_utc(t.get_ref()) {
+                Some(s) => Some(s),
+                None => {
+                    self.problem(
+                        t.span(),
+                        format!(
+                            "`start_time` = \"{}\" is not an ISO 8601 UTC time like 2026-05-01T09:30:00Z",
+                            t.get_ref()
+                        ),
+                        "not a UTC time",
+                    );
+                    None
+                }
+            },
+        };
+        Some(Vehicle {
+            kind: kind?,
+            firmware: firmware?,
+            home_altitude_amsl_m,
+            takeoff_altitude_m,
+            start_unix_s,
+        })
     }
 
     fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<Noise> {

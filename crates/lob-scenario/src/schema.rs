@@ -24,6 +24,8 @@ pub struct ScenarioFile {
     pub origin: Option<Spanned<OriginFile>>,
     /// The vehicle.
     pub agent: Spanned<AgentFile>,
+    /// The autopilot the missions are written for (`[vehicle]`).
+    pub vehicle: Option<VehicleFile>,
     /// The direction finder and its simulated noise.
     pub sensor: Option<SensorFile>,
     /// Truth targets (`[[targets]]`), at least one.
@@ -82,6 +84,25 @@ pub struct AgentFile {
     pub motion: Option<Spanned<String>>,
     /// Altitude for autopilot missions, m.
     pub altitude_m: Option<Spanned<f64>>,
+}
+
+/// `[vehicle]`: what the autopilot missions (`mission.waypoints`, `mission.plan`) are
+/// written for.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    /// `fixed_wing`, `multirotor`, `vtol` or `rover`.
+    #[serde(rename = "type")]
+    pub kind: Option<Spanned<String>>,
+    /// `ardupilot`, `px4` or `generic`.
+    pub firmware: Option<Spanned<String>>,
+    /// Altitude of the home (launch) position above mean sea level, m.
+    pub home_altitude_amsl_m: Option<Spanned<f64>>,
+    /// Take-off climb altitude above home, m (default: `[agent] altitude_m`).
+    pub takeoff_altitude_m: Option<Spanned<f64>>,
+    /// UTC start time of the mission, ISO 8601 (`2026-05-01T09:30:00Z`): the time stamps of
+    /// map and track outputs.
+    pub start_time: Option<Spanned<String>>,
 }
 
 /// `[sensor]`.

@@ -3,6 +3,7 @@
 pub mod export;
 pub mod montecarlo;
 pub mod replay;
+pub mod replay_run;
 pub mod run;
 pub mod sweep;
 pub mod validate;

@@ -47,6 +47,11 @@ pub struct RowReport {
     pub bearing_deg: f64,
     /// Bearing in the local frame (math convention, meridian convergence applied), degrees.
     pub bearing_local_deg: f64,
+    /// The log's time, s (`null` when the log has none).
+    pub time: Option<f64>,
+    /// The log's vehicle heading in the local frame (math convention, converted like the
+    /// bearing), degrees (`null` when the log has none).
+    pub heading_local_deg: Option<f64>,
     /// ε used, degrees.
     pub epsilon_deg: f64,
     /// `ok`, `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`,
@@ -269,6 +274,13 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             BearingConvention::Math => 90.0 - r.bearing_deg,
         };
         let beta = frame.azimuth_to_local_bearing_deg(at, azimuth);
+        let heading_local_deg = r.heading_deg.map(|h| {
+            let az = match a.bearing_convention {
+                BearingConvention::Azimuth => h,
+                BearingConvention::Math => 90.0 - h,
+            };
+            frame.azimuth_to_local_bearing_deg(at, az)
+        });
         let mut row = RowReport {
             row: r.row,
             line: r.line,
@@ -278,6 +290,8 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             position: p,
             bearing_deg: r.bearing_deg,
             bearing_local_deg: beta,
+            time: r.time,
+            heading_local_deg,
             epsilon_deg: eps_deg,
             status: "ok".to_string(),
             note: None,
@@ -712,7 +726,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let name = a.log.display().to_string();
     let report = replay(a, &name, &log)?;
     let written = match &a.out {
-        Some(dir) => output::write_run_outputs(&output::from_replay::run_report(&report), dir)?,
+        Some(dir) => output::write_run_outputs(&super::replay_run::run_report(&report), dir)?,
         None => Vec::new(),
     };
     match a.format {

@@ -134,6 +134,8 @@ pub fn run_report(
                 target: t,
                 position: xy(r.position),
                 heading: wrap_deg(r.heading_deg),
+                speed_mps: Some(s.agent.speed_mps),
+                altitude_m: None,
                 bearing: r.measured_bearing_deg,
                 true_bearing: Some(r.true_bearing_deg),
                 epsilon_deg: s.sensor.epsilon_deg,
@@ -164,6 +166,7 @@ pub fn run_report(
                     semi_major: a,
                     semi_minor: b,
                     orientation_deg: th,
+                    level: None,
                 }),
                 _ => None,
             };
@@ -214,6 +217,7 @@ pub fn run_report(
     }
     RunReport {
         scenario: s.name.clone(),
+        kind: RunKind::Mission,
         seed: summary.seed,
         preset: preset.to_string(),
         measurements: summary.measurements,
@@ -230,6 +234,13 @@ pub fn run_report(
         origin,
         altitude_m: s.agent.altitude_m,
         speed_mps: s.agent.speed_mps,
+        vehicle: VehicleReport {
+            kind: s.vehicle.kind,
+            firmware: s.vehicle.firmware,
+            home_altitude_amsl_m: s.vehicle.home_altitude_amsl_m,
+            takeoff_altitude_m: s.vehicle.takeoff_altitude_m,
+        },
+        start_unix_s: s.vehicle.start_unix_s,
         zone_entries: summary.zone_entries,
         unsafe_turns: summary.unsafe_turns,
         stopped_at_limit: summary.stopped_at_limit,

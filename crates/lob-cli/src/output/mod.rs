@@ -5,7 +5,6 @@
 pub mod atomic;
 pub mod convert;
 pub mod csv_out;
-pub mod from_replay;
 pub mod geojson;
 pub mod kml;
 pub mod model;

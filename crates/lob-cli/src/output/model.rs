@@ -5,7 +5,7 @@
 //! Units: metres in the local frame (x = east, y = north); angles in degrees, math
 //! convention (counter-clockwise from east) unless a name says `azimuth`.
 
-use lob_scenario::{LatLonDeg, Zone};
+use lob_scenario::{Firmware, LatLonDeg, VehicleType, Zone};
 use serde::{Deserialize, Serialize};
 
 /// `[x, y]`, metres.
@@ -32,6 +32,42 @@ impl OriginReport {
     }
 }
 
+/// What produced a report: a planned (simulated) mission or the replay of a recorded log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunKind {
+    /// `run`: a simulated mission flown by the planner.
+    #[default]
+    Mission,
+    /// `replay`: a recorded log.
+    Replay,
+}
+
+/// The autopilot a mission is written for (`[vehicle]` of the scenario).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VehicleReport {
+    /// Airframe.
+    #[serde(rename = "type")]
+    pub kind: VehicleType,
+    /// Autopilot family.
+    pub firmware: Firmware,
+    /// Home (launch) altitude above mean sea level, m.
+    pub home_altitude_amsl_m: f64,
+    /// Take-off climb altitude above home, m.
+    pub takeoff_altitude_m: f64,
+}
+
+impl Default for VehicleReport {
+    fn default() -> Self {
+        VehicleReport {
+            kind: VehicleType::FixedWing,
+            firmware: Firmware::Ardupilot,
+            home_altitude_amsl_m: lob_scenario::defaults::HOME_ALTITUDE_AMSL_M,
+            takeoff_altitude_m: lob_scenario::defaults::ALTITUDE_M,
+        }
+    }
+}
+
 /// A fitted ellipse.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EllipseReport {
@@ -43,6 +79,10 @@ pub struct EllipseReport {
     pub semi_minor: f64,
     /// Orientation of the major axis, degrees (math convention).
     pub orientation_deg: f64,
+    /// Probability that a Gaussian confidence ellipse holds the truth (e.g. 0.95); `None`
+    /// for a geometric ellipse fitted to the feasible region (`vertex`, `area`, `enclosing`).
+    #[serde(default)]
+    pub level: Option<f64>,
 }
 
 /// The end state of one target (and, as `final`, of the mission).
@@ -87,14 +127,20 @@ pub struct StepReport {
     pub index: u32,
     /// Measurement number, 1-based.
     pub measurement: u32,
-    /// Mission time, s.
+    /// Mission time, s (a replay: the log's `time`; Unix seconds when the log has them).
     pub time_s: f64,
-    /// Target index.
+    /// Target index (0-based; outputs for people write it 1-based).
     pub target: usize,
     /// Agent position, m.
     pub position: Xy,
     /// Agent heading, degrees (math convention).
     pub heading: f64,
+    /// Agent speed, m/s (a replay: from the log's time and positions; `null` when unknown).
+    #[serde(default)]
+    pub speed_mps: Option<f64>,
+    /// Agent altitude above home, m (`null`: the mission altitude).
+    #[serde(default)]
+    pub altitude_m: Option<f64>,
     /// Measured bearing, degrees (math convention).
     pub bearing: f64,
     /// True bearing, degrees (simulation truth).
@@ -120,11 +166,47 @@ pub struct StepReport {
     pub warnings: Vec<String>,
 }
 
+impl StepReport {
+    /// Was this LOB flagged inconsistent (SPEC §6)?
+    pub fn flagged(&self) -> bool {
+        self.status == "inconsistent"
+    }
+}
+
+impl RunReport {
+    /// The UTC time of a mission time as Unix seconds, when the report knows its start.
+    pub fn unix_time(&self, time_s: f64) -> Option<f64> {
+        self.start_unix_s.map(|t0| t0 + time_s)
+    }
+
+    /// The UTC time of a mission time as Unix seconds for formats that need one (KML time
+    /// slider, GPX): the known time, else counted from the nominal start
+    /// [`lob_scenario::defaults::NOMINAL_START_UNIX_S`].
+    pub fn unix_time_or_nominal(&self, time_s: f64) -> f64 {
+        self.unix_time(time_s)
+            .unwrap_or(lob_scenario::defaults::NOMINAL_START_UNIX_S + time_s)
+    }
+
+    /// The ISO 8601 UTC text of a mission time, when the report knows its start.
+    pub fn iso_time(&self, time_s: f64) -> Option<String> {
+        self.unix_time(time_s)
+            .and_then(lob_scenario::time::format_utc)
+    }
+
+    /// Is this the replay of a recorded log?
+    pub fn is_replay(&self) -> bool {
+        self.kind == RunKind::Replay
+    }
+}
+
 /// One mission: the JSON of `lob-cli run` and the contents of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunReport {
     /// Scenario name.
     pub scenario: String,
+    /// A planned mission or a replayed log.
+    #[serde(default)]
+    pub kind: RunKind,
     /// Seed.
     pub seed: u64,
     /// Planner preset in force.
@@ -158,6 +240,13 @@ pub struct RunReport {
     pub altitude_m: f64,
     /// Speed, m/s (autopilot cruise speed).
     pub speed_mps: f64,
+    /// The autopilot the missions are written for.
+    #[serde(default)]
+    pub vehicle: VehicleReport,
+    /// UTC time of `time_s` = 0 as Unix seconds, when known (`[vehicle] start_time`, or a
+    /// log with Unix times, whose `time_s` then are Unix seconds and this is 0).
+    #[serde(default)]
+    pub start_unix_s: Option<f64>,
     /// Steps whose path entered a zone.
     pub zone_entries: u32,
     /// Steps flown with the safest (not a safe) turn.

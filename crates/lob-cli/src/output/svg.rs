@@ -109,7 +109,7 @@ pub fn plot(r: &RunReport) -> String {
         r##"<defs><clipPath id="map"><rect x="{MARGIN}" y="{MARGIN}" width="{PANEL}" height="{PANEL}"/></clipPath></defs>"##
     );
     // Panel 1: map.
-    let heading = if r.preset == super::from_replay::REPLAY_PRESET {
+    let heading = if r.is_replay() {
         format!(
             "{} — replay of a recorded log, {} LOBs",
             esc(&r.scenario),

@@ -1,12 +1,17 @@
 //! A replay report → the CLI output model, so that `replay --out DIR` writes the same files
 //! as `run --out DIR`: the plot, the maps and the recorded track as an autopilot mission.
-//! The one place that knows both the replay report and the run model.
+//! The one place that knows both the replay report and the run model (the writers in
+//! `output/` know only the model).
 
-use super::model::*;
-use crate::commands::replay::{FinalReport, ReplayReport};
+use super::replay::{FinalReport, ReplayReport};
+use crate::output::model::*;
 
-/// The preset name written for replays (the plot title says "replay" instead of a goal).
+/// The preset name written for replays.
 pub const REPLAY_PRESET: &str = "replay";
+
+/// Times at or above this are Unix seconds (2001-09-09), below it seconds from the log's
+/// start.
+const UNIX_TIME_FROM_S: f64 = 1.0e9;
 
 fn target_report(index: usize, f: &FinalReport) -> TargetReport {
     let ellipse = match (
@@ -21,6 +26,7 @@ fn target_report(index: usize, f: &FinalReport) -> TargetReport {
                 semi_major,
                 semi_minor,
                 orientation_deg,
+                level: None,
             })
         }
         _ => None,
@@ -74,23 +80,32 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
         .enumerate()
         .map(|(i, row)| {
             let n = u32::try_from(i + 1).unwrap_or(u32::MAX);
-            // The log has no planner heading: use the recorded track (previous → this fix).
-            let heading = i
-                .checked_sub(1)
-                .map(|j| located[j].position)
-                .filter(|p| *p != row.position)
-                .map_or(0.0, |p| {
-                    (row.position[1] - p[1])
-                        .atan2(row.position[0] - p[0])
-                        .to_degrees()
-                });
+            let prev = i.checked_sub(1).map(|j| located[j]);
+            // The logged heading; without one, the recorded track (previous → this fix).
+            let heading = row.heading_local_deg.unwrap_or_else(|| {
+                prev.map(|p| p.position)
+                    .filter(|p| *p != row.position)
+                    .map_or(0.0, |p| {
+                        (row.position[1] - p[1])
+                            .atan2(row.position[0] - p[0])
+                            .to_degrees()
+                    })
+            });
+            // Speed from the time and distance since the previous fix with a time.
+            let speed_mps = prev.and_then(|p| {
+                let dt = row.time? - p.time?;
+                let d = (row.position[0] - p.position[0]).hypot(row.position[1] - p.position[1]);
+                (dt > 0.0).then(|| d / dt)
+            });
             StepReport {
                 index: n,
                 measurement: n,
-                time_s: 0.0,
+                time_s: row.time.unwrap_or(0.0),
                 target: names.iter().position(|t| *t == row.target).unwrap_or(0),
                 position: row.position,
                 heading,
+                speed_mps,
+                altitude_m: None,
                 bearing: row.bearing_local_deg,
                 true_bearing: None,
                 epsilon_deg: row.epsilon_deg,
@@ -110,14 +125,24 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
         .iter()
         .position(|t| t.target == r.final_.target)
         .unwrap_or(0);
+    let times: Vec<f64> = located.iter().filter_map(|row| row.time).collect();
+    let t_first = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let t_last = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let speeds: Vec<f64> = steps.iter().filter_map(|s| s.speed_mps).collect();
+    let mean_speed = (!speeds.is_empty()).then(|| speeds.iter().sum::<f64>() / speeds.len() as f64);
     RunReport {
         scenario: r.log.clone(),
+        kind: RunKind::Replay,
         seed: 0,
         preset: REPLAY_PRESET.to_string(),
         measurements: u32::try_from(steps.len()).unwrap_or(u32::MAX),
         lobs: u32::try_from(steps.len()).unwrap_or(u32::MAX),
         reached_goal: false,
-        time_s: 0.0,
+        time_s: if times.is_empty() {
+            0.0
+        } else {
+            t_last - t_first
+        },
         goal_semi_major_m: 0.0,
         final_: target_report(final_index, &r.final_),
         final_position: steps.last().map_or([0.0, 0.0], |s| s.position),
@@ -132,7 +157,11 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
             is_default: false,
         },
         altitude_m: lob_scenario::defaults::ALTITUDE_M,
-        speed_mps: lob_scenario::defaults::SPEED_MPS,
+        speed_mps: mean_speed
+            .filter(|v| *v > 0.0)
+            .unwrap_or(lob_scenario::defaults::SPEED_MPS),
+        vehicle: VehicleReport::default(),
+        start_unix_s: (t_first >= UNIX_TIME_FROM_S && t_first.is_finite()).then_some(0.0),
         zone_entries: 0,
         unsafe_turns: 0,
         stopped_at_limit: false,
