@@ -54,6 +54,8 @@ pub struct RowReport {
     pub heading_local_deg: Option<f64>,
     /// ε used, degrees.
     pub epsilon_deg: f64,
+    /// σ assumed, degrees (the log's, else ε/3).
+    pub sigma_deg: f64,
     /// `ok`, `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`,
     /// `not_processed`.
     pub status: String,
@@ -293,6 +295,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             time: r.time,
             heading_local_deg,
             epsilon_deg: eps_deg,
+            sigma_deg: r.sigma_deg.unwrap_or(eps_deg / 3.0),
             status: "ok".to_string(),
             note: None,
             weight: 0.0,

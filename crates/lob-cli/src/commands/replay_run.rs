@@ -109,6 +109,7 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
                 bearing: row.bearing_local_deg,
                 true_bearing: None,
                 epsilon_deg: row.epsilon_deg,
+                sigma_deg: Some(row.sigma_deg),
                 semi_major: row.semi_major,
                 estimate: row.estimate,
                 miss_distance: None,

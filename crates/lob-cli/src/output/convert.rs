@@ -139,6 +139,7 @@ pub fn run_report(
                 bearing: r.measured_bearing_deg,
                 true_bearing: Some(r.true_bearing_deg),
                 epsilon_deg: s.sensor.epsilon_deg,
+                sigma_deg: Some(s.sensor.sigma_deg.unwrap_or(s.sensor.epsilon_deg / 3.0)),
                 semi_major: r.semi_major_m,
                 estimate,
                 miss_distance: estimate.zip(truth(t)).map(|(e, p)| dist(e, p)),

@@ -1,8 +1,21 @@
-//! `map.kml`: path, LOB positions, truth, estimates, regions, ellipses, zones (KML 2.2;
-//! coordinates `lon,lat,alt`).
+//! `map.kml`: a KML 2.2 document valid against the OGC schema (with Google's `gx:`
+//! extension schema that the OGC one imports), coordinates `lon,lat,alt`.
+//!
+//! - a `LookAt` on the target area;
+//! - the path as a `gx:Track` (one `when` + `gx:coord` per LOB) at the mission altitude
+//!   (`relativeToGround`), so Google Earth's time slider replays the flight;
+//! - per LOB, in folder *LOBs*: the sensor position (at the flight altitude, with a
+//!   `TimeStamp`), the bearing ray and the wedge β ± ε (on the ground, from the LOB's time on:
+//!   `TimeSpan`), each with a `description` and `ExtendedData` (bearing, azimuth, ε, σ, time,
+//!   status, semi-major); flagged LOBs use the `lob-flagged` styles;
+//! - per target: truth, estimate, feasible region, ellipse, keep-out (on the ground);
+//! - no-fly zones and the fence.
+//!
+//! Times are UTC; a mission without `[vehicle] start_time` counts from the nominal start
+//! 2000-01-01T00:00:00Z (said in the document's description).
 
-use super::model::RunReport;
-use super::shapes::{circle, ellipse, lonlat_ring};
+use super::model::{RunReport, StepReport, Xy};
+use super::shapes::{along, circle, ellipse, lonlat_ring, ray_length_m, wedge};
 use lob_scenario::{GeoFrame, Zone};
 use std::fmt::Write;
 
@@ -10,113 +23,363 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
-fn placemark_point(out: &mut String, frame: &GeoFrame, name: &str, style: &str, p: [f64; 2]) {
-    let ll = frame.to_latlon(p);
-    let _ = writeln!(
-        out,
-        "    <Placemark><name>{}</name><styleUrl>#{style}</styleUrl><Point><coordinates>{:.9},{:.9},0</coordinates></Point></Placemark>",
-        esc(name),
-        ll.lon_deg,
-        ll.lat_deg
-    );
+/// Styles: id, line colour (aabbggrr), line width, fill colour, icon colour.
+const STYLES: [(&str, &str, f64, &str); 11] = [
+    ("path", "ff00a5ff", 3.0, "00000000"),
+    ("lob", "ff00a5ff", 1.0, "2000a5ff"),
+    ("lob-flagged", "ff5b18c2", 2.0, "405b18c2"),
+    ("region", "ffb4771f", 2.0, "59b4771f"),
+    ("ellipse", "ff2ca02c", 2.0, "202ca02c"),
+    ("nofly", "ff2827d6", 2.0, "402827d6"),
+    ("keepout", "ff2827d6", 1.5, "00000000"),
+    ("fence", "ff555555", 2.0, "00000000"),
+    ("truth", "ff000000", 1.0, "ff000000"),
+    ("estimate", "ffc277e3", 1.0, "ffc277e3"),
+    ("sensor", "ff00a5ff", 1.0, "ff00a5ff"),
+];
+
+struct Kml<'a> {
+    out: String,
+    frame: GeoFrame,
+    report: &'a RunReport,
 }
 
-fn placemark_polygon(out: &mut String, frame: &GeoFrame, name: &str, style: &str, v: &[[f64; 2]]) {
-    let coords: Vec<String> = lonlat_ring(frame, v)
+impl Kml<'_> {
+    fn coord(&self, p: Xy, alt: f64) -> String {
+        let ll = self.frame.to_latlon(p);
+        format!("{:.9},{:.9},{alt}", ll.lon_deg, ll.lat_deg)
+    }
+
+    fn time_text(&self, time_s: f64) -> String {
+        lob_scenario::time::format_utc(self.report.unix_time_or_nominal(time_s))
+            .unwrap_or_else(|| "2000-01-01T00:00:00Z".to_string())
+    }
+
+    /// Opens a placemark: name, description, time, style, extended data (in schema order).
+    fn open(
+        &mut self,
+        name: &str,
+        description: &str,
+        time: Option<&str>,
+        style: &str,
+        data: &[(&str, String)],
+    ) {
+        let _ = write!(
+            self.out,
+            "    <Placemark><name>{}</name><description>{}</description>",
+            esc(name),
+            esc(description)
+        );
+        if let Some(t) = time {
+            self.out.push_str(t);
+        }
+        let _ = write!(self.out, "<styleUrl>#{style}</styleUrl>");
+        if !data.is_empty() {
+            self.out.push_str("<ExtendedData>");
+            for (k, v) in data {
+                let _ = write!(
+                    self.out,
+                    "<Data name=\"{}\"><value>{}</value></Data>",
+                    esc(k),
+                    esc(v)
+                );
+            }
+            self.out.push_str("</ExtendedData>");
+        }
+    }
+
+    fn point(&mut self, p: Xy, alt: Option<f64>) {
+        let _ = writeln!(
+            self.out,
+            "<Point>{}<coordinates>{}</coordinates></Point></Placemark>",
+            if alt.is_some() {
+                "<altitudeMode>relativeToGround</altitudeMode>"
+            } else {
+                "<altitudeMode>clampToGround</altitudeMode>"
+            },
+            self.coord(p, alt.unwrap_or(0.0))
+        );
+    }
+
+    fn polygon(&mut self, v: &[Xy]) {
+        let coords: Vec<String> = lonlat_ring(&self.frame, v)
+            .iter()
+            .map(|c| format!("{:.9},{:.9},0", c[0], c[1]))
+            .collect();
+        let _ = writeln!(
+            self.out,
+            "<Polygon><altitudeMode>clampToGround</altitudeMode><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>",
+            coords.join(" ")
+        );
+    }
+
+    fn line(&mut self, v: &[Xy]) {
+        let coords: Vec<String> = v.iter().map(|p| self.coord(*p, 0.0)).collect();
+        let _ = writeln!(
+            self.out,
+            "<LineString><tessellate>1</tessellate><altitudeMode>clampToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
+            coords.join(" ")
+        );
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |x| format!("{x:.3}"))
+}
+
+fn lob_data(r: &RunReport, frame: &GeoFrame, s: &StepReport, when: &str) -> Vec<(&'static str, String)> {
+    let ll = frame.to_latlon(s.position);
+    let name = r
+        .targets
         .iter()
-        .map(|c| format!("{:.9},{:.9},0", c[0], c[1]))
-        .collect();
-    let _ = writeln!(
-        out,
-        "    <Placemark><name>{}</name><styleUrl>#{style}</styleUrl><Polygon><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>",
-        esc(name),
-        coords.join(" ")
-    );
+        .find(|t| t.target == s.target)
+        .map_or_else(|| format!("T{}", s.target + 1), |t| t.name.clone());
+    vec![
+        ("lob", s.index.to_string()),
+        ("target", (s.target + 1).to_string()),
+        ("target_name", name),
+        ("time", when.to_string()),
+        ("time_s", format!("{}", s.time_s)),
+        (
+            "bearing_azimuth_deg",
+            format!("{:.3}", frame.local_bearing_to_azimuth_deg(ll, s.bearing)),
+        ),
+        ("bearing_math_deg", format!("{:.3}", s.bearing)),
+        ("epsilon_deg", format!("{}", s.epsilon_deg)),
+        ("sigma_deg", opt(s.sigma_deg)),
+        ("status", s.status.clone()),
+        ("flagged", s.flagged().to_string()),
+        ("semi_major_m", opt(s.semi_major)),
+    ]
 }
 
 /// The KML document of a mission.
 pub fn map(r: &RunReport) -> String {
     let frame = GeoFrame::new(r.origin.latlon());
-    let mut out = String::new();
-    out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n  <Document>\n");
-    let _ = writeln!(out, "    <name>{}</name>", esc(&r.scenario));
-    for (id, line, fill) in [
-        ("path", "ff00a5ff", "00000000"),
-        ("region", "ffff0000", "40ff0000"),
-        ("ellipse", "ff00ff00", "2000ff00"),
-        ("nofly", "ff0000ff", "400000ff"),
-        ("keepout", "ff0000aa", "200000aa"),
-        ("truth", "ff000000", "ff000000"),
-        ("estimate", "ffff00ff", "ffff00ff"),
-        ("lob", "ff00a5ff", "ff00a5ff"),
-    ] {
+    let mut k = Kml {
+        out: String::new(),
+        frame,
+        report: r,
+    };
+    k.out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\" xmlns:gx=\"http://www.google.com/kml/ext/2.2\">\n  <Document>\n");
+    let _ = writeln!(k.out, "    <name>{}</name>", esc(&r.scenario));
+    let times = if r.start_unix_s.is_some() {
+        "Times are UTC."
+    } else {
+        "Times are counted from the nominal start 2000-01-01T00:00:00Z (the scenario gives no [vehicle] start_time)."
+    };
+    let ray_m = ray_length_m(r);
+    let _ = writeln!(
+        k.out,
+        "    <description>{}</description>",
+        esc(&format!(
+            "lob {}: {} LOBs. Path and sensor positions at {} m above ground; LOB rays and wedges cut at {ray_m} m; regions, ellipses and zones on the ground. {times}",
+            if r.is_replay() { "replay" } else { "mission" },
+            r.steps.len(),
+            r.altitude_m
+        ))
+    );
+    // LookAt: the final estimates (else the path), with a range that shows them all.
+    let mut focus: Vec<Xy> = r.targets.iter().filter_map(|t| t.estimate).collect();
+    focus.extend(r.steps.iter().map(|s| s.position));
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in focus.iter().filter(|p| p[0].is_finite() && p[1].is_finite()) {
+        for i in 0..2 {
+            lo[i] = lo[i].min(p[i]);
+            hi[i] = hi[i].max(p[i]);
+        }
+    }
+    let (centre, range) = if lo[0] <= hi[0] {
+        (
+            r.final_
+                .estimate
+                .unwrap_or([(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0]),
+            ((hi[0] - lo[0]).max(hi[1] - lo[1]) * 2.5).max(1000.0),
+        )
+    } else {
+        ([0.0, 0.0], 5000.0)
+    };
+    let c = frame.to_latlon(centre);
+    let _ = writeln!(
+        k.out,
+        "    <LookAt><longitude>{:.9}</longitude><latitude>{:.9}</latitude><altitude>0</altitude><heading>0</heading><tilt>0</tilt><range>{range:.0}</range><altitudeMode>relativeToGround</altitudeMode></LookAt>",
+        c.lon_deg, c.lat_deg
+    );
+    if let (Some(a), Some(b)) = (r.steps.first(), r.steps.last()) {
         let _ = writeln!(
-            out,
-            "    <Style id=\"{id}\"><LineStyle><color>{line}</color><width>2</width></LineStyle><PolyStyle><color>{fill}</color></PolyStyle><IconStyle><color>{line}</color></IconStyle></Style>"
+            k.out,
+            "    <TimeSpan><begin>{}</begin><end>{}</end></TimeSpan>",
+            k.time_text(a.time_s),
+            k.time_text(b.time_s)
         );
     }
-    if r.steps.len() >= 2 {
-        let coords: Vec<String> = r
+    for (id, line, width, fill) in STYLES {
+        let _ = writeln!(
+            k.out,
+            "    <Style id=\"{id}\"><IconStyle><color>{line}</color><scale>0.8</scale></IconStyle><LineStyle><color>{line}</color><width>{width}</width></LineStyle><PolyStyle><color>{fill}</color></PolyStyle></Style>"
+        );
+    }
+    // The flight as a gx:Track.
+    if !r.steps.is_empty() {
+        let mut seen = std::collections::BTreeSet::new();
+        let pts: Vec<&StepReport> = r
             .steps
             .iter()
-            .map(|s| {
-                let ll = frame.to_latlon(s.position);
-                format!("{:.9},{:.9},{}", ll.lon_deg, ll.lat_deg, r.altitude_m)
-            })
+            .filter(|s| seen.insert(s.measurement))
             .collect();
-        let _ = writeln!(
-            out,
-            "    <Placemark><name>path</name><styleUrl>#path</styleUrl><LineString><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
-            coords.join(" ")
+        k.open(
+            if r.is_replay() {
+                "recorded path"
+            } else {
+                "flown path"
+            },
+            &format!("{} positions at {} m above ground", pts.len(), r.altitude_m),
+            None,
+            "path",
+            &[],
         );
+        k.out
+            .push_str("<gx:Track><altitudeMode>relativeToGround</altitudeMode>");
+        for s in &pts {
+            let _ = write!(k.out, "<when>{}</when>", k.time_text(s.time_s));
+        }
+        for s in &pts {
+            let ll = frame.to_latlon(s.position);
+            let alt = s.altitude_m.unwrap_or(r.altitude_m);
+            let _ = write!(
+                k.out,
+                "<gx:coord>{:.9} {:.9} {alt}</gx:coord>",
+                ll.lon_deg, ll.lat_deg
+            );
+        }
+        k.out.push_str("</gx:Track></Placemark>\n");
     }
-    out.push_str("    <Folder><name>LOBs</name>\n");
+    k.out.push_str("    <Folder><name>LOBs</name>\n");
+    let end = r.steps.last().map_or(0.0, |s| s.time_s);
     for s in &r.steps {
-        let name = format!("LOB {} ({})", s.index, s.status);
-        placemark_point(&mut out, &frame, &name, "lob", s.position);
+        let when = k.time_text(s.time_s);
+        let data = lob_data(r, &frame, s, &when);
+        let style = if s.flagged() { "lob-flagged" } else { "lob" };
+        let ll = frame.to_latlon(s.position);
+        let what = format!(
+            "LOB {} to target {}: azimuth {:.2}°, ε {}°, {}{}",
+            s.index,
+            s.target + 1,
+            frame.local_bearing_to_azimuth_deg(ll, s.bearing),
+            s.epsilon_deg,
+            s.status,
+            if s.flagged() {
+                " (flagged inconsistent)"
+            } else {
+                ""
+            }
+        );
+        let stamp = format!("<TimeStamp><when>{when}</when></TimeStamp>");
+        let span = format!(
+            "<TimeSpan><begin>{when}</begin><end>{}</end></TimeSpan>",
+            k.time_text(end.max(s.time_s))
+        );
+        k.open(
+            &format!("LOB {}", s.index),
+            &what,
+            Some(&stamp),
+            if s.flagged() { "lob-flagged" } else { "sensor" },
+            &data,
+        );
+        k.point(s.position, Some(s.altitude_m.unwrap_or(r.altitude_m)));
+        k.open(
+            &format!("LOB {} ray", s.index),
+            &format!("{what}; ray of {ray_m} m"),
+            Some(&span),
+            style,
+            &data,
+        );
+        k.line(&[s.position, along(s.position, s.bearing, ray_m)]);
+        k.open(
+            &format!("LOB {} wedge", s.index),
+            &format!("{what}; wedge β ± ε cut at {ray_m} m"),
+            Some(&span),
+            style,
+            &data,
+        );
+        k.polygon(&wedge(s.position, s.bearing, s.epsilon_deg, ray_m, 8));
     }
-    out.push_str("    </Folder>\n");
+    k.out.push_str("    </Folder>\n");
     for t in &r.targets {
+        let n = t.target + 1;
         if let Some(p) = t.truth {
-            placemark_point(&mut out, &frame, &format!("{} truth", t.name), "truth", p);
+            k.open(
+                &format!("{} truth", t.name),
+                &format!("true position of target {n} (simulation)"),
+                None,
+                "truth",
+                &[("target", n.to_string())],
+            );
+            k.point(p, None);
         }
         if let Some(e) = t.estimate {
-            placemark_point(
-                &mut out,
-                &frame,
+            k.open(
                 &format!("{} estimate", t.name),
+                &format!(
+                    "final estimate of target {n}: semi-major {} m{}",
+                    opt(t.semi_major),
+                    t.miss_distance
+                        .map_or_else(String::new, |m| format!(", miss distance {m:.2} m"))
+                ),
+                None,
                 "estimate",
-                e,
+                &[
+                    ("target", n.to_string()),
+                    ("semi_major_m", opt(t.semi_major)),
+                    ("miss_distance_m", opt(t.miss_distance)),
+                ],
             );
+            k.point(e, None);
             if r.keep_out_m > 0.0 {
-                placemark_polygon(
-                    &mut out,
-                    &frame,
+                k.open(
                     &format!("{} keep-out", t.name),
+                    &format!("keep-out circle of {} m around the estimate", r.keep_out_m),
+                    None,
                     "keepout",
-                    &circle(e, r.keep_out_m, 72),
+                    &[("target", n.to_string())],
                 );
+                k.polygon(&circle(e, r.keep_out_m, 72));
             }
         }
         if t.region.len() >= 3 {
-            placemark_polygon(
-                &mut out,
-                &frame,
+            k.open(
                 &format!("{} region", t.name),
+                "feasible region: holds the target if every LOB error was within ε",
+                None,
                 "region",
-                &t.region,
+                &[("target", n.to_string())],
             );
+            k.polygon(&t.region);
         }
         if let Some(el) = &t.ellipse {
-            placemark_polygon(
-                &mut out,
-                &frame,
-                &format!("{} ellipse", t.name),
-                "ellipse",
-                &ellipse(el, 72),
+            let what = el.level.map_or_else(
+                || "ellipse fitted to the feasible region".to_string(),
+                |p| format!("{:.0} % confidence ellipse", p * 100.0),
             );
+            k.open(
+                &format!("{} ellipse", t.name),
+                &format!(
+                    "{what}: semi-major {:.2} m, semi-minor {:.2} m",
+                    el.semi_major, el.semi_minor
+                ),
+                None,
+                "ellipse",
+                &[
+                    ("target", n.to_string()),
+                    ("semi_major_m", format!("{:.3}", el.semi_major)),
+                    ("semi_minor_m", format!("{:.3}", el.semi_minor)),
+                    ("confidence_level", opt(el.level)),
+                ],
+            );
+            k.polygon(&ellipse(el, 72));
         }
     }
     for (i, z) in r.zones.iter().enumerate() {
@@ -131,8 +394,13 @@ pub fn map(r: &RunReport) -> String {
         let label = name
             .clone()
             .unwrap_or_else(|| format!("no-fly zone {}", i + 1));
-        placemark_polygon(&mut out, &frame, &label, "nofly", &v);
+        k.open(&label, "no-fly zone", None, "nofly", &[]);
+        k.polygon(&v);
     }
-    out.push_str("  </Document>\n</kml>\n");
-    out
+    if let Some(f) = &r.fence {
+        k.open("fence", "operating area: the vehicle stays inside", None, "fence", &[]);
+        k.polygon(f);
+    }
+    k.out.push_str("  </Document>\n</kml>\n");
+    k.out
 }

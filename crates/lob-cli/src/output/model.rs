@@ -147,6 +147,9 @@ pub struct StepReport {
     pub true_bearing: Option<f64>,
     /// Half-width ε, degrees.
     pub epsilon_deg: f64,
+    /// 1σ bearing noise assumed by the estimators, degrees.
+    #[serde(default)]
+    pub sigma_deg: Option<f64>,
     /// Semi-major axis after this LOB, m (`null` while the region is unbounded).
     pub semi_major: Option<f64>,
     /// Estimate after this LOB, m.

@@ -61,3 +61,49 @@ pub fn lonlat_ring(frame: &GeoFrame, v: &[Xy]) -> Vec<[f64; 2]> {
 pub fn round9(x: f64) -> f64 {
     (x * 1e9).round() / 1e9
 }
+
+/// The point `length_m` from `p` along the math-convention bearing `bearing_deg`.
+pub fn along(p: Xy, bearing_deg: f64, length_m: f64) -> Xy {
+    let (s, c) = bearing_deg.to_radians().sin_cos();
+    [p[0] + length_m * c, p[1] + length_m * s]
+}
+
+/// A LOB wedge β ± ε cut at `length_m` from the apex: the apex, then an arc from β − ε to
+/// β + ε in `arc` steps (counter-clockwise, not closed).
+pub fn wedge(p: Xy, bearing_deg: f64, epsilon_deg: f64, length_m: f64, arc: usize) -> Vec<Xy> {
+    let arc = arc.max(1);
+    std::iter::once(p)
+        .chain((0..=arc).map(|i| {
+            let t = i as f64 / arc as f64;
+            along(
+                p,
+                bearing_deg - epsilon_deg + 2.0 * epsilon_deg * t,
+                length_m,
+            )
+        }))
+        .collect()
+}
+
+/// The length at which map outputs cut LOB rays and wedges, m: 1.5 × the largest extent of
+/// the path, estimates and truths (at least 500 m), rounded up to 100 m — far enough to
+/// cross the target area from any LOB position.
+pub fn ray_length_m(r: &super::model::RunReport) -> f64 {
+    let pts: Vec<Xy> = r
+        .steps
+        .iter()
+        .map(|s| s.position)
+        .chain(r.targets.iter().flat_map(|t| t.estimate.into_iter().chain(t.truth)))
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+        .collect();
+    let span = |k: usize| {
+        let lo = pts.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+        let hi = pts.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max);
+        if hi >= lo {
+            hi - lo
+        } else {
+            0.0
+        }
+    };
+    let l = (1.5 * span(0).hypot(span(1))).clamp(500.0, 200_000.0);
+    (l / 100.0).ceil() * 100.0
+}
