@@ -216,7 +216,7 @@ pub fn run_report(
             origin.lat_deg, origin.lon_deg
         ));
     }
-    RunReport {
+    let mut report = RunReport {
         scenario: s.name.clone(),
         kind: RunKind::Mission,
         seed: summary.seed,
@@ -247,7 +247,14 @@ pub fn run_report(
         stopped_at_limit: summary.stopped_at_limit,
         final_position: xy(summary.final_position),
         warnings,
+    };
+    let left_out = super::mission::build(&report).left_out;
+    if left_out > 0 {
+        report.warnings.push(format!(
+            "{left_out} measurement position(s) inside a no-fly zone or outside the fence are left out of mission.waypoints and mission.plan"
+        ));
     }
+    report
 }
 
 fn empty_target(s: &Scenario) -> TargetReport {

@@ -1,8 +1,16 @@
 //! `map.geojson` (RFC 7946): positions are `[lon, lat]`, polygon rings are closed and
 //! their exterior rings counter-clockwise.
+//!
+//! Features by `kind`: `path`; per LOB a `lob` point (sensor position), a `lob_ray`
+//! LineString of `ray_length_m` along the bearing and a `lob_wedge` Polygon β ± ε cut at the
+//! same length, each with `flagged` (inconsistent, SPEC §6) and, where the time is known,
+//! ISO 8601 `time`; per target `truth`, `estimate`, `keep_out`, `region` and `ellipse`
+//! (with `confidence_level`: the probability for a Gaussian confidence ellipse, `null` for
+//! a geometric ellipse of the region, and `guarantee` saying which); `no_fly` zones and the
+//! `fence`. `target` is 1-based, as on the command line.
 
-use super::model::RunReport;
-use super::shapes::{circle, ellipse, lonlat_ring, round9};
+use super::model::{RunReport, StepReport};
+use super::shapes::{along, circle, ellipse, lonlat_ring, ray_length_m, round9, wedge};
 use lob_scenario::{GeoFrame, Zone};
 use serde_json::{json, Value};
 
@@ -31,50 +39,80 @@ pub fn map(r: &RunReport) -> String {
     if path.len() >= 2 {
         features.push(feature(
             json!({ "type": "LineString", "coordinates": path }),
-            json!({ "kind": "path", "scenario": r.scenario }),
+            json!({ "kind": "path", "scenario": r.scenario,
+                    "start_time": r.iso_time(r.steps.first().map_or(0.0, |s| s.time_s)),
+                    "end_time": r.iso_time(r.steps.last().map_or(0.0, |s| s.time_s)) }),
         ));
     }
+    let ray_m = ray_length_m(r);
+    let lob_props = |s: &StepReport, kind: &str| {
+        let ll = frame.to_latlon(s.position);
+        json!({
+            "kind": kind, "index": s.index, "target": s.target + 1,
+            "time": r.iso_time(s.time_s), "time_s": s.time_s,
+            "bearing_deg": s.bearing,
+            "azimuth_deg": frame.local_bearing_to_azimuth_deg(ll, s.bearing),
+            "epsilon_deg": s.epsilon_deg, "sigma_deg": s.sigma_deg,
+            "semi_major_m": s.semi_major, "status": s.status, "flagged": s.flagged(),
+            "ray_length_m": ray_m,
+        })
+    };
     for s in &r.steps {
         features.push(feature(
             json!({ "type": "Point", "coordinates": pt(&frame, s.position) }),
-            json!({
-                "kind": "lob", "index": s.index, "target": s.target,
-                "bearing_deg": s.bearing, "azimuth_deg": (90.0 - s.bearing).rem_euclid(360.0),
-                "semi_major_m": s.semi_major, "status": s.status,
-            }),
+            lob_props(s, "lob"),
+        ));
+        features.push(feature(
+            json!({ "type": "LineString", "coordinates": [
+                pt(&frame, s.position), pt(&frame, along(s.position, s.bearing, ray_m))
+            ] }),
+            lob_props(s, "lob_ray"),
+        ));
+        features.push(feature(
+            polygon(
+                &frame,
+                &wedge(s.position, s.bearing, s.epsilon_deg, ray_m, 8),
+            ),
+            lob_props(s, "lob_wedge"),
         ));
     }
     for t in &r.targets {
         if let Some(truth) = t.truth {
             features.push(feature(
                 json!({ "type": "Point", "coordinates": pt(&frame, truth) }),
-                json!({ "kind": "truth", "target": t.target, "name": t.name }),
+                json!({ "kind": "truth", "target": t.target + 1, "name": t.name }),
             ));
         }
         if let Some(e) = t.estimate {
             features.push(feature(
                 json!({ "type": "Point", "coordinates": pt(&frame, e) }),
-                json!({ "kind": "estimate", "target": t.target, "name": t.name,
+                json!({ "kind": "estimate", "target": t.target + 1, "name": t.name,
                         "semi_major_m": t.semi_major, "miss_distance_m": t.miss_distance }),
             ));
             if r.keep_out_m > 0.0 {
                 features.push(feature(
                     polygon(&frame, &circle(e, r.keep_out_m, 72)),
-                    json!({ "kind": "keep_out", "target": t.target, "radius_m": r.keep_out_m }),
+                    json!({ "kind": "keep_out", "target": t.target + 1, "radius_m": r.keep_out_m }),
                 ));
             }
         }
         if t.region.len() >= 3 {
             features.push(feature(
                 polygon(&frame, &t.region),
-                json!({ "kind": "region", "target": t.target, "name": t.name }),
+                json!({ "kind": "region", "target": t.target + 1, "name": t.name,
+                        "guarantee": "holds the target if every LOB error was within epsilon" }),
             ));
         }
         if let Some(el) = &t.ellipse {
             features.push(feature(
                 polygon(&frame, &ellipse(el, 72)),
-                json!({ "kind": "ellipse", "target": t.target, "semi_major_m": el.semi_major,
-                        "semi_minor_m": el.semi_minor, "orientation_deg": el.orientation_deg }),
+                json!({ "kind": "ellipse", "target": t.target + 1, "name": t.name,
+                        "semi_major_m": el.semi_major,
+                        "semi_minor_m": el.semi_minor, "orientation_deg": el.orientation_deg,
+                        "confidence_level": el.level,
+                        "guarantee": el.level.map_or_else(
+                            || "geometric ellipse fitted to the feasible region (no probability)".to_string(),
+                            |p| format!("holds the target with probability {p} under the noise model")) }),
             ));
         }
     }

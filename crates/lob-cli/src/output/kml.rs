@@ -130,7 +130,12 @@ fn opt(v: Option<f64>) -> String {
     v.map_or_else(String::new, |x| format!("{x:.3}"))
 }
 
-fn lob_data(r: &RunReport, frame: &GeoFrame, s: &StepReport, when: &str) -> Vec<(&'static str, String)> {
+fn lob_data(
+    r: &RunReport,
+    frame: &GeoFrame,
+    s: &StepReport,
+    when: &str,
+) -> Vec<(&'static str, String)> {
     let ll = frame.to_latlon(s.position);
     let name = r
         .targets
@@ -186,7 +191,10 @@ pub fn map(r: &RunReport) -> String {
     let mut focus: Vec<Xy> = r.targets.iter().filter_map(|t| t.estimate).collect();
     focus.extend(r.steps.iter().map(|s| s.position));
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in focus.iter().filter(|p| p[0].is_finite() && p[1].is_finite()) {
+    for p in focus
+        .iter()
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+    {
         for i in 0..2 {
             lo[i] = lo[i].min(p[i]);
             hi[i] = hi[i].max(p[i]);
@@ -398,7 +406,13 @@ pub fn map(r: &RunReport) -> String {
         k.polygon(&v);
     }
     if let Some(f) = &r.fence {
-        k.open("fence", "operating area: the vehicle stays inside", None, "fence", &[]);
+        k.open(
+            "fence",
+            "operating area: the vehicle stays inside",
+            None,
+            "fence",
+            &[],
+        );
         k.polygon(f);
     }
     k.out.push_str("  </Document>\n</kml>\n");

@@ -1,4 +1,5 @@
-//! Writers: text, JSON, CSV, SVG, GeoJSON, KML, Mission Planner WPL, QGroundControl `.plan`.
+//! Writers: text, JSON, CSV, SVG, GeoJSON, KML, GPX, HTML map, Mission Planner WPL,
+//! QGroundControl `.plan`.
 //! Each writer renders a [`model::RunReport`] to a `String`; [`write_run_outputs`] writes
 //! them all into a directory atomically (temp file + rename).
 
@@ -6,7 +7,9 @@ pub mod atomic;
 pub mod convert;
 pub mod csv_out;
 pub mod geojson;
+pub mod gpx;
 pub mod kml;
+pub mod mission;
 pub mod model;
 pub mod qgc_plan;
 pub mod shapes;
@@ -18,12 +21,13 @@ use model::RunReport;
 use std::path::{Path, PathBuf};
 
 /// The files `--out DIR` and `export` write, in order.
-pub const RUN_FILES: [&str; 7] = [
+pub const RUN_FILES: [&str; 8] = [
     "steps.csv",
     "summary.json",
     "plot.svg",
     "map.geojson",
     "map.kml",
+    "track.gpx",
     "mission.waypoints",
     "mission.plan",
 ];
@@ -36,6 +40,7 @@ pub fn render(report: &RunReport, file: &str) -> Result<String, String> {
         "plot.svg" => svg::plot(report),
         "map.geojson" => geojson::map(report),
         "map.kml" => kml::map(report),
+        "track.gpx" => gpx::track(report),
         "mission.waypoints" => wpl::mission(report),
         "mission.plan" => qgc_plan::plan(report),
         other => return Err(format!("unknown output file {other}")),

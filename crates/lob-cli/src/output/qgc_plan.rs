@@ -1,23 +1,26 @@
-//! `mission.plan`: a QGroundControl plan file (JSON, `fileType` `Plan`, version 1) with the
-//! mission (home = the start, one `SimpleItem` waypoint per later measurement position),
-//! the `geoFence` (every no-fly zone and each estimated target's keep-out circle as an
-//! exclusion circle/polygon, the operating fence as an inclusion polygon) and the
-//! `rallyPoints` section (empty).
+//! `mission.plan`: a QGroundControl plan file (JSON, `fileType` `Plan`, version 1): the
+//! mission of [`super::mission::build`] (home with its altitude above mean sea level,
+//! take-off, speed, waypoints, return-to-launch; firmware and vehicle type from
+//! `[vehicle]`), the `geoFence` (exclusion circles/polygons for no-fly zones and keep-out
+//! circles, the operating fence as an inclusion polygon; none contains a leg of the
+//! mission) and an empty `rallyPoints` section.
 
+use super::mission::{build, FenceItem};
 use super::model::RunReport;
+use super::model::Xy;
 use super::shapes::{round9, signed_area2};
-use super::wpl::{waypoints, NAV_WAYPOINT};
-use lob_scenario::{GeoFrame, Zone};
+use lob_scenario::GeoFrame;
 use serde_json::{json, Value};
 
-fn latlon(frame: &GeoFrame, p: [f64; 2]) -> [f64; 2] {
+fn latlon(frame: &GeoFrame, p: Xy) -> [f64; 2] {
     let ll = frame.to_latlon(p);
     [round9(ll.lat_deg), round9(ll.lon_deg)]
 }
 
-fn fence_polygon(frame: &GeoFrame, v: &[[f64; 2]], inclusion: bool) -> Value {
+fn fence_polygon(frame: &GeoFrame, v: &[Xy], inclusion: bool) -> Value {
     let mut v = v.to_vec();
-    if signed_area2(&v) < 0.0 {
+    // QGC stores fence polygons clockwise.
+    if signed_area2(&v) > 0.0 {
         v.reverse();
     }
     let pts: Vec<[f64; 2]> = v.iter().map(|p| latlon(frame, *p)).collect();
@@ -27,54 +30,41 @@ fn fence_polygon(frame: &GeoFrame, v: &[[f64; 2]], inclusion: bool) -> Value {
 /// The `.plan` JSON.
 pub fn plan(r: &RunReport) -> String {
     let frame = GeoFrame::new(r.origin.latlon());
-    let wps = waypoints(r);
-    let home = latlon(&frame, wps.first().copied().unwrap_or([0.0, 0.0]));
-    let items: Vec<Value> = wps
+    let m = build(r);
+    let items: Vec<Value> = m
+        .items
         .iter()
-        .skip(1)
         .enumerate()
-        .map(|(i, p)| {
-            let ll = latlon(&frame, *p);
-            json!({
+        .map(|(i, it)| {
+            let [lat, lon] = it.latlon.map_or([0.0, 0.0], |[a, b]| [round9(a), round9(b)]);
+            let mut v = json!({
                 "type": "SimpleItem",
                 "autoContinue": true,
-                "command": NAV_WAYPOINT,
+                "command": it.command,
                 "doJumpId": i + 1,
-                "frame": 3,
-                "params": [0, 0, 0, null, ll[0], ll[1], r.altitude_m],
-                "Altitude": r.altitude_m,
-                "AltitudeMode": 1,
-                "AMSLAltAboveTerrain": null,
-            })
+                "frame": it.frame,
+                "params": [it.params[0], it.params[1], it.params[2], it.params[3], lat, lon, it.altitude_m],
+            });
+            if it.latlon.is_some() {
+                v["Altitude"] = json!(it.altitude_m);
+                v["AltitudeMode"] = json!(1);
+                v["AMSLAltAboveTerrain"] = Value::Null;
+            }
+            v
         })
         .collect();
     let mut circles = Vec::new();
     let mut polygons = Vec::new();
-    for z in &r.zones {
-        match z {
-            Zone::Circle {
-                center, radius_m, ..
-            } => circles.push(json!({
-                "circle": { "center": latlon(&frame, *center), "radius": radius_m },
+    for f in &m.fence {
+        match f {
+            FenceItem::ExclusionCircle(c, radius) => circles.push(json!({
+                "circle": { "center": latlon(&frame, *c), "radius": radius },
                 "inclusion": false,
                 "version": 1,
             })),
-            Zone::Polygon { vertices, .. } => polygons.push(fence_polygon(&frame, vertices, false)),
+            FenceItem::ExclusionPolygon(v) => polygons.push(fence_polygon(&frame, v, false)),
+            FenceItem::InclusionPolygon(v) => polygons.push(fence_polygon(&frame, v, true)),
         }
-    }
-    if r.keep_out_m > 0.0 {
-        for t in &r.targets {
-            if let Some(e) = t.estimate {
-                circles.push(json!({
-                    "circle": { "center": latlon(&frame, e), "radius": r.keep_out_m },
-                    "inclusion": false,
-                    "version": 1,
-                }));
-            }
-        }
-    }
-    if let Some(f) = &r.fence {
-        polygons.push(fence_polygon(&frame, f, true));
     }
     let doc = json!({
         "fileType": "Plan",
@@ -82,12 +72,12 @@ pub fn plan(r: &RunReport) -> String {
         "groundStation": "lob-cli",
         "mission": {
             "version": 2,
-            "firmwareType": 0,
-            "vehicleType": 1,
+            "firmwareType": m.autopilot,
+            "vehicleType": m.mav_type,
             "cruiseSpeed": r.speed_mps,
             "hoverSpeed": r.speed_mps,
             "globalPlanAltitudeMode": 1,
-            "plannedHomePosition": [home[0], home[1], 0],
+            "plannedHomePosition": [round9(m.home[0]), round9(m.home[1]), m.home[2]],
             "items": items,
         },
         "geoFence": { "version": 2, "circles": circles, "polygons": polygons },

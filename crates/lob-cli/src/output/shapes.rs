@@ -92,7 +92,11 @@ pub fn ray_length_m(r: &super::model::RunReport) -> f64 {
         .steps
         .iter()
         .map(|s| s.position)
-        .chain(r.targets.iter().flat_map(|t| t.estimate.into_iter().chain(t.truth)))
+        .chain(
+            r.targets
+                .iter()
+                .flat_map(|t| t.estimate.into_iter().chain(t.truth)),
+        )
         .filter(|p| p[0].is_finite() && p[1].is_finite())
         .collect();
     let span = |k: usize| {
