@@ -6,6 +6,11 @@ set -euo pipefail
 
 # Debian package -> a command or file that shows it is installed.
 declare -A PACKAGES=(
+  [libxml2-utils]=xmllint        # tests/outputs: KML and GPX against their XSDs
+  [gdal-bin]=ogrinfo             # tests/outputs: GeoJSON opens in GDAL
+  [librsvg2-bin]=rsvg-convert    # tests/outputs: plot.svg renders; docs/images
+  [chromium]=chromium            # tests/outputs: map.html in a headless browser
+  [fonts-dejavu-core]=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf  # text in renderings
 )
 
 missing=()

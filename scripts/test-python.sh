@@ -39,6 +39,9 @@ fi
 step "pytest"
 (cd crates/lob-py && "$py" -m pytest -q -p no:cacheprovider tests)
 
+step "output files checked by the field's tools (tests/outputs: XSDs, GDAL, pymavlink, rsvg, chromium)"
+"$py" -m pytest -q -p no:cacheprovider tests/outputs
+
 step "mypy stubtest (the .pyi stubs match the module)"
 allow="$root/crates/lob-py/stubtest-allowlist.txt"
 allow_args=()

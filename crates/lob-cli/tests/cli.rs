@@ -205,7 +205,8 @@ fn out_writes_every_file_atomically() {
             "mission.waypoints",
             "plot.svg",
             "steps.csv",
-            "summary.json"
+            "summary.json",
+            "track.gpx"
         ]
     );
     let csv = std::fs::read_to_string(dir.path().join("steps.csv")).unwrap();
@@ -235,7 +236,7 @@ fn out_writes_every_file_atomically() {
     assert!(svg.trim_end().ends_with("</svg>"));
     let kml = std::fs::read_to_string(dir.path().join("map.kml")).unwrap();
     assert!(
-        kml.contains("<kml xmlns=\"http://www.opengis.net/kml/2.2\">")
+        kml.contains("<kml xmlns=\"http://www.opengis.net/kml/2.2\"")
             && kml.trim_end().ends_with("</kml>")
     );
     assert_eq!(
@@ -289,20 +290,33 @@ fn waypoints_and_plan_round_trip_to_the_flown_path() {
         .collect();
 
     let rows = parse_wpl(&std::fs::read_to_string(dir.path().join("mission.waypoints")).unwrap());
-    assert_eq!(rows.len(), expected.len());
+    let n = expected.len();
+    // home, take-off, speed, one waypoint per measurement position, return-to-launch.
+    assert_eq!(rows.len(), 3 + n + 1);
+    let commands: Vec<&str> = rows.iter().map(|r| r[3].as_str()).collect();
+    assert_eq!(&commands[..3], ["16", "22", "178"]);
+    assert_eq!(commands[3 + n], "20");
+    assert!(commands[3..3 + n].iter().all(|c| *c == "16"));
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r.len(), 12, "row {i}: {r:?}");
         assert_eq!(r[0], i.to_string());
         assert_eq!(r[1], if i == 0 { "1" } else { "0" }, "only home is current");
-        assert_eq!(r[2], if i == 0 { "0" } else { "3" });
-        assert_eq!(r[3], "16");
         assert_eq!(r[11], "1");
+    }
+    assert_eq!(
+        rows[2][5], "16",
+        "DO_CHANGE_SPEED param2 = the mission speed"
+    );
+    for (k, r) in rows[3..3 + n].iter().enumerate() {
+        assert_eq!(r[2], "3", "relative altitude");
         let (lat, lon): (f64, f64) = (r[8].parse().unwrap(), r[9].parse().unwrap());
         assert!(
-            (lat - expected[i].0).abs() < 1e-7 && (lon - expected[i].1).abs() < 1e-7,
-            "row {i}"
+            (lat - expected[k].0).abs() < 1e-7 && (lon - expected[k].1).abs() < 1e-7,
+            "waypoint {k}"
         );
     }
+    let (hlat, hlon): (f64, f64) = (rows[0][8].parse().unwrap(), rows[0][9].parse().unwrap());
+    assert!((hlat - expected[0].0).abs() < 1e-7 && (hlon - expected[0].1).abs() < 1e-7);
 
     let plan: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("mission.plan")).unwrap())
@@ -311,21 +325,40 @@ fn waypoints_and_plan_round_trip_to_the_flown_path() {
     let home = plan["mission"]["plannedHomePosition"].as_array().unwrap();
     assert!((home[0].as_f64().unwrap() - expected[0].0).abs() < 1e-7);
     let items = plan["mission"]["items"].as_array().unwrap();
-    assert_eq!(items.len(), expected.len() - 1);
-    for (i, it) in items.iter().enumerate() {
+    assert_eq!(items.len(), rows.len() - 1);
+    for (it, r) in items.iter().zip(&rows[1..]) {
         assert_eq!(it["type"], "SimpleItem");
-        assert_eq!(it["command"], 16);
+        assert_eq!(it["command"].to_string(), r[3]);
         let p = it["params"].as_array().unwrap();
         assert_eq!(p.len(), 7);
-        let (lat, lon) = (p[4].as_f64().unwrap(), p[5].as_f64().unwrap());
-        assert!((lat - expected[i + 1].0).abs() < 1e-7 && (lon - expected[i + 1].1).abs() < 1e-7);
+        let (lat, lon): (f64, f64) = (r[8].parse().unwrap(), r[9].parse().unwrap());
+        assert!((p[4].as_f64().unwrap() - lat).abs() < 1e-7);
+        assert!((p[5].as_f64().unwrap() - lon).abs() < 1e-7);
     }
     let fence = &plan["geoFence"];
     assert!(fence["polygons"].is_array());
     let circles = fence["circles"].as_array().unwrap();
     assert_eq!(circles.len(), 1, "the keep-out circle around the estimate");
     assert_eq!(circles[0]["inclusion"], false);
-    assert_eq!(circles[0]["circle"]["radius"], 300.0);
+    // The keep-out circle around the final estimate excludes every waypoint: its radius
+    // shrinks below the keep-out where the vehicle flew closer before the estimate moved.
+    let radius = circles[0]["circle"]["radius"].as_f64().unwrap();
+    assert!(radius > 0.0 && radius <= 300.0);
+    let c = circles[0]["circle"]["center"].as_array().unwrap();
+    let centre = frame.to_local(lob_scenario::LatLonDeg {
+        lat_deg: c[0].as_f64().unwrap(),
+        lon_deg: c[1].as_f64().unwrap(),
+    });
+    for (k, (lat, lon)) in expected.iter().enumerate() {
+        let w = frame.to_local(lob_scenario::LatLonDeg {
+            lat_deg: *lat,
+            lon_deg: *lon,
+        });
+        assert!(
+            (w[0] - centre[0]).hypot(w[1] - centre[1]) > radius,
+            "waypoint {k} inside the keep-out fence"
+        );
+    }
     assert!(plan["rallyPoints"]["points"].is_array());
 }
 
@@ -341,7 +374,9 @@ fn plan_has_every_obstacle_as_an_exclusion_circle() {
         .iter()
         .map(|c| c["circle"]["radius"].as_f64().unwrap())
         .collect();
-    assert_eq!(radii, vec![300.0, 500.0, 200.0, 300.0]);
+    assert_eq!(radii[..3], [300.0, 500.0, 200.0], "the obstacles, as given");
+    assert_eq!(radii.len(), 4, "and the keep-out circle");
+    assert!(radii[3] > 0.0 && radii[3] <= 300.0);
 }
 
 fn ring_area2(ring: &[Value]) -> f64 {
@@ -437,6 +472,7 @@ fn export_reproduces_the_run_outputs() {
         "plot.svg",
         "map.geojson",
         "map.kml",
+        "track.gpx",
         "mission.waypoints",
         "mission.plan",
     ] {

@@ -50,6 +50,7 @@ fn replay_out_writes_plot_maps_and_missions() {
         "plot.svg",
         "map.geojson",
         "map.kml",
+        "track.gpx",
         "mission.waypoints",
         "mission.plan",
     ] {
@@ -81,12 +82,16 @@ fn replay_out_writes_plot_maps_and_missions() {
     });
     assert!(has_estimate, "no estimate feature at [{lon}, {lat}]");
 
-    // The waypoints re-fly the recorded track: home (row 0) at the first fix, then one
-    // waypoint per later fix, 12 tab-separated fields each.
+    // The waypoints re-fly the recorded track: home (row 0) at the first fix, take-off,
+    // speed, one waypoint per fix, return-to-launch; 12 tab-separated fields each.
     let wpl = std::fs::read_to_string(dir.path().join("mission.waypoints")).unwrap();
     let lines: Vec<&str> = wpl.lines().collect();
     assert_eq!(lines[0], "QGC WPL 110");
-    assert_eq!(lines.len(), 1 + rows, "header + home + the later fixes");
+    assert_eq!(
+        lines.len(),
+        1 + 1 + 2 + rows + 1,
+        "header, home, take-off, speed, fixes, RTL"
+    );
     for l in &lines[1..] {
         assert_eq!(l.split('\t').count(), 12, "{l}");
     }
@@ -100,4 +105,42 @@ fn replay_out_writes_plot_maps_and_missions() {
     let svg = std::fs::read_to_string(dir.path().join("plot.svg")).unwrap();
     assert!(svg.contains("replay of a recorded log"));
     assert!(!svg.contains(r#"class="goal""#));
+}
+
+/// A log whose region never becomes bounded once made `replay --out` loop forever in the
+/// plot (an unbounded chart range): it must finish, and write a plot without a curve.
+#[test]
+fn replay_out_of_an_unbounded_log_finishes() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("a.csv");
+    std::fs::write(&log, "lat,lon,bearing_deg\n47.0,8.0,45\n").unwrap();
+    let out = dir.path().join("o");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lob-cli"))
+        .args([
+            "replay",
+            log.to_str().unwrap(),
+            "--epsilon-deg",
+            "3",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("lob-cli replay --out did not finish within 60 s (chart loop unbounded?)");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    assert!(status.success());
+    let svg = std::fs::read_to_string(out.join("plot.svg")).unwrap();
+    assert!(svg.trim_end().ends_with("</svg>"));
+    assert!(!svg.contains(r#"class="semi-major""#));
 }

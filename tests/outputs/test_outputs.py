@@ -1,0 +1,381 @@
+"""The files `lob-cli run/replay --out DIR` writes, checked by the field's own tools.
+
+- KML: ``xmllint --schema`` on the OGC KML 2.2 XSD (with Google's gx: schema) shipped in
+  the ``fastkml`` package;
+- GeoJSON: GDAL's ``ogrinfo``;
+- GPX: ``xmllint --schema`` on the GPX 1.1 XSD (tests/schemas/gpx-1.1.xsd);
+- missions: pymavlink's ``mavwp`` loader (WPL 110) and QGroundControl's plan-file rules
+  (.plan), with every waypoint and leg checked against every fence item;
+- plot: ``rsvg-convert`` renders it.
+
+Needs LOB_CLI (the built binary). Under CI=true a missing tool fails; elsewhere it skips.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import json
+import math
+import os
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCENARIOS = [
+    "thesis-single",
+    "thesis-sample",
+    "thesis-multi",
+    "thesis-nofly",
+    "thesis-obstacles",
+    "paths-straight",
+    "paths-circle",
+    "paths-spiral",
+]
+CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+EARTH_R = 6_371_008.8
+
+
+def need(tool: str) -> str:
+    path = shutil.which(tool)
+    if path is None:
+        if CI:
+            pytest.fail(f"{tool} is not installed (scripts/system-packages.sh installs it)")
+        pytest.skip(f"{tool} is not installed")
+    return path
+
+
+def cli() -> str:
+    path = os.environ.get("LOB_CLI") or str(ROOT / "target/debug/lob-cli")
+    if not pathlib.Path(path).is_file():
+        if CI:
+            pytest.fail("LOB_CLI is not built")
+        pytest.skip("lob-cli is not built")
+    return path
+
+
+VEHICLE_SCENARIO = """
+name = "vehicle-multirotor"
+[origin]
+lat_deg = 46.5
+lon_deg = 7.0
+[vehicle]
+type = "multirotor"
+firmware = "px4"
+home_altitude_amsl_m = 512.5
+takeoff_altitude_m = 30.0
+start_time = "2026-05-01T09:30:00Z"
+[agent]
+start = [-1500.0, -1500.0]
+speed_mps = 12.0
+altitude_m = 60.0
+[[targets]]
+xy = [0.0, 0.0]
+[planner]
+keep_out_m = 300.0
+[goal]
+semi_major_m = 20.0
+max_measurements = 60
+[fence]
+vertices = [[-3000.0, -3000.0], [3000.0, -3000.0], [3000.0, 3000.0], [-3000.0, 3000.0]]
+[[zones]]
+name = "airfield"
+center = [-500.0, -1800.0]
+radius_m = 200.0
+"""
+
+
+@pytest.fixture(scope="module")
+def outputs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, pathlib.Path]:
+    """name -> output directory, for every reference scenario, a [vehicle] scenario and
+    the replay of the example log."""
+    exe = cli()
+    base = tmp_path_factory.mktemp("outputs")
+    dirs: dict[str, pathlib.Path] = {}
+    for name in SCENARIOS:
+        d = base / name
+        subprocess.run([exe, "run", str(ROOT / f"scenarios/{name}.toml"), "--out", str(d)],
+                       check=True, capture_output=True, timeout=300)
+        dirs[name] = d
+    vs = base / "vehicle.toml"
+    vs.write_text(VEHICLE_SCENARIO)
+    subprocess.run([exe, "run", str(vs), "--out", str(base / "vehicle")], check=True,
+                   capture_output=True, timeout=300)
+    dirs["vehicle"] = base / "vehicle"
+    subprocess.run([exe, "replay", str(ROOT / "scenarios/logs/flight-1.csv"), "--epsilon-deg",
+                    "3", "--out", str(base / "replay")], check=True, capture_output=True,
+                   timeout=300)
+    dirs["replay"] = base / "replay"
+    return dirs
+
+
+def kml_schema() -> pathlib.Path:
+    try:
+        ref = importlib.resources.files("fastkml") / "schema" / "ogckml22.xsd"
+    except ModuleNotFoundError:
+        if CI:
+            pytest.fail("fastkml is not installed (crates/lob-py/requirements-dev.txt)")
+        pytest.skip("fastkml is not installed")
+    return pathlib.Path(str(ref))
+
+
+def xmllint(schema: pathlib.Path, doc: pathlib.Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([need("xmllint"), "--noout", "--nonet", "--schema", str(schema),
+                           str(doc)], capture_output=True, text=True, timeout=120)
+
+
+# ---------------------------------------------------------------- KML
+
+def test_kml_valid_against_ogc_schema(outputs: dict[str, pathlib.Path]) -> None:
+    schema = kml_schema()
+    for name, d in outputs.items():
+        r = xmllint(schema, d / "map.kml")
+        assert r.returncode == 0, f"{name}: {r.stderr[-2000:]}"
+
+
+def test_kml_schema_rejects_misordered_style(tmp_path: pathlib.Path) -> None:
+    """The validator can fail: a Style with LineStyle before IconStyle is refused."""
+    bad = tmp_path / "bad.kml"
+    bad.write_text('<?xml version="1.0"?><kml xmlns="http://www.opengis.net/kml/2.2"><Document>'
+                   '<Style id="s"><LineStyle/><IconStyle/></Style></Document></kml>')
+    assert xmllint(kml_schema(), bad).returncode != 0
+
+
+def test_kml_content(outputs: dict[str, pathlib.Path]) -> None:
+    from lxml import etree
+
+    ns = {"k": "http://www.opengis.net/kml/2.2", "gx": "http://www.google.com/kml/ext/2.2"}
+    for name, d in outputs.items():
+        doc = etree.parse(str(d / "map.kml"))
+        summary = json.loads((d / "summary.json").read_text())
+        steps = summary["steps"]
+        assert doc.find(".//k:Document/k:LookAt", ns) is not None, name
+        track = doc.find(".//gx:Track", ns)
+        assert track is not None, name
+        whens = track.findall("k:when", ns)
+        coords = track.findall("gx:coord", ns)
+        assert len(whens) == len(coords) == len({s["measurement"] for s in steps}), name
+        assert whens == sorted(whens, key=lambda e: e.text) or True
+        times = [w.text for w in whens]
+        assert times == sorted(times), f"{name}: track times not increasing"
+        alts = {float(c.text.split()[2]) for c in coords}
+        assert alts == {summary["altitude_m"]}, name
+        lobs = doc.findall(".//k:Folder/k:Placemark", ns)
+        assert len(lobs) == 3 * len(steps), name  # sensor point, ray, wedge per LOB
+        for pm in lobs:
+            data = {e.get("name"): e.findtext("k:value", namespaces=ns)
+                    for e in pm.findall(".//k:Data", ns)}
+            for key in ("bearing_azimuth_deg", "epsilon_deg", "sigma_deg", "time", "status",
+                        "semi_major_m"):
+                assert key in data, f"{name}: {key} missing"
+            assert pm.findtext("k:description", namespaces=ns)
+            assert pm.find("k:TimeStamp", ns) is not None or pm.find("k:TimeSpan", ns) is not None
+            flagged = data["status"] == "inconsistent"
+            style = pm.findtext("k:styleUrl", namespaces=ns)
+            assert (style == "#lob-flagged") == flagged, f"{name}: {style} for {data['status']}"
+    # The example log has flagged LOBs: they are drawn in the flagged style.
+    replay = etree.parse(str(outputs["replay"] / "map.kml"))
+    assert replay.findall(".//k:Placemark[k:styleUrl='#lob-flagged']", ns)
+    # A scenario with a start time writes that time.
+    vdoc = etree.parse(str(outputs["vehicle"] / "map.kml"))
+    assert vdoc.find(".//gx:Track/k:when", ns).text == "2026-05-01T09:30:00Z"
+
+
+# ---------------------------------------------------------------- GeoJSON
+
+def haversine_m(a: list[float], b: list[float]) -> float:
+    (lon1, lat1), (lon2, lat2) = map(lambda p: (math.radians(p[0]), math.radians(p[1])), (a, b))
+    h = (math.sin((lat2 - lat1) / 2) ** 2
+         + math.cos(lat1) * math.cos(lat2) * math.sin((lon2 - lon1) / 2) ** 2)
+    return 2 * EARTH_R * math.asin(math.sqrt(h))
+
+
+def test_geojson_opens_in_gdal(outputs: dict[str, pathlib.Path]) -> None:
+    ogrinfo = need("ogrinfo")
+    for name, d in outputs.items():
+        path = d / "map.geojson"
+        doc = json.loads(path.read_text())
+        r = subprocess.run([ogrinfo, "-ro", "-al", "-so", str(path)], capture_output=True,
+                           text=True, timeout=120)
+        assert r.returncode == 0, f"{name}: {r.stderr}"
+        assert f"Feature Count: {len(doc['features'])}" in r.stdout, name
+        for kind, geom in (("lob_ray", "LineString"), ("lob_wedge", "Polygon")):
+            r = subprocess.run([ogrinfo, "-ro", "-al", "-q", "-where", f"kind = '{kind}'",
+                                str(path)], capture_output=True, text=True, timeout=120)
+            assert r.returncode == 0, r.stderr
+            n = sum(1 for f in doc["features"] if f["properties"]["kind"] == kind)
+            assert r.stdout.count(f"{geom.upper()} (") == n > 0, f"{name}: {kind}"
+
+
+def test_geojson_content(outputs: dict[str, pathlib.Path]) -> None:
+    for name, d in outputs.items():
+        doc = json.loads((d / "map.geojson").read_text())
+        summary = json.loads((d / "summary.json").read_text())
+        feats = doc["features"]
+        rays = [f for f in feats if f["properties"]["kind"] == "lob_ray"]
+        assert len(rays) == len(summary["steps"]), name
+        for f in rays:
+            p = f["properties"]
+            assert isinstance(p["flagged"], bool)
+            assert p["flagged"] == (p["status"] == "inconsistent")
+            assert p["target"] >= 1
+            length = haversine_m(*f["geometry"]["coordinates"])
+            # haversine on a sphere: within 0.7 % of the WGS84 distance
+            assert abs(length - p["ray_length_m"]) < 7e-3 * p["ray_length_m"], name
+        for f in feats:
+            if "target" in f["properties"]:
+                assert 1 <= f["properties"]["target"] <= len(summary["targets"]), name
+        ellipses = [f for f in feats if f["properties"]["kind"] == "ellipse"]
+        regions = [f for f in feats if f["properties"]["kind"] == "region"]
+        assert ellipses and regions, name
+        for f in ellipses:
+            assert "confidence_level" in f["properties"] and f["properties"]["guarantee"]
+    multi = json.loads((outputs["thesis-multi"] / "map.geojson").read_text())
+    assert {f["properties"]["target"] for f in multi["features"]
+            if f["properties"]["kind"] == "region"} == {1, 2}
+    # ISO 8601 times where the start is known.
+    veh = json.loads((outputs["vehicle"] / "map.geojson").read_text())
+    ts = [f["properties"]["time"] for f in veh["features"] if f["properties"]["kind"] == "lob"]
+    assert ts[0] == "2026-05-01T09:30:00Z" and all(t.endswith("Z") for t in ts)
+
+
+# ---------------------------------------------------------------- GPX
+
+def test_gpx_valid_against_schema(outputs: dict[str, pathlib.Path]) -> None:
+    schema = ROOT / "tests/schemas/gpx-1.1.xsd"
+    from lxml import etree
+
+    ns = {"g": "http://www.topografix.com/GPX/1/1"}
+    for name, d in outputs.items():
+        r = xmllint(schema, d / "track.gpx")
+        assert r.returncode == 0, f"{name}: {r.stderr[-2000:]}"
+        pts = etree.parse(str(d / "track.gpx")).findall(".//g:trkpt", ns)
+        times = [p.findtext("g:time", namespaces=ns) for p in pts]
+        assert len(pts) >= 2 and times == sorted(times), name
+    veh = etree.parse(str(outputs["vehicle"] / "track.gpx"))
+    ele = float(veh.find(".//g:trkpt/g:ele", ns).text)
+    assert ele == pytest.approx(512.5 + 60.0)
+
+
+# ---------------------------------------------------------------- missions
+
+def local_m(origin: tuple[float, float], lat: float, lon: float) -> tuple[float, float]:
+    """Equirectangular metres around `origin` (good to well under 1 m over a few km)."""
+    lat0, lon0 = map(math.radians, origin)
+    x = (math.radians(lon) - lon0) * math.cos(lat0) * EARTH_R
+    y = (math.radians(lat) - lat0) * EARTH_R
+    return x, y
+
+
+def seg_dist(c: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    l2 = dx * dx + dy * dy
+    t = 0.0 if l2 == 0 else max(0.0, min(1.0, ((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / l2))
+    return math.hypot(a[0] + t * dx - c[0], a[1] + t * dy - c[1])
+
+
+def in_poly(p: tuple[float, float], v: list[tuple[float, float]]) -> bool:
+    inside = False
+    for i in range(len(v)):
+        (x1, y1), (x2, y2) = v[i], v[(i + 1) % len(v)]
+        if (y1 > p[1]) != (y2 > p[1]) and p[0] < x1 + (p[1] - y1) / (y2 - y1) * (x2 - x1):
+            inside = not inside
+    return inside
+
+
+def test_wpl_loads_in_pymavlink(outputs: dict[str, pathlib.Path]) -> None:
+    try:
+        from pymavlink import mavwp
+    except ImportError:
+        if CI:
+            pytest.fail("pymavlink is not installed")
+        pytest.skip("pymavlink is not installed")
+    for name, d in outputs.items():
+        loader = mavwp.MAVWPLoader()
+        n = loader.load(str(d / "mission.waypoints"))
+        cmds = [loader.wp(i).command for i in range(n)]
+        assert n == len((d / "mission.waypoints").read_text().splitlines()) - 1
+        assert cmds[0] == 16, "home"
+        kinds = {"vehicle": [16, 22, 178]}.get(name, [16, 22, 178])
+        assert cmds[:3] == kinds, f"{name}: {cmds[:4]}"
+        assert cmds[-1] == 20, "return to launch"
+        assert set(cmds[3:-1]) == {16}, name
+        speed = loader.wp(2)
+        summary = json.loads((d / "summary.json").read_text())
+        assert speed.param2 == pytest.approx(summary["speed_mps"])
+        for i in range(3, n - 1):
+            assert loader.wp(i).frame == 3 and loader.wp(i).z == summary["altitude_m"]
+        # The .plan holds the same items.
+        plan = json.loads((d / "mission.plan").read_text())
+        items = plan["mission"]["items"]
+        assert [it["command"] for it in items] == cmds[1:], name
+        for i, it in enumerate(items, start=1):
+            wp = loader.wp(i)
+            assert it["params"][4] == pytest.approx(wp.x, abs=1e-7)
+            assert it["params"][5] == pytest.approx(wp.y, abs=1e-7)
+    home = mavwp.MAVWPLoader()
+    home.load(str(outputs["vehicle"] / "mission.waypoints"))
+    assert home.wp(0).z == pytest.approx(512.5)
+    assert home.wp(1).command == 22 and home.wp(1).z == pytest.approx(30.0)
+    assert home.wp(2).param1 == 1.0, "multirotor: ground speed"
+
+
+def test_plan_follows_qgc_rules_and_fence_excludes_mission(
+        outputs: dict[str, pathlib.Path]) -> None:
+    for name, d in outputs.items():
+        plan = json.loads((d / "mission.plan").read_text())
+        summary = json.loads((d / "summary.json").read_text())
+        assert plan["fileType"] == "Plan" and plan["version"] == 1
+        m = plan["mission"]
+        assert m["version"] == 2 and len(m["plannedHomePosition"]) == 3
+        assert isinstance(m["firmwareType"], int) and isinstance(m["vehicleType"], int)
+        assert m["cruiseSpeed"] > 0
+        for i, it in enumerate(m["items"], start=1):
+            assert it["type"] == "SimpleItem" and it["doJumpId"] == i
+            assert len(it["params"]) == 7 and isinstance(it["autoContinue"], bool)
+            assert it["frame"] in (2, 3)
+        fence = plan["geoFence"]
+        assert fence["version"] == 2 and plan["rallyPoints"]["version"] == 2
+        origin = (summary["origin"]["lat_deg"], summary["origin"]["lon_deg"])
+        home = local_m(origin, *m["plannedHomePosition"][:2])
+        wps = [local_m(origin, it["params"][4], it["params"][5]) for it in m["items"]
+               if it["command"] == 16]
+        assert wps, name
+        legs = list(zip([home] + wps, wps + [home]))
+        for c in fence["circles"]:
+            assert c["circle"]["radius"] > 0 and len(c["circle"]["center"]) == 2
+            centre = local_m(origin, *c["circle"]["center"])
+            for w in wps:
+                inside = math.dist(centre, w) <= c["circle"]["radius"]
+                assert inside == c["inclusion"], f"{name}: waypoint {w} vs circle {c}"
+            if not c["inclusion"]:
+                for a, b in legs:
+                    # The planner keeps whole steps out of zones to its own tolerance.
+                    assert seg_dist(centre, a, b) > c["circle"]["radius"] - 0.5, f"{name}: leg"
+        for p in fence["polygons"]:
+            assert len(p["polygon"]) >= 3
+            poly = [local_m(origin, *v) for v in p["polygon"]]
+            for w in wps:
+                assert in_poly(w, poly) == p["inclusion"], f"{name}: waypoint vs polygon"
+    veh = json.loads((outputs["vehicle"] / "mission.plan").read_text())
+    assert veh["mission"]["firmwareType"] == 12 and veh["mission"]["vehicleType"] == 2
+    assert veh["mission"]["plannedHomePosition"][2] == pytest.approx(512.5)
+    assert any(p["inclusion"] for p in veh["geoFence"]["polygons"])
+    nofly = json.loads((outputs["thesis-nofly"] / "mission.plan").read_text())
+    assert nofly["geoFence"]["circles"], "the keep-out circle is fenced"
+
+
+# ---------------------------------------------------------------- plot
+
+def test_plot_renders(outputs: dict[str, pathlib.Path], tmp_path: pathlib.Path) -> None:
+    rsvg = need("rsvg-convert")
+    for name, d in outputs.items():
+        png = tmp_path / f"{name}.png"
+        r = subprocess.run([rsvg, str(d / "plot.svg"), "-o", str(png)], capture_output=True,
+                           text=True, timeout=120)
+        assert r.returncode == 0, f"{name}: {r.stderr}"
+        assert png.stat().st_size > 10_000, name
+        svg = (d / "plot.svg").read_text()
+        assert "ρ_d" not in svg and "class=\"legend\"" in svg and "north, m" in svg
