@@ -17,3 +17,11 @@ done
 "$lob" replay scenarios/logs/flight-1.csv --epsilon-deg 3 --out "$out/flight-1" >/dev/null
 rsvg-convert -w 1200 "$out/flight-1/plot.svg" -o docs/images/replay-flight-1.png
 echo docs/images/replay-flight-1.png
+# The HTML map of the replay, as headless Chromium shows it.
+for s in replay-flight-1:flight-1 thesis-obstacles:thesis-obstacles; do
+  name=${s%%:*}; dir=${s##*:}
+  chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,800 \
+    --virtual-time-budget=3000 --screenshot="$(pwd)/docs/images/map-$name.png" \
+    "file://$out/$dir/map.html" 2>/dev/null
+  echo "docs/images/map-$name.png"
+done

@@ -6,7 +6,8 @@
 - GPX: ``xmllint --schema`` on the GPX 1.1 XSD (tests/schemas/gpx-1.1.xsd);
 - missions: pymavlink's ``mavwp`` loader (WPL 110) and QGroundControl's plan-file rules
   (.plan), with every waypoint and leg checked against every fence item;
-- plot: ``rsvg-convert`` renders it.
+- plot: ``rsvg-convert`` renders it;
+- map.html: headless Chromium loads it without console errors and with its layers.
 
 Needs LOB_CLI (the built binary). Under CI=true a missing tool fails; elsewhere it skips.
 """
@@ -379,3 +380,48 @@ def test_plot_renders(outputs: dict[str, pathlib.Path], tmp_path: pathlib.Path) 
         assert png.stat().st_size > 10_000, name
         svg = (d / "plot.svg").read_text()
         assert "ρ_d" not in svg and "class=\"legend\"" in svg and "north, m" in svg
+
+
+# ---------------------------------------------------------------- map.html
+
+def chromium() -> str:
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name)  # type: ignore[return-value]
+    return need("chromium")
+
+
+def test_map_html_loads_in_headless_chromium(outputs: dict[str, pathlib.Path]) -> None:
+    import re
+
+    exe = chromium()
+    for name in ("thesis-obstacles", "thesis-multi", "replay", "vehicle"):
+        page = outputs[name] / "map.html"
+        html = page.read_text()
+        assert "<script src=" not in html and "<link " not in html, "self-contained"
+        assert not re.search(r"""src\s*=\s*["']?https?:|url\(\s*["']?https?:|@import""",
+                             html), f"{name}: fetches from the network"
+        r = subprocess.run([exe, "--headless", "--no-sandbox", "--disable-gpu",
+                            "--enable-logging=stderr", "--v=0", "--virtual-time-budget=3000",
+                            "--dump-dom", page.as_uri()],
+                           capture_output=True, text=True, timeout=180)
+        assert r.returncode == 0, r.stderr[-2000:]
+        body = re.search(r"<body[^>]*>", r.stdout)
+        assert body, f"{name}: no body in the DOM"
+        tag = body.group(0)
+        assert 'data-lob-ready="1"' in tag, f"{name}: {tag}"
+        assert "data-lob-errors" not in tag, f"{name}: {tag}"
+        console = [l for l in r.stderr.splitlines() if "CONSOLE" in l]
+        assert not console, f"{name}: console output {console}"
+        layers = re.search(r'data-lob-layers="([^"]*)"', tag).group(1).split(",")
+        for want in ("flown path", "LOB wedges", "regions", "ellipses", "estimates"):
+            assert want in layers, f"{name}: {want} missing from {layers}"
+        summary = json.loads((outputs[name] / "summary.json").read_text())
+        assert f'data-lob-wedges="{len(summary["steps"])}"' in tag
+        if summary["zones"]:
+            assert "zones" in layers
+    replay_layers = re.search(r'data-lob-layers="([^"]*)"', subprocess.run(
+        [exe, "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom",
+         (outputs["replay"] / "map.html").as_uri()],
+        capture_output=True, text=True, timeout=180).stdout).group(1)
+    assert "flagged LOBs" in replay_layers.split(",")

@@ -8,6 +8,7 @@ pub mod convert;
 pub mod csv_out;
 pub mod geojson;
 pub mod gpx;
+pub mod html;
 pub mod kml;
 pub mod mission;
 pub mod model;
@@ -21,13 +22,14 @@ use model::RunReport;
 use std::path::{Path, PathBuf};
 
 /// The files `--out DIR` and `export` write, in order.
-pub const RUN_FILES: [&str; 8] = [
+pub const RUN_FILES: [&str; 9] = [
     "steps.csv",
     "summary.json",
     "plot.svg",
     "map.geojson",
     "map.kml",
     "track.gpx",
+    "map.html",
     "mission.waypoints",
     "mission.plan",
 ];
@@ -41,6 +43,7 @@ pub fn render(report: &RunReport, file: &str) -> Result<String, String> {
         "map.geojson" => geojson::map(report),
         "map.kml" => kml::map(report),
         "track.gpx" => gpx::track(report),
+        "map.html" => html::page(report),
         "mission.waypoints" => wpl::mission(report),
         "mission.plan" => qgc_plan::plan(report),
         other => return Err(format!("unknown output file {other}")),
