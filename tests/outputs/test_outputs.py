@@ -425,3 +425,15 @@ def test_map_html_loads_in_headless_chromium(outputs: dict[str, pathlib.Path]) -
          (outputs["replay"] / "map.html").as_uri()],
         capture_output=True, text=True, timeout=180).stdout).group(1)
     assert "flagged LOBs" in replay_layers.split(",")
+
+
+def test_montecarlo_and_sweep_plots_render(tmp_path: pathlib.Path) -> None:
+    exe, rsvg = cli(), need("rsvg-convert")
+    subprocess.run([exe, "montecarlo", str(ROOT / "scenarios/thesis-single.toml"), "--runs", "8",
+                    "--out", str(tmp_path / "mc")], check=True, capture_output=True, timeout=300)
+    subprocess.run([exe, "sweep", str(ROOT / "scenarios/sweep-goal.toml"), "--runs", "3",
+                    "--out", str(tmp_path / "sw")], check=True, capture_output=True, timeout=600)
+    for svg in (tmp_path / "mc/histogram.svg", tmp_path / "sw/sweep.svg"):
+        png = svg.with_suffix(".png")
+        r = subprocess.run([rsvg, str(svg), "-o", str(png)], capture_output=True, text=True)
+        assert r.returncode == 0 and png.stat().st_size > 5_000, r.stderr

@@ -163,7 +163,7 @@ pub struct RunArgs {
     /// Seed (default: the scenario's `seed`, else 1).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Write steps.csv, summary.json, plot.svg, map.geojson, map.kml, mission.waypoints, mission.plan here.
+    /// Write steps.csv, summary.json, plot.svg, map.geojson, map.kml, track.gpx, map.html, mission.waypoints, mission.plan here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     #[command(flatten)]
@@ -185,6 +185,9 @@ pub struct MonteCarloArgs {
     /// Worker threads (default: all cores). Results are identical for every value.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Write runs.csv (one row per run), summary.json and histogram.svg here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,
@@ -216,6 +219,9 @@ pub struct SweepArgs {
     /// Worker threads.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Write runs.csv (one row per run and value), summary.json and sweep.svg here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,

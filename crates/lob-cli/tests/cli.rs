@@ -1364,3 +1364,64 @@ fn drop_lp_solver_failure_falls_back_to_the_bounded_search() {
         .all(|s| s.2 == "dropped" || s.2 == "refused"));
     assert!(!inconsistent_steps(&v).is_empty());
 }
+
+#[test]
+fn montecarlo_and_sweep_out_write_runs_summary_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let mc = dir.path().join("mc");
+    let o = lob(&[
+        "montecarlo",
+        "scenarios/thesis-single.toml",
+        "--runs",
+        "6",
+        "--jobs",
+        "1",
+        "--out",
+        mc.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let csv = std::fs::read_to_string(mc.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6, "header + one row per run");
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(mc.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary, json(&o), "summary.json is the command's JSON");
+    let svg = std::fs::read_to_string(mc.join("histogram.svg")).unwrap();
+    let reached = summary["reached"].as_u64().unwrap();
+    let drawn: u64 = svg
+        .split("<title>")
+        .skip(1)
+        .filter(|s| s.contains("reached the goal"))
+        .map(|s| s.split(' ').next().unwrap().parse::<u64>().unwrap())
+        .sum();
+    assert_eq!(
+        drawn, reached,
+        "the histogram holds every run that reached the goal"
+    );
+
+    let sw = dir.path().join("sw");
+    let o = lob(&[
+        "sweep",
+        "scenarios/sweep-epsilon.toml",
+        "--from",
+        "2",
+        "--to",
+        "4",
+        "--step",
+        "1",
+        "--runs",
+        "3",
+        "--jobs",
+        "1",
+        "--out",
+        sw.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let csv = std::fs::read_to_string(sw.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3 * 3, "header + runs × values");
+    assert!(csv.starts_with("epsilon_deg,seed,"));
+    assert!(std::fs::read_to_string(sw.join("sweep.svg"))
+        .unwrap()
+        .contains(r#"class="median""#));
+}

@@ -4,6 +4,7 @@
 
 use crate::args::{Format, MonteCarloArgs};
 use crate::error::CliError;
+use crate::output::{self, ensemble::RunRow};
 use crate::resolve;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use lob_core::sim::montecarlo::{MeasurementStats, MonteCarlo, MonteCarloStats};
@@ -149,6 +150,63 @@ pub fn report(
 }
 
 /// The command.
+/// One row of `runs.csv` per mission (`value`: the swept parameter's value).
+pub fn run_rows(summaries: &[MissionSummary], value: Option<f64>) -> Vec<RunRow> {
+    summaries
+        .iter()
+        .map(|s| {
+            let ft = s.final_target();
+            RunRow {
+                value,
+                seed: s.seed,
+                measurements: s.measurements,
+                reached_goal: s.reached_goal,
+                stopped_at_limit: s.stopped_at_limit,
+                time_s: s.time_s,
+                semi_major_m: ft.and_then(|t| t.semi_major_m),
+                miss_distance_m: ft.and_then(|t| t.miss_distance_m),
+                region_contains_truth: s.targets.iter().all(|t| t.region_contains_truth),
+                ellipse_contains_truth: s.targets.iter().all(|t| t.ellipse_contains_truth),
+                inconsistent_lobs: s.targets.iter().map(|t| t.inconsistent_lobs).sum(),
+                zone_entries: s.zone_entries,
+            }
+        })
+        .collect()
+}
+
+/// Writes runs.csv, summary.json and histogram.svg into `dir`; prints what it wrote to stderr.
+fn write_out(
+    dir: &std::path::Path,
+    rep: &MonteCarloReport,
+    summaries: &[MissionSummary],
+) -> Result<(), CliError> {
+    let rows = run_rows(summaries, None);
+    let title = format!(
+        "{} — {} runs (preset {}), measurements to the goal",
+        rep.scenario, rep.runs, rep.preset
+    );
+    let files = [
+        (
+            "runs.csv",
+            output::ensemble::runs_csv(&rows, None)
+                .map_err(|e| CliError::Internal(e.to_string()))?,
+        ),
+        (
+            "summary.json",
+            serde_json::to_string_pretty(rep).map_err(|e| CliError::Internal(e.to_string()))?
+                + "\n",
+        ),
+        (
+            "histogram.svg",
+            output::ensemble::histogram_svg(&title, &rows),
+        ),
+    ];
+    for p in output::write_files(dir, &files)? {
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
 pub fn run(a: &MonteCarloArgs) -> Result<(), CliError> {
     let r = resolve::scenario(&a.file, a.sim.preset)?;
     let runs = a.runs.unwrap_or(r.scenario.montecarlo_runs);
@@ -169,6 +227,9 @@ pub fn run(a: &MonteCarloArgs) -> Result<(), CliError> {
         &summaries,
         start.elapsed().as_secs_f64(),
     )?;
+    if let Some(dir) = &a.out {
+        write_out(dir, &rep, &summaries)?;
+    }
     match a.sim.format {
         Format::Json => println!(
             "{}",

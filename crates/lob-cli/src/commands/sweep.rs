@@ -94,6 +94,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     );
     let start = Instant::now();
     let mut points = Vec::new();
+    let mut rows = Vec::new();
     for v in &values {
         let s = base.with_param(sweep.param, *v).map_err(CliError::Usage)?;
         let r = resolve::from_scenario(s, a.sim.preset)?;
@@ -107,6 +108,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
             &summaries,
             t0.elapsed().as_secs_f64(),
         )?;
+        rows.extend(montecarlo::run_rows(&summaries, Some(*v)));
         points.push(SweepPoint { value: *v, stats });
     }
     bar.finish_and_clear();
@@ -119,12 +121,64 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
         points,
         wall_time_s: start.elapsed().as_secs_f64(),
     };
+    if let Some(dir) = &a.out {
+        write_out(dir, &rep, &rows)?;
+    }
     match a.sim.format {
         Format::Json => println!(
             "{}",
             serde_json::to_string_pretty(&rep).map_err(|e| CliError::Internal(e.to_string()))?
         ),
         Format::Text => print!("{}", text(&rep)),
+    }
+    Ok(())
+}
+
+/// Writes runs.csv, summary.json and sweep.svg into `dir`; prints what it wrote to stderr.
+fn write_out(
+    dir: &std::path::Path,
+    rep: &SweepReport,
+    rows: &[crate::output::ensemble::RunRow],
+) -> Result<(), CliError> {
+    use crate::output::{self, ensemble};
+    let values: Vec<ensemble::SweepValue> = rep
+        .points
+        .iter()
+        .map(|p| {
+            let m = &p.stats.measurements;
+            ensemble::SweepValue {
+                value: p.value,
+                median: m.median,
+                p90: f64::from(m.p90),
+                min: f64::from(m.min),
+                max: f64::from(m.max),
+                reached: f64::from(p.stats.reached) / f64::from(p.stats.runs.max(1)),
+                coverage: p.stats.coverage,
+            }
+        })
+        .collect();
+    let title = format!(
+        "{} — sweep of {}, {} runs per value",
+        rep.scenario, rep.param, rep.runs
+    );
+    let files = [
+        (
+            "runs.csv",
+            ensemble::runs_csv(rows, Some(&rep.param))
+                .map_err(|e| CliError::Internal(e.to_string()))?,
+        ),
+        (
+            "summary.json",
+            serde_json::to_string_pretty(rep).map_err(|e| CliError::Internal(e.to_string()))?
+                + "\n",
+        ),
+        (
+            "sweep.svg",
+            ensemble::sweep_svg(&title, &rep.param, &values),
+        ),
+    ];
+    for p in output::write_files(dir, &files)? {
+        eprintln!("wrote {}", p.display());
     }
     Ok(())
 }

@@ -6,6 +6,7 @@
 pub mod atomic;
 pub mod convert;
 pub mod csv_out;
+pub mod ensemble;
 pub mod geojson;
 pub mod gpx;
 pub mod html;
@@ -66,6 +67,25 @@ pub fn write_run_outputs(
             source: std::io::Error::other(msg),
         })?;
         let path = dir.join(file);
+        atomic::write(&path, text.as_bytes())?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Writes `(file name, text)` pairs into `dir` (created if missing), each atomically;
+/// returns the paths.
+pub fn write_files(
+    dir: &Path,
+    files: &[(&str, String)],
+) -> Result<Vec<PathBuf>, atomic::WriteError> {
+    std::fs::create_dir_all(dir).map_err(|source| atomic::WriteError {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = dir.join(name);
         atomic::write(&path, text.as_bytes())?;
         written.push(path);
     }
