@@ -328,6 +328,29 @@ fn check_row(ctx: &mut Ctx<'_>, r: &LogRow, idx: &dyn Fn(&str) -> Option<usize>)
             "longitude out of range",
         );
     }
+    if !(-360.0..=360.0).contains(&r.bearing_deg) {
+        ctx.problem(
+            r.row,
+            r.line,
+            idx("bearing_deg"),
+            format!(
+                "bearing_deg = {} is out of range [-360, 360]",
+                r.bearing_deg
+            ),
+            "bearing out of range",
+        );
+    }
+    if let Some(h) = r.heading_deg {
+        if !(-360.0..=360.0).contains(&h) {
+            ctx.problem(
+                r.row,
+                r.line,
+                idx("heading_deg"),
+                format!("heading_deg = {h} is out of range [-360, 360]"),
+                "heading out of range",
+            );
+        }
+    }
     if let Some(e) = r.epsilon_deg {
         if !(e > 0.0 && e < 90.0) {
             ctx.problem(

@@ -200,6 +200,7 @@ fn out_writes_every_file_atomically() {
         names,
         [
             "map.geojson",
+            "map.html",
             "map.kml",
             "mission.plan",
             "mission.waypoints",
@@ -248,13 +249,63 @@ fn out_writes_every_file_atomically() {
 #[test]
 fn default_origin_is_announced() {
     let dir = tempfile::tempdir().unwrap();
-    let o = lob(&[
-        "run",
-        "scenarios/thesis-single.toml",
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
+    let file = write(
+        dir.path(),
+        "no-origin.toml",
+        "[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nxy = [0.0, 0.0]\n[goal]\nmax_measurements = 20\n",
+    );
+    let out = dir.path().join("out");
+    let o = lob(&["run", &file, "--out", out.to_str().unwrap()]);
     assert!(stdout(&o).contains("default origin"), "{}", stdout(&o));
+    let v = lob(&["validate", &file]);
+    assert_eq!(code(&v), 0, "{}", stderr(&v));
+    assert!(stdout(&v).contains("no [origin]"), "{}", stdout(&v));
+    // The reference scenarios have one.
+    let v = lob(&["validate", "scenarios/thesis-single.toml"]);
+    assert!(!stdout(&v).contains("no [origin]"), "{}", stdout(&v));
+}
+
+#[test]
+fn validate_reports_every_problem_with_did_you_mean() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "bad.toml",
+        "[agent]\nstart = [0.0, 0.0]\nspeed = 3\ndt_s = -1\nheadin_deg = 10\nheading_azimuth_deg = 400\n[sensor]\nepsilon_deg = 95\n[[targets]]\nxy = [1.0, 0.0]\nnmae = \"x\"\n",
+    );
+    let o = lob(&["validate", &file]);
+    assert_ne!(code(&o), 0);
+    let e = stderr(&o);
+    for want in [
+        "bad.toml:3:1: unknown field `speed`",
+        "did you mean `speed_mps`?",
+        "bad.toml:4:8: `dt_s` = -1",
+        "bad.toml:5:1: unknown field `headin_deg`",
+        "did you mean `heading_deg`?",
+        "`heading_azimuth_deg` = 400",
+        "`epsilon_deg` = 95",
+        "bad.toml:11:1: unknown field `nmae`",
+        "did you mean `name`?",
+    ] {
+        assert!(e.contains(want), "missing {want:?} in\n{e}");
+    }
+}
+
+#[test]
+fn a_log_bearing_out_of_range_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = write(
+        dir.path(),
+        "log.csv",
+        "lat,lon,bearing_deg\n47.0,8.0,45\n47.001,8.0,400\n",
+    );
+    let o = lob(&["validate", &log]);
+    assert_ne!(code(&o), 0);
+    assert!(
+        stderr(&o).contains("bearing_deg = 400 is out of range"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// An independent parser of Mission Planner `QGC WPL 110` files.
@@ -432,9 +483,9 @@ fn geojson_follows_rfc_7946() {
         }
     }
     assert!(polygons >= 6, "region, ellipse, keep-out, three zones");
-    // The truth (0, 0) sits at the default origin: [lon, lat] = [0, 0].
+    // The truth (0, 0) sits at the scenario's origin: [lon, lat] = [-67.5, -20.2].
     let t = truth.unwrap();
-    assert_eq!(t, serde_json::json!([0.0, 0.0]));
+    assert_eq!(t, serde_json::json!([-67.5, -20.2]));
 }
 
 #[test]
@@ -473,6 +524,7 @@ fn export_reproduces_the_run_outputs() {
         "map.geojson",
         "map.kml",
         "track.gpx",
+        "map.html",
         "mission.waypoints",
         "mission.plan",
     ] {

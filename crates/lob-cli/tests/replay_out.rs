@@ -51,6 +51,7 @@ fn replay_out_writes_plot_maps_and_missions() {
         "map.geojson",
         "map.kml",
         "track.gpx",
+        "map.html",
         "mission.waypoints",
         "mission.plan",
     ] {

@@ -15,9 +15,10 @@
 //! let s = lob_scenario::parse_str("example.toml", text).unwrap();
 //! assert_eq!(s.agent.speed_mps, lob_scenario::defaults::SPEED_MPS);
 //!
-//! let bad = lob_scenario::parse_str("bad.toml", "[agent]\nstart = [0.0, 0.0]\nspeed = 3\n");
-//! let err = bad.unwrap_err();
+//! let bad = "[agent]\nstart = [0.0, 0.0]\nspeed = 3\n[[targets]]\nxy = [1.0, 0.0]\n";
+//! let err = lob_scenario::parse_str("bad.toml", bad).unwrap_err();
 //! assert!(err.to_string().starts_with("bad.toml:3:1: unknown field `speed`"));
+//! assert_eq!(err.problems()[0].help.as_deref().map(|h| h.starts_with("did you mean `speed_mps`?")), Some(true));
 //! ```
 
 pub mod defaults;

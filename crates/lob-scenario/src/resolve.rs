@@ -12,38 +12,136 @@ use miette::NamedSource;
 use std::ops::Range;
 use toml::Spanned;
 
-/// Parses and resolves the text of a scenario file; `file` names it in messages.
-pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
-    let raw: ScenarioFile = match toml::from_str(text) {
-        Ok(raw) => raw,
-        Err(e) => {
-            let span = e.span().unwrap_or(0..0);
-            let message = e.message().trim().to_string();
-            let kind = if message.starts_with("unknown field") {
-                ProblemKind::UnknownKey
-            } else if message.starts_with("invalid type")
-                || message.starts_with("missing field")
-                || message.starts_with("invalid length")
-                || message.starts_with("invalid value")
-            {
-                ProblemKind::Type
-            } else {
-                ProblemKind::Syntax
-            };
-            let label = match kind {
-                ProblemKind::UnknownKey => "unknown key",
-                ProblemKind::Type => "wrong type or missing key",
-                _ => "here",
-            };
-            let help = match kind {
-                ProblemKind::UnknownKey => {
-                    Some("see docs/scenario-format.md for every key of each table".to_string())
-                }
-                _ => None,
-            };
-            let problem = Problem::at(kind, file, text, span, message, label, help);
-            return Err(invalid(file, text, vec![problem]));
+/// The closest of `options` to `key`, when it is close enough to be a likely misspelling.
+pub fn did_you_mean<'a>(key: &str, options: &[&'a str]) -> Option<&'a str> {
+    options
+        .iter()
+        .map(|o| (strsim::jaro_winkler(key, o), *o))
+        .filter(|(score, _)| *score >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, o)| o)
+}
+
+/// The value span of the key whose span is `key` anywhere in the document.
+fn value_span_of(t: &toml::de::DeTable<'_>, key: &Range<usize>) -> Option<(Range<usize>, bool)> {
+    fn in_value(v: &toml::de::DeValue<'_>, key: &Range<usize>) -> Option<(Range<usize>, bool)> {
+        match v {
+            toml::de::DeValue::Table(t) => value_span_of(t, key),
+            toml::de::DeValue::Array(a) => a.iter().find_map(|x| in_value(x.get_ref(), key)),
+            _ => None,
         }
+    }
+    for (k, v) in t.iter() {
+        if k.span() == *key {
+            let is_table = matches!(v.get_ref(), toml::de::DeValue::Table(_))
+                || matches!(v.get_ref(), toml::de::DeValue::Array(a)
+                    if a.iter().any(|x| matches!(x.get_ref(), toml::de::DeValue::Table(_))));
+            return Some((v.span(), is_table));
+        }
+        if let Some(r) = in_value(v.get_ref(), key) {
+            return Some(r);
+        }
+    }
+    None
+}
+
+/// Blanks `key = value` (and a comma after it) with spaces, keeping every byte offset and
+/// line of the text, so that later errors still point into the original file.
+fn blank_key(text: &mut Vec<u8>, key: &Range<usize>, value: &Range<usize>) {
+    let end = value.end.min(text.len());
+    for b in text.iter_mut().take(end).skip(key.start) {
+        if *b != b'\n' {
+            *b = b' ';
+        }
+    }
+    let mut i = end;
+    while i < text.len() && (text[i] == b' ' || text[i] == b'\t') {
+        i += 1;
+    }
+    if i < text.len() && text[i] == b',' {
+        text[i] = b' ';
+    }
+}
+
+/// The fields listed by serde's "unknown field `x`, expected one of `a`, `b`" message.
+fn expected_fields(message: &str) -> Vec<&str> {
+    message
+        .split_once("expected")
+        .map(|(_, list)| list.split('`').skip(1).step_by(2).collect())
+        .unwrap_or_default()
+}
+
+/// Most unknown keys reported from one file.
+const MAX_UNKNOWN_KEYS: usize = 64;
+
+/// Parses and resolves the text of a scenario file; `file` names it in messages. Every
+/// problem is reported at once: unknown keys (each with "did you mean" when one is close)
+/// are collected and set aside so that the rest of the file is still checked.
+pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
+    let mut work: Vec<u8> = text.as_bytes().to_vec();
+    let mut early: Vec<Problem> = Vec::new();
+    let raw: Option<ScenarioFile> = loop {
+        let current = String::from_utf8_lossy(&work).into_owned();
+        let e = match toml::from_str::<ScenarioFile>(&current) {
+            Ok(raw) => break Some(raw),
+            Err(e) => e,
+        };
+        let span = e.span().unwrap_or(0..0);
+        let message = e.message().trim().to_string();
+        let kind = if message.starts_with("unknown field") {
+            ProblemKind::UnknownKey
+        } else if message.starts_with("invalid type")
+            || message.starts_with("missing field")
+            || message.starts_with("invalid length")
+            || message.starts_with("invalid value")
+        {
+            ProblemKind::Type
+        } else {
+            ProblemKind::Syntax
+        };
+        let label = match kind {
+            ProblemKind::UnknownKey => "unknown key",
+            ProblemKind::Type => "wrong type or missing key",
+            _ => "here",
+        };
+        let help = match kind {
+            ProblemKind::UnknownKey => {
+                let key = text
+                    .get(span.clone())
+                    .unwrap_or("")
+                    .trim_matches(['"', '\'']);
+                Some(match did_you_mean(key, &expected_fields(&message)) {
+                    Some(m) => {
+                        format!("did you mean `{m}`? (docs/scenario-format.md lists every key)")
+                    }
+                    None => "see docs/scenario-format.md for every key of each table".to_string(),
+                })
+            }
+            _ => None,
+        };
+        early.push(Problem::at(
+            kind,
+            file,
+            text,
+            span.clone(),
+            message,
+            label,
+            help,
+        ));
+        if kind != ProblemKind::UnknownKey || early.len() >= MAX_UNKNOWN_KEYS {
+            break None;
+        }
+        // Set the unknown key aside and parse again; stop where that is not possible.
+        let Ok(doc) = toml::de::DeTable::parse(&current) else {
+            break None;
+        };
+        match value_span_of(doc.get_ref(), &span) {
+            Some((value, false)) => blank_key(&mut work, &span, &value),
+            _ => break None,
+        }
+    };
+    let Some(raw) = raw else {
+        return Err(invalid(file, text, early));
     };
     let default_name = std::path::Path::new(file)
         .file_stem()
@@ -56,12 +154,13 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
         problems: Vec::new(),
     };
     let scenario = r.scenario(raw, default_name);
-    if r.problems.is_empty() {
+    if r.problems.is_empty() && early.is_empty() {
         if let Some(s) = scenario {
             return Ok(s);
         }
     }
-    let mut problems = r.problems;
+    let mut problems = early;
+    problems.extend(r.problems);
     problems.sort_by_key(|p| (p.line, p.column));
     Err(invalid(file, text, problems))
 }
@@ -478,9 +577,21 @@ impl Resolver<'_> {
                 d::HEADING_DEG
             }
             (None, Some(z)) => {
-                90.0 - self.num(&Some(z.clone()), 0.0, "heading_azimuth_deg", |_| true, "")
+                90.0 - self.num(
+                    &Some(z.clone()),
+                    0.0,
+                    "heading_azimuth_deg",
+                    |v| (-360.0..=360.0).contains(&v),
+                    "must be in [-360, 360] degrees",
+                )
             }
-            (h, None) => self.num(h, d::HEADING_DEG, "heading_deg", |_| true, ""),
+            (h, None) => self.num(
+                h,
+                d::HEADING_DEG,
+                "heading_deg",
+                |v| (-360.0..=360.0).contains(&v),
+                "must be in [-360, 360] degrees",
+            ),
         };
         let second_fix = self.point(
             &a.second_fix,

@@ -43,6 +43,13 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
                     for w in &s.warnings {
                         msg.push_str(&format!("\n  warning: {w}"));
                     }
+                    if s.origin.is_none() {
+                        msg.push_str(&format!(
+                            "\n  warning: no [origin]: the map and mission files of `run --out` place the local frame at the default origin ({}°, {}°)",
+                            lob_scenario::defaults::DEFAULT_ORIGIN_LAT_DEG,
+                            lob_scenario::defaults::DEFAULT_ORIGIN_LON_DEG
+                        ));
+                    }
                     Ok(msg)
                 })
         };
