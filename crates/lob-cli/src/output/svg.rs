@@ -28,7 +28,7 @@ const LEGEND_Y: f64 = MAP_Y + MAP + 62.0;
 const WIDTH: f64 = COL_X + COL_W + 30.0;
 /// Most ticks an axis draws; most decades the chart spans.
 const MAX_TICKS: usize = 12;
-const MAX_DECADES: usize = 12;
+const MAX_DECADES: usize = 8;
 
 const TARGET_COLOURS: [&str; 8] = [
     "#1f77b4", "#9467bd", "#8c564b", "#17becf", "#bcbd22", "#7f7f7f", "#e377c2", "#2ca02c",
@@ -141,6 +141,15 @@ fn tick_label(v: f64) -> String {
         format!("{v:.0}")
     } else {
         format!("{v}")
+    }
+}
+
+/// The label of the decade 10^d: plain from 0.001 to 100000, else `1e-6`.
+fn decade_label(d: f64) -> String {
+    if (-3.0..=5.0).contains(&d) {
+        tick_label(10f64.powf(d))
+    } else {
+        format!("1e{d:.0}")
     }
 }
 
@@ -702,7 +711,7 @@ fn chart(o: &mut String, r: &RunReport) {
             r##"<path d="M{x0},{y:.1}h{w}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end" font-size="11">{}</text>"##,
             x0 - 5.0,
             y + 4.0,
-            tick_label(10f64.powf(d))
+            decade_label(d)
         );
     }
     for i in ticks(1.0, n, 8.0) {
@@ -728,9 +737,9 @@ fn chart(o: &mut String, r: &RunReport) {
     let _ = writeln!(
         o,
         r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" transform="rotate(-90 {:.1} {:.1})">m (log scale)</text>"##,
-        x0 - 50.0,
+        x0 - 58.0,
         y0 + h / 2.0,
-        x0 - 50.0,
+        x0 - 58.0,
         y0 + h / 2.0
     );
     // A replay has no goal (ρ_d = 0): no goal line.
