@@ -47,7 +47,7 @@ fn value_span_of(t: &toml::de::DeTable<'_>, key: &Range<usize>) -> Option<(Range
 
 /// Blanks `key = value` (and a comma after it) with spaces, keeping every byte offset and
 /// line of the text, so that later errors still point into the original file.
-fn blank_key(text: &mut Vec<u8>, key: &Range<usize>, value: &Range<usize>) {
+fn blank_key(text: &mut [u8], key: &Range<usize>, value: &Range<usize>) {
     let end = value.end.min(text.len());
     for b in text.iter_mut().take(end).skip(key.start) {
         if *b != b'\n' {
