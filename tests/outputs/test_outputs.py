@@ -1,7 +1,7 @@
 """The files `lob-cli run/replay --out DIR` writes, checked by the field's own tools.
 
 - KML: ``xmllint --schema`` on the OGC KML 2.2 XSD (with Google's gx: schema) shipped in
-  the ``fastkml`` package;
+  the ``fastkml`` package, and fastkml's own strict, validating parser;
 - GeoJSON: GDAL's ``ogrinfo``;
 - GPX: ``xmllint --schema`` on the GPX 1.1 XSD (tests/schemas/gpx-1.1.xsd);
 - missions: pymavlink's ``mavwp`` loader (WPL 110) and QGroundControl's plan-file rules
@@ -134,6 +134,18 @@ def test_kml_valid_against_ogc_schema(outputs: dict[str, pathlib.Path]) -> None:
     for name, d in outputs.items():
         r = xmllint(schema, d / "map.kml")
         assert r.returncode == 0, f"{name}: {r.stderr[-2000:]}"
+
+
+def test_kml_parses_in_fastkml_strict_mode(outputs: dict[str, pathlib.Path]) -> None:
+    kml_schema()
+    from fastkml import kml
+
+    for name, d in outputs.items():
+        doc = kml.KML.parse(d / "map.kml", strict=True, validate=True).features[0]
+        folders = [f for f in doc.features if type(f).__name__ == "Folder"]
+        assert len(folders) == 1, name
+        steps = json.loads((d / "summary.json").read_text())["steps"]
+        assert len(list(folders[0].features)) == 3 * len(steps), name
 
 
 def test_kml_schema_rejects_misordered_style(tmp_path: pathlib.Path) -> None:
