@@ -41,7 +41,8 @@ def test_from_toml_equals_load(single: lobcore.Scenario, scenarios_dir: pathlib.
 @pytest.mark.parametrize(
     "text, line, column, kind, match",
     [
-        ("[agent]\nstart = [0.0, 0.0]\nspeed = 3\n", 3, 1, "unknown_key", "unknown field `speed`"),
+        ("[agent]\nstart = [0.0, 0.0]\nspeed = 3\n[[targets]]\nxy = [1.0, 0.0]\n", 3, 1,
+         "unknown_key", "unknown field `speed`"),
         ("[agent\n", 1, 7, "syntax", "unclosed table"),
         ("name = 3\n", 1, 8, "type", "invalid type"),
         (

@@ -141,6 +141,7 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
         }
     };
     let Some(raw) = raw else {
+        early.sort_by_key(|p| (p.line, p.column));
         return Err(invalid(file, text, early));
     };
     let default_name = std::path::Path::new(file)
