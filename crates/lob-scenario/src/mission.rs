@@ -3,12 +3,10 @@
 
 use crate::model::*;
 use lob_core::frame::Point;
-use lob_core::kinematics::Motion as CoreMotion;
-use lob_core::plan::{CostKind, EllipseMethod as CoreEllipse, Preset as CorePreset};
 use lob_core::sim::config::{
-    AgentConfig, BaselinePath, CircleZone, MissionConfig, MultiTargetStrategy, NoiseModel,
-    PlannerConfig, Polygon, SearchAreaConfig, SensorConfig, StopConfig, TargetConfig, MAX_CIRCLES,
-    MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
+    AgentConfig, BaselinePath, CircleZone, MissionConfig, PlannerConfig, Polygon, SearchAreaConfig,
+    SensorConfig, StopConfig, TargetConfig, ZoneConfig, MAX_CIRCLES, MAX_POLYGONS,
+    MAX_POLYGON_VERTICES, MAX_TARGETS,
 };
 
 /// A resolved scenario that does not fit the core's fixed capacities.
@@ -41,22 +39,6 @@ fn polygon(vertices: &[Xy], what: &'static str) -> Result<Polygon, CapacityError
         })?;
     }
     Ok(out)
-}
-
-/// The core's preset for a file preset.
-pub fn core_preset(preset: Preset) -> CorePreset {
-    match preset {
-        Preset::Thesis => CorePreset::Thesis,
-        Preset::Default => CorePreset::Default,
-    }
-}
-
-fn core_ellipse(e: EllipseMethod) -> CoreEllipse {
-    match e {
-        EllipseMethod::Vertex => CoreEllipse::Vertex,
-        EllipseMethod::Area => CoreEllipse::Area,
-        EllipseMethod::Enclosing => CoreEllipse::Enclosing,
-    }
 }
 
 impl Scenario {
@@ -127,33 +109,24 @@ impl Scenario {
             }),
         };
         let planner = PlannerConfig {
-            preset: core_preset(pl.preset),
-            cost: pl.cost.map(|c| match c {
-                Cost::SemiMajor => CostKind::SemiMajor,
-                Cost::Area => CostKind::Area,
-                Cost::CrlbSemiMajor => CostKind::CrlbSemiMajor,
-                Cost::CrlbDet => CostKind::CrlbDet,
-                Cost::CrlbTrace => CostKind::CrlbTrace,
-            }),
-            cost_ellipse: pl.ellipse.map(core_ellipse),
+            preset: pl.preset,
+            cost: pl.cost,
+            cost_ellipse: pl.ellipse,
             samples: pl.samples.map(|k| k.min(u32::from(u16::MAX)) as u16),
             horizon: pl.horizon.map(|h| h.min(u32::from(u8::MAX)) as u8),
             thesis_filter: pl.thesis_filter,
+            ..PlannerConfig::default()
+        };
+        let zones = ZoneConfig {
             keep_out_radius_m: (pl.keep_out_m > 0.0).then_some(pl.keep_out_m),
             obstacles,
             polygon_obstacles,
             fence,
-            multi_target: match pl.strategy {
-                Strategy::NearestFirst => MultiTargetStrategy::NearestFirst,
-                Strategy::Max => MultiTargetStrategy::Max,
-                Strategy::Sum => MultiTargetStrategy::Sum,
-            },
-            baseline,
-            orbit_radius_m: match pl.path {
-                PathKind::Circle { radius_m, .. } => radius_m,
-                _ => None,
-            },
-            ..PlannerConfig::default()
+        };
+        let multi_target = pl.strategy;
+        let orbit_radius_m = match pl.path {
+            PathKind::Circle { radius_m, .. } => radius_m,
+            _ => None,
         };
         let s = &self.sensor;
         let config = MissionConfig {
@@ -163,25 +136,13 @@ impl Scenario {
                 speed_mps: self.agent.speed_mps,
                 dt_s: self.agent.dt_s,
                 max_turn_rate_deg_s: self.agent.max_turn_rate_deg_s,
-                motion: match self.agent.motion {
-                    Motion::Chord => CoreMotion::Chord,
-                    Motion::Arc => CoreMotion::Arc,
-                },
+                motion: self.agent.motion,
                 second_fix: self.agent.second_fix.map(p),
             },
             sensor: SensorConfig {
                 epsilon_deg: s.epsilon_deg,
                 sigma_deg: s.sigma_deg,
-                noise: match s.noise {
-                    Noise::None => NoiseModel::None,
-                    Noise::Uniform { low_deg, high_deg } => {
-                        NoiseModel::Uniform { low_deg, high_deg }
-                    }
-                    Noise::Gaussian { sigma_deg } => NoiseModel::Gaussian { sigma_deg },
-                    Noise::TruncatedGaussian { sigma_deg, k } => {
-                        NoiseModel::TruncatedGaussian { sigma_deg, k }
-                    }
-                },
+                noise: s.noise,
                 bias_deg: s.bias_deg,
                 outlier_rate: s.outlier_rate,
                 // The magnitude only matters with outliers; 0 keeps the config canonical.
@@ -193,12 +154,16 @@ impl Scenario {
             },
             targets,
             planner,
+            zones,
+            multi_target,
+            baseline,
+            orbit_radius_m,
             stop: StopConfig {
                 goal_semi_major_m: self.goal.semi_major_m,
-                ellipse_method: core_ellipse(self.goal.ellipse),
+                ellipse_method: self.goal.ellipse,
                 max_measurements: self.goal.max_measurements,
                 max_time_s: self.goal.max_time_s,
-                on_inconsistent: self.integrity.mission_policy(),
+                on_inconsistent: self.integrity,
             },
             search_area: match &self.search_area {
                 SearchArea::Square {
@@ -216,7 +181,7 @@ impl Scenario {
             },
         };
         Ok(match forced {
-            Some(f) => config.with_forced_preset(core_preset(f)),
+            Some(f) => config.with_forced_preset(f),
             None => config,
         })
     }
@@ -226,22 +191,54 @@ impl Scenario {
 mod tests {
     use super::*;
 
+    fn load(name: &str) -> Scenario {
+        let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        crate::load(std::path::Path::new(&path)).unwrap()
+    }
+
+    /// Every `thesis-*` reference file resolves to the core builder of the same scenario
+    /// (SPEC §8), up to the planner overrides it spells out and its measurement limit.
+    #[test]
+    fn reference_files_are_the_core_builders() {
+        type Builder = fn(Preset) -> MissionConfig;
+        let builders: [(&str, Builder); 5] = [
+            ("thesis-single", MissionConfig::thesis_single),
+            ("thesis-sample", MissionConfig::thesis_sample),
+            ("thesis-multi", MissionConfig::thesis_multi),
+            ("thesis-nofly", MissionConfig::thesis_nofly),
+            ("thesis-obstacles", MissionConfig::thesis_obstacles),
+        ];
+        for (name, builder) in builders {
+            let c = load(name).mission_config(None).unwrap();
+            let mut expected = builder(c.planner.preset);
+            expected.planner = c.planner;
+            expected.stop.max_measurements = c.stop.max_measurements;
+            assert_eq!(c, expected, "{name}");
+        }
+    }
+
     #[test]
     fn thesis_single_file_is_the_core_thesis_single() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenarios/thesis-single.toml"
-        );
-        let s = crate::load(std::path::Path::new(path)).unwrap();
-        let c = s.mission_config(None).unwrap();
-        let mut expected = MissionConfig::thesis_single(CorePreset::Thesis);
+        let c = load("thesis-single").mission_config(None).unwrap();
+        let mut expected = MissionConfig::thesis_single(Preset::Thesis);
         expected.planner.cost = Some(CostKind::SemiMajor);
-        expected.planner.cost_ellipse = Some(CoreEllipse::Vertex);
+        expected.planner.cost_ellipse = Some(EllipseMethod::Vertex);
         expected.stop.max_measurements = 300;
-        // The scenario format's default integrity policy: drop the offending LOB.
-        expected.stop.on_inconsistent =
-            lob_core::sim::config::InconsistencyPolicy::DropOffending { max_drops: 1 };
         assert_eq!(c, expected);
+    }
+
+    /// `--preset` never drops a scenario property: `paths-circle` keeps its orbit radius.
+    #[test]
+    fn forced_preset_keeps_the_orbit_radius() {
+        let s = load("paths-circle");
+        let own = s.mission_config(None).unwrap();
+        assert!(own.orbit_radius_m.is_some());
+        for preset in [Preset::Thesis, Preset::Default] {
+            let forced = s.mission_config(Some(preset)).unwrap();
+            assert_eq!(forced.orbit_radius_m, own.orbit_radius_m);
+            assert_eq!(forced.baseline, own.baseline);
+            assert_eq!(forced.zones, own.zones);
+        }
     }
 
     #[test]
@@ -252,9 +249,9 @@ mod tests {
         );
         let s = crate::load(std::path::Path::new(path)).unwrap();
         let c = s.mission_config(Some(Preset::Default)).unwrap();
-        assert_eq!(c.planner.preset, CorePreset::Default);
+        assert_eq!(c.planner.preset, Preset::Default);
         assert_eq!(c.planner.cost, None);
-        assert_eq!(c.planner.obstacles.len(), 3);
-        assert_eq!(c.planner.keep_out_radius_m, Some(300.0));
+        assert_eq!(c.zones.obstacles.len(), 3);
+        assert_eq!(c.zones.keep_out_radius_m, Some(300.0));
     }
 }

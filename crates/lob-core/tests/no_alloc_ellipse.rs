@@ -1,10 +1,13 @@
 //! Extracting the ellipses from a `ConvexRegion<64>` allocates nothing (SPEC §3–§4: no
 //! allocation on the hot path). A counting global allocator wraps the system one.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test code
 
 use lob_core::ellipse::{chebyshev, confidence, ellipse_of, Ellipse, EllipseMethod};
 use lob_core::prelude::*;
+use lob_core::vocabulary::Named;
 
-use lob_tests::alloc_counter::{allocations_in, CountingAllocator};
+mod support;
+use support::alloc_counter::{allocations_in, CountingAllocator};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
@@ -37,7 +40,7 @@ fn ellipse_extraction_allocates_nothing() {
         let region = region_after(n);
         let (count, results) = allocations_in(|| {
             let mut out: [Option<Ellipse>; 3] = [None; 3];
-            for (slot, method) in out.iter_mut().zip(EllipseMethod::ALL) {
+            for (slot, method) in out.iter_mut().zip(EllipseMethod::ALL.iter().copied()) {
                 *slot = ellipse_of(method, region.vertices()).ok();
             }
             let circle = chebyshev::chebyshev_center(region.vertices()).ok();
@@ -48,7 +51,7 @@ fn ellipse_extraction_allocates_nothing() {
         });
         assert_eq!(count, 0, "N = {n}: {count} allocations");
         let (ellipses, circle, cep) = results;
-        for (e, m) in ellipses.iter().zip(EllipseMethod::ALL) {
+        for (e, m) in ellipses.iter().zip(EllipseMethod::ALL.iter().copied()) {
             let e = e.unwrap_or_else(|| panic!("{} failed at N = {n}", m.name()));
             assert!(e.is_finite() && e.semi_major_m > 0.0);
         }
