@@ -1,12 +1,18 @@
-//! Every conversion between numpy/Python values and core types, in one place.
+//! Every conversion between numpy/Python values and core types, in one place: arrays and
+//! scalars, observations, and the names of the core enums (policy, estimator, ellipse
+//! method), each parsed by the core's own validator.
 //!
 //! Inputs are accepted as anything numpy can turn into a float64 array (lists, tuples,
 //! arrays of any numeric dtype). Shapes and finiteness are checked here, so a bad input is
 //! an [`InputError`](crate::errors::InputError) that names the argument and the index.
 
-use lob_core::angle::{Angle, HalfWidth};
+use lob_core::angle::{Angle, Azimuth, HalfWidth};
+use lob_core::ellipse::EllipseMethod;
+use lob_core::estimate::Estimator;
 use lob_core::frame::{Matrix2, Point};
+use lob_core::integrity::Policy;
 use lob_core::lob::Lob;
+use lob_core::track::Observation;
 use numpy::ndarray::{Array1, Array2, ArrayD, Dimension};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn};
 use pyo3::prelude::*;
@@ -229,4 +235,146 @@ pub fn vec_to_array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f6
 /// Booleans as a (n,) bool array.
 pub fn bools_to_array<'py>(py: Python<'py>, v: Vec<bool>) -> Bound<'py, PyArray1<bool>> {
     Array1::from(v).into_pyarray(py)
+}
+
+// ---- names: each parsed by its core enum's one validator --------------------------------
+
+/// An ellipse method by its core name (`lob_core::ellipse::EllipseMethod`).
+pub fn ellipse_method(name: &str) -> PyResult<EllipseMethod> {
+    EllipseMethod::from_name(name).ok_or_else(|| {
+        let names: Vec<String> = EllipseMethod::ALL
+            .iter()
+            .map(|m| format!("{:?}", m.name()))
+            .collect();
+        input_error(format!(
+            "unknown ellipse method {name:?} (expected one of {})",
+            names.join(", ")
+        ))
+    })
+}
+
+/// An estimator by its core name (`lob_core::estimate::Estimator`'s own parser).
+pub fn estimator(name: &str) -> PyResult<Estimator> {
+    name.parse::<Estimator>()
+        .map_err(|e| input_error(format!("estimator {name:?}: {e}")))
+}
+
+/// An integrity policy from its name and flat keywords by the core's one validator
+/// (`lob_core::integrity::Policy::from_parts`), as a scenario's `[integrity]` table has them.
+pub fn policy(
+    name: &str,
+    max_drops: Option<i64>,
+    inflate_factor: Option<f64>,
+    inflate_max_deg: Option<f64>,
+) -> PyResult<Policy> {
+    let max_drops = match max_drops {
+        None => None,
+        Some(n) => Some(
+            u8::try_from(n)
+                .map_err(|_| input_error(format!("max_drops must be 1 or 2, got {n}")))?,
+        ),
+    };
+    Policy::from_parts(name, max_drops, inflate_factor, inflate_max_deg)
+        .map_err(|e| input_error(format!("policy {name:?}: {e}")))
+}
+
+/// The flat keywords of a policy (the inverse of [`policy`]): name, `max_drops`,
+/// `inflate_factor`, `inflate_max_deg`.
+pub fn policy_parts(p: &Policy) -> (&'static str, Option<u8>, Option<f64>, Option<f64>) {
+    match *p {
+        Policy::DropOffending { max_drops } | Policy::DropOffendingLp { max_drops } => {
+            (p.name(), Some(max_drops), None, None)
+        }
+        Policy::InflateEpsilon { factor, max_deg } => (p.name(), None, Some(factor), Some(max_deg)),
+        _ => (p.name(), None, None, None),
+    }
+}
+
+/// The name of a core value by its serde name (e.g. `StepStatus::Done` → `"done"`).
+pub fn serde_name<T: serde::Serialize>(value: &T) -> PyResult<String> {
+    match serde_json::to_value(value) {
+        Ok(serde_json::Value::String(s)) => Ok(s),
+        other => Err(crate::errors::InternalError::new_err(format!(
+            "no serde name: {other:?}"
+        ))),
+    }
+}
+
+/// How a bearing is given: `"math"` (counter-clockwise from east) or `"azimuth"`
+/// (clockwise from north), degrees; returns the math-convention angle (SPEC §2).
+pub fn bearing_deg(value_deg: f64, convention: &str, what: &str) -> PyResult<Angle> {
+    let v = scalar(value_deg, what)?;
+    match convention {
+        "math" => Ok(Angle::from_deg(v)),
+        "azimuth" => Ok(Azimuth::from_deg(v).to_angle()),
+        _ => Err(input_error(format!(
+            "convention must be \"math\" or \"azimuth\", got {convention:?}"
+        ))),
+    }
+}
+
+/// A LOB id: an integer in [0, 2³²).
+pub fn lob_id(id: i64) -> PyResult<u32> {
+    u32::try_from(id).map_err(|_| input_error(format!("id must be in [0, 2**32), got {id}")))
+}
+
+/// The numbers of one observation as Python gives them (degrees, metres, seconds).
+#[derive(Debug, Clone, Copy)]
+pub struct ObservationArgs {
+    /// Sensor position x (east), metres.
+    pub x: f64,
+    /// Sensor position y (north), metres.
+    pub y: f64,
+    /// Bearing, degrees, in `convention`.
+    pub bearing_deg: f64,
+    /// Half-width ε, degrees.
+    pub epsilon_deg: f64,
+    /// 1σ bearing noise, degrees (None: ε/3).
+    pub sigma_deg: Option<f64>,
+    /// Weight.
+    pub weight: f64,
+    /// Time stamp, seconds.
+    pub time_s: f64,
+    /// 1σ sensor-position error, metres.
+    pub position_sigma_m: f64,
+}
+
+/// A core observation from Python's numbers: the position, bearing and ε are checked here
+/// (`what` names the argument, e.g. `"bearing_deg[3]"`); σ, weight, time and position σ
+/// are checked by the core when the track adds it.
+pub fn observation(
+    id: u32,
+    a: &ObservationArgs,
+    convention: &str,
+    at: &str,
+) -> PyResult<Observation> {
+    let position = Point::new(
+        scalar(a.x, &format!("x{at}"))?,
+        scalar(a.y, &format!("y{at}"))?,
+    );
+    let bearing = bearing_deg(a.bearing_deg, convention, &format!("bearing_deg{at}"))?;
+    let eps = HalfWidth::from_deg(a.epsilon_deg)
+        .map_err(|e| input_error(format!("epsilon_deg{at}: {e}")))?;
+    let mut obs = Observation::new(id, position, bearing, eps)
+        .with_time_s(a.time_s)
+        .with_weight(a.weight)
+        .with_position_sigma_m(a.position_sigma_m);
+    if let Some(s) = a.sigma_deg {
+        obs = obs.with_sigma_rad(s.to_radians());
+    }
+    Ok(obs)
+}
+
+/// An optional per-row column: None → `default` for every row, else a scalar broadcast or
+/// a vector of length `n`.
+pub fn column(
+    obj: Option<&Bound<'_, PyAny>>,
+    n: usize,
+    default: f64,
+    what: &str,
+) -> PyResult<Vec<f64>> {
+    match obj {
+        None => Ok(vec![default; n]),
+        Some(o) => broadcast(o, n, what),
+    }
 }

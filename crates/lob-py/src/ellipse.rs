@@ -2,7 +2,7 @@
 //! `lob_core::ellipse`.
 
 use lob_core::angle::Angle;
-use lob_core::ellipse::{confidence, ellipse_of, Ellipse, EllipseMethod};
+use lob_core::ellipse::{confidence, ellipse_of, Ellipse};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::IntoPyObjectExt;
@@ -26,18 +26,9 @@ impl From<Ellipse> for PyEllipse {
     }
 }
 
-/// Parse an ellipse method name.
-pub fn method(name: &str) -> PyResult<EllipseMethod> {
-    EllipseMethod::from_name(name).ok_or_else(|| {
-        input_error(format!(
-            "unknown ellipse method {name:?} (expected \"vertex\", \"area\" or \"enclosing\")"
-        ))
-    })
-}
-
 /// The ellipse of a region's vertices by the named method.
 pub fn of_vertices(vertices: &[lob_core::frame::Point], name: &str) -> PyResult<PyEllipse> {
-    let m = method(name)?;
+    let m = convert::ellipse_method(name)?;
     guard(|| ellipse_of(m, vertices).or_py().map(PyEllipse::from))
 }
 

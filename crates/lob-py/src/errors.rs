@@ -206,6 +206,28 @@ impl ToPyErr for lob_core::geodesy::GeodesyError {
     }
 }
 
+impl ToPyErr for lob_core::integrity::IntegrityError {
+    fn to_py_err(self) -> PyErr {
+        use lob_core::integrity::IntegrityError as E;
+        match self {
+            E::InvalidPolicy { .. } => InputError::new_err(self.to_string()),
+            E::Geometry(e) => e.to_py_err(),
+            _ => GeometryError::new_err(self.to_string()),
+        }
+    }
+}
+
+impl ToPyErr for lob_core::track::TrackError {
+    fn to_py_err(self) -> PyErr {
+        use lob_core::track::TrackError as E;
+        match self {
+            E::InvalidConfig { .. } => InputError::new_err(self.to_string()),
+            E::Integrity(e) => e.to_py_err(),
+            _ => LobError::new_err(self.to_string()),
+        }
+    }
+}
+
 /// A [`SimulationError`] with a message.
 pub fn simulation_error(message: impl Into<String>) -> PyErr {
     SimulationError::new_err(message.into())

@@ -21,6 +21,16 @@ pub struct PyEstimate {
     estimator: Estimator,
 }
 
+impl PyEstimate {
+    /// The Python estimate of a core one, made by `estimator`.
+    pub fn new(estimate: PointEstimate, estimator: Estimator) -> Self {
+        PyEstimate {
+            estimate,
+            estimator,
+        }
+    }
+}
+
 #[pymethods]
 impl PyEstimate {
     /// The estimated position, (2,) array, metres.
@@ -129,7 +139,7 @@ pub fn estimate(
     sigma: &Bound<'_, PyAny>,
     method: &str,
 ) -> PyResult<PyEstimate> {
-    let estimator: Estimator = method.parse().or_py()?;
+    let estimator = convert::estimator(method)?;
     run(estimator, positions, bearings, sigma)
 }
 
@@ -183,6 +193,12 @@ estimator_fn!(
 #[derive(Clone)]
 pub struct PyCrlb {
     fim: FisherInformation,
+}
+
+impl From<FisherInformation> for PyCrlb {
+    fn from(fim: FisherInformation) -> Self {
+        PyCrlb { fim }
+    }
 }
 
 #[pymethods]

@@ -8,6 +8,7 @@ mod estimate;
 mod geo;
 mod region;
 mod scenario;
+mod track;
 
 use pyo3::prelude::*;
 
@@ -42,5 +43,6 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::run_steps, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::monte_carlo_stats, m)?)?;
     m.add_class::<geo::PyGeoFrame>()?;
+    track::register(m)?;
     Ok(())
 }

@@ -1,5 +1,7 @@
-//! `lobcore.Region` and `lobcore.Wedge`: the feasible region F and the wedge of one LOB
-//! (SPEC §3), over `lob_core::geometry`.
+//! `lobcore.Region` and `lobcore.Wedge`: the bare feasible region F and the wedge of one
+//! LOB (SPEC §3), over `lob_core::geometry`. A region only clips: a LOB that would empty it
+//! is refused with `InconsistentError`. Integrity (naming the conflicting LOBs and
+//! recovering by a policy, SPEC §6) is the core's `Track`, reached through `lobcore.Track`.
 
 use lob_core::angle::Angle;
 use lob_core::frame::Point;
@@ -13,9 +15,7 @@ use pyo3::types::PyTuple;
 use pyo3::IntoPyObjectExt;
 
 use crate::convert;
-use crate::errors::{
-    guard, guard_value, input_error, with_attrs, InconsistentError, OrPyErr, ToPyErr,
-};
+use crate::errors::{guard, guard_value, input_error, OrPyErr};
 
 /// The capacities a Python region can have (the core's capacity is a const generic).
 pub const CAPACITIES: [usize; 8] = [8, 16, 32, 64, 128, 256, 512, 1024];
@@ -80,12 +80,6 @@ impl AnyRegion {
     fn admits(&self, wedge: &Wedge) -> bool {
         with_region!(self, r => r.admits(wedge))
     }
-    /// The earlier LOBs (sequence numbers) that a refused wedge conflicts with (SPEC §6),
-    /// and whether the search area takes part.
-    fn conflict(&self, wedge: &Wedge, lob_index: u32) -> Option<(Vec<u32>, bool)> {
-        with_region!(self, r => lob_core::integrity::find_conflict(r.as_ref(), wedge, lob_index)
-            .map(|c| (c.earlier_lobs().as_slice().to_vec(), c.involves_search_area())))
-    }
     fn contains(&self, p: Point) -> bool {
         with_region!(self, r => r.contains(p))
     }
@@ -104,24 +98,6 @@ impl AnyRegion {
     fn capacity(&self) -> usize {
         with_region!(self, r => r.capacity())
     }
-}
-
-/// The InconsistentError of LOB `lob_index`, naming the earlier LOBs it conflicts with.
-fn inconsistent(lob_index: u32, conflict: Option<(Vec<u32>, bool)>) -> PyErr {
-    let (lobs, search_area) = conflict.unwrap_or_default();
-    let mut message = GeometryError::WouldEmpty { lob_index }.to_string();
-    if !lobs.is_empty() {
-        let names: Vec<String> = lobs.iter().map(|i| format!("#{i}")).collect();
-        message.push_str(&format!("; it conflicts with LOB {}", names.join(", ")));
-    }
-    if search_area {
-        message.push_str(" and the search area");
-    }
-    with_attrs(InconsistentError::new_err(message), |e| {
-        e.setattr("lob_index", lob_index)?;
-        e.setattr("conflicting_lobs", lobs.clone())?;
-        e.setattr("involves_search_area", search_area)
-    })
 }
 
 fn outcome_name(outcome: ClipOutcome) -> &'static str {
@@ -177,14 +153,7 @@ impl PyRegion {
 
     fn add_one(&mut self, lob: &Lob) -> PyResult<&'static str> {
         let region = self.built(lob.position)?;
-        guard(|| match region.add_lob(lob) {
-            Ok(outcome) => Ok(outcome_name(outcome)),
-            Err(GeometryError::WouldEmpty { lob_index }) => {
-                let conflict = region.conflict(&Wedge::of_lob(lob), lob_index);
-                Err(inconsistent(lob_index, conflict))
-            }
-            Err(e) => Err(e.to_py_err()),
-        })
+        guard(|| region.add_lob(lob).map(outcome_name).or_py())
     }
 
     /// The core region, if built.
@@ -254,7 +223,8 @@ impl PyRegion {
     /// Add one LOB: the sensor position (2,), the bearing (radians, math convention), the
     /// half-width ε (radians) and optionally σ (radians, default ε/3). Returns what the
     /// wedge did: "unchanged", "clipped" or "clipped_and_simplified". Raises
-    /// InconsistentError (and leaves the region unchanged) if it would empty the region.
+    /// InconsistentError (and leaves the region unchanged) if it would empty the region;
+    /// `lobcore.Track` names the conflicting LOBs and recovers by a policy.
     #[pyo3(signature = (position, bearing, epsilon, sigma=None))]
     fn add(
         &mut self,

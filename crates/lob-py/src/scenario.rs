@@ -1,11 +1,13 @@
 //! Scenarios and simulation (SPEC §7, §8) over the shared `lob-scenario` crate and
-//! `lob_core::sim::mission::run_mission`.
+//! `lob_core::sim::mission::run_mission_inspect` (each target's final region is read from
+//! its track).
 //!
 //! A scenario crosses the boundary as the JSON of the resolved `lob_scenario::Scenario`
 //! (exact f64 round trips), so the Python `lobcore.Scenario` is a plain, picklable,
 //! editable mapping, and a Monte Carlo work item is just `(scenario JSON, seed, preset)`.
 
-use lob_core::sim::mission::{run_mission, StepRecord, StepStatus};
+use lob_core::frame::Point;
+use lob_core::sim::mission::{run_mission_inspect, StepRecord};
 use lob_core::sim::MissionConfig;
 use lob_scenario::{Preset, Scenario};
 use numpy::ndarray::Array2;
@@ -31,8 +33,10 @@ fn preset(name: Option<&str>) -> PyResult<Option<Preset>> {
     match name {
         None => Ok(None),
         Some(n) => Preset::parse(n).map(Some).ok_or_else(|| {
+            let names = [Preset::Thesis, Preset::Default].map(|p| format!("{:?}", p.name()));
             input_error(format!(
-                "unknown preset {n:?} (expected \"thesis\" or \"default\")"
+                "unknown preset {n:?} (expected {})",
+                names.join(" or ")
             ))
         }),
     }
@@ -84,15 +88,13 @@ pub fn check_scenario(json: &str) -> PyResult<()> {
     })
 }
 
-fn status_name(status: StepStatus) -> &'static str {
-    match status {
-        StepStatus::Acquiring => "acquiring",
-        StepStatus::Refining => "refining",
-        StepStatus::Baseline => "baseline",
-        StepStatus::Done => "done",
-        StepStatus::Inconsistent => "inconsistent",
-    }
-}
+/// What one mission gives Python: the summary, the per-LOB records (when kept) and each
+/// target's final region (counter-clockwise vertices, from its track).
+type MissionRun = (
+    lob_core::sim::mission::MissionSummary,
+    Vec<StepRecord>,
+    Vec<Vec<Point>>,
+);
 
 fn run(
     py: Python<'_>,
@@ -100,20 +102,30 @@ fn run(
     seed: u64,
     forced: Option<&str>,
     keep_steps: bool,
-) -> PyResult<(lob_core::sim::mission::MissionSummary, Vec<StepRecord>)> {
+) -> PyResult<MissionRun> {
     let scenario = from_json(json)?;
     let config = mission_config(&scenario, preset(forced)?)?;
     // The mission is pure Rust: release the GIL so threads run missions in parallel.
     py.detach(|| {
         guard(|| {
             let mut steps = Vec::new();
-            let summary = run_mission(&config, seed, &mut |r: &StepRecord| {
-                if keep_steps {
-                    steps.push(*r);
-                }
-            })
+            let mut regions = Vec::new();
+            let summary = run_mission_inspect(
+                &config,
+                seed,
+                &mut |r: &StepRecord| {
+                    if keep_steps {
+                        steps.push(*r);
+                    }
+                },
+                |_, track| {
+                    if keep_steps {
+                        regions.push(track.region().vertices().to_vec());
+                    }
+                },
+            )
             .or_py()?;
-            Ok((summary, steps))
+            Ok((summary, steps, regions))
         })
     })
 }
@@ -136,11 +148,12 @@ pub fn run_summary<'py>(
     seed: u64,
     preset: Option<&str>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (summary, _) = run(py, json, seed, preset, false)?;
+    let (summary, _, _) = run(py, json, seed, preset, false)?;
     summary_dict(py, &summary)
 }
 
-/// Run one mission and return its per-LOB records as numpy arrays plus the summary dict.
+/// Run one mission and return its per-LOB records as numpy arrays, each target's final
+/// region (`regions`, (n, 2) arrays, read from its track) and the summary dict.
 #[pyfunction]
 #[pyo3(signature = (json, seed, preset=None))]
 pub fn run_steps<'py>(
@@ -149,7 +162,7 @@ pub fn run_steps<'py>(
     seed: u64,
     preset: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (summary, steps) = run(py, json, seed, preset, true)?;
+    let (summary, steps, regions) = run(py, json, seed, preset, true)?;
     let n = steps.len();
     let mut positions = Array2::<f64>::zeros((n, 2));
     let mut estimates = Array2::<f64>::from_elem((n, 2), f64::NAN);
@@ -218,9 +231,14 @@ pub fn run_steps<'py>(
         "bounded",
         convert::bools_to_array(py, steps.iter().map(|s| s.bounded).collect()),
     )?;
+    let status: Vec<String> = steps
+        .iter()
+        .map(|s| convert::serde_name(&s.status))
+        .collect::<PyResult<_>>()?;
+    out.set_item("status", PyList::new(py, status)?)?;
     out.set_item(
-        "status",
-        PyList::new(py, steps.iter().map(|s| status_name(s.status)))?,
+        "regions",
+        PyList::new(py, regions.iter().map(|v| convert::points_to_array(py, v)))?,
     )?;
     let warnings = |f: &dyn Fn(&StepRecord) -> bool| steps.iter().map(f).collect::<Vec<bool>>();
     out.set_item(
