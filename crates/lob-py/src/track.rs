@@ -55,7 +55,8 @@ impl Area {
     }
 
     /// `search_area=`: None, an (n, 2) polygon, or a mapping with the scenario's
-    /// `[search_area]` keys `center`, `half_side_m`, `polygon`.
+    /// `[search_area]` keys `center`, `half_side_m`, `polygon` (or a resolved scenario's
+    /// `search_area`: `kind`, `center`, `half_side_m` / `vertices`).
     fn from_py(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let Some(obj) = obj else {
             return Ok(Area::default_square());
@@ -89,10 +90,21 @@ impl Area {
                     }
                     half_side_m = Some(h);
                 }
-                "polygon" if !v.is_none() => {
-                    polygon = Some(convert::points(&v, "search_area.polygon")?);
+                // `polygon` as in a scenario file, `vertices` as in a resolved scenario.
+                "polygon" | "vertices" if !v.is_none() => {
+                    polygon = Some(convert::points(&v, &format!("search_area.{key}"))?);
                 }
-                "polygon" => {}
+                "polygon" | "vertices" => {}
+                "kind" => {
+                    let kind: String = v.extract().map_err(|_| {
+                        input_error("search_area.kind must be \"square\" or \"polygon\"")
+                    })?;
+                    if kind != "square" && kind != "polygon" {
+                        return Err(input_error(format!(
+                            "search_area.kind must be \"square\" or \"polygon\", got {kind:?}"
+                        )));
+                    }
+                }
                 other => {
                     return Err(input_error(format!(
                         "search_area has no key {other:?} (expected center, half_side_m or polygon)"
@@ -832,7 +844,8 @@ impl PyTrack {
         self.copy()
     }
 
-    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+    fn __deepcopy__(&self, memo: &Bound<'_, PyAny>) -> Self {
+        let _ = memo;
         self.copy()
     }
 

@@ -31,9 +31,13 @@ def test_mission_plot(scenarios_dir: pathlib.Path) -> None:
     lobcore.plot.mission(r, eps, a, truth=[[0.0, 0.0]])
     # One wedge patch per LOB plus the region polygon.
     assert len(a.patches) == len(r) + 1
-    region = lobcore.plot.region_of(r, eps)
-    assert region.bounded and region.contains([0.0, 0.0])
-    assert region.ellipse("vertex").semi_major == pytest.approx(r.final["semi_major_m"], rel=1e-9)
+    # The final region is the track's, as the mission left it.
+    region = lobcore.plot.region_of(r)
+    np.testing.assert_array_equal(region, r.regions[0])
+    assert lobcore.Region(search_area=region).contains([0.0, 0.0])
+    assert lobcore.ellipse(region, "vertex").semi_major == pytest.approx(r.final["semi_major_m"], rel=1e-9)
+    with pytest.raises(lobcore.InputError, match="target"):
+        lobcore.plot.region_of(r, 1)
     lobcore.plot.semi_major(r, b, goal=10.0)
     line = b.get_lines()[0]
     np.testing.assert_array_equal(line.get_xdata(), np.arange(1, len(r) + 1))
@@ -51,6 +55,10 @@ def test_primitives() -> None:
     lobcore.plot.region(reg, ax)
     lobcore.plot.ellipse(reg.ellipse("enclosing"), ax)
     assert len(ax.patches) == 3 and len(ax.get_lines()) == 2
+    track = lobcore.Track()
+    track.extend(pos, [0.0, 90.0], 3.0)
+    lobcore.plot.region(track, ax)
+    np.testing.assert_array_equal(ax.patches[-1].get_xy()[:-1], track.region)
     with pytest.raises(lobcore.InputError):
         lobcore.plot.wedges(pos, [0.0], 0.1, ax)
     plt.close(fig)

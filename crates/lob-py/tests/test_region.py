@@ -83,11 +83,8 @@ def test_inconsistent_lob_is_refused_and_state_kept() -> None:
     assert isinstance(info.value, lobcore.LobError)
     assert isinstance(info.value, ValueError)
     assert "LOB #2" in str(info.value)
-    # The conflict is named (SPEC §6): the LOB from (0, 1000) pointing east misses F, which
-    # LOBs 0 and 1 bound.
-    assert info.value.conflicting_lobs and set(info.value.conflicting_lobs) <= {0, 1}
-    assert "conflicts with LOB #" in str(info.value)
-    assert info.value.involves_search_area is False
+    # A bare region only clips; naming the conflict and recovering is the Track's (SPEC §6).
+    assert not hasattr(info.value, "conflicting_lobs")
     np.testing.assert_array_equal(before, r.vertices)
     assert r.lob_count == 2
 

@@ -1,8 +1,9 @@
 """lobcore — find radio emitters from lines of bearing (LOBs), in Python.
 
-The Python face of the lob toolkit (Rust core): feasible regions built from LOB wedges,
-error ellipses, point estimators, the CRLB, and (through the shared scenario format) the
-simulator and Monte Carlo.
+The Python face of the lob toolkit (Rust core): the localization engine :class:`Track`
+(integrity-checked region, estimate, ellipse, CRLB), bare feasible regions built from LOB
+wedges, error ellipses, point estimators, the CRLB, and (through the shared scenario format)
+the simulator and Monte Carlo.
 
 Conventions (as in the core): local frame in metres, x = east, y = north; bearings and
 headings are *math* angles, counter-clockwise from east, in **radians**; the wedge
@@ -18,6 +19,9 @@ from typing import Any
 
 from ._lobcore import (
     REGION_CAPACITIES,
+    TRACK_HISTORY_CAPACITY,
+    TRACK_VERTEX_CAPACITY,
+    Track,
     CrlbError,
     ScenarioError,
     SimulationError,
@@ -33,6 +37,7 @@ from ._lobcore import (
     Ellipse,
     Estimate,
     GeoFrame,
+    LobOutcome,
     Region,
     Wedge,
     __version__,
@@ -56,6 +61,10 @@ from .simulation import SimulationResult, simulate
 
 __all__ = [
     "REGION_CAPACITIES",
+    "TRACK_HISTORY_CAPACITY",
+    "TRACK_VERTEX_CAPACITY",
+    "Track",
+    "LobOutcome",
     "CrlbError",
     "ScenarioError",
     "SimulationError",

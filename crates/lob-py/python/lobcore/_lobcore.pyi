@@ -44,6 +44,10 @@ __all__ = [
     "run_steps",
     "monte_carlo_stats",
     "GeoFrame",
+    "TRACK_VERTEX_CAPACITY",
+    "TRACK_HISTORY_CAPACITY",
+    "LobOutcome",
+    "Track",
 ]
 
 __version__: Final[str]
@@ -67,8 +71,8 @@ class GeometryError(LobError):
     """A geometry error: an invalid search area, a capacity problem."""
 
 class InconsistentError(GeometryError):
-    """A LOB would leave the feasible region empty (``lob_index``; from a Region also
-    ``conflicting_lobs``, the earlier LOBs it conflicts with, and ``involves_search_area``)."""
+    """A LOB would leave a bare :class:`Region` empty (``lob_index``). A :class:`Track`
+    names the conflicting LOBs and recovers by its policy instead."""
 
     lob_index: int
 
@@ -268,3 +272,136 @@ class GeoFrame:
     def azimuth_to_bearing(self, latlon_deg: tuple[float, float] | list[float], azimuth_deg: float) -> float: ...
     @overload
     def azimuth_to_bearing(self, latlon_deg: _ArrayLike, azimuth_deg: _ArrayLike) -> float | _FloatArray: ...
+
+TRACK_VERTEX_CAPACITY: Final[int]
+TRACK_HISTORY_CAPACITY: Final[int]
+
+_PolicyName = Literal["skip", "stop", "drop", "drop_lp", "inflate"]
+_Fate = Literal["used", "unbounded", "inconsistent", "rejected"]
+_Action = Literal["refused", "dropped", "inflated"]
+_RejectReason = Literal["stopped", "history_full"]
+_Convention = Literal["math", "azimuth"]
+
+@final
+class LobOutcome:
+    """What a :class:`Track` did with one LOB (SPEC §10)."""
+
+    @property
+    def id(self) -> int: ...
+    @property
+    def index(self) -> int: ...
+    @property
+    def fate(self) -> _Fate: ...
+    @property
+    def action(self) -> _Action | None: ...
+    @property
+    def conflicts_with(self) -> list[int]: ...
+    @property
+    def dropped(self) -> list[int]: ...
+    @property
+    def inflated(self) -> list[int]: ...
+    @property
+    def max_epsilon_deg(self) -> float | None: ...
+    @property
+    def reason(self) -> _RejectReason | None: ...
+    @property
+    def stopped_at(self) -> int | None: ...
+    @property
+    def used(self) -> bool: ...
+    @property
+    def inconsistent(self) -> bool: ...
+    @property
+    def region_simplified(self) -> bool: ...
+    @property
+    def reached_goal(self) -> bool: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __ne__(self, other: object) -> bool: ...
+
+@final
+class Track:
+    """One emitter's localization engine (SPEC §10): integrity-checked region, estimate,
+    ellipse, CRLB (the core's ``Track<64, 1024>``)."""
+
+    def __new__(
+        cls,
+        search_area: _ArrayLike | dict[str, Any] | None = None,
+        *,
+        policy: _PolicyName = "drop",
+        max_drops: int | None = None,
+        inflate_factor: float | None = None,
+        inflate_max_deg: float | None = None,
+        estimator: _EstimatorName = "ple",
+        ellipse: _EllipseMethod = "vertex",
+        acquire_min_lobs: int | None = None,
+        goal_semi_major_m: float | None = None,
+        position_sigma_k: float | None = None,
+    ) -> Self: ...
+    def add(
+        self,
+        x: float,
+        y: float,
+        bearing_deg: float,
+        epsilon_deg: float,
+        sigma_deg: float | None = None,
+        *,
+        weight: float = 1.0,
+        time_s: float = 0.0,
+        id: int | None = None,
+        position_sigma_m: float = 0.0,
+        convention: _Convention = "math",
+    ) -> LobOutcome: ...
+    def extend(
+        self,
+        positions: _ArrayLike,
+        bearings_deg: _ArrayLike,
+        epsilon_deg: _ArrayLike,
+        sigma_deg: _ArrayLike | None = None,
+        *,
+        weight: _ArrayLike | None = None,
+        time_s: _ArrayLike | None = None,
+        ids: list[int] | None = None,
+        position_sigma_m: _ArrayLike | None = None,
+        convention: _Convention = "math",
+    ) -> list[LobOutcome]: ...
+    def resume(self) -> None: ...
+    @property
+    def region(self) -> _FloatArray: ...
+    @property
+    def bounded(self) -> bool: ...
+    @property
+    def acquired(self) -> bool: ...
+    @property
+    def stopped(self) -> bool: ...
+    @property
+    def reached_goal(self) -> bool: ...
+    @property
+    def reached_goal_at(self) -> int | None: ...
+    @property
+    def submitted(self) -> int: ...
+    @property
+    def inconsistent(self) -> int: ...
+    @property
+    def estimate(self) -> _FloatArray | None: ...
+    @property
+    def point_estimate(self) -> Estimate | None: ...
+    @property
+    def covariance(self) -> _FloatArray | None: ...
+    @property
+    def crlb(self) -> Crlb | None: ...
+    @property
+    def crlb_semi_major(self) -> float | None: ...
+    @property
+    def ellipse(self) -> Ellipse | None: ...
+    @property
+    def semi_major(self) -> float | None: ...
+    @property
+    def config(self) -> dict[str, Any]: ...
+    @property
+    def history(self) -> dict[str, npt.NDArray[Any]]: ...
+    def copy(self) -> Track: ...
+    def __copy__(self) -> Track: ...
+    def __deepcopy__(self, memo: Any) -> Track: ...
+    def __reduce__(self) -> tuple[Any, ...]: ...
+    def __setstate__(self, state: dict[str, Any]) -> None: ...
+    def __len__(self) -> int: ...

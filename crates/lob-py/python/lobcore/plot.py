@@ -61,7 +61,7 @@ def wedges(
 
 
 def region(
-    r: _lobcore.Region | npt.ArrayLike,
+    r: _lobcore.Region | _lobcore.Track | npt.ArrayLike,
     ax: Axes | None = None,
     *,
     color: str = "tab:green",
@@ -69,9 +69,15 @@ def region(
     label: str | None = "feasible region",
     **kwargs: Any,
 ) -> Axes:
-    """Draw a feasible region (a :class:`lobcore.Region` or its (n, 2) vertices)."""
+    """Draw a feasible region (a :class:`lobcore.Region`, a :class:`lobcore.Track`'s region or
+    (n, 2) vertices)."""
     ax = _axes(ax)
-    v = r.vertices if isinstance(r, _lobcore.Region) else np.asarray(r, dtype=float)
+    if isinstance(r, _lobcore.Region):
+        v = r.vertices
+    elif isinstance(r, _lobcore.Track):
+        v = r.region
+    else:
+        v = np.asarray(r, dtype=float)
     if len(v) >= 3:
         ax.add_patch(_Polygon(v, closed=True, facecolor=color, edgecolor=color, alpha=alpha, label=label, **kwargs))
     return ax
@@ -95,18 +101,18 @@ def ellipse(
     return ax
 
 
-def region_of(result: SimulationResult, epsilon: float, target: int = 0) -> _lobcore.Region:
-    """Rebuild the final feasible region of one target from a simulation's LOBs (wedge
-    half-width ``epsilon`` radians; LOBs that would empty the region are skipped, as the
-    simulator's integrity policy does)."""
+def region_of(result: SimulationResult, target: int = 0) -> npt.NDArray[np.float64]:
+    """The final feasible region of one target, (n, 2) counter-clockwise vertices: the
+    region of the target's track at the end of the mission, after the scenario's integrity
+    policy (``result.regions[target]``)."""
+    if not 0 <= target < len(result.regions):
+        raise _lobcore.InputError(f"target must be in [0, {len(result.regions)}), got {target}")
+    return result.regions[target]
+
+
+def _bounded_at_end(result: SimulationResult, target: int) -> bool:
     rows = np.flatnonzero(result.target == target)
-    r = _lobcore.Region()
-    for i in rows:
-        try:
-            r.add(result.positions[i], float(result.bearings[i]), epsilon)
-        except _lobcore.InconsistentError:
-            continue
-    return r
+    return bool(len(rows)) and bool(result.bounded[rows[-1]])
 
 
 def mission(
@@ -131,14 +137,15 @@ def mission(
     ax.plot(*result.positions[0], "o", color="tab:blue", label="start")
     boxes = []
     for t in sorted(set(result.target.tolist())):
-        r = region_of(result, epsilon, t)
-        region(r, ax, label="feasible region" if t == 0 else None)
-        if r.bounded:
+        v = region_of(result, t)
+        region(v, ax, label="feasible region" if t == 0 else None)
+        if _bounded_at_end(result, t):
             try:
-                ellipse(r.ellipse(ellipse_method), ax, label=f"{ellipse_method} ellipse" if t == 0 else None)
+                e = _lobcore.ellipse(v, ellipse_method)
+                ellipse(e, ax, label=f"{ellipse_method} ellipse" if t == 0 else None)
             except _lobcore.LobError:
                 pass
-            boxes.append(r.vertices)
+            boxes.append(v)
     if truth is not None:
         tr = np.asarray(truth, dtype=float).reshape(-1, 2)
         ax.plot(tr[:, 0], tr[:, 1], "k*", ms=10, label="target")

@@ -26,7 +26,9 @@ class SimulationResult:
     mission summary.
 
     Angles are radians (math convention); ``semi_major`` is NaN while the region is
-    unbounded and ``estimates`` NaN before two LOBs.
+    unbounded and ``estimates`` NaN before two LOBs. ``regions[t]`` is target ``t``'s final
+    feasible region, (n, 2) counter-clockwise vertices, read from its track (after the
+    scenario's integrity policy, as ``lob-cli run`` reports it).
     """
 
     seed: int
@@ -46,6 +48,7 @@ class SimulationResult:
     unsafe_turn: npt.NDArray[np.bool_]
     zone_entry: npt.NDArray[np.bool_]
     region_simplified: npt.NDArray[np.bool_]
+    regions: list[FloatArray] = field(repr=False)
     summary: dict[str, Any] = field(repr=False)
 
     @property
@@ -140,6 +143,7 @@ def simulate(scenario: Scenario, seed: int | None = None, preset: _Preset | None
         unsafe_turn=d["unsafe_turn"],
         zone_entry=d["zone_entry"],
         region_simplified=d["region_simplified"],
+        regions=list(d["regions"]),
         summary=d["summary"],
     )
 
