@@ -378,3 +378,20 @@ pub fn column(
         Some(o) => broadcast(o, n, what),
     }
 }
+
+/// Integers as a (n,) uint32 array.
+pub fn u32s_to_array<'py>(py: Python<'py>, v: Vec<u32>) -> Bound<'py, PyArray1<u32>> {
+    Array1::from(v).into_pyarray(py)
+}
+
+/// Names as a (n,) numpy string array (dtype `<U…`).
+pub fn strs_to_array<'py>(py: Python<'py>, v: &[&str]) -> PyResult<Bound<'py, PyAny>> {
+    let width = v
+        .iter()
+        .map(|s| s.chars().count())
+        .max()
+        .unwrap_or(1)
+        .max(1);
+    py.import("numpy")?
+        .call_method1("asarray", (v.to_vec(), format!("U{width}")))
+}

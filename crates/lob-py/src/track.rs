@@ -14,8 +14,7 @@ use lob_core::sim::config::SearchAreaConfig;
 use lob_core::track::{
     IntegrityAction, LobFate, LobOutcome, Observation, RejectReason, Track, TrackConfig,
 };
-use numpy::ndarray::Array1;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use pyo3::IntoPyObjectExt;
@@ -804,13 +803,13 @@ impl PyTrack {
             .core()
             .map(|t| t.history().collect())
             .unwrap_or_default();
-        let col = |f: &dyn Fn(&lob_core::track::TrackLob) -> f64| -> Bound<'py, PyArray1<f64>> {
-            Array1::from(lobs.iter().map(f).collect::<Vec<f64>>()).into_pyarray(py)
+        let col = |f: &dyn Fn(&lob_core::track::TrackLob) -> f64| {
+            convert::vec_to_array(py, lobs.iter().map(f).collect())
         };
         let d = PyDict::new(py);
         d.set_item(
             "id",
-            Array1::from(lobs.iter().map(|l| l.id).collect::<Vec<u32>>()).into_pyarray(py),
+            convert::u32s_to_array(py, lobs.iter().map(|l| l.id).collect()),
         )?;
         d.set_item("time_s", col(&|l| l.time_s))?;
         d.set_item("x", col(&|l| l.lob.position.x))?;
@@ -822,11 +821,7 @@ impl PyTrack {
         d.set_item("weight", col(&|l| l.weight))?;
         d.set_item("position_sigma_m", col(&|l| l.position_sigma_m))?;
         let status: Vec<&str> = lobs.iter().map(|l| status_name(l.status)).collect();
-        let np = py.import("numpy")?;
-        d.set_item(
-            "status",
-            np.call_method1("asarray", (PyList::new(py, status)?, "U8"))?,
-        )?;
+        d.set_item("status", convert::strs_to_array(py, &status)?)?;
         Ok(d)
     }
 

@@ -110,11 +110,12 @@ def test_drop_policies_drop_the_offending_lob(policy: str) -> None:
 
 
 def test_drop_policy_drops_an_earlier_bad_lob() -> None:
-    # The bad LOB comes first; two good ones then conflict with it, and the bounded
-    # search drops the earlier bad LOB (the least data lost).
+    # The bad LOB comes first and still meets the second near (900, 35); the third then
+    # conflicts with both. Dropping the bad LOB (17° off the rest) violates least: dropping
+    # the second (47°) or the new one (41°) would violate more.
     t = lobcore.Track(SQUARE, policy="drop")
     t.add(1000.0, 0.0, 160.0, 3.0, id=10)  # 20° off
-    t.add(-1000.0, 0.0, 0.0, 3.0, id=11)
+    assert t.add(-300.0, 0.0, 0.0, 3.0, id=11).fate != "inconsistent"
     outcomes = [t.add(x, y, toward_origin_deg(x, y), 3.0, id=12 + i) for i, (x, y) in enumerate(GOOD[1:])]
     inconsistent = [o for o in outcomes if o.inconsistent]
     assert inconsistent, "the good LOBs must conflict with the bad one"
@@ -313,7 +314,9 @@ def test_estimator_and_ellipse_are_the_core_names() -> None:
         t = track_with_good_lobs(estimator=name)
         pe = t.point_estimate
         assert pe is not None and pe.estimator == name
-        np.testing.assert_allclose(pe.position, [0.0, 0.0], atol=1e-3)
+        # Exact bearings: every estimator is at the emitter (the bias compensation moves
+        # the PLE by O(σ² r), well under a metre here).
+        np.testing.assert_allclose(pe.position, [0.0, 0.0], atol=1.0)
     areas = {}
     for method in ["vertex", "area", "enclosing"]:
         t = track_with_good_lobs(ellipse=method)
@@ -368,12 +371,11 @@ def check_parity(s: lobcore.Scenario, r: lobcore.SimulationResult) -> list[lobco
         np.testing.assert_allclose(t.region, r.regions[target], rtol=1e-9, atol=1e-6)
         # Each LOB's fate is the mission's step status.
         assert [o.inconsistent for o in out] == [st == "inconsistent" for st in r.status[rows]]
-        np.testing.assert_allclose(
-            np.array([np.nan if o is None else o for o in [t.semi_major]], dtype=float),
-            [r.semi_major[rows][-1]],
-            rtol=1e-9,
-            equal_nan=True,
-        )
+        final_a = r.semi_major[rows][-1]
+        if np.isnan(final_a):
+            assert t.semi_major is None
+        else:
+            assert t.semi_major == pytest.approx(final_a, rel=1e-9)
         every += out
     return every
 

@@ -8,7 +8,7 @@ matplotlib). Every function draws on ``ax`` (default: the current axes) and retu
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -21,6 +21,8 @@ from .simulation import SimulationResult
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
+
+    from ._lobcore import _EllipseMethod
 
 __all__ = ["ellipse", "mission", "region", "region_of", "semi_major", "wedges"]
 
@@ -122,7 +124,7 @@ def mission(
     *,
     truth: npt.ArrayLike | None = None,
     show_wedges: bool = True,
-    ellipse_method: Literal["vertex", "area", "enclosing"] = "vertex",
+    ellipse_method: _EllipseMethod = "vertex",
     zoom: bool = False,
 ) -> Axes:
     """The thesis-style picture of one mission: the path, the LOB wedges, the final region
