@@ -331,11 +331,11 @@ def test_estimator_and_ellipse_are_the_core_names() -> None:
 
 
 def noisy_scenario_text(scenarios_dir: pathlib.Path, policy: str) -> str:
-    """thesis-single with Gaussian noise σ = 1.5° (ε = 3°): inconsistent LOBs happen."""
+    """thesis-single with Gaussian noise σ = 2° (ε = 3°): inconsistent LOBs happen (seed 1)."""
     text = (scenarios_dir / "thesis-single.toml").read_text()
     text = text.replace(
         'noise = { kind = "uniform", low_deg = 0.0, high_deg = 1.0 }',
-        'noise = { kind = "gaussian", sigma_deg = 1.5 }',
+        'noise = { kind = "gaussian", sigma_deg = 2.0 }',
     )
     assert "gaussian" in text
     return text + f'\n[integrity]\npolicy = "{policy}"\n'
@@ -390,7 +390,7 @@ def test_track_region_equals_the_simulated_final_region(scenarios_dir: pathlib.P
 @pytest.mark.parametrize("policy", POLICIES)
 def test_track_matches_a_noisy_mission_under_each_policy(scenarios_dir: pathlib.Path, policy: str) -> None:
     s = lobcore.Scenario.from_toml(noisy_scenario_text(scenarios_dir, policy))
-    r = lobcore.simulate(s, seed=3)
+    r = lobcore.simulate(s, seed=1)
     out = check_parity(s, r)
     assert any(o.inconsistent for o in out), "the noisy mission must have inconsistent LOBs"
 
@@ -404,12 +404,12 @@ def test_track_region_equals_the_cli_run_final_region(
     path = tmp_path / "noisy.toml"
     path.write_text(noisy_scenario_text(scenarios_dir, policy))
     proc = subprocess.run(
-        [lob_cli, "run", str(path), "--seed", "3", "--format", "json"], capture_output=True, text=True, timeout=300
+        [lob_cli, "run", str(path), "--seed", "1", "--format", "json"], capture_output=True, text=True, timeout=300
     )
     assert proc.returncode == 0, proc.stderr
     cli = json.loads(proc.stdout)
     s = lobcore.load_scenario(path)
-    r = lobcore.simulate(s, seed=3)
+    r = lobcore.simulate(s, seed=1)
     t, out = track_of_mission(s, r, 0)
     np.testing.assert_allclose(t.region, np.array(cli["targets"][0]["region"]), rtol=1e-9, atol=1e-6)
     np.testing.assert_allclose(t.region, np.array(cli["final"]["region"]), rtol=1e-9, atol=1e-6)
