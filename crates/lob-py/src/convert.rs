@@ -7,12 +7,11 @@
 //! an [`InputError`](crate::errors::InputError) that names the argument and the index.
 
 use lob_core::angle::{Angle, Azimuth, HalfWidth};
-use lob_core::ellipse::EllipseMethod;
-use lob_core::estimate::Estimator;
 use lob_core::frame::{Matrix2, Point};
 use lob_core::integrity::Policy;
 use lob_core::lob::Lob;
 use lob_core::track::Observation;
+use lob_core::vocabulary::Named;
 use numpy::ndarray::{Array1, Array2, ArrayD, Dimension};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn};
 use pyo3::prelude::*;
@@ -239,24 +238,17 @@ pub fn bools_to_array<'py>(py: Python<'py>, v: Vec<bool>) -> Bound<'py, PyArray1
 
 // ---- names: each parsed by its core enum's one validator --------------------------------
 
-/// An ellipse method by its core name (`lob_core::ellipse::EllipseMethod`).
-pub fn ellipse_method(name: &str) -> PyResult<EllipseMethod> {
-    EllipseMethod::from_name(name).ok_or_else(|| {
-        let names: Vec<String> = EllipseMethod::ALL
-            .iter()
-            .map(|m| format!("{:?}", m.name()))
-            .collect();
+/// A value of a configuration enum by its core name ([`Named::from_name`]: the serde
+/// name); the error names the concept and lists the names ([`Named::ALL`]).
+pub fn named<T: Named>(name: &str) -> PyResult<T> {
+    T::from_name(name).ok_or_else(|| {
+        let names: Vec<String> = T::names().map(|n| format!("{n:?}")).collect();
         input_error(format!(
-            "unknown ellipse method {name:?} (expected one of {})",
+            "unknown {} {name:?} (expected one of {})",
+            T::CONCEPT,
             names.join(", ")
         ))
     })
-}
-
-/// An estimator by its core name (`lob_core::estimate::Estimator`'s own parser).
-pub fn estimator(name: &str) -> PyResult<Estimator> {
-    name.parse::<Estimator>()
-        .map_err(|e| input_error(format!("estimator {name:?}: {e}")))
 }
 
 /// An integrity policy from its name and flat keywords by the core's one validator

@@ -2,7 +2,7 @@
 //! `lob_core::ellipse`.
 
 use lob_core::angle::Angle;
-use lob_core::ellipse::{confidence, ellipse_of, Ellipse};
+use lob_core::ellipse::{confidence, ellipse_of, Ellipse, EllipseMethod};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::IntoPyObjectExt;
@@ -28,7 +28,7 @@ impl From<Ellipse> for PyEllipse {
 
 /// The ellipse of a region's vertices by the named method.
 pub fn of_vertices(vertices: &[lob_core::frame::Point], name: &str) -> PyResult<PyEllipse> {
-    let m = convert::ellipse_method(name)?;
+    let m = convert::named::<EllipseMethod>(name)?;
     guard(|| ellipse_of(m, vertices).or_py().map(PyEllipse::from))
 }
 

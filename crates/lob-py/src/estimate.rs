@@ -5,6 +5,7 @@ use lob_core::crlb::FisherInformation;
 use lob_core::estimate::{Estimator, PointEstimate};
 use lob_core::frame::Matrix2;
 use lob_core::lob::Lob;
+use lob_core::vocabulary::Named;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
@@ -139,7 +140,7 @@ pub fn estimate(
     sigma: &Bound<'_, PyAny>,
     method: &str,
 ) -> PyResult<PyEstimate> {
-    let estimator = convert::estimator(method)?;
+    let estimator = convert::named::<Estimator>(method)?;
     run(estimator, positions, bearings, sigma)
 }
 

@@ -30,16 +30,7 @@ fn to_json(scenario: &Scenario) -> PyResult<String> {
 }
 
 fn preset(name: Option<&str>) -> PyResult<Option<Preset>> {
-    match name {
-        None => Ok(None),
-        Some(n) => Preset::parse(n).map(Some).ok_or_else(|| {
-            let names = [Preset::Thesis, Preset::Default].map(|p| format!("{:?}", p.name()));
-            input_error(format!(
-                "unknown preset {n:?} (expected {})",
-                names.join(" or ")
-            ))
-        }),
-    }
+    name.map(convert::named::<Preset>).transpose()
 }
 
 /// The core mission configuration of a scenario, checked as `run_mission` would.

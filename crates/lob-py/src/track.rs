@@ -7,6 +7,8 @@
 //! the core adds LOBs, and keeps the list of calls so that a track pickles (it is rebuilt
 //! by replaying them, which gives the same state: the core is deterministic).
 
+use lob_core::ellipse::EllipseMethod;
+use lob_core::estimate::Estimator;
 use lob_core::frame::Point;
 use lob_core::geometry::SearchArea;
 use lob_core::integrity::LobStatus;
@@ -14,6 +16,7 @@ use lob_core::sim::config::SearchAreaConfig;
 use lob_core::track::{
     IntegrityAction, LobFate, LobOutcome, Observation, RejectReason, Track, TrackConfig,
 };
+use lob_core::vocabulary::Named;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -506,8 +509,8 @@ impl PyTrack {
         };
         let config = TrackConfig {
             policy: convert::policy(policy, max_drops, inflate_factor, inflate_max_deg)?,
-            estimator: convert::estimator(estimator)?,
-            ellipse: convert::ellipse_method(ellipse)?,
+            estimator: convert::named::<Estimator>(estimator)?,
+            ellipse: convert::named::<EllipseMethod>(ellipse)?,
             acquire_min_lobs,
             goal_semi_major_m,
             position_sigma_k: position_sigma_k.unwrap_or(d.position_sigma_k),
