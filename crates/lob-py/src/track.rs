@@ -313,7 +313,8 @@ impl PyLobOutcome {
 /// One emitter's localization state (SPEC §10): LOBs go in with `add`, each is checked
 /// against the feasible region, an inconsistency is recovered by the integrity `policy`
 /// (SPEC §6), and the track answers its region, estimate, covariance, CRLB, ellipse and
-/// whether it is bounded and acquired.
+/// whether it is bounded and acquired. Capacity: 64 region vertices and 1024 LOBs of
+/// history (`TRACK_VERTEX_CAPACITY`, `TRACK_HISTORY_CAPACITY`).
 #[pyclass(module = "lobcore", name = "Track")]
 pub struct PyTrack {
     area: Area,
