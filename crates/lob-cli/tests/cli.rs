@@ -200,12 +200,14 @@ fn out_writes_every_file_atomically() {
         names,
         [
             "map.geojson",
+            "map.html",
             "map.kml",
             "mission.plan",
             "mission.waypoints",
             "plot.svg",
             "steps.csv",
-            "summary.json"
+            "summary.json",
+            "track.gpx"
         ]
     );
     let csv = std::fs::read_to_string(dir.path().join("steps.csv")).unwrap();
@@ -235,7 +237,7 @@ fn out_writes_every_file_atomically() {
     assert!(svg.trim_end().ends_with("</svg>"));
     let kml = std::fs::read_to_string(dir.path().join("map.kml")).unwrap();
     assert!(
-        kml.contains("<kml xmlns=\"http://www.opengis.net/kml/2.2\">")
+        kml.contains("<kml xmlns=\"http://www.opengis.net/kml/2.2\"")
             && kml.trim_end().ends_with("</kml>")
     );
     assert_eq!(
@@ -247,13 +249,63 @@ fn out_writes_every_file_atomically() {
 #[test]
 fn default_origin_is_announced() {
     let dir = tempfile::tempdir().unwrap();
-    let o = lob(&[
-        "run",
-        "scenarios/thesis-single.toml",
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
+    let file = write(
+        dir.path(),
+        "no-origin.toml",
+        "[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nxy = [0.0, 0.0]\n[goal]\nmax_measurements = 20\n",
+    );
+    let out = dir.path().join("out");
+    let o = lob(&["run", &file, "--out", out.to_str().unwrap()]);
     assert!(stdout(&o).contains("default origin"), "{}", stdout(&o));
+    let v = lob(&["validate", &file]);
+    assert_eq!(code(&v), 0, "{}", stderr(&v));
+    assert!(stdout(&v).contains("no [origin]"), "{}", stdout(&v));
+    // The reference scenarios have one.
+    let v = lob(&["validate", "scenarios/thesis-single.toml"]);
+    assert!(!stdout(&v).contains("no [origin]"), "{}", stdout(&v));
+}
+
+#[test]
+fn validate_reports_every_problem_with_did_you_mean() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "bad.toml",
+        "[agent]\nstart = [0.0, 0.0]\nspeed = 3\ndt_s = -1\nheadin_deg = 10\nheading_azimuth_deg = 400\n[sensor]\nepsilon_deg = 95\n[[targets]]\nxy = [1.0, 0.0]\nnmae = \"x\"\n",
+    );
+    let o = lob(&["validate", &file]);
+    assert_ne!(code(&o), 0);
+    let e = stderr(&o);
+    for want in [
+        "bad.toml:3:1: unknown field `speed`",
+        "did you mean `speed_mps`?",
+        "bad.toml:4:8: `dt_s` = -1",
+        "bad.toml:5:1: unknown field `headin_deg`",
+        "did you mean `heading_deg`?",
+        "`heading_azimuth_deg` = 400",
+        "`epsilon_deg` = 95",
+        "bad.toml:11:1: unknown field `nmae`",
+        "did you mean `name`?",
+    ] {
+        assert!(e.contains(want), "missing {want:?} in\n{e}");
+    }
+}
+
+#[test]
+fn a_log_bearing_out_of_range_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = write(
+        dir.path(),
+        "log.csv",
+        "lat,lon,bearing_deg\n47.0,8.0,45\n47.001,8.0,400\n",
+    );
+    let o = lob(&["validate", &log]);
+    assert_ne!(code(&o), 0);
+    assert!(
+        stderr(&o).contains("bearing_deg = 400 is out of range"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// An independent parser of Mission Planner `QGC WPL 110` files.
@@ -289,20 +341,33 @@ fn waypoints_and_plan_round_trip_to_the_flown_path() {
         .collect();
 
     let rows = parse_wpl(&std::fs::read_to_string(dir.path().join("mission.waypoints")).unwrap());
-    assert_eq!(rows.len(), expected.len());
+    let n = expected.len();
+    // home, take-off, speed, one waypoint per measurement position, return-to-launch.
+    assert_eq!(rows.len(), 3 + n + 1);
+    let commands: Vec<&str> = rows.iter().map(|r| r[3].as_str()).collect();
+    assert_eq!(&commands[..3], ["16", "22", "178"]);
+    assert_eq!(commands[3 + n], "20");
+    assert!(commands[3..3 + n].iter().all(|c| *c == "16"));
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r.len(), 12, "row {i}: {r:?}");
         assert_eq!(r[0], i.to_string());
         assert_eq!(r[1], if i == 0 { "1" } else { "0" }, "only home is current");
-        assert_eq!(r[2], if i == 0 { "0" } else { "3" });
-        assert_eq!(r[3], "16");
         assert_eq!(r[11], "1");
+    }
+    assert_eq!(
+        rows[2][5], "16",
+        "DO_CHANGE_SPEED param2 = the mission speed"
+    );
+    for (k, r) in rows[3..3 + n].iter().enumerate() {
+        assert_eq!(r[2], "3", "relative altitude");
         let (lat, lon): (f64, f64) = (r[8].parse().unwrap(), r[9].parse().unwrap());
         assert!(
-            (lat - expected[i].0).abs() < 1e-7 && (lon - expected[i].1).abs() < 1e-7,
-            "row {i}"
+            (lat - expected[k].0).abs() < 1e-7 && (lon - expected[k].1).abs() < 1e-7,
+            "waypoint {k}"
         );
     }
+    let (hlat, hlon): (f64, f64) = (rows[0][8].parse().unwrap(), rows[0][9].parse().unwrap());
+    assert!((hlat - expected[0].0).abs() < 1e-7 && (hlon - expected[0].1).abs() < 1e-7);
 
     let plan: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("mission.plan")).unwrap())
@@ -311,21 +376,40 @@ fn waypoints_and_plan_round_trip_to_the_flown_path() {
     let home = plan["mission"]["plannedHomePosition"].as_array().unwrap();
     assert!((home[0].as_f64().unwrap() - expected[0].0).abs() < 1e-7);
     let items = plan["mission"]["items"].as_array().unwrap();
-    assert_eq!(items.len(), expected.len() - 1);
-    for (i, it) in items.iter().enumerate() {
+    assert_eq!(items.len(), rows.len() - 1);
+    for (it, r) in items.iter().zip(&rows[1..]) {
         assert_eq!(it["type"], "SimpleItem");
-        assert_eq!(it["command"], 16);
+        assert_eq!(it["command"].to_string(), r[3]);
         let p = it["params"].as_array().unwrap();
         assert_eq!(p.len(), 7);
-        let (lat, lon) = (p[4].as_f64().unwrap(), p[5].as_f64().unwrap());
-        assert!((lat - expected[i + 1].0).abs() < 1e-7 && (lon - expected[i + 1].1).abs() < 1e-7);
+        let (lat, lon): (f64, f64) = (r[8].parse().unwrap(), r[9].parse().unwrap());
+        assert!((p[4].as_f64().unwrap() - lat).abs() < 1e-7);
+        assert!((p[5].as_f64().unwrap() - lon).abs() < 1e-7);
     }
     let fence = &plan["geoFence"];
     assert!(fence["polygons"].is_array());
     let circles = fence["circles"].as_array().unwrap();
     assert_eq!(circles.len(), 1, "the keep-out circle around the estimate");
     assert_eq!(circles[0]["inclusion"], false);
-    assert_eq!(circles[0]["circle"]["radius"], 300.0);
+    // The keep-out circle around the final estimate excludes every waypoint: its radius
+    // shrinks below the keep-out where the vehicle flew closer before the estimate moved.
+    let radius = circles[0]["circle"]["radius"].as_f64().unwrap();
+    assert!(radius > 0.0 && radius <= 300.0);
+    let c = circles[0]["circle"]["center"].as_array().unwrap();
+    let centre = frame.to_local(lob_scenario::LatLonDeg {
+        lat_deg: c[0].as_f64().unwrap(),
+        lon_deg: c[1].as_f64().unwrap(),
+    });
+    for (k, (lat, lon)) in expected.iter().enumerate() {
+        let w = frame.to_local(lob_scenario::LatLonDeg {
+            lat_deg: *lat,
+            lon_deg: *lon,
+        });
+        assert!(
+            (w[0] - centre[0]).hypot(w[1] - centre[1]) > radius,
+            "waypoint {k} inside the keep-out fence"
+        );
+    }
     assert!(plan["rallyPoints"]["points"].is_array());
 }
 
@@ -341,7 +425,9 @@ fn plan_has_every_obstacle_as_an_exclusion_circle() {
         .iter()
         .map(|c| c["circle"]["radius"].as_f64().unwrap())
         .collect();
-    assert_eq!(radii, vec![300.0, 500.0, 200.0, 300.0]);
+    assert_eq!(radii[..3], [300.0, 500.0, 200.0], "the obstacles, as given");
+    assert_eq!(radii.len(), 4, "and the keep-out circle");
+    assert!(radii[3] > 0.0 && radii[3] <= 300.0);
 }
 
 fn ring_area2(ring: &[Value]) -> f64 {
@@ -397,9 +483,9 @@ fn geojson_follows_rfc_7946() {
         }
     }
     assert!(polygons >= 6, "region, ellipse, keep-out, three zones");
-    // The truth (0, 0) sits at the default origin: [lon, lat] = [0, 0].
+    // The truth (0, 0) sits at the scenario's origin: [lon, lat] = [-67.5, -20.2].
     let t = truth.unwrap();
-    assert_eq!(t, serde_json::json!([0.0, 0.0]));
+    assert_eq!(t, serde_json::json!([-67.5, -20.2]));
 }
 
 #[test]
@@ -437,6 +523,8 @@ fn export_reproduces_the_run_outputs() {
         "plot.svg",
         "map.geojson",
         "map.kml",
+        "track.gpx",
+        "map.html",
         "mission.waypoints",
         "mission.plan",
     ] {
@@ -1333,4 +1421,65 @@ fn drop_lp_solver_failure_falls_back_to_the_bounded_search() {
         .iter()
         .all(|s| s.2 == "dropped" || s.2 == "refused"));
     assert!(!inconsistent_steps(&v).is_empty());
+}
+
+#[test]
+fn montecarlo_and_sweep_out_write_runs_summary_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let mc = dir.path().join("mc");
+    let o = lob(&[
+        "montecarlo",
+        "scenarios/thesis-single.toml",
+        "--runs",
+        "6",
+        "--jobs",
+        "1",
+        "--out",
+        mc.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let csv = std::fs::read_to_string(mc.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6, "header + one row per run");
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(mc.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary, json(&o), "summary.json is the command's JSON");
+    let svg = std::fs::read_to_string(mc.join("histogram.svg")).unwrap();
+    let reached = summary["reached"].as_u64().unwrap();
+    let drawn: u64 = svg
+        .split("<title>")
+        .skip(1)
+        .filter(|s| s.contains("reached the goal"))
+        .map(|s| s.split(' ').next().unwrap().parse::<u64>().unwrap())
+        .sum();
+    assert_eq!(
+        drawn, reached,
+        "the histogram holds every run that reached the goal"
+    );
+
+    let sw = dir.path().join("sw");
+    let o = lob(&[
+        "sweep",
+        "scenarios/sweep-epsilon.toml",
+        "--from",
+        "2",
+        "--to",
+        "4",
+        "--step",
+        "1",
+        "--runs",
+        "3",
+        "--jobs",
+        "1",
+        "--out",
+        sw.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let csv = std::fs::read_to_string(sw.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3 * 3, "header + runs × values");
+    assert!(csv.starts_with("epsilon_deg,seed,"));
+    assert!(std::fs::read_to_string(sw.join("sweep.svg"))
+        .unwrap()
+        .contains(r#"class="median""#));
 }
