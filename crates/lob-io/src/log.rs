@@ -1,6 +1,9 @@
 //! Recorded bearing logs (CSV): the generic `lat,lon,bearing_deg[,time,heading_deg,
-//! epsilon_deg,sigma_deg,target]` format with a header row (columns in any order, `#`
-//! comment lines allowed), and KrakenSDR DoA lines (no header; fields: epoch ms, DoA in
+//! epsilon_deg,sigma_deg,target,confidence,position_sigma_m,hdop,declination_deg]` format
+//! with a header row (columns in any order, `#` comment lines allowed; `fix` is another name
+//! for `target`; a log's own headers map to these names with [`ReadOptions::columns`];
+//! unknown columns are kept out and named in [`Log::ignored_columns`], or refused with
+//! [`ReadOptions::strict_columns`]), and KrakenSDR DoA lines (no header; fields: epoch ms, DoA in
 //! compass degrees, confidence 0–99, RSSI dB, frequency Hz, array, latency ms, station id,
 //! latitude, longitude, GPS heading, compass heading, …). Every bad value is reported with
 //! its row, file line and column.
@@ -42,6 +45,24 @@ pub struct LogRow {
     pub target: Option<String>,
     /// KrakenSDR confidence (0–99).
     pub confidence: Option<f64>,
+    /// 1σ error of the sensor position, metres (column `position_sigma_m`).
+    pub position_sigma_m: Option<f64>,
+    /// Horizontal dilution of precision of the fix (column `hdop`; × UERE gives σ_pos).
+    pub hdop: Option<f64>,
+    /// Magnetic declination at the row, degrees east of true north (column
+    /// `declination_deg`; added to a magnetic bearing).
+    pub declination_deg: Option<f64>,
+}
+
+/// How a generic log's header is read.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ReadOptions {
+    /// `(name, header)` pairs: the log's column `header` holds lob's column `name` (one of
+    /// [`COLUMNS`]), e.g. `("bearing_deg", "doa")`. Headers are compared case-insensitively.
+    pub columns: Vec<(String, String)>,
+    /// Refuse a log with a column that is not one of [`COLUMNS`] (default: keep it out and
+    /// name it in [`Log::ignored_columns`]).
+    pub strict_columns: bool,
 }
 
 /// A parsed log.
@@ -51,6 +72,8 @@ pub struct Log {
     pub format: LogFormat,
     /// Rows in order.
     pub rows: Vec<LogRow>,
+    /// Header names that are not lob columns and were not read (generic logs).
+    pub ignored_columns: Vec<String>,
 }
 
 /// One problem in a log.
@@ -111,7 +134,6 @@ impl LogError {
     }
 
     /// The problems (empty for I/O).
-    #[cfg_attr(not(test), allow(dead_code))]
     pub fn problems(&self) -> &[LogProblem] {
         match self {
             LogError::Invalid { problems, .. } => problems,
@@ -134,7 +156,7 @@ impl LogError {
 }
 
 /// Columns of the generic format.
-pub const COLUMNS: [&str; 9] = [
+pub const COLUMNS: [&str; 12] = [
     "lat",
     "lon",
     "bearing_deg",
@@ -144,7 +166,13 @@ pub const COLUMNS: [&str; 9] = [
     "sigma_deg",
     "target",
     "confidence",
+    "position_sigma_m",
+    "hdop",
+    "declination_deg",
 ];
+
+/// Other names of columns: `fix` is the `target` column (one result per fix).
+pub const COLUMN_ALIASES: [(&str, &str); 1] = [("fix", "target")];
 
 struct Ctx<'a> {
     file: &'a str,
@@ -200,14 +228,19 @@ impl Ctx<'_> {
     }
 }
 
-/// Reads and parses a log file.
+/// Reads and parses a log file with the default [`ReadOptions`].
 pub fn load(path: &std::path::Path) -> Result<Log, LogError> {
+    load_with(path, &ReadOptions::default())
+}
+
+/// Reads and parses a log file.
+pub fn load_with(path: &std::path::Path, options: &ReadOptions) -> Result<Log, LogError> {
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| LogError::Io {
         path: shown.clone(),
         source,
     })?;
-    parse(&shown, &text)
+    parse_with(&shown, &text, options)
 }
 
 fn is_kraken(fields: &[&str]) -> bool {
@@ -217,8 +250,13 @@ fn is_kraken(fields: &[&str]) -> bool {
         && matches!(fields[5].trim(), "UCA" | "ULA" | "Custom")
 }
 
-/// Parses log text; `file` names it in messages.
+/// Parses log text with the default [`ReadOptions`]; `file` names it in messages.
 pub fn parse(file: &str, text: &str) -> Result<Log, LogError> {
+    parse_with(file, text, &ReadOptions::default())
+}
+
+/// Parses log text; `file` names it in messages.
+pub fn parse_with(file: &str, text: &str, options: &ReadOptions) -> Result<Log, LogError> {
     let mut line_starts = vec![0];
     line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
     let mut ctx = Ctx {
@@ -239,6 +277,7 @@ pub fn parse(file: &str, text: &str) -> Result<Log, LogError> {
         return Err(invalid(ctx));
     };
     let first_fields: Vec<&str> = first.split(',').collect();
+    let mut ignored_columns = Vec::new();
     let (format, rows) = if is_kraken(&first_fields) {
         (LogFormat::Kraken, kraken_rows(&mut ctx, &lines))
     } else {
@@ -248,7 +287,14 @@ pub fn parse(file: &str, text: &str) -> Result<Log, LogError> {
             .collect();
         (
             LogFormat::Generic,
-            generic_rows(&mut ctx, first_line, &header, &lines[1..]),
+            generic_rows(
+                &mut ctx,
+                first_line,
+                &header,
+                &lines[1..],
+                options,
+                &mut ignored_columns,
+            ),
         )
     };
     if ctx.problems.is_empty() && rows.is_empty() {
@@ -261,7 +307,11 @@ pub fn parse(file: &str, text: &str) -> Result<Log, LogError> {
         );
     }
     if ctx.problems.is_empty() {
-        Ok(Log { format, rows })
+        Ok(Log {
+            format,
+            rows,
+            ignored_columns,
+        })
     } else {
         Err(invalid(ctx))
     }
@@ -350,7 +400,56 @@ fn check_row(ctx: &mut Ctx<'_>, r: &LogRow, idx: &dyn Fn(&str) -> Option<usize>)
             );
         }
     }
+    if let Some(s) = r.position_sigma_m {
+        if s < 0.0 {
+            ctx.problem(
+                r.row,
+                r.line,
+                idx("position_sigma_m"),
+                format!("position_sigma_m = {s} must be >= 0"),
+                "negative σ_pos",
+            );
+        }
+    }
+    if let Some(h) = r.hdop {
+        if h < 0.0 {
+            ctx.problem(
+                r.row,
+                r.line,
+                idx("hdop"),
+                format!("hdop = {h} must be >= 0"),
+                "negative HDOP",
+            );
+        }
+    }
+    if let Some(d) = r.declination_deg {
+        if !(-180.0..=180.0).contains(&d) {
+            ctx.problem(
+                r.row,
+                r.line,
+                idx("declination_deg"),
+                format!("declination_deg = {d} is out of range [-180, 180]"),
+                "declination out of range",
+            );
+        }
+    }
     ctx.problems.len() == before
+}
+
+/// The lob column a (lower-cased) header holds: a mapping of [`ReadOptions::columns`]
+/// first, then the name itself, then an alias.
+fn column_of(header: &str, options: &ReadOptions) -> Option<usize> {
+    let name = options
+        .columns
+        .iter()
+        .find(|(_, h)| h.trim().eq_ignore_ascii_case(header))
+        .map(|(n, _)| n.trim().to_ascii_lowercase())
+        .unwrap_or_else(|| header.to_string());
+    let name = COLUMN_ALIASES
+        .iter()
+        .find(|(alias, _)| *alias == name)
+        .map_or(name.as_str(), |(_, to)| to);
+    COLUMNS.iter().position(|c| *c == name)
 }
 
 fn generic_rows(
@@ -358,10 +457,34 @@ fn generic_rows(
     header_line: usize,
     header: &[String],
     lines: &[(usize, &str)],
+    options: &ReadOptions,
+    ignored: &mut Vec<String>,
 ) -> Vec<LogRow> {
+    for (name, h) in &options.columns {
+        if !COLUMNS.contains(&name.trim().to_ascii_lowercase().as_str()) {
+            ctx.problem(
+                0,
+                header_line,
+                None,
+                format!(
+                    "column mapping {name}={h}: `{name}` is not a lob column (known: {})",
+                    COLUMNS.join(", ")
+                ),
+                "column mapping",
+            );
+        } else if !header.iter().any(|x| x.eq_ignore_ascii_case(h.trim())) {
+            ctx.problem(
+                0,
+                header_line,
+                None,
+                format!("column mapping {name}={h}: the header has no column `{h}`"),
+                "column mapping",
+            );
+        }
+    }
     let mut cols: Vec<Option<usize>> = vec![None; COLUMNS.len()];
     for (i, h) in header.iter().enumerate() {
-        match COLUMNS.iter().position(|c| c == h) {
+        match column_of(h, options) {
             Some(k) if cols[k].is_none() => cols[k] = Some(i),
             Some(_) => ctx.problem(
                 0,
@@ -370,13 +493,17 @@ fn generic_rows(
                 format!("column `{h}` appears twice"),
                 "duplicate column",
             ),
-            None => ctx.problem(
+            None if options.strict_columns => ctx.problem(
                 0,
                 header_line,
                 Some(i),
-                format!("unknown column `{h}` (known: {})", COLUMNS.join(", ")),
+                format!(
+                    "unknown column `{h}` (known: {}; map a header with --column NAME=HEADER)",
+                    COLUMNS.join(", ")
+                ),
                 "unknown column",
             ),
+            None => ignored.push(h.clone()),
         }
     }
     for required in ["lat", "lon", "bearing_deg"] {
@@ -432,6 +559,11 @@ fn generic_rows(
             get(ctx, "sigma_deg"),
             get(ctx, "confidence"),
         );
+        let (pos_sigma, hdop, decl) = (
+            get(ctx, "position_sigma_m"),
+            get(ctx, "hdop"),
+            get(ctx, "declination_deg"),
+        );
         let (
             Some(Some(lat)),
             Some(Some(lon)),
@@ -441,7 +573,12 @@ fn generic_rows(
             Some(epsilon_deg),
             Some(sigma_deg),
             Some(confidence),
-        ) = (lat, lon, b, time, heading, eps, sigma, conf)
+            Some(position_sigma_m),
+            Some(hdop),
+            Some(declination_deg),
+        ) = (
+            lat, lon, b, time, heading, eps, sigma, conf, pos_sigma, hdop, decl,
+        )
         else {
             continue;
         };
@@ -459,6 +596,9 @@ fn generic_rows(
                 .map(|i| fields[i].trim().to_string())
                 .filter(|t| !t.is_empty()),
             confidence,
+            position_sigma_m,
+            hdop,
+            declination_deg,
         };
         if check_row(ctx, &r, &col) {
             rows.push(r);
@@ -505,6 +645,9 @@ fn kraken_rows(ctx: &mut Ctx<'_>, lines: &[(usize, &str)]) -> Vec<LogRow> {
             // Field 8 names the receiving station, not the emitter.
             target: None,
             confidence: Some(conf),
+            position_sigma_m: None,
+            hdop: None,
+            declination_deg: None,
         };
         let idx = |name: &str| match name {
             "lat" => Some(8),
@@ -516,6 +659,86 @@ fn kraken_rows(ctx: &mut Ctx<'_>, lines: &[(usize, &str)]) -> Vec<LogRow> {
         }
     }
     rows
+}
+
+/// One cell of a table handed over in memory (a pandas DataFrame, a spreadsheet).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// A number (written with the shortest representation that reads back exactly).
+    Number(f64),
+    /// Text (a target label; a number as text is read as a number).
+    Text(String),
+    /// No value (an empty field).
+    Missing,
+}
+
+/// A log from an in-memory table: `headers` name the columns, `columns[i]` holds column
+/// `i` top to bottom. The table is written as the CSV text the reader takes (numbers in
+/// their exact shortest form, missing values empty) and read by [`parse_with`], so a table
+/// and the same CSV file give identical rows and identical messages (`file` names the table;
+/// lines count from the header, line 1).
+pub fn from_table(
+    file: &str,
+    headers: &[String],
+    columns: &[Vec<Cell>],
+    options: &ReadOptions,
+) -> Result<Log, LogError> {
+    let bad = |message: String| LogError::Invalid {
+        src: NamedSource::new(file, String::new()),
+        problems: vec![LogProblem {
+            file: file.to_string(),
+            row: 0,
+            line: 1,
+            column: 1,
+            message,
+            span: SourceSpan::from(0..0),
+            label: "table".to_string(),
+        }],
+    };
+    if headers.len() != columns.len() {
+        return Err(bad(format!(
+            "{} headers but {} columns",
+            headers.len(),
+            columns.len()
+        )));
+    }
+    let rows = columns.first().map_or(0, Vec::len);
+    if let Some((h, c)) = headers.iter().zip(columns).find(|(_, c)| c.len() != rows) {
+        return Err(bad(format!(
+            "column `{h}` has {} values, the first column {rows}",
+            c.len()
+        )));
+    }
+    let plain = |t: &str| !t.contains([',', '\n', '\r']);
+    if let Some(h) = headers.iter().find(|h| !plain(h) || h.trim().is_empty()) {
+        return Err(bad(format!(
+            "header `{h}` is empty or holds a comma or a line break"
+        )));
+    }
+    let mut text = headers.join(",");
+    text.push('\n');
+    for r in 0..rows {
+        for (i, c) in columns.iter().enumerate() {
+            if i > 0 {
+                text.push(',');
+            }
+            match &c[r] {
+                Cell::Number(v) if v.is_nan() => {}
+                Cell::Number(v) => text.push_str(&v.to_string()),
+                Cell::Text(t) if plain(t) => text.push_str(t),
+                Cell::Text(t) => {
+                    return Err(bad(format!(
+                        "row {}: `{}` value `{t}` holds a comma or a line break",
+                        r + 1,
+                        headers[i]
+                    )))
+                }
+                Cell::Missing => {}
+            }
+        }
+        text.push('\n');
+    }
+    parse_with(file, &text, options)
 }
 
 #[cfg(test)]
@@ -543,6 +766,68 @@ mod tests {
         assert!(p[0].message.contains("`lon` is not a number"));
         assert!(p[1].message.contains("latitude 95"));
         assert!(p[0].to_string().starts_with("l.csv:3:6: row 2:"));
+    }
+
+    #[test]
+    fn unknown_columns_are_kept_out_and_named_or_refused_when_strict() {
+        let t = "lat,lon,bearing_deg,n,psi_deg\n47.0,8.0,45,1,2\n";
+        let log = parse("l.csv", t).unwrap();
+        assert_eq!(log.ignored_columns, vec!["n", "psi_deg"]);
+        let strict = ReadOptions {
+            strict_columns: true,
+            ..ReadOptions::default()
+        };
+        let e = parse_with("l.csv", t, &strict).unwrap_err();
+        assert_eq!(e.problems().len(), 2);
+        assert!(e.problems()[0].message.contains("unknown column `n`"));
+    }
+
+    #[test]
+    fn column_mapping_and_the_fix_alias() {
+        let t = "Latitude,Longitude,DoA,fix,HDOP\n47.0,8.0,45,F1,1.5\n";
+        let o = ReadOptions {
+            columns: vec![
+                ("lat".into(), "latitude".into()),
+                ("lon".into(), "Longitude".into()),
+                ("bearing_deg".into(), "doa".into()),
+            ],
+            strict_columns: true,
+        };
+        let log = parse_with("l.csv", t, &o).unwrap();
+        assert_eq!(log.rows[0].bearing_deg, 45.0);
+        assert_eq!(log.rows[0].target.as_deref(), Some("F1"));
+        assert_eq!(log.rows[0].hdop, Some(1.5));
+        let bad = ReadOptions {
+            columns: vec![("azimuth".into(), "doa".into())],
+            strict_columns: false,
+        };
+        let e = parse_with("l.csv", t, &bad).unwrap_err();
+        assert!(e.problems()[0]
+            .message
+            .contains("`azimuth` is not a lob column"));
+    }
+
+    #[test]
+    fn a_table_reads_as_the_same_csv() {
+        let headers: Vec<String> = ["lat", "lon", "bearing_deg", "target"]
+            .map(String::from)
+            .to_vec();
+        let cols = vec![
+            vec![Cell::Number(47.000_000_1), Cell::Number(47.1)],
+            vec![Cell::Number(8.0), Cell::Number(8.1)],
+            vec![Cell::Number(0.1 + 0.2), Cell::Number(f64::NAN)],
+            vec![Cell::Text("A".into()), Cell::Missing],
+        ];
+        let e = from_table("df", &headers, &cols, &ReadOptions::default()).unwrap_err();
+        assert!(e.problems()[0]
+            .message
+            .contains("`bearing_deg` is not a number"));
+        let mut cols = cols;
+        cols[2][1] = Cell::Number(90.0);
+        let log = from_table("df", &headers, &cols, &ReadOptions::default()).unwrap();
+        assert_eq!(log.rows[0].bearing_deg, 0.1 + 0.2);
+        assert_eq!(log.rows[0].lat, 47.000_000_1);
+        assert_eq!(log.rows[1].target, None);
     }
 
     #[test]

@@ -1,274 +1,115 @@
-//! `lob-cli replay`: localize from a recorded log. Every row gets a status; inconsistent
-//! LOBs are detected and recovered by the core's integrity module (SPEC §6) and flagged,
-//! near-field and low-confidence LOBs are dropped (and said so), nothing is dropped
-//! silently.
+//! The replay engine: a parsed [`Log`] through [`Track`] (SPEC §10), one track per target
+//! (or fix) label. Every row gets a status: inconsistent LOBs are detected and recovered by
+//! the track's integrity policy (SPEC §6) and flagged; low-confidence, duplicate and (when
+//! the device has a near-field distance) near-field rows are kept out and listed; nothing
+//! is dropped silently.
 
-use crate::args::{BearingConvention, EllipseArg, Format, OnInconsistent, ReplayArgs};
-use crate::error::CliError;
-use crate::log::{self, LogFormat, LogRow};
-use crate::output;
+use crate::confidence::confidence_ellipse;
+use crate::log::{Log, LogFormat, LogRow};
+use crate::options::{BearingConvention, ReplayError, ReplayOptions};
+use crate::report::{FinalReport, ReplayReport, RowReport};
 use lob_core::angle::{Angle, HalfWidth};
-use lob_core::ellipse::{ellipse_of, EllipseMethod};
-use lob_core::estimate::PleAccumulator;
 use lob_core::frame::Point;
 use lob_core::geometry::SearchArea;
-use lob_core::integrity::{AddReport, ConsistentRegion, Policy, Recovery};
-use lob_core::lob::Lob;
+use lob_core::integrity::{LobStatus, Policy};
+use lob_core::track::{
+    IntegrityAction, LobFate, LobOutcome, Observation, RejectReason, Track, TrackConfig,
+};
 use lob_scenario::{GeoFrame, LatLonDeg};
-use serde::Serialize;
 use std::collections::BTreeMap;
-use std::fmt::Write;
 
-/// Region vertex capacity.
-const REGION_VERTICES: usize = 64;
-/// LOB history capacity per target.
-const HISTORY: usize = 1024;
+/// Region vertex capacity of a replay track.
+pub const REGION_VERTICES: usize = 64;
+/// LOB history capacity per target: rows beyond it are `not_processed` (and said so).
+pub const HISTORY: usize = 1024;
 /// Confidence at and above which a KrakenSDR LOB has full weight.
-const FULL_CONFIDENCE: f64 = 10.0;
+pub const FULL_CONFIDENCE: f64 = 10.0;
+/// The label of rows without a `target` (or `fix`) value.
+pub const DEFAULT_TARGET: &str = "T1";
 
-type Region = ConsistentRegion<REGION_VERTICES, HISTORY>;
-
-/// One input row in the report.
-#[derive(Debug, Clone, Serialize)]
-pub struct RowReport {
-    /// 1-based data row.
-    pub row: usize,
-    /// File line.
-    pub line: usize,
-    /// Target label.
-    pub target: String,
-    /// Latitude, longitude, degrees.
-    pub lat: f64,
-    /// Longitude, degrees.
-    pub lon: f64,
-    /// Position in the local frame, m.
-    pub position: [f64; 2],
-    /// Bearing as given, degrees.
-    pub bearing_deg: f64,
-    /// Bearing in the local frame (math convention, meridian convergence applied), degrees.
-    pub bearing_local_deg: f64,
-    /// ε used, degrees.
-    pub epsilon_deg: f64,
-    /// `ok`, `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`,
-    /// `not_processed`.
-    pub status: String,
-    /// Why, for every status but `ok`.
-    pub note: Option<String>,
-    /// Weight in the point estimate (0 = not used).
-    pub weight: f64,
-    /// Estimate of this row's target after the row, m.
-    pub estimate: Option<[f64; 2]>,
-    /// The same as [lat, lon].
-    pub estimate_latlon: Option<[f64; 2]>,
-    /// Semi-major axis of the region's ellipse after the row (bounded regions), m.
-    pub semi_major: Option<f64>,
-    /// Is the target's region bounded after the row?
-    pub bounded: bool,
-}
-
-/// The final answer for one target.
-#[derive(Debug, Clone, Serialize)]
-pub struct FinalReport {
-    /// Target label.
-    pub target: String,
-    /// LOBs used in the region.
-    pub lobs_used: usize,
-    /// Point estimate (weighted PLE of the consistent LOBs), m.
-    pub estimate: Option<[f64; 2]>,
-    /// The same as [lat, lon].
-    pub estimate_latlon: Option<[f64; 2]>,
-    /// Semi-major axis of the region's ellipse, m (`null` while unbounded).
-    pub semi_major: Option<f64>,
-    /// Semi-minor axis, m.
-    pub semi_minor: Option<f64>,
-    /// Orientation of the major axis, degrees (math).
-    pub orientation_deg: Option<f64>,
-    /// Ellipse centre, m.
-    pub ellipse_center: Option<[f64; 2]>,
-    /// Is the region bounded?
-    pub bounded: bool,
-    /// Region vertices, m, counter-clockwise.
-    pub region: Vec<[f64; 2]>,
-    /// Region vertices as [lat, lon].
-    pub region_latlon: Vec<[f64; 2]>,
-}
-
-/// The whole replay report.
-#[derive(Debug, Clone, Serialize)]
-pub struct ReplayReport {
-    /// The log.
-    pub log: String,
-    /// `generic` or `krakensdr`.
-    pub format: String,
-    /// Origin of the local frame.
-    pub origin: [f64; 2],
-    /// Where the origin came from: `--origin` or `first_row`.
-    pub origin_source: String,
-    /// `azimuth` or `math`.
-    pub bearing_convention: String,
-    /// Ellipse method.
-    pub ellipse: String,
-    /// One per input row, in order.
-    pub rows: Vec<RowReport>,
-    /// The target with the largest semi-major (the only one for one target).
-    #[serde(rename = "final")]
-    pub final_: FinalReport,
-    /// Every target.
-    pub targets: Vec<FinalReport>,
-    /// Rows flagged inconsistent (1-based data rows).
-    pub inconsistent: Vec<usize>,
-    /// Rows dropped as near-field.
-    pub near_field: Vec<usize>,
-    /// Rows dropped as low-confidence.
-    pub low_confidence: Vec<usize>,
-    /// Rows dropped as duplicates.
-    pub duplicate: Vec<usize>,
-    /// Remarks.
-    pub warnings: Vec<String>,
-    /// Did an inconsistent LOB stop the replay (`--policy stop`)?
-    pub stopped: bool,
-}
+/// The track of one replayed target.
+pub type ReplayTrack = Track<REGION_VERTICES, HISTORY>;
 
 struct TargetState {
-    region: Box<Region>,
-    /// (row index in `rows`, LOB, weight, still active)
-    lobs: Vec<(usize, Lob, f64, bool)>,
-    /// Sequence number in `region` → row index.
-    seq_rows: Vec<usize>,
+    track: Box<ReplayTrack>,
+    /// Position, local bearing and time of the latest row given to the track.
     last: Option<(Point, f64, f64)>,
-}
-
-fn ple(lobs: &[(usize, Lob, f64, bool)]) -> Option<Point> {
-    let mut acc = PleAccumulator::new();
-    let mut n = 0;
-    for (_, lob, w, active) in lobs {
-        if *active && acc.add_with_weight(lob, *w).is_ok() {
-            n += 1;
-        }
-    }
-    if n < 2 {
-        return None;
-    }
-    acc.estimate()
-        .ok()
-        .map(|e| e.position)
-        .filter(|p| p.x.is_finite() && p.y.is_finite())
-}
-
-fn parse_origin(s: &str) -> Result<LatLonDeg, CliError> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    let bad = || CliError::Usage(format!("--origin must be LAT,LON in degrees, got `{s}`"));
-    let [lat, lon] = parts.as_slice() else {
-        return Err(bad());
-    };
-    let (lat, lon): (f64, f64) = (
-        lat.parse().map_err(|_| bad())?,
-        lon.parse().map_err(|_| bad())?,
-    );
-    if !((-90.0..=90.0).contains(&lat) && (-180.0..=180.0).contains(&lon)) {
-        return Err(CliError::Usage(format!(
-            "--origin {lat},{lon} is out of range (lat in [-90, 90], lon in [-180, 180])"
-        )));
-    }
-    Ok(LatLonDeg {
-        lat_deg: lat,
-        lon_deg: lon,
-    })
 }
 
 fn xy(p: Point) -> [f64; 2] {
     [p.x, p.y]
 }
 
-/// Replays a parsed log.
-pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport, CliError> {
-    if let Some(e) = a.epsilon_deg {
-        if !(e > 0.0 && e < 90.0) {
-            return Err(CliError::Usage(format!(
-                "--epsilon-deg {e} is out of range: must satisfy 0 < ε < 90"
-            )));
-        }
-    }
-    if !(a.near_field_m >= 0.0) {
-        return Err(CliError::Usage("--near-field-m must be ≥ 0".to_string()));
-    }
-    let (origin, origin_source) = match &a.origin {
-        Some(s) => (parse_origin(s)?, "--origin"),
-        None => {
-            let r = &log.rows[0];
-            (
-                LatLonDeg {
-                    lat_deg: r.lat,
-                    lon_deg: r.lon,
-                },
-                "first_row",
-            )
-        }
+fn latlon(frame: &GeoFrame, p: [f64; 2]) -> [f64; 2] {
+    let ll = frame.to_latlon(p);
+    [ll.lat_deg, ll.lon_deg]
+}
+
+/// Replays a parsed log; `name` is what the report calls it (a path, `<dataframe>`).
+pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, ReplayError> {
+    o.validate()?;
+    let first = log.rows.first().ok_or(ReplayError::Empty)?;
+    let (origin, origin_source) = match o.origin {
+        Some(p) => (p, "--origin"),
+        None => (
+            LatLonDeg {
+                lat_deg: first.lat,
+                lon_deg: first.lon,
+            },
+            "first_row",
+        ),
     };
     let frame = GeoFrame::new(origin);
-    let method = match a.ellipse {
-        EllipseArg::Vertex => EllipseMethod::Vertex,
-        EllipseArg::Area => EllipseMethod::Area,
-        EllipseArg::Enclosing => EllipseMethod::Enclosing,
-    };
-    let policy = match a.policy {
-        OnInconsistent::Drop | OnInconsistent::DropLp if !(1..=2).contains(&a.max_drops) => {
-            return Err(CliError::Usage(format!(
-                "--max-drops {} is out of range: must be 1 or 2",
-                a.max_drops
-            )))
-        }
-        OnInconsistent::Drop => Policy::DropOffending {
-            max_drops: a.max_drops,
-        },
-        OnInconsistent::DropLp => Policy::DropOffendingLp {
-            max_drops: a.max_drops,
-        },
-        OnInconsistent::Inflate => {
-            if !(a.inflate_factor.is_finite() && a.inflate_factor > 1.0) {
-                return Err(CliError::Usage(format!(
-                    "--inflate-factor {} is out of range: must be > 1",
-                    a.inflate_factor
-                )));
-            }
-            if !(a.inflate_max_deg > 0.0 && a.inflate_max_deg < 90.0) {
-                return Err(CliError::Usage(format!(
-                    "--inflate-max-deg {} is out of range: must satisfy 0 < cap < 90",
-                    a.inflate_max_deg
-                )));
-            }
-            Policy::InflateEpsilon {
-                factor: a.inflate_factor,
-                max_deg: a.inflate_max_deg,
-            }
-        }
-        OnInconsistent::Stop => Policy::Stop,
+    let config = TrackConfig {
+        policy: o.policy,
+        estimator: o.estimator,
+        ellipse: o.ellipse,
+        position_sigma_k: o.position_sigma_k,
+        ..TrackConfig::default()
     };
     let mut warnings = Vec::new();
+    if !log.ignored_columns.is_empty() {
+        warnings.push(format!(
+            "unknown column(s) not read: {} (known: {}; map one with --column NAME=HEADER, refuse them with --strict-columns)",
+            log.ignored_columns.join(", "),
+            crate::log::COLUMNS.join(", ")
+        ));
+    }
+    if o.uere_m.is_none()
+        && log
+            .rows
+            .iter()
+            .any(|r| r.hdop.is_some() && r.position_sigma_m.is_none())
+    {
+        warnings
+            .push("the hdop column is not used: give --uere-m (σ_pos = hdop × UERE)".to_string());
+    }
     let mut states: BTreeMap<String, TargetState> = BTreeMap::new();
     let mut rows: Vec<RowReport> = Vec::with_capacity(log.rows.len());
     let mut stopped = false;
     for r in &log.rows {
-        let eps_deg = match r.epsilon_deg.or(a.epsilon_deg) {
-            Some(e) => e,
-            None => {
-                return Err(CliError::Usage(format!(
-                    "row {} has no epsilon_deg column value and --epsilon-deg was not given",
-                    r.row
-                )))
-            }
-        };
-        let target = r.target.clone().unwrap_or_else(|| "T1".to_string());
+        let eps_deg = r
+            .epsilon_deg
+            .or(o.epsilon_deg)
+            .ok_or(ReplayError::MissingEpsilon { row: r.row })?;
+        let target = r
+            .target
+            .clone()
+            .unwrap_or_else(|| DEFAULT_TARGET.to_string());
         let at = LatLonDeg {
             lat_deg: r.lat,
             lon_deg: r.lon,
         };
         let p = frame.to_local(at);
-        let azimuth = match a.bearing_convention {
+        let azimuth = match o.convention {
             BearingConvention::Azimuth => r.bearing_deg,
             BearingConvention::Math => 90.0 - r.bearing_deg,
-        };
+        } + r.declination_deg.or(o.declination_deg).unwrap_or(0.0);
         let beta = frame.azimuth_to_local_bearing_deg(at, azimuth);
+        let position_sigma_m = r
+            .position_sigma_m
+            .or_else(|| r.hdop.zip(o.uere_m).map(|(h, u)| h * u))
+            .unwrap_or(o.position_sigma_m);
         let mut row = RowReport {
             row: r.row,
             line: r.line,
@@ -279,6 +120,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             bearing_deg: r.bearing_deg,
             bearing_local_deg: beta,
             epsilon_deg: eps_deg,
+            position_sigma_m,
             status: "ok".to_string(),
             note: None,
             weight: 0.0,
@@ -297,150 +139,48 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             Some(s) => s,
             None => {
                 let area = SearchArea::default_around(Point::new(p[0], p[1]));
-                let region = Region::new(&area).map_err(|e| CliError::Internal(e.to_string()))?;
+                let track = ReplayTrack::new(&area, config)
+                    .map_err(|e| ReplayError::Internal(e.to_string()))?;
                 states.entry(target.clone()).or_insert(TargetState {
-                    region: Box::new(region),
-                    lobs: Vec::new(),
-                    seq_rows: Vec::new(),
+                    track: Box::new(track),
                     last: None,
                 })
             }
         };
-        let row_index = rows.len();
-        let decided = classify(a, r, p, beta, state, &mut row);
-        if decided {
-            fill_estimate(&frame, method, state, &mut row);
+        // The LOB id is the row's index in `rows`.
+        let id = u32::try_from(rows.len()).unwrap_or(u32::MAX);
+        if classify(o, r, p, beta, state, &mut row) {
+            fill_estimate(&frame, state, &mut row);
             rows.push(row);
             continue;
         }
-        let sigma_deg = r.sigma_deg.unwrap_or(eps_deg / 3.0);
-        let lob = HalfWidth::from_deg(eps_deg).and_then(|hw| {
-            Lob::with_sigma(
-                Point::new(p[0], p[1]),
-                Angle::from_deg(beta),
-                hw,
-                sigma_deg.to_radians(),
-            )
-        });
-        let lob = match lob {
-            Ok(l) => l,
-            Err(e) => {
-                row.status = "invalid".to_string();
-                row.note = Some(e.to_string());
-                rows.push(row);
-                continue;
-            }
+        let Ok(half_width) = HalfWidth::from_deg(eps_deg) else {
+            row.status = "invalid".to_string();
+            row.note = Some(format!("ε = {eps_deg}° is out of range (0, 90)"));
+            rows.push(row);
+            continue;
         };
-        let weight = r.confidence.map_or(1.0, |c| (c / FULL_CONFIDENCE).min(1.0));
-        row.weight = weight;
+        let sigma_rad = r.sigma_deg.map_or(half_width.rad() / 3.0, f64::to_radians);
+        let weight = r
+            .confidence
+            .map_or(1.0, |c| (c / FULL_CONFIDENCE).clamp(f64::MIN_POSITIVE, 1.0));
+        let time_s = r.time.unwrap_or(0.0);
+        let obs = Observation::new(
+            id,
+            Point::new(p[0], p[1]),
+            Angle::from_deg(beta),
+            half_width,
+        )
+        .with_time_s(time_s)
+        .with_sigma_rad(sigma_rad)
+        .with_weight(weight)
+        .with_position_sigma_m(position_sigma_m);
         state.last = Some((Point::new(p[0], p[1]), beta, r.time.unwrap_or(f64::NAN)));
-        match state.region.add(&lob, policy) {
-            Ok(AddReport::Accepted { .. }) => {
-                state.seq_rows.push(row_index);
-                state.lobs.push((row_index, lob, weight, true));
+        row.weight = weight;
+        match state.track.add(&obs) {
+            Ok(outcome) => {
+                stopped |= apply_outcome(&outcome, o.policy, &mut row, &mut rows, &mut warnings);
             }
-            Ok(AddReport::Rejected { conflict, .. }) => {
-                state.seq_rows.push(row_index);
-                state.lobs.push((row_index, lob, weight, false));
-                row.status = "inconsistent".to_string();
-                row.weight = 0.0;
-                let with: Vec<String> = conflict
-                    .earlier_lobs()
-                    .as_slice()
-                    .iter()
-                    .filter_map(|s| state.seq_rows.get(*s as usize))
-                    .map(|ri| {
-                        rows.get(*ri)
-                            .map_or(String::new(), |rr: &RowReport| rr.row.to_string())
-                    })
-                    .collect();
-                row.note = Some(format!(
-                    "would empty the region (conflicts with rows {}); refused, region kept as before{}",
-                    with.join(", "),
-                    if matches!(a.policy, OnInconsistent::Stop) { "; replay stopped" } else { "" }
-                ));
-                if matches!(a.policy, OnInconsistent::Stop) {
-                    stopped = true;
-                }
-            }
-            Ok(AddReport::Recovered {
-                conflict, recovery, ..
-            }) => {
-                state.seq_rows.push(row_index);
-                state.lobs.push((row_index, lob, weight, true));
-                let with: Vec<usize> = conflict
-                    .earlier_lobs()
-                    .as_slice()
-                    .iter()
-                    .filter_map(|s| state.seq_rows.get(*s as usize).copied())
-                    .collect();
-                if let Recovery::Dropped { lobs, .. } = recovery {
-                    for s in lobs.as_slice() {
-                        let Some(&ri) = state.seq_rows.get(*s as usize) else {
-                            continue;
-                        };
-                        if let Some(l) = state.lobs.iter_mut().find(|l| l.0 == ri) {
-                            l.3 = false;
-                        }
-                        let conflict_rows: Vec<String> = std::iter::once(row_index)
-                            .chain(with.iter().copied())
-                            .filter(|x| *x != ri)
-                            .map(|x| {
-                                if x == row_index {
-                                    r.row.to_string()
-                                } else {
-                                    rows.get(x).map_or(String::new(), |rr| rr.row.to_string())
-                                }
-                            })
-                            .collect();
-                        let note = format!(
-                            "inconsistent with rows {}: dropped from the region (minimal violation), the rest stays consistent",
-                            conflict_rows.join(", ")
-                        );
-                        if ri == row_index {
-                            row.status = "inconsistent".to_string();
-                            row.weight = 0.0;
-                            row.note = Some(note);
-                        } else if let Some(earlier) = rows.get_mut(ri) {
-                            earlier.status = "inconsistent".to_string();
-                            earlier.weight = 0.0;
-                            earlier.note = Some(format!("{note} (found at row {})", r.row));
-                        }
-                    }
-                } else if let Recovery::Inflated {
-                    lobs,
-                    max_half_width,
-                    ..
-                } = recovery
-                {
-                    let widened: Vec<String> = lobs
-                        .as_slice()
-                        .iter()
-                        .filter_map(|s| state.seq_rows.get(*s as usize).copied())
-                        .map(|ri| {
-                            if ri == row_index {
-                                r.row.to_string()
-                            } else {
-                                rows.get(ri).map_or(String::new(), |rr| rr.row.to_string())
-                            }
-                        })
-                        .collect();
-                    row.status = "inconsistent".to_string();
-                    row.note = Some(format!(
-                        "inconsistent with rows {}: recovered by widening ε of rows {} to at most {:.2}°; used",
-                        with.iter()
-                            .filter_map(|ri| rows.get(*ri).map(|rr| rr.row.to_string()))
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                        widened.join(", "),
-                        max_half_width.deg()
-                    ));
-                } else {
-                    row.status = "inconsistent".to_string();
-                    row.note = Some("inconsistent; recovered by the integrity policy".to_string());
-                }
-            }
-            Ok(_) => {}
             Err(e) => {
                 row.status = "not_processed".to_string();
                 row.weight = 0.0;
@@ -448,14 +188,13 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
                 warnings.push(format!("row {}: {e}", r.row));
             }
         }
-        fill_estimate(&frame, method, state, &mut row);
+        fill_estimate(&frame, state, &mut row);
         rows.push(row);
     }
-    let mut targets: Vec<FinalReport> = states
+    let targets: Vec<FinalReport> = states
         .iter()
-        .map(|(name, st)| final_of(&frame, method, name, st))
+        .map(|(name, st)| final_of(&frame, o, name, st, &rows))
         .collect();
-    targets.sort_by(|x, y| x.target.cmp(&y.target));
     let final_ = targets
         .iter()
         .max_by(|x, y| {
@@ -464,7 +203,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             a.total_cmp(&b)
         })
         .cloned()
-        .ok_or_else(|| CliError::Internal("no target".to_string()))?;
+        .ok_or_else(|| ReplayError::Internal("no target".to_string()))?;
     let pick = |status: &str| {
         rows.iter()
             .filter(|r| r.status == status)
@@ -479,7 +218,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         warnings.push(format!(
             "{} near-field LOB(s) (closer than {} m to the estimate) dropped: rows {:?}",
             near_field.len(),
-            a.near_field_m,
+            o.near_field_m.unwrap_or(0.0),
             near_field
         ));
     }
@@ -487,7 +226,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         warnings.push(format!(
             "{} low-confidence LOB(s) (confidence < {}) dropped: rows {:?}",
             low_confidence.len(),
-            a.min_confidence,
+            o.min_confidence,
             low_confidence
         ));
     }
@@ -507,6 +246,16 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             inconsistent
         ));
     }
+    for t in &targets {
+        if t.lobs_used >= 2 && t.estimate.is_none() {
+            warnings.push(format!(
+                "target {}: the {} estimator gave no estimate ({})",
+                t.target,
+                o.estimator.name(),
+                t.estimator_status
+            ));
+        }
+    }
     Ok(ReplayReport {
         log: name.to_string(),
         format: match log.format {
@@ -516,12 +265,12 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         .to_string(),
         origin: [origin.lat_deg, origin.lon_deg],
         origin_source: origin_source.to_string(),
-        bearing_convention: match a.bearing_convention {
-            BearingConvention::Azimuth => "azimuth",
-            BearingConvention::Math => "math",
-        }
-        .to_string(),
-        ellipse: format!("{method:?}").to_ascii_lowercase(),
+        bearing_convention: o.convention.name().to_string(),
+        ellipse: o.ellipse.name().to_string(),
+        estimator: o.estimator.name().to_string(),
+        policy: o.policy.name().to_string(),
+        near_field_m: o.near_field_m,
+        ignored_columns: log.ignored_columns.clone(),
         rows,
         final_,
         targets,
@@ -534,9 +283,114 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
     })
 }
 
-/// Decides rows that are not added to the region; returns true when decided.
+/// The data-row numbers of LOB ids (ids are indices into `rows`; `current` is the row
+/// being added, not yet in `rows`).
+fn row_numbers(ids: &[u32], rows: &[RowReport], current: &RowReport) -> Vec<String> {
+    ids.iter()
+        .map(|&id| {
+            rows.get(id as usize)
+                .map_or(current.row, |r| r.row)
+                .to_string()
+        })
+        .collect()
+}
+
+/// Sets the row's status and note (and those of earlier rows a recovery dropped) from the
+/// track's outcome; true when the replay stops here.
+fn apply_outcome(
+    outcome: &LobOutcome,
+    policy: Policy,
+    row: &mut RowReport,
+    rows: &mut [RowReport],
+    warnings: &mut Vec<String>,
+) -> bool {
+    match outcome.fate {
+        LobFate::Used | LobFate::Unbounded => false,
+        LobFate::Inconsistent {
+            conflicts_with,
+            action,
+        } => {
+            let with = row_numbers(conflicts_with.as_slice(), rows, row);
+            match action {
+                IntegrityAction::Refused => {
+                    let stop = matches!(policy, Policy::Stop);
+                    row.status = "inconsistent".to_string();
+                    row.weight = 0.0;
+                    row.note = Some(format!(
+                        "would empty the region (conflicts with rows {}); refused, region kept as before{}",
+                        with.join(", "),
+                        if stop { "; replay stopped" } else { "" }
+                    ));
+                    stop
+                }
+                IntegrityAction::Dropped { lobs, .. } => {
+                    let all: Vec<u32> = std::iter::once(outcome.id)
+                        .chain(conflicts_with.as_slice().iter().copied())
+                        .collect();
+                    for &dropped in lobs.as_slice() {
+                        let others: Vec<u32> =
+                            all.iter().copied().filter(|x| *x != dropped).collect();
+                        let note = format!(
+                            "inconsistent with rows {}: dropped from the region (minimal violation), the rest stays consistent",
+                            row_numbers(&others, rows, row).join(", ")
+                        );
+                        if dropped == outcome.id {
+                            row.status = "inconsistent".to_string();
+                            row.weight = 0.0;
+                            row.note = Some(note);
+                        } else if let Some(earlier) = rows.get_mut(dropped as usize) {
+                            earlier.status = "inconsistent".to_string();
+                            earlier.weight = 0.0;
+                            earlier.note = Some(format!("{note} (found at row {})", row.row));
+                        }
+                    }
+                    false
+                }
+                IntegrityAction::Inflated {
+                    lobs,
+                    max_epsilon_deg,
+                } => {
+                    row.status = "inconsistent".to_string();
+                    row.note = Some(format!(
+                        "inconsistent with rows {}: recovered by widening ε of rows {} to at most {max_epsilon_deg:.2}°; used",
+                        with.join(", "),
+                        row_numbers(lobs.as_slice(), rows, row).join(", "),
+                    ));
+                    false
+                }
+            }
+        }
+        LobFate::Rejected { reason } => {
+            row.weight = 0.0;
+            match reason {
+                RejectReason::Input(e) => {
+                    row.status = "invalid".to_string();
+                    row.note = Some(e.to_string());
+                }
+                RejectReason::Stopped { .. } => {
+                    row.status = "not_processed".to_string();
+                    row.note =
+                        Some("after the inconsistent LOB that stopped the replay".to_string());
+                }
+                RejectReason::HistoryFull { capacity } => {
+                    row.status = "not_processed".to_string();
+                    row.note = Some(format!(
+                        "the target's history is full ({capacity} LOBs): not used"
+                    ));
+                    warnings.push(format!(
+                        "row {}: target {} has more than {capacity} LOBs; the rest are not used",
+                        row.row, row.target
+                    ));
+                }
+            }
+            false
+        }
+    }
+}
+
+/// Decides rows that are not given to the track; returns true when decided.
 fn classify(
-    a: &ReplayArgs,
+    o: &ReplayOptions,
     r: &LogRow,
     p: [f64; 2],
     beta: f64,
@@ -544,9 +398,9 @@ fn classify(
     row: &mut RowReport,
 ) -> bool {
     if let Some(c) = r.confidence {
-        if c < a.min_confidence {
+        if c < o.min_confidence {
             row.status = "low_confidence".to_string();
-            row.note = Some(format!("confidence {c} < {}: dropped", a.min_confidence));
+            row.note = Some(format!("confidence {c} < {}: dropped", o.min_confidence));
             return true;
         }
     }
@@ -563,178 +417,227 @@ fn classify(
             return true;
         }
     }
-    if a.near_field_m > 0.0 && state.region.region().is_bounded() {
-        if let Some(e) = ple(&state.lobs) {
-            let d = (e.x - p[0]).hypot(e.y - p[1]);
-            if d < a.near_field_m {
-                row.status = "near_field".to_string();
-                row.note = Some(format!("{d:.1} m from the current estimate (< {} m): the bearing is unreliable this close; dropped", a.near_field_m));
-                return true;
+    if let Some(near) = o.near_field_m.filter(|d| *d > 0.0) {
+        if state.track.is_bounded() {
+            if let Some(e) = state.track.point_estimate() {
+                let d = (e.position.x - p[0]).hypot(e.position.y - p[1]);
+                if d < near {
+                    row.status = "near_field".to_string();
+                    row.note = Some(format!("{d:.1} m from the current estimate (< near-field {near} m of the device): dropped"));
+                    return true;
+                }
             }
         }
     }
     false
 }
 
-fn fill_estimate(
-    frame: &GeoFrame,
-    method: EllipseMethod,
-    state: &TargetState,
-    row: &mut RowReport,
-) {
-    let region = state.region.region();
-    row.bounded = region.is_bounded();
-    if let Some(e) = ple(&state.lobs) {
-        row.estimate = Some(xy(e));
-        let ll = frame.to_latlon(xy(e));
-        row.estimate_latlon = Some([ll.lat_deg, ll.lon_deg]);
+fn fill_estimate(frame: &GeoFrame, state: &TargetState, row: &mut RowReport) {
+    let track = &state.track;
+    row.bounded = track.is_bounded();
+    if let Some(e) = track.point_estimate() {
+        row.estimate = Some(xy(e.position));
+        row.estimate_latlon = Some(latlon(frame, xy(e.position)));
     }
-    if row.bounded {
-        row.semi_major = ellipse_of(method, region.vertices())
-            .ok()
-            .map(|el| el.semi_major_m);
-    }
+    row.semi_major = track.semi_major_m();
     if row.status == "ok" && !row.bounded {
         row.status = "unbounded".to_string();
         row.note = Some("used; the region is not bounded yet".to_string());
     }
 }
 
-fn final_of(frame: &GeoFrame, method: EllipseMethod, name: &str, st: &TargetState) -> FinalReport {
-    let region = st.region.region();
-    let bounded = region.is_bounded();
-    let ellipse = if bounded {
-        ellipse_of(method, region.vertices()).ok()
-    } else {
-        None
-    };
-    let estimate = ple(&st.lobs).map(xy);
-    let verts: Vec<[f64; 2]> = region.vertices().iter().map(|v| xy(*v)).collect();
+fn final_of(
+    frame: &GeoFrame,
+    o: &ReplayOptions,
+    name: &str,
+    st: &TargetState,
+    rows: &[RowReport],
+) -> FinalReport {
+    let track = &st.track;
+    let ellipse = track.ellipse();
+    let lobs_used = track
+        .history()
+        .filter(|l| l.status == LobStatus::Active)
+        .count();
+    let estimate = track.point_estimate().map(|e| xy(e.position));
+    let verts: Vec<[f64; 2]> = track.region().vertices().iter().map(|v| xy(*v)).collect();
     FinalReport {
         target: name.to_string(),
-        lobs_used: st.lobs.iter().filter(|l| l.3).count(),
+        lobs_used,
         estimate,
-        estimate_latlon: estimate.map(|e| {
-            let ll = frame.to_latlon(e);
-            [ll.lat_deg, ll.lon_deg]
-        }),
+        estimate_latlon: estimate.map(|e| latlon(frame, e)),
+        estimator_status: match estimate {
+            Some(_) => "ok",
+            None if lobs_used < 2 => "too_few_lobs",
+            None => "failed",
+        }
+        .to_string(),
         semi_major: ellipse.map(|e| e.semi_major_m),
         semi_minor: ellipse.map(|e| e.semi_minor_m),
         orientation_deg: ellipse.map(|e| e.orientation.deg()),
         ellipse_center: ellipse.map(|e| xy(e.center)),
-        bounded,
-        region_latlon: verts
-            .iter()
-            .map(|v| {
-                let ll = frame.to_latlon(*v);
-                [ll.lat_deg, ll.lon_deg]
-            })
-            .collect(),
+        bounded: track.is_bounded(),
+        region_latlon: verts.iter().map(|v| latlon(frame, *v)).collect(),
         region: verts,
+        confidence_ellipse: confidence_ellipse(track, o.confidence_level),
+        inconsistent: rows
+            .iter()
+            .filter(|r| r.target == name && r.status == "inconsistent")
+            .map(|r| r.row)
+            .collect(),
     }
 }
 
-fn text(r: &ReplayReport) -> String {
-    let mut o = String::new();
-    let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
-    let _ = writeln!(
-        o,
-        "lob-cli replay — {} ({} format, {} bearings, {} rows)",
-        r.log,
-        r.format,
-        r.bearing_convention,
-        r.rows.len()
-    );
-    let _ = writeln!(
-        o,
-        "origin {:.7}°, {:.7}° ({})",
-        r.origin[0], r.origin[1], r.origin_source
-    );
-    for t in &r.targets {
-        let _ = writeln!(
-            o,
-            "target {}: {} LOBs used; estimate {} ; semi-major {} m ({} ellipse){}",
-            t.target,
-            t.lobs_used,
-            t.estimate_latlon
-                .map_or("-".to_string(), |e| format!("{:.7}°, {:.7}°", e[0], e[1])),
-            opt(t.semi_major),
-            r.ellipse,
-            if t.bounded {
-                ""
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::log;
+
+    /// Rows from sensors at `points` toward `truth` (local metres around 47, 8), with
+    /// `errors_deg` added.
+    fn log_toward(truth: [f64; 2], points: &[[f64; 2]], errors_deg: &[f64], extra: &str) -> Log {
+        let frame = GeoFrame::new(LatLonDeg {
+            lat_deg: 47.0,
+            lon_deg: 8.0,
+        });
+        let mut text = format!("lat,lon,bearing_deg{extra}\n");
+        for (i, p) in points.iter().enumerate() {
+            let at = frame.to_latlon(*p);
+            let math = (truth[1] - p[1]).atan2(truth[0] - p[0]).to_degrees();
+            let az = frame.local_bearing_to_azimuth_deg(at, math)
+                + errors_deg.get(i).copied().unwrap_or(0.0);
+            let suffix = if extra.is_empty() {
+                String::new()
             } else {
-                " — region NOT bounded yet"
-            }
-        );
-        if let Some(e) = t.estimate {
-            let _ = writeln!(o, "          local ({:.1}, {:.1}) m", e[0], e[1]);
+                ",2.0".to_string()
+            };
+            text.push_str(&format!(
+                "{:.9},{:.9},{az:.6}{suffix}\n",
+                at.lat_deg, at.lon_deg
+            ));
         }
+        log::parse("t.csv", &text).unwrap()
     }
-    let _ = writeln!(
-        o,
-        "inconsistent rows: {}",
-        if r.inconsistent.is_empty() {
-            "none".to_string()
-        } else {
-            format!("{:?}", r.inconsistent)
-        }
-    );
-    for w in &r.warnings {
-        let _ = writeln!(o, "warning: {w}");
-    }
-    let _ = writeln!(
-        o,
-        "\n  row  target        x_m        y_m  bearing°  semi-major_m  status"
-    );
-    for row in &r.rows {
-        let _ = writeln!(
-            o,
-            "{:>5}  {:<8} {:>10.1} {:>10.1} {:>9.2} {:>13}  {}{}",
-            row.row,
-            row.target,
-            row.position[0],
-            row.position[1],
-            row.bearing_local_deg,
-            opt(row.semi_major),
-            row.status,
-            row.note
-                .as_ref()
-                .filter(|_| row.status != "unbounded")
-                .map_or(String::new(), |n| format!(" — {n}"))
-        );
-    }
-    o
-}
 
-/// The command.
-pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
-    let log = log::load(&a.log)?;
-    let name = a.log.display().to_string();
-    let report = replay(a, &name, &log)?;
-    let written = match &a.out {
-        Some(dir) => output::write_run_outputs(&output::from_replay::run_report(&report), dir)?,
-        None => Vec::new(),
-    };
-    match a.format {
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?
-        ),
-        Format::Text => {
-            print!("{}", text(&report));
-            if !written.is_empty() {
-                println!("\nwrote:");
-                for p in &written {
-                    println!("  {}", p.display());
-                }
-            }
+    fn options(eps: f64) -> ReplayOptions {
+        ReplayOptions {
+            epsilon_deg: Some(eps),
+            origin: Some(LatLonDeg {
+                lat_deg: 47.0,
+                lon_deg: 8.0,
+            }),
+            ..ReplayOptions::default()
         }
     }
-    if report.stopped {
-        let at = report.inconsistent.first().copied().unwrap_or(0);
-        return Err(CliError::Inconsistent(format!(
-            "replay stopped at inconsistent row {at} (--policy stop)"
-        )));
+
+    fn ring(n: usize, r: f64) -> Vec<[f64; 2]> {
+        (0..n)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / n as f64;
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect()
     }
-    Ok(())
+
+    #[test]
+    fn every_row_of_a_close_range_log_is_used_without_a_near_field_distance() {
+        let log = log_toward([3.0, -2.0], &ring(20, 15.0), &[], "");
+        let r = replay("t", &log, &options(10.0)).unwrap();
+        assert!(r
+            .rows
+            .iter()
+            .all(|row| matches!(row.status.as_str(), "ok" | "unbounded")));
+        assert_eq!(r.final_.lobs_used, 20);
+        let e = r.final_.estimate.unwrap();
+        assert!((e[0] - 3.0).hypot(e[1] + 2.0) < 0.05, "{e:?}");
+        // With a near-field distance of the device the close rows are listed and dropped.
+        let o = ReplayOptions {
+            near_field_m: Some(50.0),
+            ..options(10.0)
+        };
+        let r = replay("t", &log, &o).unwrap();
+        assert!(!r.near_field.is_empty());
+        assert!(r.warnings.iter().any(|w| w.contains("near-field")));
+    }
+
+    #[test]
+    fn position_sigma_widens_the_region() {
+        let log = log_toward([0.0, 0.0], &ring(12, 20.0), &[], "");
+        let exact = replay("t", &log, &options(3.0)).unwrap();
+        let o = ReplayOptions {
+            position_sigma_m: 2.0,
+            ..options(3.0)
+        };
+        let gps = replay("t", &log, &o).unwrap();
+        let (a, b) = (
+            exact.final_.semi_major.unwrap(),
+            gps.final_.semi_major.unwrap(),
+        );
+        assert!(b > a + 1.0, "{a} → {b}");
+        assert_eq!(gps.rows[0].position_sigma_m, 2.0);
+        // The per-row column overrides the global value.
+        let log = log_toward([0.0, 0.0], &ring(12, 20.0), &[], ",position_sigma_m");
+        let col = replay("t", &log, &options(3.0)).unwrap();
+        assert_eq!(col.final_.semi_major, gps.final_.semi_major);
+    }
+
+    #[test]
+    fn an_outlier_row_is_flagged_with_its_conflict() {
+        let pts: Vec<[f64; 2]> = (0..10)
+            .map(|i| [-1000.0 + 200.0 * f64::from(i), -1000.0])
+            .collect();
+        let mut errs = vec![0.0; 10];
+        errs[7] = 25.0;
+        let log = log_toward([0.0, 0.0], &pts, &errs, "");
+        let r = replay("t", &log, &options(3.0)).unwrap();
+        assert_eq!(r.inconsistent, vec![8]);
+        assert!(r.rows[7]
+            .note
+            .as_deref()
+            .unwrap()
+            .contains("inconsistent with rows"));
+        assert_eq!(r.rows[7].weight, 0.0);
+        assert_eq!(r.final_.inconsistent, vec![8]);
+        assert_eq!(r.final_.estimator_status, "ok");
+        let c = r.final_.confidence_ellipse.unwrap();
+        assert_eq!(c.level, 0.95);
+        assert!(c.semi_major >= c.semi_minor && c.semi_minor > 0.0);
+    }
+
+    #[test]
+    fn every_estimator_runs_and_declination_turns_the_bearings() {
+        let pts = ring(8, 500.0);
+        let log = log_toward([10.0, 20.0], &pts, &[], "");
+        for est in lob_core::estimate::Estimator::ALL {
+            let o = ReplayOptions {
+                estimator: est,
+                ..options(2.0)
+            };
+            let r = replay("t", &log, &o).unwrap();
+            assert_eq!(r.estimator, est.name());
+            let e = r.final_.estimate.unwrap();
+            assert!((e[0] - 10.0).hypot(e[1] - 20.0) < 1.0, "{est:?}: {e:?}");
+        }
+        // Bearings that are magnetic with a declination of +3° read 3° too small; the
+        // declination puts them back.
+        let errs = vec![-3.0; pts.len()];
+        let log = log_toward([10.0, 20.0], &pts, &errs, "");
+        let o = ReplayOptions {
+            declination_deg: Some(3.0),
+            ..options(2.0)
+        };
+        let e = replay("t", &log, &o).unwrap().final_.estimate.unwrap();
+        assert!((e[0] - 10.0).hypot(e[1] - 20.0) < 1e-3, "{e:?}");
+    }
+
+    #[test]
+    fn fixes_csv_has_one_line_per_fix() {
+        let log = log_toward([0.0, 0.0], &ring(6, 300.0), &[], "");
+        let r = replay("t", &log, &options(3.0)).unwrap();
+        let csv = r.fixes_csv();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 2);
+        assert!(lines[1].starts_with("T1,6,6,"));
+        assert!(lines[1].contains(",ple,ok,"));
+    }
 }

@@ -1,0 +1,300 @@
+//! The result of a replay (SPEC §9 `replay`): one [`RowReport`] per input row, one
+//! [`FinalReport`] per target, the flagged rows — serialized by serde as the CLI's JSON and
+//! Python's `to_dict()`. [`ReplayReport::to_text`] is the readable summary and
+//! [`ReplayReport::fixes_csv`] the one-line-per-fix table.
+
+use serde::{Deserialize, Serialize};
+use std::fmt::Write;
+
+/// One input row in the report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RowReport {
+    /// 1-based data row.
+    pub row: usize,
+    /// File line.
+    pub line: usize,
+    /// Target (or fix) label.
+    pub target: String,
+    /// Latitude, degrees.
+    pub lat: f64,
+    /// Longitude, degrees.
+    pub lon: f64,
+    /// Position in the local frame, m.
+    pub position: [f64; 2],
+    /// Bearing as given, degrees.
+    pub bearing_deg: f64,
+    /// Bearing in the local frame (math convention, declination and meridian convergence
+    /// applied), degrees.
+    pub bearing_local_deg: f64,
+    /// ε used, degrees.
+    pub epsilon_deg: f64,
+    /// 1σ sensor-position error used, metres.
+    pub position_sigma_m: f64,
+    /// `ok`, `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`,
+    /// `invalid`, `not_processed`.
+    pub status: String,
+    /// Why, for every status but `ok`.
+    pub note: Option<String>,
+    /// Weight in the point estimate (0 = not used).
+    pub weight: f64,
+    /// Point estimate of this row's target after the row, m.
+    pub estimate: Option<[f64; 2]>,
+    /// The same as [lat, lon].
+    pub estimate_latlon: Option<[f64; 2]>,
+    /// Semi-major axis of the region's ellipse after the row (bounded regions), m.
+    pub semi_major: Option<f64>,
+    /// Is the target's region bounded after the row?
+    pub bounded: bool,
+}
+
+/// A probabilistic confidence ellipse of a point estimate (SPEC §6, §9): it holds the
+/// emitter with probability `level` under the noise model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConfidenceEllipse {
+    /// Probability, e.g. 0.95.
+    pub level: f64,
+    /// Centre (the point estimate), local metres.
+    pub center: [f64; 2],
+    /// Semi-major axis, m.
+    pub semi_major: f64,
+    /// Semi-minor axis, m.
+    pub semi_minor: f64,
+    /// Direction of the major axis, degrees (math convention: counter-clockwise from east).
+    pub orientation_deg: f64,
+    /// How the covariance and the scale were obtained.
+    pub basis: String,
+}
+
+impl ConfidenceEllipse {
+    /// Area πab, m².
+    #[must_use]
+    pub fn area_m2(&self) -> f64 {
+        std::f64::consts::PI * self.semi_major * self.semi_minor
+    }
+}
+
+/// The final answer for one target (or fix).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FinalReport {
+    /// Target label.
+    pub target: String,
+    /// LOBs used in the region.
+    pub lobs_used: usize,
+    /// Point estimate of the chosen estimator over the consistent LOBs, m.
+    pub estimate: Option<[f64; 2]>,
+    /// The same as [lat, lon].
+    pub estimate_latlon: Option<[f64; 2]>,
+    /// `ok`, or why there is no estimate (`too_few_lobs`, `failed`).
+    pub estimator_status: String,
+    /// Semi-major axis of the region's ellipse, m (`null` while unbounded).
+    pub semi_major: Option<f64>,
+    /// Semi-minor axis, m.
+    pub semi_minor: Option<f64>,
+    /// Orientation of the major axis, degrees (math).
+    pub orientation_deg: Option<f64>,
+    /// Ellipse centre, m.
+    pub ellipse_center: Option<[f64; 2]>,
+    /// Is the region bounded?
+    pub bounded: bool,
+    /// Region vertices, m, counter-clockwise.
+    pub region: Vec<[f64; 2]>,
+    /// Region vertices as [lat, lon].
+    pub region_latlon: Vec<[f64; 2]>,
+    /// The estimator's confidence ellipse, when the estimator succeeded.
+    pub confidence_ellipse: Option<ConfidenceEllipse>,
+    /// Rows of this target flagged inconsistent (1-based data rows).
+    pub inconsistent: Vec<usize>,
+}
+
+/// The whole replay report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayReport {
+    /// The log.
+    pub log: String,
+    /// `generic` or `krakensdr`.
+    pub format: String,
+    /// Origin of the local frame.
+    pub origin: [f64; 2],
+    /// Where the origin came from: `--origin` or `first_row`.
+    pub origin_source: String,
+    /// `azimuth` or `math`.
+    pub bearing_convention: String,
+    /// Ellipse method of the region.
+    pub ellipse: String,
+    /// Point estimator (core name).
+    pub estimator: String,
+    /// Integrity policy (core name).
+    pub policy: String,
+    /// Near-field distance in use, m (`null`: off).
+    pub near_field_m: Option<f64>,
+    /// Header names of the log that are not lob columns and were not read.
+    pub ignored_columns: Vec<String>,
+    /// One per input row, in order.
+    pub rows: Vec<RowReport>,
+    /// The target with the largest semi-major (the only one for one target).
+    #[serde(rename = "final")]
+    pub final_: FinalReport,
+    /// Every target, by label.
+    pub targets: Vec<FinalReport>,
+    /// Rows flagged inconsistent (1-based data rows).
+    pub inconsistent: Vec<usize>,
+    /// Rows dropped as near-field.
+    pub near_field: Vec<usize>,
+    /// Rows dropped as low-confidence.
+    pub low_confidence: Vec<usize>,
+    /// Rows dropped as duplicates.
+    pub duplicate: Vec<usize>,
+    /// Remarks.
+    pub warnings: Vec<String>,
+    /// Did an inconsistent LOB stop the replay (policy `stop`)?
+    pub stopped: bool,
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or("-".to_string(), |x| format!("{x:.2}"))
+}
+
+impl ReplayReport {
+    /// The readable summary and row table (`lob-cli replay --format text`).
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let r = self;
+        let mut o = String::new();
+        let _ = writeln!(
+            o,
+            "lob-cli replay — {} ({} format, {} bearings, {} rows)",
+            r.log,
+            r.format,
+            r.bearing_convention,
+            r.rows.len()
+        );
+        let _ = writeln!(
+            o,
+            "origin {:.7}°, {:.7}° ({}); estimator {}, policy {}, near-field {}",
+            r.origin[0],
+            r.origin[1],
+            r.origin_source,
+            r.estimator,
+            r.policy,
+            r.near_field_m
+                .map_or("off".to_string(), |d| format!("{d} m"))
+        );
+        for t in &r.targets {
+            let _ = writeln!(
+                o,
+                "target {}: {} LOBs used; estimate {} ; semi-major {} m ({} ellipse of the region){}",
+                t.target,
+                t.lobs_used,
+                t.estimate_latlon
+                    .map_or(format!("none ({})", t.estimator_status), |e| format!(
+                        "{:.7}°, {:.7}°",
+                        e[0], e[1]
+                    )),
+                opt(t.semi_major),
+                r.ellipse,
+                if t.bounded {
+                    ""
+                } else {
+                    " — region NOT bounded yet"
+                }
+            );
+            if let Some(e) = t.estimate {
+                let _ = writeln!(o, "          local ({:.1}, {:.1}) m", e[0], e[1]);
+            }
+            if let Some(c) = &t.confidence_ellipse {
+                let _ = writeln!(
+                    o,
+                    "          {:.0} % confidence ellipse: {:.1} × {:.1} m at {:.1}° ({}) — holds the emitter with this probability under the noise model",
+                    c.level * 100.0,
+                    c.semi_major,
+                    c.semi_minor,
+                    c.orientation_deg,
+                    c.basis
+                );
+            }
+        }
+        let _ = writeln!(
+            o,
+            "the region holds the emitter if every bearing error is within ε (SPEC §6)"
+        );
+        let _ = writeln!(
+            o,
+            "inconsistent rows: {}",
+            if r.inconsistent.is_empty() {
+                "none".to_string()
+            } else {
+                format!("{:?}", r.inconsistent)
+            }
+        );
+        for w in &r.warnings {
+            let _ = writeln!(o, "warning: {w}");
+        }
+        let _ = writeln!(
+            o,
+            "\n  row  target        x_m        y_m  bearing°  semi-major_m  status"
+        );
+        for row in &r.rows {
+            let _ = writeln!(
+                o,
+                "{:>5}  {:<8} {:>10.1} {:>10.1} {:>9.2} {:>13}  {}{}",
+                row.row,
+                row.target,
+                row.position[0],
+                row.position[1],
+                row.bearing_local_deg,
+                opt(row.semi_major),
+                row.status,
+                row.note
+                    .as_ref()
+                    .filter(|_| row.status != "unbounded")
+                    .map_or(String::new(), |n| format!(" — {n}"))
+            );
+        }
+        o
+    }
+
+    /// `fixes.csv`: one line per target (fix) — bearings used, estimate lat/lon, the
+    /// confidence ellipse's axes and area at its level, the estimator status and the flagged
+    /// rows (`;`-separated). Empty fields where there is no value.
+    #[must_use]
+    pub fn fixes_csv(&self) -> String {
+        let mut o = String::from(
+            "fix,bearings,bearings_used,estimate_lat,estimate_lon,estimate_x_m,estimate_y_m,level,semi_major_m,semi_minor_m,orientation_deg,area_m2,region_semi_major_m,bounded,estimator,estimator_status,flagged_rows\n",
+        );
+        let f = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+        for t in &self.targets {
+            let bearings = self.rows.iter().filter(|r| r.target == t.target).count();
+            let flagged: Vec<String> = self
+                .rows
+                .iter()
+                .filter(|r| {
+                    r.target == t.target && !matches!(r.status.as_str(), "ok" | "unbounded")
+                })
+                .map(|r| r.row.to_string())
+                .collect();
+            let c = t.confidence_ellipse.as_ref();
+            let _ = writeln!(
+                o,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                t.target,
+                bearings,
+                t.lobs_used,
+                f(t.estimate_latlon.map(|e| e[0])),
+                f(t.estimate_latlon.map(|e| e[1])),
+                f(t.estimate.map(|e| e[0])),
+                f(t.estimate.map(|e| e[1])),
+                f(c.map(|c| c.level)),
+                f(c.map(|c| c.semi_major)),
+                f(c.map(|c| c.semi_minor)),
+                f(c.map(|c| c.orientation_deg)),
+                f(c.map(ConfidenceEllipse::area_m2)),
+                f(t.semi_major),
+                t.bounded,
+                self.estimator,
+                t.estimator_status,
+                flagged.join(";")
+            );
+        }
+        o
+    }
+}
