@@ -75,9 +75,12 @@ pub enum Command {
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --policy inflate --inflate-max-deg 20\n",
         "  lob-cli replay scenarios/logs/flight-1.csv --epsilon-deg 3 --out out/flight-1   # plot, maps, missions\n",
         "\n",
-        "Integrity policies (--policy): drop (default), drop-lp, inflate, stop (exit 7).\n",
+        "  lob-cli replay scenarios/logs/truck-loop.csv --epsilon-deg 10 --position-sigma-m 2.5 --estimator huber\n",
+        "\n",
+        "Integrity policies (--policy): drop (default), drop_lp, inflate, skip, stop (exit 7).\n",
         "Columns: lat,lon,bearing_deg and optionally time,heading_deg,epsilon_deg,sigma_deg,target\n",
-        "(a header row names them, in any order). KrakenSDR DoA lines are read as well.\n",
+        "(or fix),confidence,position_sigma_m,hdop,declination_deg (a header row names them, in any\n",
+        "order; other columns are kept out with a warning). KrakenSDR DoA lines are read as well.\n",
         "Every row gets a status; inconsistent rows are flagged and recovered, never dropped silently.",
     ))]
     Replay(ReplayArgs),
@@ -111,7 +114,7 @@ pub enum PresetArg {
 /// Bearing convention of a log.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum BearingConvention {
-    /// Degrees clockwise from true north (what direction finders report).
+    /// Degrees clockwise from north (what direction finders report).
     Azimuth,
     /// Degrees counter-clockwise from east (the core's convention).
     Math,
@@ -126,22 +129,6 @@ pub enum EllipseArg {
     Area,
     /// Minimum-area enclosing ellipse (contains the whole region).
     Enclosing,
-}
-
-/// What `replay` does at an inconsistent LOB (SPEC §6). Every inconsistent row is flagged.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum OnInconsistent {
-    /// Drop the offending LOB(s) (minimal violation, bounded search; at most `--max-drops`),
-    /// the new row or earlier ones; the rest stays consistent.
-    Drop,
-    /// As `drop`, but a minimal-violation linear programme picks the LOB to drop.
-    DropLp,
-    /// Widen ε of the conflicting LOBs by `--inflate-factor` per round, up to
-    /// `--inflate-max-deg`, until the region is consistent; the row is used.
-    Inflate,
-    /// Refuse the row and stop (report and stop; exit code 7).
-    #[value(alias = "report-and-stop")]
-    Stop,
 }
 
 /// Options shared by the simulating commands.
@@ -243,33 +230,59 @@ pub struct ReplayArgs {
     /// Origin of the local frame, `LAT,LON` degrees (default: the first row's position).
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub origin: Option<String>,
-    /// LOBs taken closer than this to the current estimate are near-field: dropped, m.
-    #[arg(long, default_value_t = 50.0)]
-    pub near_field_m: f64,
+    /// Near-field distance of the direction finder, m: LOBs taken closer than this to the
+    /// current estimate are dropped (and listed). Off unless given.
+    #[arg(long)]
+    pub near_field_m: Option<f64>,
     /// Rows whose KrakenSDR `confidence` is below this are dropped as low-confidence;
     /// rows below 10 are down-weighted in the point estimate (weight confidence/10).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = lob_io::options::DEFAULT_MIN_CONFIDENCE)]
     pub min_confidence: f64,
+    /// 1σ GPS error of every sensor position, m (a row's `position_sigma_m`, or `hdop` ×
+    /// `--uere-m`, overrides it): widens each wedge by 3σ and enters the estimators.
+    #[arg(long, default_value_t = 0.0)]
+    pub position_sigma_m: f64,
+    /// User-equivalent range error, m: a row's `hdop` × UERE is its position σ.
+    #[arg(long)]
+    pub uere_m: Option<f64>,
+    /// The bearings are magnetic: add this declination (degrees east of true north; a
+    /// row's `declination_deg` overrides it).
+    #[arg(long, allow_hyphen_values = true)]
+    pub declination_deg: Option<f64>,
     /// Ellipse fitted to the feasible region.
     #[arg(long, value_enum, default_value = "vertex")]
     pub ellipse: EllipseArg,
-    /// Integrity policy at an inconsistent LOB (SPEC §6); `--on-inconsistent` is an alias.
-    #[arg(long, value_enum, default_value = "drop", alias = "on-inconsistent")]
-    pub policy: OnInconsistent,
-    /// `--policy drop|drop-lp`: most LOBs dropped at once (1 or 2).
-    #[arg(long, default_value_t = 1)]
-    pub max_drops: u8,
-    /// `--policy inflate`: growth of ε per round (> 1).
-    #[arg(long, default_value_t = 1.5)]
-    pub inflate_factor: f64,
-    /// `--policy inflate`: cap on an inflated ε, degrees (< 90).
-    #[arg(long, default_value_t = 30.0)]
-    pub inflate_max_deg: f64,
+    /// Point estimator: ple, bc-ple (= bias_compensated_ple), ml, huber, andrews, stansfield.
+    #[arg(long, default_value = "ple")]
+    pub estimator: String,
+    /// Probability of the confidence ellipse (0 < p < 1).
+    #[arg(long, default_value_t = lob_io::options::DEFAULT_CONFIDENCE_LEVEL)]
+    pub confidence: f64,
+    /// Integrity policy at an inconsistent LOB (SPEC §6): skip, stop, drop, drop_lp,
+    /// inflate (`drop-lp` is accepted for drop_lp; `--on-inconsistent` is an alias).
+    #[arg(long, default_value = "drop", alias = "on-inconsistent")]
+    pub policy: String,
+    /// `--policy drop|drop_lp`: most LOBs dropped at once (1 or 2; default 1).
+    #[arg(long)]
+    pub max_drops: Option<u8>,
+    /// `--policy inflate`: growth of ε per round (> 1; default 1.5).
+    #[arg(long)]
+    pub inflate_factor: Option<f64>,
+    /// `--policy inflate`: cap on an inflated ε, degrees (< 90; default 30).
+    #[arg(long)]
+    pub inflate_max_deg: Option<f64>,
+    /// Read the log's column HEADER as lob's column NAME (repeatable), e.g.
+    /// `--column bearing_deg=DoA`.
+    #[arg(long = "column", value_name = "NAME=HEADER")]
+    pub columns: Vec<String>,
+    /// Refuse a log with columns lob does not read (default: warn and keep them out).
+    #[arg(long)]
+    pub strict_columns: bool,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
-    /// Also write steps.csv, summary.json, plot.svg, map.geojson, map.kml and the recorded
-    /// track as autopilot missions (mission.waypoints, mission.plan) into DIR.
+    /// Also write fixes.csv, steps.csv, summary.json, plot.svg, map.geojson, map.kml and the
+    /// recorded track as autopilot missions (mission.waypoints, mission.plan) into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }

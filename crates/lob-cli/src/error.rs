@@ -13,7 +13,7 @@ pub enum CliError {
     Scenario(#[from] ScenarioError),
     /// Invalid log file (exit 4).
     #[error(transparent)]
-    Log(#[from] crate::log::LogError),
+    Log(#[from] lob_io::log::LogError),
     /// A saved run that is not a `summary.json` (exit 4).
     #[error("{0}")]
     BadSavedRun(String),
@@ -55,6 +55,15 @@ impl CliError {
             CliError::Mission(_) => 6,
             CliError::Inconsistent(_) => 7,
             CliError::Validation { code, .. } => *code,
+        }
+    }
+}
+
+impl From<lob_io::ReplayError> for CliError {
+    fn from(e: lob_io::ReplayError) -> Self {
+        match e {
+            lob_io::ReplayError::Internal(m) => CliError::Internal(m),
+            other => CliError::Usage(other.to_string()),
         }
     }
 }

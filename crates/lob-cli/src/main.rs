@@ -1,10 +1,9 @@
 //! `lob-cli`: the lob command-line tool. Thin: it parses arguments and files, calls the
-//! core (`lob-core`) and the scenario crate (`lob-scenario`), and writes outputs.
+//! core (`lob-core`), the scenario crate (`lob-scenario`) and the log/replay crate (`lob-io`), and writes outputs.
 
 mod args;
 mod commands;
 mod error;
-mod log;
 mod output;
 mod resolve;
 

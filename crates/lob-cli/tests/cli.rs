@@ -997,6 +997,19 @@ fn replay_keeps_one_region_per_target_and_drops_near_field_lobs() {
     row([10.0, 5.0], "A", [0.0, 0.0], &mut text);
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "two.csv", &text);
+    // Near-field is off unless the device's distance is given: every row is used.
+    let all = json(&lob(&[
+        "replay",
+        &p,
+        "--epsilon-deg",
+        "1",
+        "--origin",
+        "47,8",
+        "--format",
+        "json",
+    ]));
+    assert!(all["near_field"].as_array().unwrap().is_empty());
+    assert_eq!(all["rows"][30]["status"], "ok");
     let v = json(&lob(&[
         "replay",
         &p,
@@ -1004,6 +1017,8 @@ fn replay_keeps_one_region_per_target_and_drops_near_field_lobs() {
         "1",
         "--origin",
         "47,8",
+        "--near-field-m",
+        "50",
         "--format",
         "json",
     ]));

@@ -13,15 +13,15 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
             .and_then(|e| e.to_str())
             .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
         let result: Result<String, CliError> = if is_log {
-            crate::log::load(path)
+            lob_io::log::load(path)
                 .map(|log| {
                     format!(
                         "ok: {} (log, {} rows, {} format)",
                         path.display(),
                         log.rows.len(),
                         match log.format {
-                            crate::log::LogFormat::Generic => "generic",
-                            crate::log::LogFormat::Kraken => "KrakenSDR",
+                            lob_io::log::LogFormat::Generic => "generic",
+                            lob_io::log::LogFormat::Kraken => "KrakenSDR",
                         }
                     )
                 })

@@ -3,7 +3,7 @@
 //! The one place that knows both the replay report and the run model.
 
 use super::model::*;
-use crate::commands::replay::{FinalReport, ReplayReport};
+use lob_io::{FinalReport, ReplayReport};
 
 /// The preset name written for replays (the plot title says "replay" instead of a goal).
 pub const REPLAY_PRESET: &str = "replay";
