@@ -16,6 +16,8 @@
 //!     ├── ScenarioError        a scenario file is invalid (attributes `file`, `line`, `column`,
 //!     │                        `problems`: one dict per problem, in file order)
 //!     ├── SimulationError      a mission configuration the simulator refuses
+//!     ├── LogFileError         a recorded log cannot be read (attributes `row`, `line`,
+//!     │                        `column` of the first problem, and `problems`)
 //!     └── InternalError        a bug in lob (a Rust panic caught at the boundary)
 //! ```
 //!
@@ -91,6 +93,12 @@ create_exception!(
 );
 create_exception!(
     lobcore,
+    LogFileError,
+    LobError,
+    "A recorded log cannot be read: what is wrong and where (attributes `row`, `line`, `column` of the first problem, and `problems`, a list of dicts with file, row, line, column, message)."
+);
+create_exception!(
+    lobcore,
     InternalError,
     LobError,
     "An internal error of lob (a bug): a Rust panic was caught at the Python boundary."
@@ -109,6 +117,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GeodesyError", py.get_type::<GeodesyError>())?;
     m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("LogFileError", py.get_type::<LogFileError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
     Ok(())
 }

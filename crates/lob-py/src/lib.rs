@@ -7,6 +7,7 @@ mod errors;
 mod estimate;
 mod geo;
 mod region;
+mod replay;
 mod scenario;
 
 use pyo3::prelude::*;
@@ -42,5 +43,8 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::run_steps, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::monte_carlo_stats, m)?)?;
     m.add_class::<geo::PyGeoFrame>()?;
+    m.add_class::<replay::PyReplayResult>()?;
+    m.add_function(wrap_pyfunction!(replay::replay_path, m)?)?;
+    m.add_function(wrap_pyfunction!(replay::replay_table, m)?)?;
     Ok(())
 }

@@ -29,6 +29,8 @@ from ._lobcore import (
     InputError,
     InternalError,
     LobError,
+    LogFileError,
+    ReplayResult,
     Crlb,
     Ellipse,
     Estimate,
@@ -51,6 +53,7 @@ from ._lobcore import (
     stansfield,
 )
 from .montecarlo import MonteCarloResult, monte_carlo
+from .replay import replay
 from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 
@@ -73,6 +76,9 @@ __all__ = [
     "InputError",
     "InternalError",
     "LobError",
+    "LogFileError",
+    "ReplayResult",
+    "replay",
     "Crlb",
     "Ellipse",
     "Estimate",

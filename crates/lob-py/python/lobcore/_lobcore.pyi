@@ -17,6 +17,7 @@ __all__ = [
     "GeodesyError",
     "ScenarioError",
     "SimulationError",
+    "LogFileError",
     "InternalError",
     "REGION_CAPACITIES",
     "Region",
@@ -44,6 +45,9 @@ __all__ = [
     "run_steps",
     "monte_carlo_stats",
     "GeoFrame",
+    "ReplayResult",
+    "replay_path",
+    "replay_table",
 ]
 
 __version__: Final[str]
@@ -94,6 +98,14 @@ class ScenarioError(LobError):
 
 class SimulationError(LobError):
     """The simulator refused the mission configuration."""
+
+class LogFileError(LobError):
+    """A recorded log cannot be read: what is wrong and where."""
+
+    row: int | None
+    line: int | None
+    column: int | None
+    problems: list[dict[str, Any]]
 
 class InternalError(LobError):
     """An internal error of lob (a Rust panic caught at the Python boundary)."""
@@ -268,3 +280,30 @@ class GeoFrame:
     def azimuth_to_bearing(self, latlon_deg: tuple[float, float] | list[float], azimuth_deg: float) -> float: ...
     @overload
     def azimuth_to_bearing(self, latlon_deg: _ArrayLike, azimuth_deg: _ArrayLike) -> float | _FloatArray: ...
+
+@final
+class ReplayResult:
+    """The result of :func:`lobcore.replay`; ``to_dict()`` is ``lob-cli replay --format json``."""
+
+    def to_dict(self) -> dict[str, Any]: ...
+    def to_json(self) -> str: ...
+    def to_text(self) -> str: ...
+    def fixes_csv(self) -> str: ...
+    @property
+    def inconsistent(self) -> list[int]: ...
+    @property
+    def warnings(self) -> list[str]: ...
+    @property
+    def stopped(self) -> bool: ...
+    @property
+    def targets(self) -> list[str]: ...
+    @property
+    def estimate_latlon(self) -> tuple[float, float] | None: ...
+    @property
+    def semi_major(self) -> float | None: ...
+    def __len__(self) -> int: ...
+
+def replay_path(path: str, options: dict[str, Any]) -> ReplayResult: ...
+def replay_table(
+    name: str, headers: list[str], columns: list[list[Any]], options: dict[str, Any]
+) -> ReplayResult: ...
