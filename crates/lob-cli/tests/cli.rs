@@ -1344,3 +1344,229 @@ fn drop_lp_solver_failure_falls_back_to_the_bounded_search() {
         .all(|s| s.2 == "dropped" || s.2 == "refused"));
     assert!(!inconsistent_steps(&v).is_empty());
 }
+
+// ---------------------------------------------------------------- replay: real logs (issue 9)
+
+#[test]
+fn replay_policy_is_parsed_by_the_core_validator() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "replay",
+            "scenarios/logs/flight-1.csv",
+            "--epsilon-deg",
+            "3",
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(extra);
+        lob(&args)
+    };
+    let a = json(&run(&["--policy", "drop_lp"]));
+    let b = json(&run(&["--policy", "drop-lp"]));
+    assert_eq!(a, b);
+    assert_eq!(a["policy"], "drop_lp");
+    let o = run(&["--policy", "sometimes"]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("unknown policy"), "{}", stderr(&o));
+    // A parameter of another policy is refused, not ignored.
+    let o = run(&["--policy", "inflate", "--max-drops", "2"]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("max_drops"), "{}", stderr(&o));
+    let o = run(&["--estimator", "median"]);
+    assert_eq!(code(&o), 2);
+    assert_eq!(
+        json(&run(&["--estimator", "bc-ple"]))["estimator"],
+        "bias_compensated_ple"
+    );
+}
+
+#[test]
+fn replay_unknown_columns_warn_once_map_and_refuse_when_strict() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/logs/flight-1.csv")).unwrap();
+    let mut out = String::new();
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let line = line.replace("bearing_deg", "DoA");
+        out.push_str(&format!(
+            "{line},{}\n",
+            if line.starts_with("time") { "n" } else { "1" }
+        ));
+    }
+    let p = write(dir.path(), "own-headers.csv", &out);
+    let v = json(&lob(&[
+        "replay",
+        &p,
+        "--epsilon-deg",
+        "3",
+        "--column",
+        "bearing_deg=DoA",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["ignored_columns"], serde_json::json!(["n"]));
+    let warned: Vec<&Value> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|w| {
+            w.as_str()
+                .unwrap()
+                .contains("unknown column(s) not read: n")
+        })
+        .collect();
+    assert_eq!(warned.len(), 1);
+    assert_eq!(v["inconsistent"], serde_json::json!([33]));
+    let o = lob(&[
+        "replay",
+        &p,
+        "--epsilon-deg",
+        "3",
+        "--column",
+        "bearing_deg=DoA",
+        "--strict-columns",
+    ]);
+    assert_eq!(code(&o), 4);
+    assert!(stderr(&o).contains("unknown column `n`"), "{}", stderr(&o));
+    let o = lob(&[
+        "replay",
+        &p,
+        "--epsilon-deg",
+        "3",
+        "--column",
+        "bearing_deg",
+    ]);
+    assert_eq!(code(&o), 2);
+}
+
+#[test]
+fn replay_close_range_log_keeps_every_row_and_reports_a_confidence_ellipse() {
+    let v = json(&lob(&[
+        "replay",
+        "scenarios/logs/truck-loop.csv",
+        "--epsilon-deg",
+        "10",
+        "--uere-m",
+        "2",
+        "--format",
+        "json",
+    ]));
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 35);
+    assert!(v["near_field"].as_array().unwrap().is_empty());
+    assert!(rows
+        .iter()
+        .all(|r| ["ok", "unbounded", "inconsistent"].contains(&r["status"].as_str().unwrap())));
+    // hdop × UERE is each row's σ_pos.
+    assert!(rows
+        .iter()
+        .all(|r| r["position_sigma_m"].as_f64().unwrap() >= 2.0));
+    assert!(!v["inconsistent"].as_array().unwrap().is_empty());
+    let c = &v["targets"][0]["confidence_ellipse"];
+    assert_eq!(c["level"], 0.95);
+    for k in ["semi_major", "semi_minor", "orientation_deg"] {
+        assert!(c[k].is_f64(), "{k}");
+    }
+    assert_eq!(c["center"].as_array().unwrap().len(), 2);
+    // Truth: the emitter at 47.3769, 8.5417.
+    let ll = v["final"]["estimate_latlon"].as_array().unwrap();
+    let (dlat, dlon) = (
+        (ll[0].as_f64().unwrap() - 47.3769) * 111_195.0,
+        (ll[1].as_f64().unwrap() - 8.5417) * 111_195.0 * 47.3769_f64.to_radians().cos(),
+    );
+    assert!(dlat.hypot(dlon) < 5.0, "{dlat} {dlon}");
+    // Without the GPS error the same log claims a sub-metre region and flags good rows.
+    let w = json(&lob(&[
+        "replay",
+        "scenarios/logs/truck-loop.csv",
+        "--epsilon-deg",
+        "10",
+        "--format",
+        "json",
+    ]));
+    assert!(
+        w["final"]["semi_major"].as_f64().unwrap() < v["final"]["semi_major"].as_f64().unwrap()
+    );
+    assert!(
+        w["inconsistent"].as_array().unwrap().len() > v["inconsistent"].as_array().unwrap().len()
+    );
+}
+
+#[test]
+fn replay_declination_turns_magnetic_bearings() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "replay",
+            "scenarios/logs/flight-1.csv",
+            "--epsilon-deg",
+            "3",
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(extra);
+        json(&lob(&args))
+    };
+    let t = run(&[]);
+    let m = run(&["--declination-deg", "-2.5"]);
+    for (a, b) in t["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(m["rows"].as_array().unwrap())
+    {
+        // Azimuth − 2.5° is math bearing + 2.5°.
+        let d = b["bearing_local_deg"].as_f64().unwrap() - a["bearing_local_deg"].as_f64().unwrap();
+        assert!((d - 2.5).abs() < 1e-6, "{d}");
+    }
+}
+
+#[test]
+fn replay_fix_column_gives_one_result_per_fix_and_fixes_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/multi-fix.csv",
+        "--epsilon-deg",
+        "25",
+        "--estimator",
+        "huber",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("target F1:") && stdout(&o).contains("target F3:"));
+    let csv = std::fs::read_to_string(out.join("fixes.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 4, "{csv}");
+    let header: Vec<&str> = lines[0].split(',').collect();
+    for col in [
+        "fix",
+        "bearings_used",
+        "estimate_lat",
+        "estimate_lon",
+        "semi_major_m",
+        "semi_minor_m",
+        "area_m2",
+        "estimator_status",
+        "flagged_rows",
+    ] {
+        assert!(header.contains(&col), "{col}");
+    }
+    let f1: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!(f1[0], "F1");
+    assert_eq!(
+        f1[header.iter().position(|h| *h == "estimator").unwrap()],
+        "huber"
+    );
+    assert_eq!(
+        f1[header
+            .iter()
+            .position(|h| *h == "estimator_status")
+            .unwrap()],
+        "ok"
+    );
+    let lat: f64 = f1[header.iter().position(|h| *h == "estimate_lat").unwrap()]
+        .parse()
+        .unwrap();
+    assert!((lat - 46.8).abs() < 0.01, "{lat}");
+}
