@@ -1,6 +1,10 @@
 //! Command-line arguments (clap derive types only; no behaviour here).
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use lob_core::ellipse::EllipseMethod;
+use lob_core::estimate::Estimator;
+use lob_core::plan::Preset;
+use lob_core::vocabulary::Named;
 use std::path::PathBuf;
 
 /// Exit codes, shown in `--help` and documented in docs/cli.md.
@@ -102,13 +106,22 @@ pub enum Format {
     Json,
 }
 
-/// A planner preset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum PresetArg {
-    /// The thesis method (SPEC §5.10).
-    Thesis,
-    /// lob's best planner.
-    Default,
+/// A core vocabulary value by its name (the core enum's names, SPEC §9): the one parser of
+/// presets, ellipse methods, estimators, costs and strategies on the command line.
+pub fn named<T: Named>(s: &str) -> Result<T, String> {
+    T::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = T::names().collect();
+        format!(
+            "unknown {} `{s}` (expected one of {})",
+            T::CONCEPT,
+            names.join(", ")
+        )
+    })
+}
+
+/// An estimator by its core name or the alias `bc-ple` ([`lob_io::options::estimator_from_name`]).
+pub fn estimator_arg(s: &str) -> Result<Estimator, String> {
+    lob_io::options::estimator_from_name(s).map_err(|e| e.to_string())
 }
 
 /// Bearing convention of a log.
@@ -120,23 +133,12 @@ pub enum BearingConvention {
     Math,
 }
 
-/// Ellipse method (SPEC §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum EllipseArg {
-    /// Vertex covariance (the thesis).
-    Vertex,
-    /// Area moments of the region.
-    Area,
-    /// Minimum-area enclosing ellipse (contains the whole region).
-    Enclosing,
-}
-
 /// Options shared by the simulating commands.
 #[derive(Debug, Clone, Args)]
 pub struct SimOptions {
     /// Planner preset, overriding the scenario's (`thesis` = the thesis method, `default` = lob's best).
-    #[arg(long, value_enum)]
-    pub preset: Option<PresetArg>,
+    #[arg(long, value_parser = named::<Preset>, value_name = "thesis|default")]
+    pub preset: Option<Preset>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
@@ -250,11 +252,12 @@ pub struct ReplayArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub declination_deg: Option<f64>,
     /// Ellipse fitted to the feasible region.
-    #[arg(long, value_enum, default_value = "vertex")]
-    pub ellipse: EllipseArg,
-    /// Point estimator: ple, bc-ple (= bias_compensated_ple), ml, huber, andrews, stansfield.
-    #[arg(long, default_value = "ple")]
-    pub estimator: String,
+    #[arg(long, value_parser = named::<EllipseMethod>, default_value = "vertex", value_name = "vertex|area|enclosing")]
+    pub ellipse: EllipseMethod,
+    /// Point estimator (core names; `bc-ple` is accepted for bias_compensated_ple).
+    #[arg(long, value_parser = estimator_arg, default_value = "ple",
+          value_name = "ple|bc-ple|ml|huber|andrews|stansfield")]
+    pub estimator: Estimator,
     /// Probability of the confidence ellipse (0 < p < 1).
     #[arg(long, default_value_t = lob_io::options::DEFAULT_CONFIDENCE_LEVEL)]
     pub confidence: f64,

@@ -189,7 +189,7 @@ pub fn estimator_from_name(name: &str) -> Result<Estimator, ReplayError> {
         "bc-ple" | "bc_ple" => "bias_compensated_ple",
         other => other,
     };
-    canonical.parse().map_err(|_| {
+    <Estimator as lob_core::vocabulary::Named>::from_name(canonical).ok_or_else(|| {
         ReplayError::InvalidOption(format!(
             "unknown estimator `{name}` (expected ple, bc-ple (bias_compensated_ple), ml, huber, andrews or stansfield)"
         ))

@@ -15,6 +15,7 @@ use lob_core::integrity::{LobStatus, Policy};
 use lob_core::track::{
     IntegrityAction, LobFate, LobOutcome, Observation, RejectReason, Track, TrackConfig,
 };
+use lob_core::vocabulary::Named;
 use lob_scenario::{GeoFrame, LatLonDeg};
 use std::collections::BTreeMap;
 
@@ -610,7 +611,7 @@ mod tests {
         let log = log_toward([10.0, 20.0], &pts, &[], "");
         for est in lob_core::estimate::Estimator::ALL {
             let o = ReplayOptions {
-                estimator: est,
+                estimator: *est,
                 ..options(2.0)
             };
             let r = replay("t", &log, &o).unwrap();

@@ -9,6 +9,7 @@
 
 use lob_core::ellipse::EllipseMethod;
 use lob_core::integrity::Policy;
+use lob_core::vocabulary::Named;
 use lob_io::log::{Cell, Log, LogError, ReadOptions};
 use lob_io::options::{estimator_from_name, lat_lon, policy_name};
 use lob_io::{BearingConvention, ReplayError, ReplayOptions, ReplayReport};
@@ -38,10 +39,7 @@ const KEYS: [&str; 17] = [
     "strict_columns",
 ];
 
-fn get<'py, T: FromPyObjectOwned<'py>>(
-    d: &Bound<'py, PyDict>,
-    key: &str,
-) -> PyResult<Option<T>> {
+fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Option<T>> {
     match d.get_item(key)? {
         None => Ok(None),
         Some(v) if v.is_none() => Ok(None),

@@ -1,12 +1,11 @@
 //! `lob-cli replay`: flags → [`lob_io::ReplayOptions`] → [`lob_io::replay()`] → writers.
 
-use crate::args::{BearingConvention, EllipseArg, Format, ReplayArgs};
+use crate::args::{BearingConvention, Format, ReplayArgs};
 use crate::error::CliError;
 use crate::output;
-use lob_core::ellipse::EllipseMethod;
 use lob_core::integrity::Policy;
 use lob_io::log::ReadOptions;
-use lob_io::options::{estimator_from_name, parse_lat_lon, policy_name};
+use lob_io::options::{parse_lat_lon, policy_name};
 use lob_io::{ReplayOptions, ReplayReport};
 
 /// The file `--out DIR` writes beside the run files: one line per fix.
@@ -29,12 +28,8 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
         },
         origin: a.origin.as_deref().map(parse_lat_lon).transpose()?,
         policy,
-        ellipse: match a.ellipse {
-            EllipseArg::Vertex => EllipseMethod::Vertex,
-            EllipseArg::Area => EllipseMethod::Area,
-            EllipseArg::Enclosing => EllipseMethod::Enclosing,
-        },
-        estimator: estimator_from_name(&a.estimator)?,
+        ellipse: a.ellipse,
+        estimator: a.estimator,
         near_field_m: a.near_field_m,
         min_confidence: a.min_confidence,
         position_sigma_m: a.position_sigma_m,
