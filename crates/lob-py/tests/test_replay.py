@@ -113,7 +113,7 @@ def test_multi_target_gives_one_result_per_target(tmp_path: pathlib.Path) -> Non
 def test_a_dataframe_gives_the_rows_of_the_csv(scenarios_dir: pathlib.Path) -> None:
     pd = pytest.importorskip("pandas")
     path = scenarios_dir / "logs" / "flight-1.csv"
-    df = pd.read_csv(path, comment="#", float_precision="round_trip")
+    df = pd.read_csv(path, comment="#")
     a = lobcore.replay(path, epsilon_deg=3.0).to_dict()
     b = lobcore.replay(df, epsilon_deg=3.0, name=str(path)).to_dict()
     # A table has no comment lines: only the file line numbers differ.

@@ -142,7 +142,7 @@ def test_simulate_preset_and_edits(single: lobcore.Scenario) -> None:
     assert not np.array_equal(lob_default.positions, thesis.positions)
     s = single.replace({"goal.semi_major_m": 60.0})
     assert lobcore.simulate(s, seed=3).measurements < thesis.measurements
-    with pytest.raises(lobcore.InputError, match="unknown preset"):
+    with pytest.raises(lobcore.InputError, match="unknown planner preset"):
         lobcore.simulate(single, preset="best")  # type: ignore[arg-type]
     with pytest.raises(lobcore.InputError, match="seed"):
         lobcore.simulate(single, seed=-1)

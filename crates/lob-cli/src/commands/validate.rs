@@ -16,12 +16,17 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
             lob_io::log::load(path)
                 .map(|log| {
                     format!(
-                        "ok: {} (log, {} rows, {} format)",
+                        "ok: {} (log, {} rows, {} format){}",
                         path.display(),
                         log.rows.len(),
                         match log.format {
                             lob_io::log::LogFormat::Generic => "generic",
                             lob_io::log::LogFormat::Kraken => "KrakenSDR",
+                        },
+                        if log.ignored_columns.is_empty() {
+                            String::new()
+                        } else {
+                            format!("; columns not read: {}", log.ignored_columns.join(", "))
                         }
                     )
                 })
