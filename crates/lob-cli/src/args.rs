@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use lob_core::ellipse::EllipseMethod;
+use lob_core::estimate::confidence::SigmaSource;
 use lob_core::estimate::Estimator;
 use lob_core::plan::Preset;
 use lob_core::vocabulary::Named;
@@ -152,7 +153,7 @@ pub struct RunArgs {
     /// Seed (default: the scenario's `seed`, else 1).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Write steps.csv, summary.json, plot.svg, map.geojson, map.kml, mission.waypoints, mission.plan here.
+    /// Write steps.csv, summary.json, plot.svg, map.geojson, map.kml, track.gpx, map.html, mission.waypoints, mission.plan here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     #[command(flatten)]
@@ -174,6 +175,9 @@ pub struct MonteCarloArgs {
     /// Worker threads (default: all cores). Results are identical for every value.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Write runs.csv (one row per run), summary.json and histogram.svg here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,
@@ -205,6 +209,9 @@ pub struct SweepArgs {
     /// Worker threads.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Write runs.csv (one row per run and value), summary.json and sweep.svg here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,
@@ -261,6 +268,10 @@ pub struct ReplayArgs {
     /// Probability of the confidence ellipse (0 < p < 1).
     #[arg(long, default_value_t = lob_io::options::DEFAULT_CONFIDENCE_LEVEL)]
     pub confidence: f64,
+    /// σ of the confidence ellipse: `estimated` from the residuals (Lenth 1981, F scaling)
+    /// or `given` (the rows' sigma_deg, else ε/3).
+    #[arg(long, value_parser = named::<SigmaSource>, default_value = "estimated", value_name = "estimated|given")]
+    pub sigma: SigmaSource,
     /// Integrity policy at an inconsistent LOB (SPEC §6): skip, stop, drop, drop_lp,
     /// inflate (`drop-lp` is accepted for drop_lp; `--on-inconsistent` is an alias).
     #[arg(long, default_value = "drop", alias = "on-inconsistent")]

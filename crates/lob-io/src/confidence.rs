@@ -1,40 +1,44 @@
 //! The confidence ellipse of a target's point estimate (SPEC §6, §9
-//! `targets[].confidence_ellipse`): the one place replay turns a [`Track`]'s estimate into
-//! a probabilistic ellipse.
-//!
-//! Today: the inverse Fisher information (CRLB) of the active LOBs at the estimate, with
-//! their weights and σ_eff² = σ² + (σ_pos/r)² (SPEC §4.5, §6) — the same for every
-//! estimator, and honest about the GPS error, which the estimators' own covariances are
-//! not — scaled to the level by the χ² quantile with 2 degrees of freedom (SPEC §4.6). σ is the rows' `sigma_deg` (or
-//! ε/3). The calibrated ellipse of issue 9 (σ from the residuals — Lenth 1981 — and
-//! F-distribution small-sample scaling) replaces the body of [`confidence_ellipse`] when it
-//! lands in the core; nothing else changes.
+//! `targets[].confidence_ellipse`): the one place replay turns a [`Track`]'s fix into a
+//! probabilistic ellipse and a reliability verdict, through the core's
+//! [`Track::confidence_ellipse`] (docs/confidence.md): σ as stated (χ²₂ scaling) or
+//! estimated from the residuals (Lenth 1981, F scaling with n − 2 degrees of freedom), the
+//! rows' weights and σ_eff² = σ² + (σ_pos/r)².
 
 use crate::report::ConfidenceEllipse;
-use lob_core::ellipse::{confidence::confidence_scale, Ellipse};
+use lob_core::estimate::confidence::{SigmaSource, SigmaUsed};
 use lob_core::track::Track;
 
-/// The `level` confidence ellipse of the track's point estimate, or `None` when the
-/// estimator has no estimate or the information is singular (e.g. parallel bearings).
-#[must_use]
+/// The `level` confidence ellipse of the track's fix, or why the fix is unreliable (the
+/// core's verdict: too few bearings, parallel bearings, no convergence, the fix behind the
+/// sensors, …).
 pub fn confidence_ellipse<const N: usize, const L: usize>(
     track: &Track<N, L>,
     level: f64,
-) -> Option<ConfidenceEllipse> {
-    let est = track.point_estimate()?;
-    let cov = track.crlb()?.covariance()?;
-    let basis = "CRLB at the estimate (sigma_eff), chi2(2) scale";
-    let k = confidence_scale(level).ok()?;
-    let e = Ellipse::from_covariance(est.position, &cov, k).ok()?;
-    if !(e.semi_major_m.is_finite() && e.semi_minor_m.is_finite()) {
-        return None;
-    }
-    Some(ConfidenceEllipse {
-        level,
+    sigma: SigmaSource,
+) -> Result<ConfidenceEllipse, String> {
+    let c = track
+        .confidence_ellipse(level, sigma)
+        .map_err(|e| e.to_string())?;
+    let e = c.ellipse;
+    let (basis, sigma_deg) = match c.sigma {
+        SigmaUsed::Given => ("sigma given, chi2(2) scale".to_string(), None),
+        SigmaUsed::Estimated { sigma_rad, .. } => (
+            format!(
+                "sigma estimated from the residuals (Lenth 1981), F(2, {}) scale",
+                c.dof.unwrap_or(0)
+            ),
+            Some(sigma_rad.to_degrees()),
+        ),
+    };
+    Ok(ConfidenceEllipse {
+        level: c.level,
         center: [e.center.x, e.center.y],
         semi_major: e.semi_major_m,
         semi_minor: e.semi_minor_m,
         orientation_deg: e.orientation.deg(),
-        basis: basis.to_string(),
+        basis,
+        dof: c.dof,
+        sigma_deg,
     })
 }

@@ -8,6 +8,7 @@
 //! (`bc-ple`) and [`policy_name`] (`drop-lp`); reports always print the core name.
 
 use lob_core::ellipse::EllipseMethod;
+use lob_core::estimate::confidence::SigmaSource;
 use lob_core::estimate::Estimator;
 use lob_core::integrity::Policy;
 use lob_core::track::DEFAULT_POSITION_SIGMA_K;
@@ -80,6 +81,9 @@ pub struct ReplayOptions {
     pub declination_deg: Option<f64>,
     /// Probability of the confidence ellipse, 0 < p < 1 (default 0.95).
     pub confidence_level: f64,
+    /// σ of the confidence ellipse: `estimated` from the residuals (default) or `given` (the
+    /// rows' `sigma_deg`, else ε/3, is the noise).
+    pub sigma: SigmaSource,
 }
 
 impl Default for ReplayOptions {
@@ -98,6 +102,7 @@ impl Default for ReplayOptions {
             position_sigma_k: DEFAULT_POSITION_SIGMA_K,
             declination_deg: None,
             confidence_level: DEFAULT_CONFIDENCE_LEVEL,
+            sigma: SigmaSource::Estimated,
         }
     }
 }

@@ -102,11 +102,16 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
             lon_deg: r.lon,
         };
         let p = frame.to_local(at);
-        let azimuth = match o.convention {
-            BearingConvention::Azimuth => r.bearing_deg,
-            BearingConvention::Math => 90.0 - r.bearing_deg,
-        } + r.declination_deg.or(o.declination_deg).unwrap_or(0.0);
-        let beta = frame.azimuth_to_local_bearing_deg(at, azimuth);
+        let declination = r.declination_deg.or(o.declination_deg).unwrap_or(0.0);
+        let to_local = |deg: f64| {
+            let azimuth = match o.convention {
+                BearingConvention::Azimuth => deg,
+                BearingConvention::Math => 90.0 - deg,
+            } + declination;
+            frame.azimuth_to_local_bearing_deg(at, azimuth)
+        };
+        let beta = to_local(r.bearing_deg);
+        let heading_local_deg = r.heading_deg.map(to_local);
         let position_sigma_m = r
             .position_sigma_m
             .or_else(|| r.hdop.zip(o.uere_m).map(|(h, u)| h * u))
@@ -120,7 +125,10 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
             position: p,
             bearing_deg: r.bearing_deg,
             bearing_local_deg: beta,
+            time: r.time,
+            heading_local_deg,
             epsilon_deg: eps_deg,
+            sigma_deg: r.sigma_deg.unwrap_or(eps_deg / 3.0),
             position_sigma_m,
             status: "ok".to_string(),
             note: None,
@@ -248,6 +256,12 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
         ));
     }
     for t in &targets {
+        if t.estimate.is_some() && t.estimator_status != "ok" {
+            warnings.push(format!(
+                "target {}: the fix is {} — no confidence ellipse",
+                t.target, t.estimator_status
+            ));
+        }
         if t.lobs_used >= 2 && t.estimate.is_none() {
             warnings.push(format!(
                 "target {}: the {} estimator gave no estimate ({})",
@@ -461,18 +475,19 @@ fn final_of(
         .filter(|l| l.status == LobStatus::Active)
         .count();
     let estimate = track.point_estimate().map(|e| xy(e.position));
+    let confidence = estimate.map(|_| confidence_ellipse(track, o.confidence_level, o.sigma));
     let verts: Vec<[f64; 2]> = track.region().vertices().iter().map(|v| xy(*v)).collect();
     FinalReport {
         target: name.to_string(),
         lobs_used,
         estimate,
         estimate_latlon: estimate.map(|e| latlon(frame, e)),
-        estimator_status: match estimate {
-            Some(_) => "ok",
-            None if lobs_used < 2 => "too_few_lobs",
-            None => "failed",
-        }
-        .to_string(),
+        estimator_status: match (&confidence, lobs_used) {
+            (Some(Ok(_)), _) => "ok".to_string(),
+            (Some(Err(why)), _) => format!("unreliable: {why}"),
+            (None, n) if n < 2 => "too_few_lobs".to_string(),
+            (None, _) => "failed".to_string(),
+        },
         semi_major: ellipse.map(|e| e.semi_major_m),
         semi_minor: ellipse.map(|e| e.semi_minor_m),
         orientation_deg: ellipse.map(|e| e.orientation.deg()),
@@ -480,7 +495,7 @@ fn final_of(
         bounded: track.is_bounded(),
         region_latlon: verts.iter().map(|v| latlon(frame, *v)).collect(),
         region: verts,
-        confidence_ellipse: confidence_ellipse(track, o.confidence_level),
+        confidence_ellipse: confidence.and_then(Result::ok),
         inconsistent: rows
             .iter()
             .filter(|r| r.target == name && r.status == "inconsistent")
@@ -507,6 +522,7 @@ mod tests {
             let math = (truth[1] - p[1]).atan2(truth[0] - p[0]).to_degrees();
             let az = frame.local_bearing_to_azimuth_deg(at, math)
                 + errors_deg.get(i).copied().unwrap_or(0.0);
+            let az = az.rem_euclid(360.0);
             let suffix = if extra.is_empty() {
                 String::new()
             } else {

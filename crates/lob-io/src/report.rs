@@ -26,8 +26,15 @@ pub struct RowReport {
     /// Bearing in the local frame (math convention, declination and meridian convergence
     /// applied), degrees.
     pub bearing_local_deg: f64,
+    /// The log's time, s (`null` when the log has none).
+    pub time: Option<f64>,
+    /// The log's vehicle heading in the local frame (math convention, converted like the
+    /// bearing), degrees (`null` when the log has none).
+    pub heading_local_deg: Option<f64>,
     /// ε used, degrees.
     pub epsilon_deg: f64,
+    /// σ assumed, degrees (the log's, else ε/3).
+    pub sigma_deg: f64,
     /// 1σ sensor-position error used, metres.
     pub position_sigma_m: f64,
     /// `ok`, `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`,
@@ -61,8 +68,12 @@ pub struct ConfidenceEllipse {
     pub semi_minor: f64,
     /// Direction of the major axis, degrees (math convention: counter-clockwise from east).
     pub orientation_deg: f64,
-    /// How the covariance and the scale were obtained.
+    /// How σ and the scale were obtained.
     pub basis: String,
+    /// Residual degrees of freedom n − 2 of an estimated σ (`null` for a stated σ).
+    pub dof: Option<u32>,
+    /// The estimated 1σ bearing error, degrees (`null` for a stated σ).
+    pub sigma_deg: Option<f64>,
 }
 
 impl ConfidenceEllipse {
@@ -84,7 +95,9 @@ pub struct FinalReport {
     pub estimate: Option<[f64; 2]>,
     /// The same as [lat, lon].
     pub estimate_latlon: Option<[f64; 2]>,
-    /// `ok`, or why there is no estimate (`too_few_lobs`, `failed`).
+    /// `ok`; `too_few_lobs` or `failed` (no estimate); `unreliable: …` (an estimate the
+    /// core's reliability check refuses, with the reason: parallel bearings, no
+    /// convergence, the fix behind the sensors, too few bearings to estimate σ).
     pub estimator_status: String,
     /// Semi-major axis of the region's ellipse, m (`null` while unbounded).
     pub semi_major: Option<f64>,
@@ -200,6 +213,13 @@ impl ReplayReport {
             );
             if let Some(e) = t.estimate {
                 let _ = writeln!(o, "          local ({:.1}, {:.1}) m", e[0], e[1]);
+            }
+            if t.estimate.is_some() && t.estimator_status != "ok" {
+                let _ = writeln!(
+                    o,
+                    "          UNRELIABLE fix ({}): do not trust this estimate",
+                    t.estimator_status
+                );
             }
             if let Some(c) = &t.confidence_ellipse {
                 let _ = writeln!(

@@ -19,7 +19,7 @@ use pyo3::types::{PyBool, PyDict, PyString};
 use crate::errors::{guard, input_error, with_attrs, InternalError, LogFileError};
 
 /// The keys `options` may hold (the keywords of `lobcore.replay`).
-const KEYS: [&str; 17] = [
+const KEYS: [&str; 18] = [
     "epsilon_deg",
     "bearing_convention",
     "origin",
@@ -35,6 +35,7 @@ const KEYS: [&str; 17] = [
     "uere_m",
     "declination_deg",
     "confidence",
+    "sigma",
     "columns",
     "strict_columns",
 ];
@@ -89,6 +90,16 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(ReplayOptions, ReadOptions)> {
         .transpose()
         .map_err(replay_error)?;
     let defaults = ReplayOptions::default();
+    let sigma = match get::<String>(d, "sigma")?.as_deref() {
+        None => defaults.sigma,
+        Some(name) => {
+            lob_core::estimate::confidence::SigmaSource::from_name(name).ok_or_else(|| {
+                input_error(format!(
+                    "sigma {name:?}: expected \"estimated\" or \"given\""
+                ))
+            })?
+        }
+    };
     let o = ReplayOptions {
         epsilon_deg: get(d, "epsilon_deg")?,
         convention,
@@ -102,6 +113,7 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(ReplayOptions, ReadOptions)> {
         uere_m: get(d, "uere_m")?,
         declination_deg: get(d, "declination_deg")?,
         confidence_level: get(d, "confidence")?.unwrap_or(defaults.confidence_level),
+        sigma,
         ..defaults
     };
     o.validate().map_err(replay_error)?;

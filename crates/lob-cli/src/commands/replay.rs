@@ -36,6 +36,7 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
         uere_m: a.uere_m,
         declination_deg: a.declination_deg,
         confidence_level: a.confidence,
+        sigma: a.sigma,
         ..ReplayOptions::default()
     };
     options.validate()?;
@@ -64,7 +65,7 @@ fn write_outputs(
     report: &ReplayReport,
     dir: &std::path::Path,
 ) -> Result<Vec<std::path::PathBuf>, CliError> {
-    let mut written = output::write_run_outputs(&output::from_replay::run_report(report), dir)?;
+    let mut written = output::write_run_outputs(&super::replay_run::run_report(report), dir)?;
     let path = dir.join(FIXES_FILE);
     output::atomic::write(&path, report.fixes_csv().as_bytes())?;
     written.push(path);

@@ -67,6 +67,7 @@ def replay(
     uere_m: float | None = None,
     declination_deg: float | None = None,
     confidence: float = 0.95,
+    sigma: Literal["estimated", "given"] = "estimated",
     columns: Mapping[str, str] | None = None,
     strict_columns: bool = False,
     name: str | None = None,
@@ -102,6 +103,7 @@ def replay(
         "uere_m": uere_m,
         "declination_deg": declination_deg,
         "confidence": confidence,
+        "sigma": sigma,
         "columns": dict(columns) if columns is not None else None,
         "strict_columns": strict_columns,
     }
