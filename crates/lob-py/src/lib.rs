@@ -9,6 +9,7 @@ mod geo;
 mod region;
 mod replay;
 mod scenario;
+mod track;
 
 use pyo3::prelude::*;
 
@@ -46,5 +47,6 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<replay::PyReplayResult>()?;
     m.add_function(wrap_pyfunction!(replay::replay_path, m)?)?;
     m.add_function(wrap_pyfunction!(replay::replay_table, m)?)?;
+    track::register(m)?;
     Ok(())
 }
