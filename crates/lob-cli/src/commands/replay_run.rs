@@ -3,8 +3,8 @@
 //! The one place that knows both the replay report and the run model (the writers in
 //! `output/` know only the model).
 
-use super::replay::{FinalReport, ReplayReport};
 use crate::output::model::*;
+use lob_io::{FinalReport, ReplayReport};
 
 /// The preset name written for replays.
 pub const REPLAY_PRESET: &str = "replay";
