@@ -36,6 +36,12 @@ pub enum CliError {
         /// Exit code to use.
         code: u8,
     },
+    /// Standard output was closed by its reader (`| head`): end quietly (exit 141).
+    #[error("standard output closed")]
+    BrokenPipe,
+    /// A stated limit was exceeded (exit 2: the command line or file asks for too much).
+    #[error("{0}")]
+    Limit(String),
     /// A bug (exit 1).
     #[error("internal error: {0}")]
     Internal(String),
@@ -46,6 +52,8 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Internal(_) => 1,
+            CliError::BrokenPipe => 141,
+            CliError::Limit(_) => 2,
             CliError::Usage(_) => 2,
             CliError::Scenario(ScenarioError::Io { .. }) => 5,
             CliError::Scenario(_) => 3,
@@ -65,17 +73,23 @@ impl From<crate::output::atomic::WriteError> for CliError {
     }
 }
 
-/// Prints an error to stderr through miette (source snippets for file problems).
+/// Prints an error to stderr through miette (source snippets for file problems); nothing
+/// for a closed stdout, and a failing stderr is ignored.
 pub fn report(e: &CliError) {
+    use crate::console::{errln, printable};
     match e {
+        CliError::BrokenPipe => {}
         CliError::Scenario(ScenarioError::Invalid { src, problems }) => {
             for p in problems {
                 let r = miette::Report::new(p.clone()).with_source_code(src.clone());
-                eprintln!("{r:?}");
+                errln(&format!("{r:?}"));
             }
         }
         CliError::Log(le) => le.render(),
-        CliError::Validation { .. } => eprintln!("error: {e}"),
-        other => eprintln!("{:?}", miette::Report::msg(other.to_string())),
+        CliError::Validation { .. } => errln(&format!("error: {e}")),
+        other => errln(&format!(
+            "{:?}",
+            miette::Report::msg(printable(&other.to_string()).into_owned())
+        )),
     }
 }

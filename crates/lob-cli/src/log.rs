@@ -122,11 +122,14 @@ impl LogError {
     /// Prints every problem with its snippet.
     pub fn render(&self) {
         match self {
-            LogError::Io { .. } => eprintln!("{:?}", miette::Report::msg(self.to_string())),
+            LogError::Io { .. } => crate::console::errln(&format!(
+                "{:?}",
+                miette::Report::msg(crate::console::printable(&self.to_string()).into_owned())
+            )),
             LogError::Invalid { src, problems } => {
                 for p in problems {
                     let r = miette::Report::new(p.clone()).with_source_code(src.clone());
-                    eprintln!("{r:?}");
+                    crate::console::errln(&format!("{r:?}"));
                 }
             }
         }

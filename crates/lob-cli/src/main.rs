@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod console;
 mod error;
 mod log;
 mod output;
@@ -31,6 +32,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(error::CliError::BrokenPipe) => ExitCode::from(141),
         Err(e) => {
             error::report(&e);
             ExitCode::from(e.exit_code())

@@ -397,15 +397,38 @@ pub struct Sweep {
 }
 
 impl Sweep {
-    /// The values `from, from + step, …` up to `to` (inclusive within 1e-9 of a step).
-    pub fn values(&self) -> Vec<f64> {
-        let n = ((self.to - self.from) / self.step + 1e-9).floor();
-        if !(n >= 0.0) {
-            return Vec::new();
+    /// How many values `from, from + step, …, ≤ to` the sweep has, computed without
+    /// allocating; an error (naming [`crate::limits::MAX_SWEEP_POINTS`]) when the range is
+    /// not finite, empty, or has more values than the limit.
+    pub fn count(&self) -> Result<usize, String> {
+        if !(self.from.is_finite() && self.to.is_finite() && self.step.is_finite()) {
+            return Err(format!(
+                "sweep from, to and step must be finite numbers (got from {}, to {}, step {})",
+                self.from, self.to, self.step
+            ));
         }
-        (0..=(n as u64))
-            .map(|i| self.from + self.step * i as f64)
-            .collect()
+        if !(self.step > 0.0) || !(self.from <= self.to) {
+            return Err(format!(
+                "sweep needs step > 0 and from ≤ to (got from {}, to {}, step {})",
+                self.from, self.to, self.step
+            ));
+        }
+        let n = ((self.to - self.from) / self.step + 1e-9).floor();
+        let max = crate::limits::MAX_SWEEP_POINTS;
+        if !(n.is_finite() && n < max as f64) {
+            return Err(format!(
+                "sweep from {} to {} by {} has more than the limit of {max} values; increase the step",
+                self.from, self.to, self.step
+            ));
+        }
+        Ok(n as usize + 1)
+    }
+
+    /// The values `from, from + step, …` up to `to` (inclusive within 1e-9 of a step);
+    /// the error of [`Sweep::count`] when the range is unusable or too long.
+    pub fn values(&self) -> Result<Vec<f64>, String> {
+        let n = self.count()?;
+        Ok((0..n).map(|i| self.from + self.step * i as f64).collect())
     }
 }
 

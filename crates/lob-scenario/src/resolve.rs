@@ -1206,15 +1206,29 @@ impl Resolver<'_> {
             step,
             runs,
         };
-        if sweep.values().len() > 10_000 {
+        let values = match sweep.values() {
+            Ok(v) => v,
+            Err(msg) => {
+                self.problem(sw.span(), msg, "unusable range");
+                return None;
+            }
+        };
+        if u64::from(runs).saturating_mul(values.len() as u64) > crate::limits::MAX_SWEEP_MISSIONS
+            || runs > crate::limits::MAX_RUNS
+        {
             self.problem(
                 sw.span(),
-                "sweep has more than 10000 values; increase `step`",
-                "too many values",
+                format!(
+                    "sweep of {} values × {runs} runs exceeds the limit of {} runs per value or {} missions in all",
+                    values.len(),
+                    crate::limits::MAX_RUNS,
+                    crate::limits::MAX_SWEEP_MISSIONS
+                ),
+                "too many missions",
             );
             return None;
         }
-        for v in sweep.values() {
+        for v in values {
             if let Err(msg) = check_param(param, v) {
                 self.problem(
                     sw.span(),

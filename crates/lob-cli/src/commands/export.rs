@@ -18,7 +18,7 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
     })?;
     let written = output::write_run_outputs(&report, &a.out)?;
     for p in written {
-        println!("{}", p.display());
+        crate::console::outln(&crate::console::printable(&p.display().to_string()))?;
     }
     Ok(())
 }

@@ -110,13 +110,31 @@ pub fn run_many(
         .map_err(CliError::Mission)
 }
 
-/// Default worker count: every core.
+/// Default worker count: every core; `--jobs` must be in 1..=[`MAX_JOBS`](lob_scenario::limits::MAX_JOBS).
 pub fn default_jobs(jobs: Option<usize>) -> Result<usize, CliError> {
+    use lob_scenario::limits::MAX_JOBS;
     match jobs {
         Some(0) => Err(CliError::Usage("--jobs must be at least 1".to_string())),
+        Some(j) if j > MAX_JOBS => Err(CliError::Limit(format!(
+            "--jobs {j} exceeds the limit of {MAX_JOBS} worker threads"
+        ))),
         Some(j) => Ok(j),
-        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get().min(MAX_JOBS))),
     }
+}
+
+/// Checks a run count against [`MAX_RUNS`](lob_scenario::limits::MAX_RUNS) (and ≥ 1).
+pub fn check_runs(runs: u32) -> Result<u32, CliError> {
+    use lob_scenario::limits::MAX_RUNS;
+    if runs == 0 {
+        return Err(CliError::Usage("--runs must be at least 1".to_string()));
+    }
+    if runs > MAX_RUNS {
+        return Err(CliError::Limit(format!(
+            "{runs} runs exceed the limit of {MAX_RUNS} Monte Carlo runs"
+        )));
+    }
+    Ok(runs)
 }
 
 /// Builds the report of a batch of runs.
@@ -151,10 +169,7 @@ pub fn report(
 /// The command.
 pub fn run(a: &MonteCarloArgs) -> Result<(), CliError> {
     let r = resolve::scenario(&a.file, a.sim.preset)?;
-    let runs = a.runs.unwrap_or(r.scenario.montecarlo_runs);
-    if runs == 0 {
-        return Err(CliError::Usage("--runs must be at least 1".to_string()));
-    }
+    let runs = check_runs(a.runs.unwrap_or(r.scenario.montecarlo_runs))?;
     let seed = a.seed.unwrap_or(r.scenario.montecarlo_seed);
     let jobs = default_jobs(a.jobs)?;
     let bar = progress(u64::from(runs), &r.scenario.name);
@@ -170,11 +185,10 @@ pub fn run(a: &MonteCarloArgs) -> Result<(), CliError> {
         start.elapsed().as_secs_f64(),
     )?;
     match a.sim.format {
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&rep).map_err(|e| CliError::Internal(e.to_string()))?
-        ),
-        Format::Text => print!("{}", text(&rep)),
+        Format::Json => crate::console::outln(
+            &serde_json::to_string_pretty(&rep).map_err(|e| CliError::Internal(e.to_string()))?,
+        )?,
+        Format::Text => crate::console::out_text(&text(&rep))?,
     }
     Ok(())
 }

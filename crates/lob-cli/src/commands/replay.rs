@@ -716,18 +716,19 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
         None => Vec::new(),
     };
     match a.format {
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?
-        ),
+        Format::Json => crate::console::outln(
+            &serde_json::to_string_pretty(&report)
+                .map_err(|e| CliError::Internal(e.to_string()))?,
+        )?,
         Format::Text => {
-            print!("{}", text(&report));
+            let mut t = text(&report);
             if !written.is_empty() {
-                println!("\nwrote:");
+                t.push_str("\nwrote:\n");
                 for p in &written {
-                    println!("  {}", p.display());
+                    t.push_str(&format!("  {}\n", p.display()));
                 }
             }
+            crate::console::out_text(&t)?;
         }
     }
     if report.stopped {

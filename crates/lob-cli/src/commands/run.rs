@@ -33,16 +33,17 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         Format::Json => {
             let s = serde_json::to_string_pretty(&report)
                 .map_err(|e| CliError::Internal(e.to_string()))?;
-            println!("{s}");
+            crate::console::outln(&s)?;
         }
         Format::Text => {
-            print!("{}", output::text::run(&report));
+            let mut t = output::text::run(&report);
             if !written.is_empty() {
-                println!("\nwrote:");
+                t.push_str("\nwrote:\n");
                 for p in &written {
-                    println!("  {}", p.display());
+                    t.push_str(&format!("  {}\n", p.display()));
                 }
             }
+            crate::console::out_text(&t)?;
         }
     }
     Ok(())

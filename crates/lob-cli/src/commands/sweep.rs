@@ -64,16 +64,21 @@ fn sweep_of(a: &SweepArgs, file: Option<&Sweep>) -> Result<Sweep, CliError> {
             .or(file.map(|s| s.runs))
             .unwrap_or(lob_scenario::defaults::MONTECARLO_RUNS),
     };
-    if !(sweep.step > 0.0) || !(sweep.from <= sweep.to) || sweep.runs == 0 {
-        return Err(CliError::Usage(format!(
-            "sweep needs step > 0, from ≤ to and runs ≥ 1 (got from {}, to {}, step {}, runs {})",
-            sweep.from, sweep.to, sweep.step, sweep.runs
+    let n = sweep.count().map_err(|msg| {
+        if msg.contains("limit") {
+            CliError::Limit(msg)
+        } else {
+            CliError::Usage(msg)
+        }
+    })?;
+    super::montecarlo::check_runs(sweep.runs)?;
+    let missions = n as u64 * u64::from(sweep.runs);
+    if missions > lob_scenario::limits::MAX_SWEEP_MISSIONS {
+        return Err(CliError::Limit(format!(
+            "the sweep's {n} values × {} runs = {missions} missions exceed the limit of {}",
+            sweep.runs,
+            lob_scenario::limits::MAX_SWEEP_MISSIONS
         )));
-    }
-    if sweep.values().len() > 10_000 {
-        return Err(CliError::Usage(
-            "the sweep has more than 10000 values; increase --step".to_string(),
-        ));
     }
     Ok(sweep)
 }
@@ -84,7 +89,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     let sweep = sweep_of(a, base.sweep.as_ref())?;
     let seed = a.seed.unwrap_or(base.montecarlo_seed);
     let jobs = montecarlo::default_jobs(a.jobs)?;
-    let values = sweep.values();
+    let values = sweep.values().map_err(CliError::Usage)?;
     for v in &values {
         lob_scenario::resolve::check_param(sweep.param, *v).map_err(CliError::Usage)?;
     }
@@ -120,11 +125,10 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
         wall_time_s: start.elapsed().as_secs_f64(),
     };
     match a.sim.format {
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&rep).map_err(|e| CliError::Internal(e.to_string()))?
-        ),
-        Format::Text => print!("{}", text(&rep)),
+        Format::Json => crate::console::outln(
+            &serde_json::to_string_pretty(&rep).map_err(|e| CliError::Internal(e.to_string()))?,
+        )?,
+        Format::Text => crate::console::out_text(&text(&rep))?,
     }
     Ok(())
 }

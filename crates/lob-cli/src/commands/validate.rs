@@ -47,7 +47,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
                 })
         };
         match result {
-            Ok(msg) => println!("{msg}"),
+            Ok(msg) => crate::console::outln(&crate::console::printable(&msg))?,
             Err(e) => {
                 invalid += 1;
                 crate::error::report(&e);

@@ -1,0 +1,212 @@
+//! Issue 11 reproducers: hostile input never hangs, panics or gives a silent wrong answer.
+//! Each test holds the exact reproducer of one item and asserts the typed error (message
+//! and exit code) or the documented behaviour; a panic would show as exit 101.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn cmd(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_lob-cli"));
+    c.args(args).current_dir(root()).env("NO_COLOR", "1");
+    c
+}
+
+fn lob(args: &[&str]) -> Output {
+    cmd(args).output().expect("run lob-cli")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().unwrap_or(-1)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+/// thesis-single with a `[sweep]` table appended.
+fn with_sweep(dir: &Path, to: &str, step: &str) -> String {
+    let base = std::fs::read_to_string(root().join("scenarios/thesis-single.toml")).unwrap();
+    let text = format!(
+        "{base}\n[sweep]\nparam = \"goal_semi_major_m\"\nfrom = 10\nto = {to}\nstep = {step}\nruns = 2\n"
+    );
+    write(dir, "sweep.toml", &text)
+}
+
+fn assert_limit_error(o: &Output, needle: &str) {
+    let e = stderr(o);
+    assert_ne!(code(o), 0, "accepted: {e}");
+    assert_ne!(code(o), 101, "panicked: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+    assert!(e.contains(needle), "expected `{needle}` in: {e}");
+}
+
+#[test]
+fn sweep_step_1e_minus_300_is_a_limit_error_in_validate_run_and_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = with_sweep(dir.path(), "20", "1e-300");
+    for sub in ["validate", "run", "sweep"] {
+        let o = lob(&[sub, &f]);
+        assert_eq!(code(&o), 3, "{sub}: {}", stderr(&o));
+        assert_limit_error(&o, "limit of 10000 values");
+    }
+}
+
+#[test]
+fn sweep_to_1e12_is_a_limit_error_not_an_8_tb_allocation() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = with_sweep(dir.path(), "1e12", "1");
+    let o = lob(&["validate", &f]);
+    assert_eq!(code(&o), 3);
+    assert_limit_error(&o, "limit of 10000 values");
+    let o = lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "goal_semi_major_m",
+        "--from",
+        "10",
+        "--to",
+        "1e12",
+        "--step",
+        "1",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert_limit_error(&o, "limit of 10000 values");
+}
+
+#[test]
+fn sweep_to_inf_is_a_usage_error() {
+    let o = lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "epsilon_deg",
+        "--from",
+        "1",
+        "--to",
+        "inf",
+        "--step",
+        "1",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert_limit_error(&o, "must be finite");
+}
+
+#[test]
+fn sweep_missions_limit_is_named() {
+    let o = lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "goal_semi_major_m",
+        "--from",
+        "10",
+        "--to",
+        "9000",
+        "--step",
+        "1",
+        "--runs",
+        "100000",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert_limit_error(&o, "exceed the limit of 10000000");
+}
+
+#[test]
+fn jobs_beyond_the_limit_is_a_usage_error_not_internal_or_a_hang() {
+    for jobs in ["100000", &u64::MAX.to_string()] {
+        let o = lob(&[
+            "montecarlo",
+            "scenarios/thesis-single.toml",
+            "--runs",
+            "2",
+            "--jobs",
+            jobs,
+        ]);
+        assert_eq!(code(&o), 2, "{}", stderr(&o));
+        assert_limit_error(&o, "exceeds the limit of 1024 worker threads");
+        assert!(!stderr(&o).contains("internal error"));
+    }
+}
+
+#[test]
+fn runs_beyond_the_limit_is_named() {
+    let o = lob(&[
+        "montecarlo",
+        "scenarios/thesis-single.toml",
+        "--runs",
+        "4000000000",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert_limit_error(&o, "exceed the limit of 1000000 Monte Carlo runs");
+}
+
+/// `lob-cli validate scenarios/*.toml | head -1`: the reader goes away; lob ends quietly with
+/// 141 (128 + SIGPIPE), no panic, nothing on stderr. The output (thousands of lines) is far
+/// larger than a pipe buffer, so the write must meet the closed pipe.
+#[test]
+fn closed_stdout_pipe_ends_quietly_with_141() {
+    let files: Vec<&str> = std::iter::repeat_n("scenarios/thesis-single.toml", 3000).collect();
+    let mut args = vec!["validate"];
+    args.extend(files);
+    let mut child = cmd(&args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(code(&o), 141, "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "a closed pipe is not an error to report");
+}
+
+/// `lob-cli … > /dev/full`: a clear I/O error (exit 5), no panic.
+#[test]
+fn full_device_on_stdout_is_a_clear_io_error() {
+    if !Path::new("/dev/full").exists() {
+        return;
+    }
+    for args in [
+        vec!["validate", "scenarios/thesis-single.toml"],
+        vec!["run", "scenarios/thesis-single.toml", "--format", "json"],
+        vec!["montecarlo", "scenarios/thesis-single.toml", "--runs", "2"],
+    ] {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = cmd(&args).stdout(full).output().unwrap();
+        assert_eq!(code(&o), 5, "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("cannot write to standard output"), "{e}");
+        assert!(e.contains("No space left on device"), "{e}");
+    }
+}
+
+/// Control characters in a scenario name are escaped on the terminal, not emitted raw.
+#[test]
+fn control_characters_in_names_are_escaped_in_text_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("scenarios/thesis-single.toml")).unwrap();
+    let text = base.replace(
+        "name = \"thesis-single\"",
+        "name = \"evil\\u001b[2J\\u001b]0;pwned\\u0007\"",
+    );
+    let f = write(dir.path(), "evil.toml", &text);
+    let o = lob(&["validate", &f]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{out:?}");
+    assert!(out.contains("evil\\u{1b}[2J"), "{out}");
+}
