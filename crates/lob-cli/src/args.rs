@@ -166,6 +166,9 @@ pub struct RunArgs {
     /// Write steps.csv, summary.json, plot.svg, map.geojson, map.kml, mission.waypoints, mission.plan here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,
@@ -272,6 +275,9 @@ pub struct ReplayArgs {
     /// track as autopilot missions (mission.waypoints, mission.plan) into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `export`.
@@ -282,4 +288,7 @@ pub struct ExportArgs {
     /// Directory for the exported files.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
 }

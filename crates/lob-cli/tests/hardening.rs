@@ -210,3 +210,123 @@ fn control_characters_in_names_are_escaped_in_text_output() {
     assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{out:?}");
     assert!(out.contains("evil\\u{1b}[2J"), "{out}");
 }
+
+/// `start = [1e100, 0]` used to write NaN latitudes into mission.waypoints (and `export`
+/// then rejected lob's own summary.json): now the scenario is refused, naming the limit.
+#[test]
+fn huge_finite_coordinates_are_refused_before_any_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("scenarios/thesis-single.toml")).unwrap();
+    let f = write(
+        dir.path(),
+        "big.toml",
+        &base.replace("start = [-2000.0, -2000.0]", "start = [1e100, 0]"),
+    );
+    let out = dir.path().join("o");
+    let o = lob(&["run", &f, "--out", out.to_str().unwrap()]);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("beyond the local frame's limit of 200 km"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists(), "no output directory for a refused run");
+}
+
+/// A saved run whose positions cannot be mapped to lat/lon (or are not finite) is refused
+/// whole: no directory, no partial set.
+#[test]
+fn export_of_an_unmappable_or_non_finite_summary_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("first");
+    let o = lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--out",
+        first.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = std::fs::read_to_string(first.join("summary.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["steps"][0]["position"] = serde_json::json!([5.0e6, 0.0]);
+    let far = write(dir.path(), "far.json", &v.to_string());
+    let out = dir.path().join("again");
+    let o = lob(&["export", &far, "--out", out.to_str().unwrap()]);
+    assert_eq!(code(&o), 5, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("beyond the local frame"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+}
+
+/// Origin 45° N with a target at 72° N used to land at 69.4° N; now refused with the limit.
+#[test]
+fn latlon_points_far_from_the_origin_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write(
+        dir.path(),
+        "far.toml",
+        "[origin]\nlat_deg = 45.0\nlon_deg = 8.0\n[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nlatlon = [72.0, 8.0]\n",
+    );
+    let o = lob(&["validate", &f]);
+    assert_eq!(code(&o), 3);
+    let e = stderr(&o);
+    assert!(
+        e.contains("2979 km from the origin") && e.contains("limit of 200 km"),
+        "{e}"
+    );
+}
+
+/// The output set: a second run replaces lob's own files whole; a directory holding other
+/// files needs `--force` (and keeps them); a symlinked `--out` is refused.
+#[test]
+fn output_sets_are_replaced_whole_and_foreign_directories_need_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o_str = out.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut a = vec!["run", "scenarios/thesis-single.toml", "--out", o_str];
+        a.extend_from_slice(extra);
+        lob(&a)
+    };
+    assert_eq!(code(&run(&[])), 0);
+    assert_eq!(
+        code(&run(&[])),
+        0,
+        "lob's own set is replaced without --force"
+    );
+    std::fs::write(out.join("notes.md"), "mine").unwrap();
+    let o = run(&[]);
+    assert_eq!(code(&o), 5);
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    let o = run(&["--force"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.md")).unwrap(),
+        "mine"
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        leftovers.len(),
+        1,
+        "no temporary directories left: {leftovers:?}"
+    );
+    #[cfg(unix)]
+    {
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&out, &link).unwrap();
+        let o = lob(&[
+            "run",
+            "scenarios/thesis-single.toml",
+            "--out",
+            link.to_str().unwrap(),
+        ]);
+        assert_eq!(code(&o), 5);
+        assert!(stderr(&o).contains("symbolic link"), "{}", stderr(&o));
+    }
+}

@@ -183,6 +183,24 @@ impl LocalFrame {
         Point::new(e, n)
     }
 
+    /// The straight-line (chord) distance from the origin to `position` (height 0), metres:
+    /// the full 3-D ENU offset, so unlike the east/north norm of [`LocalFrame::to_local`]
+    /// it grows all the way to the antipode. Within a few hundred km it equals the geodesic
+    /// distance to better than 0.01 %.
+    #[must_use]
+    pub fn chord_distance_m(&self, position: LatLon) -> f64 {
+        let (e, n, u) = map_3d::geodetic2enu(
+            position.lat_rad(),
+            position.lon_rad(),
+            0.0,
+            self.origin.lat_rad(),
+            self.origin.lon_rad(),
+            0.0,
+            Ellipsoid::WGS84,
+        );
+        crate::math::sqrt(e * e + n * n + u * u)
+    }
+
     /// The WGS84 position (height 0) whose local coordinates are `point`: the inverse of
     /// [`LocalFrame::to_local`] within [`LocalFrame::MAX_RANGE_M`] of the origin.
     pub fn to_latlon(&self, point: Point) -> Result<LatLon, GeodesyError> {

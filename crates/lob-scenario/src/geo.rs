@@ -62,6 +62,46 @@ impl GeoFrame {
         }
     }
 
+    /// The straight-line (chord) distance of `p` from the origin through the ellipsoid, m:
+    /// equal to the geodesic distance to within 0.01 % up to a few hundred km and, unlike
+    /// the local frame's east/north norm, growing all the way to the antipode (NaN for a
+    /// lat/lon out of range).
+    pub fn distance_m(&self, p: LatLonDeg) -> f64 {
+        match (self.frame, Self::latlon(p)) {
+            (Some(f), Some(ll)) => f.chord_distance_m(ll),
+            _ => f64::NAN,
+        }
+    }
+
+    /// [`GeoFrame::to_local`] for a point within
+    /// [`MAX_ORIGIN_DISTANCE_M`](crate::limits::MAX_ORIGIN_DISTANCE_M) of the origin; farther
+    /// points are refused (the tangent-plane frame would distort them), with a message
+    /// stating the distance and the limit.
+    pub fn to_local_checked(&self, p: LatLonDeg) -> Result<Xy, String> {
+        let d = self.distance_m(p);
+        let limit = crate::limits::MAX_ORIGIN_DISTANCE_M;
+        if !(d <= limit) {
+            return Err(format!(
+                "[{}, {}] is {} from the origin [{}, {}], beyond the local frame's limit of {:.0} km",
+                p.lat_deg,
+                p.lon_deg,
+                km(d),
+                self.origin.lat_deg,
+                self.origin.lon_deg,
+                limit / 1000.0
+            ));
+        }
+        let xy = self.to_local(p);
+        if xy[0].is_finite() && xy[1].is_finite() {
+            Ok(xy)
+        } else {
+            Err(format!(
+                "[{}, {}] cannot be mapped to the local frame",
+                p.lat_deg, p.lon_deg
+            ))
+        }
+    }
+
     /// Local `[x, y]` → lat/lon of the point on the ellipsoid (height 0) with these east
     /// and north coordinates; the inverse of [`GeoFrame::to_local`]. Beyond the core's
     /// 1000 km frame limit the tangent-plane point itself is converted (height dropped).
@@ -110,6 +150,16 @@ impl GeoFrame {
     }
 }
 
+/// A distance for a message: `"2979 km"`, or `"1.000e97 km"` when absurdly large.
+pub fn km(d_m: f64) -> String {
+    let k = d_m / 1000.0;
+    if k.abs() < 1e9 {
+        format!("{k:.0} km")
+    } else {
+        format!("{k:.3e} km")
+    }
+}
+
 /// Wraps a longitude into [−180°, 180°).
 pub fn wrap_lon_deg(lon: f64) -> f64 {
     (lon + 180.0).rem_euclid(360.0) - 180.0
@@ -133,6 +183,39 @@ mod tests {
             let back = f.to_local(f.to_latlon(p));
             assert!((back[0] - p[0]).abs() < 1e-3 && (back[1] - p[1]).abs() < 1e-3);
         }
+    }
+
+    /// Issue 11: origin 45° N with a point at 72° N used to land at 69.4° N; now any point
+    /// beyond the stated limit is refused, and the antipode (whose east/north offset is ≈ 0)
+    /// is measured as far, not near.
+    #[test]
+    fn far_points_are_refused_not_mis_mapped() {
+        let f = GeoFrame::new(LatLonDeg {
+            lat_deg: 45.0,
+            lon_deg: 8.0,
+        });
+        let far = LatLonDeg {
+            lat_deg: 72.0,
+            lon_deg: 8.0,
+        };
+        let e = f.to_local_checked(far).unwrap_err();
+        assert!(
+            e.contains("limit of 200 km") && e.contains("2979 km"),
+            "{e}"
+        );
+        let antipode = LatLonDeg {
+            lat_deg: -45.0,
+            lon_deg: -172.0,
+        };
+        assert!(f.distance_m(antipode) > 12_000_000.0);
+        assert!(f.to_local_checked(antipode).is_err());
+        let near = LatLonDeg {
+            lat_deg: 45.9,
+            lon_deg: 8.0,
+        };
+        let xy = f.to_local_checked(near).unwrap();
+        let back = f.to_latlon(xy);
+        assert!((back.lat_deg - 45.9).abs() < 1e-9 && (back.lon_deg - 8.0).abs() < 1e-9);
     }
 
     #[test]

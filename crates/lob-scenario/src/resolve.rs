@@ -252,7 +252,7 @@ impl Resolver<'_> {
     fn xy(&mut self, p: &Spanned<Pair>, key: &str) -> Option<Xy> {
         let [x, y] = *p.get_ref();
         if x.is_finite() && y.is_finite() {
-            Some([x, y])
+            self.in_frame(p.span(), key, [x, y])
         } else {
             self.problem(
                 p.span(),
@@ -324,10 +324,46 @@ impl Resolver<'_> {
         }
     }
 
+    /// A local point within the frame's stated range of the origin.
+    fn in_frame(&mut self, span: Range<usize>, key: &str, p: Xy) -> Option<Xy> {
+        let limit = crate::limits::MAX_ORIGIN_DISTANCE_M;
+        let d = p[0].hypot(p[1]);
+        if d <= limit {
+            Some(p)
+        } else {
+            self.problem(
+                span,
+                format!(
+                    "`{key}` is {} from the origin, beyond the local frame's limit of {:.0} km",
+                    crate::geo::km(d),
+                    limit / 1000.0
+                ),
+                "too far from the origin",
+            );
+            None
+        }
+    }
+
+    fn geo_point(
+        &mut self,
+        g: &GeoFrame,
+        ll: LatLonDeg,
+        span: Range<usize>,
+        key: &str,
+    ) -> Option<Xy> {
+        match g.to_local_checked(ll) {
+            Ok(xy) => Some(xy),
+            Err(msg) => {
+                self.problem(span, format!("`{key}`: {msg}"), "too far from the origin");
+                None
+            }
+        }
+    }
+
     fn latlon_point(&mut self, b: &Spanned<Pair>, geo: Option<&GeoFrame>, key: &str) -> Option<Xy> {
         let ll = self.latlon(*b.get_ref(), b.span(), key)?;
         match geo {
-            Some(g) => Some(g.to_local(ll)),
+            Some(g) => self.geo_point(g, ll, b.span(), key),
             None => {
                 self.problem_help(
                     b.span(),
@@ -369,6 +405,9 @@ impl Resolver<'_> {
                     );
                     return None;
                 }
+                for p in a.get_ref() {
+                    self.in_frame(a.span(), key, *p)?;
+                }
                 (a.span(), a.get_ref().clone())
             }
             (None, Some(b)) => {
@@ -384,7 +423,7 @@ impl Resolver<'_> {
                 let mut out = Vec::new();
                 for p in b.get_ref() {
                     let ll = self.latlon(*p, b.span(), key)?;
-                    out.push(g.to_local(ll));
+                    out.push(self.geo_point(g, ll, b.span(), key)?);
                 }
                 (b.span(), out)
             }

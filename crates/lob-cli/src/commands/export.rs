@@ -16,7 +16,7 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
             e.column()
         ))
     })?;
-    let written = output::write_run_outputs(&report, &a.out)?;
+    let written = output::write_run_outputs(&report, &a.out, a.force)?;
     for p in written {
         crate::console::outln(&crate::console::printable(&p.display().to_string()))?;
     }

@@ -712,7 +712,9 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let name = a.log.display().to_string();
     let report = replay(a, &name, &log)?;
     let written = match &a.out {
-        Some(dir) => output::write_run_outputs(&output::from_replay::run_report(&report), dir)?,
+        Some(dir) => {
+            output::write_run_outputs(&output::from_replay::run_report(&report), dir, a.force)?
+        }
         None => Vec::new(),
     };
     match a.format {

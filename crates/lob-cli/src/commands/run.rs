@@ -26,7 +26,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let seed = a.seed.unwrap_or(r.scenario.seed);
     let report = mission(&r, seed, a.out.is_some())?;
     let written = match &a.out {
-        Some(dir) => output::write_run_outputs(&report, dir)?,
+        Some(dir) => output::write_run_outputs(&report, dir, a.force)?,
         None => Vec::new(),
     };
     match a.sim.format {

@@ -1,10 +1,11 @@
 //! Writers: text, JSON, CSV, SVG, GeoJSON, KML, Mission Planner WPL, QGroundControl `.plan`.
 //! Each writer renders a [`model::RunReport`] to a `String`; [`write_run_outputs`] writes
-//! them all into a directory atomically (temp file + rename).
+//! them all into a directory as one set (see [`atomic`]), after [`finite::check`].
 
 pub mod atomic;
 pub mod convert;
 pub mod csv_out;
+pub mod finite;
 pub mod from_replay;
 pub mod geojson;
 pub mod kml;
@@ -43,24 +44,27 @@ pub fn render(report: &RunReport, file: &str) -> Result<String, String> {
     })
 }
 
-/// Writes every file of [`RUN_FILES`] into `dir` (created if missing); returns the paths.
+/// Renders every file of [`RUN_FILES`] in memory, checks the result ([`finite::check`]:
+/// nothing non-finite, every position mappable to lat/lon) and only then writes them into
+/// `dir` as one set ([`atomic::write_set`]: all files appear together or none does; `force`
+/// allows a directory holding files lob did not write). Returns the paths.
 pub fn write_run_outputs(
     report: &RunReport,
     dir: &Path,
+    force: bool,
 ) -> Result<Vec<PathBuf>, atomic::WriteError> {
-    std::fs::create_dir_all(dir).map_err(|source| atomic::WriteError {
+    let refused = |msg: String| atomic::WriteError {
         path: dir.display().to_string(),
-        source,
-    })?;
-    let mut written = Vec::new();
+        source: std::io::Error::other(msg),
+    };
+    finite::check(report).map_err(refused)?;
+    let mut files = Vec::with_capacity(RUN_FILES.len());
     for file in RUN_FILES {
         let text = render(report, file).map_err(|msg| atomic::WriteError {
             path: dir.join(file).display().to_string(),
             source: std::io::Error::other(msg),
         })?;
-        let path = dir.join(file);
-        atomic::write(&path, text.as_bytes())?;
-        written.push(path);
+        files.push((file, text.into_bytes()));
     }
-    Ok(written)
+    atomic::write_set(dir, &files, &RUN_FILES, force)
 }
