@@ -59,8 +59,8 @@ fn reference_values_are_the_spec_values() {
     let s = lob_scenario::load(&scenarios_dir().join("sweep-goal.toml")).unwrap();
     let sw = s.sweep.unwrap();
     assert_eq!(sw.param, SweepParam::GoalSemiMajorM);
-    assert_eq!(sw.values().len(), 11);
-    assert_eq!(sw.values().last().copied(), Some(210.0));
+    assert_eq!(sw.values().unwrap().len(), 11);
+    assert_eq!(sw.values().unwrap().last().copied(), Some(210.0));
 }
 
 #[test]
