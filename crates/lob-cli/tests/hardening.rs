@@ -330,3 +330,21 @@ fn output_sets_are_replaced_whole_and_foreign_directories_need_force() {
         assert!(stderr(&o).contains("symbolic link"), "{}", stderr(&o));
     }
 }
+
+/// Parallel azimuths (north, 0.001° of longitude apart) used to put the estimate at the
+/// North Pole (5,958 km away): now there is no estimate and the region says "not bounded".
+#[test]
+fn parallel_bearings_give_no_estimate_not_the_north_pole() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write(
+        dir.path(),
+        "par.csv",
+        "lat,lon,bearing_deg\n47.0,8.0,0\n47.0,8.001,0\n47.0,8.002,0\n47.001,8.0,0\n",
+    );
+    let o = lob(&["replay", &f, "--epsilon-deg", "3", "--format", "json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["final"]["estimate"].is_null(), "{}", v["final"]);
+    assert!(v["final"]["estimate_latlon"].is_null(), "{}", v["final"]);
+    assert_eq!(v["final"]["bounded"], false);
+}

@@ -24,8 +24,12 @@ use crate::lob::Lob;
 use crate::math;
 
 /// Normal matrices whose reciprocal condition number λ_min/λ_max is below this are treated as
-/// singular (all LOBs parallel, or one LOB).
-pub const MIN_RECIPROCAL_CONDITION: f64 = 1e-12;
+/// singular (all LOBs parallel, or one LOB): an [`EstimateError::IllConditioned`], never a
+/// number. For two equally weighted LOBs crossing at an angle δ, λ_min/λ_max = tan²(δ/2), so
+/// 1e-9 refuses crossings below ≈ 0.0036° — fifty times finer than the best direction finder
+/// resolves, where the "intersection" is set by rounding and meridian convergence alone
+/// (issue 11: parallel azimuths 0.001° of longitude apart met at the North Pole).
+pub const MIN_RECIPROCAL_CONDITION: f64 = 1e-9;
 
 /// Ranges from the prior estimate shorter than this are taken as this (metres) by
 /// [`PleWeighting::InverseVarianceRange`], so a LOB through the prior gets a large but
@@ -442,6 +446,38 @@ mod tests {
             acc.estimate(),
             Err(EstimateError::IllConditioned { .. })
         ));
+    }
+
+    /// Issue 11: parallel azimuths taken 0.001° of longitude apart differ by the meridian
+    /// convergence only (≈ 1.2e-5 rad): the PLE used to "intersect" them 5,958 km away (at
+    /// the North Pole in lat/lon). Such a crossing is ill-conditioned, not an estimate.
+    #[test]
+    fn nearly_parallel_lobs_meeting_thousands_of_km_away_are_ill_conditioned() {
+        let eps = crate::angle::HalfWidth::from_deg(3.0).unwrap();
+        let lobs: [Lob; 3] = core::array::from_fn(|i| {
+            let beta = core::f64::consts::FRAC_PI_2 + 1.2e-5 * i as f64;
+            Lob::new(
+                Point::new(76.0 * i as f64, 0.0),
+                crate::angle::Angle::from_rad(beta),
+                eps,
+            )
+            .unwrap()
+        });
+        assert!(matches!(
+            ple(&lobs),
+            Err(EstimateError::IllConditioned { .. })
+        ));
+        // A real crossing of 1° is still an estimate.
+        let lobs: [Lob; 2] = core::array::from_fn(|i| {
+            let beta = core::f64::consts::FRAC_PI_2 + 0.0175 * i as f64;
+            Lob::new(
+                Point::new(-100.0 * i as f64, 0.0),
+                crate::angle::Angle::from_rad(beta),
+                eps,
+            )
+            .unwrap()
+        });
+        assert!(ple(&lobs).is_ok());
     }
 
     #[test]

@@ -287,7 +287,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
             Policy::ReportAndStop => Ok(None),
             Policy::DropOffending { max_drops } => self.drop_bounded(conflict, max_drops),
             #[cfg(feature = "std")]
-            Policy::DropOffendingLp { max_drops } => match self.drop_lp() {
+            Policy::DropOffendingLp { max_drops } => match self.drop_lp(conflict) {
                 Ok(Some(r)) => Ok(Some(r)),
                 // No LP-ranked single drop works, or the solver failed (numerically hard
                 // cases): the bounded search decides, so a solver failure never loses a LOB.
@@ -431,25 +431,55 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
         }))
     }
 
-    /// Single drops in decreasing order of LP slack (the top four positive-slack LOBs);
-    /// `None` when none of them alone leaves a consistent rest.
+    /// Single drops: the top four positive-slack LOBs of the LP together with the members of
+    /// the detected conflict, each tried; the one whose rest is consistent with the least
+    /// angular violation wins (ties go to the larger LP slack). `None` when no candidate
+    /// alone leaves a consistent rest.
+    ///
+    /// Taking the *first* LP-ranked candidate that leaves a consistent rest (as this once
+    /// did) locks onto a wrong region under many outliers: the L1 optimum can sit between
+    /// clusters, rank a good LOB first, and its drop leaves a small, consistent, wrong
+    /// region (issue 11: 1.4 km miss with a 3.7 m semi-major at 30 % outliers). Scoring
+    /// every candidate by the same criterion as [`Policy::DropOffending`] makes the LP an
+    /// additional source of candidates, never a worse choice.
     #[cfg(feature = "std")]
-    fn drop_lp(&mut self) -> Result<Option<Recovery>, IntegrityError> {
+    fn drop_lp(&mut self, conflict: &Conflict) -> Result<Option<Recovery>, IntegrityError> {
         /// Candidates considered from the top of the LP ranking.
         const TOP: usize = 4;
-        let ranked = super::lp::min_violation(self)?.ranked(super::lp::SLACK_THRESHOLD_RAD);
-        for (i, _) in ranked.iter().take(TOP) {
-            let mut set = LobSet::new();
-            set.insert(*i);
-            if let Ok((f, v)) = self.try_drop(&set)? {
-                self.apply_drop(&set, f);
-                return Ok(Some(Recovery::Dropped {
-                    lobs: set,
-                    violation_rad: v,
-                }));
+        let ranked = match super::lp::min_violation(self) {
+            Ok(lp) => lp.ranked(super::lp::SLACK_THRESHOLD_RAD),
+            Err(IntegrityError::Lp { .. }) => Vec::new(),
+            Err(e) => return Err(e),
+        };
+        let mut candidates: heapless::Vec<u32, { TOP + super::conflict::LOB_SET_CAPACITY }> =
+            heapless::Vec::new();
+        for i in ranked
+            .iter()
+            .take(TOP)
+            .map(|(i, _)| *i)
+            .chain(conflict.lobs().as_slice().iter().copied())
+        {
+            if !candidates.contains(&i) {
+                let _ = candidates.push(i);
             }
         }
-        Ok(None)
+        let mut best: Option<(LobSet, ConvexRegion<N>, f64)> = None;
+        for i in candidates {
+            let mut set = LobSet::new();
+            set.insert(i);
+            if let Ok((f, v)) = self.try_drop(&set)? {
+                if best.as_ref().is_none_or(|b| v < b.2) {
+                    best = Some((set, f, v));
+                }
+            }
+        }
+        Ok(best.map(|(set, f, v)| {
+            self.apply_drop(&set, f);
+            Recovery::Dropped {
+                lobs: set,
+                violation_rad: v,
+            }
+        }))
     }
 
     fn inflate(

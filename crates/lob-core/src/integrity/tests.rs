@@ -376,3 +376,39 @@ fn monte_carlo_empty_rate_is_consistent_with_three_sigma() {
     assert!(emptied > 0, "no run emptied F in {RUNS}");
     assert!(truth_in_f >= all_within);
 }
+
+/// One replay-like pass: LOBs from a circle of radius 2 km around `truth`, Gaussian noise σ,
+/// a fraction `outliers` of ±30° errors; returns (miss of F's vertex mean, F holds truth).
+fn outlier_pass(policy: Policy, seed: u64, outliers: f64, n: usize) -> (f64, bool) {
+    let truth = Point::new(300.0, -200.0);
+    let mut rng = SimRng::new(seed, 7);
+    let mut f: Region = ConsistentRegion::new(&area()).unwrap();
+    for k in 0..n {
+        let a = k as f64 * core::f64::consts::TAU / n as f64 * 1.5;
+        let p = truth + Point::new(math::cos(a), math::sin(a)) * 2000.0;
+        let mut err = 1.0 * rng.gaussian();
+        if rng.uniform() < outliers {
+            err += if rng.uniform() < 0.5 { 30.0 } else { -30.0 };
+        }
+        let _ = f.add(&lob_toward(p, truth, err, 3.0), policy);
+    }
+    let v = f.region().vertices();
+    let c = v.iter().fold(Point::zeros(), |s, p| s + p) / v.len().max(1) as f64;
+    ((c - truth).norm(), f.region().contains(truth))
+}
+
+/// Issue 11: `drop-lp` used to lock onto a wrong region at 10–30 % outliers (1.0–1.5 km miss
+/// with a small, consistent region) where `drop` stayed within tens of metres. These seeds
+/// reproduced it; now `drop-lp` scores its candidates like `drop` and is never worse.
+#[test]
+fn drop_lp_does_not_lock_onto_a_wrong_region_under_many_outliers() {
+    for (frac, seed) in [(0.3, 1), (0.3, 5), (0.1, 5)] {
+        let d = outlier_pass(Policy::DropOffending { max_drops: 1 }, seed, frac, 60);
+        let l = outlier_pass(Policy::DropOffendingLp { max_drops: 1 }, seed, frac, 60);
+        assert!(d.0 < 50.0 && d.1, "drop, {frac} seed {seed}: {d:?}");
+        assert!(
+            l.0 <= d.0 + 1.0 && l.1,
+            "drop-lp, {frac} seed {seed}: {l:?} vs drop {d:?}"
+        );
+    }
+}
