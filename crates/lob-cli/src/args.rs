@@ -246,6 +246,10 @@ pub struct ReplayArgs {
     /// Origin of the local frame, `LAT,LON` degrees (default: the first row's position).
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub origin: Option<String>,
+    /// Accept rows farther than 200 km from the origin (the local frame then distorts them;
+    /// the replay says so in a warning). Without it such a log is refused.
+    #[arg(long)]
+    pub allow_far_origin: bool,
     /// LOBs taken closer than this to the current estimate are near-field: dropped, m.
     #[arg(long, default_value_t = 50.0)]
     pub near_field_m: f64,

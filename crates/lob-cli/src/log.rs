@@ -203,6 +203,38 @@ impl Ctx<'_> {
     }
 }
 
+/// Row numbers as compact ranges for a one-line message: `[5, 6, 7, 8, 9, 12]` →
+/// `"5–9, 12"`; past 20 ranges the rest is counted (`"…, and 37 more rows"`).
+pub fn compact_rows(rows: &[usize]) -> String {
+    const SHOWN: usize = 20;
+    let mut sorted = rows.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    let mut ranges: Vec<(usize, usize)> = Vec::new();
+    for r in sorted {
+        match ranges.last_mut() {
+            Some((_, hi)) if *hi + 1 == r => *hi = r,
+            _ => ranges.push((r, r)),
+        }
+    }
+    let mut parts: Vec<String> = ranges
+        .iter()
+        .take(SHOWN)
+        .map(|&(lo, hi)| {
+            if lo == hi {
+                lo.to_string()
+            } else {
+                format!("{lo}–{hi}")
+            }
+        })
+        .collect();
+    if ranges.len() > SHOWN {
+        let rest: usize = ranges[SHOWN..].iter().map(|(lo, hi)| hi - lo + 1).sum();
+        parts.push(format!("and {rest} more rows"));
+    }
+    parts.join(", ")
+}
+
 /// Reads and parses a log file.
 pub fn load(path: &std::path::Path) -> Result<Log, LogError> {
     let shown = path.display().to_string();
@@ -254,6 +286,37 @@ pub fn parse(file: &str, text: &str) -> Result<Log, LogError> {
             generic_rows(&mut ctx, first_line, &header, &lines[1..]),
         )
     };
+    let max_rows = lob_scenario::limits::MAX_LOG_ROWS;
+    if rows.len() > max_rows {
+        ctx.problem(
+            0,
+            first_line,
+            None,
+            format!(
+                "the log has {} data rows, more than the limit of {max_rows}; split it",
+                rows.len()
+            ),
+            "too many rows",
+        );
+    }
+    let mut labels = std::collections::BTreeSet::new();
+    for r in &rows {
+        labels.insert(r.target.as_deref());
+        if labels.len() > lob_scenario::limits::MAX_LOG_TARGETS {
+            ctx.problem(
+                r.row,
+                r.line,
+                None,
+                format!(
+                    "row {} brings the log past the limit of {} distinct target labels",
+                    r.row,
+                    lob_scenario::limits::MAX_LOG_TARGETS
+                ),
+                "too many targets",
+            );
+            break;
+        }
+    }
     if ctx.problems.is_empty() && rows.is_empty() {
         ctx.problem(
             0,
@@ -484,17 +547,22 @@ fn kraken_rows(ctx: &mut Ctx<'_>, lines: &[(usize, &str)]) -> Vec<LogRow> {
         let conf = num(ctx, row, line, 2, "confidence", f[2]);
         let lat = num(ctx, row, line, 8, "latitude", f[8]);
         let lon = num(ctx, row, line, 9, "longitude", f[9]);
-        let heading = |i: usize| {
-            f.get(i)
-                .and_then(|s| s.trim().parse::<f64>().ok())
-                .filter(|h| h.is_finite())
+        // A heading field that is present must parse: `N/A` is a row error, never heading 0
+        // (that would silently turn the DoA by the vehicle's heading).
+        let heading = |ctx: &mut Ctx<'_>, i: usize, name: &str| match f.get(i) {
+            Some(s) if !s.trim().is_empty() => num(ctx, row, line, i, name, s).map(Some),
+            _ => Some(None),
         };
-        // The compass heading (field 12) when present, else the GPS heading (field 11).
-        let hdg = heading(11).or_else(|| heading(10));
-        let (Some(t), Some(doa), Some(conf), Some(lat), Some(lon)) = (t, doa, conf, lat, lon)
+        let gps = heading(ctx, 10, "gps_heading_deg");
+        let compass = heading(ctx, 11, "compass_heading_deg");
+        let (Some(t), Some(doa), Some(conf), Some(lat), Some(lon), Some(gps), Some(compass)) =
+            (t, doa, conf, lat, lon, gps, compass)
         else {
             continue;
         };
+        // The compass heading (field 12) when present, else the GPS heading (field 11);
+        // neither: the DoA is taken as an azimuth already (a fixed, north-aligned station).
+        let hdg = compass.or(gps);
         let r = LogRow {
             row,
             line,
@@ -552,6 +620,52 @@ mod tests {
     fn missing_required_column() {
         let e = parse("l.csv", "lat,lon\n1,2\n").unwrap_err();
         assert!(e.problems()[0].message.contains("no `bearing_deg` column"));
+    }
+
+    /// Issue 11: a heading field that does not parse (`N/A`) used to be taken as heading 0
+    /// (estimate 1 km off); now it is a row error naming the field's column.
+    #[test]
+    fn kraken_heading_that_does_not_parse_is_a_row_error() {
+        let t = "1700000000123,30,12.5,-20,433920000,UCA,150,station1,47.0,8.0,N/A,,0,0,0,0,0\n";
+        let e = parse("k.csv", t).unwrap_err();
+        let p = e.problems();
+        assert_eq!(p.len(), 1, "{p:?}");
+        assert!(
+            p[0].message
+                .contains("`gps_heading_deg` is not a number: `N/A`"),
+            "{}",
+            p[0]
+        );
+        assert_eq!((p[0].row, p[0].column), (1, t.find("N/A").unwrap() + 1));
+        let t = "1700000000123,30,12.5,-20,433920000,UCA,150,station1,47.0,8.0,90,inf,0\n";
+        let e = parse("k.csv", t).unwrap_err();
+        assert!(e.problems()[0]
+            .message
+            .contains("`compass_heading_deg` must be finite"));
+    }
+
+    #[test]
+    fn rows_are_named_compactly() {
+        assert_eq!(compact_rows(&[12, 5, 6, 7, 8, 9]), "5–9, 12");
+        assert_eq!(compact_rows(&[3]), "3");
+        let many: Vec<usize> = (1..=100).map(|i| 2 * i).collect();
+        let s = compact_rows(&many);
+        assert!(
+            s.starts_with("2, 4, 6") && s.ends_with("and 80 more rows"),
+            "{s}"
+        );
+    }
+
+    #[test]
+    fn too_many_target_labels_is_a_limit_error() {
+        let mut t = String::from("lat,lon,bearing_deg,target\n");
+        for i in 0..=lob_scenario::limits::MAX_LOG_TARGETS {
+            t.push_str(&format!("47.0,8.0,45,T{i}\n"));
+        }
+        let e = parse("l.csv", &t).unwrap_err();
+        assert!(e.problems()[0]
+            .message
+            .contains("limit of 64 distinct target labels"));
     }
 
     #[test]

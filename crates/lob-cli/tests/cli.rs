@@ -803,7 +803,7 @@ fn replay_text_and_conventions() {
         "3",
     ]);
     assert_eq!(code(&o), 0);
-    assert!(stdout(&o).contains("inconsistent rows: [33]"));
+    assert!(stdout(&o).contains("inconsistent rows: 33"));
     // The same bearings written in the math convention give the same answer.
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(root().join("scenarios/logs/flight-1.csv")).unwrap();

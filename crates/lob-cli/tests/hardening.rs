@@ -348,3 +348,150 @@ fn parallel_bearings_give_no_estimate_not_the_north_pole() {
     assert!(v["final"]["estimate_latlon"].is_null(), "{}", v["final"]);
     assert_eq!(v["final"]["bounded"], false);
 }
+
+/// `replay --origin` with lat/lon swapped used to answer 1,511 km off with exit 0; now the
+/// rows beyond the frame's limit are refused (usage error) unless `--allow-far-origin`.
+#[test]
+fn replay_origin_far_from_the_data_is_refused_unless_allowed() {
+    let log = "scenarios/logs/flight-1.csv";
+    let o = lob(&[
+        "replay",
+        log,
+        "--epsilon-deg",
+        "3",
+        "--origin",
+        "8.54,47.37",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("beyond the local frame's limit of 200 km"),
+        "{e}"
+    );
+    assert!(e.contains("--allow-far-origin"), "{e}");
+    let o = lob(&[
+        "replay",
+        log,
+        "--epsilon-deg",
+        "3",
+        "--origin",
+        "8.54,47.37",
+        "--allow-far-origin",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let w = v["warnings"].to_string();
+    assert!(w.contains("distorted (--allow-far-origin)"), "{w}");
+}
+
+#[test]
+fn replay_origin_at_a_pole_is_refused() {
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+        "--origin",
+        "90,0",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cannot anchor a local frame"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// KrakenSDR heading `N/A` used to be taken as heading 0 (estimate 1 km off).
+#[test]
+fn kraken_heading_na_is_a_located_row_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write(
+        dir.path(),
+        "k.csv",
+        "1700000000123,30,12.5,-20,433920000,UCA,150,st1,47.0,8.0,N/A,,0\n\
+         1700000001123,40,12.5,-20,433920000,UCA,150,st1,47.001,8.0,90,,0\n",
+    );
+    for sub in ["validate", "replay"] {
+        let o = lob(&[sub, &f, "--epsilon-deg", "3"][..if sub == "validate" { 2 } else { 4 }]);
+        assert_eq!(code(&o), 4, "{sub}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("`gps_heading_deg` is not a number: `N/A`"),
+            "{e}"
+        );
+        assert!(e.contains("k.csv:1:"), "{e}");
+    }
+}
+
+/// A 100k-row log used to keep 1,024 rows per target, mark the rest `not_processed` with
+/// exit 0 and print one warning line per row; now it is one error naming the limit.
+#[test]
+fn a_log_beyond_the_rows_per_target_limit_is_one_limit_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut t = String::from("lat,lon,bearing_deg\n");
+    for i in 0..100_000 {
+        let k = i as f64 * 1e-5;
+        t.push_str(&format!(
+            "{:.6},{:.6},45\n",
+            47.0 + k % 0.01,
+            8.0 + (k * 7.0) % 0.01
+        ));
+    }
+    let f = write(dir.path(), "big.csv", &t);
+    let o = lob(&["replay", &f, "--epsilon-deg", "3"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("more than 1024 rows") && e.contains("row 1025"),
+        "{e}"
+    );
+    assert_eq!(
+        e.matches("row").count() < 10,
+        true,
+        "one message, not one per row: {e}"
+    );
+}
+
+/// 100k distinct target labels used to take 6 GB; now a limit error at the 65th label.
+#[test]
+fn too_many_target_labels_is_a_limit_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut t = String::from("lat,lon,bearing_deg,target\n");
+    for i in 0..100_000 {
+        t.push_str(&format!("47.0,8.0,45,T{i}\n"));
+    }
+    let f = write(dir.path(), "labels.csv", &t);
+    let o = lob(&["replay", &f, "--epsilon-deg", "3"]);
+    assert_eq!(code(&o), 4, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("limit of 64 distinct target labels"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// A warning about N rows is one line naming the rows compactly.
+#[test]
+fn warnings_about_many_rows_are_one_compact_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut t = String::from("lat,lon,bearing_deg,time\n47.0,8.0,45,0\n47.001,8.0,90,1\n");
+    for _ in 0..6 {
+        t.push_str("47.001,8.0,90,1\n");
+    }
+    let f = write(dir.path(), "dups.csv", &t);
+    let o = lob(&["replay", &f, "--epsilon-deg", "3", "--format", "json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let w: Vec<String> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap().to_string())
+        .collect();
+    let dup: Vec<&String> = w.iter().filter(|x| x.contains("duplicate")).collect();
+    assert_eq!(dup.len(), 1, "{w:?}");
+    assert!(dup[0].ends_with("rows 3–8"), "{w:?}");
+}

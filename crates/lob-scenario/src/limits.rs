@@ -14,6 +14,8 @@ pub const MAX_JOBS: usize = 1024;
 pub const MAX_LOG_ROWS: usize = 1_000_000;
 /// Most distinct `target` labels in one replayed log.
 pub const MAX_LOG_TARGETS: usize = 64;
+/// Most rows of one target in a replayed log (the LOB history each target's region keeps).
+pub const MAX_LOG_ROWS_PER_TARGET: usize = 1_024;
 /// Most no-fly zones of a scenario (circles plus polygons; the core's own capacities apply too).
 pub const MAX_ZONES: usize = 1_000;
 /// Most truth targets of a scenario (the core's capacity applies too).

@@ -467,6 +467,20 @@ impl Resolver<'_> {
             );
             return None;
         }
+        if let Some((i, j)) = self_intersection(&pts) {
+            self.problem(
+                span,
+                format!(
+                    "`{key}` is self-intersecting: edge {}–{} crosses edge {}–{} (vertices numbered from 1); give the outline in order",
+                    i + 1,
+                    (i + 1) % pts.len() + 1,
+                    j + 1,
+                    (j + 1) % pts.len() + 1
+                ),
+                "self-intersecting polygon",
+            );
+            return None;
+        }
         // Store counter-clockwise (SPEC §3 polygons are CCW).
         let mut pts = pts;
         if area2 < 0.0 {
@@ -1276,6 +1290,47 @@ impl Resolver<'_> {
         }
         Some(sweep)
     }
+}
+
+/// The first pair of non-adjacent edges (by their first vertex) of the closed polygon `p`
+/// that touch or cross; `None` for a simple polygon. O(n²) for n ≤ 32 vertices.
+fn self_intersection(p: &[Xy]) -> Option<(usize, usize)> {
+    let n = p.len();
+    let orient =
+        |a: Xy, b: Xy, c: Xy| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let on = |a: Xy, b: Xy, c: Xy| {
+        c[0] >= a[0].min(b[0])
+            && c[0] <= a[0].max(b[0])
+            && c[1] >= a[1].min(b[1])
+            && c[1] <= a[1].max(b[1])
+    };
+    let cross = |a: Xy, b: Xy, c: Xy, d: Xy| {
+        let (o1, o2, o3, o4) = (
+            orient(a, b, c),
+            orient(a, b, d),
+            orient(c, d, a),
+            orient(c, d, b),
+        );
+        if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+            return true;
+        }
+        (o1 == 0.0 && on(a, b, c))
+            || (o2 == 0.0 && on(a, b, d))
+            || (o3 == 0.0 && on(c, d, a))
+            || (o4 == 0.0 && on(c, d, b))
+    };
+    for i in 0..n {
+        for j in i + 1..n {
+            // Adjacent edges share a vertex by construction.
+            if j == i + 1 || (i == 0 && j == n - 1) {
+                continue;
+            }
+            if cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
 }
 
 fn dist(a: Xy, b: Xy) -> f64 {

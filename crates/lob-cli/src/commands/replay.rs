@@ -21,8 +21,8 @@ use std::fmt::Write;
 
 /// Region vertex capacity.
 const REGION_VERTICES: usize = 64;
-/// LOB history capacity per target.
-const HISTORY: usize = 1024;
+/// LOB history capacity per target (a stated limit: more rows of one target are an error).
+const HISTORY: usize = lob_scenario::limits::MAX_LOG_ROWS_PER_TARGET;
 /// Confidence at and above which a KrakenSDR LOB has full weight.
 const FULL_CONFIDENCE: f64 = 10.0;
 
@@ -176,6 +176,57 @@ fn parse_origin(s: &str) -> Result<LatLonDeg, CliError> {
     })
 }
 
+/// Every row must lie within [`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M)
+/// of the frame's origin: farther (an `--origin` with lat/lon swapped, a log spanning
+/// continents) the tangent-plane frame distorts the geometry and the answer is unreliable.
+/// Refused unless `--allow-far-origin`, which turns it into a warning.
+fn check_frame(
+    a: &ReplayArgs,
+    frame: &GeoFrame,
+    log: &log::Log,
+    origin_source: &str,
+    warnings: &mut Vec<String>,
+) -> Result<(), CliError> {
+    let limit = lob_scenario::limits::MAX_ORIGIN_DISTANCE_M;
+    let far: Vec<(usize, f64)> = log
+        .rows
+        .iter()
+        .map(|r| {
+            let d = frame.distance_m(LatLonDeg {
+                lat_deg: r.lat,
+                lon_deg: r.lon,
+            });
+            (r.row, d)
+        })
+        .filter(|(_, d)| !(*d <= limit))
+        .collect();
+    if far.is_empty() {
+        return Ok(());
+    }
+    let worst = far.iter().map(|(_, d)| *d).fold(0.0f64, f64::max);
+    let rows: Vec<usize> = far.iter().map(|(r, _)| *r).collect();
+    let o = frame.origin();
+    let msg = format!(
+        "{} row(s) lie beyond the local frame's limit of {:.0} km from the origin {},{} ({origin_source}), up to {}: rows {}",
+        far.len(),
+        limit / 1000.0,
+        o.lat_deg,
+        o.lon_deg,
+        lob_scenario::geo::km(worst),
+        log::compact_rows(&rows)
+    );
+    if a.allow_far_origin {
+        warnings.push(format!(
+            "{msg}; distances and bearings there are distorted (--allow-far-origin)"
+        ));
+        Ok(())
+    } else {
+        Err(CliError::Usage(format!(
+            "{msg}. Check --origin (LAT,LON order) or split the log; --allow-far-origin accepts the distortion"
+        )))
+    }
+}
+
 fn xy(p: Point) -> [f64; 2] {
     [p.x, p.y]
 }
@@ -205,7 +256,28 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             )
         }
     };
-    let frame = GeoFrame::new(origin);
+    let frame = GeoFrame::try_new(origin).map_err(|e| {
+        CliError::Usage(format!(
+            "origin {},{} ({origin_source}) cannot anchor a local frame: {e}",
+            origin.lat_deg, origin.lon_deg
+        ))
+    })?;
+    let mut warnings = Vec::new();
+    check_frame(a, &frame, log, origin_source, &mut warnings)?;
+    let mut per_target: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in &log.rows {
+        let n = per_target
+            .entry(r.target.as_deref().unwrap_or("T1"))
+            .or_default();
+        *n += 1;
+        if *n > HISTORY {
+            return Err(CliError::Limit(format!(
+                "target `{}` has more than {HISTORY} rows (row {} is the first beyond): the limit of rows per target; split the log",
+                crate::console::printable(r.target.as_deref().unwrap_or("T1")),
+                r.row
+            )));
+        }
+    }
     let method = match a.ellipse {
         EllipseArg::Vertex => EllipseMethod::Vertex,
         EllipseArg::Area => EllipseMethod::Area,
@@ -244,7 +316,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         }
         OnInconsistent::Stop => Policy::Stop,
     };
-    let mut warnings = Vec::new();
+    let mut not_processed: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     let mut states: BTreeMap<String, TargetState> = BTreeMap::new();
     let mut rows: Vec<RowReport> = Vec::with_capacity(log.rows.len());
     let mut stopped = false;
@@ -445,7 +517,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
                 row.status = "not_processed".to_string();
                 row.weight = 0.0;
                 row.note = Some(format!("integrity: {e}"));
-                warnings.push(format!("row {}: {e}", r.row));
+                not_processed.entry(e.to_string()).or_default().push(r.row);
             }
         }
         fill_estimate(&frame, method, state, &mut row);
@@ -471,24 +543,31 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             .map(|r| r.row)
             .collect::<Vec<_>>()
     };
+    for (why, at) in &not_processed {
+        warnings.push(format!(
+            "{} row(s) not processed ({why}): rows {}",
+            at.len(),
+            log::compact_rows(at)
+        ));
+    }
     let inconsistent = pick("inconsistent");
     let near_field = pick("near_field");
     let low_confidence = pick("low_confidence");
     let duplicate = pick("duplicate");
     if !near_field.is_empty() {
         warnings.push(format!(
-            "{} near-field LOB(s) (closer than {} m to the estimate) dropped: rows {:?}",
+            "{} near-field LOB(s) (closer than {} m to the estimate) dropped: rows {}",
             near_field.len(),
             a.near_field_m,
-            near_field
+            log::compact_rows(&near_field)
         ));
     }
     if !low_confidence.is_empty() {
         warnings.push(format!(
-            "{} low-confidence LOB(s) (confidence < {}) dropped: rows {:?}",
+            "{} low-confidence LOB(s) (confidence < {}) dropped: rows {}",
             low_confidence.len(),
             a.min_confidence,
-            low_confidence
+            log::compact_rows(&low_confidence)
         ));
     }
     if rows
@@ -498,13 +577,13 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
         warnings.push(format!("LOBs with confidence below {FULL_CONFIDENCE} are down-weighted in the point estimate (weight = confidence/{FULL_CONFIDENCE})"));
     }
     if !duplicate.is_empty() {
-        warnings.push(format!("{} duplicate row(s) (same position, bearing and time as the previous row) ignored: rows {:?}", duplicate.len(), duplicate));
+        warnings.push(format!("{} duplicate row(s) (same position, bearing and time as the previous row) ignored: rows {}", duplicate.len(), log::compact_rows(&duplicate)));
     }
     if !inconsistent.is_empty() {
         warnings.push(format!(
-            "{} inconsistent LOB(s) flagged (SPEC §6): rows {:?}",
+            "{} inconsistent LOB(s) flagged (SPEC §6): rows {}",
             inconsistent.len(),
-            inconsistent
+            log::compact_rows(&inconsistent)
         ));
     }
     Ok(ReplayReport {
@@ -676,7 +755,7 @@ fn text(r: &ReplayReport) -> String {
         if r.inconsistent.is_empty() {
             "none".to_string()
         } else {
-            format!("{:?}", r.inconsistent)
+            log::compact_rows(&r.inconsistent)
         }
     );
     for w in &r.warnings {
