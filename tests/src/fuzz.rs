@@ -190,7 +190,9 @@ pub fn core_ellipses(data: &[u8]) {
         ellipses_of(&v);
         if let (Some(p), Some(a), Some(b), Some(c)) = (v.first(), v.get(1), v.get(2), v.get(3)) {
             let cov = lob_core::frame::Matrix2::new(a.x, a.y, a.y, b.x);
-            if let Ok(e) = lob_core::ellipse::confidence_ellipse(*p, &cov, c.x.abs() % 1.0) {
+            if let Ok(e) =
+                lob_core::ellipse::confidence::confidence_ellipse(*p, &cov, c.x.abs() % 1.0)
+            {
                 check_ellipse(&e, "confidence ellipse");
             }
         }

@@ -252,8 +252,10 @@ fn is_kraken(fields: &[&str]) -> bool {
         && matches!(fields[5].trim(), "UCA" | "ULA" | "Custom")
 }
 
-/// Parses log text; `file` names it in messages.
+/// Parses log text; `file` names it in messages. A leading UTF-8 byte-order mark (as
+/// spreadsheet exports write) is skipped; CRLF line ends are accepted.
 pub fn parse(file: &str, text: &str) -> Result<Log, LogError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut line_starts = vec![0];
     line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
     let mut ctx = Ctx {

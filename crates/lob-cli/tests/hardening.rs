@@ -495,3 +495,71 @@ fn warnings_about_many_rows_are_one_compact_line() {
     assert_eq!(dup.len(), 1, "{w:?}");
     assert!(dup[0].ends_with("rows 3–8"), "{w:?}");
 }
+
+/// The bad-input catalogue for logs: each kind of bad file gets its typed error (exit 4 for
+/// content, 5 for an unreadable file) with the position, or the documented behaviour.
+#[test]
+fn log_catalogue() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let check = |name: &str, bytes: &[u8], want_code: i32, needle: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let o = lob(&["replay", p.to_str().unwrap(), "--epsilon-deg", "3"]);
+        assert_eq!(code(&o), want_code, "{name}: {}", stderr(&o));
+        let all = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+        assert!(all.contains(needle), "{name}: expected `{needle}` in {all}");
+    };
+    // BOM + CRLF (a spreadsheet export): read as text.
+    check(
+        "bom.csv",
+        b"\xef\xbb\xbflat,lon,bearing_deg\r\n47.0,8.0,45\r\n47.001,8.0,90\r\n",
+        0,
+        "2 rows",
+    );
+    check("empty.csv", b"", 4, "the log has no rows");
+    check("header.csv", b"lat,lon,bearing_deg\n", 4, "no data rows");
+    // One row: documented — used, region not bounded yet, no estimate.
+    check(
+        "one.csv",
+        b"lat,lon,bearing_deg\n47.0,8.0,45\n",
+        0,
+        "region NOT bounded yet",
+    );
+    check(
+        "trunc.csv",
+        b"lat,lon,bearing_deg\n47.0,8.0,45\n47.0,8.",
+        4,
+        "trunc.csv:3:1: row 2: has 2 fields, the header has 3",
+    );
+    check(
+        "nan.csv",
+        b"lat,lon,bearing_deg\n47.0,8.0,nan\n47.0,8.0,inf\n",
+        4,
+        "nan.csv:2:10: row 1: `bearing_deg` must be finite",
+    );
+    check(
+        "range.csv",
+        b"lat,lon,bearing_deg\n95.0,8.0,45\n",
+        4,
+        "latitude 95 is out of range",
+    );
+    check(
+        "latin1.csv",
+        b"lat,lon,bearing_deg,target\n47.0,8.0,45,Z\xfcrich\n",
+        5,
+        "valid UTF-8",
+    );
+    check(
+        "binary.csv",
+        &[0u8, 0xff, 0xfe, 7, 0, 1, 2, 3],
+        5,
+        "valid UTF-8",
+    );
+    check(
+        "dupcol.csv",
+        b"lat,lon,bearing_deg,lat\n47.0,8.0,45,47.0\n",
+        4,
+        "column `lat` appears twice",
+    );
+}
