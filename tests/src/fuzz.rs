@@ -164,7 +164,7 @@ pub fn core_estimators(data: &[u8]) {
 pub fn core_ellipses(data: &[u8]) {
     let mut f = Floats::new(data);
     let mode = f.byte();
-    if mode % 2 == 0 {
+    if mode.is_multiple_of(2) {
         let (Some(c), Some(h)) = (f.point(), f.next_f64()) else {
             return;
         };

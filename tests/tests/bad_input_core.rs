@@ -123,9 +123,11 @@ fn degenerate_vertex_lists_are_typed_ellipse_errors() {
 fn a_wedge_that_empties_the_region_is_refused_and_the_region_kept() {
     let mut f: ConvexRegion<32> =
         ConvexRegion::from_search_area(&SearchArea::square(Point::zeros(), 10_000.0)).unwrap();
-    f.add_lob(&toward(Point::new(-1000.0, 0.0), Point::zeros()))
+    let _ = f
+        .add_lob(&toward(Point::new(-1000.0, 0.0), Point::zeros()))
         .unwrap();
-    f.add_lob(&toward(Point::new(0.0, -1000.0), Point::zeros()))
+    let _ = f
+        .add_lob(&toward(Point::new(0.0, -1000.0), Point::zeros()))
         .unwrap();
     let before: Vec<Point> = f.vertices().to_vec();
     // Points away from the region: would empty it.

@@ -448,9 +448,8 @@ fn a_log_beyond_the_rows_per_target_limit_is_one_limit_error() {
         e.contains("more than 1024 rows") && e.contains("row 1025"),
         "{e}"
     );
-    assert_eq!(
+    assert!(
         e.matches("row").count() < 10,
-        true,
         "one message, not one per row: {e}"
     );
 }
