@@ -562,3 +562,47 @@ fn log_catalogue() {
         "column `lat` appears twice",
     );
 }
+
+/// Control characters in names used to make map.kml and plot.svg malformed XML.
+#[test]
+fn control_characters_in_names_give_well_formed_kml_and_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("scenarios/thesis-single.toml")).unwrap();
+    let text = base
+        .replace(
+            "name = \"thesis-single\"",
+            "name = \"evil\\u0001\\u001b<x>&'\\\"\"",
+        )
+        .replace("name = \"T1\"", "name = \"T\\u0007\\u000b1\"");
+    let f = write(dir.path(), "evil.toml", &text);
+    let out = dir.path().join("o");
+    let o = lob(&["run", &f, "--out", out.to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    for file in ["map.kml", "plot.svg"] {
+        let s = std::fs::read_to_string(out.join(file)).unwrap();
+        let bad: Vec<char> = s
+            .chars()
+            .filter(|c| c.is_control() && !matches!(c, '\t' | '\n' | '\r'))
+            .collect();
+        assert!(
+            bad.is_empty(),
+            "{file} holds XML-forbidden characters {bad:?}"
+        );
+        assert!(!s.contains("<x>"), "{file}: markup from a name");
+        // An independent XML parser agrees (when Python is on the machine).
+        let parsed = Command::new("python3")
+            .args([
+                "-c",
+                "import sys, xml.etree.ElementTree as E; E.parse(sys.argv[1])",
+                out.join(file).to_str().unwrap(),
+            ])
+            .output();
+        if let Ok(p) = parsed {
+            assert!(
+                p.status.success(),
+                "{file}: {}",
+                String::from_utf8_lossy(&p.stderr)
+            );
+        }
+    }
+}

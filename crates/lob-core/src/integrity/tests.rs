@@ -413,3 +413,101 @@ fn drop_lp_does_not_lock_onto_a_wrong_region_under_many_outliers() {
         );
     }
 }
+
+/// One pass of the integrity study: 60 LOBs from 1.5 turns of a 2 km circle, Gaussian noise
+/// σ = 1° plus `bias_deg`, a fraction `outliers` of ±30° errors, wedges of half-width `eps_deg`.
+/// Returns (some LOB would have emptied F, F holds the truth, miss of F's vertex mean).
+#[cfg(feature = "lp")]
+fn study_pass(
+    policy: Policy,
+    seed: u64,
+    eps_deg: f64,
+    bias_deg: f64,
+    outliers: f64,
+) -> (bool, bool, f64) {
+    let truth = Point::new(300.0, -200.0);
+    let n = 60;
+    let mut rng = SimRng::new(seed, 11);
+    let mut f: Region = ConsistentRegion::new(&area()).unwrap();
+    let mut emptied = false;
+    for k in 0..n {
+        let a = k as f64 * core::f64::consts::TAU / n as f64 * 1.5;
+        let p = truth + Point::new(math::cos(a), math::sin(a)) * 2000.0;
+        let mut err = bias_deg + rng.gaussian();
+        if rng.uniform() < outliers {
+            err += if rng.uniform() < 0.5 { 30.0 } else { -30.0 };
+        }
+        match f.add(&lob_toward(p, truth, err, eps_deg), policy) {
+            Ok(AddReport::Accepted { .. }) => {}
+            _ => emptied = true,
+        }
+    }
+    let v = f.region().vertices();
+    let c = v.iter().fold(Point::zeros(), |s, p| s + p) / v.len().max(1) as f64;
+    (emptied, f.region().contains(truth), (c - truth).norm())
+}
+
+/// The integrity study of docs/integrity-study.md (run by hand, release):
+/// `cargo test --release -p lob-core --lib integrity_study -- --ignored --nocapture`
+#[cfg(feature = "lp")]
+#[test]
+#[ignore]
+fn integrity_study() {
+    use crate::crlb::FisherInformation;
+    let truth = Point::new(300.0, -200.0);
+    let mut fim = FisherInformation::new();
+    for k in 0..60 {
+        let a = k as f64 * core::f64::consts::TAU / 60.0 * 1.5;
+        let p = truth + Point::new(math::cos(a), math::sin(a)) * 2000.0;
+        fim.add(p, truth, 1f64.to_radians()).unwrap();
+    }
+    let crlb = fim.semi_major_m();
+    std::println!("CRLB 1σ semi-major at the truth: {crlb:.2} m (60 LOBs, σ = 1°, r = 2 km)");
+    let configs: [(&str, f64, f64, f64); 8] = [
+        ("ε=2σ", 2.0, 0.0, 0.0),
+        ("ε=3σ", 3.0, 0.0, 0.0),
+        ("ε=4σ", 4.0, 0.0, 0.0),
+        ("ε=3σ bias 0.5σ", 3.0, 0.5, 0.0),
+        ("ε=3σ 5% outliers", 3.0, 0.0, 0.05),
+        ("ε=3σ 10% outliers", 3.0, 0.0, 0.10),
+        ("ε=3σ 20% outliers", 3.0, 0.0, 0.20),
+        ("ε=3σ 30% outliers", 3.0, 0.0, 0.30),
+    ];
+    let policies: [(&str, Policy); 4] = [
+        ("drop", Policy::DropOffending { max_drops: 1 }),
+        ("drop(2)", Policy::DropOffending { max_drops: 2 }),
+        ("drop-lp", Policy::DropOffendingLp { max_drops: 1 }),
+        (
+            "inflate",
+            Policy::InflateEpsilon {
+                factor: 1.5,
+                max_deg: 30.0,
+            },
+        ),
+    ];
+    let runs = 100u64;
+    std::println!("| noise | policy | region emptied | F holds truth | median miss (m) | median miss / CRLB | p90 miss (m) |");
+    std::println!("|---|---|---|---|---|---|---|");
+    for (label, eps, bias, out) in configs {
+        for (pname, pol) in policies {
+            let mut emptied = 0;
+            let mut covered = 0;
+            let mut miss = std::vec::Vec::new();
+            for seed in 1..=runs {
+                let (e, c, m) = study_pass(pol, seed, eps, bias, out);
+                emptied += usize::from(e);
+                covered += usize::from(c);
+                miss.push(m);
+            }
+            miss.sort_by(f64::total_cmp);
+            let med = miss[miss.len() / 2];
+            let p90 = miss[miss.len() * 9 / 10];
+            std::println!(
+                "| {label} | {pname} | {:.0} % | {:.0} % | {med:.1} | {:.1} | {p90:.1} |",
+                100.0 * emptied as f64 / runs as f64,
+                100.0 * covered as f64 / runs as f64,
+                med / crlb
+            );
+        }
+    }
+}
