@@ -235,8 +235,12 @@ pub fn core_plan(data: &[u8]) {
         cfg.sensor.outlier_magnitude_deg,
         cfg.stop.goal_semi_major_m
     );
-    if let (Some(t), Some(first)) = (f.point(), cfg.targets.first_mut()) {
-        first.position = t;
+    if let Some(t) = f.point() {
+        cfg.targets.clear();
+        let _ = cfg.targets.push(lob_core::sim::config::TargetConfig {
+            position: t,
+            ..Default::default()
+        });
     }
     if preset % 2 == 1 {
         cfg.planner.preset = lob_core::plan::Preset::Thesis;

@@ -261,12 +261,10 @@ impl FisherInformation {
             return None;
         }
         let inv = 1.0 / det;
-        Some(Matrix2::new(
-            self.yy * inv,
-            -self.xy * inv,
-            -self.xy * inv,
-            self.xx * inv,
-        ))
+        let cov = Matrix2::new(self.yy * inv, -self.xy * inv, -self.xy * inv, self.xx * inv);
+        // A determinant near the smallest normal float overflows 1/det: no covariance then,
+        // never an infinite one (found by the core_estimators fuzz target).
+        cov.iter().all(|v| v.is_finite()).then_some(cov)
     }
 }
 
