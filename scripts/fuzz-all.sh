@@ -4,7 +4,7 @@
 # Needs: rustup toolchain install nightly; cargo install cargo-fuzz. No sanitizer (lob denies
 # unsafe code; ASan would only slow the search): panics, hangs and the checks are what count.
 # Crashing inputs land in fuzz/artifacts/TARGET/; copy each into
-# tests/fuzz-regressions/TARGET/ so `cargo test -p lob-tests --test fuzz_regressions`
+# fuzz/regressions/TARGET/ so `cargo test -p lob-cli --test fuzz_regressions`
 # replays it on stable (CI). Not part of CI itself.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -19,8 +19,8 @@ mkdir -p fuzz/corpus/scenario_toml fuzz/corpus/log_csv fuzz/corpus/log_kraken fu
 cp -n scenarios/*.toml scenarios/logs/*.toml fuzz/corpus/scenario_toml/ 2>/dev/null || true
 cp -n scenarios/logs/*.csv fuzz/corpus/log_csv/ 2>/dev/null || true
 printf '90.5,87,-45.1,144000000,UCA,12,st1,47.0,8.0,0,0\n' > fuzz/corpus/log_kraken/seed1
-if [ -d tests/fuzz-regressions ]; then
-  for d in tests/fuzz-regressions/*/; do
+if [ -d fuzz/regressions ]; then
+  for d in fuzz/regressions/*/; do
     t=$(basename "$d"); mkdir -p "fuzz/corpus/$t"; cp -n "$d"* "fuzz/corpus/$t/" 2>/dev/null || true
   done
 fi

@@ -1,3 +1,3 @@
-//! cargo fuzz target `core_ellipses`: see lob_tests::fuzz::core_ellipses.
+//! cargo fuzz target `core_ellipses`: see lob_fuzz::bodies::core_ellipses.
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| lob_tests::fuzz::core_ellipses(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| lob_fuzz::bodies::core_ellipses(data));

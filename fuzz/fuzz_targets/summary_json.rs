@@ -1,3 +1,3 @@
-//! cargo fuzz target `summary_json`: see lob_tests::fuzz::summary_json.
+//! cargo fuzz target `summary_json`: see lob_fuzz::bodies::summary_json.
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| lob_tests::fuzz::summary_json(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| lob_fuzz::bodies::summary_json(data));

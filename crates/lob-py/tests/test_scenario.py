@@ -41,7 +41,8 @@ def test_from_toml_equals_load(single: lobcore.Scenario, scenarios_dir: pathlib.
 @pytest.mark.parametrize(
     "text, line, column, kind, match",
     [
-        ("[agent]\nstart = [0.0, 0.0]\nspeed = 3\n", 3, 1, "unknown_key", "unknown field `speed`"),
+        ("[agent]\nstart = [0.0, 0.0]\nspeed = 3\n[[targets]]\nxy = [1.0, 0.0]\n", 3, 1,
+         "unknown_key", "unknown field `speed`"),
         ("[agent\n", 1, 7, "syntax", "unclosed table"),
         ("name = 3\n", 1, 8, "type", "invalid type"),
         (
@@ -142,7 +143,7 @@ def test_simulate_preset_and_edits(single: lobcore.Scenario) -> None:
     assert not np.array_equal(lob_default.positions, thesis.positions)
     s = single.replace({"goal.semi_major_m": 60.0})
     assert lobcore.simulate(s, seed=3).measurements < thesis.measurements
-    with pytest.raises(lobcore.InputError, match="unknown preset"):
+    with pytest.raises(lobcore.InputError, match="unknown planner preset"):
         lobcore.simulate(single, preset="best")  # type: ignore[arg-type]
     with pytest.raises(lobcore.InputError, match="seed"):
         lobcore.simulate(single, seed=-1)

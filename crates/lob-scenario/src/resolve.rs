@@ -9,42 +9,142 @@ use crate::schema::*;
 use lob_core::integrity::Policy;
 use lob_core::sim::config::{MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS};
 use lob_core::sim::mission::MAX_LOBS_PER_TARGET;
+use lob_core::vocabulary::Named;
 use miette::NamedSource;
 use std::ops::Range;
 use toml::Spanned;
 
-/// Parses and resolves the text of a scenario file; `file` names it in messages.
-pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
-    let raw: ScenarioFile = match toml::from_str(text) {
-        Ok(raw) => raw,
-        Err(e) => {
-            let span = e.span().unwrap_or(0..0);
-            let message = e.message().trim().to_string();
-            let kind = if message.starts_with("unknown field") {
-                ProblemKind::UnknownKey
-            } else if message.starts_with("invalid type")
-                || message.starts_with("missing field")
-                || message.starts_with("invalid length")
-                || message.starts_with("invalid value")
-            {
-                ProblemKind::Type
-            } else {
-                ProblemKind::Syntax
-            };
-            let label = match kind {
-                ProblemKind::UnknownKey => "unknown key",
-                ProblemKind::Type => "wrong type or missing key",
-                _ => "here",
-            };
-            let help = match kind {
-                ProblemKind::UnknownKey => {
-                    Some("see docs/scenario-format.md for every key of each table".to_string())
-                }
-                _ => None,
-            };
-            let problem = Problem::at(kind, file, text, span, message, label, help);
-            return Err(invalid(file, text, vec![problem]));
+/// The closest of `options` to `key`, when it is close enough to be a likely misspelling.
+pub fn did_you_mean<'a>(key: &str, options: &[&'a str]) -> Option<&'a str> {
+    options
+        .iter()
+        .map(|o| (strsim::jaro_winkler(key, o), *o))
+        .filter(|(score, _)| *score >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, o)| o)
+}
+
+/// The value span of the key whose span is `key` anywhere in the document.
+fn value_span_of(t: &toml::de::DeTable<'_>, key: &Range<usize>) -> Option<(Range<usize>, bool)> {
+    fn in_value(v: &toml::de::DeValue<'_>, key: &Range<usize>) -> Option<(Range<usize>, bool)> {
+        match v {
+            toml::de::DeValue::Table(t) => value_span_of(t, key),
+            toml::de::DeValue::Array(a) => a.iter().find_map(|x| in_value(x.get_ref(), key)),
+            _ => None,
         }
+    }
+    for (k, v) in t.iter() {
+        if k.span() == *key {
+            let is_table = matches!(v.get_ref(), toml::de::DeValue::Table(_))
+                || matches!(v.get_ref(), toml::de::DeValue::Array(a)
+                    if a.iter().any(|x| matches!(x.get_ref(), toml::de::DeValue::Table(_))));
+            return Some((v.span(), is_table));
+        }
+        if let Some(r) = in_value(v.get_ref(), key) {
+            return Some(r);
+        }
+    }
+    None
+}
+
+/// Blanks `key = value` (and a comma after it) with spaces, keeping every byte offset and
+/// line of the text, so that later errors still point into the original file.
+fn blank_key(text: &mut [u8], key: &Range<usize>, value: &Range<usize>) {
+    let end = value.end.min(text.len());
+    for b in text.iter_mut().take(end).skip(key.start) {
+        if *b != b'\n' {
+            *b = b' ';
+        }
+    }
+    let mut i = end;
+    while i < text.len() && (text[i] == b' ' || text[i] == b'\t') {
+        i += 1;
+    }
+    if i < text.len() && text[i] == b',' {
+        text[i] = b' ';
+    }
+}
+
+/// The fields listed by serde's "unknown field `x`, expected one of `a`, `b`" message.
+fn expected_fields(message: &str) -> Vec<&str> {
+    message
+        .split_once("expected")
+        .map(|(_, list)| list.split('`').skip(1).step_by(2).collect())
+        .unwrap_or_default()
+}
+
+/// Most unknown keys reported from one file.
+const MAX_UNKNOWN_KEYS: usize = 64;
+
+/// Parses and resolves the text of a scenario file; `file` names it in messages. Every
+/// problem is reported at once: unknown keys (each with "did you mean" when one is close)
+/// are collected and set aside so that the rest of the file is still checked.
+pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
+    let mut work: Vec<u8> = text.as_bytes().to_vec();
+    let mut early: Vec<Problem> = Vec::new();
+    let raw: Option<ScenarioFile> = loop {
+        let current = String::from_utf8_lossy(&work).into_owned();
+        let e = match toml::from_str::<ScenarioFile>(&current) {
+            Ok(raw) => break Some(raw),
+            Err(e) => e,
+        };
+        let span = e.span().unwrap_or(0..0);
+        let message = e.message().trim().to_string();
+        let kind = if message.starts_with("unknown field") {
+            ProblemKind::UnknownKey
+        } else if message.starts_with("invalid type")
+            || message.starts_with("missing field")
+            || message.starts_with("invalid length")
+            || message.starts_with("invalid value")
+        {
+            ProblemKind::Type
+        } else {
+            ProblemKind::Syntax
+        };
+        let label = match kind {
+            ProblemKind::UnknownKey => "unknown key",
+            ProblemKind::Type => "wrong type or missing key",
+            _ => "here",
+        };
+        let help = match kind {
+            ProblemKind::UnknownKey => {
+                let key = text
+                    .get(span.clone())
+                    .unwrap_or("")
+                    .trim_matches(['"', '\'']);
+                Some(match did_you_mean(key, &expected_fields(&message)) {
+                    Some(m) => {
+                        format!("did you mean `{m}`? (docs/scenario-format.md lists every key)")
+                    }
+                    None => "see docs/scenario-format.md for every key of each table".to_string(),
+                })
+            }
+            _ => None,
+        };
+        early.push(Problem::at(
+            kind,
+            file,
+            text,
+            span.clone(),
+            message,
+            label,
+            help,
+        ));
+        if kind != ProblemKind::UnknownKey || early.len() >= MAX_UNKNOWN_KEYS {
+            break None;
+        }
+        // Set the unknown key aside and parse again; stop where that is not possible.
+        let Ok(doc) = toml::de::DeTable::parse(&current) else {
+            break None;
+        };
+        match value_span_of(doc.get_ref(), &span) {
+            Some((value, false)) => blank_key(&mut work, &span, &value),
+            _ => break None,
+        }
+    };
+    let Some(raw) = raw else {
+        early.sort_by_key(|p| (p.line, p.column));
+        return Err(invalid(file, text, early));
     };
     let default_name = std::path::Path::new(file)
         .file_stem()
@@ -57,12 +157,13 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
         problems: Vec::new(),
     };
     let scenario = r.scenario(raw, default_name);
-    if r.problems.is_empty() {
+    if r.problems.is_empty() && early.is_empty() {
         if let Some(s) = scenario {
             return Ok(s);
         }
     }
-    let mut problems = r.problems;
+    let mut problems = early;
+    problems.extend(r.problems);
     problems.sort_by_key(|p| (p.line, p.column));
     Err(invalid(file, text, problems))
 }
@@ -83,12 +184,6 @@ fn invalid(file: &str, text: &str, problems: Vec<Problem>) -> ScenarioError {
         problems,
     }
 }
-
-const ELLIPSES: &[(&str, EllipseMethod)] = &[
-    ("vertex", EllipseMethod::Vertex),
-    ("area", EllipseMethod::Area),
-    ("enclosing", EllipseMethod::Enclosing),
-];
 
 struct Resolver<'a> {
     file: &'a str,
@@ -223,7 +318,20 @@ impl Resolver<'_> {
         }
     }
 
-    fn choice<T: Copy>(
+    /// A core vocabulary value ([`Named`]) by its name: the accepted names are the enum's.
+    fn choice<T: Named>(
+        &mut self,
+        v: &Option<Spanned<String>>,
+        default: &str,
+        key: &str,
+        options: &[T],
+    ) -> Option<T> {
+        let named: Vec<(&str, T)> = options.iter().map(|o| (o.name(), *o)).collect();
+        self.choice_of(v, default, key, &named)
+    }
+
+    /// One of `options` (name, value) by its name.
+    fn choice_of<T: Copy>(
         &mut self,
         v: &Option<Spanned<String>>,
         default: &str,
@@ -532,9 +640,21 @@ impl Resolver<'_> {
                 d::HEADING_DEG
             }
             (None, Some(z)) => {
-                90.0 - self.num(&Some(z.clone()), 0.0, "heading_azimuth_deg", |_| true, "")
+                90.0 - self.num(
+                    &Some(z.clone()),
+                    0.0,
+                    "heading_azimuth_deg",
+                    |v| (-360.0..=360.0).contains(&v),
+                    "must be in [-360, 360] degrees",
+                )
             }
-            (h, None) => self.num(h, d::HEADING_DEG, "heading_deg", |_| true, ""),
+            (h, None) => self.num(
+                h,
+                d::HEADING_DEG,
+                "heading_deg",
+                |v| (-360.0..=360.0).contains(&v),
+                "must be in [-360, 360] degrees",
+            ),
         };
         let second_fix = self.point(
             &a.second_fix,
@@ -559,12 +679,7 @@ impl Resolver<'_> {
             |v| v > 0.0 && v <= 360.0,
             "must be in (0, 360]",
         );
-        let motion = self.choice(
-            &a.motion,
-            d::MOTION,
-            "motion",
-            &[("chord", Motion::Chord), ("arc", Motion::Arc)],
-        );
+        let motion = self.choice(&a.motion, d::MOTION, "motion", Motion::ALL);
         let altitude_m = self.num(
             &a.altitude_m,
             d::ALTITUDE_M,
@@ -572,6 +687,9 @@ impl Resolver<'_> {
             |v| v > 0.0,
             "must be > 0",
         );
+
+        // [vehicle]
+        let vehicle = self.vehicle(raw.vehicle.as_ref(), altitude_m);
 
         // [sensor]
         let s = raw.sensor.unwrap_or(SensorFile {
@@ -590,7 +708,7 @@ impl Resolver<'_> {
             "must satisfy 0 < ε < 90",
         );
         let noise = match &s.noise {
-            None => Some(Noise::Uniform {
+            None => Some(NoiseModel::Uniform {
                 low_deg: d::NOISE_LOW_DEG,
                 high_deg: d::NOISE_HIGH_DEG,
             }),
@@ -715,43 +833,23 @@ impl Resolver<'_> {
             orbit_radius_m: None,
             shrink_per_turn_m: None,
         });
-        let preset = self.choice(
-            &p.preset,
-            d::PRESET,
-            "preset",
-            &[("thesis", Preset::Thesis), ("default", Preset::Default)],
-        );
+        let preset = self.choice(&p.preset, d::PRESET, "preset", Preset::ALL);
         let path = self.path(&p, start, &targets);
         let cost = match &p.cost {
             None => Some(None),
-            Some(_) => self
-                .choice(
-                    &p.cost,
-                    "",
-                    "cost",
-                    &[
-                        ("semi_major", Cost::SemiMajor),
-                        ("area", Cost::Area),
-                        ("crlb_semi_major", Cost::CrlbSemiMajor),
-                        ("crlb_det", Cost::CrlbDet),
-                        ("crlb_trace", Cost::CrlbTrace),
-                    ],
-                )
-                .map(Some),
+            Some(_) => self.choice(&p.cost, "", "cost", CostKind::ALL).map(Some),
         };
         let ellipse = match &p.ellipse {
             None => Some(None),
-            Some(_) => self.choice(&p.ellipse, "", "ellipse", ELLIPSES).map(Some),
+            Some(_) => self
+                .choice(&p.ellipse, "", "ellipse", EllipseMethod::ALL)
+                .map(Some),
         };
         let strategy = self.choice(
             &p.strategy,
             d::STRATEGY,
             "strategy",
-            &[
-                ("nearest_first", Strategy::NearestFirst),
-                ("max", Strategy::Max),
-                ("sum", Strategy::Sum),
-            ],
+            MultiTargetStrategy::ALL,
         );
         let samples = p
             .samples
@@ -776,7 +874,7 @@ impl Resolver<'_> {
             max_time_s: None,
             ellipse: None,
         });
-        let goal_ellipse = self.choice(&g.ellipse, d::GOAL_ELLIPSE, "ellipse", ELLIPSES);
+        let goal_ellipse = self.choice(&g.ellipse, d::GOAL_ELLIPSE, "ellipse", EllipseMethod::ALL);
         let goal = Goal {
             semi_major_m: self.num(
                 &g.semi_major_m,
@@ -943,6 +1041,7 @@ impl Resolver<'_> {
                 motion: motion?,
                 altitude_m,
             },
+            vehicle: vehicle?,
             sensor: Sensor {
                 epsilon_deg,
                 noise: noise?,
@@ -976,7 +1075,77 @@ impl Resolver<'_> {
         Some(with_warnings(scenario))
     }
 
-    fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<Noise> {
+    fn vehicle(&mut self, v: Option<&VehicleFile>, altitude_m: f64) -> Option<Vehicle> {
+        let none = VehicleFile {
+            kind: None,
+            firmware: None,
+            home_altitude_amsl_m: None,
+            takeoff_altitude_m: None,
+            start_time: None,
+        };
+        let v = v.unwrap_or(&none);
+        let kind = self.choice_of(
+            &v.kind,
+            d::VEHICLE_TYPE,
+            "type",
+            &[
+                ("fixed_wing", VehicleType::FixedWing),
+                ("multirotor", VehicleType::Multirotor),
+                ("vtol", VehicleType::Vtol),
+                ("rover", VehicleType::Rover),
+            ],
+        );
+        let firmware = self.choice_of(
+            &v.firmware,
+            d::VEHICLE_FIRMWARE,
+            "firmware",
+            &[
+                ("ardupilot", Firmware::Ardupilot),
+                ("px4", Firmware::Px4),
+                ("generic", Firmware::Generic),
+            ],
+        );
+        let home_altitude_amsl_m = self.num(
+            &v.home_altitude_amsl_m,
+            d::HOME_ALTITUDE_AMSL_M,
+            "home_altitude_amsl_m",
+            |h| (-500.0..=9000.0).contains(&h),
+            "must be in [-500, 9000] m",
+        );
+        let takeoff_altitude_m = self.num(
+            &v.takeoff_altitude_m,
+            altitude_m,
+            "takeoff_altitude_m",
+            |h| h > 0.0,
+            "must be > 0",
+        );
+        let start_unix_s = match &v.start_time {
+            None => None,
+            Some(t) => match crate::time::parse_utc(t.get_ref()) {
+                Some(s) => Some(s),
+                None => {
+                    self.problem(
+                        t.span(),
+                        format!(
+                            "`start_time` = \"{}\" is not an ISO 8601 UTC time like 2026-05-01T09:30:00Z",
+                            t.get_ref()
+                        ),
+                        "not a UTC time",
+                    );
+                    None
+                }
+            },
+        };
+        Some(Vehicle {
+            kind: kind?,
+            firmware: firmware?,
+            home_altitude_amsl_m,
+            takeoff_altitude_m,
+            start_unix_s,
+        })
+    }
+
+    fn noise(&mut self, n: &Spanned<NoiseFile>) -> Option<NoiseModel> {
         let span = n.span();
         let f = n.get_ref();
         let kind = f.kind.get_ref().as_str();
@@ -1018,7 +1187,7 @@ impl Resolver<'_> {
             r.num(&f.sigma_deg, 1.0, "sigma_deg", |v| v > 0.0, "must be > 0")
         };
         match kind {
-            "none" => Some(Noise::None),
+            "none" => Some(NoiseModel::None),
             "uniform" => {
                 let low = self.offset_deg(&f.low_deg, d::NOISE_LOW_DEG, "low_deg");
                 let high = self.offset_deg(&f.high_deg, d::NOISE_HIGH_DEG, "high_deg");
@@ -1030,24 +1199,24 @@ impl Resolver<'_> {
                     );
                     return None;
                 }
-                Some(Noise::Uniform {
+                Some(NoiseModel::Uniform {
                     low_deg: low,
                     high_deg: high,
                 })
             }
-            "gaussian" => Some(Noise::Gaussian {
+            "gaussian" => Some(NoiseModel::Gaussian {
                 sigma_deg: sigma(self),
             }),
             _ => {
                 let s = sigma(self);
                 let k = self.num(&f.k, d::NOISE_TRUNCATION_K, "k", |v| v > 0.0, "must be > 0");
-                Some(Noise::TruncatedGaussian { sigma_deg: s, k })
+                Some(NoiseModel::TruncatedGaussian { sigma_deg: s, k })
             }
         }
     }
 
     fn path(&mut self, p: &PlannerFile, start: Option<Xy>, targets: &[Target]) -> Option<PathKind> {
-        let kind = self.choice(
+        let kind = self.choice_of(
             &p.path,
             d::PATH,
             "path",
@@ -1145,7 +1314,7 @@ impl Resolver<'_> {
             (Policy::NAMES[3], 3),
             (Policy::NAMES[4], 4),
         ];
-        let kind = self.choice(
+        let kind = self.choice_of(
             &f.and_then(|i| i.policy.clone()),
             d::INTEGRITY_POLICY,
             "policy",
@@ -1377,7 +1546,7 @@ pub fn warnings(s: &Scenario) -> Vec<String> {
             s.goal.semi_major_m, limit
         ));
     }
-    if let (Some(sig), Noise::Gaussian { .. }) = (s.sensor.noise.sigma_deg(), s.sensor.noise) {
+    if let (Some(sig), NoiseModel::Gaussian { .. }) = (s.sensor.noise.sigma_deg(), s.sensor.noise) {
         if s.sensor.epsilon_deg < 3.0 * sig {
             w.push(format!(
                 "ε = {}° is below 3σ = {:.2}°: wedges will often miss the target",
@@ -1411,9 +1580,8 @@ impl Scenario {
             SweepParam::MaxTurnRateDegS => s.agent.max_turn_rate_deg_s = value,
             SweepParam::KeepOutM => s.planner.keep_out_m = value,
             SweepParam::SigmaDeg => match &mut s.sensor.noise {
-                Noise::Gaussian { sigma_deg } | Noise::TruncatedGaussian { sigma_deg, .. } => {
-                    *sigma_deg = value
-                }
+                NoiseModel::Gaussian { sigma_deg }
+                | NoiseModel::TruncatedGaussian { sigma_deg, .. } => *sigma_deg = value,
                 _ => return Err("`sigma_deg` can only be swept for gaussian noise".to_string()),
             },
         }

@@ -3,7 +3,7 @@
 //! near-field and low-confidence LOBs are dropped (and said so), nothing is dropped
 //! silently.
 
-use crate::args::{BearingConvention, EllipseArg, Format, OnInconsistent, ReplayArgs};
+use crate::args::{BearingConvention, Format, OnInconsistent, ReplayArgs};
 use crate::error::CliError;
 use crate::log::{self, LogFormat, LogRow};
 use crate::output;
@@ -47,8 +47,15 @@ pub struct RowReport {
     pub bearing_deg: f64,
     /// Bearing in the local frame (math convention, meridian convergence applied), degrees.
     pub bearing_local_deg: f64,
+    /// The log's time, s (`null` when the log has none).
+    pub time: Option<f64>,
+    /// The log's vehicle heading in the local frame (math convention, converted like the
+    /// bearing), degrees (`null` when the log has none).
+    pub heading_local_deg: Option<f64>,
     /// ε used, degrees.
     pub epsilon_deg: f64,
+    /// σ assumed, degrees (the log's, else ε/3).
+    pub sigma_deg: f64,
     /// `ok`, `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`,
     /// `not_processed`.
     pub status: String,
@@ -278,11 +285,7 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             )));
         }
     }
-    let method = match a.ellipse {
-        EllipseArg::Vertex => EllipseMethod::Vertex,
-        EllipseArg::Area => EllipseMethod::Area,
-        EllipseArg::Enclosing => EllipseMethod::Enclosing,
-    };
+    let method = a.ellipse;
     let policy = match a.policy {
         OnInconsistent::Drop | OnInconsistent::DropLp if !(1..=2).contains(&a.max_drops) => {
             return Err(CliError::Usage(format!(
@@ -341,6 +344,13 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             BearingConvention::Math => 90.0 - r.bearing_deg,
         };
         let beta = frame.azimuth_to_local_bearing_deg(at, azimuth);
+        let heading_local_deg = r.heading_deg.map(|h| {
+            let az = match a.bearing_convention {
+                BearingConvention::Azimuth => h,
+                BearingConvention::Math => 90.0 - h,
+            };
+            frame.azimuth_to_local_bearing_deg(at, az)
+        });
         let mut row = RowReport {
             row: r.row,
             line: r.line,
@@ -350,7 +360,10 @@ pub fn replay(a: &ReplayArgs, name: &str, log: &log::Log) -> Result<ReplayReport
             position: p,
             bearing_deg: r.bearing_deg,
             bearing_local_deg: beta,
+            time: r.time,
+            heading_local_deg,
             epsilon_deg: eps_deg,
+            sigma_deg: r.sigma_deg.unwrap_or(eps_deg / 3.0),
             status: "ok".to_string(),
             note: None,
             weight: 0.0,
@@ -792,7 +805,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let report = replay(a, &name, &log)?;
     let written = match &a.out {
         Some(dir) => {
-            output::write_run_outputs(&output::from_replay::run_report(&report), dir, a.force)?
+            output::write_run_outputs(&super::replay_run::run_report(&report), dir, a.force)?
         }
         None => Vec::new(),
     };

@@ -85,9 +85,12 @@ pub fn run_report(
                 target: t,
                 position: xy(r.position),
                 heading: wrap_deg(r.heading_deg),
+                speed_mps: Some(s.agent.speed_mps),
+                altitude_m: None,
                 bearing: r.measured_bearing_deg,
                 true_bearing: Some(r.true_bearing_deg),
                 epsilon_deg: s.sensor.epsilon_deg,
+                sigma_deg: Some(s.sensor.sigma_deg.unwrap_or(s.sensor.epsilon_deg / 3.0)),
                 semi_major: r.semi_major_m,
                 estimate,
                 miss_distance: estimate.zip(truth(t)).map(|(e, p)| dist(e, p)),
@@ -115,6 +118,7 @@ pub fn run_report(
                     semi_major: a,
                     semi_minor: b,
                     orientation_deg: th,
+                    level: None,
                 }),
                 _ => None,
             };
@@ -163,8 +167,9 @@ pub fn run_report(
             origin.lat_deg, origin.lon_deg
         ));
     }
-    RunReport {
+    let mut report = RunReport {
         scenario: s.name.clone(),
+        kind: RunKind::Mission,
         seed: summary.seed,
         preset: preset.to_string(),
         measurements: summary.measurements,
@@ -181,12 +186,26 @@ pub fn run_report(
         origin,
         altitude_m: s.agent.altitude_m,
         speed_mps: s.agent.speed_mps,
+        vehicle: VehicleReport {
+            kind: s.vehicle.kind,
+            firmware: s.vehicle.firmware,
+            home_altitude_amsl_m: s.vehicle.home_altitude_amsl_m,
+            takeoff_altitude_m: s.vehicle.takeoff_altitude_m,
+        },
+        start_unix_s: s.vehicle.start_unix_s,
         zone_entries: summary.zone_entries,
         unsafe_turns: summary.unsafe_turns,
         stopped_at_limit: summary.stopped_at_limit,
         final_position: xy(summary.final_position),
         warnings,
+    };
+    let left_out = super::mission::build(&report).left_out;
+    if left_out > 0 {
+        report.warnings.push(format!(
+            "{left_out} measurement position(s) inside a no-fly zone or outside the fence are left out of mission.waypoints and mission.plan"
+        ));
     }
+    report
 }
 
 fn empty_target(s: &Scenario) -> TargetReport {

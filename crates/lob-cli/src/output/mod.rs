@@ -1,14 +1,18 @@
-//! Writers: text, JSON, CSV, SVG, GeoJSON, KML, Mission Planner WPL, QGroundControl `.plan`.
+//! Writers: text, JSON, CSV, SVG, GeoJSON, KML, GPX, HTML map, Mission Planner WPL,
+//! QGroundControl `.plan`.
 //! Each writer renders a [`model::RunReport`] to a `String`; [`write_run_outputs`] writes
 //! them all into a directory as one set (see [`atomic`]), after [`finite::check`].
 
 pub mod atomic;
 pub mod convert;
 pub mod csv_out;
+pub mod ensemble;
 pub mod finite;
-pub mod from_replay;
 pub mod geojson;
+pub mod gpx;
+pub mod html;
 pub mod kml;
+pub mod mission;
 pub mod model;
 pub mod qgc_plan;
 pub mod shapes;
@@ -20,12 +24,14 @@ use model::RunReport;
 use std::path::{Path, PathBuf};
 
 /// The files `--out DIR` and `export` write, in order.
-pub const RUN_FILES: [&str; 7] = [
+pub const RUN_FILES: [&str; 9] = [
     "steps.csv",
     "summary.json",
     "plot.svg",
     "map.geojson",
     "map.kml",
+    "track.gpx",
+    "map.html",
     "mission.waypoints",
     "mission.plan",
 ];
@@ -38,6 +44,8 @@ pub fn render(report: &RunReport, file: &str) -> Result<String, String> {
         "plot.svg" => svg::plot(report),
         "map.geojson" => geojson::map(report),
         "map.kml" => kml::map(report),
+        "track.gpx" => gpx::track(report),
+        "map.html" => html::page(report),
         "mission.waypoints" => wpl::mission(report),
         "mission.plan" => qgc_plan::plan(report),
         other => return Err(format!("unknown output file {other}")),
@@ -67,4 +75,20 @@ pub fn write_run_outputs(
         files.push((file, text.into_bytes()));
     }
     atomic::write_set(dir, &files, &RUN_FILES, force)
+}
+
+/// Writes `(file name, text)` pairs into `dir` as one set ([`atomic::write_set`]; these
+/// names are the files lob owns there; `force` allows a directory holding others); returns
+/// the paths.
+pub fn write_files(
+    dir: &Path,
+    files: &[(&str, String)],
+    force: bool,
+) -> Result<Vec<PathBuf>, atomic::WriteError> {
+    let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    let bytes: Vec<(&str, Vec<u8>)> = files
+        .iter()
+        .map(|(n, t)| (*n, t.clone().into_bytes()))
+        .collect();
+    atomic::write_set(dir, &bytes, &names, force)
 }
