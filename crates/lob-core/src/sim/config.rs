@@ -55,6 +55,11 @@ use crate::plan::{CostKind, EllipseMethod, PlannerSettings, Preset};
 
 use super::SimError;
 
+/// Largest |x| or |y| of any position of a mission (start, targets, zones, fence), and the
+/// largest distance the agent may fly in all its steps, metres. Farther, distances between
+/// positions lose precision and can overflow; lob's local frame ends at a few hundred km.
+pub const MAX_COORDINATE_M: f64 = 1.0e9;
+
 /// Most targets in one mission.
 pub const MAX_TARGETS: usize = 8;
 /// Most circular obstacles.

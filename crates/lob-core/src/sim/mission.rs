@@ -18,7 +18,7 @@ use crate::kinematics::{AgentState, Kinematics, StepPath};
 use crate::plan::{keep_out_centers, Circle, PlanOutcome, Planner, Score, Zones};
 use crate::track::{IntegrityAction, LobFate, Observation, RejectReason, Track, TrackError};
 
-use super::config::{MissionConfig, MAX_CIRCLES, MAX_POLYGONS, MAX_TARGETS};
+use super::config::{MissionConfig, MAX_CIRCLES, MAX_COORDINATE_M, MAX_POLYGONS, MAX_TARGETS};
 use super::noise::BearingNoise;
 use super::SimError;
 
@@ -242,10 +242,25 @@ impl<'a> Setup<'a> {
         if config.targets.iter().any(|t| !frame::is_finite(t.position)) {
             return Err(invalid("targets: positions must be finite"));
         }
+        let far = |p: Point| !(p.x.abs() <= MAX_COORDINATE_M && p.y.abs() <= MAX_COORDINATE_M);
+        if config.targets.iter().any(|t| far(t.position)) {
+            return Err(invalid("targets: |x| and |y| must be at most 1e9 m"));
+        }
         let agent = &config.agent;
         if !(frame::is_finite(agent.start) && agent.initial_heading_deg.is_finite()) {
             return Err(invalid(
                 "agent.start and agent.initial_heading_deg must be finite",
+            ));
+        }
+        if far(agent.start) || agent.second_fix.is_some_and(far) {
+            return Err(invalid("agent.start: |x| and |y| must be at most 1e9 m"));
+        }
+        // The whole flight stays within the same bound: speed·Δt·steps ≤ 1e9 m.
+        if !(agent.speed_mps * agent.dt_s * f64::from(stop.max_measurements.max(1))
+            <= MAX_COORDINATE_M)
+        {
+            return Err(invalid(
+                "agent: speed_mps · dt_s · max_measurements must be at most 1e9 m",
             ));
         }
         if let Some(fix) = agent.second_fix {
