@@ -166,7 +166,7 @@ pub fn core_estimators(data: &[u8]) {
 pub fn core_ellipses(data: &[u8]) {
     let mut f = Floats::new(data);
     let mode = f.byte();
-    if mode.is_multiple_of(2) {
+    if mode % 2 == 0 {
         let (Some(c), Some(h)) = (f.point(), f.next_f64()) else {
             return;
         };
@@ -239,10 +239,9 @@ pub fn core_plan(data: &[u8]) {
     );
     if let Some(t) = f.point() {
         cfg.targets.clear();
-        let _ = cfg.targets.push(lob_core::sim::config::TargetConfig {
-            position: t,
-            ..Default::default()
-        });
+        let _ = cfg
+            .targets
+            .push(lob_core::sim::config::TargetConfig { position: t });
     }
     if preset % 2 == 1 {
         cfg.planner.preset = lob_core::plan::Preset::Thesis;
