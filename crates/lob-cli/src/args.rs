@@ -156,6 +156,9 @@ pub struct RunArgs {
     /// Write steps.csv, summary.json, plot.svg, map.geojson, map.kml, track.gpx, map.html, mission.waypoints, mission.plan here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,
@@ -178,6 +181,9 @@ pub struct MonteCarloArgs {
     /// Write runs.csv (one row per run), summary.json and histogram.svg here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,
@@ -212,6 +218,9 @@ pub struct SweepArgs {
     /// Write runs.csv (one row per run and value), summary.json and sweep.svg here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub sim: SimOptions,
@@ -239,6 +248,10 @@ pub struct ReplayArgs {
     /// Origin of the local frame, `LAT,LON` degrees (default: the first row's position).
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub origin: Option<String>,
+    /// Accept rows farther than 200 km from the origin (the local frame then distorts them;
+    /// the replay says so in a warning). Without it such a log is refused.
+    #[arg(long)]
+    pub allow_far_origin: bool,
     /// Near-field distance of the direction finder, m: LOBs taken closer than this to the
     /// current estimate are dropped (and listed). Off unless given.
     #[arg(long)]
@@ -299,6 +312,9 @@ pub struct ReplayArgs {
     /// recorded track as autopilot missions (mission.waypoints, mission.plan) into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `export`.
@@ -309,4 +325,7 @@ pub struct ExportArgs {
     /// Directory for the exported files.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
 }

@@ -361,7 +361,7 @@ impl Resolver<'_> {
     fn xy(&mut self, p: &Spanned<Pair>, key: &str) -> Option<Xy> {
         let [x, y] = *p.get_ref();
         if x.is_finite() && y.is_finite() {
-            Some([x, y])
+            self.in_frame(p.span(), key, [x, y])
         } else {
             self.problem(
                 p.span(),
@@ -433,10 +433,46 @@ impl Resolver<'_> {
         }
     }
 
+    /// A local point within the frame's stated range of the origin.
+    fn in_frame(&mut self, span: Range<usize>, key: &str, p: Xy) -> Option<Xy> {
+        let limit = crate::limits::MAX_ORIGIN_DISTANCE_M;
+        let d = p[0].hypot(p[1]);
+        if d <= limit {
+            Some(p)
+        } else {
+            self.problem(
+                span,
+                format!(
+                    "`{key}` is {} from the origin, beyond the local frame's limit of {:.0} km",
+                    crate::geo::km(d),
+                    limit / 1000.0
+                ),
+                "too far from the origin",
+            );
+            None
+        }
+    }
+
+    fn geo_point(
+        &mut self,
+        g: &GeoFrame,
+        ll: LatLonDeg,
+        span: Range<usize>,
+        key: &str,
+    ) -> Option<Xy> {
+        match g.to_local_checked(ll) {
+            Ok(xy) => Some(xy),
+            Err(msg) => {
+                self.problem(span, format!("`{key}`: {msg}"), "too far from the origin");
+                None
+            }
+        }
+    }
+
     fn latlon_point(&mut self, b: &Spanned<Pair>, geo: Option<&GeoFrame>, key: &str) -> Option<Xy> {
         let ll = self.latlon(*b.get_ref(), b.span(), key)?;
         match geo {
-            Some(g) => Some(g.to_local(ll)),
+            Some(g) => self.geo_point(g, ll, b.span(), key),
             None => {
                 self.problem_help(
                     b.span(),
@@ -478,6 +514,9 @@ impl Resolver<'_> {
                     );
                     return None;
                 }
+                for p in a.get_ref() {
+                    self.in_frame(a.span(), key, *p)?;
+                }
                 (a.span(), a.get_ref().clone())
             }
             (None, Some(b)) => {
@@ -493,7 +532,7 @@ impl Resolver<'_> {
                 let mut out = Vec::new();
                 for p in b.get_ref() {
                     let ll = self.latlon(*p, b.span(), key)?;
-                    out.push(g.to_local(ll));
+                    out.push(self.geo_point(g, ll, b.span(), key)?);
                 }
                 (b.span(), out)
             }
@@ -533,6 +572,20 @@ impl Resolver<'_> {
                 span,
                 format!("`{key}` encloses no area"),
                 "degenerate polygon",
+            );
+            return None;
+        }
+        if let Some((i, j)) = self_intersection(&pts) {
+            self.problem(
+                span,
+                format!(
+                    "`{key}` is self-intersecting: edge {}–{} crosses edge {}–{} (vertices numbered from 1); give the outline in order",
+                    i + 1,
+                    (i + 1) % pts.len() + 1,
+                    j + 1,
+                    (j + 1) % pts.len() + 1
+                ),
+                "self-intersecting polygon",
             );
             return None;
         }
@@ -1372,15 +1425,29 @@ impl Resolver<'_> {
             step,
             runs,
         };
-        if sweep.values().len() > 10_000 {
+        let values = match sweep.values() {
+            Ok(v) => v,
+            Err(msg) => {
+                self.problem(sw.span(), msg, "unusable range");
+                return None;
+            }
+        };
+        if u64::from(runs).saturating_mul(values.len() as u64) > crate::limits::MAX_SWEEP_MISSIONS
+            || runs > crate::limits::MAX_RUNS
+        {
             self.problem(
                 sw.span(),
-                "sweep has more than 10000 values; increase `step`",
-                "too many values",
+                format!(
+                    "sweep of {} values × {runs} runs exceeds the limit of {} runs per value or {} missions in all",
+                    values.len(),
+                    crate::limits::MAX_RUNS,
+                    crate::limits::MAX_SWEEP_MISSIONS
+                ),
+                "too many missions",
             );
             return None;
         }
-        for v in sweep.values() {
+        for v in values {
             if let Err(msg) = check_param(param, v) {
                 self.problem(
                     sw.span(),
@@ -1392,6 +1459,47 @@ impl Resolver<'_> {
         }
         Some(sweep)
     }
+}
+
+/// The first pair of non-adjacent edges (by their first vertex) of the closed polygon `p`
+/// that touch or cross; `None` for a simple polygon. O(n²) for n ≤ 32 vertices.
+fn self_intersection(p: &[Xy]) -> Option<(usize, usize)> {
+    let n = p.len();
+    let orient =
+        |a: Xy, b: Xy, c: Xy| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let on = |a: Xy, b: Xy, c: Xy| {
+        c[0] >= a[0].min(b[0])
+            && c[0] <= a[0].max(b[0])
+            && c[1] >= a[1].min(b[1])
+            && c[1] <= a[1].max(b[1])
+    };
+    let cross = |a: Xy, b: Xy, c: Xy, d: Xy| {
+        let (o1, o2, o3, o4) = (
+            orient(a, b, c),
+            orient(a, b, d),
+            orient(c, d, a),
+            orient(c, d, b),
+        );
+        if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+            return true;
+        }
+        (o1 == 0.0 && on(a, b, c))
+            || (o2 == 0.0 && on(a, b, d))
+            || (o3 == 0.0 && on(c, d, a))
+            || (o4 == 0.0 && on(c, d, b))
+    };
+    for i in 0..n {
+        for j in i + 1..n {
+            // Adjacent edges share a vertex by construction.
+            if j == i + 1 || (i == 0 && j == n - 1) {
+                continue;
+            }
+            if cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
 }
 
 fn dist(a: Xy, b: Xy) -> f64 {

@@ -44,23 +44,24 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let seed = a.seed.unwrap_or(r.scenario.seed);
     let report = mission(&r, seed, a.out.is_some())?;
     let written = match &a.out {
-        Some(dir) => output::write_run_outputs(&report, dir)?,
+        Some(dir) => output::write_run_outputs(&report, dir, a.force)?,
         None => Vec::new(),
     };
     match a.sim.format {
         Format::Json => {
             let s = serde_json::to_string_pretty(&report)
                 .map_err(|e| CliError::Internal(e.to_string()))?;
-            println!("{s}");
+            crate::console::outln(&s)?;
         }
         Format::Text => {
-            print!("{}", output::text::run(&report));
+            let mut t = output::text::run(&report);
             if !written.is_empty() {
-                println!("\nwrote:");
+                t.push_str("\nwrote:\n");
                 for p in &written {
-                    println!("  {}", p.display());
+                    t.push_str(&format!("  {}\n", p.display()));
                 }
             }
+            crate::console::out_text(&t)?;
         }
     }
     Ok(())

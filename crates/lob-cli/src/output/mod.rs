@@ -1,12 +1,13 @@
 //! Writers: text, JSON, CSV, SVG, GeoJSON, KML, GPX, HTML map, Mission Planner WPL,
 //! QGroundControl `.plan`.
 //! Each writer renders a [`model::RunReport`] to a `String`; [`write_run_outputs`] writes
-//! them all into a directory atomically (temp file + rename).
+//! them all into a directory as one set (see [`atomic`]), after [`finite::check`].
 
 pub mod atomic;
 pub mod convert;
 pub mod csv_out;
 pub mod ensemble;
+pub mod finite;
 pub mod geojson;
 pub mod gpx;
 pub mod html;
@@ -51,43 +52,43 @@ pub fn render(report: &RunReport, file: &str) -> Result<String, String> {
     })
 }
 
-/// Writes every file of [`RUN_FILES`] into `dir` (created if missing); returns the paths.
+/// Renders every file of [`RUN_FILES`] in memory, checks the result ([`finite::check`]:
+/// nothing non-finite, every position mappable to lat/lon) and only then writes them into
+/// `dir` as one set ([`atomic::write_set`]: all files appear together or none does; `force`
+/// allows a directory holding files lob did not write). Returns the paths.
 pub fn write_run_outputs(
     report: &RunReport,
     dir: &Path,
+    force: bool,
 ) -> Result<Vec<PathBuf>, atomic::WriteError> {
-    std::fs::create_dir_all(dir).map_err(|source| atomic::WriteError {
+    let refused = |msg: String| atomic::WriteError {
         path: dir.display().to_string(),
-        source,
-    })?;
-    let mut written = Vec::new();
+        source: std::io::Error::other(msg),
+    };
+    finite::check(report).map_err(refused)?;
+    let mut files = Vec::with_capacity(RUN_FILES.len());
     for file in RUN_FILES {
         let text = render(report, file).map_err(|msg| atomic::WriteError {
             path: dir.join(file).display().to_string(),
             source: std::io::Error::other(msg),
         })?;
-        let path = dir.join(file);
-        atomic::write(&path, text.as_bytes())?;
-        written.push(path);
+        files.push((file, text.into_bytes()));
     }
-    Ok(written)
+    atomic::write_set(dir, &files, &RUN_FILES, force)
 }
 
-/// Writes `(file name, text)` pairs into `dir` (created if missing), each atomically;
-/// returns the paths.
+/// Writes `(file name, text)` pairs into `dir` as one set ([`atomic::write_set`]; these
+/// names are the files lob owns there; `force` allows a directory holding others); returns
+/// the paths.
 pub fn write_files(
     dir: &Path,
     files: &[(&str, String)],
+    force: bool,
 ) -> Result<Vec<PathBuf>, atomic::WriteError> {
-    std::fs::create_dir_all(dir).map_err(|source| atomic::WriteError {
-        path: dir.display().to_string(),
-        source,
-    })?;
-    let mut written = Vec::new();
-    for (name, text) in files {
-        let path = dir.join(name);
-        atomic::write(&path, text.as_bytes())?;
-        written.push(path);
-    }
-    Ok(written)
+    let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    let bytes: Vec<(&str, Vec<u8>)> = files
+        .iter()
+        .map(|(n, t)| (*n, t.clone().into_bytes()))
+        .collect();
+    atomic::write_set(dir, &bytes, &names, force)
 }
