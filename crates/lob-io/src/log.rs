@@ -141,19 +141,18 @@ impl LogError {
         }
     }
 
-    /// Prints every problem with its snippet.
-    pub fn render(&self) {
+    /// Every problem rendered with its snippet (miette), one message each; the caller
+    /// prints them (and escapes control characters for a terminal).
+    pub fn rendered(&self) -> Vec<String> {
         match self {
-            LogError::Io { .. } => crate::console::errln(&format!(
-                "{:?}",
-                miette::Report::msg(crate::console::printable(&self.to_string()).into_owned())
-            )),
-            LogError::Invalid { src, problems } => {
-                for p in problems {
+            LogError::Io { .. } => vec![format!("{:?}", miette::Report::msg(self.to_string()))],
+            LogError::Invalid { src, problems } => problems
+                .iter()
+                .map(|p| {
                     let r = miette::Report::new(p.clone()).with_source_code(src.clone());
-                    crate::console::errln(&format!("{r:?}"));
-                }
-            }
+                    format!("{r:?}")
+                })
+                .collect(),
         }
     }
 }

@@ -61,6 +61,17 @@ pub fn write_run_outputs(
     dir: &Path,
     force: bool,
 ) -> Result<Vec<PathBuf>, atomic::WriteError> {
+    write_run_outputs_with(report, &[], dir, force)
+}
+
+/// [`write_run_outputs`] with `extra` files (name, text) in the same set (e.g. replay's
+/// `fixes.csv`).
+pub fn write_run_outputs_with(
+    report: &RunReport,
+    extra: &[(&str, String)],
+    dir: &Path,
+    force: bool,
+) -> Result<Vec<PathBuf>, atomic::WriteError> {
     let refused = |msg: String| atomic::WriteError {
         path: dir.display().to_string(),
         source: std::io::Error::other(msg),
@@ -74,7 +85,12 @@ pub fn write_run_outputs(
         })?;
         files.push((file, text.into_bytes()));
     }
-    atomic::write_set(dir, &files, &RUN_FILES, force)
+    let mut names: Vec<&str> = RUN_FILES.to_vec();
+    for (name, text) in extra {
+        files.push((name, text.clone().into_bytes()));
+        names.push(name);
+    }
+    atomic::write_set(dir, &files, &names, force)
 }
 
 /// Writes `(file name, text)` pairs into `dir` as one set ([`atomic::write_set`]; these
