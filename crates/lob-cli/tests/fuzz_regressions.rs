@@ -6,8 +6,7 @@
 #[allow(dead_code)]
 #[path = "../../../fuzz/src/lib.rs"]
 mod fuzzlib;
-// lob-cli's log reader (compiled inside `fuzzlib`) reports through `crate::console`.
-use fuzzlib::{bodies, console};
+use fuzzlib::bodies;
 
 use std::path::{Path, PathBuf};
 
