@@ -71,6 +71,7 @@ impl From<lob_io::ReplayError> for CliError {
     fn from(e: lob_io::ReplayError) -> Self {
         match e {
             lob_io::ReplayError::Internal(m) => CliError::Internal(m),
+            lob_io::ReplayError::Limit(m) => CliError::Limit(m),
             other => CliError::Usage(other.to_string()),
         }
     }
@@ -94,7 +95,11 @@ pub fn report(e: &CliError) {
                 errln(&format!("{r:?}"));
             }
         }
-        CliError::Log(le) => le.render(),
+        CliError::Log(le) => {
+            for m in le.rendered() {
+                crate::console::errln(&crate::console::printable(&m));
+            }
+        }
         CliError::Validation { .. } => errln(&format!("error: {e}")),
         other => errln(&format!(
             "{:?}",

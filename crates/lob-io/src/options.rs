@@ -12,7 +12,7 @@ use lob_core::estimate::confidence::SigmaSource;
 use lob_core::estimate::Estimator;
 use lob_core::integrity::Policy;
 use lob_core::track::DEFAULT_POSITION_SIGMA_K;
-use lob_scenario::LatLonDeg;
+use lob_scenario::{GeoFrame, LatLonDeg};
 
 /// Bearing convention of a log's `bearing_deg` column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -51,8 +51,14 @@ pub struct ReplayOptions {
     pub epsilon_deg: Option<f64>,
     /// Convention of the bearings.
     pub convention: BearingConvention,
-    /// Origin of the local frame (default: the first row's position).
+    /// Origin of the local frame (default: the first row's position). Every row must lie
+    /// within [`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) of it.
     pub origin: Option<LatLonDeg>,
+    /// Accept rows farther than
+    /// [`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) from the
+    /// origin, with a warning (their distances and bearings are distorted by the tangent
+    /// plane). Default `false`: such rows are an error ([`ReplayError::FarFromOrigin`]).
+    pub allow_far_origin: bool,
     /// Integrity policy at an inconsistent LOB (SPEC §6).
     pub policy: Policy,
     /// Ellipse fitted to the feasible region (SPEC §4).
@@ -92,6 +98,7 @@ impl Default for ReplayOptions {
             epsilon_deg: None,
             convention: BearingConvention::Azimuth,
             origin: None,
+            allow_far_origin: false,
             policy: Policy::default(),
             ellipse: EllipseMethod::Vertex,
             estimator: Estimator::Ple,
@@ -129,6 +136,32 @@ pub enum ReplayError {
     /// The log has no rows.
     #[error("the log has no rows")]
     Empty,
+    /// The origin (given, or the first row's) cannot anchor a local frame: a pole, or
+    /// lat/lon out of range.
+    #[error("origin {lat_deg},{lon_deg} ({source_name}) cannot anchor a local frame: {reason}")]
+    UnusableOrigin {
+        /// Latitude of the origin, degrees.
+        lat_deg: f64,
+        /// Longitude of the origin, degrees.
+        lon_deg: f64,
+        /// `--origin` or `first_row`.
+        source_name: String,
+        /// Why the frame cannot be built.
+        reason: String,
+    },
+    /// Rows lie farther than
+    /// [`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) from the
+    /// origin (an `--origin` with lat and lon swapped, a log spanning continents) and
+    /// [`ReplayOptions::allow_far_origin`] is off.
+    #[error("{summary}. Check --origin (LAT,LON order) or split the log; --allow-far-origin accepts the distortion")]
+    FarFromOrigin {
+        /// Which rows, how far, and the limit (one line, rows named compactly).
+        summary: String,
+    },
+    /// The log exceeds a stated limit of a replay
+    /// ([`lob_scenario::limits`]); the message names it.
+    #[error("{0}")]
+    Limit(String),
     /// A failure inside the engine (a bug).
     #[error("internal error: {0}")]
     Internal(String),
@@ -181,10 +214,24 @@ impl ReplayOptions {
                 self.confidence_level
             ));
         }
+        if let Some(origin) = self.origin {
+            frame_at(origin, "--origin")?;
+        }
         self.policy
             .validate()
             .map_err(|e| ReplayError::InvalidOption(format!("--policy: {e}")))
     }
+}
+
+/// The local frame around `origin` (`source_name`: `--origin` or `first_row`, for the
+/// message); a pole or a lat/lon out of range is [`ReplayError::UnusableOrigin`].
+pub fn frame_at(origin: LatLonDeg, source_name: &str) -> Result<GeoFrame, ReplayError> {
+    GeoFrame::try_new(origin).map_err(|e| ReplayError::UnusableOrigin {
+        lat_deg: origin.lat_deg,
+        lon_deg: origin.lon_deg,
+        source_name: source_name.to_string(),
+        reason: e.to_string(),
+    })
 }
 
 /// The estimator of a name: a core serde name (`ple`, `bias_compensated_ple`, `ml`,
@@ -274,5 +321,19 @@ mod tests {
         assert!(parse_lat_lon("47.1,8.5").is_ok());
         assert!(parse_lat_lon("95,8").is_err());
         assert!(parse_lat_lon("47").is_err());
+    }
+
+    #[test]
+    fn an_origin_at_a_pole_cannot_anchor_a_frame() {
+        let o = ReplayOptions {
+            origin: Some(LatLonDeg {
+                lat_deg: 90.0,
+                lon_deg: 0.0,
+            }),
+            ..ReplayOptions::default()
+        };
+        let e = o.validate().unwrap_err();
+        assert!(matches!(e, ReplayError::UnusableOrigin { .. }), "{e:?}");
+        assert!(e.to_string().contains("cannot anchor a local frame"), "{e}");
     }
 }

@@ -5,8 +5,8 @@
 //! is dropped silently.
 
 use crate::confidence::confidence_ellipse;
-use crate::log::{Log, LogFormat, LogRow};
-use crate::options::{BearingConvention, ReplayError, ReplayOptions};
+use crate::log::{compact_rows, Log, LogFormat, LogRow};
+use crate::options::{frame_at, BearingConvention, ReplayError, ReplayOptions};
 use crate::report::{FinalReport, ReplayReport, RowReport};
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::frame::Point;
@@ -16,13 +16,16 @@ use lob_core::track::{
     IntegrityAction, LobFate, LobOutcome, Observation, RejectReason, Track, TrackConfig,
 };
 use lob_core::vocabulary::Named;
+use lob_scenario::limits::{MAX_LOG_ROWS_PER_TARGET, MAX_ORIGIN_DISTANCE_M};
 use lob_scenario::{GeoFrame, LatLonDeg};
 use std::collections::BTreeMap;
 
 /// Region vertex capacity of a replay track.
 pub const REGION_VERTICES: usize = 64;
-/// LOB history capacity per target: rows beyond it are `not_processed` (and said so).
-pub const HISTORY: usize = 1024;
+/// LOB history capacity per target: the stated limit of rows per target
+/// ([`MAX_LOG_ROWS_PER_TARGET`]); a log with more rows of one target is refused
+/// ([`ReplayError::Limit`]) before any row is replayed.
+pub const HISTORY: usize = MAX_LOG_ROWS_PER_TARGET;
 /// Confidence at and above which a KrakenSDR LOB has full weight.
 pub const FULL_CONFIDENCE: f64 = 10.0;
 /// The label of rows without a `target` (or `fix`) value.
@@ -35,6 +38,73 @@ struct TargetState {
     track: Box<ReplayTrack>,
     /// Position, local bearing and time of the latest row given to the track.
     last: Option<(Point, f64, f64)>,
+}
+
+/// Every row must lie within [`MAX_ORIGIN_DISTANCE_M`] of the frame's origin: farther (an
+/// `--origin` with lat/lon swapped, a log spanning continents) the tangent-plane frame
+/// distorts the geometry and the answer is unreliable. An error
+/// ([`ReplayError::FarFromOrigin`]) unless [`ReplayOptions::allow_far_origin`], which makes
+/// it a warning.
+fn check_frame(
+    o: &ReplayOptions,
+    frame: &GeoFrame,
+    log: &Log,
+    origin_source: &str,
+    warnings: &mut Vec<String>,
+) -> Result<(), ReplayError> {
+    let far: Vec<(usize, f64)> = log
+        .rows
+        .iter()
+        .map(|r| {
+            let d = frame.distance_m(LatLonDeg {
+                lat_deg: r.lat,
+                lon_deg: r.lon,
+            });
+            (r.row, d)
+        })
+        .filter(|(_, d)| !(*d <= MAX_ORIGIN_DISTANCE_M))
+        .collect();
+    if far.is_empty() {
+        return Ok(());
+    }
+    let worst = far.iter().map(|(_, d)| *d).fold(0.0f64, f64::max);
+    let rows: Vec<usize> = far.iter().map(|(r, _)| *r).collect();
+    let origin = frame.origin();
+    let summary = format!(
+        "{} row(s) lie beyond the local frame's limit of {:.0} km from the origin {},{} ({origin_source}), up to {}: rows {}",
+        far.len(),
+        MAX_ORIGIN_DISTANCE_M / 1000.0,
+        origin.lat_deg,
+        origin.lon_deg,
+        lob_scenario::geo::km(worst),
+        compact_rows(&rows)
+    );
+    if o.allow_far_origin {
+        warnings.push(format!(
+            "{summary}; distances and bearings there are distorted (--allow-far-origin)"
+        ));
+        Ok(())
+    } else {
+        Err(ReplayError::FarFromOrigin { summary })
+    }
+}
+
+/// The rows of each target must fit its track's history ([`HISTORY`]): one error at the
+/// first row beyond, never rows quietly left out.
+fn check_rows_per_target(log: &Log) -> Result<(), ReplayError> {
+    let mut per_target: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in &log.rows {
+        let target = r.target.as_deref().unwrap_or(DEFAULT_TARGET);
+        let n = per_target.entry(target).or_default();
+        *n += 1;
+        if *n > HISTORY {
+            return Err(ReplayError::Limit(format!(
+                "target `{target}` has more than {HISTORY} rows (row {} is the first beyond): the limit of rows per target; split the log",
+                r.row
+            )));
+        }
+    }
+    Ok(())
 }
 
 fn xy(p: Point) -> [f64; 2] {
@@ -60,7 +130,10 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
             "first_row",
         ),
     };
-    let frame = GeoFrame::new(origin);
+    let frame = frame_at(origin, origin_source)?;
+    let mut warnings = Vec::new();
+    check_frame(o, &frame, log, origin_source, &mut warnings)?;
+    check_rows_per_target(log)?;
     let config = TrackConfig {
         policy: o.policy,
         estimator: o.estimator,
@@ -68,7 +141,6 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
         position_sigma_k: o.position_sigma_k,
         ..TrackConfig::default()
     };
-    let mut warnings = Vec::new();
     if !log.ignored_columns.is_empty() {
         warnings.push(format!(
             "unknown column(s) not read: {} (known: {}; map one with --column NAME=HEADER, refuse them with --strict-columns)",
@@ -85,6 +157,8 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
         warnings
             .push("the hdop column is not used: give --uere-m (σ_pos = hdop × UERE)".to_string());
     }
+    // Rows the track could not take, by cause (one warning line per cause).
+    let mut not_processed: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     let mut states: BTreeMap<String, TargetState> = BTreeMap::new();
     let mut rows: Vec<RowReport> = Vec::with_capacity(log.rows.len());
     let mut stopped = false;
@@ -188,13 +262,14 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
         row.weight = weight;
         match state.track.add(&obs) {
             Ok(outcome) => {
-                stopped |= apply_outcome(&outcome, o.policy, &mut row, &mut rows, &mut warnings);
+                stopped |=
+                    apply_outcome(&outcome, o.policy, &mut row, &mut rows, &mut not_processed);
             }
             Err(e) => {
                 row.status = "not_processed".to_string();
                 row.weight = 0.0;
                 row.note = Some(format!("integrity: {e}"));
-                warnings.push(format!("row {}: {e}", r.row));
+                not_processed.entry(e.to_string()).or_default().push(r.row);
             }
         }
         fill_estimate(&frame, state, &mut row);
@@ -219,24 +294,31 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
             .map(|r| r.row)
             .collect::<Vec<_>>()
     };
+    for (why, at) in &not_processed {
+        warnings.push(format!(
+            "{} row(s) not processed ({why}): rows {}",
+            at.len(),
+            compact_rows(at)
+        ));
+    }
     let inconsistent = pick("inconsistent");
     let near_field = pick("near_field");
     let low_confidence = pick("low_confidence");
     let duplicate = pick("duplicate");
     if !near_field.is_empty() {
         warnings.push(format!(
-            "{} near-field LOB(s) (closer than {} m to the estimate) dropped: rows {:?}",
+            "{} near-field LOB(s) (closer than {} m to the estimate) dropped: rows {}",
             near_field.len(),
             o.near_field_m.unwrap_or(0.0),
-            near_field
+            compact_rows(&near_field)
         ));
     }
     if !low_confidence.is_empty() {
         warnings.push(format!(
-            "{} low-confidence LOB(s) (confidence < {}) dropped: rows {:?}",
+            "{} low-confidence LOB(s) (confidence < {}) dropped: rows {}",
             low_confidence.len(),
             o.min_confidence,
-            low_confidence
+            compact_rows(&low_confidence)
         ));
     }
     if rows
@@ -246,13 +328,13 @@ pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, 
         warnings.push(format!("LOBs with confidence below {FULL_CONFIDENCE} are down-weighted in the point estimate (weight = confidence/{FULL_CONFIDENCE})"));
     }
     if !duplicate.is_empty() {
-        warnings.push(format!("{} duplicate row(s) (same position, bearing and time as the previous row) ignored: rows {:?}", duplicate.len(), duplicate));
+        warnings.push(format!("{} duplicate row(s) (same position, bearing and time as the previous row) ignored: rows {}", duplicate.len(), compact_rows(&duplicate)));
     }
     if !inconsistent.is_empty() {
         warnings.push(format!(
-            "{} inconsistent LOB(s) flagged (SPEC §6): rows {:?}",
+            "{} inconsistent LOB(s) flagged (SPEC §6): rows {}",
             inconsistent.len(),
-            inconsistent
+            compact_rows(&inconsistent)
         ));
     }
     for t in &targets {
@@ -317,7 +399,7 @@ fn apply_outcome(
     policy: Policy,
     row: &mut RowReport,
     rows: &mut [RowReport],
-    warnings: &mut Vec<String>,
+    not_processed: &mut BTreeMap<String, Vec<usize>>,
 ) -> bool {
     match outcome.fate {
         LobFate::Used | LobFate::Unbounded => false,
@@ -389,13 +471,9 @@ fn apply_outcome(
                 }
                 RejectReason::HistoryFull { capacity } => {
                     row.status = "not_processed".to_string();
-                    row.note = Some(format!(
-                        "the target's history is full ({capacity} LOBs): not used"
-                    ));
-                    warnings.push(format!(
-                        "row {}: target {} has more than {capacity} LOBs; the rest are not used",
-                        row.row, row.target
-                    ));
+                    let why = format!("the target's history is full ({capacity} LOBs)");
+                    row.note = Some(format!("{why}: not used"));
+                    not_processed.entry(why).or_default().push(row.row);
                 }
             }
             false
@@ -645,6 +723,77 @@ mod tests {
         };
         let e = replay("t", &log, &o).unwrap().final_.estimate.unwrap();
         assert!((e[0] - 10.0).hypot(e[1] - 20.0) < 1e-3, "{e:?}");
+    }
+
+    #[test]
+    fn rows_far_from_the_origin_are_refused_unless_allowed() {
+        let log = log_toward([0.0, 0.0], &ring(6, 300.0), &[], "");
+        // Lat and lon swapped: every row is ~4,500 km away.
+        let swapped = ReplayOptions {
+            origin: Some(LatLonDeg {
+                lat_deg: 8.0,
+                lon_deg: 47.0,
+            }),
+            ..options(3.0)
+        };
+        let e = replay("t", &log, &swapped).unwrap_err();
+        assert!(matches!(e, ReplayError::FarFromOrigin { .. }), "{e:?}");
+        let m = e.to_string();
+        assert!(
+            m.contains("6 row(s) lie beyond the local frame's limit of 200 km")
+                && m.contains("rows 1–6")
+                && m.contains("--allow-far-origin"),
+            "{m}"
+        );
+        let allowed = ReplayOptions {
+            allow_far_origin: true,
+            ..swapped
+        };
+        let r = replay("t", &log, &allowed).unwrap();
+        assert!(
+            r.warnings
+                .iter()
+                .any(|w| w.contains("distorted (--allow-far-origin)")),
+            "{:?}",
+            r.warnings
+        );
+    }
+
+    #[test]
+    fn more_rows_of_one_target_than_its_history_is_one_limit_error() {
+        let points: Vec<[f64; 2]> = (0..=HISTORY)
+            .map(|i| [i as f64, 1000.0 + (i % 7) as f64])
+            .collect();
+        let log = log_toward([0.0, 0.0], &points, &[], "");
+        let e = replay("t", &log, &options(3.0)).unwrap_err();
+        assert!(matches!(e, ReplayError::Limit(_)), "{e:?}");
+        let m = e.to_string();
+        assert!(
+            m.contains(&format!("more than {HISTORY} rows"))
+                && m.contains(&format!("row {} is the first beyond", HISTORY + 1)),
+            "{m}"
+        );
+        // Exactly at the limit the whole log is replayed.
+        let log = log_toward([0.0, 0.0], &points[..HISTORY], &[], "");
+        let r = replay("t", &log, &options(3.0)).unwrap();
+        assert!(r.rows.iter().all(|row| row.status != "not_processed"));
+    }
+
+    #[test]
+    fn a_warning_about_many_rows_names_them_compactly() {
+        let mut text = String::from("lat,lon,bearing_deg,time\n47.0,8.0,45,0\n");
+        for _ in 0..6 {
+            text.push_str("47.001,8.0,90,1\n");
+        }
+        let log = log::parse("t.csv", &text).unwrap();
+        let r = replay("t", &log, &options(3.0)).unwrap();
+        let dup: Vec<&String> = r
+            .warnings
+            .iter()
+            .filter(|w| w.contains("duplicate"))
+            .collect();
+        assert_eq!(dup.len(), 1, "{:?}", r.warnings);
+        assert!(dup[0].ends_with("rows 3–7"), "{dup:?}");
     }
 
     #[test]

@@ -243,7 +243,7 @@ impl ReplayReport {
             if r.inconsistent.is_empty() {
                 "none".to_string()
             } else {
-                format!("{:?}", r.inconsistent)
+                crate::log::compact_rows(&r.inconsistent)
             }
         );
         for w in &r.warnings {

@@ -27,6 +27,7 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
             BearingConvention::Math => lob_io::BearingConvention::Math,
         },
         origin: a.origin.as_deref().map(parse_lat_lon).transpose()?,
+        allow_far_origin: a.allow_far_origin,
         policy,
         ellipse: a.ellipse,
         estimator: a.estimator,
@@ -64,12 +65,14 @@ pub fn read_options(a: &ReplayArgs) -> Result<ReadOptions, CliError> {
 fn write_outputs(
     report: &ReplayReport,
     dir: &std::path::Path,
+    force: bool,
 ) -> Result<Vec<std::path::PathBuf>, CliError> {
-    let mut written = output::write_run_outputs(&super::replay_run::run_report(report), dir)?;
-    let path = dir.join(FIXES_FILE);
-    output::atomic::write(&path, report.fixes_csv().as_bytes())?;
-    written.push(path);
-    Ok(written)
+    Ok(output::write_run_outputs_with(
+        &super::replay_run::run_report(report),
+        &[(FIXES_FILE, report.fixes_csv())],
+        dir,
+        force,
+    )?)
 }
 
 /// The command.
@@ -79,22 +82,23 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let name = a.log.display().to_string();
     let report = lob_io::replay(&name, &log, &options)?;
     let written = match &a.out {
-        Some(dir) => write_outputs(&report, dir)?,
+        Some(dir) => write_outputs(&report, dir, a.force)?,
         None => Vec::new(),
     };
     match a.format {
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?
-        ),
+        Format::Json => crate::console::outln(
+            &serde_json::to_string_pretty(&report)
+                .map_err(|e| CliError::Internal(e.to_string()))?,
+        )?,
         Format::Text => {
-            print!("{}", report.to_text());
+            let mut t = report.to_text();
             if !written.is_empty() {
-                println!("\nwrote:");
+                t.push_str("\nwrote:\n");
                 for p in &written {
-                    println!("  {}", p.display());
+                    t.push_str(&format!("  {}\n", p.display()));
                 }
             }
+            crate::console::out_text(&t)?;
         }
     }
     if report.stopped {
