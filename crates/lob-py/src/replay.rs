@@ -19,10 +19,11 @@ use pyo3::types::{PyBool, PyDict, PyString};
 use crate::errors::{guard, input_error, with_attrs, InternalError, LogFileError};
 
 /// The keys `options` may hold (the keywords of `lobcore.replay`).
-const KEYS: [&str; 18] = [
+const KEYS: [&str; 19] = [
     "epsilon_deg",
     "bearing_convention",
     "origin",
+    "allow_far_origin",
     "policy",
     "max_drops",
     "inflate_factor",
@@ -104,6 +105,7 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(ReplayOptions, ReadOptions)> {
         epsilon_deg: get(d, "epsilon_deg")?,
         convention,
         origin,
+        allow_far_origin: get(d, "allow_far_origin")?.unwrap_or(false),
         policy,
         ellipse,
         estimator: estimator_from_name(&estimator_name).map_err(replay_error)?,

@@ -164,3 +164,15 @@ def test_bad_input_raises_typed_errors(tmp_path: pathlib.Path) -> None:
         lobcore.replay(ok, epsilon_deg=95.0)
     with pytest.raises(lobcore.InputError, match="epsilon_deg"):
         lobcore.replay(ok)
+
+
+def test_rows_far_from_the_origin_raise_unless_allowed(tmp_path: pathlib.Path) -> None:
+    p = tmp_path / "l.csv"
+    p.write_text("lat,lon,bearing_deg\n47.0,8.0,45\n47.0,8.02,315\n47.02,8.02,225\n")
+    swapped = (8.0, 47.0)
+    with pytest.raises(lobcore.InputError, match="beyond the local frame's limit of 200 km"):
+        lobcore.replay(p, epsilon_deg=3.0, origin=swapped)
+    r = lobcore.replay(p, epsilon_deg=3.0, origin=swapped, allow_far_origin=True)
+    assert any("distorted (--allow-far-origin)" in w for w in r.warnings), r.warnings
+    with pytest.raises(lobcore.InputError, match="cannot anchor a local frame"):
+        lobcore.replay(p, epsilon_deg=3.0, origin=(90.0, 0.0))

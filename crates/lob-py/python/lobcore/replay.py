@@ -55,6 +55,7 @@ def replay(
     epsilon_deg: float | None = None,
     bearing_convention: Literal["azimuth", "math"] = "azimuth",
     origin: tuple[float, float] | None = None,
+    allow_far_origin: bool = False,
     policy: str = "drop",
     max_drops: int | None = None,
     inflate_factor: float | None = None,
@@ -82,7 +83,9 @@ def replay(
     the same values. ``columns`` maps lob's column names to the log's own headers
     (``{"bearing_deg": "DoA"}``). ``near_field_m`` is the device's near-field distance (off
     by default); ``position_sigma_m`` the 1σ GPS error (a row's ``position_sigma_m`` or
-    ``hdop`` × ``uere_m`` overrides it); ``declination_deg`` turns magnetic bearings true.
+    ``hdop`` × ``uere_m`` overrides it); ``declination_deg`` turns magnetic bearings true. Rows farther than 200 km
+    from ``origin`` (default: the first row) are an :class:`InputError` unless
+    ``allow_far_origin`` (then a warning: the local frame distorts them).
 
     Raises :class:`InputError` for an option out of range and :class:`LogFileError` for a
     log that cannot be read (with ``row``, ``line``, ``column``).
@@ -91,6 +94,7 @@ def replay(
         "epsilon_deg": epsilon_deg,
         "bearing_convention": bearing_convention,
         "origin": origin,
+        "allow_far_origin": allow_far_origin,
         "policy": policy,
         "max_drops": max_drops,
         "inflate_factor": inflate_factor,
