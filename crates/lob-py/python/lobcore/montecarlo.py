@@ -74,7 +74,10 @@ class MonteCarloResult:
         min, max, p90 (nearest rank), histogram (bins {low, high, count}, ``bin_width``
         measurements wide)}, ``miss_distance`` {median, max} of each run's final target,
         ``coverage`` / ``coverage_ellipse`` (fraction of runs whose final regions /
-        ellipses all hold the truth), ``stopped_at_limit``, ``wall_time_s``."""
+        ellipses all hold the truth), ``zone_entries`` (steps whose flown path entered a zone,
+        a keep-out circle of an estimate or left the fence) and ``truth_keep_out_entries``
+        (steps inside the keep-out of a true target), summed over the runs,
+        ``stopped_at_limit``, ``wall_time_s``."""
         core = _lobcore.monte_carlo_stats(self.summaries, bin_width)
         if core is None:
             measurements: dict[str, Any] = {
@@ -94,6 +97,8 @@ class MonteCarloResult:
             "miss_distance": miss,
             "coverage": coverage,
             "coverage_ellipse": coverage_ellipse,
+            "zone_entries": 0 if core is None else core["zone_entries"],
+            "truth_keep_out_entries": 0 if core is None else core["truth_keep_out_entries"],
             "stopped_at_limit": sum(bool(s["stopped_at_limit"]) for s in self.summaries),
             "wall_time_s": self.wall_time_s,
         }
