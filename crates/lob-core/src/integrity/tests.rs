@@ -416,7 +416,9 @@ fn drop_lp_does_not_lock_onto_a_wrong_region_under_many_outliers() {
 
 /// One pass of the integrity study: 60 LOBs from 1.5 turns of a 2 km circle, Gaussian noise
 /// σ = 1° plus `bias_deg`, a fraction `outliers` of ±30° errors, wedges of half-width `eps_deg`.
-/// Returns (some LOB would have emptied F, F holds the truth, miss of F's vertex mean).
+/// Returns (some LOB would have emptied F, F holds the truth, miss of F's vertex mean, the
+/// reported `vertex` ellipse of F holds the truth, the 95 % confidence ellipse of the PLE of
+/// the LOBs F keeps (σ from the residuals, SPEC §6) holds the truth).
 #[cfg(feature = "lp")]
 fn study_pass(
     policy: Policy,
@@ -424,7 +426,7 @@ fn study_pass(
     eps_deg: f64,
     bias_deg: f64,
     outliers: f64,
-) -> (bool, bool, f64) {
+) -> (bool, bool, f64, bool, bool) {
     let truth = Point::new(300.0, -200.0);
     let n = 60;
     let mut rng = SimRng::new(seed, 11);
@@ -444,7 +446,23 @@ fn study_pass(
     }
     let v = f.region().vertices();
     let c = v.iter().fold(Point::zeros(), |s, p| s + p) / v.len().max(1) as f64;
-    (emptied, f.region().contains(truth), (c - truth).norm())
+    let vertex_holds = crate::ellipse::ellipse_of(crate::ellipse::EllipseMethod::Vertex, v)
+        .is_ok_and(|e| e.contains(truth));
+    let kept: std::vec::Vec<Lob> = f.active_lobs().map(|(_, l)| *l).collect();
+    let confidence_holds = crate::estimate::confidence::fix_confidence(
+        &kept,
+        &[],
+        crate::estimate::Estimator::Ple,
+        &crate::estimate::confidence::ConfidenceOptions::default(),
+    )
+    .is_ok_and(|c| c.ellipse.contains(truth));
+    (
+        emptied,
+        f.region().contains(truth),
+        (c - truth).norm(),
+        vertex_holds,
+        confidence_holds,
+    )
 }
 
 /// The integrity study of docs/integrity-study.md (run by hand, release):
@@ -486,26 +504,32 @@ fn integrity_study() {
         ),
     ];
     let runs = 100u64;
-    std::println!("| noise | policy | region emptied | F holds truth | median miss (m) | median miss / CRLB | p90 miss (m) |");
-    std::println!("|---|---|---|---|---|---|---|");
+    std::println!("| noise | policy | region emptied | F holds truth | vertex ellipse holds | 95 % PLE ellipse holds | median miss (m) | median miss / CRLB | p90 miss (m) |");
+    std::println!("|---|---|---|---|---|---|---|---|---|");
     for (label, eps, bias, out) in configs {
         for (pname, pol) in policies {
             let mut emptied = 0;
             let mut covered = 0;
+            let mut vertex_covered = 0;
+            let mut confidence_covered = 0;
             let mut miss = std::vec::Vec::new();
             for seed in 1..=runs {
-                let (e, c, m) = study_pass(pol, seed, eps, bias, out);
+                let (e, c, m, ve, ce) = study_pass(pol, seed, eps, bias, out);
                 emptied += usize::from(e);
                 covered += usize::from(c);
+                vertex_covered += usize::from(ve);
+                confidence_covered += usize::from(ce);
                 miss.push(m);
             }
             miss.sort_by(f64::total_cmp);
             let med = miss[miss.len() / 2];
             let p90 = miss[miss.len() * 9 / 10];
             std::println!(
-                "| {label} | {pname} | {:.0} % | {:.0} % | {med:.1} | {:.1} | {p90:.1} |",
+                "| {label} | {pname} | {:.0} % | {:.0} % | {:.0} % | {:.0} % | {med:.1} | {:.1} | {p90:.1} |",
                 100.0 * emptied as f64 / runs as f64,
                 100.0 * covered as f64 / runs as f64,
+                100.0 * vertex_covered as f64 / runs as f64,
+                100.0 * confidence_covered as f64 / runs as f64,
                 med / crlb
             );
         }
