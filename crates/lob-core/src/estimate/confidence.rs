@@ -786,6 +786,11 @@ mod tests {
                         prop_assert_eq!(a.dof, b.dof);
                     }
                     (Err(a), Err(b)) => prop_assert_eq!(a.status(), b.status()),
+                    // The ML's iteration limit is not rotation invariant: a fix that needs
+                    // about 100 Gauss–Newton steps may converge in one frame and not in the
+                    // other. Every other verdict must agree.
+                    (Err(ConfidenceError::NoConvergence { .. }), Ok(_))
+                    | (Ok(_), Err(ConfidenceError::NoConvergence { .. })) => {}
                     (a, b) => prop_assert!(false, "{:?} vs {:?}", a, b),
                 }
             }
