@@ -5,7 +5,7 @@
 //! kept incrementally: each LOB clips it in O(V) with no allocation.
 
 mod halfplane;
-mod polygon;
+mod region;
 #[cfg(test)]
 mod region_tests;
 mod ring;
@@ -14,7 +14,7 @@ mod simplify;
 mod wedge;
 
 pub use halfplane::HalfPlane;
-pub use polygon::{
+pub use region::{
     ClipOutcome, ConvexRegion, EdgeSource, WedgeSide, DEFAULT_TOLERANCE_M, MIN_CAPACITY,
 };
 pub use search_area::SearchArea;
