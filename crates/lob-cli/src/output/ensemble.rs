@@ -3,6 +3,7 @@
 //! (measurements to the goal over the runs) or `sweep.svg` (measurements and coverage
 //! against the swept value). The model here is the writers' own: the commands fill it.
 
+use super::xml::escape as esc;
 use std::fmt::Write;
 
 /// One mission of an ensemble.
@@ -97,12 +98,6 @@ pub fn runs_csv(rows: &[RunRow], param: Option<&str>) -> Result<String, csv::Err
     }
     let bytes = w.into_inner().map_err(|e| e.into_error())?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 /// A round step near `x` (1, 2 or 5 × 10ⁿ), at least 1.

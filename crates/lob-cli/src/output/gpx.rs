@@ -5,15 +5,9 @@
 //! counts its times from the nominal start 2000-01-01T00:00:00Z (said in the metadata).
 
 use super::model::RunReport;
+use super::xml::escape as esc;
 use lob_scenario::GeoFrame;
 use std::fmt::Write;
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// The GPX document.
 pub fn track(r: &RunReport) -> String {

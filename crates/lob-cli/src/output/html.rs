@@ -9,15 +9,10 @@
 //! can check it (`tests/outputs`).
 
 use super::model::RunReport;
+use super::xml::escape as esc;
 
 const LEAFLET_JS: &str = include_str!("../../assets/leaflet/leaflet.js");
 const LEAFLET_CSS: &str = include_str!("../../assets/leaflet/leaflet.css");
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
 
 /// Text safe inside a `<script>` element.
 fn script_safe(s: &str) -> String {

@@ -19,6 +19,7 @@ pub mod shapes;
 pub mod svg;
 pub mod text;
 pub mod wpl;
+pub mod xml;
 
 use model::RunReport;
 use std::path::{Path, PathBuf};
