@@ -543,7 +543,18 @@ impl<const N: usize, const L: usize> Track<N, L> {
     fn update_estimates(&mut self) {
         self.point = match self.config.estimator {
             Estimator::Ple => self.fix(&[]).ok(),
-            _ => self.fix(&self.estimator_lobs().0).ok(),
+            _ => {
+                // The weighted estimators use the effective bearing variance
+                // σ² + (σ_pos/r)² (SPEC §6), r the range to the previous estimate.
+                let (mut lobs, position_sigmas) = self.estimator_lobs();
+                if let Some(prev) = self.point.map(|p| p.position) {
+                    for (lob, s_pos) in lobs.iter_mut().zip(position_sigmas.iter()) {
+                        let r = (prev - lob.position).norm();
+                        lob.sigma_rad = effective_sigma_rad(lob.sigma_rad, *s_pos, r);
+                    }
+                }
+                self.fix(&lobs).ok()
+            }
         };
         self.ellipse = if self.region.region().is_bounded() {
             ellipse_of(self.config.ellipse, self.region.region().vertices()).ok()

@@ -389,3 +389,40 @@ mod confidence {
         ));
     }
 }
+
+/// The weighted estimators use the effective bearing variance σ² + (σ_pos/r)² (SPEC §6): a
+/// close LOB whose reported position is off by a few metres, with its σ_pos stated, pulls
+/// the ML estimate less than the same LOB stated as exact.
+#[test]
+fn position_error_downweights_close_lobs_in_the_weighted_estimators() {
+    let target = Point::new(0.0, 0.0);
+    let cfg = TrackConfig {
+        estimator: Estimator::Ml,
+        ..TrackConfig::default()
+    };
+    let run = |close_sigma_m: f64| {
+        let mut t: SmallTrack = Track::new(&area(), cfg).unwrap();
+        for (i, p) in ring(6, 1000.0).enumerate() {
+            let o = toward(i as u32, p, target, 0.0).with_sigma_rad(1f64.to_radians());
+            let _ = t.add(&o).unwrap();
+        }
+        // 25 m from the emitter, measured from (25, 0) but reported at (25, 4).
+        let measured =
+            toward(6, Point::new(25.0, 0.0), target, 0.0).with_sigma_rad(1f64.to_radians());
+        let reported = Observation {
+            position: Point::new(25.0, 4.0),
+            ..measured
+        }
+        .with_position_sigma_m(close_sigma_m);
+        let _ = t.add(&reported).unwrap();
+        // A further consistent LOB so the estimate is recomputed with the previous one as
+        // the range reference.
+        let last =
+            toward(7, Point::new(-700.0, 700.0), target, 0.1).with_sigma_rad(1f64.to_radians());
+        let _ = t.add(&last).unwrap();
+        (t.point_estimate().unwrap().position - target).norm()
+    };
+    let stated = run(4.0);
+    let exact = run(0.0);
+    assert!(stated < exact, "stated σ_pos: {stated} m, exact: {exact} m");
+}
