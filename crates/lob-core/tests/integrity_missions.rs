@@ -205,3 +205,44 @@ fn policy_serde_is_the_flat_integrity_table() {
         assert!(toml::from_str::<Policy>(bad).is_err(), "{bad}");
     }
 }
+
+/// Simulated GPS error (SPEC §6, `sensor.position_sigma_m`): the LOBs are reported off
+/// their true positions and the tracks are told σ_pos, so the regions stay honest (they
+/// hold the truth and stay wider than the positions allow); the run is seeded like every
+/// other error source.
+#[test]
+fn simulated_position_error_keeps_the_regions_honest() {
+    use lob_core::plan::Preset;
+    let exact = MissionConfig::thesis_single(Preset::Default);
+    let mut gps = exact.clone();
+    gps.sensor.position_sigma_m = 5.0;
+    for seed in 1..=4 {
+        let (_, a) = run_with(&gps, seed);
+        let (_, b) = run_with(&gps, seed);
+        assert_eq!(a, b, "seed {seed}: not deterministic");
+        let (_, e) = run_with(&exact, seed);
+        assert_ne!(a, e, "seed {seed}: the position error changed nothing");
+        let t = &a.targets[0];
+        assert!(
+            t.region_contains_truth,
+            "seed {seed}: the region lost the truth"
+        );
+        // The region does not claim a precision the positions do not have: wedges widened
+        // by 3σ_pos = 15 m keep it above the 10 m goal the exact run reaches.
+        let (gps_a, exact_a) = (t.semi_major_m.unwrap(), e.targets[0].semi_major_m.unwrap());
+        assert!(e.reached_goal && exact_a <= 10.0, "seed {seed}: {e:?}");
+        assert!(
+            gps_a > exact_a,
+            "seed {seed}: {gps_a} m vs exact {exact_a} m"
+        );
+    }
+    let mut bad = exact;
+    bad.sensor.position_sigma_m = -1.0;
+    assert!(run_mission(&bad, 1, &mut |_| {}).is_err());
+}
+
+fn run_with(c: &MissionConfig, seed: u64) -> (Vec<StepRecord>, MissionSummary) {
+    let mut records = Vec::new();
+    let s = run_mission(c, seed, &mut |r: &StepRecord| records.push(*r)).unwrap();
+    (records, s)
+}

@@ -151,6 +151,7 @@ impl Scenario {
                 } else {
                     0.0
                 },
+                position_sigma_m: s.position_sigma_m,
             },
             targets,
             planner,
@@ -253,5 +254,20 @@ mod tests {
         assert_eq!(c.planner.cost, None);
         assert_eq!(c.zones.obstacles.len(), 3);
         assert_eq!(c.zones.keep_out_radius_m, Some(300.0));
+    }
+
+    /// `[sensor] position_sigma_m` reaches the simulator (simulated GPS error, SPEC §6).
+    #[test]
+    fn position_sigma_reaches_the_simulator() {
+        let base = "[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nxy = [0.0, 0.0]\n";
+        let ok = format!("{base}[sensor]\nposition_sigma_m = 2.5\n");
+        let c = crate::parse_str("gps.toml", &ok)
+            .unwrap()
+            .mission_config(None)
+            .unwrap();
+        assert_eq!(c.sensor.position_sigma_m, 2.5);
+        let bad = format!("{base}[sensor]\nposition_sigma_m = -1.0\n");
+        let e = crate::parse_str("gps.toml", &bad).unwrap_err().to_string();
+        assert!(e.contains("position_sigma_m"), "{e}");
     }
 }

@@ -100,6 +100,9 @@ pub struct Sensor {
     pub outlier_magnitude_deg: f64,
     /// The σ the estimators assume, degrees (`None` = ε/3).
     pub sigma_deg: Option<f64>,
+    /// 1σ error of the reported sensor position (simulated GPS), metres.
+    #[serde(default)]
+    pub position_sigma_m: f64,
 }
 
 /// A truth target.

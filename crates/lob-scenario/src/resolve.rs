@@ -699,6 +699,7 @@ impl Resolver<'_> {
             outlier_rate: None,
             outlier_magnitude_deg: None,
             sigma_deg: None,
+            position_sigma_m: None,
         });
         let epsilon_deg = self.num(
             &s.epsilon_deg,
@@ -728,6 +729,13 @@ impl Resolver<'_> {
             "outlier_magnitude_deg",
             |v| (0.0..180.0).contains(&v),
             "must be in [0, 180)",
+        );
+        let position_sigma_m = self.num(
+            &s.position_sigma_m,
+            0.0,
+            "position_sigma_m",
+            |v| (0.0..=1000.0).contains(&v),
+            "must be in [0, 1000] m",
         );
         let sigma_deg = s.sigma_deg.as_ref().map(|_| {
             self.num(
@@ -1049,6 +1057,7 @@ impl Resolver<'_> {
                 outlier_rate,
                 outlier_magnitude_deg,
                 sigma_deg,
+                position_sigma_m,
             },
             targets,
             planner: Planner {

@@ -121,6 +121,8 @@ pub struct SensorFile {
     pub outlier_rate: Option<Spanned<f64>>,
     /// An outlier's extra error is uniform in ±this, degrees.
     pub outlier_magnitude_deg: Option<Spanned<f64>>,
+    /// 1σ error of the reported sensor position (simulated GPS), metres, ≥ 0.
+    pub position_sigma_m: Option<Spanned<f64>>,
 }
 
 /// `[sensor.noise]`: `kind` selects which other keys apply.

@@ -244,6 +244,10 @@ pub struct SensorConfig {
     pub outlier_rate: f64,
     /// An outlier's error: uniform in ±magnitude degrees (added to the noise). Default 0.
     pub outlier_magnitude_deg: f64,
+    /// 1σ error of the reported sensor position (simulated GPS), metres, per axis: each
+    /// LOB is measured from the true position and reported at the true position plus
+    /// N(0, σ²) in east and north, with this σ_pos stated to the track (SPEC §6). Default 0.
+    pub position_sigma_m: f64,
 }
 
 impl Default for SensorConfig {
@@ -255,6 +259,7 @@ impl Default for SensorConfig {
             bias_deg: 0.0,
             outlier_rate: 0.0,
             outlier_magnitude_deg: 0.0,
+            position_sigma_m: 0.0,
         }
     }
 }

@@ -674,9 +674,12 @@ fn measure_epoch<const T: usize>(
         } else {
             StepStatus::Acquiring
         };
-        let obs = Observation::new(*index, state.position, measured, setup.eps)
+        // Measured from the true position, reported with the simulated GPS error.
+        let reported = state.position + noise.next_position_error();
+        let obs = Observation::new(*index, reported, measured, setup.eps)
             .with_sigma_rad(setup.sigma_rad)
-            .with_time_s(clock.time_s);
+            .with_time_s(clock.time_s)
+            .with_position_sigma_m(noise.position_sigma_m());
         let outcome = t.track.add(&obs).map_err(track_error)?;
         let mut w = clock.warnings;
         w.region_simplified = outcome.region_simplified;

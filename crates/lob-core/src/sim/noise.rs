@@ -1,4 +1,5 @@
-//! Simulated bearing errors (SPEC §7): the noise model, a constant bias and outliers.
+//! Simulated sensor errors (SPEC §6, §7): the bearing noise model, a constant bias,
+//! outliers, and the error of the reported sensor position (GPS).
 //!
 //! Each error source draws from its own [`SimRng`] stream of the mission seed, and every
 //! LOB consumes a fixed number of draws from the outlier stream, so changing the outlier
@@ -11,6 +12,8 @@ use super::{SimError, SimRng};
 pub const NOISE_STREAM: u64 = 1;
 /// Stream of the outlier draws.
 pub const OUTLIER_STREAM: u64 = 2;
+/// Stream of the sensor-position (GPS) error draws.
+pub const POSITION_STREAM: u64 = 3;
 
 /// Redraws allowed for the truncated Gaussian before the value is clamped (bounded work).
 const MAX_REDRAWS: usize = 1000;
@@ -24,6 +27,8 @@ pub struct BearingNoise {
     outlier_magnitude_rad: f64,
     noise_rng: SimRng,
     outlier_rng: SimRng,
+    position_sigma_m: f64,
+    position_rng: SimRng,
 }
 
 impl BearingNoise {
@@ -60,6 +65,9 @@ impl BearingNoise {
         if !(sensor.outlier_magnitude_deg.is_finite() && sensor.outlier_magnitude_deg >= 0.0) {
             return bad("sensor.outlier_magnitude_deg must be >= 0");
         }
+        if !(sensor.position_sigma_m.is_finite() && sensor.position_sigma_m >= 0.0) {
+            return bad("sensor.position_sigma_m must be >= 0");
+        }
         Ok(BearingNoise {
             model: sensor.noise,
             bias_rad: sensor.bias_deg.to_radians(),
@@ -67,7 +75,26 @@ impl BearingNoise {
             outlier_magnitude_rad: sensor.outlier_magnitude_deg.to_radians(),
             noise_rng: SimRng::new(seed, NOISE_STREAM),
             outlier_rng: SimRng::new(seed, OUTLIER_STREAM),
+            position_sigma_m: sensor.position_sigma_m,
+            position_rng: SimRng::new(seed, POSITION_STREAM),
         })
+    }
+
+    /// The 1σ error of the reported sensor position, metres (0: exact positions).
+    #[must_use]
+    pub fn position_sigma_m(&self) -> f64 {
+        self.position_sigma_m
+    }
+
+    /// The error of the next reported sensor position, metres (east, north): N(0, σ_pos²)
+    /// per axis from its own stream; zero, with no draw, when σ_pos = 0.
+    pub fn next_position_error(&mut self) -> crate::frame::Point {
+        if !(self.position_sigma_m > 0.0) {
+            return crate::frame::Point::zeros();
+        }
+        let east = self.position_rng.gaussian() * self.position_sigma_m;
+        let north = self.position_rng.gaussian() * self.position_sigma_m;
+        crate::frame::Point::new(east, north)
     }
 
     /// The error of the next LOB, radians (added to the true bearing), and whether it is
