@@ -145,3 +145,57 @@ fn replay_out_of_an_unbounded_log_finishes() {
     assert!(svg.trim_end().ends_with("</svg>"));
     assert!(!svg.contains(r#"class="semi-major""#));
 }
+
+/// The calibrated confidence ellipse (SPEC §6) is drawn beside the region's ellipse, each
+/// labelled with what it means: in the plot (dashed, its own legend entry), the GeoJSON and
+/// the KML — at the centre, axes and level of the replay's `targets[].confidence_ellipse`.
+#[test]
+fn replay_out_draws_the_confidence_ellipse_beside_the_region() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/truck-loop.csv",
+        "--epsilon-deg",
+        "10",
+        "--uere-m",
+        "2",
+        "--out",
+        out,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let replay: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ce = &replay["targets"][0]["confidence_ellipse"];
+    let level = ce["level"].as_f64().unwrap();
+    let semi_major = ce["semi_major"].as_f64().unwrap();
+    let map: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("map.geojson")).unwrap())
+            .unwrap();
+    let features = map["features"].as_array().unwrap();
+    let conf: Vec<&Value> = features
+        .iter()
+        .filter(|f| f["properties"]["kind"] == "confidence_ellipse")
+        .collect();
+    assert_eq!(conf.len(), 1);
+    let p = &conf[0]["properties"];
+    assert_eq!(p["confidence_level"].as_f64(), Some(level));
+    assert!((p["semi_major_m"].as_f64().unwrap() - semi_major).abs() < 1e-9);
+    assert!(p["guarantee"].as_str().unwrap().contains("probability"));
+    // The region's own ellipse is still there, labelled as geometric.
+    assert!(features
+        .iter()
+        .any(|f| f["properties"]["kind"] == "ellipse"
+            && f["properties"]["confidence_level"].is_null()));
+    let svg = std::fs::read_to_string(dir.path().join("plot.svg")).unwrap();
+    assert!(svg.contains("class=\"confidence-ellipse\""));
+    assert!(svg.contains("95 % confidence ellipse"));
+    let kml = std::fs::read_to_string(dir.path().join("map.kml")).unwrap();
+    assert!(kml.contains("confidence ellipse"));
+}

@@ -43,6 +43,13 @@ fn target_report(index: usize, f: &FinalReport) -> TargetReport {
         semi_major: f.semi_major,
         miss_distance: None,
         ellipse,
+        confidence_ellipse: f.confidence_ellipse.as_ref().map(|c| EllipseReport {
+            center: c.center,
+            semi_major: c.semi_major,
+            semi_minor: c.semi_minor,
+            orientation_deg: c.orientation_deg,
+            level: Some(c.level),
+        }),
         region: f.region.clone(),
         region_contains_truth: None,
         ellipse_contains_truth: None,

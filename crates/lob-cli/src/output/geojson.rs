@@ -103,10 +103,15 @@ pub fn map(r: &RunReport) -> String {
                         "guarantee": "holds the target if every LOB error was within epsilon" }),
             ));
         }
-        if let Some(el) = &t.ellipse {
+        for el in t.ellipse.iter().chain(t.confidence_ellipse.iter()) {
+            let kind = if el.level.is_some() {
+                "confidence_ellipse"
+            } else {
+                "ellipse"
+            };
             features.push(feature(
                 polygon(&frame, &ellipse(el, 72)),
-                json!({ "kind": "ellipse", "target": t.target + 1, "name": t.name,
+                json!({ "kind": kind, "target": t.target + 1, "name": t.name,
                         "semi_major_m": el.semi_major,
                         "semi_minor_m": el.semi_minor, "orientation_deg": el.orientation_deg,
                         "confidence_level": el.level,

@@ -361,13 +361,22 @@ pub fn map(r: &RunReport) -> String {
             );
             k.polygon(&t.region);
         }
-        if let Some(el) = &t.ellipse {
+        for el in t.ellipse.iter().chain(t.confidence_ellipse.iter()) {
             let what = el.level.map_or_else(
                 || "ellipse fitted to the feasible region".to_string(),
-                |p| format!("{:.0} % confidence ellipse", p * 100.0),
+                |p| {
+                    format!(
+                        "{:.0} % confidence ellipse (holds the emitter with this probability under the noise model)",
+                        p * 100.0
+                    )
+                },
             );
             k.open(
-                &format!("{} ellipse", t.name),
+                &if el.level.is_some() {
+                    format!("{} confidence ellipse", t.name)
+                } else {
+                    format!("{} ellipse", t.name)
+                },
                 &format!(
                     "{what}: semi-major {:.2} m, semi-minor {:.2} m",
                     el.semi_major, el.semi_minor

@@ -108,8 +108,12 @@ pub struct TargetReport {
     pub semi_major: Option<f64>,
     /// Distance estimate → truth, m.
     pub miss_distance: Option<f64>,
-    /// Final ellipse.
+    /// Final ellipse of the feasible region (the selected method).
     pub ellipse: Option<EllipseReport>,
+    /// The calibrated confidence ellipse of the point estimate (SPEC §6; `level` set), where
+    /// the estimator gave a reliable fix (replay).
+    #[serde(default)]
+    pub confidence_ellipse: Option<EllipseReport>,
     /// Final feasible region, counter-clockwise vertices, m.
     pub region: Vec<Xy>,
     /// Does the final region contain the truth?

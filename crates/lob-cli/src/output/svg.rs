@@ -323,6 +323,21 @@ pub fn plot(r: &RunReport) -> String {
                 format!(r##"<ellipse cx="9" cy="0" rx="9" ry="5" fill="none" stroke="{ELLIPSE}" stroke-width="1.5"/>"##),
             );
         }
+        if let Some(el) = &t.confidence_ellipse {
+            let _ = writeln!(
+                o,
+                r##"<polygon class="confidence-ellipse" points="{}" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##,
+                view.pts(&ellipse(el, 72))
+            );
+            legend.add(
+                if el.level.is_some_and(|p| (p - 0.95).abs() < 1e-9) {
+                    "95 % confidence ellipse"
+                } else {
+                    "confidence ellipse"
+                },
+                format!(r##"<ellipse cx="9" cy="0" rx="9" ry="5" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##),
+            );
+        }
         if let Some(e) = t.estimate {
             if r.keep_out_m > 0.0 {
                 let _ = writeln!(
@@ -394,7 +409,7 @@ pub fn plot(r: &RunReport) -> String {
         .enumerate()
         .map(|(k, t)| {
             let mut pts: Vec<Xy> = t.region.clone();
-            if let Some(el) = &t.ellipse {
+            for el in t.ellipse.iter().chain(t.confidence_ellipse.iter()) {
                 pts.extend(ellipse(el, 16));
             }
             pts.extend(t.estimate);
@@ -616,6 +631,13 @@ fn zoom_panel(
         let _ = writeln!(
             o,
             r##"<polygon points="{}" fill="none" stroke="{ELLIPSE}" stroke-width="1.5"/>"##,
+            view.pts(&ellipse(el, 72))
+        );
+    }
+    if let Some(el) = &t.confidence_ellipse {
+        let _ = writeln!(
+            o,
+            r##"<polygon points="{}" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##,
             view.pts(&ellipse(el, 72))
         );
     }
