@@ -274,10 +274,11 @@ pub struct ReplayArgs {
     /// Ellipse fitted to the feasible region.
     #[arg(long, value_parser = named::<EllipseMethod>, default_value = "vertex", value_name = "vertex|area|enclosing")]
     pub ellipse: EllipseMethod,
-    /// Point estimator (core names; `bc-ple` is accepted for bias_compensated_ple).
-    #[arg(long, value_parser = estimator_arg, default_value = "ple",
+    /// Point estimator (core names; `bc-ple` is accepted for bias_compensated_ple); default
+    /// `stansfield` (docs/confidence.md).
+    #[arg(long, value_parser = estimator_arg,
           value_name = "ple|bc-ple|ml|huber|andrews|stansfield")]
-    pub estimator: Estimator,
+    pub estimator: Option<Estimator>,
     /// Probability of the confidence ellipse (0 < p < 1).
     #[arg(long, default_value_t = lob_io::options::DEFAULT_CONFIDENCE_LEVEL)]
     pub confidence: f64,

@@ -101,7 +101,7 @@ impl Default for ReplayOptions {
             allow_far_origin: false,
             policy: Policy::default(),
             ellipse: EllipseMethod::Vertex,
-            estimator: Estimator::Ple,
+            estimator: Estimator::Stansfield,
             near_field_m: None,
             min_confidence: DEFAULT_MIN_CONFIDENCE,
             position_sigma_m: 0.0,

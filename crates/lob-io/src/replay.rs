@@ -804,6 +804,6 @@ mod tests {
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines.len(), 2);
         assert!(lines[1].starts_with("T1,6,6,"));
-        assert!(lines[1].contains(",ple,ok,"));
+        assert!(lines[1].contains(",stansfield,ok,"), "{}", lines[1]);
     }
 }

@@ -85,7 +85,7 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(ReplayOptions, ReadOptions)> {
             "ellipse {ellipse_name:?}: expected \"vertex\", \"area\" or \"enclosing\""
         ))
     })?;
-    let estimator_name: String = get(d, "estimator")?.unwrap_or_else(|| "ple".to_string());
+    let estimator_name: Option<String> = get(d, "estimator")?;
     let origin = get::<(f64, f64)>(d, "origin")?
         .map(|(a, b)| lat_lon(a, b))
         .transpose()
@@ -108,7 +108,10 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(ReplayOptions, ReadOptions)> {
         allow_far_origin: get(d, "allow_far_origin")?.unwrap_or(false),
         policy,
         ellipse,
-        estimator: estimator_from_name(&estimator_name).map_err(replay_error)?,
+        estimator: match estimator_name {
+            None => ReplayOptions::default().estimator,
+            Some(name) => estimator_from_name(&name).map_err(replay_error)?,
+        },
         near_field_m: get(d, "near_field_m")?,
         min_confidence: get(d, "min_confidence")?.unwrap_or(defaults.min_confidence),
         position_sigma_m: get(d, "position_sigma_m")?.unwrap_or(defaults.position_sigma_m),

@@ -30,7 +30,7 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
         allow_far_origin: a.allow_far_origin,
         policy,
         ellipse: a.ellipse,
-        estimator: a.estimator,
+        estimator: a.estimator.unwrap_or(ReplayOptions::default().estimator),
         near_field_m: a.near_field_m,
         min_confidence: a.min_confidence,
         position_sigma_m: a.position_sigma_m,

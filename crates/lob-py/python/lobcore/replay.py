@@ -61,7 +61,7 @@ def replay(
     inflate_factor: float | None = None,
     inflate_max_deg: float | None = None,
     ellipse: Literal["vertex", "area", "enclosing"] = "vertex",
-    estimator: str = "ple",
+    estimator: str | None = None,
     near_field_m: float | None = None,
     min_confidence: float = 1.0,
     position_sigma_m: float = 0.0,
