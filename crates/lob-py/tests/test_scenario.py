@@ -165,3 +165,18 @@ def test_multi_target(scenarios_dir: pathlib.Path) -> None:
     assert set(r.target.tolist()) == {0, 1}
     assert len(r.targets) == 2
     assert r.final["semi_major_m"] == max(t["semi_major_m"] for t in r.targets)
+
+
+def test_simulated_gps_error_keeps_the_region_honest(single: lobcore.Scenario) -> None:
+    """``sensor.position_sigma_m`` (SPEC §6): the LOBs are reported off their true positions
+    and the tracks are told σ_pos, so the final region still holds the truth and stays wider
+    than the exact run's; the same seed gives the same run."""
+    gps = single.replace({"sensor.position_sigma_m": 5.0})
+    a = lobcore.simulate(gps, seed=2, preset="default")
+    b = lobcore.simulate(gps, seed=2, preset="default")
+    exact = lobcore.simulate(single, seed=2, preset="default")
+    assert np.array_equal(a.semi_major, b.semi_major, equal_nan=True)
+    assert a.semi_major[-1] > exact.semi_major[-1]
+    assert a.summary["targets"][0]["region_contains_truth"]
+    with pytest.raises(lobcore.LobError, match="position_sigma_m"):
+        lobcore.simulate(single.replace({"sensor.position_sigma_m": -1.0}), seed=1)
