@@ -100,25 +100,6 @@ pub fn runs_csv(rows: &[RunRow], param: Option<&str>) -> Result<String, csv::Err
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// A round step near `x` (1, 2 or 5 × 10ⁿ), at least 1.
-fn nice_step(x: f64) -> f64 {
-    if !(x > 0.0 && x.is_finite()) {
-        return 1.0;
-    }
-    let e = 10f64.powf(x.log10().floor());
-    let m = x / e;
-    let s = if m < 1.5 {
-        1.0
-    } else if m < 3.5 {
-        2.0
-    } else if m < 7.5 {
-        5.0
-    } else {
-        10.0
-    } * e;
-    s.max(1.0)
-}
-
 const W: f64 = 720.0;
 const H: f64 = 420.0;
 const L: f64 = 70.0;
@@ -131,7 +112,8 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite() && hi > lo) {
         return Vec::new();
     }
-    let mut step = nice_step((hi - lo) / 6.0);
+    // A round step (1, 2 or 5 × 10ⁿ), at least 1.
+    let mut step = super::svg::nice((hi - lo) / 6.0).max(1.0);
     while (hi - lo) / step > 12.0 {
         step *= 2.0;
     }

@@ -93,7 +93,7 @@ impl MapView {
 }
 
 /// A round number near `x` (1, 2 or 5 × 10ⁿ); 1 for anything not positive and finite.
-fn nice(x: f64) -> f64 {
+pub(super) fn nice(x: f64) -> f64 {
     if !(x > 0.0 && x.is_finite()) {
         return 1.0;
     }
