@@ -3,22 +3,10 @@
 //! with the replay's own JSON.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
+mod support;
+use support::*;
+
 use serde_json::Value;
-use std::path::PathBuf;
-use std::process::Command;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn lob(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lob-cli"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("run lob-cli")
-}
 
 #[test]
 fn replay_out_writes_plot_maps_and_missions() {
@@ -116,7 +104,7 @@ fn replay_out_of_an_unbounded_log_finishes() {
     let log = dir.path().join("a.csv");
     std::fs::write(&log, "lat,lon,bearing_deg\n47.0,8.0,45\n").unwrap();
     let out = dir.path().join("o");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_lob-cli"))
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lob-cli"))
         .args([
             "replay",
             log.to_str().unwrap(),
