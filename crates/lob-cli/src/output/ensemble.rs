@@ -164,19 +164,7 @@ pub fn histogram_svg(title: &str, rows: &[RunRow]) -> String {
     let px = |v: f64| L + (v - x_lo) / (x_hi - x_lo) * PW;
     let py = |n: f64| T + PH - n / f64::from(top) * PH;
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="DejaVu Sans, sans-serif" font-size="12">"##
-    );
-    let _ = writeln!(
-        o,
-        r##"<rect width="100%" height="100%" fill="white"/><text x="{L}" y="28" font-size="14" font-weight="bold">{}</text>"##,
-        esc(title)
-    );
-    let _ = writeln!(
-        o,
-        r##"<rect x="{L}" y="{T}" width="{PW}" height="{PH}" fill="none" stroke="#666"/>"##
-    );
+    open_figure(&mut o, H, title);
     for n in ticks(0.0, f64::from(top)) {
         let y = py(n);
         let _ = writeln!(
@@ -267,19 +255,7 @@ pub fn sweep_svg(title: &str, param: &str, points: &[SweepValue]) -> String {
     let py = |n: f64| T + PH - n / y_hi * PH;
     let pf = |f: f64| T + PH - f.clamp(0.0, 1.0) * PH;
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{SWEEP_H}" viewBox="0 0 {W} {SWEEP_H}" font-family="DejaVu Sans, sans-serif" font-size="12">"##
-    );
-    let _ = writeln!(
-        o,
-        r##"<rect width="100%" height="100%" fill="white"/><text x="{L}" y="28" font-size="14" font-weight="bold">{}</text>"##,
-        esc(title)
-    );
-    let _ = writeln!(
-        o,
-        r##"<rect x="{L}" y="{T}" width="{PW}" height="{PH}" fill="none" stroke="#666"/>"##
-    );
+    open_figure(&mut o, SWEEP_H, title);
     for n in ticks(0.0, y_hi) {
         let _ = writeln!(
             o,
@@ -422,6 +398,24 @@ pub fn sweep_svg(title: &str, param: &str, points: &[SweepValue]) -> String {
     );
     o.push_str("</svg>\n");
     o
+}
+
+/// The figure's opening: the `<svg>` element of height `h`, a white background, the title
+/// and the plot frame.
+fn open_figure(o: &mut String, h: f64, title: &str) {
+    let _ = writeln!(
+        o,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{h}" viewBox="0 0 {W} {h}" font-family="DejaVu Sans, sans-serif" font-size="12">"##
+    );
+    let _ = writeln!(
+        o,
+        r##"<rect width="100%" height="100%" fill="white"/><text x="{L}" y="28" font-size="14" font-weight="bold">{}</text>"##,
+        esc(title)
+    );
+    let _ = writeln!(
+        o,
+        r##"<rect x="{L}" y="{T}" width="{PW}" height="{PH}" fill="none" stroke="#666"/>"##
+    );
 }
 
 #[cfg(test)]
