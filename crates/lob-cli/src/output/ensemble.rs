@@ -221,7 +221,9 @@ pub fn histogram_svg(title: &str, rows: &[RunRow]) -> String {
     );
     let _ = writeln!(
         o,
-        r##"<g class="legend"><rect x="{:.1}" y="{:.1}" width="12" height="12" fill="#1f77b4"/><text x="{:.1}" y="{:.1}">reached the goal</text><rect x="{:.1}" y="{:.1}" width="12" height="12" fill="#d62728"/><text x="{:.1}" y="{:.1}">stopped at a limit</text></g>"##,
+        r##"<g class="legend"><rect x="{:.1}" y="{:.1}" width="166" height="44" fill="white" fill-opacity="0.9" stroke="#ccc"/><rect x="{:.1}" y="{:.1}" width="12" height="12" fill="#1f77b4"/><text x="{:.1}" y="{:.1}">reached the goal</text><rect x="{:.1}" y="{:.1}" width="12" height="12" fill="#d62728"/><text x="{:.1}" y="{:.1}">stopped at a limit</text></g>"##,
+        L + PW - 178.0,
+        T + 4.0,
         L + PW - 170.0,
         T + 10.0,
         L + PW - 152.0,
