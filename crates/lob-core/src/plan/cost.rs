@@ -215,11 +215,84 @@ pub(crate) struct StepConstants {
     base: Option<BaseRegion>,
 }
 
-/// F's vertex moments (about its vertex mean) and vertex semi-major.
+/// F's vertex moments (about its vertex mean) and vertex semi-major, and its farthest
+/// vertex in each of eight directions (where [`Cut::of`] starts climbing).
 #[derive(Debug, Clone, Copy)]
 struct BaseRegion {
     moments: Moments,
     cost: f64,
+    extreme: [u8; 8],
+}
+
+/// The middles of the eight 45° sectors of [`octant`]: (cos, sin) of 22.5° + k·45°.
+const OCTANT_MIDDLES: [(f64, f64); 8] = {
+    const C: f64 = 0.923_879_532_511_286_7;
+    const S: f64 = 0.382_683_432_365_089_8;
+    [
+        (C, S),
+        (S, C),
+        (-S, C),
+        (-C, S),
+        (-C, -S),
+        (-S, -C),
+        (S, -C),
+        (C, -S),
+    ]
+};
+
+/// The 45° sector k (from +x, counter-clockwise) that holds the direction (x, y).
+#[inline]
+fn octant(x: f64, y: f64) -> usize {
+    let steep = math::abs(y) > math::abs(x);
+    match (y >= 0.0, x >= 0.0, steep) {
+        (true, true, false) => 0,
+        (true, true, true) => 1,
+        (true, false, true) => 2,
+        (true, false, false) => 3,
+        (false, false, false) => 4,
+        (false, false, true) => 5,
+        (false, true, true) => 6,
+        (false, true, false) => 7,
+    }
+}
+
+impl BaseRegion {
+    /// The moments, cost and sector extremes of F's `vertices` (3 ≤ n ≤ 255).
+    fn of(vertices: &[Point]) -> Self {
+        let n = vertices.len();
+        let mut mean = Point::zeros();
+        for v in vertices {
+            mean += v;
+        }
+        mean /= n as f64;
+        let mut moments = Moments::about(mean);
+        for v in vertices {
+            moments.put(*v);
+        }
+        let mut extreme = [0u8; 8];
+        for (slot, (cx, sy)) in extreme.iter_mut().zip(OCTANT_MIDDLES) {
+            let mut best = (0usize, f64::NEG_INFINITY);
+            for (i, v) in vertices.iter().enumerate() {
+                let d = cx * v.x + sy * v.y;
+                if d > best.1 {
+                    best = (i, d);
+                }
+            }
+            *slot = best.0 as u8;
+        }
+        BaseRegion {
+            moments,
+            cost: vertex_semi_major(vertices),
+            extreme,
+        }
+    }
+
+    /// Where to start the climb to the vertex farthest beyond `hp`: F's farthest vertex
+    /// in the middle of the sector of `hp`'s outward normal.
+    #[inline]
+    fn start(&self, hp: &HalfPlane) -> usize {
+        usize::from(self.extreme[octant(hp.normal.x, hp.normal.y)])
+    }
 }
 
 impl StepConstants {
@@ -242,21 +315,7 @@ impl StepConstants {
             && !kind.is_fisher()
             && separated
             && n + 4 <= SCRATCH)
-            .then(|| {
-                let mut mean = Point::zeros();
-                for v in vertices {
-                    mean += v;
-                }
-                mean /= n as f64;
-                let mut moments = Moments::about(mean);
-                for v in vertices {
-                    moments.put(*v);
-                }
-                BaseRegion {
-                    moments,
-                    cost: vertex_semi_major(vertices),
-                }
-            });
+            .then(|| BaseRegion::of(vertices));
         StepConstants { trig, base }
     }
 }
@@ -347,93 +406,201 @@ pub(crate) fn score_target_with<const N: usize>(
 
 /// The vertex semi-major of F clipped by the wedge `hps`, from F's moments: subtract the
 /// vertices the wedge removes, add the points where it crosses F's edges. `None` when the
-/// two half-planes interact (an edge touches vertices removed by both, or a line crosses
-/// more than two edges): the caller then clips in full.
+/// two half-planes interact (an edge touches vertices removed by both): the caller then
+/// clips in full.
 ///
 /// It reproduces the two-stage clip exactly (up to rounding): a crossing point is farther
 /// than the merge tolerance from the kept end of its edge, so only the two crossings of
 /// one line can merge; a crossing of one line lies between two vertices the other line
-/// keeps, so the second stage keeps it and cuts only F's own edges.
+/// keeps, so the second stage keeps it and cuts only F's own edges. F is convex, so the
+/// vertices one line removes are one contiguous arc around the vertex farthest beyond it
+/// ([`Cut::of`]): the cost is that of the arc, not of all of F's vertices. The removed
+/// vertices and the crossings enter the moments in F's vertex order.
 fn incremental_semi_major(
     vertices: &[Point],
     hps: &[HalfPlane; 2],
     base: &BaseRegion,
 ) -> Option<f64> {
-    let tol = MERGE_TOLERANCE_M;
     let n = vertices.len();
-    let [low, high] = hps;
-    let last = *vertices.last()?;
-    let (mut a, mut la, mut ha) = (last, low.signed_distance(last), high.signed_distance(last));
-    let mut removed = Moments::about(base.moments.origin);
-    let (mut removed_low, mut removed_high) = (0usize, 0usize);
-    let mut crossings = [[Point::zeros(); 2]; 2];
-    let mut n_cross = [0usize; 2];
-    for &b in vertices {
-        let (lb, hb) = (low.signed_distance(b), high.signed_distance(b));
-        let (out_low_b, out_high_b) = (lb > tol, hb > tol);
-        let (out_low_a, out_high_a) = (la > tol, ha > tol);
-        // Most edges have both ends inside the wedge: nothing to do.
-        if out_low_a | out_low_b | out_high_a | out_high_b {
-            // An edge touching vertices removed by both lines: the stages interact.
-            if (out_low_a | out_low_b) & (out_high_a | out_high_b) {
-                return None;
-            }
-            if out_low_b | out_high_b {
-                removed.put(b);
-                if out_low_b {
-                    removed_low += 1;
-                } else {
-                    removed_high += 1;
-                }
-            }
-            // A crossing needs one end removed (beyond tol) and the other beyond −tol.
-            let (line, da, db) = if out_low_a | out_low_b {
-                (0, la, lb)
-            } else {
-                (1, ha, hb)
-            };
-            if (da < -tol && db > tol) || (da > tol && db < -tol) {
-                let k = n_cross[line];
-                if k >= 2 {
-                    return None;
-                }
-                let t = da / (da - db);
-                crossings[line][k] = a + (b - a) * t;
-                n_cross[line] = k + 1;
-            }
-        }
-        a = b;
-        la = lb;
-        ha = hb;
+    if n < 3 || n > 128 {
+        return None;
     }
-    if removed.n == 0 && n_cross == [0, 0] {
+    let [low, high] = [
+        Cut::of(vertices, &hps[0], base.start(&hps[0])),
+        Cut::of(vertices, &hps[1], base.start(&hps[1])),
+    ];
+    if low.count == 0 && high.count == 0 {
         // The wedge contains F: the predicted region is F.
         return Some(base.cost);
+    }
+    let (l, h) = (low.mask(n), high.mask(n));
+    // An edge touching vertices removed by both lines (or a vertex removed by both): the
+    // stages interact.
+    if (l & h) | (rotate_one(l, n) & h) | (l & rotate_one(h, n)) != 0 {
+        return None;
+    }
+    let mut removed = Moments::about(base.moments.origin);
+    let mut bits = l | h;
+    while bits != 0 {
+        removed.put(vertices[bits.trailing_zeros() as usize]);
+        bits &= bits - 1;
     }
     let mut moments = base.moments;
     moments.remove(&removed);
     let mut kept = [0usize; 2];
-    for line in 0..2 {
-        let [c0, c1] = crossings[line];
-        let k = n_cross[line];
+    for (line, cut) in [low, high].iter().enumerate() {
+        let [c0, c1] = cut.crossings;
+        let tol = MERGE_TOLERANCE_M;
         // The two crossings of one line merge when closer than the tolerance.
-        let k = if k == 2 && (c1 - c0).norm_squared() <= tol * tol {
+        let k = if cut.n_cross == 2 && (c1 - c0).norm_squared() <= tol * tol {
             1
         } else {
-            k
+            cut.n_cross
         };
-        for c in &crossings[line][..k] {
+        for c in &cut.crossings[..k] {
             moments.put(*c);
         }
         kept[line] = k;
     }
     // Each stage must keep a polygon (≥ 3 vertices), else the wedge predicts nothing.
-    let after_low = (n - removed_low) + kept[0];
-    let after_high = after_low - removed_high + kept[1];
+    let after_low = (n - low.count) + kept[0];
+    let after_high = after_low - high.count + kept[1];
     if after_low < 3 || after_high < 3 {
         return Some(base.cost);
     }
     Some(moments.semi_major())
+}
+
+/// The bits of a set of vertex indices (< `n` ≤ 128) moved by one index, cyclically.
+#[inline]
+fn rotate_one(bits: u128, n: usize) -> u128 {
+    let full = if n >= 128 { u128::MAX } else { (1u128 << n) - 1 };
+    ((bits << 1) | (bits >> (n - 1))) & full
+}
+
+/// What one wedge line cuts off a convex polygon: the contiguous arc of vertices farther
+/// than [`MERGE_TOLERANCE_M`] beyond it, and the points where it crosses the two edges
+/// that leave the arc toward a vertex more than the tolerance inside (a kept vertex within
+/// the tolerance lies on the line: no crossing beside it).
+#[derive(Debug, Clone, Copy)]
+struct Cut {
+    /// The first removed vertex (in F's order) and how many are removed (0: none).
+    first: usize,
+    count: usize,
+    /// The crossing points in F's vertex order (by the index of the edge's end), and how
+    /// many there are.
+    crossings: [Point; 2],
+    n_cross: usize,
+}
+
+impl Cut {
+    /// The cut of `hp` on `vertices` (convex, counter-clockwise), found by climbing from
+    /// vertex `start` to the vertex farthest beyond the line and walking out from it.
+    #[inline]
+    fn of(vertices: &[Point], hp: &HalfPlane, start: usize) -> Cut {
+        let tol = MERGE_TOLERANCE_M;
+        let n = vertices.len();
+        let none = Cut {
+            first: 0,
+            count: 0,
+            crossings: [Point::zeros(); 2],
+            n_cross: 0,
+        };
+        let d = |i: usize| hp.signed_distance(vertices[i]);
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+        // Climb (strictly, so at most n − 1 moves) to the farthest vertex m.
+        let mut m = start.min(n - 1);
+        let mut dm = d(m);
+        let (mut dn, mut dp) = (d(next(m)), d(prev(m)));
+        if dn > dm {
+            while dn > dm {
+                m = next(m);
+                (dp, dm) = (dm, dn);
+                dn = d(next(m));
+            }
+        } else {
+            while dp > dm {
+                m = prev(m);
+                (dn, dm) = (dm, dp);
+                dp = d(prev(m));
+            }
+        }
+        if !(dm > tol) {
+            return none;
+        }
+        // Walk forward to the last removed vertex e and back to the first one s.
+        let (mut e, mut de, mut d_after) = (m, dm, dn);
+        let mut count = 1;
+        while d_after > tol && count < n {
+            e = next(e);
+            de = d_after;
+            d_after = d(next(e));
+            count += 1;
+        }
+        if count == n {
+            return Cut {
+                count: n,
+                ..none
+            };
+        }
+        let (mut s, mut ds, mut d_before) = (m, dm, dp);
+        while d_before > tol {
+            s = prev(s);
+            ds = d_before;
+            d_before = d(prev(s));
+            count += 1;
+        }
+        // Entry edge prev(s) → s and exit edge e → next(e), each crossed when its kept
+        // end is beyond −tol (as the clip computes it: from the edge's start).
+        let (before, after) = (prev(s), next(e));
+        let entry = (d_before < -tol).then(|| {
+            let (a, b) = (vertices[before], vertices[s]);
+            a + (b - a) * (d_before / (d_before - ds))
+        });
+        let exit = (d_after < -tol).then(|| {
+            let (a, b) = (vertices[e], vertices[after]);
+            a + (b - a) * (de / (de - d_after))
+        });
+        let mut crossings = [Point::zeros(); 2];
+        let mut n_cross = 0;
+        let ordered = if s <= after {
+            [entry, exit]
+        } else {
+            [exit, entry]
+        };
+        for c in ordered.into_iter().flatten() {
+            crossings[n_cross] = c;
+            n_cross += 1;
+        }
+        Cut {
+            first: s,
+            count,
+            crossings,
+            n_cross,
+        }
+    }
+
+    /// The removed vertices as bits of their indices (`n` ≤ 128 vertices).
+    #[inline]
+    fn mask(&self, n: usize) -> u128 {
+        if self.count == 0 {
+            return 0;
+        }
+        if self.count >= n {
+            return if n >= 128 { u128::MAX } else { (1u128 << n) - 1 };
+        }
+        let run = (1u128 << self.count) - 1;
+        // The arc first .. first + count, wrapped past n − 1.
+        let low = run << self.first;
+        let full = if n >= 128 { u128::MAX } else { (1u128 << n) - 1 };
+        let wrapped = if self.first + self.count > n {
+            run >> (n - self.first)
+        } else {
+            0
+        };
+        (low & full) | wrapped
+    }
 }
 
 /// The region cost of F (`vertices`, at most [`SCRATCH`] − 2·|path|) clipped by the
