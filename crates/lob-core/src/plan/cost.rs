@@ -269,16 +269,27 @@ impl BaseRegion {
         for v in vertices {
             moments.put(*v);
         }
-        let mut extreme = [0u8; 8];
-        for (slot, (cx, sy)) in extreme.iter_mut().zip(OCTANT_MIDDLES) {
-            let mut best = (0usize, f64::NEG_INFINITY);
-            for (i, v) in vertices.iter().enumerate() {
-                let d = cx * v.x + sy * v.y;
-                if d > best.1 {
-                    best = (i, d);
+        // Along the sector middles (C, S), (S, C), (−S, C), (−C, S) and their opposites:
+        // the largest and the smallest of four projections.
+        let (c, s) = OCTANT_MIDDLES[0];
+        let mut hi = [(0usize, f64::NEG_INFINITY); 4];
+        let mut lo = [(0usize, f64::INFINITY); 4];
+        for (i, v) in vertices.iter().enumerate() {
+            let (cx, sy, sx, cy) = (c * v.x, s * v.y, s * v.x, c * v.y);
+            let p = [cx + sy, sx + cy, cy - sx, sy - cx];
+            for k in 0..4 {
+                if p[k] > hi[k].1 {
+                    hi[k] = (i, p[k]);
+                }
+                if p[k] < lo[k].1 {
+                    lo[k] = (i, p[k]);
                 }
             }
-            *slot = best.0 as u8;
+        }
+        let mut extreme = [0u8; 8];
+        for k in 0..4 {
+            extreme[k] = hi[k].0 as u8;
+            extreme[k + 4] = lo[k].0 as u8;
         }
         BaseRegion {
             moments,
@@ -422,7 +433,7 @@ fn incremental_semi_major(
     base: &BaseRegion,
 ) -> Option<f64> {
     let n = vertices.len();
-    if n < 3 || n > 128 {
+    if n < 3 {
         return None;
     }
     let [low, high] = [
@@ -433,17 +444,23 @@ fn incremental_semi_major(
         // The wedge contains F: the predicted region is F.
         return Some(base.cost);
     }
-    let (l, h) = (low.mask(n), high.mask(n));
     // An edge touching vertices removed by both lines (or a vertex removed by both): the
     // stages interact.
-    if (l & h) | (rotate_one(l, n) & h) | (l & rotate_one(h, n)) != 0 {
+    if low.count > 0 && high.count > 0 && low.meets(&high, n) {
         return None;
     }
+    // The removed vertices in F's order: at most four index ranges (each arc may wrap).
+    let mut ranges = [(0usize, 0usize); 4];
+    let [r0, r1] = low.ranges(n);
+    let [r2, r3] = high.ranges(n);
+    ranges[..2].copy_from_slice(&[r0, r1]);
+    ranges[2..].copy_from_slice(&[r2, r3]);
+    ranges.sort_unstable_by_key(|r| r.0);
     let mut removed = Moments::about(base.moments.origin);
-    let mut bits = l | h;
-    while bits != 0 {
-        removed.put(vertices[bits.trailing_zeros() as usize]);
-        bits &= bits - 1;
+    for &(from, to) in &ranges {
+        for v in &vertices[from..to] {
+            removed.put(*v);
+        }
     }
     let mut moments = base.moments;
     moments.remove(&removed);
@@ -469,13 +486,6 @@ fn incremental_semi_major(
         return Some(base.cost);
     }
     Some(moments.semi_major())
-}
-
-/// The bits of a set of vertex indices (< `n` ≤ 128) moved by one index, cyclically.
-#[inline]
-fn rotate_one(bits: u128, n: usize) -> u128 {
-    let full = if n >= 128 { u128::MAX } else { (1u128 << n) - 1 };
-    ((bits << 1) | (bits >> (n - 1))) & full
 }
 
 /// What one wedge line cuts off a convex polygon: the contiguous arc of vertices farther
@@ -581,25 +591,29 @@ impl Cut {
         }
     }
 
-    /// The removed vertices as bits of their indices (`n` ≤ 128 vertices).
+    /// The removed vertices as two index ranges `from..to` (the second one empty unless
+    /// the arc wraps past the last vertex).
     #[inline]
-    fn mask(&self, n: usize) -> u128 {
-        if self.count == 0 {
-            return 0;
-        }
-        if self.count >= n {
-            return if n >= 128 { u128::MAX } else { (1u128 << n) - 1 };
-        }
-        let run = (1u128 << self.count) - 1;
-        // The arc first .. first + count, wrapped past n − 1.
-        let low = run << self.first;
-        let full = if n >= 128 { u128::MAX } else { (1u128 << n) - 1 };
-        let wrapped = if self.first + self.count > n {
-            run >> (n - self.first)
+    fn ranges(&self, n: usize) -> [(usize, usize); 2] {
+        let end = self.first + self.count;
+        if end <= n {
+            [(self.first, end), (0, 0)]
         } else {
-            0
-        };
-        (low & full) | wrapped
+            [(self.first, n), (0, end - n)]
+        }
+    }
+
+    /// Do the removed arcs of `self` and `other` (both non-empty) share a vertex or an
+    /// edge?
+    #[inline]
+    fn meets(&self, other: &Cut, n: usize) -> bool {
+        // `self` grown by one vertex each way against `other`.
+        let (start, len) = (if self.first == 0 { n - 1 } else { self.first - 1 }, self.count + 2);
+        if len >= n || other.count >= n {
+            return true;
+        }
+        let ahead = |from: usize, to: usize| if to >= from { to - from } else { to + n - from };
+        ahead(start, other.first) < len || ahead(other.first, start) < other.count
     }
 }
 
