@@ -449,6 +449,22 @@ fn incremental_semi_major(
     if low.count > 0 && high.count > 0 && low.meets(&high, n) {
         return None;
     }
+    // The two crossings of one line merge when closer than the tolerance.
+    let kept = |cut: &Cut| {
+        let [c0, c1] = cut.crossings;
+        let tol = MERGE_TOLERANCE_M;
+        if cut.n_cross == 2 && (c1 - c0).norm_squared() <= tol * tol {
+            1
+        } else {
+            cut.n_cross
+        }
+    };
+    let kept = [kept(&low), kept(&high)];
+    // Each stage must keep a polygon (≥ 3 vertices), else the wedge predicts nothing.
+    let after_low = (n - low.count) + kept[0];
+    if after_low < 3 || after_low - high.count + kept[1] < 3 {
+        return Some(base.cost);
+    }
     // The removed vertices in F's order: at most four index ranges (each arc may wrap).
     let mut ranges = [(0usize, 0usize); 4];
     let [r0, r1] = low.ranges(n);
@@ -459,31 +475,15 @@ fn incremental_semi_major(
     let mut removed = Moments::about(base.moments.origin);
     for &(from, to) in &ranges {
         for v in &vertices[from..to] {
-            removed.put(*v);
+            removed.put_fixed(*v);
         }
     }
     let mut moments = base.moments;
     moments.remove(&removed);
-    let mut kept = [0usize; 2];
-    for (line, cut) in [low, high].iter().enumerate() {
-        let [c0, c1] = cut.crossings;
-        let tol = MERGE_TOLERANCE_M;
-        // The two crossings of one line merge when closer than the tolerance.
-        let k = if cut.n_cross == 2 && (c1 - c0).norm_squared() <= tol * tol {
-            1
-        } else {
-            cut.n_cross
-        };
+    for (cut, k) in [(&low, kept[0]), (&high, kept[1])] {
         for c in &cut.crossings[..k] {
-            moments.put(*c);
+            moments.put_fixed(*c);
         }
-        kept[line] = k;
-    }
-    // Each stage must keep a polygon (≥ 3 vertices), else the wedge predicts nothing.
-    let after_low = (n - low.count) + kept[0];
-    let after_high = after_low - high.count + kept[1];
-    if after_low < 3 || after_high < 3 {
-        return Some(base.cost);
     }
     Some(moments.semi_major())
 }
@@ -510,12 +510,6 @@ impl Cut {
     fn of(vertices: &[Point], hp: &HalfPlane, start: usize) -> Cut {
         let tol = MERGE_TOLERANCE_M;
         let n = vertices.len();
-        let none = Cut {
-            first: 0,
-            count: 0,
-            crossings: [Point::zeros(); 2],
-            n_cross: 0,
-        };
         let d = |i: usize| hp.signed_distance(vertices[i]);
         let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
         let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
@@ -536,8 +530,14 @@ impl Cut {
                 dp = d(prev(m));
             }
         }
+        let mut cut = Cut {
+            first: 0,
+            count: 0,
+            crossings: [Point::zeros(); 2],
+            n_cross: 0,
+        };
         if !(dm > tol) {
-            return none;
+            return cut;
         }
         // Walk forward to the last removed vertex e and back to the first one s.
         let (mut e, mut de, mut d_after) = (m, dm, dn);
@@ -549,10 +549,8 @@ impl Cut {
             count += 1;
         }
         if count == n {
-            return Cut {
-                count: n,
-                ..none
-            };
+            cut.count = n;
+            return cut;
         }
         let (mut s, mut ds, mut d_before) = (m, dm, dp);
         while d_before > tol {
@@ -561,34 +559,29 @@ impl Cut {
             d_before = d(prev(s));
             count += 1;
         }
+        cut.first = s;
+        cut.count = count;
         // Entry edge prev(s) → s and exit edge e → next(e), each crossed when its kept
-        // end is beyond −tol (as the clip computes it: from the edge's start).
-        let (before, after) = (prev(s), next(e));
-        let entry = (d_before < -tol).then(|| {
-            let (a, b) = (vertices[before], vertices[s]);
-            a + (b - a) * (d_before / (d_before - ds))
-        });
-        let exit = (d_after < -tol).then(|| {
+        // end is beyond −tol (as the clip computes it: from the edge's start); in F's
+        // order by the index of the edge's end.
+        let after = next(e);
+        let exit_first = after < s;
+        if exit_first && d_after < -tol {
             let (a, b) = (vertices[e], vertices[after]);
-            a + (b - a) * (de / (de - d_after))
-        });
-        let mut crossings = [Point::zeros(); 2];
-        let mut n_cross = 0;
-        let ordered = if s <= after {
-            [entry, exit]
-        } else {
-            [exit, entry]
-        };
-        for c in ordered.into_iter().flatten() {
-            crossings[n_cross] = c;
-            n_cross += 1;
+            cut.crossings[0] = a + (b - a) * (de / (de - d_after));
+            cut.n_cross = 1;
         }
-        Cut {
-            first: s,
-            count,
-            crossings,
-            n_cross,
+        if d_before < -tol {
+            let (a, b) = (vertices[prev(s)], vertices[s]);
+            cut.crossings[cut.n_cross] = a + (b - a) * (d_before / (d_before - ds));
+            cut.n_cross += 1;
         }
+        if !exit_first && d_after < -tol {
+            let (a, b) = (vertices[e], vertices[after]);
+            cut.crossings[cut.n_cross] = a + (b - a) * (de / (de - d_after));
+            cut.n_cross += 1;
+        }
+        cut
     }
 
     /// The removed vertices as two index ranges `from..to` (the second one empty unless
@@ -805,6 +798,18 @@ impl Moments {
             fixed: true,
             ..Moments::default()
         }
+    }
+
+    /// Add the vertex `p` to moments about a fixed origin ([`Moments::about`]).
+    #[inline]
+    fn put_fixed(&mut self, p: Point) {
+        let (x, y) = (p.x - self.origin.x, p.y - self.origin.y);
+        self.n += 1;
+        self.sx += x;
+        self.sy += y;
+        self.sxx += x * x;
+        self.sxy += x * y;
+        self.syy += y * y;
     }
 
     /// Take out the vertices of `other` (moments about the same origin).
