@@ -11,6 +11,8 @@
 //! semi-major of the same path, Fisher costs on the distance of the path's end from the
 //! aim point.
 
+use core::cell::Cell;
+
 use crate::angle::{Angle, HalfWidth};
 use crate::crlb::FisherInformation;
 use crate::ellipse::{ellipse_of, EllipseMethod};
@@ -208,101 +210,37 @@ impl WedgeTrig {
 /// What one plan step computes once per target instead of once per candidate: the wedge
 /// constants and, for the `vertex` semi-major cost, the vertex moments and cost of F (a
 /// one-step candidate is then scored by updating the moments for the few vertices its
-/// wedge removes and adds).
-#[derive(Debug, Clone, Copy)]
+/// wedge removes and adds, starting from the arcs the previous candidate's wedge removed).
+#[derive(Debug, Clone)]
 pub(crate) struct StepConstants {
     trig: WedgeTrig,
     base: Option<BaseRegion>,
+    memo: CutMemo,
 }
 
-/// F's vertex moments (about its vertex mean) and vertex semi-major, and its farthest
-/// vertex in each of eight directions (where [`Cut::of`] starts climbing).
+/// F's vertex moments (about its vertex mean) and vertex semi-major.
 #[derive(Debug, Clone, Copy)]
 struct BaseRegion {
     moments: Moments,
     cost: f64,
-    extreme: [u8; 8],
-}
-
-/// The middles of the eight 45° sectors of [`octant`]: (cos, sin) of 22.5° + k·45°.
-const OCTANT_MIDDLES: [(f64, f64); 8] = {
-    const C: f64 = 0.923_879_532_511_286_7;
-    const S: f64 = 0.382_683_432_365_089_8;
-    [
-        (C, S),
-        (S, C),
-        (-S, C),
-        (-C, S),
-        (-C, -S),
-        (-S, -C),
-        (S, -C),
-        (C, -S),
-    ]
-};
-
-/// The 45° sector k (from +x, counter-clockwise) that holds the direction (x, y).
-#[inline]
-fn octant(x: f64, y: f64) -> usize {
-    let steep = math::abs(y) > math::abs(x);
-    match (y >= 0.0, x >= 0.0, steep) {
-        (true, true, false) => 0,
-        (true, true, true) => 1,
-        (true, false, true) => 2,
-        (true, false, false) => 3,
-        (false, false, false) => 4,
-        (false, false, true) => 5,
-        (false, true, true) => 6,
-        (false, true, false) => 7,
-    }
 }
 
 impl BaseRegion {
-    /// The moments, cost and sector extremes of F's `vertices` (3 ≤ n ≤ 255).
+    /// The moments and cost of F's `vertices`.
     fn of(vertices: &[Point]) -> Self {
-        let n = vertices.len();
         let mut mean = Point::zeros();
         for v in vertices {
             mean += v;
         }
-        mean /= n as f64;
+        mean /= vertices.len() as f64;
         let mut moments = Moments::about(mean);
         for v in vertices {
-            moments.put(*v);
-        }
-        // Along the sector middles (C, S), (S, C), (−S, C), (−C, S) and their opposites:
-        // the largest and the smallest of four projections.
-        let (c, s) = OCTANT_MIDDLES[0];
-        let mut hi = [(0usize, f64::NEG_INFINITY); 4];
-        let mut lo = [(0usize, f64::INFINITY); 4];
-        for (i, v) in vertices.iter().enumerate() {
-            let (cx, sy, sx, cy) = (c * v.x, s * v.y, s * v.x, c * v.y);
-            let p = [cx + sy, sx + cy, cy - sx, sy - cx];
-            for k in 0..4 {
-                if p[k] > hi[k].1 {
-                    hi[k] = (i, p[k]);
-                }
-                if p[k] < lo[k].1 {
-                    lo[k] = (i, p[k]);
-                }
-            }
-        }
-        let mut extreme = [0u8; 8];
-        for k in 0..4 {
-            extreme[k] = hi[k].0 as u8;
-            extreme[k + 4] = lo[k].0 as u8;
+            moments.put_fixed(*v);
         }
         BaseRegion {
             moments,
             cost: vertex_semi_major(vertices),
-            extreme,
         }
-    }
-
-    /// Where to start the climb to the vertex farthest beyond `hp`: F's farthest vertex
-    /// in the middle of the sector of `hp`'s outward normal.
-    #[inline]
-    fn start(&self, hp: &HalfPlane) -> usize {
-        usize::from(self.extreme[octant(hp.normal.x, hp.normal.y)])
     }
 }
 
@@ -327,7 +265,11 @@ impl StepConstants {
             && separated
             && n + 4 <= SCRATCH)
             .then(|| BaseRegion::of(vertices));
-        StepConstants { trig, base }
+        StepConstants {
+            trig,
+            base,
+            memo: CutMemo::default(),
+        }
     }
 }
 
@@ -380,7 +322,7 @@ pub(crate) fn score_target_with<const N: usize>(
         // Fast path: clip the bare vertex list (scoring needs no edge labels).
         if let ([q], Some(base)) = (path, &constants.base) {
             if let Some(hps) = constants.trig.half_planes(*q, target.aim) {
-                if let Some(cost) = incremental_semi_major(vertices, &hps, base) {
+                if let Some(cost) = incremental_semi_major(vertices, &hps, base, &constants.memo) {
                     return Score {
                         primary: cost,
                         secondary: crlb,
@@ -431,15 +373,16 @@ fn incremental_semi_major(
     vertices: &[Point],
     hps: &[HalfPlane; 2],
     base: &BaseRegion,
+    memo: &CutMemo,
 ) -> Option<f64> {
     let n = vertices.len();
     if n < 3 {
         return None;
     }
-    let [low, high] = [
-        Cut::of(vertices, &hps[0], base.start(&hps[0])),
-        Cut::of(vertices, &hps[1], base.start(&hps[1])),
-    ];
+    let [hint_low, hint_high] = memo.hints.get();
+    let (low, hint_low) = Cut::of(vertices, &hps[0], hint_low);
+    let (high, hint_high) = Cut::of(vertices, &hps[1], hint_high);
+    memo.hints.set([hint_low, hint_high]);
     if low.count == 0 && high.count == 0 {
         // The wedge contains F: the predicted region is F.
         return Some(base.cost);
@@ -465,19 +408,28 @@ fn incremental_semi_major(
     if after_low < 3 || after_low - high.count + kept[1] < 3 {
         return Some(base.cost);
     }
-    // The removed vertices in F's order: at most four index ranges (each arc may wrap).
-    let mut ranges = [(0usize, 0usize); 4];
-    let [r0, r1] = low.ranges(n);
-    let [r2, r3] = high.ranges(n);
-    ranges[..2].copy_from_slice(&[r0, r1]);
-    ranges[2..].copy_from_slice(&[r2, r3]);
-    ranges.sort_unstable_by_key(|r| r.0);
-    let mut removed = Moments::about(base.moments.origin);
-    for &(from, to) in &ranges {
-        for v in &vertices[from..to] {
-            removed.put_fixed(*v);
+    // The removed vertices' moments: the previous candidate's if it removed the same
+    // arcs, else summed in F's order (at most four index ranges: each arc may wrap).
+    let arcs = [low.arc(), high.arc()];
+    let removed = match memo.removed.get() {
+        Some((cached, moments)) if cached == arcs => moments,
+        _ => {
+            let mut ranges = [(0usize, 0usize); 4];
+            let [r0, r1] = low.ranges(n);
+            let [r2, r3] = high.ranges(n);
+            ranges[..2].copy_from_slice(&[r0, r1]);
+            ranges[2..].copy_from_slice(&[r2, r3]);
+            ranges.sort_unstable_by_key(|r| r.0);
+            let mut removed = Moments::about(base.moments.origin);
+            for &(from, to) in &ranges {
+                for v in &vertices[from..to] {
+                    removed.put_fixed(*v);
+                }
+            }
+            memo.removed.set(Some((arcs, removed)));
+            removed
         }
-    }
+    };
     let mut moments = base.moments;
     moments.remove(&removed);
     for (cut, k) in [(&low, kept[0]), (&high, kept[1])] {
@@ -486,6 +438,26 @@ fn incremental_semi_major(
         }
     }
     Some(moments.semi_major())
+}
+
+/// Where one wedge line's cut was found for the previous candidate of a plan step: the
+/// removed arc (`count` vertices from `first`; none: `count` 0) and the vertex farthest
+/// beyond the line.
+#[derive(Debug, Clone, Copy, Default)]
+struct ArcHint {
+    first: usize,
+    count: usize,
+    peak: usize,
+}
+
+/// The previous candidate's cuts of one plan step (consecutive candidates are nearby
+/// headings whose wedges cut F alike): the two lines' hints and the moments of the
+/// vertices the last computed pair of arcs removed. A hint only says where to look: every
+/// cut is checked against its own lines.
+#[derive(Debug, Clone, Default)]
+struct CutMemo {
+    hints: Cell<[ArcHint; 2]>,
+    removed: Cell<Option<([(usize, usize); 2], Moments)>>,
 }
 
 /// What one wedge line cuts off a convex polygon: the contiguous arc of vertices farther
@@ -504,17 +476,44 @@ struct Cut {
 }
 
 impl Cut {
-    /// The cut of `hp` on `vertices` (convex, counter-clockwise), found by climbing from
-    /// vertex `start` to the vertex farthest beyond the line and walking out from it.
+    /// The cut of `hp` on `vertices` (convex, counter-clockwise) and the hint for the
+    /// next, nearby line. The hint's arc is taken when its ends check out (its end
+    /// vertices beyond the line, their outer neighbours not); otherwise (and for a hint
+    /// without an arc, unless its vertex is a peak inside the line) the cut is found by
+    /// climbing from the hint's peak to the vertex farthest beyond the line and walking
+    /// out from it.
     #[inline]
-    fn of(vertices: &[Point], hp: &HalfPlane, start: usize) -> Cut {
+    fn of(vertices: &[Point], hp: &HalfPlane, hint: ArcHint) -> (Cut, ArcHint) {
         let tol = MERGE_TOLERANCE_M;
         let n = vertices.len();
         let d = |i: usize| hp.signed_distance(vertices[i]);
         let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
         let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+        let none = Cut {
+            first: 0,
+            count: 0,
+            crossings: [Point::zeros(); 2],
+            n_cross: 0,
+        };
+        let mut m = hint.peak.min(n - 1);
+        if hint.count > 0 && hint.count < n {
+            let s = hint.first.min(n - 1);
+            let e = (s + hint.count - 1) % n;
+            let (before, after) = (prev(s), next(e));
+            let (d_before, ds, de, d_after) = (d(before), d(s), d(e), d(after));
+            if !(d_before > tol) && ds > tol && de > tol && !(d_after > tol) {
+                // F is convex: the vertices beyond the line are one arc, and it is s..=e.
+                let cut = Cut::with_ends(vertices, (s, ds, d_before), (e, de, d_after), hint.count);
+                return (cut, hint);
+            }
+        } else if hint.count == 0 {
+            let (dp, dm, dn) = (d(prev(m)), d(m), d(next(m)));
+            if !(dm > tol) && !(dn > dm) && !(dp > dm) {
+                // The farthest vertex is inside: nothing beyond the line.
+                return (none, hint);
+            }
+        }
         // Climb (strictly, so at most n − 1 moves) to the farthest vertex m.
-        let mut m = start.min(n - 1);
         let mut dm = d(m);
         let (mut dn, mut dp) = (d(next(m)), d(prev(m)));
         if dn > dm {
@@ -530,14 +529,13 @@ impl Cut {
                 dp = d(prev(m));
             }
         }
-        let mut cut = Cut {
-            first: 0,
+        let peak = ArcHint {
+            first: m,
             count: 0,
-            crossings: [Point::zeros(); 2],
-            n_cross: 0,
+            peak: m,
         };
         if !(dm > tol) {
-            return cut;
+            return (none, peak);
         }
         // Walk forward to the last removed vertex e and back to the first one s.
         let (mut e, mut de, mut d_after) = (m, dm, dn);
@@ -549,8 +547,7 @@ impl Cut {
             count += 1;
         }
         if count == n {
-            cut.count = n;
-            return cut;
+            return (Cut { count: n, ..none }, peak);
         }
         let (mut s, mut ds, mut d_before) = (m, dm, dp);
         while d_before > tol {
@@ -559,12 +556,39 @@ impl Cut {
             d_before = d(prev(s));
             count += 1;
         }
-        cut.first = s;
-        cut.count = count;
-        // Entry edge prev(s) → s and exit edge e → next(e), each crossed when its kept
-        // end is beyond −tol (as the clip computes it: from the edge's start); in F's
-        // order by the index of the edge's end.
-        let after = next(e);
+        let cut = Cut::with_ends(vertices, (s, ds, d_before), (e, de, d_after), count);
+        (
+            cut,
+            ArcHint {
+                first: s,
+                count,
+                peak: m,
+            },
+        )
+    }
+
+    /// The cut removing the `count` vertices from `s` to `e` (fewer than all), from their
+    /// signed distances and those of their outer neighbours: the entry edge prev(s) → s
+    /// and the exit edge e → next(e) are crossed when the kept end is beyond −tol (the
+    /// point computed as the clip does, from the edge's start), in F's order by the index
+    /// of the edge's end.
+    #[inline]
+    fn with_ends(
+        vertices: &[Point],
+        (s, ds, d_before): (usize, f64, f64),
+        (e, de, d_after): (usize, f64, f64),
+        count: usize,
+    ) -> Cut {
+        let tol = MERGE_TOLERANCE_M;
+        let n = vertices.len();
+        let mut cut = Cut {
+            first: s,
+            count,
+            crossings: [Point::zeros(); 2],
+            n_cross: 0,
+        };
+        let after = if e + 1 == n { 0 } else { e + 1 };
+        let before = if s == 0 { n - 1 } else { s - 1 };
         let exit_first = after < s;
         if exit_first && d_after < -tol {
             let (a, b) = (vertices[e], vertices[after]);
@@ -572,7 +596,7 @@ impl Cut {
             cut.n_cross = 1;
         }
         if d_before < -tol {
-            let (a, b) = (vertices[prev(s)], vertices[s]);
+            let (a, b) = (vertices[before], vertices[s]);
             cut.crossings[cut.n_cross] = a + (b - a) * (d_before / (d_before - ds));
             cut.n_cross += 1;
         }
@@ -582,6 +606,16 @@ impl Cut {
             cut.n_cross += 1;
         }
         cut
+    }
+
+    /// The removed arc as (first, count), (0, 0) when nothing is removed.
+    #[inline]
+    fn arc(&self) -> (usize, usize) {
+        if self.count == 0 {
+            (0, 0)
+        } else {
+            (self.first, self.count)
+        }
     }
 
     /// The removed vertices as two index ranges `from..to` (the second one empty unless

@@ -210,10 +210,11 @@ impl Planner {
         let zones = &widened;
         // Per-target constants of the predicted wedges, once per step (not per candidate).
         let (cost, ellipse) = (self.settings.cost, self.settings.cost_ellipse);
-        let mut trig = [StepConstants::new(cost, ellipse, &targets[chosen[0]]); MAX_PLAN_TARGETS];
-        for (slot, &i) in trig.iter_mut().zip(chosen).skip(1) {
-            *slot = StepConstants::new(cost, ellipse, &targets[i]);
-        }
+        let trig: [Option<StepConstants>; MAX_PLAN_TARGETS] = core::array::from_fn(|j| {
+            chosen
+                .get(j)
+                .map(|&i| StepConstants::new(cost, ellipse, &targets[i]))
+        });
         let trig = &trig[..count];
         let m = self.kinematics.max_turn_per_step_rad();
         let h = self.budget.horizon;
@@ -511,7 +512,7 @@ impl Planner {
         turns: &[f64],
         targets: &[TargetView<'_, N>],
         chosen: &[usize],
-        trig: &[StepConstants],
+        trig: &[Option<StepConstants>],
         zones: &Zones<'_>,
     ) -> Option<Score> {
         let mut path = [Point::zeros(); MAX_HORIZON];
@@ -530,7 +531,7 @@ impl Planner {
         let path = &path[..turns.len()];
         let mut primary = self.strategy.empty();
         let mut secondary = self.strategy.empty();
-        for (&i, trig) in chosen.iter().zip(trig) {
+        for (&i, trig) in chosen.iter().zip(trig.iter().flatten()) {
             let sc = score_target_with(
                 self.settings.cost,
                 self.settings.cost_ellipse,
