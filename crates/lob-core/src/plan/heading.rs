@@ -237,17 +237,30 @@ impl Planner {
             };
         let families = 1 + h.saturating_sub(1) * levels;
         let mut turns = [0.0f64; MAX_HORIZON];
+        // The samples' first headings ψ + a_k are evenly spaced: their sine and cosine come
+        // from rotating one unit vector by the spacing, not from sin/cos per sample.
+        let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
+        let (sin_step, cos_step) = math::sin_cos(spacing);
+        let mut heading_trig = math::sin_cos(state.heading.rad() - m);
         for k in 0..usize::from(self.settings.samples) {
             let a = self.sample_turn(k);
             for family in 0..families {
                 self.fill_sequence(&mut turns[..h], a, family, levels);
                 evaluated = evaluated.saturating_add((h * count) as u32);
-                if let Some(score) =
-                    self.score_sequence(state, &turns[..h], targets, chosen, trig, zones)
-                {
+                if let Some(score) = self.score_sequence(
+                    state,
+                    &turns[..h],
+                    Some(heading_trig),
+                    targets,
+                    chosen,
+                    trig,
+                    zones,
+                ) {
                     consider(a, family, score, &mut best);
                 }
             }
+            let (s, c) = heading_trig;
+            heading_trig = (s * cos_step + c * sin_step, c * cos_step - s * sin_step);
         }
 
         let Some((mut turn, family, mut score)) = best else {
@@ -257,13 +270,12 @@ impl Planner {
         // Golden-section refinement of the first turn (SPEC §5.2), the rest of the best
         // sequence's shape kept: its first segment turns at the refined rate.
         if self.settings.refine_iterations > 0 {
-            let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
             let lo = (turn - spacing).max(-m);
             let hi = (turn + spacing).min(m);
             let f = |t: f64| {
                 let mut seq = [0.0f64; MAX_HORIZON];
                 self.fill_sequence(&mut seq[..h], t, family, levels);
-                self.score_sequence(state, &seq[..h], targets, chosen, trig, zones)
+                self.score_sequence(state, &seq[..h], None, targets, chosen, trig, zones)
                     .unwrap_or(Score::WORST)
             };
             let (t_ref, s_ref) = golden_section(lo, hi, self.settings.refine_iterations, f);
@@ -505,11 +517,14 @@ impl Planner {
         })
     }
 
-    /// Score a sequence of heading changes, or `None` if it is unsafe.
+    /// Score a sequence of heading changes, or `None` if it is unsafe. `first_trig`: the
+    /// sine and cosine of the first step's new heading, when the caller has them.
+    #[allow(clippy::too_many_arguments)]
     fn score_sequence<const N: usize>(
         &self,
         state: &AgentState,
         turns: &[f64],
+        first_trig: Option<(f64, f64)>,
         targets: &[TargetView<'_, N>],
         chosen: &[usize],
         trig: &[Option<StepConstants>],
@@ -522,7 +537,13 @@ impl Planner {
             if check && zones.clearance_m(&self.kinematics.flown_step(&s, *t)) <= SAFETY_MARGIN_M {
                 return None;
             }
-            s = self.kinematics.step(&s, *t);
+            s = match first_trig {
+                Some(sc) if i == 0 => self
+                    .kinematics
+                    .chord_step_with(&s, *t, sc)
+                    .unwrap_or_else(|| self.kinematics.step(&s, *t)),
+                _ => self.kinematics.step(&s, *t),
+            };
             path[i] = s.position;
         }
         if check && !self.has_escape(&s, zones) {
