@@ -161,7 +161,10 @@ fn semi_major_of_scatter(sxx: f64, sxy: f64, syy: f64, n: usize) -> f64 {
     let w = 1.0 / (n as f64 - 1.0);
     let half_trace = 0.5 * (sxx + syy) * w;
     let half_diff = 0.5 * (sxx - syy) * w;
-    let lambda_max = half_trace + math::hypot(half_diff, sxy * w);
+    // Moments of metre-sized coordinates about F's mean: no overflow risk, so plain √
+    // (hypot is slower).
+    let off = sxy * w;
+    let lambda_max = half_trace + math::sqrt(half_diff * half_diff + off * off);
     if lambda_max.is_finite() && lambda_max >= 0.0 {
         math::sqrt(lambda_max)
     } else {
@@ -257,8 +260,10 @@ impl StepConstants {
         let n = vertices.len();
         // The incremental update reproduces the clip only if no two neighbouring vertices
         // of F would be merged by it (the region merges at the same tolerance).
-        let separated =
-            n >= 3 && (0..n).all(|i| (vertices[i] - vertices[(i + 1) % n]).norm_squared() > tol2);
+        let separated = n >= 3
+            && (0..n).all(|i| {
+                (vertices[i] - vertices[if i + 1 == n { 0 } else { i + 1 }]).norm_squared() > tol2
+            });
         let base = (method == EllipseMethod::Vertex
             && kind != CostKind::Area
             && !kind.is_fisher()
@@ -498,7 +503,8 @@ impl Cut {
         let mut m = hint.peak.min(n - 1);
         if hint.count > 0 && hint.count < n {
             let s = hint.first.min(n - 1);
-            let e = (s + hint.count - 1) % n;
+            let e = s + hint.count - 1;
+            let e = if e >= n { e - n } else { e };
             let (before, after) = (prev(s), next(e));
             let (d_before, ds, de, d_after) = (d(before), d(s), d(e), d(after));
             if !(d_before > tol) && ds > tol && de > tol && !(d_after > tol) {
@@ -635,7 +641,14 @@ impl Cut {
     #[inline]
     fn meets(&self, other: &Cut, n: usize) -> bool {
         // `self` grown by one vertex each way against `other`.
-        let (start, len) = (if self.first == 0 { n - 1 } else { self.first - 1 }, self.count + 2);
+        let (start, len) = (
+            if self.first == 0 {
+                n - 1
+            } else {
+                self.first - 1
+            },
+            self.count + 2,
+        );
         if len >= n || other.count >= n {
             return true;
         }
