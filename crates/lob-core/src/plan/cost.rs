@@ -304,23 +304,51 @@ pub(crate) fn score_target_with<const N: usize>(
     constants: &StepConstants,
     path: &[Point],
 ) -> Score {
+    Score {
+        primary: primary_cost(kind, method, target, constants, path),
+        secondary: secondary_cost(kind, target, path),
+    }
+}
+
+/// The Fisher information of the LOBs so far plus noise-free ones from `path`.
+fn information_after<const N: usize>(
+    target: &TargetView<'_, N>,
+    path: &[Point],
+) -> FisherInformation {
     let mut info = target.information;
     for q in path {
         // A position on top of the aim point adds no bearing (and is excluded by zones).
         let _ = info.add(*q, target.aim, target.sigma_rad);
     }
-    let crlb = fisher_cost(CostKind::CrlbSemiMajor, &info);
+    info
+}
+
+/// The tie-breaking cost of [`score_target_with`]: the CRLB semi-major after `path` for
+/// region costs, the squared distance of the path's end from the aim point for Fisher
+/// costs.
+pub(crate) fn secondary_cost<const N: usize>(
+    kind: CostKind,
+    target: &TargetView<'_, N>,
+    path: &[Point],
+) -> f64 {
     if kind.is_fisher() {
         let end = path.last().copied().unwrap_or(target.aim);
-        let primary = if kind == CostKind::CrlbSemiMajor {
-            crlb
-        } else {
-            fisher_cost(kind, &info)
-        };
-        return Score {
-            primary,
-            secondary: (end - target.aim).norm_squared(),
-        };
+        (end - target.aim).norm_squared()
+    } else {
+        fisher_cost(CostKind::CrlbSemiMajor, &information_after(target, path))
+    }
+}
+
+/// The chosen cost of [`score_target_with`].
+pub(crate) fn primary_cost<const N: usize>(
+    kind: CostKind,
+    method: EllipseMethod,
+    target: &TargetView<'_, N>,
+    constants: &StepConstants,
+    path: &[Point],
+) -> f64 {
+    if kind.is_fisher() {
+        return fisher_cost(kind, &information_after(target, path));
     }
     let vertices = target.region.vertices();
     if vertices.len() + 2 * path.len() <= SCRATCH {
@@ -328,24 +356,11 @@ pub(crate) fn score_target_with<const N: usize>(
         if let ([q], Some(base)) = (path, &constants.base) {
             if let Some(hps) = constants.trig.half_planes(*q, target.aim) {
                 if let Some(cost) = incremental_semi_major(vertices, &hps, base, &constants.memo) {
-                    return Score {
-                        primary: cost,
-                        secondary: crlb,
-                    };
+                    return cost;
                 }
             }
         }
-        return Score {
-            primary: predicted_region_cost(
-                kind,
-                method,
-                vertices,
-                path,
-                target.aim,
-                &constants.trig,
-            ),
-            secondary: crlb,
-        };
+        return predicted_region_cost(kind, method, vertices, path, target.aim, &constants.trig);
     }
     let mut region = target.region.clone();
     for q in path {
@@ -356,10 +371,7 @@ pub(crate) fn score_target_with<const N: usize>(
             let _ = region.add_wedge(&wedge);
         }
     }
-    Score {
-        primary: region_cost(kind, method, region.vertices()),
-        secondary: crlb,
-    }
+    region_cost(kind, method, region.vertices())
 }
 
 /// The vertex semi-major of F clipped by the wedge `hps`, from F's moments: subtract the

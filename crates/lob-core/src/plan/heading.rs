@@ -4,7 +4,9 @@ use crate::frame::Point;
 use crate::kinematics::{AgentState, Kinematics};
 use crate::math;
 
-use super::cost::{score_target_with, Score, StepConstants, TargetView};
+use core::cmp::Ordering;
+
+use super::cost::{primary_cost, secondary_cost, tie_compare, Score, StepConstants, TargetView};
 use super::lookahead::{Budget, MAX_HORIZON};
 use super::multi::{nearest, MultiTargetStrategy};
 use super::standoff::stand_off_turn;
@@ -221,22 +223,16 @@ impl Planner {
         let levels = self.budget.levels;
         let mut evaluated: u32 = 0;
 
-        // The best (first turn, sequence family, score) so far.
-        let mut best: Option<(f64, usize, Score)> = None;
-        let consider =
-            |turn: f64, family: usize, score: Score, best: &mut Option<(f64, usize, Score)>| {
-                let replace = match best {
-                    None => true,
-                    Some((bt, _, bs)) => {
-                        score.better_than(bs) || (score.ties(bs) && prefer_turn(turn, *bt))
-                    }
-                };
-                if replace {
-                    *best = Some((turn, family, score));
-                }
-            };
+        let step = StepContext {
+            state,
+            targets,
+            chosen,
+            constants: trig,
+            zones,
+        };
+        // The best candidate so far (ties: `prefer_turn`).
+        let mut best: Option<Candidate> = None;
         let families = 1 + h.saturating_sub(1) * levels;
-        let mut turns = [0.0f64; MAX_HORIZON];
         // The samples' first headings ψ + a_k are evenly spaced: their sine and cosine come
         // from rotating one unit vector by the spacing, not from sin/cos per sample.
         let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
@@ -245,48 +241,53 @@ impl Planner {
         for k in 0..usize::from(self.settings.samples) {
             let a = self.sample_turn(k);
             for family in 0..families {
-                self.fill_sequence(&mut turns[..h], a, family, levels);
                 evaluated = evaluated.saturating_add((h * count) as u32);
-                if let Some(score) = self.score_sequence(
-                    state,
-                    &turns[..h],
-                    Some(heading_trig),
-                    targets,
-                    chosen,
-                    trig,
-                    zones,
-                ) {
-                    consider(a, family, score, &mut best);
+                let mut candidate = self.candidate(&step, a, family, Some(heading_trig));
+                if candidate.primary.is_some() {
+                    let replace = match &mut best {
+                        None => true,
+                        Some(b) => match self.order(&step, &mut candidate, b) {
+                            Ordering::Less => true,
+                            Ordering::Equal => prefer_turn(a, b.turn),
+                            Ordering::Greater => false,
+                        },
+                    };
+                    if replace {
+                        best = Some(candidate);
+                    }
                 }
             }
             let (s, c) = heading_trig;
             heading_trig = (s * cos_step + c * sin_step, c * cos_step - s * sin_step);
         }
 
-        let Some((mut turn, family, mut score)) = best else {
+        let Some(mut chosen_candidate) = best else {
             return self.safest(state, zones, evaluated);
         };
 
         // Golden-section refinement of the first turn (SPEC §5.2), the rest of the best
         // sequence's shape kept: its first segment turns at the refined rate.
         if self.settings.refine_iterations > 0 {
+            let turn = chosen_candidate.turn;
+            let family = chosen_candidate.family;
             let lo = (turn - spacing).max(-m);
             let hi = (turn + spacing).min(m);
-            let f = |t: f64| {
-                let mut seq = [0.0f64; MAX_HORIZON];
-                self.fill_sequence(&mut seq[..h], t, family, levels);
-                self.score_sequence(state, &seq[..h], None, targets, chosen, trig, zones)
-                    .unwrap_or(Score::WORST)
-            };
-            let (t_ref, s_ref) = golden_section(lo, hi, self.settings.refine_iterations, f);
+            let (_, mut refined) = golden_section(
+                lo,
+                hi,
+                self.settings.refine_iterations,
+                |t| self.candidate(&step, t, family, None),
+                |x, y| self.order(&step, x, y),
+            );
             evaluated = evaluated.saturating_add(
                 (u32::from(self.settings.refine_iterations) + 2) * (h * count) as u32,
             );
-            if s_ref.better_than(&score) {
-                turn = t_ref;
-                score = s_ref;
+            if self.order(&step, &mut refined, &mut chosen_candidate) == Ordering::Less {
+                chosen_candidate = refined;
             }
         }
+        let mut turn = chosen_candidate.turn;
+        let score = self.score_of(&step, &mut chosen_candidate);
 
         // The thesis filter (SPEC §5.4): never end farther from the estimate than now.
         let mut filtered = false;
@@ -460,6 +461,7 @@ impl Planner {
                 primary: dist(t),
                 secondary: 0.0,
             },
+            |x, y| score_order(x, y),
         );
         Some(if s1.primary < d0 { t1 } else { t0 })
     }
@@ -517,27 +519,66 @@ impl Planner {
         })
     }
 
-    /// Score a sequence of heading changes, or `None` if it is unsafe. `first_trig`: the
-    /// sine and cosine of the first step's new heading, when the caller has them.
-    #[allow(clippy::too_many_arguments)]
-    fn score_sequence<const N: usize>(
+    /// The candidate that first turns `turn` in sequence family `family`: its primary
+    /// cost, `None` if it is unsafe (the tie-breaking cost waits for a tie).
+    /// `first_trig`: the sine and cosine of the first step's new heading, when the caller
+    /// has them.
+    fn candidate<const N: usize>(
         &self,
-        state: &AgentState,
-        turns: &[f64],
+        step: &StepContext<'_, '_, N>,
+        turn: f64,
+        family: usize,
         first_trig: Option<(f64, f64)>,
-        targets: &[TargetView<'_, N>],
-        chosen: &[usize],
-        trig: &[Option<StepConstants>],
-        zones: &Zones<'_>,
-    ) -> Option<Score> {
+    ) -> Candidate {
+        let mut candidate = Candidate {
+            turn,
+            family,
+            first_trig,
+            primary: None,
+            secondary: None,
+        };
+        if let Some((path, len)) = self.predict(step, &candidate) {
+            let path = &path[..len];
+            let mut primary = self.strategy.empty();
+            for (&i, constants) in step.chosen.iter().zip(step.constants.iter().flatten()) {
+                let cost = primary_cost(
+                    self.settings.cost,
+                    self.settings.cost_ellipse,
+                    &step.targets[i],
+                    constants,
+                    path,
+                );
+                primary = self.strategy.combine(primary, cost);
+            }
+            candidate.primary = Some(primary);
+        }
+        candidate
+    }
+
+    /// The positions where the candidate's sequence takes its LOBs (and how many), or
+    /// `None` if a step or the escape after the last one is unsafe.
+    fn predict<const N: usize>(
+        &self,
+        step: &StepContext<'_, '_, N>,
+        candidate: &Candidate,
+    ) -> Option<([Point; MAX_HORIZON], usize)> {
+        let h = self.budget.horizon;
+        let mut turns = [0.0f64; MAX_HORIZON];
+        self.fill_sequence(
+            &mut turns[..h],
+            candidate.turn,
+            candidate.family,
+            self.budget.levels,
+        );
+        let zones = step.zones;
         let mut path = [Point::zeros(); MAX_HORIZON];
-        let mut s = *state;
+        let mut s = *step.state;
         let check = !zones.is_empty();
-        for (i, t) in turns.iter().enumerate() {
+        for (i, t) in turns[..h].iter().enumerate() {
             if check && zones.clearance_m(&self.kinematics.flown_step(&s, *t)) <= SAFETY_MARGIN_M {
                 return None;
             }
-            s = match first_trig {
+            s = match candidate.first_trig {
                 Some(sc) if i == 0 => self
                     .kinematics
                     .chord_step_with(&s, *t, sc)
@@ -549,22 +590,77 @@ impl Planner {
         if check && !self.has_escape(&s, zones) {
             return None;
         }
-        let path = &path[..turns.len()];
-        let mut primary = self.strategy.empty();
-        let mut secondary = self.strategy.empty();
-        for (&i, trig) in chosen.iter().zip(trig.iter().flatten()) {
-            let sc = score_target_with(
-                self.settings.cost,
-                self.settings.cost_ellipse,
-                &targets[i],
-                trig,
-                path,
-            );
-            primary = self.strategy.combine(primary, sc.primary);
-            secondary = self.strategy.combine(secondary, sc.secondary);
-        }
-        Some(Score { primary, secondary })
+        Some((path, h))
     }
+
+    /// The candidate's full score, computing its tie-breaking cost if not yet done
+    /// (`Score::WORST` for an unsafe candidate).
+    fn score_of<const N: usize>(
+        &self,
+        step: &StepContext<'_, '_, N>,
+        candidate: &mut Candidate,
+    ) -> Score {
+        let Some(primary) = candidate.primary else {
+            return Score::WORST;
+        };
+        let secondary = match candidate.secondary {
+            Some(s) => s,
+            None => {
+                let mut secondary = self.strategy.empty();
+                if let Some((path, len)) = self.predict(step, candidate) {
+                    for &i in step.chosen {
+                        let cost =
+                            secondary_cost(self.settings.cost, &step.targets[i], &path[..len]);
+                        secondary = self.strategy.combine(secondary, cost);
+                    }
+                }
+                candidate.secondary = Some(secondary);
+                secondary
+            }
+        };
+        Score { primary, secondary }
+    }
+
+    /// The order of two candidates' scores ([`Score::better_than`], [`Score::ties`]):
+    /// the tie-breaking costs are computed only when the primary costs tie.
+    fn order<const N: usize>(
+        &self,
+        step: &StepContext<'_, '_, N>,
+        x: &mut Candidate,
+        y: &mut Candidate,
+    ) -> Ordering {
+        let (px, py) = (
+            x.primary.unwrap_or(f64::INFINITY),
+            y.primary.unwrap_or(f64::INFINITY),
+        );
+        match tie_compare(px, py) {
+            Ordering::Equal => {
+                let (sx, sy) = (self.score_of(step, x), self.score_of(step, y));
+                tie_compare(sx.secondary, sy.secondary)
+            }
+            other => other,
+        }
+    }
+}
+
+/// What the optimizer's candidates of one plan step share.
+struct StepContext<'s, 'v, const N: usize> {
+    state: &'s AgentState,
+    targets: &'s [TargetView<'v, N>],
+    chosen: &'s [usize],
+    constants: &'s [Option<StepConstants>],
+    zones: &'s Zones<'s>,
+}
+
+/// A candidate of the optimizer: a first turn, the sequence family after it, and its
+/// costs (primary `None`: unsafe; secondary `None`: not computed yet).
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    turn: f64,
+    family: usize,
+    first_trig: Option<(f64, f64)>,
+    primary: Option<f64>,
+    secondary: Option<f64>,
 }
 
 /// Steps of a full-rate half circle.
@@ -589,28 +685,35 @@ fn prefer_turn(candidate: f64, incumbent: f64) -> bool {
     }
 }
 
-/// Golden-section search for the minimum of `f` on [lo, hi] with `iterations` shrinks.
-/// Returns the best point seen (ends included) and its score.
-fn golden_section(lo: f64, hi: f64, iterations: u8, f: impl Fn(f64) -> Score) -> (f64, Score) {
+/// Golden-section search for the minimum of `f` on [lo, hi] with `iterations` shrinks,
+/// values ordered by `order` (which may complete them, e.g. compute a tie-breaking cost).
+/// Returns the best point seen (ends included) and its value.
+fn golden_section<C: Copy>(
+    lo: f64,
+    hi: f64,
+    iterations: u8,
+    f: impl Fn(f64) -> C,
+    mut order: impl FnMut(&mut C, &mut C) -> Ordering,
+) -> (f64, C) {
     const INV_PHI: f64 = 0.618_033_988_749_894_9;
     let (mut a, mut b) = (lo, hi);
     let mut c = b - INV_PHI * (b - a);
     let mut d = a + INV_PHI * (b - a);
     let mut fc = f(c);
     let mut fd = f(d);
-    let mut best = if fd.better_than(&fc) {
+    let mut best = if order(&mut fd, &mut fc) == Ordering::Less {
         (d, fd)
     } else {
         (c, fc)
     };
     for _ in 0..iterations {
-        if fc.better_than(&fd) || fc.ties(&fd) {
+        if order(&mut fc, &mut fd) != Ordering::Greater {
             b = d;
             d = c;
             fd = fc;
             c = b - INV_PHI * (b - a);
             fc = f(c);
-            if fc.better_than(&best.1) {
+            if order(&mut fc, &mut best.1) == Ordering::Less {
                 best = (c, fc);
             }
         } else {
@@ -619,12 +722,23 @@ fn golden_section(lo: f64, hi: f64, iterations: u8, f: impl Fn(f64) -> Score) ->
             fc = fd;
             d = a + INV_PHI * (b - a);
             fd = f(d);
-            if fd.better_than(&best.1) {
+            if order(&mut fd, &mut best.1) == Ordering::Less {
                 best = (d, fd);
             }
         }
     }
     best
+}
+
+/// The order of two scores: [`Score::better_than`] is `Less`, [`Score::ties`] `Equal`.
+fn score_order(x: &Score, y: &Score) -> Ordering {
+    if x.better_than(y) {
+        Ordering::Less
+    } else if x.ties(y) {
+        Ordering::Equal
+    } else {
+        Ordering::Greater
+    }
 }
 
 #[cfg(test)]
@@ -633,10 +747,16 @@ mod tests {
 
     #[test]
     fn golden_section_finds_a_parabola_minimum() {
-        let (t, s) = golden_section(-1.0, 1.0, 40, |x| Score {
-            primary: (x - 0.3) * (x - 0.3),
-            secondary: 0.0,
-        });
+        let (t, s) = golden_section(
+            -1.0,
+            1.0,
+            40,
+            |x| Score {
+                primary: (x - 0.3) * (x - 0.3),
+                secondary: 0.0,
+            },
+            |x, y| score_order(x, y),
+        );
         assert!((t - 0.3).abs() < 1e-6, "{t}");
         assert!(s.primary < 1e-12);
     }
