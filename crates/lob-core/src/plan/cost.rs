@@ -1100,5 +1100,57 @@ mod tests {
                 "fast {} reference {}", fast, exact
             );
         }
+
+        /// One plan step's candidates scored in a row with the same step constants (each
+        /// starting from the previous one's cuts and removed-vertex moments) score what
+        /// clipping a copy of F scores, for a sweep of headings forth and back.
+        #[test]
+        fn candidates_scored_in_a_row_match_clipping_the_region(
+            lobs in 3usize..10,
+            seed in 0u64..1_000_000,
+            aim_dx in -150.0f64..150.0,
+            aim_dy in -150.0f64..150.0,
+            range in 300.0f64..1500.0,
+        ) {
+            use crate::geometry::SearchArea;
+            use crate::lob::Lob;
+            use crate::sim::SimRng;
+            let eps = HalfWidth::from_deg(3.0).unwrap();
+            let truth = Point::new(0.0, 0.0);
+            let mut rng = SimRng::new(seed, 11);
+            let mut region: ConvexRegion<64> =
+                ConvexRegion::from_search_area(&SearchArea::square(truth, 10_000.0)).unwrap();
+            for i in 0..lobs {
+                let a = -2.5 + 0.35 * i as f64 + 0.1 * rng.uniform();
+                let r = 800.0 + 1200.0 * rng.uniform();
+                let p = Point::new(r * math::cos(a), r * math::sin(a));
+                let d = truth - p;
+                let err = rng.uniform_range(-0.04, 0.04);
+                let lob = Lob::new(p, Angle::from_rad(math::atan2(d.y, d.x) + err), eps).unwrap();
+                let _ = region.add_lob(&lob);
+            }
+            let view = TargetView {
+                region: &region,
+                information: FisherInformation::new(),
+                aim: Point::new(aim_dx, aim_dy),
+                half_width: eps,
+                sigma_rad: 0.017,
+                semi_major_m: f64::INFINITY,
+            };
+            let (kind, method) = (CostKind::SemiMajor, EllipseMethod::Vertex);
+            let constants = StepConstants::new(kind, method, &view);
+            // Predicted positions on a circle around the aim, 1.5° apart, then back.
+            let start = rng.uniform_range(-3.2, 3.2);
+            for k in (0..48).chain((0..48).rev()) {
+                let a = start + 0.026 * k as f64;
+                let q = view.aim + Point::new(range * math::cos(a), range * math::sin(a));
+                let fast = score_target_with(kind, method, &view, &constants, &[q]).primary;
+                let exact = reference_cost(kind, method, &view, &[q]);
+                proptest::prop_assert!(
+                    (fast - exact).abs() <= 1e-7 * exact.abs().max(1.0),
+                    "candidate {}: fast {} reference {}", k, fast, exact
+                );
+            }
+        }
     }
 }
