@@ -474,8 +474,11 @@ struct ArcHint {
 #[derive(Debug, Clone, Default)]
 struct CutMemo {
     hints: Cell<[ArcHint; 2]>,
-    removed: Cell<Option<([(usize, usize); 2], Moments)>>,
+    removed: Cell<Option<([Arc; 2], Moments)>>,
 }
+
+/// A removed arc: its first vertex and its vertex count ((0, 0): none).
+type Arc = (usize, usize);
 
 /// What one wedge line cuts off a convex polygon: the contiguous arc of vertices farther
 /// than [`MERGE_TOLERANCE_M`] beyond it, and the points where it crosses the two edges
@@ -628,7 +631,7 @@ impl Cut {
 
     /// The removed arc as (first, count), (0, 0) when nothing is removed.
     #[inline]
-    fn arc(&self) -> (usize, usize) {
+    fn arc(&self) -> Arc {
         if self.count == 0 {
             (0, 0)
         } else {
