@@ -537,8 +537,8 @@ impl Planner {
             primary: None,
             secondary: None,
         };
-        if let Some((path, len)) = self.predict(step, &candidate) {
-            let path = &path[..len];
+        let mut buffer = [Point::zeros(); MAX_HORIZON];
+        if let Some(path) = self.predict(step, &candidate, &mut buffer) {
             let mut primary = self.strategy.empty();
             for (&i, constants) in step.chosen.iter().zip(step.constants.iter().flatten()) {
                 let cost = primary_cost(
@@ -555,13 +555,14 @@ impl Planner {
         candidate
     }
 
-    /// The positions where the candidate's sequence takes its LOBs (and how many), or
-    /// `None` if a step or the escape after the last one is unsafe.
-    fn predict<const N: usize>(
+    /// The positions where the candidate's sequence takes its LOBs (written into `path`),
+    /// or `None` if a step or the escape after the last one is unsafe.
+    fn predict<'p, const N: usize>(
         &self,
         step: &StepContext<'_, '_, N>,
         candidate: &Candidate,
-    ) -> Option<([Point; MAX_HORIZON], usize)> {
+        path: &'p mut [Point; MAX_HORIZON],
+    ) -> Option<&'p [Point]> {
         let h = self.budget.horizon;
         let mut turns = [0.0f64; MAX_HORIZON];
         self.fill_sequence(
@@ -571,7 +572,6 @@ impl Planner {
             self.budget.levels,
         );
         let zones = step.zones;
-        let mut path = [Point::zeros(); MAX_HORIZON];
         let mut s = *step.state;
         let check = !zones.is_empty();
         for (i, t) in turns[..h].iter().enumerate() {
@@ -590,7 +590,7 @@ impl Planner {
         if check && !self.has_escape(&s, zones) {
             return None;
         }
-        Some((path, h))
+        Some(&path[..h])
     }
 
     /// The candidate's full score, computing its tie-breaking cost if not yet done
@@ -607,10 +607,10 @@ impl Planner {
             Some(s) => s,
             None => {
                 let mut secondary = self.strategy.empty();
-                if let Some((path, len)) = self.predict(step, candidate) {
+                let mut buffer = [Point::zeros(); MAX_HORIZON];
+                if let Some(path) = self.predict(step, candidate, &mut buffer) {
                     for &i in step.chosen {
-                        let cost =
-                            secondary_cost(self.settings.cost, &step.targets[i], &path[..len]);
+                        let cost = secondary_cost(self.settings.cost, &step.targets[i], path);
                         secondary = self.strategy.combine(secondary, cost);
                     }
                 }
