@@ -212,11 +212,11 @@ impl Planner {
         let zones = &widened;
         // Per-target constants of the predicted wedges, once per step (not per candidate).
         let (cost, ellipse) = (self.settings.cost, self.settings.cost_ellipse);
-        let trig: [Option<StepConstants>; MAX_PLAN_TARGETS] = core::array::from_fn(|j| {
-            chosen
-                .get(j)
-                .map(|&i| StepConstants::new(cost, ellipse, &targets[i]))
-        });
+        let mut trig: [Option<StepConstants>; MAX_PLAN_TARGETS] =
+            [const { None }; MAX_PLAN_TARGETS];
+        for (slot, &i) in trig.iter_mut().zip(chosen) {
+            *slot = Some(StepConstants::new(cost, ellipse, &targets[i]));
+        }
         let trig = &trig[..count];
         let m = self.kinematics.max_turn_per_step_rad();
         let h = self.budget.horizon;
