@@ -538,7 +538,7 @@ impl Planner {
             secondary: None,
         };
         let mut buffer = [Point::zeros(); MAX_HORIZON];
-        if let Some(path) = self.predict(step, &candidate, &mut buffer) {
+        if let Some(path) = self.predict(step, &candidate, true, &mut buffer) {
             let mut primary = self.strategy.empty();
             for (&i, constants) in step.chosen.iter().zip(step.constants.iter().flatten()) {
                 let cost = primary_cost(
@@ -556,11 +556,12 @@ impl Planner {
     }
 
     /// The positions where the candidate's sequence takes its LOBs (written into `path`),
-    /// or `None` if a step or the escape after the last one is unsafe.
+    /// or `None` if `check_zones` and a step or the escape after the last one is unsafe.
     fn predict<'p, const N: usize>(
         &self,
         step: &StepContext<'_, '_, N>,
         candidate: &Candidate,
+        check_zones: bool,
         path: &'p mut [Point; MAX_HORIZON],
     ) -> Option<&'p [Point]> {
         let h = self.budget.horizon;
@@ -573,7 +574,7 @@ impl Planner {
         );
         let zones = step.zones;
         let mut s = *step.state;
-        let check = !zones.is_empty();
+        let check = check_zones && !zones.is_empty();
         for (i, t) in turns[..h].iter().enumerate() {
             if check && zones.clearance_m(&self.kinematics.flown_step(&s, *t)) <= SAFETY_MARGIN_M {
                 return None;
@@ -608,7 +609,8 @@ impl Planner {
             None => {
                 let mut secondary = self.strategy.empty();
                 let mut buffer = [Point::zeros(); MAX_HORIZON];
-                if let Some(path) = self.predict(step, candidate, &mut buffer) {
+                // The candidate was checked when its primary cost was computed.
+                if let Some(path) = self.predict(step, candidate, false, &mut buffer) {
                     for &i in step.chosen {
                         let cost = secondary_cost(self.settings.cost, &step.targets[i], path);
                         secondary = self.strategy.combine(secondary, cost);
