@@ -180,27 +180,6 @@ impl Kinematics {
         }
     }
 
-    /// [`Kinematics::step`] of chord motion with the sine and cosine of the new heading
-    /// ψ + turn given by the caller (a planner rotates one unit vector across its evenly
-    /// spaced candidate headings instead of evaluating sin and cos for each); `None` for
-    /// arc motion.
-    #[inline]
-    #[must_use]
-    pub fn chord_step_with(
-        &self,
-        state: &AgentState,
-        turn_rad: f64,
-        heading_sin_cos: (f64, f64),
-    ) -> Option<AgentState> {
-        match self.motion {
-            Motion::Chord => Some(AgentState {
-                position: chord_point(state.position, heading_sin_cos, self.step_length_m()),
-                heading: Angle::from_rad(state.heading.rad() + self.clamp_turn(turn_rad)),
-            }),
-            Motion::Arc => None,
-        }
-    }
-
     /// The point reached after the fraction `u` ∈ [0, 1] of the step with heading change
     /// `turn_rad` (already within the limit): along the chord, or along the flown arc.
     #[must_use]
@@ -208,7 +187,10 @@ impl Kinematics {
         let length = self.step_length_m() * u;
         let psi = state.heading.rad();
         match self.motion {
-            Motion::Chord => chord_point(state.position, math::sin_cos(psi + turn_rad), length),
+            Motion::Chord => {
+                let (s, c) = math::sin_cos(psi + turn_rad);
+                state.position + Point::new(c, s) * length
+            }
             Motion::Arc => {
                 let total = turn_rad;
                 if math::abs(total) < 1e-9 {
@@ -373,13 +355,6 @@ pub fn segment_distance(a: Point, b: Point, q: Point) -> f64 {
         0.0
     };
     (a + ab * t - q).norm()
-}
-
-/// The point `length` metres from `position` along the heading whose sine and cosine are
-/// `(sin, cos)` (chord motion).
-#[inline]
-fn chord_point(position: Point, (sin, cos): (f64, f64), length: f64) -> Point {
-    position + Point::new(cos, sin) * length
 }
 
 #[cfg(test)]

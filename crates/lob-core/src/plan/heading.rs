@@ -233,16 +233,12 @@ impl Planner {
         // The best candidate so far (ties: `prefer_turn`).
         let mut best: Option<Candidate> = None;
         let families = 1 + h.saturating_sub(1) * levels;
-        // The samples' first headings ψ + a_k are evenly spaced: their sine and cosine come
-        // from rotating one unit vector by the spacing, not from sin/cos per sample.
         let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
-        let (sin_step, cos_step) = math::sin_cos(spacing);
-        let mut heading_trig = math::sin_cos(state.heading.rad() - m);
         for k in 0..usize::from(self.settings.samples) {
             let a = self.sample_turn(k);
             for family in 0..families {
                 evaluated = evaluated.saturating_add((h * count) as u32);
-                let mut candidate = self.candidate(&step, a, family, Some(heading_trig));
+                let mut candidate = self.candidate(&step, a, family);
                 if candidate.primary.is_some() {
                     let replace = match &mut best {
                         None => true,
@@ -257,8 +253,6 @@ impl Planner {
                     }
                 }
             }
-            let (s, c) = heading_trig;
-            heading_trig = (s * cos_step + c * sin_step, c * cos_step - s * sin_step);
         }
 
         let Some(mut chosen_candidate) = best else {
@@ -276,7 +270,7 @@ impl Planner {
                 lo,
                 hi,
                 self.settings.refine_iterations,
-                |t| self.candidate(&step, t, family, None),
+                |t| self.candidate(&step, t, family),
                 |x, y| self.order(&step, x, y),
             );
             evaluated = evaluated.saturating_add(
@@ -521,19 +515,15 @@ impl Planner {
 
     /// The candidate that first turns `turn` in sequence family `family`: its primary
     /// cost, `None` if it is unsafe (the tie-breaking cost waits for a tie).
-    /// `first_trig`: the sine and cosine of the first step's new heading, when the caller
-    /// has them.
     fn candidate<const N: usize>(
         &self,
         step: &StepContext<'_, '_, N>,
         turn: f64,
         family: usize,
-        first_trig: Option<(f64, f64)>,
     ) -> Candidate {
         let mut candidate = Candidate {
             turn,
             family,
-            first_trig,
             primary: None,
             secondary: None,
         };
@@ -579,13 +569,7 @@ impl Planner {
             if check && zones.clearance_m(&self.kinematics.flown_step(&s, *t)) <= SAFETY_MARGIN_M {
                 return None;
             }
-            s = match candidate.first_trig {
-                Some(sc) if i == 0 => self
-                    .kinematics
-                    .chord_step_with(&s, *t, sc)
-                    .unwrap_or_else(|| self.kinematics.step(&s, *t)),
-                _ => self.kinematics.step(&s, *t),
-            };
+            s = self.kinematics.step(&s, *t);
             path[i] = s.position;
         }
         if check && !self.has_escape(&s, zones) {
@@ -660,7 +644,6 @@ struct StepContext<'s, 'v, const N: usize> {
 struct Candidate {
     turn: f64,
     family: usize,
-    first_trig: Option<(f64, f64)>,
     primary: Option<f64>,
     secondary: Option<f64>,
 }
