@@ -52,7 +52,7 @@ fn thesis_multi_fixed_seed_both_targets() {
 #[test]
 fn thesis_sample_fixed_seed() {
     let s = run(&MissionConfig::thesis_sample(Preset::Default), 1);
-    assert_eq!((s.measurements, s.reached_goal), (50, true));
+    assert_eq!((s.measurements, s.reached_goal), (40, true));
     // The thesis planner loops below the loop limit and never reaches 5 m.
     let s = run(&MissionConfig::thesis_sample(Preset::Thesis), 1);
     assert!(!s.reached_goal && s.stopped_at_limit);
@@ -62,14 +62,31 @@ fn thesis_sample_fixed_seed() {
 #[test]
 fn zones_are_never_entered_and_the_goal_is_reached() {
     for (config, expected) in [
-        (MissionConfig::thesis_nofly(Preset::Default), 47),
-        (MissionConfig::thesis_obstacles(Preset::Default), 47),
+        (MissionConfig::thesis_nofly(Preset::Default), 53),
+        (MissionConfig::thesis_obstacles(Preset::Default), 53),
     ] {
         let s = run(&config, 1);
         assert_eq!(s.zone_entries, 0);
         assert_eq!(s.unsafe_turns, 0);
         assert!(s.reached_goal);
         assert_eq!(s.measurements, expected);
+    }
+}
+
+#[test]
+fn no_step_enters_the_keep_out_of_the_moving_estimate() {
+    // The keep-out circle follows the estimate, which moves with every LOB: on 40 seeded
+    // missions of each zone scenario no flown step enters the circle around the estimate
+    // of its time, or an obstacle, and no step had to be flown unsafe.
+    for config in [
+        MissionConfig::thesis_nofly(Preset::Default),
+        MissionConfig::thesis_obstacles(Preset::Default),
+    ] {
+        for seed in 0..40 {
+            let s = run(&config, seed);
+            assert_eq!((s.zone_entries, s.unsafe_turns), (0, 0), "seed {seed}");
+            assert!(s.reached_goal, "seed {seed}");
+        }
     }
 }
 

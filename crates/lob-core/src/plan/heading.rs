@@ -307,15 +307,17 @@ impl Planner {
         zones: &Zones<'_>,
         pass_by_m: f64,
     ) -> PlanOutcome {
-        let radius = match zones.keep_out_radius_m {
+        // The guidance circle (outside the soft margin) and the hard one (the keep-out).
+        let (radius, hard) = match zones.keep_out_radius_m {
             Some(r) if !zones.estimates.is_empty() => {
-                (r + zones.keep_out_margin_m + SAFETY_MARGIN_M + STAND_OFF_SLACK_M).max(pass_by_m)
+                let hard = r + SAFETY_MARGIN_M + STAND_OFF_SLACK_M;
+                ((hard + zones.keep_out_margin_m).max(pass_by_m), hard.max(pass_by_m))
             }
-            _ => pass_by_m,
+            _ => (pass_by_m, pass_by_m),
         };
-        let wanted = stand_off_turn(&self.kinematics, state, aim, radius);
+        let wanted = stand_off_turn(&self.kinematics, state, aim, radius, hard);
         let mut evaluated = 1u32;
-        let safe = |t: f64| self.is_safe_stand_off(state, t, zones, aim, radius);
+        let safe = |t: f64| self.is_safe_stand_off(state, t, zones, aim, radius, hard);
         let mut turn = safe(wanted).then_some(wanted);
         if turn.is_none() {
             let mut best: Option<(f64, f64)> = None;
@@ -351,6 +353,7 @@ impl Planner {
         zones: &Zones<'_>,
         aim: Point,
         radius: f64,
+        hard: f64,
     ) -> bool {
         if zones.is_empty() {
             return true;
@@ -364,7 +367,7 @@ impl Planner {
         }
         let mut s = next;
         for _ in 0..escape_steps(self.kinematics.max_turn_per_step_rad()) {
-            let t = stand_off_turn(&self.kinematics, &s, aim, radius);
+            let t = stand_off_turn(&self.kinematics, &s, aim, radius, hard);
             if zones.clearance_m(&self.kinematics.flown_step(&s, t)) <= SAFETY_MARGIN_M {
                 return false;
             }

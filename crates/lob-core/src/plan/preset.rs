@@ -9,6 +9,7 @@
 //! * [`Preset::Default`] — lob's best planner under the same V, Δt, ω_max, ε and noise.
 
 use super::EllipseMethod;
+use crate::estimate::Estimator;
 
 /// A named planner preset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -74,7 +75,8 @@ impl CostKind {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum AimPoint {
-    /// The pseudo-linear least-squares estimate of all LOBs so far (the thesis).
+    /// The point estimate of the planner's estimator ([`PlannerSettings::estimator`]): the
+    /// pseudo-linear least-squares estimate of all LOBs so far in the thesis.
     #[default]
     Ple,
     /// The centre of the selected ellipse of the feasible region.
@@ -162,6 +164,12 @@ pub struct PlannerSettings {
     pub cost_ellipse: EllipseMethod,
     /// Where predicted LOBs point.
     pub aim: AimPoint,
+    /// The point estimator the planner plans with (SPEC §4.4): its estimate is the aim
+    /// point [`AimPoint::Ple`] and the centre of each keep-out circle (SPEC §5.6). The
+    /// thesis uses the PLE; the `default` preset Stansfield's estimator, whose 1/r²
+    /// weights keep the far LOBs of the approach (and their bias) from pulling the
+    /// keep-out circle off the target.
+    pub estimator: Estimator,
     /// K: headings sampled evenly over [ψ − ω_maxΔt, ψ + ω_maxΔt] (at least 2).
     pub samples: u16,
     /// Golden-section iterations refining the best sample (0 = none).
@@ -192,6 +200,7 @@ impl PlannerSettings {
             cost: CostKind::SemiMajor,
             cost_ellipse: EllipseMethod::Vertex,
             aim: AimPoint::Ple,
+            estimator: Estimator::Ple,
             samples: 32,
             refine_iterations: 12,
             horizon: 1,
@@ -212,6 +221,7 @@ impl PlannerSettings {
             cost: CostKind::CrlbSemiMajor,
             cost_ellipse: EllipseMethod::Vertex,
             aim: AimPoint::Ple,
+            estimator: Estimator::Stansfield,
             samples: 16,
             refine_iterations: 8,
             horizon: 8,
@@ -219,9 +229,9 @@ impl PlannerSettings {
             lookahead_budget: 4608,
             thesis_filter: false,
             acquire_min_lobs: 3,
-            guidance: Guidance::StandOff { pass_by_m: 100.0 },
+            guidance: Guidance::StandOff { pass_by_m: 80.0 },
             keep_out_margin: KeepOutMargin::Uncertainty {
-                factor: 2.0,
+                factor: 0.5,
                 min_m: 0.5,
             },
         }

@@ -55,8 +55,68 @@ pub fn tangent_direction_rad(
     }
 }
 
+/// The chord direction (radians, math convention) of the next step of length `step_m` from
+/// `position` around the circle of `radius_m` about `center`, on the side nearer
+/// `heading_rad`, never closer to `center` than `hard_radius_m` (≤ `radius_m`).
+///
+/// The chord aims at the *vertex circle* √(radius² + (step/2)²): chords of one step that
+/// start and end on it touch the circle at their midpoints, so an agent on it measures
+/// every LOB at the vertex-circle radius, the closest a chord orbit outside the circle
+/// allows. Outside the vertex circle the agent flies that chord or the tangent to the
+/// circle ([`tangent_direction_rad`]), whichever turns less toward the centre (the
+/// tangent while the agent is still far). Inside it (the centre moved towards the agent)
+/// it flies the chord back to the vertex circle when that chord keeps `hard_radius_m`,
+/// else the tangent. Flying tangents alone does not settle on the vertex circle: a
+/// tangent whose touching point lies at distance t along it ends L − t beyond, so the
+/// LOBs would alternate between a near and a far range.
+#[must_use]
+pub fn orbit_direction_rad(
+    position: Point,
+    heading_rad: f64,
+    center: Point,
+    radius_m: f64,
+    hard_radius_m: f64,
+    step_m: f64,
+) -> f64 {
+    let tangent = tangent_direction_rad(position, heading_rad, center, radius_m);
+    let d = center - position;
+    let dist = d.norm();
+    let vertex_m = math::sqrt(radius_m * radius_m + 0.25 * step_m * step_m);
+    if !(dist > hard_radius_m) || dist > vertex_m + step_m || !(step_m > 0.0) {
+        return tangent;
+    }
+    // The end points at `step_m` from `position` on the vertex circle: `along` towards
+    // the centre, `across` to either side.
+    let along = (step_m * step_m - vertex_m * vertex_m + dist * dist) / (2.0 * dist);
+    let across = math::sqrt((step_m * step_m - along * along).max(0.0));
+    let bearing = math::atan2(d.y, d.x);
+    let tangent_off = wrap(tangent - bearing);
+    let side = if tangent_off >= 0.0 { 1.0 } else { -1.0 };
+    let vertex_off = math::atan2(across, along);
+    if dist >= vertex_m {
+        // The larger angle from the centre turns less inward.
+        return bearing + side * vertex_off.max(side * tangent_off);
+    }
+    // Inside the vertex circle: the chord's closest approach to the centre is the foot of
+    // the perpendicular when that falls on the chord, else its nearer end.
+    let foot = dist * math::cos(vertex_off);
+    let closest = if foot <= 0.0 {
+        dist
+    } else if foot >= step_m {
+        vertex_m
+    } else {
+        dist * math::sin(vertex_off)
+    };
+    if closest >= hard_radius_m {
+        bearing + side * vertex_off
+    } else {
+        tangent
+    }
+}
+
 /// The heading change that flies the next step tangent to the circle of `radius_m` around
-/// `center` (clamped to ±ω_maxΔt). Chord motion flies the chord along the tangent; arc
+/// `center` (clamped to ±ω_maxΔt). Chord motion flies the chord of
+/// [`orbit_direction_rad`]; arc
 /// motion aims its chord (direction ψ + Δψ/2) at the tangent of the circle widened by the
 /// arc's sagitta, then bisects toward the outward turn if the arc still cuts the circle.
 #[must_use]
@@ -65,11 +125,14 @@ pub fn stand_off_turn(
     state: &AgentState,
     center: Point,
     radius_m: f64,
+    hard_radius_m: f64,
 ) -> f64 {
     let psi = state.heading.rad();
     match kinematics.motion() {
         Motion::Chord => {
-            let chord = tangent_direction_rad(state.position, psi, center, radius_m);
+            let step = kinematics.step_length_m();
+            let chord =
+                orbit_direction_rad(state.position, psi, center, radius_m, hard_radius_m, step);
             kinematics.clamp_turn(wrap(chord - psi))
         }
         Motion::Arc => {
@@ -147,7 +210,7 @@ mod tests {
         let mut s = AgentState::new(Point::new(-1500.0, -400.0), Angle::ZERO);
         let mut closest = f64::INFINITY;
         for i in 0..80 {
-            let t = stand_off_turn(&k, &s, c, r);
+            let t = stand_off_turn(&k, &s, c, r, r);
             let d = k.flown_step(&s, t).distance_to(c);
             assert!(d >= r - 1e-6, "step {i}: {d}");
             if i > 30 {
@@ -160,6 +223,44 @@ mod tests {
     }
 
     #[test]
+    fn chord_orbit_settles_on_the_vertex_circle() {
+        // After the approach every LOB position lies on √(r² + (L/2)²) = 313.4 m for
+        // r = 303 m and L = 160 m, and every chord keeps the circle.
+        let k = kin(Motion::Chord);
+        let c = Point::new(0.0, 0.0);
+        let r = 303.0;
+        let vertex = (r * r + 80.0f64 * 80.0).sqrt();
+        let mut s = AgentState::new(Point::new(-1500.0, -400.0), Angle::ZERO);
+        for i in 0..60 {
+            let t = stand_off_turn(&k, &s, c, r, r);
+            assert!(k.flown_step(&s, t).distance_to(c) >= r - 1e-6, "step {i}");
+            s = k.step(&s, t);
+            if i > 15 {
+                let d = s.position.norm();
+                assert!((d - vertex).abs() < 0.5, "step {i}: {d} vs {vertex}");
+            }
+        }
+    }
+
+    #[test]
+    fn inside_the_vertex_circle_the_chord_returns_to_it_within_the_hard_circle() {
+        // The centre moved towards the agent: 311 m from it, the guidance circle 310 m
+        // (vertex circle 320.2 m) and the hard circle 300.75 m. The chord back to the vertex
+        // circle dips into the soft margin but not the hard circle; the tangent to the
+        // guidance circle would end about 338 m out.
+        let k = kin(Motion::Chord);
+        let c = Point::new(0.0, 0.0);
+        let s = AgentState::new(Point::new(-311.0, 0.0), Angle::from_deg(-90.0));
+        let t = stand_off_turn(&k, &s, c, 310.0, 300.75);
+        let end = k.step(&s, t).position.norm();
+        let vertex = (310.0f64 * 310.0 + 6400.0).sqrt();
+        assert!((end - vertex).abs() < 1e-6, "{end}");
+        assert!(k.flown_step(&s, t).distance_to(c) >= 300.75);
+        let tangent = stand_off_turn(&k, &s, c, 310.0, 310.0);
+        assert!(k.step(&s, tangent).position.norm() > 335.0);
+    }
+
+    #[test]
     fn arc_orbit_stays_outside_a_circle_wider_than_the_turn_radius() {
         // Arcs cannot hold a circle tighter than V/ω (305.6 m): test one they can.
         let k = kin(Motion::Arc);
@@ -167,7 +268,7 @@ mod tests {
         let r = 320.0;
         let mut s = AgentState::new(Point::new(-1500.0, -400.0), Angle::ZERO);
         for i in 0..80 {
-            let t = stand_off_turn(&k, &s, c, r);
+            let t = stand_off_turn(&k, &s, c, r, r);
             let d = k.flown_step(&s, t).distance_to(c);
             assert!(d >= r - 1e-6, "step {i}: {d}");
             s = k.step(&s, t);

@@ -529,15 +529,16 @@ impl MissionConfig {
     }
 
     /// The track settings of every target of this mission (SPEC §10): the integrity
-    /// policy, the stop ellipse and goal, the acquire rule of the planner settings in
-    /// force, the PLE estimator (the thesis's aim point).
+    /// policy, the stop ellipse and goal, and the acquire rule and point estimator of the
+    /// planner settings in force.
     #[must_use]
     pub fn track_config(&self) -> crate::track::TrackConfig {
+        let planner = self.resolved_planner(None);
         crate::track::TrackConfig {
             policy: self.stop.on_inconsistent,
-            estimator: crate::estimate::Estimator::Ple,
+            estimator: planner.estimator,
             ellipse: self.stop.ellipse_method,
-            acquire_min_lobs: self.resolved_planner(None).acquire_min_lobs,
+            acquire_min_lobs: planner.acquire_min_lobs,
             goal_semi_major_m: Some(self.stop.goal_semi_major_m),
             position_sigma_k: crate::track::DEFAULT_POSITION_SIGMA_K,
         }
