@@ -138,7 +138,7 @@ fn default_preset_never_enters_the_keep_out_of_the_moving_estimate() {
                 if a.status != StepStatus::Refining {
                     continue;
                 }
-                let estimate = a.ple_estimate.unwrap();
+                let estimate = a.point_estimate.unwrap();
                 let d = segment_distance(a.position, b.position, estimate);
                 assert!(
                     d >= keep_out,

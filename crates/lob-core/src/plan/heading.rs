@@ -190,7 +190,7 @@ impl Planner {
             let handover = PASS_BY_HANDOVER * pass_by_m * math::tan(view.half_width.rad());
             if keep_out || view.semi_major_m > handover {
                 // In open sky pass the estimate if the region holds it, else the region's
-                // vertex mean (an outlier can throw the PLE far off); with a keep-out the
+                // vertex mean (an outlier can throw the point estimate far off); with a keep-out the
                 // circle is centred on the estimate.
                 let vertices = view.region.vertices();
                 let aim = if keep_out || vertices.is_empty() || view.region.contains(view.aim) {
@@ -311,7 +311,10 @@ impl Planner {
         let (radius, hard) = match zones.keep_out_radius_m {
             Some(r) if !zones.estimates.is_empty() => {
                 let hard = r + SAFETY_MARGIN_M + STAND_OFF_SLACK_M;
-                ((hard + zones.keep_out_margin_m).max(pass_by_m), hard.max(pass_by_m))
+                (
+                    (hard + zones.keep_out_margin_m).max(pass_by_m),
+                    hard.max(pass_by_m),
+                )
             }
             _ => (pass_by_m, pass_by_m),
         };

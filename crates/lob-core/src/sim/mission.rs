@@ -88,10 +88,12 @@ pub struct StepRecord {
     /// region is unbounded.
     pub semi_major_m: Option<f64>,
     /// The target's reported estimate after this LOB, metres: the centre of the selected
-    /// ellipse once the region is bounded, else the PLE; `None` before two LOBs.
+    /// ellipse once the region is bounded, else the point estimate; `None` before two LOBs.
     pub estimate: Option<Point>,
-    /// The pseudo-linear least-squares estimate (the planner's aim point), metres.
-    pub ple_estimate: Option<Point>,
+    /// The planner's point estimate after this LOB (its estimator,
+    /// [`crate::plan::PlannerSettings::estimator`]: the aim point and the keep-out centre),
+    /// metres.
+    pub point_estimate: Option<Point>,
     /// What the mission was doing.
     pub status: StepStatus,
     /// Warnings.
@@ -116,10 +118,10 @@ pub struct TargetSummary {
     pub reached_at_measurement: Option<u32>,
     /// Final estimate, metres: the centre of the selected ellipse when the region is
     /// bounded (the region always contains the truth when every error was within ε), else
-    /// the PLE.
+    /// the point estimate.
     pub estimate: Option<Point>,
-    /// Final pseudo-linear least-squares estimate, metres.
-    pub ple_estimate: Option<Point>,
+    /// Final point estimate of the planner's estimator, metres.
+    pub point_estimate: Option<Point>,
     /// Final selected ellipse: centre, metres.
     pub ellipse_center: Option<Point>,
     /// Final selected ellipse: semi-major a, metres.
@@ -130,8 +132,8 @@ pub struct TargetSummary {
     pub orientation_deg: Option<f64>,
     /// Distance from `estimate` to the true target, metres.
     pub miss_distance_m: Option<f64>,
-    /// Distance from `ple_estimate` to the true target, metres.
-    pub ple_miss_distance_m: Option<f64>,
+    /// Distance from `point_estimate` to the true target, metres.
+    pub point_miss_distance_m: Option<f64>,
     /// Does the final feasible region contain the true target?
     pub region_contains_truth: bool,
     /// Does the final selected ellipse contain the true target?
@@ -717,7 +719,7 @@ fn measure_epoch<const T: usize>(
             bounded: track.is_bounded(),
             semi_major_m: track.semi_major_m(),
             estimate: track.estimate(),
-            ple_estimate: track.point_estimate().map(|p| p.position),
+            point_estimate: track.point_estimate().map(|p| p.position),
             status,
             warnings: w,
             integrity,
@@ -803,7 +805,7 @@ fn fly_step<const T: usize>(
 fn target_summary(target: u8, t: &SimTarget) -> TargetSummary {
     let track = &t.track;
     let ellipse = track.ellipse();
-    let ple = track.point_estimate().map(|p| p.position);
+    let point = track.point_estimate().map(|p| p.position);
     let estimate = track.estimate();
     TargetSummary {
         target,
@@ -811,13 +813,13 @@ fn target_summary(target: u8, t: &SimTarget) -> TargetSummary {
         reached_goal: track.reached_goal(),
         reached_at_measurement: t.reached_at,
         estimate,
-        ple_estimate: ple,
+        point_estimate: point,
         ellipse_center: ellipse.map(|e| e.center),
         semi_major_m: ellipse.map(|e| e.semi_major_m),
         semi_minor_m: ellipse.map(|e| e.semi_minor_m),
         orientation_deg: ellipse.map(|e| e.orientation.deg()),
         miss_distance_m: estimate.map(|e| (e - t.truth).norm()),
-        ple_miss_distance_m: ple.map(|e| (e - t.truth).norm()),
+        point_miss_distance_m: point.map(|e| (e - t.truth).norm()),
         region_contains_truth: track.region().contains(t.truth),
         ellipse_contains_truth: ellipse.is_some_and(|e| e.contains(t.truth)),
         inconsistent_lobs: track.inconsistent(),
