@@ -115,6 +115,9 @@ impl Scenario {
             samples: pl.samples.map(|k| k.min(u32::from(u16::MAX)) as u16),
             horizon: pl.horizon.map(|h| h.min(u32::from(u8::MAX)) as u8),
             thesis_filter: pl.thesis_filter,
+            estimator: pl.estimator,
+            guidance: pl.guidance,
+            keep_out_margin: pl.keep_out_margin,
             ..PlannerConfig::default()
         };
         let zones = ZoneConfig {

@@ -4,8 +4,9 @@
 //! [`crate::mission`].
 
 pub use lob_core::ellipse::EllipseMethod;
+pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
-pub use lob_core::plan::{CostKind, MultiTargetStrategy, Preset};
+pub use lob_core::plan::{CostKind, Guidance, KeepOutMargin, MultiTargetStrategy, Preset};
 pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
@@ -158,6 +159,15 @@ pub struct Planner {
     pub horizon: Option<u32>,
     /// Thesis filter override.
     pub thesis_filter: Option<bool>,
+    /// Override of the point estimator the planner plans with.
+    #[serde(default)]
+    pub estimator: Option<Estimator>,
+    /// Override of the refine-phase guidance (with its pass-by distance).
+    #[serde(default)]
+    pub guidance: Option<Guidance>,
+    /// Override of the margin kept around keep-out circles.
+    #[serde(default)]
+    pub keep_out_margin: Option<KeepOutMargin>,
     /// Keep-out radius around estimated targets, m (0 = none).
     pub keep_out_m: f64,
 }

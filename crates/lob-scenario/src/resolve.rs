@@ -7,6 +7,7 @@ use crate::geo::GeoFrame;
 use crate::model::*;
 use crate::schema::*;
 use lob_core::integrity::Policy;
+use lob_core::plan::PlanError;
 use lob_core::sim::config::{MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS};
 use lob_core::sim::mission::MAX_LOBS_PER_TARGET;
 use lob_core::vocabulary::Named;
@@ -836,6 +837,13 @@ impl Resolver<'_> {
             samples: None,
             horizon: None,
             thesis_filter: None,
+            estimator: None,
+            guidance: None,
+            pass_by_m: None,
+            keep_out_margin: None,
+            keep_out_margin_m: None,
+            keep_out_margin_k: None,
+            keep_out_margin_min_m: None,
             keep_out_m: None,
             orbit_center: None,
             orbit_radius_m: None,
@@ -853,6 +861,16 @@ impl Resolver<'_> {
                 .choice(&p.ellipse, "", "ellipse", EllipseMethod::ALL)
                 .map(Some),
         };
+        let estimator = match &p.estimator {
+            None => Some(None),
+            Some(_) => self
+                .choice(&p.estimator, "", "estimator", Estimator::ALL)
+                .map(Some),
+        };
+        // The parameters left out are the preset's (an unknown preset was reported above).
+        let base = preset.unwrap_or_default();
+        let guidance = self.guidance(&p, base);
+        let keep_out_margin = self.keep_out_margin(&p, base);
         let strategy = self.choice(
             &p.strategy,
             d::STRATEGY,
@@ -1069,6 +1087,9 @@ impl Resolver<'_> {
                 samples,
                 horizon,
                 thesis_filter: p.thesis_filter,
+                estimator: estimator?,
+                guidance: guidance?,
+                keep_out_margin: keep_out_margin?,
                 keep_out_m,
             },
             goal,
@@ -1308,6 +1329,165 @@ impl Resolver<'_> {
                         shrink_per_turn_m,
                     })
                 }
+            }
+        }
+    }
+
+    /// `guidance` and `pass_by_m`: `Some(None)` when neither is given (the preset decides),
+    /// `None` after a problem. The core builds and checks the guidance
+    /// ([`Guidance::from_parts`]); a parameter left out is the preset's.
+    fn guidance(&mut self, p: &PlannerFile, preset: Preset) -> Option<Option<Guidance>> {
+        if p.guidance.is_none() && p.pass_by_m.is_none() {
+            return Some(None);
+        }
+        let name = match &p.guidance {
+            None => None,
+            Some(_) => Some(self.choice_of(
+                &p.guidance,
+                "",
+                "guidance",
+                &Guidance::NAMES.map(|n| (n, n)),
+            )?),
+        };
+        let pass_by_m = p.pass_by_m.as_ref().map(|v| *v.get_ref());
+        let base = preset.settings().guidance;
+        match Guidance::from_parts(name, pass_by_m, base) {
+            Ok(g) => Some(Some(g)),
+            Err(e) => {
+                let params = [("guidance.pass_by_m", "pass_by_m", &p.pass_by_m)];
+                self.setting_problem(e, &params, "guidance", &p.guidance, base.name(), preset);
+                None
+            }
+        }
+    }
+
+    /// `keep_out_margin`, `keep_out_margin_m`, `keep_out_margin_k`, `keep_out_margin_min_m`:
+    /// `Some(None)` when none is given (the preset decides), `None` after a problem. The
+    /// core builds and checks the margin ([`KeepOutMargin::from_parts`]); a parameter left
+    /// out is the preset's.
+    fn keep_out_margin(
+        &mut self,
+        p: &PlannerFile,
+        preset: Preset,
+    ) -> Option<Option<KeepOutMargin>> {
+        if p.keep_out_margin.is_none()
+            && p.keep_out_margin_m.is_none()
+            && p.keep_out_margin_k.is_none()
+            && p.keep_out_margin_min_m.is_none()
+        {
+            return Some(None);
+        }
+        let name = match &p.keep_out_margin {
+            None => None,
+            Some(_) => Some(self.choice_of(
+                &p.keep_out_margin,
+                "",
+                "keep_out_margin",
+                &KeepOutMargin::NAMES.map(|n| (n, n)),
+            )?),
+        };
+        let value = |v: &Option<Spanned<f64>>| v.as_ref().map(|v| *v.get_ref());
+        let base = preset.settings().keep_out_margin;
+        match KeepOutMargin::from_parts(
+            name,
+            value(&p.keep_out_margin_m),
+            value(&p.keep_out_margin_k),
+            value(&p.keep_out_margin_min_m),
+            base,
+        ) {
+            Ok(m) => Some(Some(m)),
+            Err(e) => {
+                let params = [
+                    (
+                        "keep_out_margin.margin_m",
+                        "keep_out_margin_m",
+                        &p.keep_out_margin_m,
+                    ),
+                    (
+                        "keep_out_margin.factor",
+                        "keep_out_margin_k",
+                        &p.keep_out_margin_k,
+                    ),
+                    (
+                        "keep_out_margin.min_m",
+                        "keep_out_margin_min_m",
+                        &p.keep_out_margin_min_m,
+                    ),
+                ];
+                self.setting_problem(
+                    e,
+                    &params,
+                    "keep_out_margin",
+                    &p.keep_out_margin,
+                    base.name(),
+                    preset,
+                );
+                None
+            }
+        }
+    }
+
+    /// Reports the core's error `e` about a setting with parameters at the key it names:
+    /// `params` maps the core's parameter names to the file's keys and values; `kind_key`
+    /// is the key of the setting's kind name (left out: the preset's kind `base_kind`).
+    fn setting_problem(
+        &mut self,
+        e: PlanError,
+        params: &[(&str, &str, &Option<Spanned<f64>>)],
+        kind_key: &str,
+        kind: &Option<Spanned<String>>,
+        base_kind: &str,
+        preset: Preset,
+    ) {
+        let at = |parameter: &str| {
+            params
+                .iter()
+                .find(|(core, _, _)| *core == parameter)
+                .and_then(|(_, key, v)| v.as_ref().map(|v| (*key, *v.get_ref(), v.span())))
+        };
+        match e {
+            PlanError::InvalidParameter { parameter, rule } => match at(parameter) {
+                Some((key, x, span)) => {
+                    self.problem(span, format!("`{key}` = {x} is out of range: {rule}"), rule)
+                }
+                None => self.problem(
+                    kind.as_ref().map_or(0..0, |k| k.span()),
+                    format!("`{kind_key}` {rule}"),
+                    rule,
+                ),
+            },
+            PlanError::ParameterNotApplicable {
+                parameter,
+                applies_to,
+            } => {
+                let Some((key, _, span)) = at(parameter) else {
+                    let span = kind.as_ref().map_or(0..0, |k| k.span());
+                    self.problem(span, format!("`{kind_key}`: {e}"), "invalid");
+                    return;
+                };
+                match kind {
+                    Some(k) => self.problem(
+                        span,
+                        format!(
+                            "`{key}` applies only to `{kind_key} = \"{applies_to}\"`, not to `{kind_key} = \"{}\"`",
+                            k.get_ref()
+                        ),
+                        "not used by this kind",
+                    ),
+                    None => self.problem_help(
+                        span,
+                        format!(
+                            "`{key}` applies only to `{kind_key} = \"{applies_to}\"`; the `{}` preset's {kind_key} is \"{base_kind}\"",
+                            preset.name()
+                        ),
+                        "not used by the preset's kind",
+                        &format!("set `{kind_key} = \"{applies_to}\"` in [planner], or leave `{key}` out"),
+                    ),
+                }
+            }
+            other => {
+                let span = kind.as_ref().map_or(0..0, |k| k.span());
+                self.problem(span, format!("`{kind_key}`: {other}"), "invalid");
             }
         }
     }

@@ -173,6 +173,21 @@ pub struct PlannerFile {
     pub horizon: Option<Spanned<i64>>,
     /// Thesis filter (SPEC §5.4).
     pub thesis_filter: Option<bool>,
+    /// The point estimator the planner plans with (aim point and keep-out centre): a core
+    /// estimator name (`ple`, `stansfield`, `ml`, …).
+    pub estimator: Option<Spanned<String>>,
+    /// Refine-phase guidance: `optimize` or `stand_off`.
+    pub guidance: Option<Spanned<String>>,
+    /// `stand_off` guidance: the pass-by distance in open sky, m (> 0).
+    pub pass_by_m: Option<Spanned<f64>>,
+    /// The margin kept around keep-out circles: `fixed` or `uncertainty`.
+    pub keep_out_margin: Option<Spanned<String>>,
+    /// `fixed` margin: metres (≥ 0).
+    pub keep_out_margin_m: Option<Spanned<f64>>,
+    /// `uncertainty` margin: k, the multiple of the estimate's 1σ semi-major (≥ 0).
+    pub keep_out_margin_k: Option<Spanned<f64>>,
+    /// `uncertainty` margin: the smallest margin, m (≥ 0).
+    pub keep_out_margin_min_m: Option<Spanned<f64>>,
     /// Keep-out radius around each estimated target, m (0 = none).
     pub keep_out_m: Option<Spanned<f64>>,
     /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target).

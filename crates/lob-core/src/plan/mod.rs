@@ -8,7 +8,10 @@
 
 mod preset;
 
-pub use preset::{AimPoint, CostKind, Guidance, KeepOutMargin, PlannerSettings, Preset};
+pub use preset::{
+    AimPoint, CostKind, Guidance, KeepOutMargin, PlannerSettings, Preset, DEFAULT_FIXED_MARGIN_M,
+    DEFAULT_PASS_BY_M, DEFAULT_UNCERTAINTY_FACTOR, DEFAULT_UNCERTAINTY_MIN_M,
+};
 
 pub use crate::ellipse::EllipseMethod;
 
@@ -37,6 +40,24 @@ pub enum PlanError {
     InvalidSettings {
         /// What is wrong.
         what: &'static str,
+    },
+    /// A parameter of a setting with parameters ([`Guidance`], [`KeepOutMargin`]) is out of
+    /// range, or the setting's kind name is unknown.
+    #[error("invalid planner setting `{parameter}`: {rule}")]
+    InvalidParameter {
+        /// The setting and parameter, by their serde names (`keep_out_margin.factor`).
+        parameter: &'static str,
+        /// What it must satisfy.
+        rule: &'static str,
+    },
+    /// A parameter was given for a kind of the setting it does not belong to (a fixed
+    /// margin's `margin_m` with the `uncertainty` margin).
+    #[error("planner setting `{parameter}` applies only to the `{applies_to}` kind")]
+    ParameterNotApplicable {
+        /// The setting and parameter, by their serde names (`keep_out_margin.margin_m`).
+        parameter: &'static str,
+        /// The kind name it belongs to (`fixed`).
+        applies_to: &'static str,
     },
     /// More targets to serve than the planner's fixed capacity.
     #[error("more than {capacity} targets to plan for")]

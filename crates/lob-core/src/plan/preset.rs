@@ -8,8 +8,19 @@
 //! * [`Preset::Thesis`] — the thesis method, faithful to SPEC §5.10.
 //! * [`Preset::Default`] — lob's best planner under the same V, Δt, ω_max, ε and noise.
 
-use super::EllipseMethod;
+use super::{EllipseMethod, PlanError};
 use crate::estimate::Estimator;
+
+/// The pass-by distance of [`Guidance::StandOff`] when none is given, metres (the
+/// `default` preset's).
+pub const DEFAULT_PASS_BY_M: f64 = 80.0;
+/// The margin of [`KeepOutMargin::Fixed`] when none is given, metres (the thesis preset's).
+pub const DEFAULT_FIXED_MARGIN_M: f64 = 5.0;
+/// k of [`KeepOutMargin::Uncertainty`] when none is given (the `default` preset's).
+pub const DEFAULT_UNCERTAINTY_FACTOR: f64 = 0.5;
+/// The smallest margin of [`KeepOutMargin::Uncertainty`] when none is given, metres (the
+/// `default` preset's).
+pub const DEFAULT_UNCERTAINTY_MIN_M: f64 = 0.5;
 
 /// A named planner preset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -99,6 +110,89 @@ pub enum Guidance {
     },
 }
 
+impl Guidance {
+    /// Every kind name (the serde names), in declaration order.
+    pub const NAMES: [&'static str; 2] = ["optimize", "stand_off"];
+
+    /// The kind name (`optimize`, `stand_off`).
+    #[must_use]
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Guidance::Optimize => "optimize",
+            Guidance::StandOff { .. } => "stand_off",
+        }
+    }
+
+    /// Guidance from its kind name and flat parameter (the scenario's `guidance` and
+    /// `pass_by_m` keys). `name = None` keeps the kind of `base` (the preset's guidance);
+    /// a missing `pass_by_m` is `base`'s when `base` is stand-off, else
+    /// [`DEFAULT_PASS_BY_M`]. `pass_by_m` with `optimize` is an error; the result is
+    /// validated ([`Guidance::validate`]).
+    ///
+    /// ```
+    /// use lob_core::plan::Guidance;
+    /// let base = Guidance::StandOff { pass_by_m: 80.0 };
+    /// assert_eq!(Guidance::from_parts(None, Some(60.0), base), Ok(Guidance::StandOff { pass_by_m: 60.0 }));
+    /// assert_eq!(Guidance::from_parts(Some("optimize"), None, base), Ok(Guidance::Optimize));
+    /// assert!(Guidance::from_parts(Some("optimize"), Some(60.0), base).is_err());
+    /// ```
+    pub fn from_parts(
+        name: Option<&str>,
+        pass_by_m: Option<f64>,
+        base: Guidance,
+    ) -> Result<Self, PlanError> {
+        let kind = name.unwrap_or(base.name());
+        let g = match kind {
+            "optimize" => {
+                if pass_by_m.is_some() {
+                    return Err(PlanError::ParameterNotApplicable {
+                        parameter: "guidance.pass_by_m",
+                        applies_to: "stand_off",
+                    });
+                }
+                Guidance::Optimize
+            }
+            "stand_off" => Guidance::StandOff {
+                pass_by_m: pass_by_m.unwrap_or(match base {
+                    Guidance::StandOff { pass_by_m } => pass_by_m,
+                    Guidance::Optimize => DEFAULT_PASS_BY_M,
+                }),
+            },
+            _ => {
+                return Err(PlanError::InvalidParameter {
+                    parameter: "guidance",
+                    rule: "must be optimize or stand_off",
+                })
+            }
+        };
+        g.validate()?;
+        Ok(g)
+    }
+
+    /// Checks the parameters: the pass-by distance is finite and > 0.
+    ///
+    /// ```
+    /// use lob_core::plan::Guidance;
+    /// assert!(Guidance::StandOff { pass_by_m: 80.0 }.validate().is_ok());
+    /// assert!(Guidance::StandOff { pass_by_m: 0.0 }.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), PlanError> {
+        match *self {
+            Guidance::Optimize => Ok(()),
+            Guidance::StandOff { pass_by_m } => {
+                if pass_by_m.is_finite() && pass_by_m > 0.0 {
+                    Ok(())
+                } else {
+                    Err(PlanError::InvalidParameter {
+                        parameter: "guidance.pass_by_m",
+                        rule: "must be finite and > 0",
+                    })
+                }
+            }
+        }
+    }
+}
+
 /// The extra radius the planner keeps around each keep-out circle: the circles follow the
 /// estimates, which move with every LOB. Entries are counted at the keep-out radius itself.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,6 +245,129 @@ impl KeepOutMargin {
     #[must_use]
     pub fn needs_uncertainty(&self) -> bool {
         matches!(self, KeepOutMargin::Uncertainty { .. })
+    }
+
+    /// Every kind name (the serde names), in declaration order.
+    pub const NAMES: [&'static str; 2] = ["fixed", "uncertainty"];
+
+    /// The kind name (`fixed`, `uncertainty`).
+    #[must_use]
+    pub const fn name(&self) -> &'static str {
+        match self {
+            KeepOutMargin::Fixed { .. } => "fixed",
+            KeepOutMargin::Uncertainty { .. } => "uncertainty",
+        }
+    }
+
+    /// A margin from its kind name and flat parameters (the scenario's `keep_out_margin`,
+    /// `keep_out_margin_m`, `keep_out_margin_k`, `keep_out_margin_min_m` keys).
+    /// `name = None` keeps the kind of `base` (the preset's margin); a missing parameter is
+    /// `base`'s when `base` is of the same kind, else [`DEFAULT_FIXED_MARGIN_M`],
+    /// [`DEFAULT_UNCERTAINTY_FACTOR`], [`DEFAULT_UNCERTAINTY_MIN_M`]. A parameter of the
+    /// other kind is an error; the result is validated ([`KeepOutMargin::validate`]).
+    ///
+    /// ```
+    /// use lob_core::plan::KeepOutMargin;
+    /// let base = KeepOutMargin::Uncertainty { factor: 0.5, min_m: 0.5 };
+    /// assert_eq!(
+    ///     KeepOutMargin::from_parts(None, None, Some(2.0), None, base),
+    ///     Ok(KeepOutMargin::Uncertainty { factor: 2.0, min_m: 0.5 })
+    /// );
+    /// assert_eq!(
+    ///     KeepOutMargin::from_parts(Some("fixed"), None, None, None, base),
+    ///     Ok(KeepOutMargin::Fixed { margin_m: 5.0 })
+    /// );
+    /// assert!(KeepOutMargin::from_parts(None, Some(5.0), None, None, base).is_err());
+    /// ```
+    pub fn from_parts(
+        name: Option<&str>,
+        margin_m: Option<f64>,
+        factor: Option<f64>,
+        min_m: Option<f64>,
+        base: KeepOutMargin,
+    ) -> Result<Self, PlanError> {
+        let kind = name.unwrap_or(base.name());
+        let m = match kind {
+            "fixed" => {
+                let other = if factor.is_some() {
+                    Some("keep_out_margin.factor")
+                } else if min_m.is_some() {
+                    Some("keep_out_margin.min_m")
+                } else {
+                    None
+                };
+                if let Some(parameter) = other {
+                    return Err(PlanError::ParameterNotApplicable {
+                        parameter,
+                        applies_to: "uncertainty",
+                    });
+                }
+                KeepOutMargin::Fixed {
+                    margin_m: margin_m.unwrap_or(match base {
+                        KeepOutMargin::Fixed { margin_m } => margin_m,
+                        KeepOutMargin::Uncertainty { .. } => DEFAULT_FIXED_MARGIN_M,
+                    }),
+                }
+            }
+            "uncertainty" => {
+                if margin_m.is_some() {
+                    return Err(PlanError::ParameterNotApplicable {
+                        parameter: "keep_out_margin.margin_m",
+                        applies_to: "fixed",
+                    });
+                }
+                let (base_factor, base_min_m) = match base {
+                    KeepOutMargin::Uncertainty { factor, min_m } => (factor, min_m),
+                    KeepOutMargin::Fixed { .. } => {
+                        (DEFAULT_UNCERTAINTY_FACTOR, DEFAULT_UNCERTAINTY_MIN_M)
+                    }
+                };
+                KeepOutMargin::Uncertainty {
+                    factor: factor.unwrap_or(base_factor),
+                    min_m: min_m.unwrap_or(base_min_m),
+                }
+            }
+            _ => {
+                return Err(PlanError::InvalidParameter {
+                    parameter: "keep_out_margin",
+                    rule: "must be fixed or uncertainty",
+                })
+            }
+        };
+        m.validate()?;
+        Ok(m)
+    }
+
+    /// Checks the parameters: every one finite and ≥ 0.
+    ///
+    /// ```
+    /// use lob_core::plan::KeepOutMargin;
+    /// assert!(KeepOutMargin::Fixed { margin_m: 0.0 }.validate().is_ok());
+    /// assert!(KeepOutMargin::Uncertainty { factor: -1.0, min_m: 0.5 }.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let ok = |v: f64| v.is_finite() && v >= 0.0;
+        let bad = match *self {
+            KeepOutMargin::Fixed { margin_m } => {
+                (!ok(margin_m)).then_some("keep_out_margin.margin_m")
+            }
+            KeepOutMargin::Uncertainty { factor, min_m } => {
+                if !ok(factor) {
+                    Some("keep_out_margin.factor")
+                } else if !ok(min_m) {
+                    Some("keep_out_margin.min_m")
+                } else {
+                    None
+                }
+            }
+        };
+        match bad {
+            Some(parameter) => Err(PlanError::InvalidParameter {
+                parameter,
+                rule: "must be finite and ≥ 0",
+            }),
+            None => Ok(()),
+        }
     }
 }
 
@@ -209,7 +426,9 @@ impl PlannerSettings {
             thesis_filter: true,
             acquire_min_lobs: 3,
             guidance: Guidance::Optimize,
-            keep_out_margin: KeepOutMargin::Fixed { margin_m: 5.0 },
+            keep_out_margin: KeepOutMargin::Fixed {
+                margin_m: DEFAULT_FIXED_MARGIN_M,
+            },
         }
     }
 
@@ -229,12 +448,24 @@ impl PlannerSettings {
             lookahead_budget: 4608,
             thesis_filter: false,
             acquire_min_lobs: 3,
-            guidance: Guidance::StandOff { pass_by_m: 80.0 },
+            guidance: Guidance::StandOff {
+                pass_by_m: DEFAULT_PASS_BY_M,
+            },
             keep_out_margin: KeepOutMargin::Uncertainty {
-                factor: 0.5,
-                min_m: 0.5,
+                factor: DEFAULT_UNCERTAINTY_FACTOR,
+                min_m: DEFAULT_UNCERTAINTY_MIN_M,
             },
         }
+    }
+}
+
+impl PlannerSettings {
+    /// Checks the parameters of the guidance and the keep-out margin
+    /// ([`Guidance::validate`], [`KeepOutMargin::validate`]); the sampling and the horizon
+    /// are checked by [`super::Planner::new`].
+    pub fn validate(&self) -> Result<(), PlanError> {
+        self.guidance.validate()?;
+        self.keep_out_margin.validate()
     }
 }
 

@@ -38,7 +38,8 @@
 //!
 //! [`PlannerConfig::preset`] names a preset; the optional algorithm fields of
 //! [`PlannerConfig`] (`cost`, `cost_ellipse`, `samples`, `refine_iterations`, `horizon`,
-//! `lookahead_levels`, `lookahead_budget`, `thesis_filter`) override that preset's
+//! `lookahead_levels`, `lookahead_budget`, `thesis_filter`, `estimator`, `guidance`,
+//! `keep_out_margin`) override that preset's
 //! [`PlannerSettings`] field by field. A preset forced from outside (the CLI's `--preset`)
 //! replaces the scenario's preset *and discards these overrides*, so `--preset thesis` is
 //! always exactly the thesis method: see [`MissionConfig::resolved_planner`]. The zones
@@ -47,11 +48,12 @@
 //! [`PlannerConfig`], so a preset can never drop one.
 
 use crate::angle::HalfWidth;
+use crate::estimate::Estimator;
 use crate::frame::Point;
 pub use crate::integrity::Policy;
 use crate::kinematics::{Kinematics, Motion};
 pub use crate::plan::{BaselinePath, MultiTargetStrategy};
-use crate::plan::{CostKind, EllipseMethod, PlannerSettings, Preset};
+use crate::plan::{CostKind, EllipseMethod, Guidance, KeepOutMargin, PlannerSettings, Preset};
 
 use super::SimError;
 
@@ -323,6 +325,13 @@ pub struct PlannerConfig {
     pub lookahead_budget: Option<u32>,
     /// Override: the thesis filter on/off.
     pub thesis_filter: Option<bool>,
+    /// Override: the point estimator the planner plans with (aim point and keep-out
+    /// centre; also the estimate each track reports, [`MissionConfig::track_config`]).
+    pub estimator: Option<Estimator>,
+    /// Override: how the refine phase chooses the heading (optimizer or stand-off guidance).
+    pub guidance: Option<Guidance>,
+    /// Override: the margin kept around the keep-out circles.
+    pub keep_out_margin: Option<KeepOutMargin>,
 }
 
 /// The zones of a scenario (SPEC §5.6): a keep-out circle around each *estimated* target,
@@ -369,6 +378,15 @@ impl PlannerConfig {
         }
         if let Some(v) = self.thesis_filter {
             s.thesis_filter = v;
+        }
+        if let Some(v) = self.estimator {
+            s.estimator = v;
+        }
+        if let Some(v) = self.guidance {
+            s.guidance = v;
+        }
+        if let Some(v) = self.keep_out_margin {
+            s.keep_out_margin = v;
         }
         s
     }
@@ -565,5 +583,54 @@ mod tests {
         assert_eq!(forced.zones, c.zones);
         assert_eq!(forced.orbit_radius_m, Some(400.0));
         assert_eq!(forced.resolved_planner(None), PlannerSettings::thesis());
+    }
+
+    #[test]
+    fn estimator_guidance_and_margin_override_the_preset_and_are_dropped_by_force() {
+        let mut c = MissionConfig::thesis_nofly(Preset::Default);
+        let margin = KeepOutMargin::Uncertainty {
+            factor: 2.0,
+            min_m: 0.5,
+        };
+        c.planner.estimator = Some(Estimator::Ml);
+        c.planner.guidance = Some(Guidance::Optimize);
+        c.planner.keep_out_margin = Some(margin);
+        let s = c.resolved_planner(None);
+        assert_eq!(s.estimator, Estimator::Ml);
+        assert_eq!(s.guidance, Guidance::Optimize);
+        assert_eq!(s.keep_out_margin, margin);
+        assert_eq!(c.track_config().estimator, Estimator::Ml);
+        let forced = c.with_forced_preset(Preset::Default);
+        assert_eq!(
+            forced.resolved_planner(None),
+            PlannerSettings::lob_default()
+        );
+    }
+
+    #[test]
+    fn a_bad_margin_or_pass_by_is_a_planner_error_of_the_mission() {
+        let mut c = MissionConfig::thesis_nofly(Preset::Default);
+        c.planner.keep_out_margin = Some(KeepOutMargin::Uncertainty {
+            factor: f64::NAN,
+            min_m: 0.5,
+        });
+        let e = crate::sim::mission::run_mission(&c, 1, &mut |_| {}).unwrap_err();
+        assert!(matches!(
+            e,
+            SimError::Planner(crate::plan::PlanError::InvalidParameter {
+                parameter: "keep_out_margin.factor",
+                ..
+            })
+        ));
+        c.planner.keep_out_margin = None;
+        c.planner.guidance = Some(Guidance::StandOff { pass_by_m: -1.0 });
+        let e = crate::sim::mission::run_mission(&c, 1, &mut |_| {}).unwrap_err();
+        assert!(matches!(
+            e,
+            SimError::Planner(crate::plan::PlanError::InvalidParameter {
+                parameter: "guidance.pass_by_m",
+                ..
+            })
+        ));
     }
 }

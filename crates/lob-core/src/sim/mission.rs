@@ -278,6 +278,7 @@ impl<'a> Setup<'a> {
             }
         }
         let settings = config.resolved_planner(None);
+        settings.validate().map_err(SimError::Planner)?;
         let planner = Planner::new(settings, kin, config.multi_target)
             .map_err(|_| invalid("planner: samples must be >= 2 and 1 <= horizon <= 8"))?;
         let policy_error = match stop.on_inconsistent {

@@ -40,4 +40,7 @@ pub enum SimError {
     /// A region could not be built (bad search area, capacity).
     #[error(transparent)]
     Geometry(crate::geometry::GeometryError),
+    /// A planner setting is out of range (the guidance, the keep-out margin).
+    #[error(transparent)]
+    Planner(crate::plan::PlanError),
 }
