@@ -1,0 +1,74 @@
+//! The `[planner]` keep-out margin key end to end: `lob-cli montecarlo` on `thesis-nofly`
+//! with the `default` preset and k = 2 enters the keep-out of the true target less often
+//! than with the preset's k = 0.5 (docs/planner.md, "What it costs"), and `--preset` drops
+//! the key.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+mod support;
+use support::*;
+
+use serde_json::Value;
+use std::path::Path;
+
+/// `scenarios/thesis-nofly.toml` with its `[planner]` table replaced by the `default` preset,
+/// the 300 m keep-out and `extra` keys, written to `dir/name`.
+fn nofly_with(dir: &Path, name: &str, extra: &str) -> String {
+    let text = std::fs::read_to_string(root().join("scenarios/thesis-nofly.toml")).unwrap();
+    let planner = "[planner]\npreset = \"thesis\"\ncost = \"semi_major\"\nellipse = \"vertex\"\nkeep_out_m = 300.0\n";
+    assert!(
+        text.contains(planner),
+        "thesis-nofly.toml changed its [planner] table"
+    );
+    let text = text.replace(
+        planner,
+        &format!("[planner]\npreset = \"default\"\nkeep_out_m = 300.0\n{extra}"),
+    );
+    write(dir, name, &text)
+}
+
+/// `lob-cli montecarlo FILE --runs 20 --seed 1 --format json [more]`, without the timing.
+fn montecarlo(file: &str, more: &[&str]) -> Value {
+    let mut args = vec![
+        "montecarlo",
+        file,
+        "--runs",
+        "20",
+        "--seed",
+        "1",
+        "--format",
+        "json",
+    ];
+    args.extend_from_slice(more);
+    let mut v = json(&lob(&args));
+    let o = v.as_object_mut().unwrap();
+    o.remove("wall_time_s");
+    o.remove("jobs");
+    v
+}
+
+fn truth_entries(v: &Value) -> u64 {
+    v["truth_keep_out_entries"]
+        .as_u64()
+        .unwrap_or_else(|| panic!("no truth_keep_out_entries in {v}"))
+}
+
+#[test]
+fn a_larger_keep_out_margin_k_enters_the_true_keep_out_less_often() {
+    let dir = tempfile::tempdir().unwrap();
+    let k05 = nofly_with(dir.path(), "k05.toml", "keep_out_margin_k = 0.5\n");
+    let k2 = nofly_with(dir.path(), "k2.toml", "keep_out_margin_k = 2.0\n");
+    let a = montecarlo(&k05, &[]);
+    let b = montecarlo(&k2, &[]);
+    assert_eq!(a["runs"], 20);
+    assert_eq!(b["reached"], 20, "{b}");
+    assert_eq!(b["zone_entries"], 0, "{b}");
+    assert!(
+        truth_entries(&b) < truth_entries(&a),
+        "k = 2: {} truth entries, k = 0.5: {}",
+        truth_entries(&b),
+        truth_entries(&a)
+    );
+    // k = 0.5 is the preset's own value, and `--preset default` drops the key: both are the
+    // plain `default` preset.
+    assert_eq!(a, montecarlo(&k2, &["--preset", "default"]));
+}
