@@ -137,7 +137,7 @@ pub enum BearingConvention {
 /// Options shared by the simulating commands.
 #[derive(Debug, Clone, Args)]
 pub struct SimOptions {
-    /// Planner preset, overriding the scenario's (`thesis` = the thesis method, `default` = lob's best).
+    /// Planner preset, replacing the scenario's and dropping its algorithm overrides (`thesis` = the thesis method, `default` = lob's best).
     #[arg(long, value_parser = named::<Preset>, value_name = "thesis|default")]
     pub preset: Option<Preset>,
     /// Output format.

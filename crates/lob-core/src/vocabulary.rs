@@ -5,7 +5,9 @@
 //! cost, ellipse method, multi-target strategy or estimator by the name of its core enum
 //! and parses it with [`Named::from_name`]; the lists of accepted names in error messages
 //! come from [`Named::ALL`]. The enums with parameters have their own one constructor:
-//! [`crate::integrity::Policy::from_parts`] and, in the simulator, `NoiseModel` (serde).
+//! [`crate::integrity::Policy::from_parts`], [`crate::plan::Guidance::from_parts`],
+//! [`crate::plan::KeepOutMargin::from_parts`] (their kind names in `NAMES`) and, in the
+//! simulator, `NoiseModel` (serde).
 //!
 //! ```
 //! use lob_core::vocabulary::Named;

@@ -63,8 +63,9 @@ pub fn load_scenario_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<
 }
 
 /// Check a (possibly edited) scenario: it must deserialize and convert into a mission
-/// configuration the simulator accepts (a zero-length dry run is not needed: the mission
-/// checks its configuration before the first step).
+/// configuration whose kinematics, wedge half-width and planner settings (guidance,
+/// keep-out margin) the simulator accepts; the mission checks the rest of its
+/// configuration before the first step.
 #[pyfunction]
 pub fn check_scenario(json: &str) -> PyResult<()> {
     let scenario = from_json(json)?;
@@ -75,6 +76,11 @@ pub fn check_scenario(json: &str) -> PyResult<()> {
             .kinematics()
             .map_err(|e| simulation_error(e.to_string()))?;
         config.sensor.half_width().or_py()?;
+        config
+            .resolved_planner(None)
+            .validate()
+            .map_err(lob_core::sim::SimError::Planner)
+            .or_py()?;
         Ok(())
     })
 }

@@ -180,3 +180,43 @@ def test_simulated_gps_error_keeps_the_region_honest(single: lobcore.Scenario) -
     assert a.summary["targets"][0]["region_contains_truth"]
     with pytest.raises(lobcore.LobError, match="position_sigma_m"):
         lobcore.simulate(single.replace({"sensor.position_sigma_m": -1.0}), seed=1)
+
+
+def _nofly_default(scenarios_dir: pathlib.Path, keys: str) -> str:
+    """thesis-nofly with the `default` preset and the extra ``[planner]`` keys."""
+    text = (scenarios_dir / "thesis-nofly.toml").read_text()
+    old = '[planner]\npreset = "thesis"\ncost = "semi_major"\nellipse = "vertex"\n'
+    assert old in text
+    return text.replace(old, f'[planner]\npreset = "default"\n{keys}')
+
+
+def test_planner_keys_reach_python(scenarios_dir: pathlib.Path) -> None:
+    """The estimator, guidance and keep-out margin keys resolve into the scenario, are
+    editable (and checked), and `preset=` drops them like `lob-cli --preset`."""
+    s = lobcore.Scenario.from_toml(
+        _nofly_default(scenarios_dir, 'estimator = "stansfield"\nkeep_out_margin_k = 2.0\n')
+    )
+    assert s["planner.estimator"] == "stansfield"
+    assert s["planner.keep_out_margin"] == {"uncertainty": {"factor": 2.0, "min_m": 0.5}}
+    assert s["planner.guidance"] is None
+    plain = lobcore.Scenario.from_toml(_nofly_default(scenarios_dir, ""))
+    assert plain["planner.keep_out_margin"] is None
+    k2 = lobcore.simulate(s, seed=1)
+    forced = lobcore.simulate(s, seed=1, preset="default")
+    assert np.array_equal(forced.positions, lobcore.simulate(plain, seed=1).positions)
+    assert not np.array_equal(k2.positions, forced.positions)
+    # An edit of the margin is the same as the key in the file.
+    edited = plain.copy()
+    edited["planner.keep_out_margin"] = {"uncertainty": {"factor": 2.0, "min_m": 0.5}}
+    assert np.array_equal(lobcore.simulate(edited, seed=1).positions, k2.positions)
+    # Bad values are refused, by the file and by an edit.
+    with pytest.raises(lobcore.ScenarioError, match="`keep_out_margin_k` = -1 is out of range") as info:
+        lobcore.Scenario.from_toml(
+            _nofly_default(scenarios_dir, "keep_out_margin_k = -1.0\n"), "bad.toml"
+        )
+    assert (info.value.file, info.value.column) == ("bad.toml", 21)
+    with pytest.raises(lobcore.SimulationError, match="keep_out_margin.factor"):
+        edited["planner.keep_out_margin"] = {"uncertainty": {"factor": -1.0, "min_m": 0.5}}
+    with pytest.raises(lobcore.SimulationError, match="guidance.pass_by_m"):
+        edited["planner.guidance"] = {"stand_off": {"pass_by_m": 0.0}}
+    assert edited["planner.keep_out_margin"] == {"uncertainty": {"factor": 2.0, "min_m": 0.5}}

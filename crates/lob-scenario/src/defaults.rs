@@ -54,6 +54,16 @@ pub const PATH: &str = "optimized";
 pub const STRATEGY: &str = "nearest_first";
 /// Keep-out radius around each *estimated* target, m; 0 = none (thesis Eq. 4.1 uses 300 m).
 pub const KEEP_OUT_M: f64 = 0.0;
+/// `pass_by_m` of `guidance = "stand_off"` when left out, m (the `default` preset's).
+pub const PASS_BY_M: f64 = lob_core::plan::DEFAULT_PASS_BY_M;
+/// `keep_out_margin_m` of `keep_out_margin = "fixed"` when left out, m (the thesis preset's).
+pub const KEEP_OUT_MARGIN_M: f64 = lob_core::plan::DEFAULT_FIXED_MARGIN_M;
+/// `keep_out_margin_k` of `keep_out_margin = "uncertainty"` when left out (the `default`
+/// preset's).
+pub const KEEP_OUT_MARGIN_K: f64 = lob_core::plan::DEFAULT_UNCERTAINTY_FACTOR;
+/// `keep_out_margin_min_m` of `keep_out_margin = "uncertainty"` when left out, m (the
+/// `default` preset's).
+pub const KEEP_OUT_MARGIN_MIN_M: f64 = lob_core::plan::DEFAULT_UNCERTAINTY_MIN_M;
 
 /// Goal semi-major axis ρ_d, m (thesis-single: 10 m).
 pub const GOAL_SEMI_MAJOR_M: f64 = 10.0;
