@@ -156,6 +156,9 @@ fn full_device_on_stdout_is_a_clear_io_error() {
         vec!["validate", "scenarios/thesis-single.toml"],
         vec!["run", "scenarios/thesis-single.toml", "--format", "json"],
         vec!["montecarlo", "scenarios/thesis-single.toml", "--runs", "2"],
+        vec!["--help"],
+        vec!["--version"],
+        vec!["replay", "--help"],
     ] {
         let full = std::fs::OpenOptions::new()
             .write(true)
