@@ -276,6 +276,74 @@ fn invalid_configs_are_errors_not_panics() {
 }
 
 #[test]
+fn zone_and_orbit_coordinates_beyond_1e9_m_are_named_errors() {
+    use lob_core::sim::config::CircleZone;
+    use lob_core::sim::SimError;
+    let far = Point::new(2e9, 0.0);
+    let square = |p: Point| {
+        let mut v = heapless::Vec::new();
+        for d in [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)] {
+            v.push(p + Point::new(d.0, d.1)).unwrap();
+        }
+        v
+    };
+    let cases: Vec<(&str, Box<dyn Fn(&mut MissionConfig)>)> = vec![
+        (
+            "zones.obstacles",
+            Box::new(move |c| {
+                c.zones
+                    .obstacles
+                    .push(CircleZone {
+                        center: far,
+                        radius_m: 10.0,
+                    })
+                    .unwrap();
+            }),
+        ),
+        (
+            "zones.obstacles",
+            Box::new(|c| {
+                c.zones
+                    .obstacles
+                    .push(CircleZone {
+                        center: Point::zeros(),
+                        radius_m: 1e12,
+                    })
+                    .unwrap();
+            }),
+        ),
+        (
+            "zones.polygon_obstacles",
+            Box::new(move |c| c.zones.polygon_obstacles.push(square(far)).unwrap()),
+        ),
+        (
+            "zones.fence",
+            Box::new(move |c| c.zones.fence = Some(square(far))),
+        ),
+        (
+            "zones.keep_out_radius_m",
+            Box::new(|c| c.zones.keep_out_radius_m = Some(1e12)),
+        ),
+        (
+            "baseline",
+            Box::new(move |c| c.baseline = Some(BaselinePath::Circle { center: Some(far) })),
+        ),
+        (
+            "orbit_radius_m",
+            Box::new(|c| c.orbit_radius_m = Some(1e12)),
+        ),
+    ];
+    for (what, edit) in cases {
+        let mut c = MissionConfig::thesis_single(Preset::Default);
+        edit(&mut c);
+        match run_mission(&c, 0, &mut |_| {}) {
+            Err(SimError::InvalidConfig { what: w }) => assert!(w.starts_with(what), "{w}"),
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+}
+
+#[test]
 fn max_and_sum_strategies_finish_every_target() {
     use lob_core::plan::MultiTargetStrategy;
     for strategy in [MultiTargetStrategy::Max, MultiTargetStrategy::Sum] {

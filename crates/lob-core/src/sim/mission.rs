@@ -299,6 +299,11 @@ impl<'a> Setup<'a> {
             if !(frame::is_finite(z.center) && z.radius_m.is_finite() && z.radius_m > 0.0) {
                 return Err(invalid("zones.obstacles: centre finite and radius_m > 0"));
             }
+            if far(z.center) || !(z.radius_m <= MAX_COORDINATE_M) {
+                return Err(invalid(
+                    "zones.obstacles: |x|, |y| of the centre and radius_m must be at most 1e9 m",
+                ));
+            }
             // Same capacity as the configuration's.
             let _ = circles.push(Circle {
                 center: z.center,
@@ -312,16 +317,40 @@ impl<'a> Setup<'a> {
                     "zones.polygon_obstacles: at least 3 finite vertices each",
                 ));
             }
+            if poly.iter().any(|p| far(*p)) {
+                return Err(invalid(
+                    "zones.polygon_obstacles: |x| and |y| must be at most 1e9 m",
+                ));
+            }
             *slot = poly.as_slice();
         }
         if let Some(f) = &zones.fence {
             if f.len() < 3 || f.iter().any(|p| !frame::is_finite(*p)) {
                 return Err(invalid("zones.fence: at least 3 finite vertices"));
             }
+            if f.iter().any(|p| far(*p)) {
+                return Err(invalid("zones.fence: |x| and |y| must be at most 1e9 m"));
+            }
         }
         if let Some(r) = zones.keep_out_radius_m {
             if !(r.is_finite() && r >= 0.0) {
                 return Err(invalid("zones.keep_out_radius_m must be >= 0"));
+            }
+            if r > MAX_COORDINATE_M {
+                return Err(invalid("zones.keep_out_radius_m must be at most 1e9 m"));
+            }
+        }
+        if let Some(
+            super::config::BaselinePath::Circle { center: Some(c) }
+            | super::config::BaselinePath::Spiral {
+                center: Some(c), ..
+            },
+        ) = config.baseline
+        {
+            if !frame::is_finite(c) || far(c) {
+                return Err(invalid(
+                    "baseline: the centre must be finite, |x| and |y| at most 1e9 m",
+                ));
             }
         }
         let orbit_center = match config.baseline {
@@ -329,8 +358,8 @@ impl<'a> Setup<'a> {
             _ => config.targets[0].position,
         };
         let orbit_radius_m = match config.orbit_radius_m {
-            Some(r) if r.is_finite() && r > 0.0 => r,
-            Some(_) => return Err(invalid("orbit_radius_m must be positive and finite")),
+            Some(r) if r > 0.0 && r <= MAX_COORDINATE_M => r,
+            Some(_) => return Err(invalid("orbit_radius_m must be positive, at most 1e9 m")),
             None => (agent.start - orbit_center).norm(),
         };
         Ok(Setup {
