@@ -287,7 +287,8 @@ fn zone_and_orbit_coordinates_beyond_1e9_m_are_named_errors() {
         }
         v
     };
-    let cases: Vec<(&str, Box<dyn Fn(&mut MissionConfig)>)> = vec![
+    type Edit = Box<dyn Fn(&mut MissionConfig)>;
+    let cases: Vec<(&str, Edit)> = vec![
         (
             "zones.obstacles",
             Box::new(move |c| {
