@@ -68,6 +68,36 @@ pub enum Firmware {
     Generic,
 }
 
+impl lob_core::vocabulary::Named for VehicleType {
+    const CONCEPT: &'static str = "vehicle type";
+    const ALL: &'static [Self] = &[
+        VehicleType::FixedWing,
+        VehicleType::Multirotor,
+        VehicleType::Vtol,
+        VehicleType::Rover,
+    ];
+    fn name(&self) -> &'static str {
+        match self {
+            VehicleType::FixedWing => "fixed_wing",
+            VehicleType::Multirotor => "multirotor",
+            VehicleType::Vtol => "vtol",
+            VehicleType::Rover => "rover",
+        }
+    }
+}
+
+impl lob_core::vocabulary::Named for Firmware {
+    const CONCEPT: &'static str = "autopilot firmware";
+    const ALL: &'static [Self] = &[Firmware::Ardupilot, Firmware::Px4, Firmware::Generic];
+    fn name(&self) -> &'static str {
+        match self {
+            Firmware::Ardupilot => "ardupilot",
+            Firmware::Px4 => "px4",
+            Firmware::Generic => "generic",
+        }
+    }
+}
+
 /// `[vehicle]`: what the autopilot missions are written for.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Vehicle {
@@ -364,5 +394,27 @@ impl Scenario {
     pub fn loop_limit_m(&self) -> f64 {
         let omega = self.agent.max_turn_rate_deg_s.to_radians();
         self.agent.speed_mps / omega * self.sensor.epsilon_deg.to_radians()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lob_core::vocabulary::Named;
+
+    /// The names are the serde names (as the core's vocabulary test checks for its enums).
+    fn check<T: Named + Serialize + core::fmt::Debug>() {
+        for v in T::ALL {
+            let json = serde_json::to_string(v).unwrap();
+            assert_eq!(json, format!("\"{}\"", v.name()), "{v:?}");
+            assert_eq!(T::from_name(v.name()), Some(*v));
+        }
+        assert_eq!(T::from_name("no such name"), None);
+    }
+
+    #[test]
+    fn vehicle_names_are_the_serde_names() {
+        check::<VehicleType>();
+        check::<Firmware>();
     }
 }

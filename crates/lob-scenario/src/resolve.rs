@@ -1093,27 +1093,8 @@ impl Resolver<'_> {
             start_time: None,
         };
         let v = v.unwrap_or(&none);
-        let kind = self.choice_of(
-            &v.kind,
-            d::VEHICLE_TYPE,
-            "type",
-            &[
-                ("fixed_wing", VehicleType::FixedWing),
-                ("multirotor", VehicleType::Multirotor),
-                ("vtol", VehicleType::Vtol),
-                ("rover", VehicleType::Rover),
-            ],
-        );
-        let firmware = self.choice_of(
-            &v.firmware,
-            d::VEHICLE_FIRMWARE,
-            "firmware",
-            &[
-                ("ardupilot", Firmware::Ardupilot),
-                ("px4", Firmware::Px4),
-                ("generic", Firmware::Generic),
-            ],
-        );
+        let kind = self.choice(&v.kind, d::VEHICLE_TYPE, "type", VehicleType::ALL);
+        let firmware = self.choice(&v.firmware, d::VEHICLE_FIRMWARE, "firmware", Firmware::ALL);
         let home_altitude_amsl_m = self.num(
             &v.home_altitude_amsl_m,
             d::HOME_ALTITUDE_AMSL_M,
