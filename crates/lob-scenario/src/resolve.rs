@@ -1330,16 +1330,11 @@ impl Resolver<'_> {
                 &Guidance::NAMES.map(|n| (n, n)),
             )?),
         };
-        let pass_by_m = p.pass_by_m.as_ref().map(|v| *v.get_ref());
         let base = preset.settings().guidance;
-        match Guidance::from_parts(name, pass_by_m, base) {
-            Ok(g) => Some(Some(g)),
-            Err(e) => {
-                let params = [("guidance.pass_by_m", "pass_by_m", &p.pass_by_m)];
-                self.setting_problem(e, &params, "guidance", &p.guidance, base.name(), preset);
-                None
-            }
-        }
+        let params = [("guidance.pass_by_m", "pass_by_m", &p.pass_by_m)];
+        self.setting(&params, "guidance", &p.guidance, base.name(), preset, |v| {
+            Guidance::from_parts(name, v[0], base)
+        })
     }
 
     /// `keep_out_margin`, `keep_out_margin_m`, `keep_out_margin_k`, `keep_out_margin_min_m`:
@@ -1367,45 +1362,71 @@ impl Resolver<'_> {
                 &KeepOutMargin::NAMES.map(|n| (n, n)),
             )?),
         };
-        let value = |v: &Option<Spanned<f64>>| v.as_ref().map(|v| *v.get_ref());
         let base = preset.settings().keep_out_margin;
-        match KeepOutMargin::from_parts(
-            name,
-            value(&p.keep_out_margin_m),
-            value(&p.keep_out_margin_k),
-            value(&p.keep_out_margin_min_m),
-            base,
-        ) {
-            Ok(m) => Some(Some(m)),
-            Err(e) => {
-                let params = [
-                    (
-                        "keep_out_margin.margin_m",
-                        "keep_out_margin_m",
-                        &p.keep_out_margin_m,
-                    ),
-                    (
-                        "keep_out_margin.factor",
-                        "keep_out_margin_k",
-                        &p.keep_out_margin_k,
-                    ),
-                    (
-                        "keep_out_margin.min_m",
-                        "keep_out_margin_min_m",
-                        &p.keep_out_margin_min_m,
-                    ),
-                ];
-                self.setting_problem(
-                    e,
-                    &params,
-                    "keep_out_margin",
-                    &p.keep_out_margin,
-                    base.name(),
-                    preset,
-                );
-                None
+        let params = [
+            (
+                "keep_out_margin.margin_m",
+                "keep_out_margin_m",
+                &p.keep_out_margin_m,
+            ),
+            (
+                "keep_out_margin.factor",
+                "keep_out_margin_k",
+                &p.keep_out_margin_k,
+            ),
+            (
+                "keep_out_margin.min_m",
+                "keep_out_margin_min_m",
+                &p.keep_out_margin_min_m,
+            ),
+        ];
+        self.setting(
+            &params,
+            "keep_out_margin",
+            &p.keep_out_margin,
+            base.name(),
+            preset,
+            |v| KeepOutMargin::from_parts(name, v[0], v[1], v[2], base),
+        )
+    }
+
+    /// A setting with parameters built by the core's `build` from the values of `params`
+    /// (core parameter name, file key, value). Every problem is reported: the parameter
+    /// the core names is reported and set aside, and the rest are built again, so the
+    /// core's one validator finds each bad key of the table.
+    fn setting<T, const N: usize>(
+        &mut self,
+        params: &[(&str, &str, &Option<Spanned<f64>>); N],
+        kind_key: &str,
+        kind: &Option<Spanned<String>>,
+        base_kind: &str,
+        preset: Preset,
+        build: impl Fn([Option<f64>; N]) -> Result<T, PlanError>,
+    ) -> Option<Option<T>> {
+        let mut live = params.map(|(_, _, v)| v.as_ref().map(|v| *v.get_ref()));
+        let mut failed = false;
+        // Each round sets one parameter aside; one more round for an error without one.
+        for _ in 0..=N {
+            match build(live) {
+                Ok(t) => return (!failed).then_some(Some(t)),
+                Err(e) => {
+                    failed = true;
+                    self.setting_problem(e, params, kind_key, kind, base_kind, preset);
+                    let named = match e {
+                        PlanError::InvalidParameter { parameter, .. }
+                        | PlanError::ParameterNotApplicable { parameter, .. } => {
+                            params.iter().position(|(core, _, _)| *core == parameter)
+                        }
+                        _ => None,
+                    };
+                    match named {
+                        Some(i) if live[i].is_some() => live[i] = None,
+                        _ => return None,
+                    }
+                }
             }
         }
+        None
     }
 
     /// Reports the core's error `e` about a setting with parameters at the key it names:

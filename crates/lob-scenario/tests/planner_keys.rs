@@ -265,3 +265,29 @@ fn misspelt_keys_and_wrong_types_are_located() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn every_bad_parameter_of_a_setting_is_reported() {
+    let text = format!(
+        "{BASE}keep_out_margin_k = -2.0\nkeep_out_margin_m = 3.0\nkeep_out_margin_min_m = inf\npass_by_m = 0.0\n"
+    );
+    match parse_str("bad.toml", &text) {
+        Err(ScenarioError::Invalid { problems, .. }) => {
+            let found: Vec<(usize, &str)> = problems
+                .iter()
+                .map(|p| (p.line, p.message.split(' ').next().unwrap()))
+                .collect();
+            assert_eq!(
+                found,
+                [
+                    (6, "`keep_out_margin_k`"),
+                    (7, "`keep_out_margin_m`"),
+                    (8, "`keep_out_margin_min_m`"),
+                    (9, "`pass_by_m`"),
+                ],
+                "{problems:#?}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
