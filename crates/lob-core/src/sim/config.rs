@@ -633,4 +633,27 @@ mod tests {
             })
         ));
     }
+
+    /// The core's serde form of the three overrides (docs/mission-api.md).
+    #[test]
+    #[cfg(feature = "serde")]
+    fn the_overrides_read_from_toml() {
+        let c: PlannerConfig = toml::from_str(
+            "preset = \"thesis\"\nestimator = \"stansfield\"\n\
+             guidance = { stand_off = { pass_by_m = 60.0 } }\n\
+             keep_out_margin = { uncertainty = { factor = 2.0, min_m = 0.5 } }\n",
+        )
+        .unwrap();
+        assert_eq!(c.estimator, Some(Estimator::Stansfield));
+        assert_eq!(c.guidance, Some(Guidance::StandOff { pass_by_m: 60.0 }));
+        assert_eq!(
+            c.keep_out_margin,
+            Some(KeepOutMargin::Uncertainty {
+                factor: 2.0,
+                min_m: 0.5
+            })
+        );
+        let c: PlannerConfig = toml::from_str("guidance = \"optimize\"\n").unwrap();
+        assert_eq!(c.guidance, Some(Guidance::Optimize));
+    }
 }
