@@ -867,10 +867,12 @@ impl Resolver<'_> {
                 .choice(&p.estimator, "", "estimator", Estimator::ALL)
                 .map(Some),
         };
-        // The parameters left out are the preset's (an unknown preset was reported above).
-        let base = preset.unwrap_or_default();
-        let guidance = self.guidance(&p, base);
-        let keep_out_margin = self.keep_out_margin(&p, base);
+        // The parameters left out are the preset's; after an unknown preset (reported
+        // above) they are not checked against a preset the file did not ask for.
+        let (guidance, keep_out_margin) = match preset {
+            Some(base) => (self.guidance(&p, base), self.keep_out_margin(&p, base)),
+            None => (None, None),
+        };
         let strategy = self.choice(
             &p.strategy,
             d::STRATEGY,

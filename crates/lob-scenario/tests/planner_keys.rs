@@ -291,3 +291,10 @@ fn every_bad_parameter_of_a_setting_is_reported() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn an_unknown_preset_is_the_only_problem() {
+    let (l, _, m, _) = problem("preset = \"fast\"\nkeep_out_margin_m = 3.0\n");
+    assert_eq!(l, 6);
+    assert!(m.starts_with("`preset` = \"fast\" is not one of"), "{m}");
+}
