@@ -52,7 +52,7 @@ fn thesis_multi_fixed_seed_both_targets() {
 #[test]
 fn thesis_sample_fixed_seed() {
     let s = run(&MissionConfig::thesis_sample(Preset::Default), 1);
-    assert_eq!((s.measurements, s.reached_goal), (50, true));
+    assert_eq!((s.measurements, s.reached_goal), (40, true));
     // The thesis planner loops below the loop limit and never reaches 5 m.
     let s = run(&MissionConfig::thesis_sample(Preset::Thesis), 1);
     assert!(!s.reached_goal && s.stopped_at_limit);
@@ -62,14 +62,31 @@ fn thesis_sample_fixed_seed() {
 #[test]
 fn zones_are_never_entered_and_the_goal_is_reached() {
     for (config, expected) in [
-        (MissionConfig::thesis_nofly(Preset::Default), 47),
-        (MissionConfig::thesis_obstacles(Preset::Default), 47),
+        (MissionConfig::thesis_nofly(Preset::Default), 53),
+        (MissionConfig::thesis_obstacles(Preset::Default), 53),
     ] {
         let s = run(&config, 1);
         assert_eq!(s.zone_entries, 0);
         assert_eq!(s.unsafe_turns, 0);
         assert!(s.reached_goal);
         assert_eq!(s.measurements, expected);
+    }
+}
+
+#[test]
+fn no_step_enters_the_keep_out_of_the_moving_estimate() {
+    // The keep-out circle follows the estimate, which moves with every LOB: on 40 seeded
+    // missions of each zone scenario no flown step enters the circle around the estimate
+    // of its time, or an obstacle, and no step had to be flown unsafe.
+    for config in [
+        MissionConfig::thesis_nofly(Preset::Default),
+        MissionConfig::thesis_obstacles(Preset::Default),
+    ] {
+        for seed in 0..40 {
+            let s = run(&config, seed);
+            assert_eq!((s.zone_entries, s.unsafe_turns), (0, 0), "seed {seed}");
+            assert!(s.reached_goal, "seed {seed}");
+        }
     }
 }
 
@@ -256,6 +273,75 @@ fn invalid_configs_are_errors_not_panics() {
     let mut c = MissionConfig::thesis_single(Preset::Default);
     c.stop.max_measurements = 10_000;
     assert!(run_mission(&c, 0, &mut |_| {}).is_err());
+}
+
+#[test]
+fn zone_and_orbit_coordinates_beyond_1e9_m_are_named_errors() {
+    use lob_core::sim::config::CircleZone;
+    use lob_core::sim::SimError;
+    let far = Point::new(2e9, 0.0);
+    let square = |p: Point| {
+        let mut v = heapless::Vec::new();
+        for d in [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)] {
+            v.push(p + Point::new(d.0, d.1)).unwrap();
+        }
+        v
+    };
+    type Edit = Box<dyn Fn(&mut MissionConfig)>;
+    let cases: Vec<(&str, Edit)> = vec![
+        (
+            "zones.obstacles",
+            Box::new(move |c| {
+                c.zones
+                    .obstacles
+                    .push(CircleZone {
+                        center: far,
+                        radius_m: 10.0,
+                    })
+                    .unwrap();
+            }),
+        ),
+        (
+            "zones.obstacles",
+            Box::new(|c| {
+                c.zones
+                    .obstacles
+                    .push(CircleZone {
+                        center: Point::zeros(),
+                        radius_m: 1e12,
+                    })
+                    .unwrap();
+            }),
+        ),
+        (
+            "zones.polygon_obstacles",
+            Box::new(move |c| c.zones.polygon_obstacles.push(square(far)).unwrap()),
+        ),
+        (
+            "zones.fence",
+            Box::new(move |c| c.zones.fence = Some(square(far))),
+        ),
+        (
+            "zones.keep_out_radius_m",
+            Box::new(|c| c.zones.keep_out_radius_m = Some(1e12)),
+        ),
+        (
+            "baseline",
+            Box::new(move |c| c.baseline = Some(BaselinePath::Circle { center: Some(far) })),
+        ),
+        (
+            "orbit_radius_m",
+            Box::new(|c| c.orbit_radius_m = Some(1e12)),
+        ),
+    ];
+    for (what, edit) in cases {
+        let mut c = MissionConfig::thesis_single(Preset::Default);
+        edit(&mut c);
+        match run_mission(&c, 0, &mut |_| {}) {
+            Err(SimError::InvalidConfig { what: w }) => assert!(w.starts_with(what), "{w}"),
+            other => panic!("{what}: {other:?}"),
+        }
+    }
 }
 
 #[test]

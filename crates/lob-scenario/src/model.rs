@@ -4,8 +4,9 @@
 //! [`crate::mission`].
 
 pub use lob_core::ellipse::EllipseMethod;
+pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
-pub use lob_core::plan::{CostKind, MultiTargetStrategy, Preset};
+pub use lob_core::plan::{CostKind, Guidance, KeepOutMargin, MultiTargetStrategy, Preset};
 pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
@@ -66,6 +67,36 @@ pub enum Firmware {
     Px4,
     /// Any MAVLink autopilot.
     Generic,
+}
+
+impl lob_core::vocabulary::Named for VehicleType {
+    const CONCEPT: &'static str = "vehicle type";
+    const ALL: &'static [Self] = &[
+        VehicleType::FixedWing,
+        VehicleType::Multirotor,
+        VehicleType::Vtol,
+        VehicleType::Rover,
+    ];
+    fn name(&self) -> &'static str {
+        match self {
+            VehicleType::FixedWing => "fixed_wing",
+            VehicleType::Multirotor => "multirotor",
+            VehicleType::Vtol => "vtol",
+            VehicleType::Rover => "rover",
+        }
+    }
+}
+
+impl lob_core::vocabulary::Named for Firmware {
+    const CONCEPT: &'static str = "autopilot firmware";
+    const ALL: &'static [Self] = &[Firmware::Ardupilot, Firmware::Px4, Firmware::Generic];
+    fn name(&self) -> &'static str {
+        match self {
+            Firmware::Ardupilot => "ardupilot",
+            Firmware::Px4 => "px4",
+            Firmware::Generic => "generic",
+        }
+    }
 }
 
 /// `[vehicle]`: what the autopilot missions are written for.
@@ -158,6 +189,15 @@ pub struct Planner {
     pub horizon: Option<u32>,
     /// Thesis filter override.
     pub thesis_filter: Option<bool>,
+    /// Override of the point estimator the planner plans with.
+    #[serde(default)]
+    pub estimator: Option<Estimator>,
+    /// Override of the refine-phase guidance (with its pass-by distance).
+    #[serde(default)]
+    pub guidance: Option<Guidance>,
+    /// Override of the margin kept around keep-out circles.
+    #[serde(default)]
+    pub keep_out_margin: Option<KeepOutMargin>,
     /// Keep-out radius around estimated targets, m (0 = none).
     pub keep_out_m: f64,
 }
@@ -364,5 +404,27 @@ impl Scenario {
     pub fn loop_limit_m(&self) -> f64 {
         let omega = self.agent.max_turn_rate_deg_s.to_radians();
         self.agent.speed_mps / omega * self.sensor.epsilon_deg.to_radians()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lob_core::vocabulary::Named;
+
+    /// The names are the serde names (as the core's vocabulary test checks for its enums).
+    fn check<T: Named + Serialize + core::fmt::Debug>() {
+        for v in T::ALL {
+            let json = serde_json::to_string(v).unwrap();
+            assert_eq!(json, format!("\"{}\"", v.name()), "{v:?}");
+            assert_eq!(T::from_name(v.name()), Some(*v));
+        }
+        assert_eq!(T::from_name("no such name"), None);
+    }
+
+    #[test]
+    fn vehicle_names_are_the_serde_names() {
+        check::<VehicleType>();
+        check::<Firmware>();
     }
 }

@@ -88,10 +88,12 @@ pub struct StepRecord {
     /// region is unbounded.
     pub semi_major_m: Option<f64>,
     /// The target's reported estimate after this LOB, metres: the centre of the selected
-    /// ellipse once the region is bounded, else the PLE; `None` before two LOBs.
+    /// ellipse once the region is bounded, else the point estimate; `None` before two LOBs.
     pub estimate: Option<Point>,
-    /// The pseudo-linear least-squares estimate (the planner's aim point), metres.
-    pub ple_estimate: Option<Point>,
+    /// The planner's point estimate after this LOB (its estimator,
+    /// [`crate::plan::PlannerSettings::estimator`]: the aim point and the keep-out centre),
+    /// metres.
+    pub point_estimate: Option<Point>,
     /// What the mission was doing.
     pub status: StepStatus,
     /// Warnings.
@@ -116,10 +118,10 @@ pub struct TargetSummary {
     pub reached_at_measurement: Option<u32>,
     /// Final estimate, metres: the centre of the selected ellipse when the region is
     /// bounded (the region always contains the truth when every error was within ε), else
-    /// the PLE.
+    /// the point estimate.
     pub estimate: Option<Point>,
-    /// Final pseudo-linear least-squares estimate, metres.
-    pub ple_estimate: Option<Point>,
+    /// Final point estimate of the planner's estimator, metres.
+    pub point_estimate: Option<Point>,
     /// Final selected ellipse: centre, metres.
     pub ellipse_center: Option<Point>,
     /// Final selected ellipse: semi-major a, metres.
@@ -130,8 +132,8 @@ pub struct TargetSummary {
     pub orientation_deg: Option<f64>,
     /// Distance from `estimate` to the true target, metres.
     pub miss_distance_m: Option<f64>,
-    /// Distance from `ple_estimate` to the true target, metres.
-    pub ple_miss_distance_m: Option<f64>,
+    /// Distance from `point_estimate` to the true target, metres.
+    pub point_miss_distance_m: Option<f64>,
     /// Does the final feasible region contain the true target?
     pub region_contains_truth: bool,
     /// Does the final selected ellipse contain the true target?
@@ -276,6 +278,7 @@ impl<'a> Setup<'a> {
             }
         }
         let settings = config.resolved_planner(None);
+        settings.validate().map_err(SimError::Planner)?;
         let planner = Planner::new(settings, kin, config.multi_target)
             .map_err(|_| invalid("planner: samples must be >= 2 and 1 <= horizon <= 8"))?;
         let policy_error = match stop.on_inconsistent {
@@ -297,6 +300,11 @@ impl<'a> Setup<'a> {
             if !(frame::is_finite(z.center) && z.radius_m.is_finite() && z.radius_m > 0.0) {
                 return Err(invalid("zones.obstacles: centre finite and radius_m > 0"));
             }
+            if far(z.center) || !(z.radius_m <= MAX_COORDINATE_M) {
+                return Err(invalid(
+                    "zones.obstacles: |x|, |y| of the centre and radius_m must be at most 1e9 m",
+                ));
+            }
             // Same capacity as the configuration's.
             let _ = circles.push(Circle {
                 center: z.center,
@@ -310,16 +318,40 @@ impl<'a> Setup<'a> {
                     "zones.polygon_obstacles: at least 3 finite vertices each",
                 ));
             }
+            if poly.iter().any(|p| far(*p)) {
+                return Err(invalid(
+                    "zones.polygon_obstacles: |x| and |y| must be at most 1e9 m",
+                ));
+            }
             *slot = poly.as_slice();
         }
         if let Some(f) = &zones.fence {
             if f.len() < 3 || f.iter().any(|p| !frame::is_finite(*p)) {
                 return Err(invalid("zones.fence: at least 3 finite vertices"));
             }
+            if f.iter().any(|p| far(*p)) {
+                return Err(invalid("zones.fence: |x| and |y| must be at most 1e9 m"));
+            }
         }
         if let Some(r) = zones.keep_out_radius_m {
             if !(r.is_finite() && r >= 0.0) {
                 return Err(invalid("zones.keep_out_radius_m must be >= 0"));
+            }
+            if r > MAX_COORDINATE_M {
+                return Err(invalid("zones.keep_out_radius_m must be at most 1e9 m"));
+            }
+        }
+        if let Some(
+            super::config::BaselinePath::Circle { center: Some(c) }
+            | super::config::BaselinePath::Spiral {
+                center: Some(c), ..
+            },
+        ) = config.baseline
+        {
+            if !frame::is_finite(c) || far(c) {
+                return Err(invalid(
+                    "baseline: the centre must be finite, |x| and |y| at most 1e9 m",
+                ));
             }
         }
         let orbit_center = match config.baseline {
@@ -327,8 +359,8 @@ impl<'a> Setup<'a> {
             _ => config.targets[0].position,
         };
         let orbit_radius_m = match config.orbit_radius_m {
-            Some(r) if r.is_finite() && r > 0.0 => r,
-            Some(_) => return Err(invalid("orbit_radius_m must be positive and finite")),
+            Some(r) if r > 0.0 && r <= MAX_COORDINATE_M => r,
+            Some(_) => return Err(invalid("orbit_radius_m must be positive, at most 1e9 m")),
             None => (agent.start - orbit_center).norm(),
         };
         Ok(Setup {
@@ -717,7 +749,7 @@ fn measure_epoch<const T: usize>(
             bounded: track.is_bounded(),
             semi_major_m: track.semi_major_m(),
             estimate: track.estimate(),
-            ple_estimate: track.point_estimate().map(|p| p.position),
+            point_estimate: track.point_estimate().map(|p| p.position),
             status,
             warnings: w,
             integrity,
@@ -803,7 +835,7 @@ fn fly_step<const T: usize>(
 fn target_summary(target: u8, t: &SimTarget) -> TargetSummary {
     let track = &t.track;
     let ellipse = track.ellipse();
-    let ple = track.point_estimate().map(|p| p.position);
+    let point = track.point_estimate().map(|p| p.position);
     let estimate = track.estimate();
     TargetSummary {
         target,
@@ -811,13 +843,13 @@ fn target_summary(target: u8, t: &SimTarget) -> TargetSummary {
         reached_goal: track.reached_goal(),
         reached_at_measurement: t.reached_at,
         estimate,
-        ple_estimate: ple,
+        point_estimate: point,
         ellipse_center: ellipse.map(|e| e.center),
         semi_major_m: ellipse.map(|e| e.semi_major_m),
         semi_minor_m: ellipse.map(|e| e.semi_minor_m),
         orientation_deg: ellipse.map(|e| e.orientation.deg()),
         miss_distance_m: estimate.map(|e| (e - t.truth).norm()),
-        ple_miss_distance_m: ple.map(|e| (e - t.truth).norm()),
+        point_miss_distance_m: point.map(|e| (e - t.truth).norm()),
         region_contains_truth: track.region().contains(t.truth),
         ellipse_contains_truth: ellipse.is_some_and(|e| e.contains(t.truth)),
         inconsistent_lobs: track.inconsistent(),
