@@ -82,7 +82,8 @@ pub struct Planner {
 }
 
 impl Planner {
-    /// A planner; errors on settings that cannot plan (fewer than 2 samples, horizon 0).
+    /// A planner; errors on settings that cannot plan (fewer than 2 samples, a horizon
+    /// outside 1–8, a guidance or keep-out margin parameter out of range).
     pub fn new(
         settings: PlannerSettings,
         kinematics: Kinematics,
@@ -98,6 +99,7 @@ impl Planner {
                 what: "horizon must be between 1 and 8",
             });
         }
+        settings.validate()?;
         let budget = Budget::fit(&settings);
         Ok(Planner {
             settings,
@@ -750,6 +752,25 @@ mod tests {
         );
         assert!((t - 0.3).abs() < 1e-6, "{t}");
         assert!(s.primary < 1e-12);
+    }
+
+    #[test]
+    fn a_planner_is_not_built_from_bad_guidance_or_margin() {
+        use super::super::{Guidance, KeepOutMargin};
+        use crate::kinematics::Motion;
+        let kin = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+        let mut bad = PlannerSettings::lob_default();
+        bad.guidance = Guidance::StandOff {
+            pass_by_m: f64::NAN,
+        };
+        let e = Planner::new(bad, kin, MultiTargetStrategy::NearestFirst).unwrap_err();
+        assert!(matches!(e, PlanError::InvalidParameter { .. }), "{e:?}");
+        let mut bad = PlannerSettings::lob_default();
+        bad.keep_out_margin = KeepOutMargin::Uncertainty {
+            factor: -1.0,
+            min_m: 0.5,
+        };
+        assert!(Planner::new(bad, kin, MultiTargetStrategy::NearestFirst).is_err());
     }
 
     /// The thesis planner with the thesis kinematics (16 m/s, 10 s, 3°/s, chord).

@@ -461,8 +461,8 @@ impl PlannerSettings {
 
 impl PlannerSettings {
     /// Checks the parameters of the guidance and the keep-out margin
-    /// ([`Guidance::validate`], [`KeepOutMargin::validate`]); the sampling and the horizon
-    /// are checked by [`super::Planner::new`].
+    /// ([`Guidance::validate`], [`KeepOutMargin::validate`]). [`super::Planner::new`]
+    /// calls it and also checks the sampling and the horizon.
     pub fn validate(&self) -> Result<(), PlanError> {
         self.guidance.validate()?;
         self.keep_out_margin.validate()
