@@ -1045,6 +1045,32 @@ mod tests {
         }
     }
 
+    /// A region of `lobs` noisy LOBs from 800–2000 m around the origin (RNG stream
+    /// `stream`), and the RNG to draw more from.
+    fn random_region(
+        seed: u64,
+        stream: u64,
+        lobs: usize,
+        eps: HalfWidth,
+    ) -> (ConvexRegion<64>, crate::sim::SimRng) {
+        use crate::geometry::SearchArea;
+        use crate::lob::Lob;
+        let truth = Point::new(0.0, 0.0);
+        let mut rng = crate::sim::SimRng::new(seed, stream);
+        let mut region: ConvexRegion<64> =
+            ConvexRegion::from_search_area(&SearchArea::square(truth, 10_000.0)).unwrap();
+        for i in 0..lobs {
+            let a = -2.5 + 0.35 * i as f64 + 0.1 * rng.uniform();
+            let r = 800.0 + 1200.0 * rng.uniform();
+            let p = Point::new(r * math::cos(a), r * math::sin(a));
+            let d = truth - p;
+            let err = rng.uniform_range(-0.04, 0.04);
+            let lob = Lob::new(p, Angle::from_rad(math::atan2(d.y, d.x) + err), eps).unwrap();
+            let _ = region.add_lob(&lob);
+        }
+        (region, rng)
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
 
@@ -1060,23 +1086,8 @@ mod tests {
             aim_dy in -300.0f64..300.0,
             area_cost in proptest::bool::ANY,
         ) {
-            use crate::geometry::SearchArea;
-            use crate::lob::Lob;
-            use crate::sim::SimRng;
             let eps = HalfWidth::from_deg(3.0).unwrap();
-            let truth = Point::new(0.0, 0.0);
-            let mut rng = SimRng::new(seed, 7);
-            let mut region: ConvexRegion<64> =
-                ConvexRegion::from_search_area(&SearchArea::square(truth, 10_000.0)).unwrap();
-            for i in 0..lobs {
-                let a = -2.5 + 0.35 * i as f64 + 0.1 * rng.uniform();
-                let r = 800.0 + 1200.0 * rng.uniform();
-                let p = Point::new(r * math::cos(a), r * math::sin(a));
-                let d = truth - p;
-                let err = rng.uniform_range(-0.04, 0.04);
-                let lob = Lob::new(p, Angle::from_rad(math::atan2(d.y, d.x) + err), eps).unwrap();
-                let _ = region.add_lob(&lob);
-            }
+            let (region, mut rng) = random_region(seed, 7, lobs, eps);
             let aim = Point::new(aim_dx, aim_dy);
             let mut path = [Point::zeros(); 3];
             let start = Point::new(-900.0 + 200.0 * rng.uniform(), -700.0);
@@ -1115,23 +1126,8 @@ mod tests {
             aim_dy in -150.0f64..150.0,
             range in 300.0f64..1500.0,
         ) {
-            use crate::geometry::SearchArea;
-            use crate::lob::Lob;
-            use crate::sim::SimRng;
             let eps = HalfWidth::from_deg(3.0).unwrap();
-            let truth = Point::new(0.0, 0.0);
-            let mut rng = SimRng::new(seed, 11);
-            let mut region: ConvexRegion<64> =
-                ConvexRegion::from_search_area(&SearchArea::square(truth, 10_000.0)).unwrap();
-            for i in 0..lobs {
-                let a = -2.5 + 0.35 * i as f64 + 0.1 * rng.uniform();
-                let r = 800.0 + 1200.0 * rng.uniform();
-                let p = Point::new(r * math::cos(a), r * math::sin(a));
-                let d = truth - p;
-                let err = rng.uniform_range(-0.04, 0.04);
-                let lob = Lob::new(p, Angle::from_rad(math::atan2(d.y, d.x) + err), eps).unwrap();
-                let _ = region.add_lob(&lob);
-            }
+            let (region, mut rng) = random_region(seed, 11, lobs, eps);
             let view = TargetView {
                 region: &region,
                 information: FisherInformation::new(),
