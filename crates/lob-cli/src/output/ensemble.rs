@@ -165,27 +165,8 @@ pub fn histogram_svg(title: &str, rows: &[RunRow]) -> String {
     let py = |n: f64| T + PH - n / f64::from(top) * PH;
     let mut o = String::new();
     open_figure(&mut o, H, title);
-    for n in ticks(0.0, f64::from(top)) {
-        let y = py(n);
-        let _ = writeln!(
-            o,
-            r##"<path d="M{L},{y:.1}h{PW}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end" font-size="11">{}</text>"##,
-            L - 6.0,
-            y + 4.0,
-            label(n)
-        );
-    }
-    for v in ticks(x_lo, x_hi) {
-        let _ = writeln!(
-            o,
-            r##"<path d="M{:.1},{:.1}v5" stroke="#333"/><text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11">{}</text>"##,
-            px(v),
-            T + PH,
-            px(v),
-            T + PH + 18.0,
-            label(v)
-        );
-    }
+    y_grid(&mut o, f64::from(top), py);
+    x_ticks(&mut o, x_lo, x_hi, px);
     for b in 0..bins {
         let x0 = px(x_lo + (b as f64) * f64::from(width));
         let bw = (px(x_lo + f64::from(width)) - px(x_lo) - 1.0).max(1.0);
@@ -258,16 +239,7 @@ pub fn sweep_svg(title: &str, param: &str, points: &[SweepValue]) -> String {
     let pf = |f: f64| T + PH - f.clamp(0.0, 1.0) * PH;
     let mut o = String::new();
     open_figure(&mut o, SWEEP_H, title);
-    for n in ticks(0.0, y_hi) {
-        let _ = writeln!(
-            o,
-            r##"<path d="M{L},{:.1}h{PW}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end" font-size="11">{}</text>"##,
-            py(n),
-            L - 6.0,
-            py(n) + 4.0,
-            label(n)
-        );
-    }
+    y_grid(&mut o, y_hi, py);
     for k in 0..=4 {
         let f = f64::from(k) / 4.0;
         let _ = writeln!(
@@ -278,17 +250,7 @@ pub fn sweep_svg(title: &str, param: &str, points: &[SweepValue]) -> String {
             label(f)
         );
     }
-    for v in ticks(x_lo, x_hi) {
-        let _ = writeln!(
-            o,
-            r##"<path d="M{:.1},{:.1}v5" stroke="#333"/><text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11">{}</text>"##,
-            px(v),
-            T + PH,
-            px(v),
-            T + PH + 18.0,
-            label(v)
-        );
-    }
+    x_ticks(&mut o, x_lo, x_hi, px);
     // min–max band, then the lines.
     let band: Vec<String> = points
         .iter()
@@ -400,6 +362,35 @@ pub fn sweep_svg(title: &str, param: &str, points: &[SweepValue]) -> String {
     );
     o.push_str("</svg>\n");
     o
+}
+
+/// Horizontal grid lines with their labels at the round values of [0, `hi`].
+fn y_grid(o: &mut String, hi: f64, py: impl Fn(f64) -> f64) {
+    for n in ticks(0.0, hi) {
+        let y = py(n);
+        let _ = writeln!(
+            o,
+            r##"<path d="M{L},{y:.1}h{PW}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end" font-size="11">{}</text>"##,
+            L - 6.0,
+            y + 4.0,
+            label(n)
+        );
+    }
+}
+
+/// Tick marks with their labels under the plot at the round values of [`lo`, `hi`].
+fn x_ticks(o: &mut String, lo: f64, hi: f64, px: impl Fn(f64) -> f64) {
+    for v in ticks(lo, hi) {
+        let _ = writeln!(
+            o,
+            r##"<path d="M{:.1},{:.1}v5" stroke="#333"/><text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11">{}</text>"##,
+            px(v),
+            T + PH,
+            px(v),
+            T + PH + 18.0,
+            label(v)
+        );
+    }
 }
 
 /// The figure's opening: the `<svg>` element of height `h`, a white background, the title
