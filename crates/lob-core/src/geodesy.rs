@@ -168,10 +168,9 @@ impl LocalFrame {
         self.origin
     }
 
-    /// The local (east, north) coordinates of `position` (height 0), metres.
-    #[must_use]
-    pub fn to_local(&self, position: LatLon) -> Point {
-        let (e, n, _up) = map_3d::geodetic2enu(
+    /// The (east, north, up) offset of `position` (height 0) from the origin, metres.
+    fn enu(&self, position: LatLon) -> (f64, f64, f64) {
+        map_3d::geodetic2enu(
             position.lat_rad(),
             position.lon_rad(),
             0.0,
@@ -179,7 +178,13 @@ impl LocalFrame {
             self.origin.lon_rad(),
             0.0,
             Ellipsoid::WGS84,
-        );
+        )
+    }
+
+    /// The local (east, north) coordinates of `position` (height 0), metres.
+    #[must_use]
+    pub fn to_local(&self, position: LatLon) -> Point {
+        let (e, n, _up) = self.enu(position);
         Point::new(e, n)
     }
 
@@ -189,15 +194,7 @@ impl LocalFrame {
     /// distance to better than 0.01 %.
     #[must_use]
     pub fn chord_distance_m(&self, position: LatLon) -> f64 {
-        let (e, n, u) = map_3d::geodetic2enu(
-            position.lat_rad(),
-            position.lon_rad(),
-            0.0,
-            self.origin.lat_rad(),
-            self.origin.lon_rad(),
-            0.0,
-            Ellipsoid::WGS84,
-        );
+        let (e, n, u) = self.enu(position);
         crate::math::sqrt(e * e + n * n + u * u)
     }
 
