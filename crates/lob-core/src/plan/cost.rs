@@ -431,14 +431,17 @@ fn incremental_semi_major(
     let removed = match memo.removed.get() {
         Some((cached, moments)) if cached == arcs => moments,
         _ => {
-            let mut ranges = [(0usize, 0usize); 4];
-            let [r0, r1] = low.ranges(n);
-            let [r2, r3] = high.ranges(n);
-            ranges[..2].copy_from_slice(&[r0, r1]);
-            ranges[2..].copy_from_slice(&[r2, r3]);
-            ranges.sort_unstable_by_key(|r| r.0);
+            // The arcs are disjoint, so at most one wraps: its tail (from vertex 0) comes
+            // first, then the two arcs' other ranges by their first vertex.
+            let [low_head, low_tail] = low.ranges(n);
+            let [high_head, high_tail] = high.ranges(n);
+            let (first, second) = if low_head.0 <= high_head.0 {
+                (low_head, high_head)
+            } else {
+                (high_head, low_head)
+            };
             let mut removed = Moments::about(base.moments.origin);
-            for &(from, to) in &ranges {
+            for (from, to) in [low_tail, high_tail, first, second] {
                 for v in &vertices[from..to] {
                     removed.put_fixed(*v);
                 }
@@ -502,7 +505,7 @@ impl Cut {
     /// without an arc, unless its vertex is a peak inside the line) the cut is found by
     /// climbing from the hint's peak to the vertex farthest beyond the line and walking
     /// out from it.
-    #[inline]
+    #[inline(always)]
     fn of(vertices: &[Point], hp: &HalfPlane, hint: ArcHint) -> (Cut, ArcHint) {
         let tol = MERGE_TOLERANCE_M;
         let n = vertices.len();
@@ -593,7 +596,7 @@ impl Cut {
     /// and the exit edge e → next(e) are crossed when the kept end is beyond −tol (the
     /// point computed as the clip does, from the edge's start), in F's order by the index
     /// of the edge's end.
-    #[inline]
+    #[inline(always)]
     fn with_ends(
         vertices: &[Point],
         (s, ds, d_before): (usize, f64, f64),
