@@ -386,6 +386,8 @@ pub(crate) fn primary_cost<const N: usize>(
 /// vertices one line removes are one contiguous arc around the vertex farthest beyond it
 /// ([`Cut::of`]): the cost is that of the arc, not of all of F's vertices. The removed
 /// vertices and the crossings enter the moments in F's vertex order.
+// Kept out of line: inlined into its caller it runs slower, and its callees inline here.
+#[inline(never)]
 fn incremental_semi_major(
     vertices: &[Point],
     hps: &[HalfPlane; 2],
@@ -509,9 +511,22 @@ impl Cut {
     fn of(vertices: &[Point], hp: &HalfPlane, hint: ArcHint) -> (Cut, ArcHint) {
         let tol = MERGE_TOLERANCE_M;
         let n = vertices.len();
-        let d = |i: usize| hp.signed_distance(vertices[i]);
-        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+        // Macros, not closures: the hot path must not depend on the inliner.
+        macro_rules! d {
+            ($i:expr) => {
+                hp.signed_distance(vertices[$i])
+            };
+        }
+        macro_rules! next {
+            ($i:expr) => {
+                next_vertex($i, n)
+            };
+        }
+        macro_rules! prev {
+            ($i:expr) => {
+                prev_vertex($i, n)
+            };
+        }
         let none = Cut {
             first: 0,
             count: 0,
@@ -523,34 +538,34 @@ impl Cut {
             let s = hint.first.min(n - 1);
             let e = s + hint.count - 1;
             let e = if e >= n { e - n } else { e };
-            let (before, after) = (prev(s), next(e));
-            let (d_before, ds, de, d_after) = (d(before), d(s), d(e), d(after));
+            let (before, after) = (prev!(s), next!(e));
+            let (d_before, ds, de, d_after) = (d!(before), d!(s), d!(e), d!(after));
             if !(d_before > tol) && ds > tol && de > tol && !(d_after > tol) {
                 // F is convex: the vertices beyond the line are one arc, and it is s..=e.
                 let cut = Cut::with_ends(vertices, (s, ds, d_before), (e, de, d_after), hint.count);
                 return (cut, hint);
             }
         } else if hint.count == 0 {
-            let (dp, dm, dn) = (d(prev(m)), d(m), d(next(m)));
+            let (dp, dm, dn) = (d!(prev!(m)), d!(m), d!(next!(m)));
             if !(dm > tol) && !(dn > dm) && !(dp > dm) {
                 // The farthest vertex is inside: nothing beyond the line.
                 return (none, hint);
             }
         }
         // Climb (strictly, so at most n − 1 moves) to the farthest vertex m.
-        let mut dm = d(m);
-        let (mut dn, mut dp) = (d(next(m)), d(prev(m)));
+        let mut dm = d!(m);
+        let (mut dn, mut dp) = (d!(next!(m)), d!(prev!(m)));
         if dn > dm {
             while dn > dm {
-                m = next(m);
+                m = next!(m);
                 (dp, dm) = (dm, dn);
-                dn = d(next(m));
+                dn = d!(next!(m));
             }
         } else {
             while dp > dm {
-                m = prev(m);
+                m = prev!(m);
                 (dn, dm) = (dm, dp);
-                dp = d(prev(m));
+                dp = d!(prev!(m));
             }
         }
         let peak = ArcHint {
@@ -565,9 +580,9 @@ impl Cut {
         let (mut e, mut de, mut d_after) = (m, dm, dn);
         let mut count = 1;
         while d_after > tol && count < n {
-            e = next(e);
+            e = next!(e);
             de = d_after;
-            d_after = d(next(e));
+            d_after = d!(next!(e));
             count += 1;
         }
         if count == n {
@@ -575,9 +590,9 @@ impl Cut {
         }
         let (mut s, mut ds, mut d_before) = (m, dm, dp);
         while d_before > tol {
-            s = prev(s);
+            s = prev!(s);
             ds = d_before;
-            d_before = d(prev(s));
+            d_before = d!(prev!(s));
             count += 1;
         }
         let cut = Cut::with_ends(vertices, (s, ds, d_before), (e, de, d_after), count);
@@ -633,7 +648,7 @@ impl Cut {
     }
 
     /// The removed arc as (first, count), (0, 0) when nothing is removed.
-    #[inline]
+    #[inline(always)]
     fn arc(&self) -> Arc {
         if self.count == 0 {
             (0, 0)
@@ -644,7 +659,7 @@ impl Cut {
 
     /// The removed vertices as two index ranges `from..to` (the second one empty unless
     /// the arc wraps past the last vertex).
-    #[inline]
+    #[inline(always)]
     fn ranges(&self, n: usize) -> [(usize, usize); 2] {
         let end = self.first + self.count;
         if end <= n {
@@ -656,7 +671,7 @@ impl Cut {
 
     /// Do the removed arcs of `self` and `other` (both non-empty) share a vertex or an
     /// edge?
-    #[inline]
+    #[inline(always)]
     fn meets(&self, other: &Cut, n: usize) -> bool {
         // `self` grown by one vertex each way against `other`.
         let (start, len) = (
@@ -672,6 +687,26 @@ impl Cut {
         }
         let ahead = |from: usize, to: usize| if to >= from { to - from } else { to + n - from };
         ahead(start, other.first) < len || ahead(other.first, start) < other.count
+    }
+}
+
+/// The vertex after `i` of a polygon of `n` vertices.
+#[inline(always)]
+fn next_vertex(i: usize, n: usize) -> usize {
+    if i + 1 == n {
+        0
+    } else {
+        i + 1
+    }
+}
+
+/// The vertex before `i` of a polygon of `n` vertices.
+#[inline(always)]
+fn prev_vertex(i: usize, n: usize) -> usize {
+    if i == 0 {
+        n - 1
+    } else {
+        i - 1
     }
 }
 
