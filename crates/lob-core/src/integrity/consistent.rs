@@ -313,8 +313,8 @@ pub enum AddReport {
 pub struct ConsistentRegion<const N: usize, const L: usize> {
     initial: ConvexRegion<N>,
     region: ConvexRegion<N>,
-    history: [Option<LobRecord>; L],
-    len: usize,
+    /// Every LOB submitted, by sequence number (no storage is initialized until used).
+    history: heapless::Vec<LobRecord, L>,
     stopped_at: Option<u32>,
 }
 
@@ -335,8 +335,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
         ConsistentRegion {
             region: initial.clone(),
             initial,
-            history: [None; L],
-            len: 0,
+            history: heapless::Vec::new(),
             stopped_at: None,
         }
     }
@@ -349,25 +348,25 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
 
     /// The history, in arrival order (index = sequence number).
     pub fn history(&self) -> impl Iterator<Item = &LobRecord> + '_ {
-        self.history[..self.len].iter().flatten()
+        self.history.iter()
     }
 
     /// The record of LOB `index`.
     #[must_use]
     pub fn record(&self, index: u32) -> Option<&LobRecord> {
-        self.history.get(index as usize).and_then(Option::as_ref)
+        self.history.get(index as usize)
     }
 
     /// Number of LOBs submitted (accepted, rejected or dropped).
     #[must_use]
     pub fn len(&self) -> usize {
-        self.len
+        self.history.len()
     }
 
     /// True before the first LOB.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.history.is_empty()
     }
 
     /// `Some(index)` when a [`Policy::Stop`] refusal stopped the region at LOB
@@ -389,10 +388,10 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
             return Err(IntegrityError::Stopped { at_lob: at });
         }
         validate(policy)?;
-        if self.len >= L {
+        if self.history.is_full() {
             return Err(IntegrityError::HistoryFull { capacity: L });
         }
-        let index = self.len as u32;
+        let index = self.history.len() as u32;
         let wedge = Wedge::of_lob(lob);
         let mut record = LobRecord {
             lob: *lob,
@@ -415,8 +414,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
             Err(e) => {
                 // A failed recovery (e.g. the LP solver) leaves the state as it was before
                 // this LOB: the recoveries themselves only commit on success.
-                self.len -= 1;
-                self.history[self.len] = None;
+                self.history.pop();
                 return Err(e);
             }
         };
@@ -428,7 +426,9 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
             }),
             None => {
                 record.status = LobStatus::Rejected;
-                self.history[index as usize] = Some(record);
+                if let Some(r) = self.history.get_mut(index as usize) {
+                    *r = record;
+                }
                 if policy.stops() {
                     self.stopped_at = Some(index);
                 }
@@ -461,16 +461,15 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
     }
 
     fn push(&mut self, record: LobRecord) {
-        self.history[self.len] = Some(record);
-        self.len += 1;
+        // `add` refuses a full history before it gets here: the push cannot fail.
+        let _ = self.history.push(record);
     }
 
     /// Rebuild F from the initial region and every active LOB not in `skip`.
     /// `Err(conflict)` names the first LOB that empties it.
     pub(crate) fn rebuild(&self, skip: &LobSet) -> Result<ConvexRegion<N>, RebuildError> {
         let mut f = self.initial.clone();
-        for (i, rec) in self.history[..self.len].iter().enumerate() {
-            let Some(rec) = rec else { continue };
+        for (i, rec) in self.history.iter().enumerate() {
             let i = i as u32;
             if rec.status != LobStatus::Active || skip.contains(i) {
                 continue;
@@ -490,13 +489,11 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
 
     /// The active LOBs (those F is built from) with their sequence numbers.
     pub fn active_lobs(&self) -> impl Iterator<Item = (u32, &Lob)> + '_ {
-        self.history[..self.len]
+        self.history
             .iter()
             .enumerate()
-            .filter_map(|(i, r)| match r {
-                Some(r) if r.status == LobStatus::Active => Some((i as u32, &r.lob)),
-                _ => None,
-            })
+            .filter(|(_, r)| r.status == LobStatus::Active)
+            .map(|(i, r)| (i as u32, &r.lob))
     }
 
     /// The region before any LOB (the search area and any extra constraints).
@@ -531,9 +528,9 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
 
     /// Apply a drop set: mark the LOBs dropped (the newest as rejected) and take `f`.
     fn apply_drop(&mut self, set: &LobSet, f: ConvexRegion<N>) {
-        let newest = self.len.saturating_sub(1) as u32;
+        let newest = self.history.len().saturating_sub(1) as u32;
         for i in set.as_slice() {
-            if let Some(Some(r)) = self.history.get_mut(*i as usize) {
+            if let Some(r) = self.history.get_mut(*i as usize) {
                 r.status = if *i == newest {
                     LobStatus::Rejected
                 } else {
@@ -658,7 +655,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
         for round in 1..=MAX_INFLATION_ROUNDS {
             let mut grew = false;
             for i in current.lobs().as_slice() {
-                let Some(Some(rec)) = self.history.get(*i as usize) else {
+                let Some(rec) = self.history.get(*i as usize) else {
                     continue;
                 };
                 let old = rec.lob.half_width;
@@ -677,7 +674,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
                 let Ok(hw) = HalfWidth::from_rad(widened) else {
                     continue;
                 };
-                if let Some(Some(rec)) = self.history.get_mut(*i as usize) {
+                if let Some(rec) = self.history.get_mut(*i as usize) {
                     rec.lob.half_width = hw;
                     grew = true;
                 }
@@ -721,7 +718,7 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
 
     fn undo(&mut self, log: &[Option<(u32, HalfWidth)>]) {
         for (i, hw) in log.iter().flatten() {
-            if let Some(Some(rec)) = self.history.get_mut(*i as usize) {
+            if let Some(rec) = self.history.get_mut(*i as usize) {
                 rec.lob.half_width = *hw;
             }
         }

@@ -394,7 +394,8 @@ impl<const N: usize, const L: usize> Track<N, L> {
     ) -> Result<ConfidenceEllipse, ConfidenceError> {
         let options = ConfidenceOptions { level, sigma };
         options.validate()?;
-        let (lobs, position_sigmas) = self.estimator_lobs();
+        let (mut lobs, mut position_sigmas) = (heapless::Vec::new(), heapless::Vec::new());
+        self.estimator_lobs(&mut lobs, &mut position_sigmas);
         let fix = self.fix(&lobs)?;
         fix_confidence_at(
             &lobs,
@@ -497,10 +498,16 @@ impl<const N: usize, const L: usize> Track<N, L> {
 
     /// The active LOBs as the estimators see them (sensor position as measured, σ/√w: the
     /// weight scales the information), with each one's sensor-position σ over √w (so that
-    /// the effective variance is (σ² + (σ_pos/r)²)/w, as in [`Track::information_at`]).
-    fn estimator_lobs(&self) -> (heapless::Vec<Lob, L>, heapless::Vec<f64, L>) {
-        let mut lobs: heapless::Vec<Lob, L> = heapless::Vec::new();
-        let mut position_sigmas: heapless::Vec<f64, L> = heapless::Vec::new();
+    /// the effective variance is (σ² + (σ_pos/r)²)/w, as in [`Track::information_at`]),
+    /// written into `lobs` and `position_sigmas` (cleared first). Out-parameters: a returned
+    /// pair of history-sized vectors would be copied on every LOB.
+    fn estimator_lobs(
+        &self,
+        lobs: &mut heapless::Vec<Lob, L>,
+        position_sigmas: &mut heapless::Vec<f64, L>,
+    ) {
+        lobs.clear();
+        position_sigmas.clear();
         for (seq, rec) in self.region.active_lobs() {
             if let Some(m) = self.meta.get(seq as usize) {
                 // Both have capacity L, the history's: a push cannot fail.
@@ -512,7 +519,6 @@ impl<const N: usize, const L: usize> Track<N, L> {
                 let _ = position_sigmas.push(m.position_sigma_m / math::sqrt(m.weight));
             }
         }
-        (lobs, position_sigmas)
     }
 
     /// The configured estimator over the active LOBs `lobs` (from [`Self::estimator_lobs`];
@@ -546,7 +552,8 @@ impl<const N: usize, const L: usize> Track<N, L> {
             _ => {
                 // The weighted estimators use the effective bearing variance
                 // σ² + (σ_pos/r)² (SPEC §6), r the range to the previous estimate.
-                let (mut lobs, position_sigmas) = self.estimator_lobs();
+                let (mut lobs, mut position_sigmas) = (heapless::Vec::new(), heapless::Vec::new());
+                self.estimator_lobs(&mut lobs, &mut position_sigmas);
                 if let Some(prev) = self.point.map(|p| p.position) {
                     for (lob, s_pos) in lobs.iter_mut().zip(position_sigmas.iter()) {
                         let r = (prev - lob.position).norm();
