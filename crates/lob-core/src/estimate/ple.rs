@@ -188,10 +188,15 @@ impl PleAccumulator {
     }
 
     fn add_raw(&mut self, lob: &Lob, w: f64) {
+        self.add_oriented(lob, w, lob.bearing.sin_cos());
+    }
+
+    /// Add `lob` with weight `w` and the (sin, cos) of its bearing computed by the caller
+    /// (an estimator that accumulates the same LOBs several times computes them once).
+    pub(crate) fn add_oriented(&mut self, lob: &Lob, w: f64, (s, c): (f64, f64)) {
         if self.count == 0 {
             self.origin = lob.position;
         }
-        let (s, c) = lob.bearing.sin_cos();
         let rel = lob.position - self.origin;
         let b = s * rel.x - c * rel.y;
         self.m11 += w * s * s;

@@ -20,6 +20,10 @@ use crate::lob::Lob;
 /// Default number of range-reweighting passes after the PLE start.
 pub const STANSFIELD_DEFAULT_PASSES: u32 = 2;
 
+/// LOBs whose bearing sines and cosines one Stansfield fix keeps for all its passes
+/// (4 KB of stack); a longer list computes them once per pass.
+const CACHED_DIRECTIONS: usize = 256;
+
 /// Stansfield's estimate with [`STANSFIELD_DEFAULT_PASSES`] passes from the PLE.
 ///
 /// ```
@@ -45,10 +49,31 @@ pub fn stansfield_with(lobs: &[Lob], passes: u32) -> Result<PointEstimate, Estim
             what: "Stansfield needs at least one pass",
         });
     }
-    let mut prior = super::accumulate(lobs, PleWeighting::Uniform).position()?;
+    // The bearings' sines and cosines, once for all the passes (beyond the cache each pass
+    // computes them again: the same values).
+    let mut directions = [(0.0, 0.0); CACHED_DIRECTIONS];
+    let cached = lobs.len() <= CACHED_DIRECTIONS;
+    if cached {
+        for (slot, lob) in directions.iter_mut().zip(lobs) {
+            *slot = lob.bearing.sin_cos();
+        }
+    }
+    let accumulate = |weighting: PleWeighting| {
+        let mut acc = PleAccumulator::with_weighting(weighting);
+        for (i, lob) in lobs.iter().enumerate() {
+            let direction = if cached {
+                directions[i]
+            } else {
+                lob.bearing.sin_cos()
+            };
+            acc.add_oriented(lob, weighting.weight(lob), direction);
+        }
+        acc
+    };
+    let mut prior = accumulate(PleWeighting::Uniform).position()?;
     let mut result = None;
     for _ in 0..passes {
-        let acc = super::accumulate(lobs, PleWeighting::InverseVarianceRange { prior });
+        let acc = accumulate(PleWeighting::InverseVarianceRange { prior });
         prior = acc.position()?;
         result = Some((acc, prior));
     }
