@@ -21,7 +21,7 @@ use crate::lob::Lob;
 pub const STANSFIELD_DEFAULT_PASSES: u32 = 2;
 
 /// LOBs whose bearing sines and cosines one Stansfield fix keeps for all its passes
-/// (4 KB of stack); a longer list computes them once per pass.
+/// (at most 4 KB of stack); a longer list computes them once per pass.
 const CACHED_DIRECTIONS: usize = 256;
 
 /// Stansfield's estimate with [`STANSFIELD_DEFAULT_PASSES`] passes from the PLE.
@@ -51,21 +51,20 @@ pub fn stansfield_with(lobs: &[Lob], passes: u32) -> Result<PointEstimate, Estim
     }
     // The bearings' sines and cosines, once for all the passes (beyond the cache each pass
     // computes them again: the same values).
-    let mut directions = [(0.0, 0.0); CACHED_DIRECTIONS];
-    let cached = lobs.len() <= CACHED_DIRECTIONS;
-    if cached {
-        for (slot, lob) in directions.iter_mut().zip(lobs) {
-            *slot = lob.bearing.sin_cos();
+    let mut directions: heapless::Vec<(f64, f64), CACHED_DIRECTIONS> = heapless::Vec::new();
+    if lobs.len() <= CACHED_DIRECTIONS {
+        for lob in lobs {
+            // Within the capacity (checked above): the push cannot fail.
+            let _ = directions.push(lob.bearing.sin_cos());
         }
     }
     let accumulate = |weighting: PleWeighting| {
         let mut acc = PleAccumulator::with_weighting(weighting);
         for (i, lob) in lobs.iter().enumerate() {
-            let direction = if cached {
-                directions[i]
-            } else {
-                lob.bearing.sin_cos()
-            };
+            let direction = directions
+                .get(i)
+                .copied()
+                .unwrap_or_else(|| lob.bearing.sin_cos());
             acc.add_oriented(lob, weighting.weight(lob), direction);
         }
         acc
