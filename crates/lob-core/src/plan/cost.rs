@@ -878,13 +878,7 @@ impl Sink for Moments {
         if self.n == 0 && !self.fixed {
             self.origin = p;
         }
-        let (x, y) = (p.x - self.origin.x, p.y - self.origin.y);
-        self.n += 1;
-        self.sx += x;
-        self.sy += y;
-        self.sxx += x * x;
-        self.sxy += x * y;
-        self.syy += y * y;
+        self.put_fixed(p);
     }
     #[inline]
     fn finish(&mut self) {}
@@ -900,7 +894,7 @@ impl Moments {
         }
     }
 
-    /// Add the vertex `p` to moments about a fixed origin ([`Moments::about`]).
+    /// Add the vertex `p` to the moments about the current origin.
     #[inline]
     fn put_fixed(&mut self, p: Point) {
         let (x, y) = (p.x - self.origin.x, p.y - self.origin.y);
