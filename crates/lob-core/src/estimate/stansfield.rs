@@ -128,6 +128,55 @@ mod tests {
         assert!((est.covariance.unwrap() - crlb).norm() < 1e-6 * crlb.norm());
     }
 
+    /// Stansfield's passes spelled out with the public accumulator (each pass computes the
+    /// bearings' sines and cosines again).
+    fn stansfield_by_accumulating(lobs: &[Lob], passes: u32) -> PointEstimate {
+        use super::super::accumulate;
+        let mut prior = accumulate(lobs, PleWeighting::Uniform).position().unwrap();
+        let mut acc = accumulate(lobs, PleWeighting::Uniform);
+        for _ in 0..passes {
+            acc = accumulate(lobs, PleWeighting::InverseVarianceRange { prior });
+            prior = acc.position().unwrap();
+        }
+        PointEstimate {
+            position: prior,
+            covariance: known_noise_covariance(&acc),
+        }
+    }
+
+    #[test]
+    fn the_direction_cache_changes_no_bit_within_or_beyond_its_capacity() {
+        let target = Point::new(350.0, 1200.0);
+        let all: [Lob; CACHED_DIRECTIONS + 44] = core::array::from_fn(|i| {
+            let a = i as f64 * 0.7;
+            let s = Point::new(900.0 * a.cos() - 200.0, 600.0 * a.sin() - 800.0);
+            lob(
+                s,
+                target,
+                0.01 * (a * 3.1).sin(),
+                0.004 + 0.001 * (i % 5) as f64,
+            )
+        });
+        for n in [3, 20, CACHED_DIRECTIONS, CACHED_DIRECTIONS + 1, all.len()] {
+            let lobs = &all[..n];
+            for passes in [1, 2, 3] {
+                let fast = stansfield_with(lobs, passes).unwrap();
+                let reference = stansfield_by_accumulating(lobs, passes);
+                assert_eq!(
+                    fast.position.x.to_bits(),
+                    reference.position.x.to_bits(),
+                    "n {n}"
+                );
+                assert_eq!(
+                    fast.position.y.to_bits(),
+                    reference.position.y.to_bits(),
+                    "n {n}"
+                );
+                assert_eq!(fast.covariance, reference.covariance, "n {n}");
+            }
+        }
+    }
+
     #[test]
     fn degenerate_input_is_an_error() {
         let target = Point::new(0.0, 1000.0);
