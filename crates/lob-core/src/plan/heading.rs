@@ -563,6 +563,13 @@ impl Planner {
         path: &'p mut [Point; MAX_HORIZON],
     ) -> Option<&'p [Point]> {
         let h = self.budget.horizon;
+        let zones = step.zones;
+        let check = check_zones && !zones.is_empty();
+        if h == 1 && !check {
+            // One step, nothing to check: every family holds the first turn.
+            path[0] = self.kinematics.step(step.state, candidate.turn).position;
+            return Some(&path[..1]);
+        }
         let mut turns = [0.0f64; MAX_HORIZON];
         self.fill_sequence(
             &mut turns[..h],
@@ -570,9 +577,7 @@ impl Planner {
             candidate.family,
             self.budget.levels,
         );
-        let zones = step.zones;
         let mut s = *step.state;
-        let check = check_zones && !zones.is_empty();
         for (i, t) in turns[..h].iter().enumerate() {
             if check && zones.clearance_m(&self.kinematics.flown_step(&s, *t)) <= SAFETY_MARGIN_M {
                 return None;
