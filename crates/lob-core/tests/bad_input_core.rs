@@ -139,3 +139,23 @@ fn a_wedge_that_empties_the_region_is_refused_and_the_region_kept() {
     ));
     assert_eq!(f.vertices(), &before[..]);
 }
+
+#[test]
+fn a_mission_with_more_targets_than_its_capacity_is_a_named_error() {
+    use lob_core::plan::Preset;
+    use lob_core::sim::{Mission, MissionConfig, SimError};
+    let config = MissionConfig::thesis_multi(Preset::Default);
+    assert!(config.targets.len() > 1);
+    match Mission::<1>::new(&config, 1) {
+        Err(SimError::InvalidConfig { what }) => {
+            assert!(what.contains("target capacity"), "{what}")
+        }
+        Err(other) => panic!("wrong error: {other:?}"),
+        Ok(_) => panic!(
+            "a one-target mission accepted {} targets",
+            config.targets.len()
+        ),
+    }
+    // With room for every target the same configuration starts.
+    assert!(Mission::<4>::new(&config, 1).is_ok());
+}

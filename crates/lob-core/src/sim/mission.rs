@@ -442,15 +442,18 @@ impl<'a> Setup<'a> {
         let region0: ConvexRegion<REGION_CAPACITY> =
             ConvexRegion::from_search_area(&area).map_err(SimError::Geometry)?;
         let track_config = c.track_config();
+        track_config.validate().map_err(track_error)?;
+        if c.targets.len() > targets.capacity() - targets.len() {
+            return Err(invalid("targets: more than the mission's target capacity"));
+        }
         for t in &c.targets {
-            let track = Track::from_region(region0.clone(), track_config).map_err(track_error)?;
-            targets
-                .push(SimTarget {
-                    truth: t.position,
-                    track,
-                    reached_at: None,
-                })
-                .map_err(|_| invalid("targets: more than the mission's target capacity"))?;
+            // Room was checked above, so the push cannot fail. The track is built straight
+            // into the push (each move of it copies its whole history).
+            let _ = targets.push(SimTarget {
+                truth: t.position,
+                track: Track::from_valid_region(region0.clone(), track_config),
+                reached_at: None,
+            });
         }
         Ok(())
     }

@@ -133,7 +133,14 @@ impl<const N: usize, const L: usize> Track<N, L> {
     /// An empty track over a given starting region.
     pub fn from_region(initial: ConvexRegion<N>, config: TrackConfig) -> Result<Self, TrackError> {
         config.validate()?;
-        Ok(Track {
+        Ok(Self::from_valid_region(initial, config))
+    }
+
+    /// [`Track::from_region`] for a `config` that passed [`TrackConfig::validate`]: no
+    /// `Result` around the (history-sized) track, so a caller building many tracks into
+    /// place, like the simulator, copies each one fewer times.
+    pub(crate) fn from_valid_region(initial: ConvexRegion<N>, config: TrackConfig) -> Self {
+        Track {
             config,
             region: ConsistentRegion::from_region(initial),
             meta: heapless::Vec::new(),
@@ -145,7 +152,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
             submitted: 0,
             inconsistent: 0,
             last: None,
-        })
+        }
     }
 
     /// Add one LOB (SPEC §10): check it, clip the region, recover an inconsistency by the
