@@ -74,14 +74,51 @@ fn expected_fields(message: &str) -> Vec<&str> {
         .unwrap_or_default()
 }
 
-/// Most unknown keys reported from one file.
-const MAX_UNKNOWN_KEYS: usize = 64;
+/// A one-token TOML value of the type a serde "invalid type: …, expected T" message names,
+/// to stand in for a wrongly typed value so that the rest of the file is still checked;
+/// `None` for a type without one (a table, an array, a vocabulary word).
+fn stand_in(message: &str) -> Option<&'static str> {
+    let expected = message.rsplit_once("expected ")?.1.trim();
+    let integer = |e: &str| {
+        e.len() > 1
+            && (e.starts_with('u') || e.starts_with('i'))
+            && e[1..].bytes().all(|b| b.is_ascii_digit())
+    };
+    Some(match expected {
+        // A TOML integer reads as a float too.
+        "f64" | "f32" => "0",
+        "a boolean" => "true",
+        "a string" | "a borrowed string" => "''",
+        e if integer(e) => "0",
+        _ => return None,
+    })
+}
+
+/// The span in the file of `span` in a working copy into which `inserted` bytes were put
+/// ((offset in the copy as it is now, count)).
+fn to_file_span(inserted: &[(usize, usize)], span: &Range<usize>) -> Range<usize> {
+    let before = |at: usize| -> usize {
+        inserted
+            .iter()
+            .filter(|(offset, _)| *offset <= at)
+            .map(|(_, count)| count)
+            .sum()
+    };
+    span.start.saturating_sub(before(span.start))..span.end.saturating_sub(before(span.end))
+}
+
+/// Most problems set aside (unknown keys, wrongly typed values) before the file is resolved.
+const MAX_SET_ASIDE: usize = 64;
 
 /// Parses and resolves the text of a scenario file; `file` names it in messages. Every
 /// problem is reported at once: unknown keys (each with "did you mean" when one is close)
-/// are collected and set aside so that the rest of the file is still checked.
+/// are collected and set aside, and a wrongly typed number, integer, boolean or string gets
+/// a stand-in of its type, so that the rest of the file is still checked.
 pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
     let mut work: Vec<u8> = text.as_bytes().to_vec();
+    // Bytes inserted into `work` by stand-ins longer than the value they replace: (offset in
+    // `work`, count). Spans in `work` map back to the file through them.
+    let mut inserted: Vec<(usize, usize)> = Vec::new();
     let mut early: Vec<Problem> = Vec::new();
     let raw: Option<ScenarioFile> = loop {
         let current = String::from_utf8_lossy(&work).into_owned();
@@ -89,7 +126,8 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
             Ok(raw) => break Some(raw),
             Err(e) => e,
         };
-        let span = e.span().unwrap_or(0..0);
+        let work_span = e.span().unwrap_or(0..0);
+        let span = to_file_span(&inserted, &work_span);
         let message = e.message().trim().to_string();
         let kind = if message.starts_with("unknown field") {
             ProblemKind::UnknownKey
@@ -122,6 +160,9 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
             }
             _ => None,
         };
+        let stand_in = (kind == ProblemKind::Type)
+            .then(|| stand_in(&message))
+            .flatten();
         early.push(Problem::at(
             kind,
             file,
@@ -131,19 +172,55 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
             label,
             help,
         ));
-        if kind != ProblemKind::UnknownKey || early.len() >= MAX_UNKNOWN_KEYS {
+        if early.len() >= MAX_SET_ASIDE {
             break None;
         }
-        // Set the unknown key aside and parse again; stop where that is not possible.
-        let Ok(doc) = toml::de::DeTable::parse(&current) else {
-            break None;
-        };
-        match value_span_of(doc.get_ref(), &span) {
-            Some((value, false)) => blank_key(&mut work, &span, &value),
+        match kind {
+            // Set the unknown key aside and parse again; stop where that is not possible.
+            ProblemKind::UnknownKey => {
+                let Ok(doc) = toml::de::DeTable::parse(&current) else {
+                    break None;
+                };
+                match value_span_of(doc.get_ref(), &work_span) {
+                    Some((value, false)) => blank_key(&mut work, &work_span, &value),
+                    _ => break None,
+                }
+            }
+            // A value of the wrong type (the span is the value): a stand-in of the expected
+            // type, padded with spaces (or, when longer, with the extra bytes noted), and
+            // parse again for the file's other type errors and unknown keys. The values are
+            // then not resolved, so no stand-in is ever judged as the file's value.
+            ProblemKind::Type => {
+                let slot = work_span.clone();
+                let fits_on_its_line = !slot.is_empty()
+                    && slot.end <= work.len()
+                    && !work[slot.clone()].contains(&b'\n');
+                match stand_in.filter(|_| fits_on_its_line) {
+                    Some(v) => {
+                        let mut value = v.as_bytes().to_vec();
+                        if value.len() < slot.len() {
+                            value.resize(slot.len(), b' ');
+                        } else if value.len() > slot.len() {
+                            let count = value.len() - slot.len();
+                            // Earlier insertions after this one move along with the text.
+                            for (offset, _) in &mut inserted {
+                                if *offset > slot.end {
+                                    *offset += count;
+                                }
+                            }
+                            inserted.push((slot.end, count));
+                        }
+                        work.splice(slot, value);
+                    }
+                    None => break None,
+                }
+            }
             _ => break None,
         }
     };
-    let Some(raw) = raw else {
+    // Stand-ins are not the file's values: with one, the values are not judged further.
+    let stood_in = early.iter().any(|p| p.kind == ProblemKind::Type);
+    let Some(raw) = raw.filter(|_| !stood_in) else {
         early.sort_by_key(|p| (p.line, p.column));
         return Err(invalid(file, text, early));
     };

@@ -137,3 +137,57 @@ fn one_target_and_duplicate_targets_are_documented() {
         assert!(e.to_string().contains("dup.toml:"), "{e}");
     }
 }
+
+/// (line, column, message) of every problem of a refused file.
+fn problems(text: &str) -> Vec<(usize, usize, String)> {
+    match parse_str("bad.toml", text) {
+        Err(ScenarioError::Invalid { problems, .. }) => problems
+            .iter()
+            .map(|p| (p.line, p.column, p.message.clone()))
+            .collect(),
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => panic!("not a located error: {e}"),
+    }
+}
+
+#[test]
+fn every_wrongly_typed_value_is_reported_at_once_where_it_stands() {
+    // Numbers, integers, booleans and strings of the wrong type, short values that need a
+    // longer stand-in (`3` where a string is expected), and an unknown key among them.
+    let text = "name = 5\n[agent]\nstart = [-2000.0, -2000.0]\nspeed_mps = \"fast\"\ncolour = 3\n\
+                [[targets]]\nxy = [0.0, 0.0]\n[planner]\nestimator = 3\nthesis_filter = 1\n\
+                samples = \"many\"\nguidance = 2\n";
+    let found = problems(text);
+    let at: Vec<(usize, usize)> = found.iter().map(|(l, c, _)| (*l, *c)).collect();
+    assert_eq!(
+        at,
+        [
+            (1, 8),
+            (4, 13),
+            (5, 1),
+            (9, 13),
+            (10, 17),
+            (11, 11),
+            (12, 12)
+        ],
+        "{found:#?}"
+    );
+    assert!(found[1].2.contains("expected f64"), "{found:#?}");
+    assert!(found[2].2.contains("unknown field `colour`"), "{found:#?}");
+    assert!(found[4].2.contains("expected a boolean"), "{found:#?}");
+    // The stand-ins are never judged as values (speed 0 would be out of range).
+    assert!(
+        found.iter().all(|(_, _, m)| !m.contains("out of range")),
+        "{found:#?}"
+    );
+}
+
+#[test]
+fn a_wrongly_typed_array_is_reported_at_its_value() {
+    // No one-token value stands in for an array: reading the file ends at that problem,
+    // which is reported where it stands.
+    let found = problems("[agent]\nstart = \"here\"\n[[targets]]\nxy = [0.0, 0.0]\n");
+    assert_eq!(found.len(), 1, "{found:#?}");
+    assert_eq!((found[0].0, found[0].1), (2, 9), "{found:#?}");
+    assert!(found[0].2.contains("expected an array"), "{found:#?}");
+}
