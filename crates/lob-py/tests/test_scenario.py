@@ -44,7 +44,8 @@ def test_from_toml_equals_load(single: lobcore.Scenario, scenarios_dir: pathlib.
         ("[agent]\nstart = [0.0, 0.0]\nspeed = 3\n[[targets]]\nxy = [1.0, 0.0]\n", 3, 1,
          "unknown_key", "unknown field `speed`"),
         ("[agent\n", 1, 7, "syntax", "unclosed table"),
-        ("name = 3\n", 1, 8, "type", "invalid type"),
+        ("name = 3\n[agent]\nstart = [0.0, 0.0]\n[[targets]]\nxy = [1.0, 0.0]\n", 1, 8, "type",
+         "invalid type"),
         (
             "[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nxy = [0.0, 0.0]\n[sensor]\nepsilon_deg = 95.0\n",
             6, 15, "semantic", "out of range",
@@ -60,6 +61,16 @@ def test_bad_toml_says_where(text: str, line: int, column: int, kind: str, match
     assert e.problems[0]["kind"] == kind
     assert e.problems[0]["line"] == line and e.problems[0]["column"] == column
     assert isinstance(e, lobcore.LobError) and isinstance(e, ValueError)
+
+
+def test_every_type_problem_is_reported_at_once() -> None:
+    # A wrongly typed value does not hide the file's other problems.
+    with pytest.raises(lobcore.ScenarioError) as info:
+        lobcore.Scenario.from_toml("name = 3\n", "bad.toml")
+    found = [(p["line"], p["column"], p["kind"]) for p in info.value.problems]
+    assert found == [(1, 1, "type"), (1, 8, "type")]
+    assert "missing field `agent`" in str(info.value)
+    assert "expected a string" in str(info.value)
 
 
 def test_missing_file() -> None:
