@@ -160,7 +160,7 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
             }
             _ => None,
         };
-        let stand_in = (kind == ProblemKind::Type)
+        let replacement = (kind == ProblemKind::Type)
             .then(|| stand_in(&message))
             .flatten();
         early.push(Problem::at(
@@ -195,7 +195,7 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
                 let fits_on_its_line = !slot.is_empty()
                     && slot.end <= work.len()
                     && !work[slot.clone()].contains(&b'\n');
-                match stand_in.filter(|_| fits_on_its_line) {
+                match replacement.filter(|_| fits_on_its_line) {
                     Some(v) => {
                         let mut value = v.as_bytes().to_vec();
                         if value.len() < slot.len() {
