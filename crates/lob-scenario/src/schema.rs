@@ -88,7 +88,7 @@ pub struct AgentFile {
 
 /// `[vehicle]`: what the autopilot missions (`mission.waypoints`, `mission.plan`) are
 /// written for.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleFile {
     /// `fixed_wing`, `multirotor`, `vtol` or `rover`.
@@ -106,7 +106,7 @@ pub struct VehicleFile {
 }
 
 /// `[sensor]`.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorFile {
     /// Wedge half-width ε, degrees, 0 < ε < 90.
@@ -154,7 +154,7 @@ pub struct TargetFile {
 }
 
 /// `[planner]`; keys left out are decided by the preset.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerFile {
     /// `thesis` or `default`.
@@ -200,7 +200,7 @@ pub struct PlannerFile {
 }
 
 /// `[goal]`.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GoalFile {
     /// ρ_d: stop when the semi-major axis is at most this, m.
