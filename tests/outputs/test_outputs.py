@@ -439,6 +439,106 @@ def test_map_html_loads_in_headless_chromium(outputs: dict[str, pathlib.Path]) -
     assert "flagged LOBs" in replay_layers.split(",")
 
 
+# Hostile names: each would run code (set window.__pwned and the title) if it reached the page
+# as markup, and each must show literally in the popups and tooltips.
+HOSTILE_IMG = "<img src=x onerror=\"window.__pwned=1;document.title='PWNED'\">"
+HOSTILE_SCRIPT = "</script><script>window.__pwned=2;document.title='PWNED'</script><!--"
+HOSTILE_LABEL = "<img src=x onerror=window.__pwned=3>"  # a log label: no CSV quoting
+
+HOSTILE_SCENARIO = f"""
+name = {json.dumps(HOSTILE_SCRIPT)}
+[agent]
+start = [-1500.0, -1500.0]
+[[targets]]
+name = {json.dumps(HOSTILE_IMG)}
+xy = [0.0, 0.0]
+[[targets]]
+name = {json.dumps(HOSTILE_SCRIPT)}
+xy = [0.0, 1500.0]
+[goal]
+max_measurements = 12
+[[zones]]
+name = {json.dumps(HOSTILE_IMG)}
+center = [-500.0, -1800.0]
+radius_m = 200.0
+"""
+
+# Runs between Leaflet and the page's script: records every layer given a popup or a tooltip,
+# and after load opens each in turn and writes what the page shows into <pre id="lob-test">.
+OPEN_EVERY_POPUP = """<script>
+(function () {
+  var bound = [], P = L.Layer.prototype, bp = P.bindPopup, bt = P.bindTooltip;
+  P.bindPopup = function (c, o) { bound.push(['popup', this]); return bp.call(this, c, o); };
+  P.bindTooltip = function (c, o) { bound.push(['tooltip', this]); return bt.call(this, c, o); };
+  window.addEventListener('load', function () {
+    var shown = [], markup = 0;
+    bound.forEach(function (b) {
+      var layer = b[1];
+      if (!layer._map) { return; }
+      if (b[0] === 'popup') { layer.openPopup(); } else { layer.openTooltip(); }
+      var sel = b[0] === 'popup' ? '.leaflet-popup-content' : '.leaflet-tooltip';
+      document.querySelectorAll(sel).forEach(function (e) {
+        shown.push(e.textContent);
+        markup += e.querySelectorAll('img, script').length;
+      });
+    });
+    var out = document.createElement('pre');
+    out.id = 'lob-test';
+    out.textContent = JSON.stringify({ shown: shown, markup: markup,
+                                       pwned: window.__pwned || 0, title: document.title });
+    document.body.appendChild(out);
+  });
+})();
+</script>
+"""
+
+
+def test_map_html_shows_hostile_names_as_text(tmp_path: pathlib.Path) -> None:
+    import html as htmllib
+    import re
+
+    exe, browser = cli(), chromium()
+    scenario = tmp_path / "hostile.toml"
+    scenario.write_text(HOSTILE_SCENARIO)
+    log = tmp_path / "hostile.csv"
+    rows = (ROOT / "scenarios/logs/flight-1.csv").read_text().splitlines()
+    header = next(i for i, l in enumerate(rows) if not l.startswith("#"))
+    log.write_text("\n".join([rows[header] + ",target"] + [
+        r + "," + HOSTILE_LABEL for r in rows[header + 1:] if r
+    ]) + "\n")
+    runs = {
+        "run": [exe, "run", str(scenario), "--out", str(tmp_path / "run")],
+        "replay": [exe, "replay", str(log), "--epsilon-deg", "3", "--out",
+                   str(tmp_path / "replay")],
+    }
+    for name, cmd in runs.items():
+        subprocess.run(cmd, check=True, capture_output=True, timeout=300)
+        page = tmp_path / name / "map.html"
+        text = page.read_text()
+        data = re.search(r'<script id="lob-data"[^>]*>(.*?)</script>', text, re.S).group(1)
+        assert "<" not in data and ">" not in data, f"{name}: markup in the embedded JSON"
+        at = text.rindex("<script>")
+        harness = tmp_path / f"{name}-harness.html"
+        harness.write_text(text[:at] + OPEN_EVERY_POPUP + text[at:])
+        r = subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu",
+                            "--virtual-time-budget=3000", "--dump-dom", harness.as_uri()],
+                           capture_output=True, text=True, timeout=180)
+        assert r.returncode == 0, r.stderr[-2000:]
+        body = re.search(r"<body[^>]*>", r.stdout).group(0)
+        assert 'data-lob-ready="1"' in body and "data-lob-errors" not in body, f"{name}: {body}"
+        out = re.search(r'<pre id="lob-test">(.*?)</pre>', r.stdout, re.S)
+        assert out, f"{name}: the harness did not run"
+        seen = json.loads(htmllib.unescape(out.group(1)))
+        assert seen["pwned"] == 0 and seen["title"] != "PWNED", f"{name}: {seen}"
+        assert seen["markup"] == 0, f"{name}: markup from data in a popup or tooltip"
+        shown = "\n".join(seen["shown"])
+        label = HOSTILE_IMG if name == "run" else HOSTILE_LABEL
+        assert label in shown, f"{name}: the label is not shown literally: {shown[:500]}"
+        if name == "run":
+            assert HOSTILE_SCRIPT in shown, f"{name}: the name is not shown literally"
+            assert seen["title"] == f"{HOSTILE_SCRIPT} — lob map", seen["title"]
+
+
 def test_montecarlo_and_sweep_plots_render(tmp_path: pathlib.Path) -> None:
     exe, rsvg = cli(), need("rsvg-convert")
     subprocess.run([exe, "montecarlo", str(ROOT / "scenarios/thesis-single.toml"), "--runs", "8",

@@ -14,9 +14,25 @@ use super::xml::escape as esc;
 const LEAFLET_JS: &str = include_str!("../../assets/leaflet/leaflet.js");
 const LEAFLET_CSS: &str = include_str!("../../assets/leaflet/leaflet.css");
 
-/// Text safe inside a `<script>` element.
+/// Script text (lob's own, never input) safe inside a `<script>` element.
 fn script_safe(s: &str) -> String {
     s.replace("</", "<\\/")
+}
+
+/// JSON text safe inside a `<script>` element whatever its strings hold: `<`, `>` and `&`
+/// (which JSON has only inside strings) as `\u` escapes, so no string can end the element
+/// (`</script>`) or open a comment (`<!--`) in it; `JSON.parse` reads the same value.
+fn json_in_script(json: &str) -> String {
+    let mut o = String::with_capacity(json.len());
+    for c in json.chars() {
+        match c {
+            '<' => o.push_str("\\u003c"),
+            '>' => o.push_str("\\u003e"),
+            '&' => o.push_str("\\u0026"),
+            c => o.push(c),
+        }
+    }
+    o
 }
 
 const PAGE_JS: &str = r#"
@@ -48,12 +64,22 @@ const PAGE_JS: &str = r#"
     'truths': L.layerGroup(), 'keep-out': L.layerGroup(), 'zones': L.layerGroup(),
     'fence': L.layerGroup()
   };
+  // Every string of the data reaches the page as text (textContent), never as markup.
+  function text(tag, s) {
+    var e = document.createElement(tag);
+    e.textContent = String(s);
+    return e;
+  }
   function props(p) {
-    var rows = [];
+    var box = document.createElement('div');
     for (var k in p) {
-      if (p[k] !== null && k !== 'kind') { rows.push('<b>' + k + '</b>: ' + p[k]); }
+      if (p[k] !== null && k !== 'kind') {
+        if (box.childNodes.length) { box.appendChild(document.createElement('br')); }
+        box.appendChild(text('b', k));
+        box.appendChild(document.createTextNode(': ' + p[k]));
+      }
     }
-    return rows.join('<br>');
+    return box;
   }
   var wedges = [], pathLatLngs = [], bounds = L.latLngBounds([]);
   data.features.forEach(function (f) {
@@ -64,7 +90,7 @@ const PAGE_JS: &str = r#"
       layer = L.circleMarker([c[1], c[0]], kind === 'estimate'
         ? { radius: 6, color: '#e377c2', weight: 3, fillOpacity: 0 }
         : { radius: 4, color: '#000000', fillColor: '#000000', fillOpacity: 1 });
-      layer.bindTooltip((p.name || '') + ' ' + kind);
+      layer.bindTooltip(text('span', (p.name || '') + ' ' + kind));
     } else {
       var style = styles[kind === 'lob_wedge' && p.flagged ? 'lob_wedge_flagged' : kind] || {};
       layer = L.geoJSON(f, { style: function () { return style; } });
@@ -172,8 +198,33 @@ html, body {{ margin: 0; height: 100%; font-family: sans-serif; }}
 </body>
 </html>
 "#,
-        data = script_safe(geojson.trim_end()),
+        data = json_in_script(geojson.trim_end()),
         leaflet = script_safe(LEAFLET_JS),
         page = PAGE_JS,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_in_a_script_element_cannot_end_it() {
+        let hostile =
+            r#"{"name":"</script><script>alert(1)</script><!--<img src=x onerror=alert(1)>&amp;"}"#;
+        let safe = json_in_script(hostile);
+        assert!(!safe.contains('<') && !safe.contains('>') && !safe.contains('&'));
+        let back: serde_json::Value = serde_json::from_str(&safe).unwrap();
+        let orig: serde_json::Value = serde_json::from_str(hostile).unwrap();
+        assert_eq!(back, orig);
+    }
+
+    #[test]
+    fn the_page_builds_no_markup_from_data() {
+        // Strings reach the page only through textContent / text nodes.
+        assert!(!PAGE_JS.contains("innerHTML"));
+        assert!(!PAGE_JS.contains("'<b>'"));
+        assert!(PAGE_JS.contains("bindTooltip(text("));
+        assert!(PAGE_JS.contains("bindPopup(props("));
+    }
 }
