@@ -23,3 +23,9 @@ pub const MAX_TARGETS: usize = 1_000;
 /// Largest distance of a geodetic point from the scenario or replay `origin`, m. Beyond it the
 /// local tangent-plane frame is refused (bearings and distances would be distorted).
 pub const MAX_ORIGIN_DISTANCE_M: f64 = 200_000.0;
+/// Lowest mission altitude above home (`[agent] altitude_m`, `[vehicle] takeoff_altitude_m`),
+/// m: the resolution the mission files carry is far finer, so a positive altitude is never
+/// written as 0.
+pub const MIN_ALTITUDE_M: f64 = 0.1;
+/// Highest mission altitude above home, m.
+pub const MAX_ALTITUDE_M: f64 = 10_000.0;

@@ -7,8 +7,41 @@
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
-/// A 2-vector as written: `[x, y]` (metres, local frame) or `[lat, lon]` (degrees).
-pub type Pair = [f64; 2];
+/// A 2-vector as written: `[x, y]` (metres, local frame) or `[lat, lon]` (degrees) —
+/// exactly two numbers: a third is an error at the point (a missing `], [` in a list of
+/// points is never read as a shorter list).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct Pair(pub [f64; 2]);
+
+impl<'de> Deserialize<'de> for Pair {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Two;
+        impl<'de> serde::de::Visitor<'de> for Two {
+            type Value = Pair;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("two numbers [x, y] or [lat, lon]")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Pair, A::Error> {
+                let mut two = [0.0; 2];
+                for (i, v) in two.iter_mut().enumerate() {
+                    *v = seq
+                        .next_element()?
+                        .ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+                }
+                let mut n = 2;
+                while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    n += 1;
+                }
+                if n > 2 {
+                    return Err(serde::de::Error::invalid_length(n, &self));
+                }
+                Ok(Pair(two))
+            }
+        }
+        d.deserialize_seq(Two)
+    }
+}
 
 /// The whole file.
 #[derive(Debug, Clone, Deserialize, Serialize)]

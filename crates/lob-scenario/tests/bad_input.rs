@@ -189,5 +189,123 @@ fn a_wrongly_typed_array_is_reported_at_its_value() {
     let found = problems("[agent]\nstart = \"here\"\n[[targets]]\nxy = [0.0, 0.0]\n");
     assert_eq!(found.len(), 1, "{found:#?}");
     assert_eq!((found[0].0, found[0].1), (2, 9), "{found:#?}");
-    assert!(found[0].2.contains("expected an array"), "{found:#?}");
+    assert!(found[0].2.contains("expected two numbers"), "{found:#?}");
+}
+
+#[test]
+fn a_type_error_does_not_hide_the_range_checks() {
+    // Issue 21 item 16: both are reported, each where it stands.
+    let found = problems(
+        "[agent]\nstart = [-2000.0, -2000.0]\nspeed_mps = \"fast\"\n[sensor]\nepsilon_deg = 120\n\
+         [[targets]]\nxy = [0.0, 0.0]\n",
+    );
+    assert_eq!(found.len(), 2, "{found:#?}");
+    assert_eq!((found[0].0, found[0].1), (3, 13), "{found:#?}");
+    assert!(found[0].2.contains("expected f64"), "{found:#?}");
+    assert_eq!((found[1].0, found[1].1), (5, 15), "{found:#?}");
+    assert!(
+        found[1].2.contains("`epsilon_deg` = 120 is out of range"),
+        "{found:#?}"
+    );
+    // A longer stand-in (`''` for `3`) keeps the later positions right.
+    let found = problems(
+        "name = 3\n[agent]\nstart = [-2000.0, -2000.0]\nspeed_mps = -1.0\n\
+         [[targets]]\nxy = [0.0, 0.0]\n",
+    );
+    assert_eq!(found.len(), 2, "{found:#?}");
+    assert_eq!((found[1].0, found[1].1), (4, 13), "{found:#?}");
+    assert!(found[1].2.contains("`speed_mps` = -1"), "{found:#?}");
+}
+
+#[test]
+fn a_point_is_exactly_two_numbers() {
+    // Issue 21 item 7: a missing `], [` is not a shorter polygon.
+    let e = err(&format!(
+        "{BASE}[fence]\nvertices = [[-3000.0, -3000.0], [3000.0, -3000.0, 3000.0, 3000.0], [-3000.0, 3000.0]]\n"
+    ));
+    assert!(e.starts_with("bad.toml:6:"), "{e}");
+    assert!(e.contains("invalid length 4, expected two numbers"), "{e}");
+    let e = err(&BASE.replace("[-2000.0, -2000.0]", "[-2000.0, -2000.0, 5.0]"));
+    assert!(
+        e.starts_with("bad.toml:2:9:") && e.contains("invalid length 3"),
+        "{e}"
+    );
+    let e = err(&BASE.replace("[-2000.0, -2000.0]", "[-2000.0]"));
+    assert!(
+        e.starts_with("bad.toml:2:9:") && e.contains("invalid length 1"),
+        "{e}"
+    );
+    // Two million numbers in `start`: refused, at the value.
+    let huge = format!("[{}]", vec!["1.0"; 2_000_000].join(","));
+    let e = err(&BASE.replace("[-2000.0, -2000.0]", &huge));
+    assert!(
+        e.starts_with("bad.toml:2:9:") && e.contains("invalid length 2000000"),
+        "{}",
+        &e[..200]
+    );
+}
+
+#[test]
+fn altitudes_have_a_stated_range() {
+    // Issue 21 item 6.
+    for bad in ["1e308", "5e-324", "0.05", "10000.5", "-3.0"] {
+        let e = err(&BASE.replace("[agent]\n", &format!("[agent]\naltitude_m = {bad}\n")));
+        assert!(
+            e.contains("`altitude_m`") && e.contains("must be in [0.1, 10000] m above home"),
+            "{e}"
+        );
+        let e = err(&format!("[vehicle]\ntakeoff_altitude_m = {bad}\n{BASE}"));
+        assert!(
+            e.starts_with("bad.toml:2:22:") && e.contains("`takeoff_altitude_m`"),
+            "{e}"
+        );
+    }
+    for good in ["0.1", "10000.0", "120.0"] {
+        parse_str(
+            "ok.toml",
+            &BASE.replace("[agent]\n", &format!("[agent]\naltitude_m = {good}\n")),
+        )
+        .unwrap();
+    }
+}
+
+#[test]
+fn two_targets_cannot_share_a_name() {
+    // Issue 21 item 20; a default name counts (`T2` is the second target's).
+    let e = err(&format!("{BASE}[[targets]]\nname = \"A\"\nxy = [0.0, 900.0]\n[[targets]]\nname = \"A\"\nxy = [900.0, 0.0]\n"));
+    assert!(e.contains("target 3 has the name `A` of target 2"), "{e}");
+    let e = err(&format!(
+        "{BASE}[[targets]]\nxy = [0.0, 900.0]\n[[targets]]\nname = \"T2\"\nxy = [900.0, 0.0]\n"
+    ));
+    assert!(e.contains("target 3 has the name `T2` of target 2"), "{e}");
+}
+
+#[test]
+fn every_target_lies_in_the_search_area() {
+    // Issue 21 item 2: an emitter 150 km from the start is outside the default ±100 km
+    // square — refused (its region could never hold it), and accepted in a larger one.
+    let far = "[agent]\nstart = [0.0, 0.0]\n[[targets]]\nxy = [150000.0, 0.0]\n";
+    let e = err(far);
+    assert!(
+        e.starts_with("bad.toml:3:1:") || e.starts_with("bad.toml:4:"),
+        "{e}"
+    );
+    assert!(e.contains("target `T1` at [150000, 0] m lies outside the search area (the square of half side 100 km around the start)"), "{e}");
+    parse_str(
+        "ok.toml",
+        &format!("{far}[search_area]\nhalf_side_m = 160000.0\n"),
+    )
+    .unwrap();
+    let e = err(&format!(
+        "{far}[search_area]\nhalf_side_m = 160000.0\ncenter = [-50000.0, 0.0]\n"
+    ));
+    assert!(e.contains("around its `center`"), "{e}");
+    let e = err(&format!("{BASE}[search_area]\npolygon = [[-3000.0, -3000.0], [-1000.0, -3000.0], [-1000.0, -1000.0]]\n"));
+    assert!(
+        e.contains("lies outside the `[search_area] polygon`"),
+        "{e}"
+    );
+    // A polygon the core cannot start a region from (not convex) is reported by `validate`.
+    let e = err(&format!("{BASE}[search_area]\npolygon = [[-3000.0, -3000.0], [3000.0, -3000.0], [0.0, -2500.0], [3000.0, 3000.0], [-3000.0, 3000.0]]\n"));
+    assert!(e.contains("cannot start a feasible region"), "{e}");
 }

@@ -90,13 +90,7 @@ impl Resolver<'_> {
             "must be in (0, 360]",
         );
         let motion = self.choice(&a.motion, d::MOTION, "motion", Motion::ALL);
-        let altitude_m = self.num(
-            &a.altitude_m,
-            d::ALTITUDE_M,
-            "altitude_m",
-            |v| v > 0.0,
-            "must be > 0",
-        );
+        let altitude_m = self.altitude(&a.altitude_m, d::ALTITUDE_M, "altitude_m");
         let span_of = |xy: &Option<Spanned<_>>, ll: &Option<Spanned<_>>| {
             xy.as_ref()
                 .or(ll.as_ref())

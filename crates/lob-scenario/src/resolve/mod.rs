@@ -50,8 +50,9 @@ pub fn did_you_mean<'a>(key: &str, options: &[&'a str]) -> Option<&'a str> {
 /// are collected and set aside, and a wrongly typed number, integer, boolean or string gets
 /// a stand-in of its type, so that the rest of the file is still checked.
 pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
-    let (raw, mut early) = set_aside::parse_setting_aside(file, text);
-    let Some(raw) = raw else {
+    let first = set_aside::parse_setting_aside(file, text);
+    let mut early = first.problems;
+    let Some(raw) = first.raw else {
         early.sort_by_key(|p| (p.line, p.column));
         return Err(invalid(file, text, early));
     };
@@ -63,16 +64,22 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
     let mut r = Resolver {
         file,
         text,
+        inserted: first.inserted,
         problems: Vec::new(),
     };
     let scenario = r.scenario(raw, default_name);
-    if r.problems.is_empty() && early.is_empty() {
+    // A problem within a stand-in's span is about the stand-in, not the file.
+    let stand_ins = first.stand_ins;
+    let mut problems = early;
+    problems.extend(r.problems.into_iter().filter(|p| {
+        let (start, end) = (p.span.offset(), p.span.offset() + p.span.len());
+        !stand_ins.iter().any(|s| s.start <= start && end <= s.end)
+    }));
+    if problems.is_empty() {
         if let Some(s) = scenario {
             return Ok(s);
         }
     }
-    let mut problems = early;
-    problems.extend(r.problems);
     problems.sort_by_key(|p| (p.line, p.column));
     Err(invalid(file, text, problems))
 }
@@ -99,6 +106,9 @@ fn invalid(file: &str, text: &str, problems: Vec<Problem>) -> ScenarioError {
 struct Resolver<'a> {
     file: &'a str,
     text: &'a str,
+    /// Bytes inserted by stand-ins into the text the file was read from
+    /// ([`set_aside::SetAside::inserted`]).
+    inserted: Vec<(usize, usize)>,
     problems: Vec<Problem>,
 }
 
@@ -114,11 +124,18 @@ impl Resolver<'_> {
         let agent = self.agent(raw.agent, geo);
         let vehicle = self.vehicle(raw.vehicle.as_ref(), agent.altitude_m);
         let (sensor, epsilon_deg) = self.sensor(raw.sensor.unwrap_or_default());
-        let targets = self.targets(&raw.targets, geo);
+        let entries = self.targets(&raw.targets, geo);
+        let targets: Vec<Target> = entries.iter().map(|e| e.target.clone()).collect();
         self.agent_clear_of_targets(&agent, &targets);
         let planner = self.planner(raw.planner.unwrap_or_default(), agent.start, &targets);
         let goal = self.goal(raw.goal.unwrap_or_default())?;
         let search_area = self.search_area(raw.search_area.as_ref(), geo);
+        self.targets_in_search_area(
+            &search_area,
+            raw.search_area.as_ref(),
+            agent.start,
+            &entries,
+        );
         let zones = self.zones(raw.zones.as_deref(), geo, agent.start);
         let fence = self.fence(raw.fence.as_ref(), geo);
         let integrity = self.integrity(raw.integrity.as_ref(), epsilon_deg);

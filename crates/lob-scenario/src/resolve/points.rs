@@ -11,7 +11,7 @@ use toml::Spanned;
 impl Resolver<'_> {
     /// A local point `[x, y]`, m.
     pub(super) fn xy(&mut self, p: &Spanned<Pair>, key: &str) -> Option<Xy> {
-        let [x, y] = *p.get_ref();
+        let [x, y] = p.get_ref().0;
         if x.is_finite() && y.is_finite() {
             self.in_frame(p.span(), key, [x, y])
         } else {
@@ -135,7 +135,7 @@ impl Resolver<'_> {
         geo: Option<&GeoFrame>,
         key: &str,
     ) -> Option<Xy> {
-        let ll = self.latlon(*b.get_ref(), b.span(), key)?;
+        let ll = self.latlon(b.get_ref().0, b.span(), key)?;
         match geo {
             Some(g) => self.geo_point(g, ll, b.span(), key),
             None => {

@@ -31,7 +31,7 @@ impl Resolver<'_> {
             (Some(a), None) => {
                 if a.get_ref()
                     .iter()
-                    .any(|p| !(p[0].is_finite() && p[1].is_finite()))
+                    .any(|p| !(p.0[0].is_finite() && p.0[1].is_finite()))
                 {
                     self.problem(
                         a.span(),
@@ -41,9 +41,9 @@ impl Resolver<'_> {
                     return None;
                 }
                 for p in a.get_ref() {
-                    self.in_frame(a.span(), key, *p)?;
+                    self.in_frame(a.span(), key, p.0)?;
                 }
-                (a.span(), a.get_ref().clone())
+                (a.span(), a.get_ref().iter().map(|p| p.0).collect())
             }
             (None, Some(b)) => {
                 let Some(g) = geo else {
@@ -57,7 +57,7 @@ impl Resolver<'_> {
                 };
                 let mut out = Vec::new();
                 for p in b.get_ref() {
-                    let ll = self.latlon(*p, b.span(), key)?;
+                    let ll = self.latlon(p.0, b.span(), key)?;
                     out.push(self.geo_point(g, ll, b.span(), key)?);
                 }
                 (b.span(), out)

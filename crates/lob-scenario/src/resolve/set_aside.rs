@@ -77,7 +77,7 @@ fn stand_in(message: &str) -> Option<&'static str> {
 
 /// The span in the file of `span` in a working copy into which `inserted` bytes were put
 /// ((offset in the copy as it is now, count)).
-fn to_file_span(inserted: &[(usize, usize)], span: &Range<usize>) -> Range<usize> {
+pub(super) fn to_file_span(inserted: &[(usize, usize)], span: &Range<usize>) -> Range<usize> {
     let before = |at: usize| -> usize {
         inserted
             .iter()
@@ -91,17 +91,33 @@ fn to_file_span(inserted: &[(usize, usize)], span: &Range<usize>) -> Range<usize
 /// Most problems set aside (unknown keys, wrongly typed values) before the file is resolved.
 const MAX_SET_ASIDE: usize = 64;
 
-/// The file's text as a [`ScenarioFile`], and the problems set aside on the way: unknown keys
-/// (each with "did you mean" when one is close) are blanked and the text parsed again, and a
-/// wrongly typed number, integer, boolean or string gets a stand-in of its type. `None` when
-/// the text could not be read past a problem, or when a stand-in took a value's place (the
-/// values are then not judged further: no stand-in is ever taken for the file's value).
-pub(super) fn parse_setting_aside(file: &str, text: &str) -> (Option<ScenarioFile>, Vec<Problem>) {
+/// The first pass over a file: what could be read, and what was set aside on the way.
+pub(super) struct SetAside {
+    /// The file as read (with stand-ins for wrongly typed values); `None` when the text
+    /// could not be read past a problem.
+    pub raw: Option<ScenarioFile>,
+    /// The unknown keys, wrongly typed values and syntax errors found, in file order of
+    /// discovery.
+    pub problems: Vec<Problem>,
+    /// The file spans of the values a stand-in replaced: a later problem there is about
+    /// the stand-in, not the file, and is not reported.
+    pub stand_ins: Vec<Range<usize>>,
+    /// Bytes inserted into the text that `raw` was read from ((offset there, count)): its
+    /// spans map back to the file through [`to_file_span`].
+    pub inserted: Vec<(usize, usize)>,
+}
+
+/// The file's text as a [`ScenarioFile`], with the problems set aside on the way: unknown
+/// keys (each with "did you mean" when one is close) are blanked and the text parsed again,
+/// and a wrongly typed number, integer, boolean or string gets a stand-in of its type, so
+/// that the rest of the file is still read and its values still checked.
+pub(super) fn parse_setting_aside(file: &str, text: &str) -> SetAside {
     let mut work: Vec<u8> = text.as_bytes().to_vec();
     // Bytes inserted into `work` by stand-ins longer than the value they replace: (offset in
     // `work`, count). Spans in `work` map back to the file through them.
     let mut inserted: Vec<(usize, usize)> = Vec::new();
     let mut early: Vec<Problem> = Vec::new();
+    let mut stand_ins: Vec<Range<usize>> = Vec::new();
     let raw: Option<ScenarioFile> = loop {
         let current = String::from_utf8_lossy(&work).into_owned();
         let e = match toml::from_str::<ScenarioFile>(&current) {
@@ -170,8 +186,8 @@ pub(super) fn parse_setting_aside(file: &str, text: &str) -> (Option<ScenarioFil
             }
             // A value of the wrong type (the span is the value): a stand-in of the expected
             // type, padded with spaces (or, when longer, with the extra bytes noted), and
-            // parse again for the file's other type errors and unknown keys. The values are
-            // then not resolved, so no stand-in is ever judged as the file's value.
+            // parse again for the file's other type errors and unknown keys. The other
+            // values are then checked as usual; no problem at a stand-in is reported.
             ProblemKind::Type => {
                 let slot = work_span.clone();
                 let fits_on_its_line = !slot.is_empty()
@@ -193,6 +209,7 @@ pub(super) fn parse_setting_aside(file: &str, text: &str) -> (Option<ScenarioFil
                             inserted.push((slot.end, count));
                         }
                         work.splice(slot, value);
+                        stand_ins.push(span.clone());
                     }
                     None => break None,
                 }
@@ -200,7 +217,10 @@ pub(super) fn parse_setting_aside(file: &str, text: &str) -> (Option<ScenarioFil
             _ => break None,
         }
     };
-    // Stand-ins are not the file's values: with one, the values are not judged further.
-    let stood_in = early.iter().any(|p| p.kind == ProblemKind::Type);
-    (raw.filter(|_| !stood_in), early)
+    SetAside {
+        raw,
+        problems: early,
+        stand_ins,
+        inserted,
+    }
 }

@@ -10,6 +10,7 @@ use toml::Spanned;
 impl Resolver<'_> {
     /// A problem with the value at `span`.
     pub(super) fn problem(&mut self, span: Range<usize>, message: impl Into<String>, label: &str) {
+        let span = super::set_aside::to_file_span(&self.inserted, &span);
         let p = Problem::at(
             ProblemKind::Semantic,
             self.file,
@@ -30,6 +31,7 @@ impl Resolver<'_> {
         label: &str,
         help: &str,
     ) {
+        let span = super::set_aside::to_file_span(&self.inserted, &span);
         let p = Problem::at(
             ProblemKind::Semantic,
             self.file,
@@ -45,6 +47,20 @@ impl Resolver<'_> {
     /// An optional angle offset in degrees that must lie in (−90°, 90°) (bias, noise bounds).
     pub(super) fn offset_deg(&mut self, v: &Option<Spanned<f64>>, default: f64, key: &str) -> f64 {
         self.num(v, default, key, |x| x.abs() < 90.0, "must be in (-90, 90)")
+    }
+
+    /// A mission altitude above home, m, in
+    /// [[`MIN_ALTITUDE_M`](crate::limits::MIN_ALTITUDE_M),
+    /// [`MAX_ALTITUDE_M`](crate::limits::MAX_ALTITUDE_M)], or the default.
+    pub(super) fn altitude(&mut self, v: &Option<Spanned<f64>>, default: f64, key: &str) -> f64 {
+        use crate::limits::{MAX_ALTITUDE_M, MIN_ALTITUDE_M};
+        self.num(
+            v,
+            default,
+            key,
+            |h| (MIN_ALTITUDE_M..=MAX_ALTITUDE_M).contains(&h),
+            &format!("must be in [{MIN_ALTITUDE_M}, {MAX_ALTITUDE_M}] m above home"),
+        )
     }
 
     /// A finite number satisfying `ok` (`rule` says what it must be), or the default.

@@ -21,13 +21,8 @@ impl Resolver<'_> {
             |h| (-500.0..=9000.0).contains(&h),
             "must be in [-500, 9000] m",
         );
-        let takeoff_altitude_m = self.num(
-            &v.takeoff_altitude_m,
-            altitude_m,
-            "takeoff_altitude_m",
-            |h| h > 0.0,
-            "must be > 0",
-        );
+        let takeoff_altitude_m =
+            self.altitude(&v.takeoff_altitude_m, altitude_m, "takeoff_altitude_m");
         let start_unix_s = match &v.start_time {
             None => None,
             Some(t) => match crate::time::parse_utc(t.get_ref()) {
