@@ -4,7 +4,9 @@
 # reviewable. Usage: scripts/render-reference-images.sh [LOB_CLI]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-lob="${1:-target/debug/lob-cli}"
+target_dir=$(cargo metadata --format-version 1 --no-deps \
+  | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+lob="${1:-$target_dir/debug/lob-cli}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 mkdir -p docs/images

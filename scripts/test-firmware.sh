@@ -20,8 +20,12 @@ rustup component add rustfmt clippy >/dev/null 2>&1 || true
 
 host=$(rustc -vV | sed -n 's/^host: //p')
 cd crates/lob-firmware
-log=target/firmware-qemu.log
-mkdir -p target
+# Where cargo puts this workspace's builds: crates/lob-firmware/target, or CARGO_TARGET_DIR
+# (or a build.target-dir setting) when one is set.
+target_dir=$(cargo metadata --format-version 1 --no-deps \
+  | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+log="$target_dir/firmware-qemu.log"
+mkdir -p "$target_dir"
 
 echo "+ format and clippy (firmware and host program)"
 cargo fmt --check
@@ -30,7 +34,7 @@ cargo clippy --profile host --target "$host" --features host --all-targets -- -D
 
 echo "+ firmware build (release, thumbv7em-none-eabihf)"
 cargo build --release
-elf=target/thumbv7em-none-eabihf/release/lob-firmware
+elf="$target_dir/thumbv7em-none-eabihf/release/lob-firmware"
 arm-none-eabi-size -A "$elf" | grep -E '^(section|\.vector_table|\.text|\.rodata|\.data|\.bss|\.uninit)'
 arm-none-eabi-size -B "$elf"
 
@@ -42,7 +46,7 @@ rc=$?
 set -e
 grep -v -E '^(STEP|COST) ' "$log" || true
 if [ "$rc" -ne 0 ]; then
-  echo "FAIL: the firmware exited with $rc under QEMU (124 = timeout); log: $root/crates/lob-firmware/$log" >&2
+  echo "FAIL: the firmware exited with $rc under QEMU (124 = timeout); log: $log" >&2
   tail -n 5 "$log" >&2
   exit 1
 fi

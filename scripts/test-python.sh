@@ -30,8 +30,11 @@ rm -rf "$wheels"
 (cd /tmp && "$py" -c 'import lobcore, sys; print("lobcore", lobcore.__version__, "from", lobcore.__file__)')
 
 step "the CLI binary for the parity tests"
-if cargo build --release -q -p lob-cli 2>/dev/null && [ -x target/release/lob-cli ]; then
-  export LOB_CLI="$root/target/release/lob-cli"
+# The binary is where cargo puts it (target/, or CARGO_TARGET_DIR when set).
+target_dir=$(cargo metadata --format-version 1 --no-deps \
+  | "$py" -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+if cargo build --release -q -p lob-cli 2>/dev/null && [ -x "$target_dir/release/lob-cli" ]; then
+  export LOB_CLI="$target_dir/release/lob-cli"
 else
   echo "lob-cli did not build: the CLI parity tests will be skipped"
 fi

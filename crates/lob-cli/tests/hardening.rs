@@ -584,3 +584,228 @@ fn control_characters_in_names_give_well_formed_kml_and_svg() {
         }
     }
 }
+
+// ---------------------------------------------------------------- issue 21 round three
+
+/// `lob-cli args` killed after `secs` (a hang would otherwise stall the suite).
+fn lob_within(secs: u64, args: &[&str]) -> Output {
+    let mut child = cmd(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > std::time::Duration::from_secs(secs) {
+            child.kill().unwrap();
+            panic!("lob-cli {args:?} still running after {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn endless_and_oversized_inputs_are_refused_at_a_stated_limit() {
+    // Issue 21 item 10: every input read is bounded, and the error names the limit.
+    for (args, needle) in [
+        (
+            vec!["validate", "/dev/zero"],
+            "scenario file is larger than the limit of 4 MiB",
+        ),
+        (
+            vec!["run", "/dev/zero"],
+            "scenario file is larger than the limit of 4 MiB",
+        ),
+        (
+            vec!["replay", "/dev/zero", "--epsilon-deg", "3"],
+            "log is larger than the limit of 256 MiB",
+        ),
+        (
+            vec!["export", "/dev/zero", "--out", "/tmp/lob-never-written"],
+            "summary.json is larger than the limit of 512 MiB",
+        ),
+    ] {
+        let o = lob_within(120, &args);
+        assert_limit_error(&o, needle);
+    }
+    assert!(!Path::new("/tmp/lob-never-written").exists());
+    // A file one byte past the scenario limit (a comment), and one at it.
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("scenarios/thesis-single.toml")).unwrap();
+    let limit = lob_scenario::limits::MAX_SCENARIO_TOML_BYTES as usize;
+    let pad = |n: usize| format!("{base}#{}\n", "x".repeat(n - base.len() - 2));
+    let over = write(dir.path(), "over.toml", &pad(limit + 1));
+    assert_limit_error(&lob(&["validate", &over]), "MAX_SCENARIO_TOML_BYTES");
+    let at = write(dir.path(), "at.toml", &pad(limit));
+    let o = lob(&["validate", &at]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+}
+
+/// A summary.json of thesis-obstacles (zones) written by `run --out`, as JSON.
+fn saved_run(dir: &Path) -> serde_json::Value {
+    let first = dir.join("first");
+    let o = lob(&[
+        "run",
+        "scenarios/thesis-multi.toml",
+        "--out",
+        first.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    serde_json::from_str(&std::fs::read_to_string(first.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn export_checks_an_edited_summary_like_a_scenario() {
+    // Issue 21 item 12.
+    let dir = tempfile::tempdir().unwrap();
+    let v = saved_run(dir.path());
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit, &str); 6] = [
+        (
+            "lat",
+            |v| v["origin"]["lat_deg"] = 95.0.into(),
+            "`origin` = [95",
+        ),
+        (
+            "zone",
+            |v| {
+                v["zones"] = serde_json::json!([{"kind": "circle", "name": null,
+                    "center": [0.0, 0.0], "radius_m": 1e9}])
+            },
+            "`zones[0].radius_m` = 1000000000 is out of range",
+        ),
+        (
+            "eps",
+            |v| v["steps"][3]["epsilon_deg"] = (-3.0).into(),
+            "`steps[3].epsilon_deg`: `epsilon_deg` = -3 is out of range",
+        ),
+        (
+            "speed",
+            |v| v["speed_mps"] = (-16.0).into(),
+            "`speed_mps`: `speed_mps` = -16",
+        ),
+        (
+            "alt",
+            |v| v["altitude_m"] = 1e308.into(),
+            "`altitude_m` = 1e308 is out of range",
+        ),
+        ("target", |v| v["steps"][0]["target"] = 0.into(), "1-based"),
+    ];
+    for (name, edit, needle) in edits {
+        let mut e = v.clone();
+        edit(&mut e);
+        let f = write(dir.path(), &format!("{name}.json"), &e.to_string());
+        let out = dir.path().join(format!("out-{name}"));
+        let o = lob(&["export", &f, "--out", out.to_str().unwrap()]);
+        assert_eq!(code(&o), 4, "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{name}: {}", stderr(&o));
+        assert!(!out.exists(), "{name}: nothing exported");
+    }
+    // The unedited summary exports.
+    let f = write(dir.path(), "same.json", &v.to_string());
+    let out = dir.path().join("same");
+    let o = lob(&["export", &f, "--out", out.to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+}
+
+#[test]
+fn targets_are_numbered_from_one_in_every_output() {
+    // Issue 21 item 18: steps.csv, summary.json steps and targets, GeoJSON.
+    let dir = tempfile::tempdir().unwrap();
+    let v = saved_run(dir.path());
+    let targets: Vec<u64> = v["targets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["target"].as_u64().unwrap())
+        .collect();
+    assert_eq!(targets, [1, 2]);
+    let steps: std::collections::BTreeSet<u64> = v["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["target"].as_u64().unwrap())
+        .collect();
+    assert_eq!(steps.into_iter().collect::<Vec<_>>(), [1, 2]);
+    let csv = std::fs::read_to_string(dir.path().join("first/steps.csv")).unwrap();
+    let col = csv
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "target")
+        .unwrap();
+    let in_csv: std::collections::BTreeSet<String> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).unwrap().to_string())
+        .collect();
+    assert_eq!(in_csv.into_iter().collect::<Vec<_>>(), ["1", "2"]);
+    let geo: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("first/map.geojson")).unwrap(),
+    )
+    .unwrap();
+    let lob_targets: std::collections::BTreeSet<u64> = geo["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["properties"]["kind"] == "lob")
+        .map(|f| f["properties"]["target"].as_u64().unwrap())
+        .collect();
+    assert_eq!(lob_targets.into_iter().collect::<Vec<_>>(), [1, 2]);
+}
+
+#[test]
+fn a_monte_carlo_seed_never_wraps_past_2_to_the_64() {
+    // Issue 21 item 18.
+    let o = lob(&[
+        "montecarlo",
+        "scenarios/thesis-single.toml",
+        "--runs",
+        "2",
+        "--seed",
+        "18446744073709551615",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert_limit_error(&o, "past 2^64 - 1");
+    assert_limit_error(&o, "use a seed ≤ 18446744073709551614");
+}
+
+#[test]
+fn sweep_values_print_as_written_and_output_directories_have_the_usual_mode() {
+    // Issue 21 item 20.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let o = lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "epsilon_deg",
+        "--from",
+        "1.6",
+        "--to",
+        "1.7",
+        "--step",
+        "0.1",
+        "--runs",
+        "1",
+        "--format",
+        "json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(!text.contains("1.7000000000000002"), "{text}");
+    assert!(text.contains("1.7"), "{text}");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let usual = dir.path().join("usual");
+        std::fs::create_dir(&usual).unwrap();
+        let want = std::fs::metadata(&usual).unwrap().permissions().mode() & 0o777;
+        let got = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+        assert_eq!(got, want, "{got:o} != {want:o}");
+    }
+}

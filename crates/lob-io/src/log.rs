@@ -270,10 +270,11 @@ pub fn load(path: &std::path::Path) -> Result<Log, LogError> {
 /// Reads and parses a log file.
 pub fn load_with(path: &std::path::Path, options: &ReadOptions) -> Result<Log, LogError> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| LogError::Io {
-        path: shown.clone(),
-        source,
-    })?;
+    let text = lob_scenario::limits::read_input(path, lob_scenario::limits::InputKind::LogCsv)
+        .map_err(|source| LogError::Io {
+            path: shown.clone(),
+            source,
+        })?;
     parse_with(&shown, &text, options)
 }
 

@@ -350,11 +350,24 @@ impl Sweep {
         Ok(n as usize + 1)
     }
 
-    /// The values `from, from + step, …` up to `to` (inclusive within 1e-9 of a step);
-    /// the error of [`Sweep::count`] when the range is unusable or too long.
+    /// The values `from, from + step, …` up to `to` (inclusive within 1e-9 of a step),
+    /// each `from + i·step` rounded to 15 significant digits, so that the value is the one
+    /// written (1.0 + 7 × 0.1 is 1.7, not 1.7000000000000002); the error of
+    /// [`Sweep::count`] when the range is unusable or too long.
+    ///
+    /// ```
+    /// use lob_scenario::{Sweep, SweepParam};
+    /// let s = Sweep { param: SweepParam::EpsilonDeg, from: 1.0, to: 2.0, step: 0.1, runs: 1 };
+    /// let v = s.values().unwrap();
+    /// assert_eq!(v.len(), 11);
+    /// assert_eq!(v[7].to_string(), "1.7");
+    /// ```
     pub fn values(&self) -> Result<Vec<f64>, String> {
         let n = self.count()?;
-        Ok((0..n).map(|i| self.from + self.step * i as f64).collect())
+        let written = |v: f64| format!("{v:.14e}").parse::<f64>().unwrap_or(v);
+        Ok((0..n)
+            .map(|i| written(self.from + self.step * i as f64))
+            .collect())
     }
 }
 

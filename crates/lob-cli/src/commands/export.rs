@@ -3,10 +3,11 @@
 use crate::args::ExportArgs;
 use crate::error::CliError;
 use crate::output::{self, model::RunReport};
+use lob_scenario::limits::{read_input, InputKind};
 
 /// The command.
 pub fn run(a: &ExportArgs) -> Result<(), CliError> {
-    let text = std::fs::read_to_string(&a.summary)
+    let text = read_input(&a.summary, InputKind::SummaryJson)
         .map_err(|e| CliError::Io(format!("cannot read {}: {e}", a.summary.display())))?;
     let report: RunReport = serde_json::from_str(&text).map_err(|e| {
         CliError::BadSavedRun(format!(
@@ -15,6 +16,9 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
             e.line(),
             e.column()
         ))
+    })?;
+    output::saved::check(&report).map_err(|e| {
+        CliError::BadSavedRun(format!("{}: {e}; nothing exported", a.summary.display()))
     })?;
     let written = output::write_run_outputs(&report, &a.out, a.force)?;
     for p in written {

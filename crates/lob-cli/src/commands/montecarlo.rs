@@ -238,6 +238,7 @@ pub fn run(a: &MonteCarloArgs) -> Result<(), CliError> {
     let r = resolve::scenario(&a.file, a.sim.preset)?;
     let runs = check_runs(a.runs.unwrap_or(r.scenario.montecarlo_runs))?;
     let seed = a.seed.unwrap_or(r.scenario.montecarlo_seed);
+    lob_scenario::limits::last_seed(seed, runs).map_err(CliError::Usage)?;
     let jobs = default_jobs(a.jobs)?;
     let bar = progress(u64::from(runs), &r.scenario.name);
     let start = Instant::now();

@@ -89,6 +89,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     let base = lob_scenario::load(&a.file)?;
     let sweep = sweep_of(a, base.sweep.as_ref())?;
     let seed = a.seed.unwrap_or(base.montecarlo_seed);
+    lob_scenario::limits::last_seed(seed, sweep.runs).map_err(CliError::Usage)?;
     let jobs = montecarlo::default_jobs(a.jobs)?;
     let values = sweep.values().map_err(CliError::Usage)?;
     for v in &values {

@@ -13,8 +13,10 @@
 //!   leave old and new files mixed; other files are left alone);
 //! - target is a symbolic link or not a directory → refused.
 //!
-//! On any error before publishing, the temporary directory is removed and the target is
-//! untouched.
+//! Before it is published the directory gets the mode a directory made by the user would
+//! have (0777 less the umask, e.g. 0755). On any error before publishing, the temporary
+//! directory is removed and the target is untouched; a writer that loses a race with
+//! another publishing the same directory says so.
 
 use std::hash::{BuildHasher, Hasher};
 use std::io::Write;
@@ -77,6 +79,28 @@ fn fresh_dir(parent: &Path, stem: &str, tag: &str) -> Result<PathBuf, WriteError
     Err(err(parent)(last.unwrap_or_else(|| {
         std::io::Error::other("no fresh temporary name")
     })))
+}
+
+/// Gives the private directory `dir` the mode a directory made by this process would have
+/// (0777 less the umask, e.g. 0755), before it is published under the user's name: the
+/// mode of a fresh directory made inside it, which is then removed.
+fn give_usual_mode(dir: &Path) -> Result<(), WriteError> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let probe = dir.join(".lob-mode");
+        std::fs::create_dir(&probe).map_err(err(&probe))?;
+        let mode = std::fs::metadata(&probe)
+            .map_err(err(&probe))?
+            .permissions()
+            .mode()
+            & 0o777;
+        std::fs::remove_dir(&probe).map_err(err(&probe))?;
+        std::fs::set_permissions(dir, std::fs::Permissions::from_mode(mode)).map_err(err(dir))?;
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+    Ok(())
 }
 
 fn write_new(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
@@ -153,6 +177,7 @@ pub fn write_set(
         }
         Ok::<(), WriteError>(())
     })();
+    let staged = staged.and_then(|()| give_usual_mode(&tmp));
     if let Err(e) = staged {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
@@ -172,7 +197,14 @@ pub fn write_set(
     if published.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
-    published?;
+    published.map_err(|e| match e.source.kind() {
+        // Another writer published `dir` between the look at it and the rename.
+        std::io::ErrorKind::DirectoryNotEmpty | std::io::ErrorKind::AlreadyExists => refuse(
+            dir,
+            "was written by another process at the same time: its set is in place and this one was not published; run again to replace it".to_string(),
+        ),
+        _ => e,
+    })?;
     Ok(files.iter().map(|(name, _)| dir.join(name)).collect())
 }
 
@@ -250,6 +282,45 @@ mod tests {
             std::fs::read_to_string(victim.join("a.txt")).unwrap(),
             "precious"
         );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn the_published_directory_has_the_usual_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let root = tempfile::tempdir().unwrap();
+        let usual = root.path().join("usual");
+        std::fs::create_dir(&usual).unwrap();
+        let want = std::fs::metadata(&usual).unwrap().permissions().mode() & 0o777;
+        let out = root.path().join("out");
+        write_set(&out, &set("1", "2"), &OWNED, false).unwrap();
+        let got = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+        assert_eq!(got, want, "{got:o} != {want:o}");
+        assert_eq!(names(&out), ["a.txt", "b.txt"], "no probe left");
+    }
+
+    #[test]
+    fn concurrent_writers_of_one_directory_lose_with_a_clear_message() {
+        let root = tempfile::tempdir().unwrap();
+        let out = root.path().join("out");
+        for _ in 0..20 {
+            let _ = std::fs::remove_dir_all(&out);
+            let errors: Vec<String> = std::thread::scope(|s| {
+                let hs: Vec<_> = (0..6)
+                    .map(|_| s.spawn(|| write_set(&out, &set("1", "2"), &OWNED, false)))
+                    .collect();
+                hs.into_iter()
+                    .filter_map(|h| h.join().unwrap().err().map(|e| e.to_string()))
+                    .collect()
+            });
+            assert!(errors.len() < 6, "someone published");
+            for e in &errors {
+                assert!(!e.contains("os error"), "{e}");
+                assert!(e.contains("at the same time"), "{e}");
+            }
+            assert_eq!(names(&out), ["a.txt", "b.txt"]);
+            assert_eq!(names(root.path()), ["out"], "no temporary directories left");
+        }
     }
 
     #[test]

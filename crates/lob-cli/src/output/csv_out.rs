@@ -37,7 +37,7 @@ pub fn steps_csv(r: &RunReport) -> Result<String, csv::Error> {
             s.index.to_string(),
             s.measurement.to_string(),
             format!("{}", s.time_s),
-            s.target.to_string(),
+            (s.target + 1).to_string(),
             format!("{}", s.position[0]),
             format!("{}", s.position[1]),
             format!("{:.9}", ll.lat_deg),

@@ -15,6 +15,7 @@ pub mod kml;
 pub mod mission;
 pub mod model;
 pub mod qgc_plan;
+pub mod saved;
 pub mod shapes;
 pub mod svg;
 pub mod text;

@@ -11,6 +11,27 @@ use serde::{Deserialize, Serialize};
 /// `[x, y]`, metres.
 pub type Xy = [f64; 2];
 
+/// A target's number in every output — `steps.csv`, `summary.json` (`steps[].target`,
+/// `targets[].target`), GeoJSON, KML, text — is 1-based, as in the scenario file (`T1` is
+/// target 1) and on the command line; the model holds the 0-based index, and this is the
+/// one conversion between them.
+mod target_number {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(index: &usize, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(*index as u64 + 1)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+        let n = u64::deserialize(d)?;
+        n.checked_sub(1)
+            .and_then(|i| usize::try_from(i).ok())
+            .ok_or_else(|| {
+                serde::de::Error::custom("a target number is 1-based (1 is the first target)")
+            })
+    }
+}
+
 /// The geodetic origin used for lat/lon outputs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OriginReport {
@@ -88,7 +109,9 @@ pub struct EllipseReport {
 /// The end state of one target (and, as `final`, of the mission).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TargetReport {
-    /// Index into the scenario's targets.
+    /// The target's index into the scenario's targets (0-based here; its number, 1-based,
+    /// in every output).
+    #[serde(with = "target_number")]
     pub target: usize,
     /// The target's name.
     pub name: String,
@@ -133,7 +156,8 @@ pub struct StepReport {
     pub measurement: u32,
     /// Mission time, s (a replay: the log's `time`; Unix seconds when the log has them).
     pub time_s: f64,
-    /// Target index (0-based; outputs for people write it 1-based).
+    /// Target index (0-based here; its number, 1-based, in every output).
+    #[serde(with = "target_number")]
     pub target: usize,
     /// Agent position, m.
     pub position: Xy,

@@ -84,13 +84,15 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
     Err(invalid(file, text, problems))
 }
 
-/// Reads and resolves a scenario file.
+/// Reads (at most [`crate::limits::MAX_SCENARIO_TOML_BYTES`]) and resolves a scenario file.
 pub fn load(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-        path: shown.clone(),
-        source,
-    })?;
+    let text = crate::limits::read_input(path, crate::limits::InputKind::ScenarioToml).map_err(
+        |source| ScenarioError::Io {
+            path: shown.clone(),
+            source,
+        },
+    )?;
     parse_str(&shown, &text)
 }
 
