@@ -4,8 +4,9 @@
 //! - [`log`] reads a log: the generic CSV format or KrakenSDR DoA lines, from a file, text
 //!   or an in-memory table ([`log::from_table`], what a pandas DataFrame becomes), every bad
 //!   value reported with its row, line and column.
-//! - [`replay()`] replays it through [`lob_core::track::Track`] (SPEC §10), one track per
-//!   target (or fix) label, configured by [`ReplayOptions`]; every row gets a status.
+//! - [`ReplayEngine`] replays rows through [`lob_core::track::Track`] (SPEC §10) as they
+//!   arrive, one track per target (or fix) label, configured by [`ReplayOptions`]; every
+//!   row gets a status ([`RowStatus`]). [`replay()`] is the loop over a whole log.
 //! - [`report`] holds the result ([`ReplayReport`], the SPEC §9 JSON contract through serde),
 //!   its text rendering and `fixes.csv`.
 //!
@@ -27,5 +28,5 @@ pub mod replay;
 pub mod report;
 
 pub use options::{BearingConvention, ReplayError, ReplayOptions};
-pub use replay::replay;
-pub use report::{ConfidenceEllipse, FinalReport, ReplayReport, RowReport};
+pub use replay::{replay, FrameAnchor, PushOutcome, ReplayEngine};
+pub use report::{ConfidenceEllipse, FinalReport, ReplayReport, RowReport, RowStatus};

@@ -54,6 +54,30 @@ pub struct LogRow {
     pub declination_deg: Option<f64>,
 }
 
+impl LogRow {
+    /// A row with a position and a bearing and no optional value; `row` is its 1-based
+    /// number and also its line (a row that comes from no file).
+    #[must_use]
+    pub fn new(row: usize, lat: f64, lon: f64, bearing_deg: f64) -> Self {
+        LogRow {
+            row,
+            line: row,
+            lat,
+            lon,
+            bearing_deg,
+            time: None,
+            heading_deg: None,
+            epsilon_deg: None,
+            sigma_deg: None,
+            target: None,
+            confidence: None,
+            position_sigma_m: None,
+            hdop: None,
+            declination_deg: None,
+        }
+    }
+}
+
 /// How a generic log's header is read.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct ReadOptions {

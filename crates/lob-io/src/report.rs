@@ -6,6 +6,79 @@
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
+/// What happened to one row of a replay; serialized as its snake_case name (`ok`,
+/// `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`, `invalid`,
+/// `not_processed`).
+///
+/// ```
+/// use lob_io::RowStatus;
+/// assert_eq!(RowStatus::NearField.name(), "near_field");
+/// assert_eq!(serde_json::to_string(&RowStatus::NotProcessed).unwrap(), "\"not_processed\"");
+/// assert!(RowStatus::Unbounded.is_used() && !RowStatus::Duplicate.is_used());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RowStatus {
+    /// Used; the target's region is bounded.
+    Ok,
+    /// Used; the target's region is not bounded yet.
+    Unbounded,
+    /// Flagged by the integrity check (SPEC §6): refused, dropped, or used with a widened ε
+    /// (the note says which).
+    Inconsistent,
+    /// Closer to the target's current estimate than the device's near-field distance: dropped.
+    NearField,
+    /// KrakenSDR confidence below the minimum: dropped.
+    LowConfidence,
+    /// Same position, bearing and time as the previous row of its target: ignored.
+    Duplicate,
+    /// A value the track refuses (the note says which).
+    Invalid,
+    /// Not given to the track: after a stop, or the target's history is full.
+    NotProcessed,
+}
+
+impl RowStatus {
+    /// Every status, in the order above.
+    pub const ALL: [RowStatus; 8] = [
+        RowStatus::Ok,
+        RowStatus::Unbounded,
+        RowStatus::Inconsistent,
+        RowStatus::NearField,
+        RowStatus::LowConfidence,
+        RowStatus::Duplicate,
+        RowStatus::Invalid,
+        RowStatus::NotProcessed,
+    ];
+
+    /// The serde name.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            RowStatus::Ok => "ok",
+            RowStatus::Unbounded => "unbounded",
+            RowStatus::Inconsistent => "inconsistent",
+            RowStatus::NearField => "near_field",
+            RowStatus::LowConfidence => "low_confidence",
+            RowStatus::Duplicate => "duplicate",
+            RowStatus::Invalid => "invalid",
+            RowStatus::NotProcessed => "not_processed",
+        }
+    }
+
+    /// Did the row's LOB enter its track (`ok` or `unbounded`)?
+    #[must_use]
+    pub const fn is_used(self) -> bool {
+        matches!(self, RowStatus::Ok | RowStatus::Unbounded)
+    }
+}
+
+impl std::fmt::Display for RowStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// One input row in the report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RowReport {
@@ -37,9 +110,8 @@ pub struct RowReport {
     pub sigma_deg: f64,
     /// 1σ sensor-position error used, metres.
     pub position_sigma_m: f64,
-    /// `ok`, `unbounded`, `inconsistent`, `near_field`, `low_confidence`, `duplicate`,
-    /// `invalid`, `not_processed`.
-    pub status: String,
+    /// What happened to the row.
+    pub status: RowStatus,
     /// Why, for every status but `ok`.
     pub note: Option<String>,
     /// Weight in the point estimate (0 = not used).
@@ -266,7 +338,7 @@ impl ReplayReport {
                 row.status,
                 row.note
                     .as_ref()
-                    .filter(|_| row.status != "unbounded")
+                    .filter(|_| row.status != RowStatus::Unbounded)
                     .map_or(String::new(), |n| format!(" — {n}"))
             );
         }
@@ -287,9 +359,7 @@ impl ReplayReport {
             let flagged: Vec<String> = self
                 .rows
                 .iter()
-                .filter(|r| {
-                    r.target == t.target && !matches!(r.status.as_str(), "ok" | "unbounded")
-                })
+                .filter(|r| r.target == t.target && !r.status.is_used())
                 .map(|r| r.row.to_string())
                 .collect();
             let c = t.confidence_ellipse.as_ref();

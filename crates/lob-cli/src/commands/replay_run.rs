@@ -72,7 +72,7 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
         t.inconsistent_lobs = u32::try_from(
             r.rows
                 .iter()
-                .filter(|row| row.target == t.name && row.status == "inconsistent")
+                .filter(|row| row.target == t.name && row.status == lob_io::RowStatus::Inconsistent)
                 .count(),
         )
         .unwrap_or(u32::MAX);
@@ -121,7 +121,7 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
                 estimate: row.estimate,
                 miss_distance: None,
                 bounded: row.bounded,
-                status: row.status.clone(),
+                status: row.status.name().to_string(),
                 // A replay row explains its integrity outcome in its note (below).
                 integrity: None,
                 warnings: row.note.iter().cloned().collect(),
