@@ -125,15 +125,6 @@ pub fn estimator_arg(s: &str) -> Result<Estimator, String> {
     lob_io::options::estimator_from_name(s).map_err(|e| e.to_string())
 }
 
-/// Bearing convention of a log.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BearingConvention {
-    /// Degrees clockwise from north (what direction finders report).
-    Azimuth,
-    /// Degrees counter-clockwise from east (the core's convention).
-    Math,
-}
-
 /// Options shared by the simulating commands.
 #[derive(Debug, Clone, Args)]
 pub struct SimOptions {
@@ -243,8 +234,8 @@ pub struct ReplayArgs {
     #[arg(long)]
     pub epsilon_deg: Option<f64>,
     /// Bearing convention of the log.
-    #[arg(long, value_enum, default_value = "azimuth")]
-    pub bearing_convention: BearingConvention,
+    #[arg(long, value_parser = named::<lob_io::BearingConvention>, default_value = "azimuth", value_name = "azimuth|math")]
+    pub bearing_convention: lob_io::BearingConvention,
     /// Origin of the local frame, `LAT,LON` degrees (default: the first row's position).
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub origin: Option<String>,

@@ -12,6 +12,7 @@ use lob_core::estimate::confidence::SigmaSource;
 use lob_core::estimate::Estimator;
 use lob_core::integrity::Policy;
 use lob_core::track::DEFAULT_POSITION_SIGMA_K;
+use lob_core::vocabulary::Named;
 use lob_scenario::{GeoFrame, LatLonDeg};
 
 /// Bearing convention of a log's `bearing_deg` column.
@@ -24,6 +25,15 @@ pub enum BearingConvention {
     Azimuth,
     /// Degrees counter-clockwise from east (the core's convention, SPEC §2).
     Math,
+}
+
+impl Named for BearingConvention {
+    const CONCEPT: &'static str = "bearing convention";
+    const ALL: &'static [Self] = &[BearingConvention::Azimuth, BearingConvention::Math];
+
+    fn name(&self) -> &'static str {
+        BearingConvention::name(*self)
+    }
 }
 
 impl BearingConvention {
@@ -63,8 +73,8 @@ pub struct ReplayOptions {
     pub policy: Policy,
     /// Ellipse fitted to the feasible region (SPEC §4).
     pub ellipse: EllipseMethod,
-    /// Point estimator over the consistent LOBs (SPEC §4.4). Default `ple`: closed form,
-    /// never diverges, weighted by the KrakenSDR confidence.
+    /// Point estimator over the consistent LOBs (SPEC §4.4), weighted by the KrakenSDR
+    /// confidence. Default `stansfield` (the calibration study of `docs/confidence.md`).
     pub estimator: Estimator,
     /// Near-field distance of the device, metres: a LOB taken closer than this to its
     /// target's current estimate is dropped (and listed). `None` (the default): off — near
@@ -78,7 +88,8 @@ pub struct ReplayOptions {
     /// enters the estimators as σ_eff² = σ² + (σ_pos/r)² (SPEC §6). Default 0.
     pub position_sigma_m: f64,
     /// User-equivalent range error, metres: a row's `hdop` × UERE is its σ_pos. `None`: the
-    /// `hdop` column is not used (a log with `hdop` and no UERE is an error).
+    /// `hdop` column is not used, and the report warns that it is not (a row's
+    /// `position_sigma_m`, else [`ReplayOptions::position_sigma_m`], is its σ_pos).
     pub uere_m: Option<f64>,
     /// k of the k·σ_pos widening (default 3).
     pub position_sigma_k: f64,
@@ -124,12 +135,6 @@ pub enum ReplayError {
     /// A row has no `epsilon_deg` and no ε was given.
     #[error("row {row} has no epsilon_deg column value and --epsilon-deg was not given")]
     MissingEpsilon {
-        /// The 1-based data row.
-        row: usize,
-    },
-    /// A row has `hdop` but no UERE was given to turn it into σ_pos.
-    #[error("row {row} has an hdop value but --uere-m was not given (σ_pos = hdop × UERE)")]
-    MissingUere {
         /// The 1-based data row.
         row: usize,
     },
@@ -241,7 +246,7 @@ pub fn estimator_from_name(name: &str) -> Result<Estimator, ReplayError> {
         "bc-ple" | "bc_ple" => "bias_compensated_ple",
         other => other,
     };
-    <Estimator as lob_core::vocabulary::Named>::from_name(canonical).ok_or_else(|| {
+    <Estimator as Named>::from_name(canonical).ok_or_else(|| {
         ReplayError::InvalidOption(format!(
             "unknown estimator `{name}` (expected ple, bc-ple (bias_compensated_ple), ml, huber, andrews or stansfield)"
         ))
@@ -287,6 +292,200 @@ pub fn lat_lon(lat: f64, lon: f64) -> Result<LatLonDeg, ReplayError> {
     })
 }
 
+/// One value of a flat replay option, as a front end has it (a CLI flag, a Python
+/// keyword).
+#[derive(Debug, Clone, PartialEq)]
+pub enum OptionValue {
+    /// A switch (`allow_far_origin`).
+    Flag(bool),
+    /// A number.
+    Number(f64),
+    /// A name (`policy`, `estimator`, …) or `LAT,LON` text (`origin`).
+    Text(String),
+    /// A (lat, lon) pair, degrees (`origin`).
+    LatLon(f64, f64),
+}
+
+impl From<bool> for OptionValue {
+    fn from(v: bool) -> Self {
+        OptionValue::Flag(v)
+    }
+}
+
+impl From<f64> for OptionValue {
+    fn from(v: f64) -> Self {
+        OptionValue::Number(v)
+    }
+}
+
+impl From<&str> for OptionValue {
+    fn from(v: &str) -> Self {
+        OptionValue::Text(v.to_string())
+    }
+}
+
+/// The names [`ReplayOptionsBuilder::set`] takes (the keywords of `lobcore.replay`, the
+/// CLI flags with `_` for `-`).
+pub const OPTION_NAMES: [&str; 17] = [
+    "epsilon_deg",
+    "bearing_convention",
+    "origin",
+    "allow_far_origin",
+    "policy",
+    "max_drops",
+    "inflate_factor",
+    "inflate_max_deg",
+    "ellipse",
+    "estimator",
+    "near_field_m",
+    "min_confidence",
+    "position_sigma_m",
+    "uere_m",
+    "declination_deg",
+    "confidence",
+    "sigma",
+];
+
+/// Flat name/value pairs → validated [`ReplayOptions`]: the one builder the CLI flags and
+/// Python's keywords go through. An option not set keeps its [`ReplayOptions::default`].
+///
+/// ```
+/// use lob_io::options::{OptionValue, ReplayOptionsBuilder};
+/// let mut b = ReplayOptionsBuilder::new();
+/// b.set("epsilon_deg", 3.0.into())?
+///     .set("estimator", "bc-ple".into())?
+///     .set("origin", "47.1,8.5".into())?
+///     .set("policy", "drop-lp".into())?;
+/// let o = b.build()?;
+/// assert_eq!(o.epsilon_deg, Some(3.0));
+/// assert_eq!(o.policy.name(), "drop_lp");
+/// assert!(b.set("speed", 1.0.into()).is_err());
+/// assert!(b.set("epsilon_deg", "three".into()).is_err());
+/// # Ok::<(), lob_io::ReplayError>(())
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct ReplayOptionsBuilder {
+    options: ReplayOptions,
+    policy: Option<String>,
+    max_drops: Option<u8>,
+    inflate_factor: Option<f64>,
+    inflate_max_deg: Option<f64>,
+}
+
+impl ReplayOptionsBuilder {
+    /// A builder holding the defaults.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets option `name` (one of [`OPTION_NAMES`]); an unknown name or a value of the
+    /// wrong kind is [`ReplayError::InvalidOption`] naming it. Ranges are checked by
+    /// [`ReplayOptionsBuilder::build`].
+    pub fn set(&mut self, name: &str, value: OptionValue) -> Result<&mut Self, ReplayError> {
+        let wrong = |expected: &str| {
+            ReplayError::InvalidOption(format!(
+                "replay option `{name}` expects {expected}, got {value:?}"
+            ))
+        };
+        let number = || match value {
+            OptionValue::Number(v) => Ok(v),
+            _ => Err(wrong("a number")),
+        };
+        let text = || match &value {
+            OptionValue::Text(t) => Ok(t.as_str()),
+            _ => Err(wrong("a name")),
+        };
+        let o = &mut self.options;
+        match name {
+            "epsilon_deg" => o.epsilon_deg = Some(number()?),
+            "bearing_convention" => {
+                let t = text()?;
+                o.convention = <BearingConvention as Named>::from_name(t).ok_or_else(|| {
+                    ReplayError::InvalidOption(format!(
+                        "bearing_convention {t:?}: expected \"azimuth\" or \"math\""
+                    ))
+                })?;
+            }
+            "origin" => {
+                o.origin = Some(match &value {
+                    OptionValue::Text(t) => parse_lat_lon(t)?,
+                    OptionValue::LatLon(lat, lon) => lat_lon(*lat, *lon)?,
+                    _ => return Err(wrong("LAT,LON")),
+                });
+            }
+            "allow_far_origin" => match value {
+                OptionValue::Flag(b) => o.allow_far_origin = b,
+                _ => return Err(wrong("true or false")),
+            },
+            "policy" => self.policy = Some(policy_name(text()?).to_string()),
+            "max_drops" => {
+                let v = number()?;
+                if !(v.fract() == 0.0 && (0.0..=255.0).contains(&v)) {
+                    return Err(ReplayError::InvalidOption(format!(
+                        "--max-drops {v} must be an integer in [0, 255]"
+                    )));
+                }
+                self.max_drops = Some(v as u8);
+            }
+            "inflate_factor" => self.inflate_factor = Some(number()?),
+            "inflate_max_deg" => self.inflate_max_deg = Some(number()?),
+            "ellipse" => {
+                let t = text()?;
+                o.ellipse = <EllipseMethod as Named>::from_name(t).ok_or_else(|| {
+                    ReplayError::InvalidOption(format!(
+                        "ellipse {t:?}: expected \"vertex\", \"area\" or \"enclosing\""
+                    ))
+                })?;
+            }
+            "estimator" => o.estimator = estimator_from_name(text()?)?,
+            "near_field_m" => o.near_field_m = Some(number()?),
+            "min_confidence" => o.min_confidence = number()?,
+            "position_sigma_m" => o.position_sigma_m = number()?,
+            "uere_m" => o.uere_m = Some(number()?),
+            "declination_deg" => o.declination_deg = Some(number()?),
+            "confidence" => o.confidence_level = number()?,
+            "sigma" => {
+                let t = text()?;
+                o.sigma = <SigmaSource as Named>::from_name(t).ok_or_else(|| {
+                    ReplayError::InvalidOption(format!(
+                        "sigma {t:?}: expected \"estimated\" or \"given\""
+                    ))
+                })?;
+            }
+            _ => {
+                return Err(ReplayError::InvalidOption(format!(
+                    "unknown replay option `{name}` (known: {})",
+                    OPTION_NAMES.join(", ")
+                )))
+            }
+        }
+        Ok(self)
+    }
+
+    /// The options, validated ([`ReplayOptions::validate`]); the policy is built from its
+    /// name and parameters by the core ([`Policy::from_parts`]).
+    pub fn build(&self) -> Result<ReplayOptions, ReplayError> {
+        let mut o = self.options;
+        if self.policy.is_some()
+            || self.max_drops.is_some()
+            || self.inflate_factor.is_some()
+            || self.inflate_max_deg.is_some()
+        {
+            let name = self.policy.as_deref().unwrap_or(o.policy.name());
+            o.policy = Policy::from_parts(
+                name,
+                self.max_drops,
+                self.inflate_factor,
+                self.inflate_max_deg,
+            )
+            .map_err(|e| ReplayError::InvalidOption(format!("--policy {name}: {e}")))?;
+        }
+        o.validate()?;
+        Ok(o)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -303,6 +502,46 @@ mod tests {
         );
         assert_eq!(estimator_from_name("huber"), Ok(Estimator::Huber));
         assert!(estimator_from_name("median").is_err());
+    }
+
+    /// The documented default estimator is the one `Default` holds.
+    #[test]
+    fn the_default_estimator_is_stansfield() {
+        assert_eq!(ReplayOptions::default().estimator, Estimator::Stansfield);
+        assert_eq!(
+            ReplayOptionsBuilder::new().build().unwrap(),
+            ReplayOptions::default()
+        );
+    }
+
+    #[test]
+    fn the_builder_names_the_option_it_refuses() {
+        let mut b = ReplayOptionsBuilder::new();
+        let e = b.set("epsilon", 3.0.into()).unwrap_err().to_string();
+        assert!(e.contains("unknown replay option `epsilon`"), "{e}");
+        let e = b.set("max_drops", 2.5.into()).unwrap_err().to_string();
+        assert!(e.contains("--max-drops 2.5 must be an integer"), "{e}");
+        let e = b.set("origin", true.into()).unwrap_err().to_string();
+        assert!(e.contains("`origin` expects LAT,LON"), "{e}");
+        b.set("origin", OptionValue::LatLon(95.0, 8.0)).unwrap_err();
+        b.set("epsilon_deg", 120.0.into()).unwrap();
+        assert!(b
+            .build()
+            .unwrap_err()
+            .to_string()
+            .contains("--epsilon-deg 120"));
+        let mut b = ReplayOptionsBuilder::new();
+        b.set("policy", "inflate".into())
+            .unwrap()
+            .set("inflate_factor", 2.0.into())
+            .unwrap()
+            .set("bearing_convention", "math".into())
+            .unwrap();
+        let o = b.build().unwrap();
+        assert_eq!(o.policy.name(), "inflate");
+        assert_eq!(o.convention, BearingConvention::Math);
+        b.set("policy", "drop".into()).unwrap();
+        assert!(b.build().unwrap_err().to_string().contains("--policy drop"));
     }
 
     #[test]

@@ -45,6 +45,7 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::monte_carlo_stats, m)?)?;
     m.add_class::<geo::PyGeoFrame>()?;
     m.add_class::<replay::PyReplayResult>()?;
+    m.add_class::<replay::PyReplayEngine>()?;
     m.add_function(wrap_pyfunction!(replay::replay_path, m)?)?;
     m.add_function(wrap_pyfunction!(replay::replay_table, m)?)?;
     track::register(m)?;

@@ -7,39 +7,16 @@
 //! as headers and columns and becomes log rows through `lob_io::log::from_table`, the one
 //! conversion the CSV reader shares.
 
-use lob_core::ellipse::EllipseMethod;
-use lob_core::integrity::Policy;
-use lob_core::vocabulary::Named;
 use lob_io::log::{Cell, Log, LogError, ReadOptions};
-use lob_io::options::{estimator_from_name, lat_lon, policy_name};
-use lob_io::{BearingConvention, ReplayError, ReplayOptions, ReplayReport};
+use lob_io::options::{OptionValue, ReplayOptionsBuilder, OPTION_NAMES};
+use lob_io::{FrameAnchor, PushOutcome, ReplayEngine, ReplayError, ReplayOptions, ReplayReport};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 
 use crate::errors::{guard, input_error, with_attrs, InternalError, LogFileError};
 
-/// The keys `options` may hold (the keywords of `lobcore.replay`).
-const KEYS: [&str; 19] = [
-    "epsilon_deg",
-    "bearing_convention",
-    "origin",
-    "allow_far_origin",
-    "policy",
-    "max_drops",
-    "inflate_factor",
-    "inflate_max_deg",
-    "ellipse",
-    "estimator",
-    "near_field_m",
-    "min_confidence",
-    "position_sigma_m",
-    "uere_m",
-    "declination_deg",
-    "confidence",
-    "sigma",
-    "columns",
-    "strict_columns",
-];
+/// The keys of `options` that are not replay options but say how a log is read.
+const READ_KEYS: [&str; 2] = ["columns", "strict_columns"];
 
 fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Option<T>> {
     match d.get_item(key)? {
@@ -52,76 +29,44 @@ fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyR
     }
 }
 
+/// A Python value as a flat option value (`None`: not set).
+fn option_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<OptionValue>> {
+    if v.is_none() {
+        Ok(None)
+    } else if let Ok(b) = v.cast::<PyBool>() {
+        Ok(Some(OptionValue::Flag(b.is_true())))
+    } else if let Ok(s) = v.cast::<PyString>() {
+        Ok(Some(OptionValue::Text(s.to_str()?.to_string())))
+    } else if let Ok(x) = v.extract::<f64>() {
+        Ok(Some(OptionValue::Number(x)))
+    } else if let Ok((lat, lon)) = v.extract::<(f64, f64)>() {
+        Ok(Some(OptionValue::LatLon(lat, lon)))
+    } else {
+        Err(input_error(format!("replay: `{key}` has the wrong type")))
+    }
+}
+
+/// The replay and read options of `options` (the keywords of `lobcore.replay`): every
+/// replay option goes through the library's builder, the one the CLI flags use.
 fn options(d: &Bound<'_, PyDict>) -> PyResult<(ReplayOptions, ReadOptions)> {
-    for k in d.keys() {
+    let mut b = ReplayOptionsBuilder::new();
+    for (k, v) in d.iter() {
         let k: String = k.extract()?;
-        if !KEYS.contains(&k.as_str()) {
+        if READ_KEYS.contains(&k.as_str()) {
+            continue;
+        }
+        if !OPTION_NAMES.contains(&k.as_str()) {
             return Err(input_error(format!(
-                "replay: unknown option `{k}` (known: {})",
-                KEYS.join(", ")
+                "replay: unknown option `{k}` (known: {}, {})",
+                OPTION_NAMES.join(", "),
+                READ_KEYS.join(", ")
             )));
         }
+        if let Some(v) = option_value(&k, &v)? {
+            b.set(&k, v).map_err(replay_error)?;
+        }
     }
-    let policy_arg: String = get(d, "policy")?.unwrap_or_else(|| "drop".to_string());
-    let policy = Policy::from_parts(
-        policy_name(&policy_arg),
-        get(d, "max_drops")?,
-        get(d, "inflate_factor")?,
-        get(d, "inflate_max_deg")?,
-    )
-    .map_err(|e| input_error(format!("policy {policy_arg:?}: {e}")))?;
-    let convention = match get::<String>(d, "bearing_convention")?.as_deref() {
-        None | Some("azimuth") => BearingConvention::Azimuth,
-        Some("math") => BearingConvention::Math,
-        Some(other) => {
-            return Err(input_error(format!(
-                "bearing_convention {other:?}: expected \"azimuth\" or \"math\""
-            )))
-        }
-    };
-    let ellipse_name: String = get(d, "ellipse")?.unwrap_or_else(|| "vertex".to_string());
-    let ellipse = EllipseMethod::from_name(&ellipse_name).ok_or_else(|| {
-        input_error(format!(
-            "ellipse {ellipse_name:?}: expected \"vertex\", \"area\" or \"enclosing\""
-        ))
-    })?;
-    let estimator_name: Option<String> = get(d, "estimator")?;
-    let origin = get::<(f64, f64)>(d, "origin")?
-        .map(|(a, b)| lat_lon(a, b))
-        .transpose()
-        .map_err(replay_error)?;
-    let defaults = ReplayOptions::default();
-    let sigma = match get::<String>(d, "sigma")?.as_deref() {
-        None => defaults.sigma,
-        Some(name) => {
-            lob_core::estimate::confidence::SigmaSource::from_name(name).ok_or_else(|| {
-                input_error(format!(
-                    "sigma {name:?}: expected \"estimated\" or \"given\""
-                ))
-            })?
-        }
-    };
-    let o = ReplayOptions {
-        epsilon_deg: get(d, "epsilon_deg")?,
-        convention,
-        origin,
-        allow_far_origin: get(d, "allow_far_origin")?.unwrap_or(false),
-        policy,
-        ellipse,
-        estimator: match estimator_name {
-            None => ReplayOptions::default().estimator,
-            Some(name) => estimator_from_name(&name).map_err(replay_error)?,
-        },
-        near_field_m: get(d, "near_field_m")?,
-        min_confidence: get(d, "min_confidence")?.unwrap_or(defaults.min_confidence),
-        position_sigma_m: get(d, "position_sigma_m")?.unwrap_or(defaults.position_sigma_m),
-        uere_m: get(d, "uere_m")?,
-        declination_deg: get(d, "declination_deg")?,
-        confidence_level: get(d, "confidence")?.unwrap_or(defaults.confidence_level),
-        sigma,
-        ..defaults
-    };
-    o.validate().map_err(replay_error)?;
+    let o = b.build().map_err(replay_error)?;
     let columns: Vec<(String, String)> =
         get::<std::collections::BTreeMap<String, String>>(d, "columns")?
             .unwrap_or_default()
@@ -306,5 +251,103 @@ impl PyReplayResult {
             self.report.targets.len(),
             self.report.inconsistent
         )
+    }
+}
+
+/// A push outcome as a dict: `row` (the row's report, as in `to_dict()["rows"]`),
+/// `changed` (earlier rows whose status this row changed, as they are now) and `stopped`.
+fn outcome_dict<'py>(py: Python<'py>, out: &PushOutcome) -> PyResult<Bound<'py, PyAny>> {
+    let value = serde_json::json!({
+        "row": out.row,
+        "changed": out.changed,
+        "stopped": out.stopped,
+    });
+    py.import("json")?
+        .call_method1("loads", (value.to_string(),))
+}
+
+/// `lobcore.ReplayEngine`: the push engine of `lob_io` — rows go in one at a time (a dict
+/// of column → value each, the columns of a log), each answered with what happened to it;
+/// `finish()` gives the `ReplayResult` that `lobcore.replay` gives for the same rows.
+#[pyclass(name = "ReplayEngine", module = "lobcore")]
+pub struct PyReplayEngine {
+    engine: Option<ReplayEngine>,
+    read: ReadOptions,
+    name: String,
+    /// The data-row number of the next row pushed.
+    next_row: usize,
+}
+
+impl PyReplayEngine {
+    fn engine(&mut self) -> PyResult<&mut ReplayEngine> {
+        self.engine
+            .as_mut()
+            .ok_or_else(|| input_error("ReplayEngine: finish() was called already"))
+    }
+}
+
+#[pymethods]
+impl PyReplayEngine {
+    /// An engine with `options` (the keywords of `lobcore.replay`); `name` is what the
+    /// report calls the source. The frame is at `origin`, else at the first row pushed.
+    #[new]
+    #[pyo3(signature = (options, name = "<stream>".to_string()))]
+    fn new(options: &Bound<'_, PyDict>, name: String) -> PyResult<Self> {
+        let (o, read) = self::options(options)?;
+        let engine = ReplayEngine::new(&o, FrameAnchor::of_options(&o))
+            .map_err(replay_error)?
+            .with_source(&name, lob_io::log::LogFormat::Generic);
+        Ok(PyReplayEngine {
+            engine: Some(engine),
+            read,
+            name,
+            next_row: 1,
+        })
+    }
+
+    /// Push one row (column → value: numbers, text, None for missing). Returns a dict
+    /// `{"row": {...}, "changed": [...], "stopped": bool}`. A row that cannot be read
+    /// raises `LogFileError` (with `row`, `line`, `column`); a row the replay refuses (no
+    /// ε, beyond the frame's limit) raises `InputError`. Either way the engine goes on with
+    /// the next row, which is numbered after this one.
+    fn push<'py>(
+        &mut self,
+        py: Python<'py>,
+        row: &Bound<'py, PyDict>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.next_row;
+        self.next_row += 1;
+        let mut headers = Vec::with_capacity(row.len());
+        let mut cells = Vec::with_capacity(row.len());
+        for (k, v) in row.iter() {
+            headers.push(k.str()?.to_str()?.to_string());
+            cells.push(cell(&v)?);
+        }
+        let r = lob_io::log::from_record(&self.name, n, &headers, &cells, &self.read)
+            .map_err(log_error)?;
+        let out = self.engine()?.push(&r).map_err(replay_error)?;
+        outcome_dict(py, &out)
+    }
+
+    /// The rows pushed so far, as a `ReplayResult` (the engine goes on).
+    fn report(&mut self) -> PyResult<PyReplayResult> {
+        let report = self.engine()?.report().map_err(replay_error)?;
+        Ok(PyReplayResult { report })
+    }
+
+    /// The result: `to_dict()` equals `lobcore.replay(...)`'s for the same rows and
+    /// options. The engine takes no more rows.
+    fn finish(&mut self) -> PyResult<PyReplayResult> {
+        let engine = self
+            .engine
+            .take()
+            .ok_or_else(|| input_error("ReplayEngine: finish() was called already"))?;
+        let report = engine.finish().map_err(replay_error)?;
+        Ok(PyReplayResult { report })
+    }
+
+    /// Rows pushed so far (accepted ones).
+    fn __len__(&self) -> usize {
+        self.engine.as_ref().map_or(0, |e| e.rows().len())
     }
 }

@@ -1,47 +1,48 @@
 //! `lob-cli replay`: flags → [`lob_io::ReplayOptions`] → [`lob_io::replay()`] → writers.
 
-use crate::args::{BearingConvention, Format, ReplayArgs};
+use crate::args::{Format, ReplayArgs};
 use crate::error::CliError;
 use crate::output;
-use lob_core::integrity::Policy;
+use lob_core::vocabulary::Named;
 use lob_io::log::ReadOptions;
-use lob_io::options::{parse_lat_lon, policy_name};
+use lob_io::options::{OptionValue, ReplayOptionsBuilder};
 use lob_io::{ReplayOptions, ReplayReport};
 
 /// The file `--out DIR` writes beside the run files: one line per fix.
 pub const FIXES_FILE: &str = "fixes.csv";
 
-/// The replay options of the flags (every value checked by the library's validators).
+/// The replay options of the flags: each flag given becomes one name/value pair of the
+/// library's builder ([`ReplayOptionsBuilder`]), which checks every value.
 pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
-    let policy = Policy::from_parts(
-        policy_name(&a.policy),
-        a.max_drops,
-        a.inflate_factor,
-        a.inflate_max_deg,
-    )
-    .map_err(|e| CliError::Usage(format!("--policy {}: {e}", a.policy)))?;
-    let options = ReplayOptions {
-        epsilon_deg: a.epsilon_deg,
-        convention: match a.bearing_convention {
-            BearingConvention::Azimuth => lob_io::BearingConvention::Azimuth,
-            BearingConvention::Math => lob_io::BearingConvention::Math,
-        },
-        origin: a.origin.as_deref().map(parse_lat_lon).transpose()?,
-        allow_far_origin: a.allow_far_origin,
-        policy,
-        ellipse: a.ellipse,
-        estimator: a.estimator.unwrap_or(ReplayOptions::default().estimator),
-        near_field_m: a.near_field_m,
-        min_confidence: a.min_confidence,
-        position_sigma_m: a.position_sigma_m,
-        uere_m: a.uere_m,
-        declination_deg: a.declination_deg,
-        confidence_level: a.confidence,
-        sigma: a.sigma,
-        ..ReplayOptions::default()
+    let mut b = ReplayOptionsBuilder::new();
+    let mut set = |name: &str, v: Option<OptionValue>| -> Result<(), CliError> {
+        if let Some(v) = v {
+            b.set(name, v)?;
+        }
+        Ok(())
     };
-    options.validate()?;
-    Ok(options)
+    let num = |v: Option<f64>| v.map(OptionValue::Number);
+    set("epsilon_deg", num(a.epsilon_deg))?;
+    set(
+        "bearing_convention",
+        Some(a.bearing_convention.name().into()),
+    )?;
+    set("origin", a.origin.as_deref().map(OptionValue::from))?;
+    set("allow_far_origin", Some(a.allow_far_origin.into()))?;
+    set("policy", Some(a.policy.as_str().into()))?;
+    set("max_drops", num(a.max_drops.map(f64::from)))?;
+    set("inflate_factor", num(a.inflate_factor))?;
+    set("inflate_max_deg", num(a.inflate_max_deg))?;
+    set("ellipse", Some(a.ellipse.name().into()))?;
+    set("estimator", a.estimator.map(|e| e.name().into()))?;
+    set("near_field_m", num(a.near_field_m))?;
+    set("min_confidence", num(Some(a.min_confidence)))?;
+    set("position_sigma_m", num(Some(a.position_sigma_m)))?;
+    set("uere_m", num(a.uere_m))?;
+    set("declination_deg", num(a.declination_deg))?;
+    set("confidence", num(Some(a.confidence)))?;
+    set("sigma", Some(a.sigma.name().into()))?;
+    Ok(b.build()?)
 }
 
 /// How the log's header is read (`--column NAME=HEADER`, `--strict-columns`).

@@ -282,6 +282,50 @@ pub fn from_table(
     parse_with(file, &text, options)
 }
 
+/// One row handed over in memory (a dict of column → value, a row a live source decoded)
+/// as data row `row` of a table: `headers[i]` names `cells[i]`. Read exactly as
+/// [`from_table`] reads a table row (the same columns, checks and messages); the row's
+/// line is `row + 1`, as in a table whose header is line 1.
+pub fn from_record(
+    file: &str,
+    row: usize,
+    headers: &[String],
+    cells: &[Cell],
+    options: &ReadOptions,
+) -> Result<LogRow, LogError> {
+    let columns: Vec<Vec<Cell>> = cells.iter().map(|c| vec![c.clone()]).collect();
+    let shift = row.saturating_sub(1);
+    match from_table(file, headers, &columns, options) {
+        Ok(mut log) => {
+            let mut r = log.rows.pop().ok_or_else(|| LogError::Invalid {
+                src: NamedSource::new(file, String::new()),
+                problems: vec![LogProblem {
+                    file: file.to_string(),
+                    row,
+                    line: row + 1,
+                    column: 1,
+                    message: "the record gave no row".to_string(),
+                    span: SourceSpan::from(0..0),
+                    label: "record".to_string(),
+                }],
+            })?;
+            r.row += shift;
+            r.line += shift;
+            Ok(r)
+        }
+        Err(LogError::Invalid { src, mut problems }) => {
+            for p in &mut problems {
+                if p.row > 0 {
+                    p.row += shift;
+                    p.line += shift;
+                }
+            }
+            Err(LogError::Invalid { src, problems })
+        }
+        Err(e) => Err(e),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -435,6 +479,31 @@ mod tests {
         assert_eq!(log.rows[0].bearing_deg, 0.1 + 0.2);
         assert_eq!(log.rows[0].lat, 47.000_000_1);
         assert_eq!(log.rows[1].target, None);
+    }
+
+    #[test]
+    fn a_record_reads_as_that_row_of_a_table() {
+        let headers: Vec<String> = ["lat", "lon", "bearing_deg", "target"]
+            .map(String::from)
+            .to_vec();
+        let cells = vec![
+            Cell::Number(47.0),
+            Cell::Number(8.0),
+            Cell::Number(45.0),
+            Cell::Text("F1".into()),
+        ];
+        let r = from_record("df", 7, &headers, &cells, &ReadOptions::default()).unwrap();
+        assert_eq!((r.row, r.line, r.bearing_deg), (7, 8, 45.0));
+        assert_eq!(r.target.as_deref(), Some("F1"));
+        let mut bad = cells;
+        bad[0] = Cell::Number(95.0);
+        let e = from_record("df", 7, &headers, &bad, &ReadOptions::default()).unwrap_err();
+        let p = &e.problems()[0];
+        assert_eq!((p.row, p.line), (7, 8));
+        assert!(
+            p.to_string().starts_with("df:8:1: row 7: latitude 95"),
+            "{p}"
+        );
     }
 
     #[test]

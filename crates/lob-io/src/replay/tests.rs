@@ -339,3 +339,27 @@ fn a_far_row_is_refused_by_push_and_the_engine_goes_on() {
         ReplayError::MissingEpsilon { row: 1 }
     );
 }
+
+/// A log with `hdop` and no UERE is replayed with a warning (the documented behaviour),
+/// never an error; with a UERE each row's σ_pos is hdop × UERE.
+#[test]
+fn hdop_without_uere_is_a_warning() {
+    let text = "lat,lon,bearing_deg,hdop\n47.0,8.0,34.3,1.5\n47.0,8.02,325.7,2\n47.02,8.01,180,1\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let r = replay("t", &log, &options(3.0)).unwrap();
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w == "the hdop column is not used: give --uere-m (σ_pos = hdop × UERE)"),
+        "{:?}",
+        r.warnings
+    );
+    assert_eq!(r.rows[0].position_sigma_m, 0.0);
+    let o = ReplayOptions {
+        uere_m: Some(2.0),
+        ..options(3.0)
+    };
+    let r = replay("t", &log, &o).unwrap();
+    assert!(r.warnings.iter().all(|w| !w.contains("hdop")));
+    assert_eq!(r.rows[0].position_sigma_m, 3.0);
+}

@@ -58,7 +58,7 @@ from ._lobcore import (
     stansfield,
 )
 from .montecarlo import MonteCarloResult, monte_carlo
-from .replay import replay
+from .replay import ReplayEngine, replay
 from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 
@@ -86,6 +86,7 @@ __all__ = [
     "InternalError",
     "LobError",
     "LogFileError",
+    "ReplayEngine",
     "ReplayResult",
     "replay",
     "Crlb",

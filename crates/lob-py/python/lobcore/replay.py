@@ -2,9 +2,11 @@
 
 The same library as ``lob-cli replay`` (the Rust crate ``lob-io``) does the work, so
 ``replay(path, **options).to_dict()`` equals ``lob-cli replay path --format json`` with the
-same options. Keywords mirror the CLI flags (``--epsilon-deg`` → ``epsilon_deg``, …); names
+same options. :class:`ReplayEngine` is the same replay fed one row at a time (rows as
+they arrive). Keywords mirror the CLI flags (``--epsilon-deg`` → ``epsilon_deg``, …); names
 are the core's (policy ``skip``/``stop``/``drop``/``drop_lp``/``inflate``; estimator
 ``ple``/``bias_compensated_ple`` (alias ``bc-ple``)/``ml``/``huber``/``andrews``/``stansfield``).
+A keyword left at ``None`` takes the library's default (the CLI's: ``lob-cli replay --help``).
 """
 
 from __future__ import annotations
@@ -14,9 +16,10 @@ import os
 from collections.abc import Mapping
 from typing import Any, Literal
 
+from ._lobcore import ReplayEngine as _NativeReplayEngine
 from ._lobcore import ReplayResult, replay_path, replay_table
 
-__all__ = ["replay", "ReplayResult"]
+__all__ = ["replay", "ReplayEngine", "ReplayResult"]
 
 
 def _cell(v: Any) -> Any:
@@ -49,28 +52,37 @@ def _table(data: Any) -> tuple[list[str], list[list[Any]]]:
     )
 
 
+def _options(**keywords: Any) -> dict[str, Any]:
+    """The options dict of the native replay: the keywords that were given (``None``: the
+    library's default)."""
+    options = {k: v for k, v in keywords.items() if v is not None}
+    if "columns" in options:
+        options["columns"] = dict(options["columns"])
+    return options
+
+
 def replay(
     source: str | os.PathLike[str] | Any,
     *,
     epsilon_deg: float | None = None,
-    bearing_convention: Literal["azimuth", "math"] = "azimuth",
+    bearing_convention: Literal["azimuth", "math"] | None = None,
     origin: tuple[float, float] | None = None,
-    allow_far_origin: bool = False,
-    policy: str = "drop",
+    allow_far_origin: bool | None = None,
+    policy: str | None = None,
     max_drops: int | None = None,
     inflate_factor: float | None = None,
     inflate_max_deg: float | None = None,
-    ellipse: Literal["vertex", "area", "enclosing"] = "vertex",
+    ellipse: Literal["vertex", "area", "enclosing"] | None = None,
     estimator: str | None = None,
     near_field_m: float | None = None,
-    min_confidence: float = 1.0,
-    position_sigma_m: float = 0.0,
+    min_confidence: float | None = None,
+    position_sigma_m: float | None = None,
     uere_m: float | None = None,
     declination_deg: float | None = None,
-    confidence: float = 0.95,
-    sigma: Literal["estimated", "given"] = "estimated",
+    confidence: float | None = None,
+    sigma: Literal["estimated", "given"] | None = None,
     columns: Mapping[str, str] | None = None,
-    strict_columns: bool = False,
+    strict_columns: bool | None = None,
     name: str | None = None,
 ) -> ReplayResult:
     """Localize the emitter(s) of a recorded log; every row gets a status.
@@ -85,34 +97,116 @@ def replay(
     by default); ``position_sigma_m`` the 1σ GPS error (a row's ``position_sigma_m`` or
     ``hdop`` × ``uere_m`` overrides it); ``declination_deg`` turns magnetic bearings true. Rows farther than 200 km
     from ``origin`` (default: the first row) are an :class:`InputError` unless
-    ``allow_far_origin`` (then a warning: the local frame distorts them).
+    ``allow_far_origin`` (then a warning: the local frame distorts them). Every keyword
+    left at ``None`` takes the library's default.
 
     Raises :class:`InputError` for an option out of range and :class:`LogFileError` for a
     log that cannot be read (with ``row``, ``line``, ``column``).
     """
-    options: dict[str, Any] = {
-        "epsilon_deg": epsilon_deg,
-        "bearing_convention": bearing_convention,
-        "origin": origin,
-        "allow_far_origin": allow_far_origin,
-        "policy": policy,
-        "max_drops": max_drops,
-        "inflate_factor": inflate_factor,
-        "inflate_max_deg": inflate_max_deg,
-        "ellipse": ellipse,
-        "estimator": estimator,
-        "near_field_m": near_field_m,
-        "min_confidence": min_confidence,
-        "position_sigma_m": position_sigma_m,
-        "uere_m": uere_m,
-        "declination_deg": declination_deg,
-        "confidence": confidence,
-        "sigma": sigma,
-        "columns": dict(columns) if columns is not None else None,
-        "strict_columns": strict_columns,
-    }
+    options = _options(
+        epsilon_deg=epsilon_deg,
+        bearing_convention=bearing_convention,
+        origin=origin,
+        allow_far_origin=allow_far_origin,
+        policy=policy,
+        max_drops=max_drops,
+        inflate_factor=inflate_factor,
+        inflate_max_deg=inflate_max_deg,
+        ellipse=ellipse,
+        estimator=estimator,
+        near_field_m=near_field_m,
+        min_confidence=min_confidence,
+        position_sigma_m=position_sigma_m,
+        uere_m=uere_m,
+        declination_deg=declination_deg,
+        confidence=confidence,
+        sigma=sigma,
+        columns=columns,
+        strict_columns=strict_columns,
+    )
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)
         return replay_path(path, options)
     headers, cols = _table(source)
     return replay_table(name or "<dataframe>", headers, cols, options)
+
+
+class ReplayEngine:
+    """:func:`replay` as a push engine: rows go in one at a time, as they arrive.
+
+    Takes the keywords of :func:`replay` (``name`` is what the report calls the source).
+    :meth:`push` takes one row — a mapping of column → value, the columns of a log — and
+    returns what happened to it: ``{"row": {...}, "changed": [...], "stopped": bool}``,
+    ``row`` as in ``to_dict()["rows"]``, ``changed`` the earlier rows whose status this row
+    changed (an integrity recovery that dropped an earlier LOB). :meth:`finish` returns the
+    :class:`ReplayResult`; its ``to_dict()`` equals ``replay(...)``'s for the same rows. The
+    frame is at ``origin``, else at the first row pushed.
+
+    >>> import lobcore
+    >>> engine = lobcore.ReplayEngine(epsilon_deg=3.0)
+    >>> engine.push({"lat": 47.0, "lon": 8.0, "bearing_deg": 34.3})["row"]["status"]
+    'unbounded'
+    """
+
+    def __init__(
+        self,
+        *,
+        epsilon_deg: float | None = None,
+        bearing_convention: Literal["azimuth", "math"] | None = None,
+        origin: tuple[float, float] | None = None,
+        allow_far_origin: bool | None = None,
+        policy: str | None = None,
+        max_drops: int | None = None,
+        inflate_factor: float | None = None,
+        inflate_max_deg: float | None = None,
+        ellipse: Literal["vertex", "area", "enclosing"] | None = None,
+        estimator: str | None = None,
+        near_field_m: float | None = None,
+        min_confidence: float | None = None,
+        position_sigma_m: float | None = None,
+        uere_m: float | None = None,
+        declination_deg: float | None = None,
+        confidence: float | None = None,
+        sigma: Literal["estimated", "given"] | None = None,
+        columns: Mapping[str, str] | None = None,
+        strict_columns: bool | None = None,
+        name: str = "<stream>",
+    ) -> None:
+        options = _options(
+            epsilon_deg=epsilon_deg,
+            bearing_convention=bearing_convention,
+            origin=origin,
+            allow_far_origin=allow_far_origin,
+            policy=policy,
+            max_drops=max_drops,
+            inflate_factor=inflate_factor,
+            inflate_max_deg=inflate_max_deg,
+            ellipse=ellipse,
+            estimator=estimator,
+            near_field_m=near_field_m,
+            min_confidence=min_confidence,
+            position_sigma_m=position_sigma_m,
+            uere_m=uere_m,
+            declination_deg=declination_deg,
+            confidence=confidence,
+            sigma=sigma,
+            columns=columns,
+            strict_columns=strict_columns,
+        )
+        self._engine = _NativeReplayEngine(options, name)
+
+    def push(self, row: Mapping[str, Any]) -> dict[str, Any]:
+        """Replay one row; raises :class:`LogFileError` for a value the reader refuses and
+        :class:`InputError` for a row the replay refuses (the engine goes on)."""
+        return self._engine.push({str(k): _cell(v) for k, v in row.items()})
+
+    def report(self) -> ReplayResult:
+        """The result of the rows so far (the engine goes on)."""
+        return self._engine.report()
+
+    def finish(self) -> ReplayResult:
+        """The result; the engine takes no more rows."""
+        return self._engine.finish()
+
+    def __len__(self) -> int:
+        return len(self._engine)
