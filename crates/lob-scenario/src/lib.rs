@@ -23,6 +23,7 @@
 
 pub mod defaults;
 pub mod error;
+pub mod file_form;
 pub mod geo;
 pub mod limits;
 pub mod mission;
