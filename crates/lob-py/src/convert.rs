@@ -15,6 +15,7 @@ use lob_core::vocabulary::Named;
 use numpy::ndarray::{Array1, Array2, ArrayD, Dimension};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
 
 use crate::errors::{input_error, OrPyErr};
 
@@ -386,4 +387,88 @@ pub fn strs_to_array<'py>(py: Python<'py>, v: &[&str]) -> PyResult<Bound<'py, Py
         .max(1);
     py.import("numpy")?
         .call_method1("asarray", (v.to_vec(), format!("U{width}")))
+}
+
+// ---- plain Python data ↔ JSON ------------------------------------------------------------
+
+/// Plain Python data (dicts with string keys, lists, tuples, numbers, strings, booleans,
+/// None; numpy arrays and scalars through `tolist()`) as a JSON value. `path` names the
+/// value in errors, as dotted keys (`agent.speed_mps`, `targets.0.position.1`): a NaN or
+/// infinite number, an integer beyond 64 bits, a non-string key or any other type is an
+/// error naming where it is.
+pub fn json_value(obj: &Bound<'_, PyAny>, path: &str) -> Result<serde_json::Value, String> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PySequence, PyString};
+    use serde_json::Value;
+    let at = |k: &str| {
+        if path.is_empty() {
+            k.to_owned()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    let here = if path.is_empty() { "the value" } else { path };
+    if obj.is_none() {
+        return Ok(Value::Null);
+    }
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        if let Ok(i) = obj.extract::<i64>() {
+            return Ok(Value::from(i));
+        }
+        if let Ok(u) = obj.extract::<u64>() {
+            return Ok(Value::from(u));
+        }
+        return Err(format!("{here} = {obj}: an integer beyond 64 bits"));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        let v: f64 = obj.extract().map_err(|e| format!("{here}: {e}"))?;
+        return serde_json::Number::from_f64(v)
+            .map(Value::Number)
+            .ok_or_else(|| format!("{here} must be a finite number, got {v}"));
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return Ok(Value::String(s.to_string()));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in d.iter() {
+            let Ok(key) = k.cast::<PyString>() else {
+                return Err(format!("{here} has a key {k} that is not a string"));
+            };
+            let key = key.to_string();
+            let value = json_value(&v, &at(&key))?;
+            map.insert(key, value);
+        }
+        return Ok(Value::Object(map));
+    }
+    if obj.is_instance_of::<pyo3::types::PyList>() || obj.is_instance_of::<PyTuple>() {
+        let seq = obj
+            .cast::<PySequence>()
+            .map_err(|e| format!("{here}: {e}"))?;
+        let mut out = Vec::new();
+        for (i, item) in seq.try_iter().map_err(|e| format!("{here}: {e}"))?.enumerate() {
+            let item = item.map_err(|e| format!("{here}: {e}"))?;
+            out.push(json_value(&item, &at(&i.to_string()))?);
+        }
+        return Ok(Value::Array(out));
+    }
+    // numpy arrays and scalars (np.float64 is a float already; np.int64, np.bool_ are not).
+    let numpy = obj
+        .get_type()
+        .module()
+        .is_ok_and(|m| m.to_string() == "numpy");
+    if numpy {
+        if let Ok(plain) = obj.call_method0("tolist") {
+            return json_value(&plain, path);
+        }
+    }
+    let kind = obj
+        .get_type()
+        .name()
+        .map_or_else(|_| "?".to_owned(), |n| n.to_string());
+    Err(format!(
+        "{here} is a {kind}; a scenario holds numbers, strings, booleans, None, lists and dicts"
+    ))
 }

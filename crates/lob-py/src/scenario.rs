@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert;
-use crate::errors::{guard, input_error, scenario_error, simulation_error, OrPyErr};
+use crate::errors::{guard, input_error, scenario_error, simulation_error, OrPyErr, ScenarioError};
 
 /// A scenario from the JSON made by `parse_scenario`/`load_scenario_file`.
 fn from_json(json: &str) -> PyResult<Scenario> {
@@ -62,14 +62,25 @@ pub fn load_scenario_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<
     to_json(&scenario)
 }
 
-/// Check a (possibly edited) scenario: it must deserialize and convert into a mission
-/// configuration whose kinematics, wedge half-width and planner settings (guidance,
-/// keep-out margin) the simulator accepts; the mission checks the rest of its
-/// configuration before the first step.
+/// Check a scenario given as data — the dict of `Scenario.to_dict()`, possibly edited (or
+/// its JSON text) — and return the resolved scenario's JSON. The data must have exactly the
+/// resolved scenario's keys (a key it does not know is an error naming it and where); the
+/// values are then judged by the file resolver itself ([`Scenario::checked`]: every range
+/// check and the frame's 200 km rule, as for a file), and the mission configuration is
+/// checked as the simulator would (kinematics, wedge half-width, planner settings).
+/// Raises ScenarioError whose message and `problems` name each field (dotted keys).
 #[pyfunction]
-pub fn check_scenario(json: &str) -> PyResult<()> {
-    let scenario = from_json(json)?;
-    let config = mission_config(&scenario, None)?;
+pub fn check_scenario(py: Python<'_>, data: &Bound<'_, PyAny>) -> PyResult<String> {
+    let value = match data.cast::<pyo3::types::PyString>() {
+        Ok(text) => serde_json::from_str(&text.to_string())
+            .map_err(|e| ScenarioError::new_err(format!("invalid scenario JSON: {e}")))?,
+        Err(_) => convert::json_value(data, "").map_err(ScenarioError::new_err)?,
+    };
+    let scenario = from_value(&value)?;
+    let resolved = py
+        .detach(|| guard(|| Ok(scenario.checked())))?
+        .map_err(|e| field_errors(&e, &scenario.to_toml()))?;
+    let config = mission_config(&resolved, None)?;
     guard(|| {
         config
             .agent
@@ -82,7 +93,137 @@ pub fn check_scenario(json: &str) -> PyResult<()> {
             .map_err(lob_core::sim::SimError::Planner)
             .or_py()?;
         Ok(())
+    })?;
+    to_json(&resolved)
+}
+
+/// A dotted key of a serde path (`targets[0].position` → `targets.0.position`).
+fn dotted(path: &str) -> String {
+    path.replace('[', ".").replace(']', "")
+}
+
+/// The scenario of a JSON value with exactly its keys: unknown keys (anywhere) and values of
+/// the wrong type are errors naming their dotted key.
+fn from_value(value: &serde_json::Value) -> PyResult<Scenario> {
+    let mut ignored = Vec::new();
+    let mut note = |p: serde_ignored::Path<'_>| ignored.push(p.to_string());
+    let de = serde_ignored::Deserializer::new(value, &mut note);
+    let parsed: Result<Scenario, _> = serde_path_to_error::deserialize(de);
+    let mut problems: Vec<(String, String)> = ignored
+        .into_iter()
+        .map(|p| (p.clone(), format!("unknown key `{p}`")))
+        .collect();
+    match parsed {
+        Ok(s) => {
+            // Keys inside internally tagged enums are buffered by serde and not reported as
+            // ignored: compare with what the scenario holds.
+            let kept = serde_json::to_value(&s).map_err(|e| {
+                crate::errors::InternalError::new_err(format!("scenario to JSON: {e}"))
+            })?;
+            unknown_keys(value, &kept, "", &mut problems);
+            problems.dedup();
+            if problems.is_empty() {
+                return Ok(s);
+            }
+        }
+        Err(e) => {
+            let path = dotted(&e.path().to_string());
+            problems.push((path.clone(), format!("{path}: {}", e.inner())));
+        }
+    }
+    Err(scenario_problems(problems))
+}
+
+/// Every key of `given` that `kept` (the deserialized scenario, serialized again) lacks.
+fn unknown_keys(
+    given: &serde_json::Value,
+    kept: &serde_json::Value,
+    path: &str,
+    out: &mut Vec<(String, String)>,
+) {
+    use serde_json::Value;
+    let at = |k: &str| {
+        if path.is_empty() {
+            k.to_owned()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match (given, kept) {
+        (Value::Object(g), Value::Object(k)) => {
+            for (key, v) in g {
+                match k.get(key) {
+                    Some(kv) => unknown_keys(v, kv, &at(key), out),
+                    None => {
+                        let mut known: Vec<&str> = k.keys().map(String::as_str).collect();
+                        known.sort_unstable();
+                        let p = at(key);
+                        out.push((
+                            p.clone(),
+                            format!(
+                                "unknown key `{p}` (the keys here are {})",
+                                known.join(", ")
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+        (Value::Array(g), Value::Array(k)) => {
+            for (i, (gv, kv)) in g.iter().zip(k).enumerate() {
+                unknown_keys(gv, kv, &at(&i.to_string()), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// A ScenarioError of problems located by field (dotted key), not by file position.
+fn scenario_problems(problems: Vec<(String, String)>) -> PyErr {
+    let message = problems
+        .iter()
+        .map(|(_, m)| m.as_str())
+        .collect::<Vec<_>>()
+        .join("; ");
+    let err = ScenarioError::new_err(message);
+    crate::errors::with_attrs(err, |e| {
+        let py = e.py();
+        let list = PyList::empty(py);
+        for (field, m) in &problems {
+            let d = PyDict::new(py);
+            d.set_item("kind", "semantic")?;
+            d.set_item("message", m)?;
+            d.set_item("field", field)?;
+            d.set_item("file", py.None())?;
+            d.set_item("line", py.None())?;
+            d.set_item("column", py.None())?;
+            d.set_item("snippet", py.None())?;
+            d.set_item("help", py.None())?;
+            list.append(d)?;
+        }
+        e.setattr("problems", list)?;
+        e.setattr("file", py.None())?;
+        e.setattr("line", py.None())?;
+        e.setattr("column", py.None())?;
+        Ok(())
     })
+}
+
+/// The resolver's problems with a scenario's file form, each named by its field.
+fn field_errors(err: &lob_scenario::ScenarioError, toml_text: &str) -> PyErr {
+    let problems = err
+        .problems()
+        .iter()
+        .map(|p| {
+            let field = lob_scenario::file_form::field_at(toml_text, p.line).unwrap_or_default();
+            let message = match &p.help {
+                Some(h) => format!("{field}: {} ({h})", p.message),
+                None => format!("{field}: {}", p.message),
+            };
+            (field, message)
+        })
+        .collect();
+    scenario_problems(problems)
 }
 
 /// What one mission gives Python: the summary, the per-LOB records (when kept) and each

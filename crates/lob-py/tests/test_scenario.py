@@ -98,9 +98,10 @@ def test_edit_fields(single: lobcore.Scenario) -> None:
 
 def test_bad_edits_are_refused_and_undone(single: lobcore.Scenario) -> None:
     s = single.copy()
-    with pytest.raises(lobcore.SimulationError, match="speed"):
+    # The file's own range checks, named by field.
+    with pytest.raises(lobcore.ScenarioError, match=r"agent\.speed_mps: `speed_mps` = 0 is out of range"):
         s.agent.speed_mps = 0.0
-    with pytest.raises(lobcore.InputError, match="half-width"):
+    with pytest.raises(lobcore.ScenarioError, match=r"sensor\.epsilon_deg: .*0 < ε < 90"):
         s.sensor.epsilon_deg = 90.0
     with pytest.raises(lobcore.ScenarioError, match="invalid type"):
         s.agent.speed_mps = "fast"
@@ -226,8 +227,8 @@ def test_planner_keys_reach_python(scenarios_dir: pathlib.Path) -> None:
             _nofly_default(scenarios_dir, "keep_out_margin_k = -1.0\n"), "bad.toml"
         )
     assert (info.value.file, info.value.column) == ("bad.toml", 21)
-    with pytest.raises(lobcore.SimulationError, match="keep_out_margin.factor"):
+    with pytest.raises(lobcore.ScenarioError, match=r"planner\.keep_out_margin: `keep_out_margin_k` = -1"):
         edited["planner.keep_out_margin"] = {"uncertainty": {"factor": -1.0, "min_m": 0.5}}
-    with pytest.raises(lobcore.SimulationError, match="guidance.pass_by_m"):
+    with pytest.raises(lobcore.ScenarioError, match=r"planner\.guidance: .*pass_by_m"):
         edited["planner.guidance"] = {"stand_off": {"pass_by_m": 0.0}}
     assert edited["planner.keep_out_margin"] == {"uncertainty": {"factor": 2.0, "min_m": 0.5}}

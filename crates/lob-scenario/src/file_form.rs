@@ -203,6 +203,71 @@ impl Scenario {
     }
 }
 
+/// The field of the resolved scenario that line `line` (1-based) of a
+/// [`Scenario::to_toml`] text holds, as a dotted key of the resolved scenario's data (`targets.1.position`,
+/// `sensor.noise.sigma_deg`, `montecarlo_runs`): where a problem [`Scenario::checked`]
+/// reports is in the edited data. None for a line beyond the text.
+pub fn field_at(toml_text: &str, line: usize) -> Option<String> {
+    let mut table = String::new();
+    let mut counts: Vec<(String, usize)> = Vec::new();
+    for (i, l) in toml_text.lines().enumerate() {
+        let l = l.trim();
+        if let Some(name) = l.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let n = match counts.iter_mut().find(|(k, _)| k == name) {
+                Some((_, n)) => {
+                    *n += 1;
+                    *n
+                }
+                None => {
+                    counts.push((name.to_owned(), 0));
+                    0
+                }
+            };
+            table = format!("{name}.{n}");
+        } else if let Some(name) = l.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            table = name.to_owned();
+        }
+        if i + 1 == line {
+            let key = l
+                .split_once('=')
+                .map(|(k, _)| k.trim())
+                .filter(|_| !l.starts_with('['));
+            return Some(resolved_field(&table, key));
+        }
+    }
+    None
+}
+
+/// A file key (in its table) by the name the resolved scenario gives it.
+fn resolved_field(table: &str, key: Option<&str>) -> String {
+    let base = table.split('.').next().unwrap_or(table);
+    let join = |k: &str| {
+        if table.is_empty() {
+            k.to_owned()
+        } else {
+            format!("{table}.{k}")
+        }
+    };
+    let Some(key) = key else {
+        return table.to_owned();
+    };
+    match (base, key) {
+        ("targets", "xy") => join("position"),
+        ("search_area", "polygon") => join("vertices"),
+        ("planner", "path") => join("path.kind"),
+        ("planner", "orbit_center") => join("path.center"),
+        ("planner", "orbit_radius_m") => join("path.radius_m"),
+        ("planner", "shrink_per_turn_m") => join("path.shrink_per_turn_m"),
+        ("planner", "pass_by_m") => join("guidance"),
+        ("planner", k) if k.starts_with("keep_out_margin") => join("keep_out_margin"),
+        ("fence", _) => "fence".to_owned(),
+        ("montecarlo", k) => format!("montecarlo_{k}"),
+        ("vehicle", "start_time") => join("start_unix_s"),
+        ("integrity", _) => "integrity".to_owned(),
+        _ => join(key),
+    }
+}
+
 fn sensor(s: &Scenario) -> Value {
     let n = &s.sensor;
     let noise = match n.noise {
@@ -328,6 +393,21 @@ mod tests {
         let err = bad.checked().unwrap_err().to_string();
         assert!(err.contains("epsilon_deg"), "{err}");
         assert!(err.contains("speed_mps"), "{err}");
+        let text = bad.to_toml();
+        let err = bad.checked().unwrap_err();
+        let fields: Vec<_> = err
+            .problems()
+            .iter()
+            .filter_map(|p| super::field_at(&text, p.line))
+            .collect();
+        assert!(fields.contains(&"sensor.epsilon_deg".to_owned()), "{fields:?}");
+        assert!(fields.contains(&"agent.speed_mps".to_owned()), "{fields:?}");
+        let mut far = s.clone();
+        far.targets[0].position = [0.0, 300_000.0];
+        let text = far.to_toml();
+        let err = far.checked().unwrap_err();
+        let line = err.problems()[0].line;
+        assert_eq!(super::field_at(&text, line).as_deref(), Some("targets.0.position"));
         let mut seed = s;
         seed.seed = u64::MAX;
         assert!(seed.checked().is_err());

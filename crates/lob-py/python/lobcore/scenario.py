@@ -109,9 +109,9 @@ class Scenario:
     _data: dict[str, Any]
 
     def __init__(self, data: Mapping[str, Any]) -> None:
-        d = copy.deepcopy(dict(data))
-        _lobcore.check_scenario(json.dumps(d))
-        object.__setattr__(self, "_data", d)
+        if not isinstance(data, Mapping):
+            raise TypeError(f"Scenario(data) takes a mapping, got {type(data).__name__}")
+        object.__setattr__(self, "_data", json.loads(_lobcore.check_scenario(dict(data))))
 
     @classmethod
     def from_toml(cls, text: str, name: str = "<string>") -> Scenario:
@@ -175,14 +175,19 @@ class Scenario:
         elif isinstance(value, Scenario):
             raise TypeError("cannot assign a Scenario into a scenario field")
         old = parent[last]
-        parent[last] = copy.deepcopy(value)
+        parent[last] = value
         try:
-            _lobcore.check_scenario(json.dumps(self._data))
-        except (_lobcore.LobError, TypeError, ValueError) as exc:
+            resolved = _lobcore.check_scenario(self._data)
+        except _lobcore.LobError as exc:
+            err = type(exc)(f"{where} = {value!r}: {exc}")
+            for attr in ("problems", "file", "line", "column"):
+                if hasattr(exc, attr):
+                    setattr(err, attr, getattr(exc, attr))
+            raise err from None
+        finally:
             parent[last] = old
-            if isinstance(exc, _lobcore.LobError):
-                raise type(exc)(f"{where} = {value!r}: {exc}") from None
-            raise _lobcore.ScenarioError(f"{where} = {value!r}: {exc}") from None
+        # The scenario as the resolver made it (warnings included) replaces the old one.
+        object.__setattr__(self, "_data", json.loads(resolved))
 
     def __getitem__(self, key: str) -> Any:
         return self._wrap(_split(key))
