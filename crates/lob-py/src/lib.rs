@@ -19,6 +19,8 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     m.add("REGION_CAPACITIES", region::CAPACITIES.to_vec())?;
+    // The CLI's limit on Monte Carlo runs (`lob-cli montecarlo --runs`), the same constant.
+    m.add("MAX_RUNS", lob_scenario::limits::MAX_RUNS)?;
     m.add_class::<region::PyRegion>()?;
     m.add_class::<region::PyWedge>()?;
     m.add_function(wrap_pyfunction!(region::azimuth_to_bearing, m)?)?;

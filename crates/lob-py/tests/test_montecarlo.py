@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import multiprocessing
 import pathlib
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from collections.abc import Callable
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
+from typing import Any, NoReturn, TypeVar
 
 import numpy as np
 import pytest
@@ -12,6 +14,7 @@ import pytest
 import lobcore
 
 RUNS = 12
+T = TypeVar("T")
 
 
 @pytest.fixture(scope="module")
@@ -85,11 +88,36 @@ def test_defaults_and_errors(scenario: lobcore.Scenario) -> None:
     small = scenario.replace({"montecarlo_runs": 3, "montecarlo_seed": 7})
     r = lobcore.monte_carlo(small)
     np.testing.assert_array_equal(r.seeds, [7, 8, 9])
-    assert lobcore.monte_carlo(small, runs=0).runs == 0
-    with pytest.raises(lobcore.InputError, match="runs"):
-        lobcore.monte_carlo(small, runs=-1)
+    for bad in (0, -1):  # as `lob-cli montecarlo --runs 0`: refused, not a median of nothing
+        with pytest.raises(lobcore.InputError, match="runs must be an integer from 1"):
+            lobcore.monte_carlo(small, runs=bad)
     with pytest.raises(lobcore.InputError, match="preset"):
         lobcore.monte_carlo(small, runs=1, preset="fast")  # type: ignore[arg-type]
     pd = pytest.importorskip("pandas")
     df = r.to_pandas()
     assert isinstance(df, pd.DataFrame) and list(df["seed"]) == [7, 8, 9]
+
+
+def test_runs_beyond_the_cli_limit_are_refused_before_any_work(scenario: lobcore.Scenario) -> None:
+    assert lobcore.MAX_RUNS == 1_000_000  # lob_scenario::limits::MAX_RUNS, the CLI's constant
+
+    class NoWork(ThreadPoolExecutor):
+        def submit(self, *args: object, **kwargs: object) -> NoReturn:
+            raise AssertionError("a job was submitted")
+
+    for runs in (10**9, lobcore.MAX_RUNS + 1):
+        with NoWork() as pool, pytest.raises(lobcore.InputError, match=f"from 1 to {lobcore.MAX_RUNS}"):
+            lobcore.monte_carlo(scenario, runs=runs, executor=pool)
+
+
+class OneSeed(ThreadPoolExecutor):
+    """A broken executor: every job runs the first job's seed."""
+
+    def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
+        text, _seed, preset = args
+        return super().submit(fn, text, 100, preset)
+
+
+def test_an_executor_that_runs_one_seed_for_every_job_is_detected(scenario: lobcore.Scenario) -> None:
+    with OneSeed(max_workers=1) as pool, pytest.raises(lobcore.LobError, match="seed 100 for the job of seed 101"):
+        lobcore.monte_carlo(scenario, runs=3, seed=100, executor=pool)

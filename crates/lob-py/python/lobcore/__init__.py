@@ -18,6 +18,7 @@ from __future__ import annotations
 from typing import Any
 
 from ._lobcore import (
+    MAX_RUNS,
     REGION_CAPACITIES,
     TRACK_HISTORY_CAPACITY,
     TRACK_VERTEX_CAPACITY,
@@ -63,6 +64,7 @@ from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 
 __all__ = [
+    "MAX_RUNS",
     "REGION_CAPACITIES",
     "TRACK_HISTORY_CAPACITY",
     "TRACK_VERTEX_CAPACITY",

@@ -1,5 +1,6 @@
 """Native module of lobcore (Rust, pyo3). Import from :mod:`lobcore` instead."""
 
+from collections.abc import Mapping
 from typing import Any, Final, Literal, Self, final, overload
 
 import numpy as np
@@ -20,6 +21,7 @@ __all__ = [
     "LogFileError",
     "InternalError",
     "REGION_CAPACITIES",
+    "MAX_RUNS",
     "Region",
     "Wedge",
     "azimuth_to_bearing",
@@ -56,6 +58,8 @@ __all__ = [
 
 __version__: Final[str]
 REGION_CAPACITIES: Final[list[int]]
+#: Most Monte Carlo runs of one ``monte_carlo`` (the limit of ``lob-cli montecarlo --runs``).
+MAX_RUNS: Final[int]
 
 _ArrayLike = npt.ArrayLike
 _FloatArray = npt.NDArray[np.float64]
@@ -266,7 +270,7 @@ def crlb(positions: _ArrayLike, target: _ArrayLike, sigma: _ArrayLike) -> Crlb: 
 
 def parse_scenario(text: str, file: str = "<string>") -> str: ...
 def load_scenario_file(path: str) -> str: ...
-def check_scenario(json: str) -> None: ...
+def check_scenario(data: str | Mapping[str, Any]) -> str: ...
 def run_summary(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...
 def run_steps(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...
 def monte_carlo_stats(summaries: list[dict[str, Any]], bin_width: int = 1) -> dict[str, Any] | None: ...

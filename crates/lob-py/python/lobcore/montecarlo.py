@@ -137,8 +137,10 @@ def monte_carlo(
     if not isinstance(scenario, Scenario):
         raise _lobcore.InputError(f"scenario must be a lobcore.Scenario, got {type(scenario).__name__}")
     n = int(scenario["montecarlo_runs"]) if runs is None else runs
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
-        raise _lobcore.InputError(f"runs must be a non-negative integer, got {runs!r}")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= _lobcore.MAX_RUNS:
+        raise _lobcore.InputError(
+            f"runs must be an integer from 1 to {_lobcore.MAX_RUNS} (the limit of lob-cli montecarlo), got {n!r}"
+        )
     first = int(scenario["montecarlo_seed"]) if seed is None else _seed(seed)
     if first + n > 2**64:
         raise _lobcore.InputError("seed + runs must stay below 2**64")
@@ -157,6 +159,12 @@ def monte_carlo(
         if own:
             pool.shutdown(wait=True)
     wall = time.perf_counter() - start
+    for expected, summary in zip(seeds, summaries):
+        if summary.get("seed") != expected:
+            raise _lobcore.LobError(
+                f"the executor returned the run of seed {summary.get('seed')!r} for the job of seed {expected}: "
+                "its results do not belong to the seeds they would be labelled with"
+            )
     finals = [_final(s) for s in summaries]
     nan = float("nan")
     return MonteCarloResult(
