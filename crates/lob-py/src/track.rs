@@ -20,7 +20,9 @@ use lob_core::vocabulary::Named;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
+use pyo3::sync::MutexExt;
 use pyo3::IntoPyObjectExt;
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use crate::convert::{self, ObservationArgs};
 use crate::ellipse::PyEllipse;
@@ -315,8 +317,17 @@ impl PyLobOutcome {
 /// (SPEC §6), and the track answers its region, estimate, covariance, CRLB, ellipse and
 /// whether it is bounded and acquired. Capacity: 64 region vertices and 1024 LOBs of
 /// history (`TRACK_VERTEX_CAPACITY`, `TRACK_HISTORY_CAPACITY`).
-#[pyclass(module = "lobcore", name = "Track")]
+///
+/// A track may be shared between threads: every call holds the track's lock (waiting for
+/// it with the GIL released), so calls from several threads run one after another, never
+/// at once, and none fails because another is running.
+#[pyclass(module = "lobcore", name = "Track", frozen)]
 pub struct PyTrack {
+    state: Mutex<TrackState>,
+}
+
+/// The state behind a `lobcore.Track`: its settings, the core track and the calls made.
+struct TrackState {
     area: Area,
     config: TrackConfig,
     /// Built at the first LOB when the search area is centred on the first fix.
@@ -325,6 +336,25 @@ pub struct PyTrack {
 }
 
 impl PyTrack {
+    fn wrap(state: TrackState) -> Self {
+        PyTrack {
+            state: Mutex::new(state),
+        }
+    }
+
+    /// The track's lock, waited for with the GIL released (pyo3's `lock_py_attached`), so a
+    /// thread holding it can always take the GIL back. A panic never poisons it for good:
+    /// the core's panics are caught inside (`guard`).
+    fn state(&self) -> MutexGuard<'_, TrackState> {
+        Python::attach(|py| {
+            self.state
+                .lock_py_attached(py)
+                .unwrap_or_else(PoisonError::into_inner)
+        })
+    }
+}
+
+impl TrackState {
     fn build(area: &Area, config: TrackConfig, first_fix: Point) -> PyResult<Box<CoreTrack>> {
         let track = match area {
             Area::Square {
@@ -400,12 +430,19 @@ impl PyTrack {
         } else {
             Some(Self::build(&self.area, self.config, Point::zeros())?)
         };
-        Ok(PyTrack {
+        Ok(TrackState {
             area: self.area.clone(),
             config: self.config,
             track,
             ops: Vec::new(),
         })
+    }
+
+    fn resume(&mut self) {
+        if let Some(t) = self.track.as_mut() {
+            t.resume();
+            self.ops.push(Op::Resume);
+        }
     }
 
     fn replay(&mut self, py: Python<'_>, ops: &[Op]) -> PyResult<()> {
@@ -517,13 +554,13 @@ impl PyTrack {
             position_sigma_k: position_sigma_k.unwrap_or(d.position_sigma_k),
         };
         config.validate().or_py()?;
-        let track = PyTrack {
+        let track = TrackState {
             area,
             config,
             track: None,
             ops: Vec::new(),
         };
-        track.fresh()
+        Ok(PyTrack::wrap(track.fresh()?))
     }
 
     /// Add one LOB taken at (x, y) (metres, local frame) with bearing `bearing_deg`
@@ -534,7 +571,7 @@ impl PyTrack {
     #[pyo3(signature = (x, y, bearing_deg, epsilon_deg, sigma_deg=None, *, weight=1.0, time_s=0.0, id=None, position_sigma_m=0.0, convention="math"))]
     #[allow(clippy::too_many_arguments)]
     fn add(
-        &mut self,
+        &self,
         py: Python<'_>,
         x: f64,
         y: f64,
@@ -547,9 +584,10 @@ impl PyTrack {
         position_sigma_m: f64,
         convention: &str,
     ) -> PyResult<PyLobOutcome> {
+        let mut st = self.state();
         let id = match id {
             Some(i) => convert::lob_id(i)?,
-            None => self.next_id(),
+            None => st.next_id(),
         };
         let args = ObservationArgs {
             x,
@@ -562,8 +600,8 @@ impl PyTrack {
             position_sigma_m,
         };
         let obs = convert::observation(id, &args, convention, "")?;
-        let outcome = self.add_core(py, obs)?;
-        Self::check_input(&outcome, "")?;
+        let outcome = st.add_core(py, obs)?;
+        TrackState::check_input(&outcome, "")?;
         Ok(PyLobOutcome::of(&outcome))
     }
 
@@ -574,7 +612,7 @@ impl PyTrack {
     #[pyo3(signature = (positions, bearings_deg, epsilon_deg, sigma_deg=None, *, weight=None, time_s=None, ids=None, position_sigma_m=None, convention="math"))]
     #[allow(clippy::too_many_arguments)]
     fn extend(
-        &mut self,
+        &self,
         py: Python<'_>,
         positions: &Bound<'_, PyAny>,
         bearings_deg: &Bound<'_, PyAny>,
@@ -586,6 +624,7 @@ impl PyTrack {
         position_sigma_m: Option<&Bound<'_, PyAny>>,
         convention: &str,
     ) -> PyResult<Vec<PyLobOutcome>> {
+        let mut st = self.state();
         let p = convert::points(positions, "positions")?;
         let n = p.len();
         let b = convert::vector(bearings_deg, n, "bearings_deg")?;
@@ -597,7 +636,7 @@ impl PyTrack {
         let w = convert::column(weight, n, 1.0, "weight")?;
         let t = convert::column(time_s, n, 0.0, "time_s")?;
         let ps = convert::column(position_sigma_m, n, 0.0, "position_sigma_m")?;
-        let first = self.next_id();
+        let first = st.next_id();
         let id_list: Vec<u32> = match ids {
             None => (0..n as u32).map(|i| first + i).collect(),
             Some(o) => {
@@ -638,13 +677,13 @@ impl PyTrack {
         if n == 0 {
             return Ok(out);
         }
-        if self.track.is_none() {
-            self.track = Some(Self::build(&self.area, self.config, obs[0].position)?);
+        if st.track.is_none() {
+            st.track = Some(TrackState::build(&st.area, st.config, obs[0].position)?);
         }
-        let Some(track) = self.track.as_mut() else {
+        let TrackState { track, ops, .. } = &mut *st;
+        let Some(track) = track.as_mut() else {
             return Err(crate::errors::InternalError::new_err("track not built"));
         };
-        let ops = &mut self.ops;
         let results: Vec<PyResult<LobOutcome>> = py.detach(|| {
             let mut results = Vec::with_capacity(n);
             for o in &obs {
@@ -669,75 +708,81 @@ impl PyTrack {
         });
         for (i, r) in results.into_iter().enumerate() {
             let outcome = r?;
-            Self::check_input(&outcome, &format!(" row {i}"))?;
+            TrackState::check_input(&outcome, &format!(" row {i}"))?;
             out.push(PyLobOutcome::of(&outcome));
         }
         Ok(out)
     }
 
     /// Clear a `stop` policy's stop: the refused LOB stays rejected, later LOBs are checked.
-    fn resume(&mut self) {
-        if let Some(t) = self.track.as_mut() {
-            t.resume();
-            self.ops.push(Op::Resume);
-        }
+    fn resume(&self) {
+        self.state().resume();
     }
 
     /// The feasible region F, counter-clockwise vertices as an (n, 2) array, metres (empty
     /// before the first LOB when the search area is centred on the first fix).
     #[getter]
     fn region<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let v = self.core().map(|t| t.region().vertices()).unwrap_or(&[]);
+        let st = self.state();
+        let v = st.core().map(|t| t.region().vertices()).unwrap_or(&[]);
         convert::points_to_array(py, v)
     }
 
     /// Is the region bounded by the LOBs (no search-area edge left)?
     #[getter]
     fn bounded(&self) -> bool {
-        self.core().is_some_and(CoreTrack::is_bounded)
+        let st = self.state();
+        st.core().is_some_and(CoreTrack::is_bounded)
     }
 
     /// Has the acquire rule been met (SPEC §5.1)? Once acquired, a track stays acquired.
     #[getter]
     fn acquired(&self) -> bool {
-        self.core().is_some_and(CoreTrack::is_acquired)
+        let st = self.state();
+        st.core().is_some_and(CoreTrack::is_acquired)
     }
 
     /// Is the track stopped (a `stop` policy refusal; call `resume` to go on)?
     #[getter]
     fn stopped(&self) -> bool {
-        self.core().is_some_and(CoreTrack::is_stopped)
+        let st = self.state();
+        st.core().is_some_and(CoreTrack::is_stopped)
     }
 
     /// Has the selected ellipse reached `goal_semi_major_m`?
     #[getter]
     fn reached_goal(&self) -> bool {
-        self.core().is_some_and(CoreTrack::reached_goal)
+        let st = self.state();
+        st.core().is_some_and(CoreTrack::reached_goal)
     }
 
     /// The sequence number (`LobOutcome.index`) of the LOB that reached the goal, or None.
     #[getter]
     fn reached_goal_at(&self) -> Option<u32> {
-        self.core().and_then(CoreTrack::reached_goal_at)
+        let st = self.state();
+        st.core().and_then(CoreTrack::reached_goal_at)
     }
 
     /// LOBs submitted (every `add`, including rejected ones).
     #[getter]
     fn submitted(&self) -> u32 {
-        self.core().map_or(0, CoreTrack::submitted)
+        let st = self.state();
+        st.core().map_or(0, CoreTrack::submitted)
     }
 
     /// LOBs that were inconsistent on arrival.
     #[getter]
     fn inconsistent(&self) -> u32 {
-        self.core().map_or(0, CoreTrack::inconsistent)
+        let st = self.state();
+        st.core().map_or(0, CoreTrack::inconsistent)
     }
 
     /// The reported estimate, (2,) metres: the selected ellipse's centre once the region is
     /// bounded, else the point estimate; None before it can be computed.
     #[getter]
     fn estimate<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.core()
+        let st = self.state();
+        st.core()
             .and_then(CoreTrack::estimate)
             .map(|p| convert::point_to_array(py, p))
     }
@@ -746,16 +791,18 @@ impl PyTrack {
     /// or None.
     #[getter]
     fn point_estimate(&self) -> Option<PyEstimate> {
-        self.core().and_then(|t| {
+        let st = self.state();
+        st.core().and_then(|t| {
             t.point_estimate()
-                .map(|e| PyEstimate::new(*e, self.config.estimator))
+                .map(|e| PyEstimate::new(*e, st.config.estimator))
         })
     }
 
     /// The point estimate's covariance (2, 2), m², or None.
     #[getter]
     fn covariance<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
-        self.core()
+        let st = self.state();
+        st.core()
             .and_then(CoreTrack::point_estimate)
             .and_then(|e| e.covariance)
             .map(|c| convert::matrix_to_array(py, &c))
@@ -765,13 +812,15 @@ impl PyTrack {
     /// None before there is a point estimate.
     #[getter]
     fn crlb(&self) -> Option<PyCrlb> {
-        self.core().and_then(CoreTrack::crlb).map(PyCrlb::from)
+        let st = self.state();
+        st.core().and_then(CoreTrack::crlb).map(PyCrlb::from)
     }
 
     /// The 1σ semi-major axis of the CRLB at the point estimate, metres, or None.
     #[getter]
     fn crlb_semi_major(&self) -> Option<f64> {
-        self.core()
+        let st = self.state();
+        st.core()
             .and_then(CoreTrack::crlb)
             .map(|j| j.semi_major_m())
     }
@@ -779,7 +828,8 @@ impl PyTrack {
     /// The selected ellipse of the region (a lobcore.Ellipse), or None while unbounded.
     #[getter]
     fn ellipse(&self) -> Option<PyEllipse> {
-        self.core()
+        let st = self.state();
+        st.core()
             .and_then(CoreTrack::ellipse)
             .map(PyEllipse::from)
     }
@@ -787,13 +837,15 @@ impl PyTrack {
     /// The selected ellipse's semi-major axis, metres, or None while unbounded.
     #[getter]
     fn semi_major(&self) -> Option<f64> {
-        self.core().and_then(CoreTrack::semi_major_m)
+        let st = self.state();
+        st.core().and_then(CoreTrack::semi_major_m)
     }
 
     /// The settings (the keywords of the constructor, with defaults filled in).
     #[getter]
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        self.config_dict(py)
+        let st = self.state();
+        st.config_dict(py)
     }
 
     /// Every LOB that reached the region check, in arrival order, as columns of numpy
@@ -803,7 +855,8 @@ impl PyTrack {
     /// (`"active"`, `"rejected"` on arrival, `"dropped"` later).
     #[getter]
     fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let lobs: Vec<_> = self
+        let st = self.state();
+        let lobs: Vec<_> = st
             .core()
             .map(|t| t.history().collect())
             .unwrap_or_default();
@@ -831,12 +884,13 @@ impl PyTrack {
 
     /// An independent copy.
     fn copy(&self) -> Self {
-        PyTrack {
-            area: self.area.clone(),
-            config: self.config,
-            track: self.track.clone(),
-            ops: self.ops.clone(),
-        }
+        let st = self.state();
+        PyTrack::wrap(TrackState {
+            area: st.area.clone(),
+            config: st.config,
+            track: st.track.clone(),
+            ops: st.ops.clone(),
+        })
     }
 
     fn __copy__(&self) -> Self {
@@ -851,7 +905,7 @@ impl PyTrack {
     /// Pickle support: the settings and the calls made, replayed on unpickling.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
-        let this = slf.borrow();
+        let this = slf.get().state();
         let state = PyDict::new(py);
         state.set_item("search_area", this.area.to_py(py)?)?;
         state.set_item("config", this.config_dict(py)?)?;
@@ -867,7 +921,8 @@ impl PyTrack {
         )
     }
 
-    fn __setstate__(&mut self, py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<()> {
+    fn __setstate__(&self, py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let mut st = self.state();
         let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
             state
                 .get_item(k)?
@@ -901,22 +956,27 @@ impl PyTrack {
             .try_iter()?
             .map(|o| op_from_py(&o?))
             .collect::<PyResult<_>>()?;
-        *self = fresh;
-        self.replay(py, &ops)
+        *st = fresh
+            .state
+            .into_inner()
+            .unwrap_or_else(PoisonError::into_inner);
+        st.replay(py, &ops)
     }
 
     fn __len__(&self) -> usize {
-        self.core().map_or(0, CoreTrack::len)
+        let st = self.state();
+        st.core().map_or(0, CoreTrack::len)
     }
 
     fn __repr__(&self) -> String {
-        let t = self.core();
+        let st = self.state();
+        let t = st.core();
         format!(
             "Track(policy={:?}, lobs={}, bounded={}, acquired={}, semi_major={})",
-            self.config.policy.name(),
-            self.__len__(),
-            if self.bounded() { "True" } else { "False" },
-            if self.acquired() { "True" } else { "False" },
+            st.config.policy.name(),
+            t.map_or(0, CoreTrack::len),
+            if t.is_some_and(CoreTrack::is_bounded) { "True" } else { "False" },
+            if t.is_some_and(CoreTrack::is_acquired) { "True" } else { "False" },
             t.and_then(CoreTrack::semi_major_m)
                 .map_or("None".to_owned(), |a| format!("{a:?}"))
         )
