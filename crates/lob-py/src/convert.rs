@@ -19,12 +19,72 @@ use pyo3::types::{PyDict, PyTuple};
 
 use crate::errors::{input_error, OrPyErr};
 
-/// Any array-like as an owned float64 array.
+/// Any array-like of numbers as an owned float64 array. Refused, naming the argument: a
+/// masked array with a masked element (the mask is never ignored: drop or fill those
+/// values first), and arrays of strings, bytes, dates, times or other objects (a
+/// `datetime64` or a text column is not a number of metres or degrees).
 pub fn array_f64(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<ArrayD<f64>> {
-    let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj.extract().map_err(|e: PyErr| {
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let mut obj = obj.clone();
+    if obj.is_instance(&np.getattr("ma")?.getattr("MaskedArray")?)? {
+        let mask = np.getattr("ma")?.call_method1("getmaskarray", (&obj,))?;
+        let masked = np.call_method1("argwhere", (mask,))?;
+        if masked.len()? > 0 {
+            let first: Vec<usize> = masked.get_item(0)?.extract()?;
+            let at: Vec<String> = first.iter().map(ToString::to_string).collect();
+            return Err(input_error(format!(
+                "{what}[{}] is masked ({} masked values): lobcore does not guess masked values; drop or fill them first",
+                at.join(", "),
+                masked.len()?
+            )));
+        }
+        obj = obj.getattr("data")?;
+    }
+    let plain = np.call_method1("asarray", (&obj,)).map_err(|e| {
         input_error(format!(
             "{what} must be an array of numbers ({})",
-            e.value(obj.py())
+            e.value(py)
+        ))
+    })?;
+    let kind: String = plain.getattr("dtype")?.getattr("kind")?.extract()?;
+    let refused = match kind.as_str() {
+        "U" | "S" => Some("text"),
+        "M" => Some("dates (datetime64)"),
+        "m" => Some("time spans (timedelta64)"),
+        "V" => Some("structured records"),
+        "O" => {
+            let numbers = py
+                .import("numbers")?
+                .getattr("Real")?;
+            let flat = plain.call_method0("ravel")?;
+            let mut bad = None;
+            for item in flat.try_iter()? {
+                let item = item?;
+                if !item.is_instance(&numbers)? {
+                    bad = Some(item.get_type().name()?.to_string());
+                    break;
+                }
+            }
+            if let Some(kind) = bad {
+                return Err(input_error(format!(
+                    "{what} must be an array of numbers, got an element of type {kind}"
+                )));
+            }
+            None
+        }
+        _ => None,
+    };
+    if let Some(kind) = refused {
+        return Err(input_error(format!(
+            "{what} must be an array of numbers, got {kind} (dtype {})",
+            plain.getattr("dtype")?
+        )));
+    }
+    let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = plain.extract().map_err(|e: PyErr| {
+        input_error(format!(
+            "{what} must be an array of numbers ({})",
+            e.value(py)
         ))
     })?;
     Ok(array.as_array().to_owned())
@@ -216,6 +276,20 @@ pub fn matrix(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix2> {
     Ok(Matrix2::new(a[[0, 0]], a[[0, 1]], a[[1, 0]], a[[1, 1]]))
 }
 
+/// A symmetric 2×2 matrix (a covariance): shape (2, 2), finite, the off-diagonal entries
+/// equal to within 1e-9 of the largest entry.
+pub fn symmetric_matrix(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix2> {
+    let m = matrix(obj, what)?;
+    let (a, b, c, d) = (m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
+    let scale = a.abs().max(b.abs()).max(c.abs()).max(d.abs());
+    if (b - c).abs() > 1e-9 * scale {
+        return Err(input_error(format!(
+            "{what} must be symmetric (a covariance), got [[{a}, {b}], [{c}, {d}]]"
+        )));
+    }
+    Ok(m)
+}
+
 /// A 2×2 matrix as a (2, 2) float64 array.
 pub fn matrix_to_array<'py>(py: Python<'py>, m: &Matrix2) -> Bound<'py, PyArray2<f64>> {
     let mut a = Array2::<f64>::zeros((2, 2));
@@ -293,10 +367,22 @@ pub fn serde_name<T: serde::Serialize>(value: &T) -> PyResult<String> {
     }
 }
 
+/// The range a bearing in degrees is accepted in (either convention), as in a log's
+/// `bearing_deg` column: one or two turns either way is a direction; beyond it a number
+/// is not a bearing.
+pub const BEARING_DEG_RANGE: (f64, f64) = (-360.0, 360.0);
+
 /// How a bearing is given: `"math"` (counter-clockwise from east) or `"azimuth"`
-/// (clockwise from north), degrees; returns the math-convention angle (SPEC §2).
+/// (clockwise from north), degrees in [`BEARING_DEG_RANGE`]; returns the math-convention
+/// angle (SPEC §2).
 pub fn bearing_deg(value_deg: f64, convention: &str, what: &str) -> PyResult<Angle> {
     let v = scalar(value_deg, what)?;
+    let (low, high) = BEARING_DEG_RANGE;
+    if !(low..=high).contains(&v) {
+        return Err(input_error(format!(
+            "{what} = {v:?} is out of range [{low}, {high}] degrees"
+        )));
+    }
     match convention {
         "math" => Ok(Angle::from_deg(v)),
         "azimuth" => Ok(Azimuth::from_deg(v).to_angle()),

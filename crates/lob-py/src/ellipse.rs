@@ -69,7 +69,7 @@ impl PyEllipse {
         k: f64,
     ) -> PyResult<Self> {
         let center = convert::point(center, "center")?;
-        let cov = convert::matrix(covariance, "covariance")?;
+        let cov = convert::symmetric_matrix(covariance, "covariance")?;
         guard(|| {
             Ellipse::from_covariance(center, &cov, k)
                 .or_py()

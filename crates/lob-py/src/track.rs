@@ -798,6 +798,17 @@ impl PyTrack {
         })
     }
 
+    /// Why `point_estimate` is None, as the estimator's message (too few LOBs, (nearly)
+    /// parallel bearings, weights too far apart to solve, no convergence); None while there
+    /// is a point estimate.
+    #[getter]
+    fn point_estimate_error(&self) -> Option<String> {
+        let st = self.state();
+        st.core()
+            .and_then(CoreTrack::point_estimate_error)
+            .map(|e| e.to_string())
+    }
+
     /// The point estimate's covariance (2, 2), m², or None.
     #[getter]
     fn covariance<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {

@@ -115,6 +115,8 @@ pub struct Track<const N: usize, const L: usize> {
     meta: heapless::Vec<LobMeta, L>,
     ple: PleAccumulator,
     point: Option<PointEstimate>,
+    /// Why there is no point estimate (None while there is one).
+    point_error: Option<EstimateError>,
     ellipse: Option<Ellipse>,
     acquired: bool,
     reached_at: Option<u32>,
@@ -146,6 +148,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
             meta: heapless::Vec::new(),
             ple: PleAccumulator::new(),
             point: None,
+            point_error: None,
             ellipse: None,
             acquired: false,
             reached_at: None,
@@ -317,6 +320,14 @@ impl<const N: usize, const L: usize> Track<N, L> {
     #[must_use]
     pub fn point_estimate(&self) -> Option<&PointEstimate> {
         self.point.as_ref()
+    }
+
+    /// Why [`Track::point_estimate`] is `None`: the configured estimator's error over the
+    /// active LOBs (too few, (nearly) parallel, weights too far apart to solve, …); `None`
+    /// while there is a point estimate or before the first LOB.
+    #[must_use]
+    pub fn point_estimate_error(&self) -> Option<EstimateError> {
+        self.point_error
     }
 
     /// The selected ellipse of the region (SPEC §4), once the region is bounded.
@@ -554,8 +565,8 @@ impl<const N: usize, const L: usize> Track<N, L> {
     }
 
     fn update_estimates(&mut self) {
-        self.point = match self.config.estimator {
-            Estimator::Ple => self.fix(&[]).ok(),
+        let fixed = match self.config.estimator {
+            Estimator::Ple => self.fix(&[]),
             _ => {
                 // The weighted estimators use the effective bearing variance
                 // σ² + (σ_pos/r)² (SPEC §6), r the range to the previous estimate.
@@ -567,9 +578,11 @@ impl<const N: usize, const L: usize> Track<N, L> {
                         lob.sigma_rad = effective_sigma_rad(lob.sigma_rad, *s_pos, r);
                     }
                 }
-                self.fix(&lobs).ok()
+                self.fix(&lobs)
             }
         };
+        self.point_error = fixed.err();
+        self.point = fixed.ok();
         self.ellipse = if self.region.region().is_bounded() {
             ellipse_of(self.config.ellipse, self.region.region().vertices()).ok()
         } else {

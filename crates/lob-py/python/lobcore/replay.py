@@ -14,7 +14,7 @@ import os
 from collections.abc import Mapping
 from typing import Any, Literal
 
-from ._lobcore import ReplayResult, replay_path, replay_table
+from ._lobcore import InputError, ReplayResult, replay_path, replay_table
 
 __all__ = ["replay", "ReplayResult"]
 
@@ -27,6 +27,8 @@ def _cell(v: Any) -> Any:
         return v
     if isinstance(v, bool):
         return v  # refused by the native reader with a clear message
+    if isinstance(v, int) and abs(v) > 2**53:
+        return str(v)  # kept exact (as the CSV's text): a float would merge nearby labels
     try:
         x = float(v)
     except (TypeError, ValueError):
@@ -38,6 +40,9 @@ def _table(data: Any) -> tuple[list[str], list[list[Any]]]:
     """Headers and columns of a pandas DataFrame or a mapping of column name → values."""
     if hasattr(data, "columns") and hasattr(data, "__getitem__"):
         headers = [str(c) for c in data.columns]
+        twice = sorted({h for h in headers if headers.count(h) > 1})
+        if twice:
+            raise InputError(f"replay: the DataFrame has duplicate columns {twice}: each column must appear once")
         columns = [[_cell(v) for v in data[c].tolist()] for c in data.columns]
         return headers, columns
     if isinstance(data, Mapping):
