@@ -114,9 +114,8 @@ pub struct Track<const N: usize, const L: usize> {
     region: ConsistentRegion<N, L>,
     meta: heapless::Vec<LobMeta, L>,
     ple: PleAccumulator,
-    point: Option<PointEstimate>,
-    /// Why there is no point estimate (None while there is one).
-    point_error: Option<EstimateError>,
+    /// The point estimate, or why there is none.
+    point: Result<PointEstimate, EstimateError>,
     ellipse: Option<Ellipse>,
     acquired: bool,
     reached_at: Option<u32>,
@@ -147,8 +146,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
             region: ConsistentRegion::from_region(initial),
             meta: heapless::Vec::new(),
             ple: PleAccumulator::new(),
-            point: None,
-            point_error: None,
+            point: Err(EstimateError::TooFewLobs { needed: 2, got: 0 }),
             ellipse: None,
             acquired: false,
             reached_at: None,
@@ -319,15 +317,15 @@ impl<const N: usize, const L: usize> Track<N, L> {
     /// than two LOBs, parallel bearings, no convergence).
     #[must_use]
     pub fn point_estimate(&self) -> Option<&PointEstimate> {
-        self.point.as_ref()
+        self.point.as_ref().ok()
     }
 
     /// Why [`Track::point_estimate`] is `None`: the configured estimator's error over the
     /// active LOBs (too few, (nearly) parallel, weights too far apart to solve, …); `None`
-    /// while there is a point estimate or before the first LOB.
+    /// while there is a point estimate.
     #[must_use]
     pub fn point_estimate_error(&self) -> Option<EstimateError> {
-        self.point_error
+        self.point.err()
     }
 
     /// The selected ellipse of the region (SPEC §4), once the region is bounded.
@@ -342,7 +340,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
     pub fn estimate(&self) -> Option<Point> {
         self.ellipse
             .map(|e| e.center)
-            .or(self.point.map(|p| p.position))
+            .or(self.point.ok().map(|p| p.position))
     }
 
     /// The semi-major axis of the selected ellipse, metres (`None` while unbounded).
@@ -371,7 +369,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
     /// The CRLB (SPEC §4.5) at the point estimate: the Fisher information there.
     #[must_use]
     pub fn crlb(&self) -> Option<FisherInformation> {
-        self.point.map(|p| self.information_at(p.position))
+        self.point.ok().map(|p| self.information_at(p.position))
     }
 
     /// The calibrated confidence ellipse of the configured estimator's fix over the active
@@ -572,7 +570,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
                 // σ² + (σ_pos/r)² (SPEC §6), r the range to the previous estimate.
                 let (mut lobs, mut position_sigmas) = (heapless::Vec::new(), heapless::Vec::new());
                 self.estimator_lobs(&mut lobs, &mut position_sigmas);
-                if let Some(prev) = self.point.map(|p| p.position) {
+                if let Ok(prev) = self.point.map(|p| p.position) {
                     for (lob, s_pos) in lobs.iter_mut().zip(position_sigmas.iter()) {
                         let r = (prev - lob.position).norm();
                         lob.sigma_rad = effective_sigma_rad(lob.sigma_rad, *s_pos, r);
@@ -581,8 +579,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
                 self.fix(&lobs)
             }
         };
-        self.point_error = fixed.err();
-        self.point = fixed.ok();
+        self.point = fixed;
         self.ellipse = if self.region.region().is_bounded() {
             ellipse_of(self.config.ellipse, self.region.region().vertices()).ok()
         } else {
@@ -591,7 +588,7 @@ impl<const N: usize, const L: usize> Track<N, L> {
     }
 
     fn acquire_rule(&self) -> bool {
-        let Some(p) = self.point else {
+        let Ok(p) = self.point else {
             return false;
         };
         let min = u32::from(self.config.acquire_min_lobs);
