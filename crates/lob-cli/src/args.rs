@@ -96,6 +96,10 @@ pub enum Command {
         "  lob-cli export out/single/summary.json --out out/single-again\n",
     ))]
     Export(ExportArgs),
+    /// Fly a vehicle to the emitter: bearings from a direction finder, guidance to the
+    /// autopilot over MAVLink (docs/live.md).
+    #[command(after_help = crate::commands::live::AFTER_HELP)]
+    Live(crate::commands::live::LiveArgs),
 }
 
 /// Output format of a command.

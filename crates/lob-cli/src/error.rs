@@ -45,6 +45,15 @@ pub enum CliError {
     /// A bug (exit 1).
     #[error("internal error: {0}")]
     Internal(String),
+    /// A live session ended without its goal (`lob-cli live`; the code is the outcome's,
+    /// docs/live.md).
+    #[error("{message}")]
+    LiveEnded {
+        /// What ended it.
+        message: String,
+        /// The exit code.
+        code: u8,
+    },
 }
 
 impl CliError {
@@ -63,6 +72,7 @@ impl CliError {
             CliError::Mission(_) => 6,
             CliError::Inconsistent(_) => 7,
             CliError::Validation { code, .. } => *code,
+            CliError::LiveEnded { code, .. } => *code,
         }
     }
 }

@@ -31,6 +31,7 @@ fn main() -> ExitCode {
         args::Command::Validate(a) => commands::validate::run(a),
         args::Command::Replay(a) => commands::replay::run(a),
         args::Command::Export(a) => commands::export::run(a),
+        args::Command::Live(a) => commands::live::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod export;
+pub mod live;
 pub mod montecarlo;
 pub mod replay;
 pub mod replay_run;
