@@ -76,8 +76,7 @@ class Run:
             "10",
             "--airborne-alt-m",
             "30",
-            "--max-duration-s",
-            str(WALL_LIMIT_S - 10),
+            *(["--max-duration-s", str(WALL_LIMIT_S - 10)] if "--max-duration-s" not in self.extra else []),
             *self.extra,
         ]
 

@@ -406,6 +406,9 @@ impl<'c> Loop<'c> {
     fn command(&mut self, command: u16, params: [f32; 7]) -> Result<(), String> {
         let name = link::command_name(command);
         for confirmation in 0..3u8 {
+            if self.last_message.elapsed() > self.cfg.link_timeout {
+                break;
+            }
             let m = self.link.command_long(command, params, confirmation)?;
             self.link.send(&m)?;
             self.log_sent(&name, &format!("{params:?} confirmation {confirmation}"));
@@ -896,9 +899,23 @@ impl<'c> Loop<'c> {
         }
     }
 
+    /// A failed command: link loss when the autopilot went silent, else a safe stop.
+    fn failed(&mut self, e: String) -> LiveOutcome {
+        let silent = self.last_message.elapsed();
+        if silent > self.cfg.link_timeout {
+            let text = format!("link lost: no message from the autopilot for {:.1} s ({e})", silent.as_secs_f64());
+            self.event(&text);
+            self.course_deg = None;
+            return LiveOutcome::LinkLost {
+                silent_s: silent.as_secs_f64(),
+            };
+        }
+        self.safe_stop(e)
+    }
+
     fn step(&mut self) -> Option<LiveOutcome> {
         if let Some(e) = self.fail.take() {
-            return Some(self.safe_stop(e));
+            return Some(self.failed(e));
         }
         if let Some(max) = self.cfg.max_duration {
             if self.started.elapsed() > max {
@@ -939,7 +956,7 @@ impl<'c> Loop<'c> {
             None => {}
         }
         if let Some(e) = self.fail.take() {
-            return Some(self.safe_stop(e));
+            return Some(self.failed(e));
         }
         let _ = self.session.tick();
         // Link loss (wall clock: the link is lob's own).
@@ -972,7 +989,7 @@ impl<'c> Loop<'c> {
                 if self.airborne() {
                     self.event("vehicle armed and airborne: taking over");
                     if let Err(e) = self.take_over() {
-                        return Some(self.safe_stop(e));
+                        return Some(self.failed(e));
                     }
                 }
             }
