@@ -45,4 +45,7 @@ if [ -f scripts/test-python.sh ]; then
   bash scripts/test-python.sh
 fi
 
+step "live loop against loopback peers (fake ArduPilot, fake KrakenSDR)"
+bash scripts/test-live.sh
+
 step "all tests passed"

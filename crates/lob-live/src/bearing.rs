@@ -219,7 +219,8 @@ pub fn parse_generic(line: &str) -> Result<Option<ReceivedBearing>, String> {
 mod tests {
     use super::*;
 
-    const KRAKEN: &str = "1700000000123,350.5,42.0,-30.1,433000000,UCA,120,lob-test,-20.2,-67.5,88.0,,0";
+    const KRAKEN: &str =
+        "1700000000123,350.5,42.0,-30.1,433000000,UCA,120,lob-test,-20.2,-67.5,88.0,,0";
 
     #[test]
     fn a_kraken_line_is_relative_to_the_array() {
@@ -235,8 +236,11 @@ mod tests {
 
     #[test]
     fn a_malformed_kraken_line_is_a_clear_error() {
-        let e = parse_kraken("1700000000123,abc,42,-30,433000000,UCA,1,s,-20.2,-67.5,,,", 0.0)
-            .unwrap_err();
+        let e = parse_kraken(
+            "1700000000123,abc,42,-30,433000000,UCA,1,s,-20.2,-67.5,,,",
+            0.0,
+        )
+        .unwrap_err();
         assert!(e.contains("doa"), "{e}");
         let e = parse_kraken("hello world", 0.0).unwrap_err();
         assert!(e.contains("KrakenSDR"), "{e}");
@@ -244,9 +248,11 @@ mod tests {
 
     #[test]
     fn generic_lines_in_json_and_csv_agree() {
-        let j = parse_generic(r#"{"time_s": 12.5, "bearing_deg": 370, "reference": "north", "confidence": 50}"#)
-            .unwrap()
-            .unwrap();
+        let j = parse_generic(
+            r#"{"time_s": 12.5, "bearing_deg": 370, "reference": "north", "confidence": 50}"#,
+        )
+        .unwrap()
+        .unwrap();
         let c = parse_generic("12.5,370,north,50").unwrap().unwrap();
         assert_eq!(j, c);
         assert_eq!(c.bearing_deg, 10.0);
@@ -260,9 +266,15 @@ mod tests {
     #[test]
     fn bad_generic_lines_say_what_is_wrong() {
         assert!(parse_generic("1,2").unwrap_err().contains("2 fields"));
-        assert!(parse_generic("1,x,north").unwrap_err().contains("bearing_deg"));
-        assert!(parse_generic("1,2,up").unwrap_err().contains("reference `up`"));
-        assert!(parse_generic(r#"{"time_s": 1}"#).unwrap_err().contains("JSON"));
+        assert!(parse_generic("1,x,north")
+            .unwrap_err()
+            .contains("bearing_deg"));
+        assert!(parse_generic("1,2,up")
+            .unwrap_err()
+            .contains("reference `up`"));
+        assert!(parse_generic(r#"{"time_s": 1}"#)
+            .unwrap_err()
+            .contains("JSON"));
         assert!(parse_generic("nan,2,north").unwrap_err().contains("finite"));
     }
 }

@@ -173,13 +173,26 @@ impl Autopilot {
     /// Guidance along `course_deg` (clockwise from north) at `speed_mps`, turning with at
     /// most `lateral_accel_mps2` (= V·ω_max).
     #[must_use]
-    pub fn course(self, course_deg: f64, speed_mps: f64, lateral_accel_mps2: f64) -> GuidanceMessage {
+    pub fn course(
+        self,
+        course_deg: f64,
+        speed_mps: f64,
+        lateral_accel_mps2: f64,
+    ) -> GuidanceMessage {
         let course = course_deg.rem_euclid(360.0);
         match self {
             Autopilot::ArduPlane => GuidanceMessage::CommandLong {
                 command: CMD_GUIDED_CHANGE_HEADING,
                 // HEADING_TYPE_COURSE_OVER_GROUND = 0.
-                params: [0.0, course as f32, lateral_accel_mps2 as f32, 0.0, 0.0, 0.0, 0.0],
+                params: [
+                    0.0,
+                    course as f32,
+                    lateral_accel_mps2 as f32,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
             },
             Autopilot::ArduCopter | Autopilot::Px4 => {
                 let r = course.to_radians();
@@ -238,7 +251,11 @@ mod tests {
             other => panic!("{other:?}"),
         }
         match Autopilot::ArduCopter.course(90.0, 10.0, 1.0) {
-            GuidanceMessage::VelocityYaw { vn_mps, ve_mps, yaw_rad } => {
+            GuidanceMessage::VelocityYaw {
+                vn_mps,
+                ve_mps,
+                yaw_rad,
+            } => {
                 assert!(vn_mps.abs() < 1e-5 && (ve_mps - 10.0).abs() < 1e-5);
                 assert!((yaw_rad - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
             }

@@ -97,9 +97,7 @@ fn dechunk(mut body: &str) -> Result<String, String> {
         if n == 0 {
             return Ok(out);
         }
-        let chunk = rest
-            .get(..n)
-            .ok_or_else(|| "truncated chunk".to_string())?;
+        let chunk = rest.get(..n).ok_or_else(|| "truncated chunk".to_string())?;
         out.push_str(chunk);
         body = rest.get(n..).unwrap_or("").trim_start_matches("\r\n");
     }
@@ -114,13 +112,19 @@ mod tests {
         let u = HttpUrl::parse("http://127.0.0.1:8081/DOA_value.html").unwrap();
         assert_eq!(u.authority, "127.0.0.1:8081");
         assert_eq!(u.path, "/DOA_value.html");
-        assert_eq!(HttpUrl::parse("http://kraken").unwrap().authority, "kraken:80");
+        assert_eq!(
+            HttpUrl::parse("http://kraken").unwrap().authority,
+            "kraken:80"
+        );
         assert!(HttpUrl::parse("https://x").is_err());
     }
 
     #[test]
     fn a_chunked_body_is_decoded() {
-        assert_eq!(dechunk("4\r\nabcd\r\n2\r\nef\r\n0\r\n\r\n").unwrap(), "abcdef");
+        assert_eq!(
+            dechunk("4\r\nabcd\r\n2\r\nef\r\n0\r\n\r\n").unwrap(),
+            "abcdef"
+        );
         assert!(dechunk("zz\r\n").is_err());
     }
 

@@ -23,7 +23,14 @@ const FRAME_GLOBAL_RELATIVE_ALT_INT: apm::MavFrame = apm::MavFrame::MAV_FRAME_GL
 /// e.g. ArduPilot's `--out udp:HOST:PORT`), `serial:DEVICE:BAUD` opens a serial port; the
 /// crate's own forms (`tcpout:`, `tcpin:`, `udpin:`, `udpout:`, `udpbcast:`) pass through.
 pub fn address(spec: &str) -> Result<String, String> {
-    let known = ["tcpout:", "tcpin:", "udpin:", "udpout:", "udpbcast:", "serial:"];
+    let known = [
+        "tcpout:",
+        "tcpin:",
+        "udpin:",
+        "udpout:",
+        "udpbcast:",
+        "serial:",
+    ];
     if known.iter().any(|k| spec.starts_with(k)) {
         return Ok(spec.to_string());
     }
@@ -124,7 +131,11 @@ impl Link {
     }
 
     /// Starts the receiver thread; `emit` returns false when the loop has gone.
-    pub fn spawn_receiver<F>(&self, stop: Arc<AtomicBool>, mut emit: F) -> std::io::Result<JoinHandle<()>>
+    pub fn spawn_receiver<F>(
+        &self,
+        stop: Arc<AtomicBool>,
+        mut emit: F,
+    ) -> std::io::Result<JoinHandle<()>>
     where
         F: FnMut(LinkEvent) -> bool + Send + 'static,
     {
@@ -183,7 +194,12 @@ impl Link {
     }
 
     /// A COMMAND_LONG.
-    pub fn command_long(&self, command: u16, params: [f32; 7], confirmation: u8) -> Result<MavMessage, String> {
+    pub fn command_long(
+        &self,
+        command: u16,
+        params: [f32; 7],
+        confirmation: u8,
+    ) -> Result<MavMessage, String> {
         Ok(MavMessage::COMMAND_LONG(apm::COMMAND_LONG_DATA {
             param1: params[0],
             param2: params[1],
@@ -200,7 +216,14 @@ impl Link {
     }
 
     /// A COMMAND_INT in MAV_FRAME_GLOBAL_RELATIVE_ALT_INT.
-    pub fn command_int(&self, command: u16, params: [f32; 4], x: i32, y: i32, z: f32) -> Result<MavMessage, String> {
+    pub fn command_int(
+        &self,
+        command: u16,
+        params: [f32; 4],
+        x: i32,
+        y: i32,
+        z: f32,
+    ) -> Result<MavMessage, String> {
         Ok(MavMessage::COMMAND_INT(apm::COMMAND_INT_DATA {
             param1: params[0],
             param2: params[1],
@@ -220,11 +243,22 @@ impl Link {
 
     /// The message of a guidance step (`time_boot_ms` stamps a setpoint; `alt_m` is the
     /// altitude above home it holds).
-    pub fn guidance(&self, g: &GuidanceMessage, time_boot_ms: u32, alt_m: f32) -> Result<MavMessage, String> {
+    pub fn guidance(
+        &self,
+        g: &GuidanceMessage,
+        time_boot_ms: u32,
+        alt_m: f32,
+    ) -> Result<MavMessage, String> {
         match *g {
-            GuidanceMessage::CommandLong { command, params } => self.command_long(command, params, 0),
-            GuidanceMessage::VelocityYaw { vn_mps, ve_mps, yaw_rad } => Ok(
-                MavMessage::SET_POSITION_TARGET_GLOBAL_INT(apm::SET_POSITION_TARGET_GLOBAL_INT_DATA {
+            GuidanceMessage::CommandLong { command, params } => {
+                self.command_long(command, params, 0)
+            }
+            GuidanceMessage::VelocityYaw {
+                vn_mps,
+                ve_mps,
+                yaw_rad,
+            } => Ok(MavMessage::SET_POSITION_TARGET_GLOBAL_INT(
+                apm::SET_POSITION_TARGET_GLOBAL_INT_DATA {
                     time_boot_ms,
                     lat_int: 0,
                     lon_int: 0,
@@ -243,8 +277,8 @@ impl Link {
                     target_system: self.target_system,
                     target_component: self.target_component,
                     coordinate_frame: FRAME_GLOBAL_RELATIVE_ALT_INT,
-                }),
-            ),
+                },
+            )),
         }
     }
 
@@ -262,7 +296,14 @@ impl Link {
 
     /// MISSION_ITEM_INT `seq` of the fence: `command` (MAV_CMD_NAV_FENCE_*), `param1`
     /// (vertex count or radius), position.
-    pub fn fence_item(&self, seq: u16, command: u16, param1: f32, lat_deg: f64, lon_deg: f64) -> Result<MavMessage, String> {
+    pub fn fence_item(
+        &self,
+        seq: u16,
+        command: u16,
+        param1: f32,
+        lat_deg: f64,
+        lon_deg: f64,
+    ) -> Result<MavMessage, String> {
         Ok(MavMessage::MISSION_ITEM_INT(apm::MISSION_ITEM_INT_DATA {
             param1,
             param2: 0.0,
@@ -289,9 +330,15 @@ mod tests {
 
     #[test]
     fn addresses_map_onto_the_crates_forms() {
-        assert_eq!(address("tcp:127.0.0.1:5760").unwrap(), "tcpout:127.0.0.1:5760");
+        assert_eq!(
+            address("tcp:127.0.0.1:5760").unwrap(),
+            "tcpout:127.0.0.1:5760"
+        );
         assert_eq!(address("udp:0.0.0.0:14550").unwrap(), "udpin:0.0.0.0:14550");
-        assert_eq!(address("serial:/dev/ttyACM0:57600").unwrap(), "serial:/dev/ttyACM0:57600");
+        assert_eq!(
+            address("serial:/dev/ttyACM0:57600").unwrap(),
+            "serial:/dev/ttyACM0:57600"
+        );
         assert!(address("http://x").is_err());
     }
 

@@ -299,7 +299,11 @@ impl<'c> Loop<'c> {
                     .contains(apm::MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED);
                 if armed != self.armed {
                     self.armed = armed;
-                    self.event(if armed { "vehicle armed" } else { "vehicle disarmed" });
+                    self.event(if armed {
+                        "vehicle armed"
+                    } else {
+                        "vehicle disarmed"
+                    });
                 }
                 if self.custom_mode != Some(h.custom_mode) {
                     self.custom_mode = Some(h.custom_mode);
@@ -310,7 +314,9 @@ impl<'c> Loop<'c> {
                     self.mode_confirmed = true;
                 }
             }
-            MavMessage::SYSTEM_TIME(t) => self.history.system_time(t.time_unix_usec, t.time_boot_ms),
+            MavMessage::SYSTEM_TIME(t) => {
+                self.history.system_time(t.time_unix_usec, t.time_boot_ms)
+            }
             MavMessage::GLOBAL_POSITION_INT(p) => {
                 let s = PositionSample {
                     time_boot_s: f64::from(p.time_boot_ms) / 1e3,
@@ -327,11 +333,19 @@ impl<'c> Loop<'c> {
                     });
                 }
                 self.history.push_position(s);
-                let mode = self.custom_mode.map_or(String::new(), |m| self.cfg.autopilot.mode_name(m));
+                let mode = self
+                    .custom_mode
+                    .map_or(String::new(), |m| self.cfg.autopilot.mode_name(m));
                 let yaw = self.yaw_deg.map_or(String::new(), |y| y.to_string());
                 self.session.vehicle(&format!(
                     "{},{},{},{},{},{},{yaw},{mode},{}",
-                    s.time_boot_s, s.lat_deg, s.lon_deg, s.relative_alt_m, s.vn_mps, s.ve_mps, self.armed
+                    s.time_boot_s,
+                    s.lat_deg,
+                    s.lon_deg,
+                    s.relative_alt_m,
+                    s.vn_mps,
+                    s.ve_mps,
+                    self.armed
                 ));
             }
             MavMessage::ATTITUDE(a) => {
@@ -350,7 +364,12 @@ impl<'c> Loop<'c> {
             }
             MavMessage::WIND(w) => self.wind = Some((f64::from(w.direction), f64::from(w.speed))),
             MavMessage::STATUSTEXT(s) => {
-                let text: String = s.text.iter().take_while(|&&b| b != 0).map(|&b| b as char).collect();
+                let text: String = s
+                    .text
+                    .iter()
+                    .take_while(|&&b| b != 0)
+                    .map(|&b| b as char)
+                    .collect();
                 let text = format!("autopilot says: {text}");
                 self.session.event(&text);
             }
@@ -418,7 +437,8 @@ impl<'c> Loop<'c> {
             });
             if let Some(MavMessage::COMMAND_ACK(a)) = ack {
                 let b = self.boot_s();
-                self.session.command(b, "ack", &name, &format!("{:?}", a.result));
+                self.session
+                    .command(b, "ack", &name, &format!("{:?}", a.result));
                 return if a.result == apm::MavResult::MAV_RESULT_ACCEPTED {
                     Ok(())
                 } else {
@@ -432,7 +452,8 @@ impl<'c> Loop<'c> {
     }
 
     fn set_mode(&mut self, mode: Mode) -> Result<(), String> {
-        let GuidanceMessage::CommandLong { command, params } = self.cfg.autopilot.set_mode(mode) else {
+        let GuidanceMessage::CommandLong { command, params } = self.cfg.autopilot.set_mode(mode)
+        else {
             return Err("set mode is a command".to_string());
         };
         self.commanded_mode = Some(self.cfg.autopilot.custom_mode(mode));
@@ -442,15 +463,28 @@ impl<'c> Loop<'c> {
     }
 
     fn request_streams(&mut self) {
-        let intervals: [(u32, f32); 4] = [(33, 100_000.0), (30, 100_000.0), (2, 1_000_000.0), (168, 1_000_000.0)];
+        let intervals: [(u32, f32); 4] = [
+            (33, 100_000.0),
+            (30, 100_000.0),
+            (2, 1_000_000.0),
+            (168, 1_000_000.0),
+        ];
         for (id, us) in intervals {
-            if let Err(e) = self.command(guidance::CMD_SET_MESSAGE_INTERVAL, [id as f32, us, 0.0, 0.0, 0.0, 0.0, 0.0]) {
-                let w = format!("stream request for message {id}: {e} (the autopilot's own rate is used)");
+            if let Err(e) = self.command(
+                guidance::CMD_SET_MESSAGE_INTERVAL,
+                [id as f32, us, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ) {
+                let w = format!(
+                    "stream request for message {id}: {e} (the autopilot's own rate is used)"
+                );
                 self.result.warnings.push(w.clone());
                 self.event(&w);
             }
         }
-        if let Err(e) = self.command(guidance::CMD_REQUEST_MESSAGE, [242.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]) {
+        if let Err(e) = self.command(
+            guidance::CMD_REQUEST_MESSAGE,
+            [242.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ) {
             let w = format!("HOME_POSITION request: {e}");
             self.session.event(&w);
         }
@@ -494,9 +528,15 @@ impl<'c> Loop<'c> {
         self.log_sent("MISSION_COUNT", &format!("fence, {count} items"));
         loop {
             let got = self.pump_until(Duration::from_secs(5), |m| match m {
-                MavMessage::MISSION_REQUEST_INT(r) => r.mission_type == apm::MavMissionType::MAV_MISSION_TYPE_FENCE,
-                MavMessage::MISSION_REQUEST(r) => r.mission_type == apm::MavMissionType::MAV_MISSION_TYPE_FENCE,
-                MavMessage::MISSION_ACK(a) => a.mission_type == apm::MavMissionType::MAV_MISSION_TYPE_FENCE,
+                MavMessage::MISSION_REQUEST_INT(r) => {
+                    r.mission_type == apm::MavMissionType::MAV_MISSION_TYPE_FENCE
+                }
+                MavMessage::MISSION_REQUEST(r) => {
+                    r.mission_type == apm::MavMissionType::MAV_MISSION_TYPE_FENCE
+                }
+                MavMessage::MISSION_ACK(a) => {
+                    a.mission_type == apm::MavMissionType::MAV_MISSION_TYPE_FENCE
+                }
                 _ => false,
             });
             let seq = match got {
@@ -504,28 +544,52 @@ impl<'c> Loop<'c> {
                 Some(MavMessage::MISSION_REQUEST(r)) => r.seq,
                 Some(MavMessage::MISSION_ACK(a)) => {
                     let b = self.boot_s();
-                    self.session.command(b, "ack", "MISSION_ACK", &format!("fence {:?}", a.mavtype));
+                    self.session.command(
+                        b,
+                        "ack",
+                        "MISSION_ACK",
+                        &format!("fence {:?}", a.mavtype),
+                    );
                     if a.mavtype == apm::MavMissionResult::MAV_MISSION_ACCEPTED {
                         break;
                     }
-                    return Err(format!("fence upload refused by the autopilot: {:?}", a.mavtype));
+                    return Err(format!(
+                        "fence upload refused by the autopilot: {:?}",
+                        a.mavtype
+                    ));
                 }
-                _ => return Err("fence upload: no request or acknowledgement within 5 s".to_string()),
+                _ => {
+                    return Err("fence upload: no request or acknowledgement within 5 s".to_string())
+                }
             };
-            let (command, p1, lat, lon) = *items
-                .get(usize::from(seq))
-                .ok_or_else(|| format!("fence upload: the autopilot asked for item {seq} of {count}"))?;
+            let (command, p1, lat, lon) = *items.get(usize::from(seq)).ok_or_else(|| {
+                format!("fence upload: the autopilot asked for item {seq} of {count}")
+            })?;
             let m = self.link.fence_item(seq, command, p1, lat, lon)?;
             self.link.send(&m)?;
-            self.log_sent("MISSION_ITEM_INT", &format!("fence {seq}: {} {p1} {lat} {lon}", link::command_name(command)));
+            self.log_sent(
+                "MISSION_ITEM_INT",
+                &format!(
+                    "fence {seq}: {} {p1} {lat} {lon}",
+                    link::command_name(command)
+                ),
+            );
         }
-        self.command(guidance::CMD_DO_FENCE_ENABLE, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])?;
+        self.command(
+            guidance::CMD_DO_FENCE_ENABLE,
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        )?;
         Ok(items.len())
     }
 
     fn frame(&mut self) -> Option<&Localizer> {
         if self.localizer.is_none() {
-            let origin = self.cfg.scenario.origin.or(self.home).or(self.first_position)?;
+            let origin = self
+                .cfg
+                .scenario
+                .origin
+                .or(self.home)
+                .or(self.first_position)?;
             let frame = GeoFrame::try_new(origin).ok()?;
             let options = ReplayOptions {
                 epsilon_deg: Some(self.cfg.scenario.sensor.epsilon_deg),
@@ -540,7 +604,11 @@ impl<'c> Loop<'c> {
                         "local frame at {},{} ({})",
                         origin.lat_deg,
                         origin.lon_deg,
-                        if self.cfg.scenario.origin.is_some() { "the scenario's [origin]" } else { "the vehicle's home" }
+                        if self.cfg.scenario.origin.is_some() {
+                            "the scenario's [origin]"
+                        } else {
+                            "the vehicle's home"
+                        }
                     );
                     self.localizer = Some(l);
                     self.event(&text);
@@ -566,7 +634,11 @@ impl<'c> Loop<'c> {
             Err(reason) => {
                 let text = format!("receiver line {n}: malformed, skipped: {reason}: `{raw}`");
                 self.event(&text);
-                self.result.malformed.push(LineProblem { line: n, text: raw, reason });
+                self.result.malformed.push(LineProblem {
+                    line: n,
+                    text: raw,
+                    reason,
+                });
                 return;
             }
         };
@@ -574,7 +646,9 @@ impl<'c> Loop<'c> {
         let key = (b.time_unix_s.to_bits(), b.bearing_deg.to_bits());
         if self.seen_stamps.contains(&key) {
             self.result.duplicates += 1;
-            self.session.event(&format!("receiver line {n}: duplicate of an earlier line, skipped"));
+            self.session.event(&format!(
+                "receiver line {n}: duplicate of an earlier line, skipped"
+            ));
             return;
         }
         self.seen_stamps.push_back(key);
@@ -603,9 +677,15 @@ impl<'c> Loop<'c> {
         }
         let pending = std::mem::take(&mut self.pending);
         for (n, b) in pending {
-            let target = b.target.clone().unwrap_or_else(|| lob_io::replay::DEFAULT_TARGET.to_string());
+            let target = b
+                .target
+                .clone()
+                .unwrap_or_else(|| lob_io::replay::DEFAULT_TARGET.to_string());
             let t = b.time_unix_s + self.cfg.receiver_clock_offset_s;
-            match self.history.place(t, self.last_time.get(&target).copied(), &self.cfg.limits) {
+            match self
+                .history
+                .place(t, self.last_time.get(&target).copied(), &self.cfg.limits)
+            {
                 PlaceResult::Wait => self.pending.push((n, b)),
                 PlaceResult::Rejected(why) => self.reject(n, &b, &why),
                 PlaceResult::Placed(p) => {
@@ -651,8 +731,12 @@ impl<'c> Loop<'c> {
             "LOB {} (line {n}) a = {} estimate {} mode {}",
             self.result.placed,
             semi.map_or("—".to_string(), |a| format!("{a:.1} m")),
-            est.map_or("—".to_string(), |e| format!("{:.6},{:.6}", e.lat_deg, e.lon_deg)),
-            self.custom_mode.map_or("?".to_string(), |m| self.cfg.autopilot.mode_name(m)),
+            est.map_or("—".to_string(), |e| format!(
+                "{:.6},{:.6}",
+                e.lat_deg, e.lon_deg
+            )),
+            self.custom_mode
+                .map_or("?".to_string(), |m| self.cfg.autopilot.mode_name(m)),
         );
         self.status(&text);
         if self.phase == Phase::Guiding {
@@ -675,7 +759,10 @@ impl<'c> Loop<'c> {
             }
         }
         match worst {
-            Some((a, p)) => (a.is_finite().then_some(a), Some(loc.frame().to_latlon([p.x, p.y]))),
+            Some((a, p)) => (
+                a.is_finite().then_some(a),
+                Some(loc.frame().to_latlon([p.x, p.y])),
+            ),
             None => (None, None),
         }
     }
@@ -684,7 +771,8 @@ impl<'c> Loop<'c> {
         let Some(loc) = &self.localizer else {
             return false;
         };
-        loc.tracks().len() >= self.mission.targets && loc.tracks().values().all(|t| t.reached_goal())
+        loc.tracks().len() >= self.mission.targets
+            && loc.tracks().values().all(|t| t.reached_goal())
     }
 
     /// The vehicle's state in the local frame: position and course (math convention).
@@ -704,7 +792,10 @@ impl<'c> Loop<'c> {
             lon_deg: p.lon_deg,
         };
         let math = loc.frame().azimuth_to_local_bearing_deg(at, course);
-        Some(AgentState::new(Point::new(xy[0], xy[1]), Angle::from_deg(math)))
+        Some(AgentState::new(
+            Point::new(xy[0], xy[1]),
+            Angle::from_deg(math),
+        ))
     }
 
     fn plan_and_command(&mut self) {
@@ -714,7 +805,8 @@ impl<'c> Loop<'c> {
         let Some(loc) = &self.localizer else {
             return;
         };
-        let tracks: Vec<&lob_io::replay::ReplayTrack> = loc.tracks().values().map(AsRef::as_ref).collect();
+        let tracks: Vec<&lob_io::replay::ReplayTrack> =
+            loc.tracks().values().map(AsRef::as_ref).collect();
         let Ok(centers) = keep_out_centers(&tracks) else {
             return;
         };
@@ -753,7 +845,10 @@ impl<'c> Loop<'c> {
         let new_math_deg = state.heading.deg() + outcome.turn_rad.to_degrees();
         let p = state.position;
         let at = loc.frame().to_latlon([p.x, p.y]);
-        let course = loc.frame().local_bearing_to_azimuth_deg(at, new_math_deg).rem_euclid(360.0);
+        let course = loc
+            .frame()
+            .local_bearing_to_azimuth_deg(at, new_math_deg)
+            .rem_euclid(360.0);
         if !outcome.safe {
             self.event("planner: no sampled heading was safe; the safest turn is flown");
         }
@@ -766,11 +861,15 @@ impl<'c> Loop<'c> {
 
     fn send_course(&mut self, course: f64) {
         self.course_deg = Some(course);
-        let g = self.cfg.autopilot.course(course, self.mission.kin.speed_mps(), self.lateral_accel());
+        let g =
+            self.cfg
+                .autopilot
+                .course(course, self.mission.kin.speed_mps(), self.lateral_accel());
         self.result.commands_sent += 1;
         if self.cfg.dry_run {
             let b = self.boot_s();
-            self.session.command(b, "dry_run", "course", &format!("{course:.2}° {g:?}"));
+            self.session
+                .command(b, "dry_run", "course", &format!("{course:.2}° {g:?}"));
             return;
         }
         match g {
@@ -787,8 +886,14 @@ impl<'c> Loop<'c> {
         let Some(course) = self.course_deg else {
             return;
         };
-        let g = self.cfg.autopilot.course(course, self.mission.kin.speed_mps(), self.lateral_accel());
-        let alt = self.history.latest_position().map_or(0.0, |p| p.relative_alt_m as f32);
+        let g =
+            self.cfg
+                .autopilot
+                .course(course, self.mission.kin.speed_mps(), self.lateral_accel());
+        let alt = self
+            .history
+            .latest_position()
+            .map_or(0.0, |p| p.relative_alt_m as f32);
         match self.link.guidance(&g, now_boot_ms(&self.history), alt) {
             Ok(m) => {
                 if let Err(e) = self.link.send(&m) {
@@ -796,7 +901,10 @@ impl<'c> Loop<'c> {
                 }
                 self.last_setpoint_boot_s = self.boot_s().unwrap_or(0.0);
                 self.last_setpoint_wall = Instant::now();
-                self.log_sent("SET_POSITION_TARGET_GLOBAL_INT", &format!("course {course:.2}°"));
+                self.log_sent(
+                    "SET_POSITION_TARGET_GLOBAL_INT",
+                    &format!("course {course:.2}°"),
+                );
             }
             Err(e) => self.fail = Some(e),
         }
@@ -853,7 +961,10 @@ impl<'c> Loop<'c> {
 
     fn start_guiding(&mut self) {
         self.phase = Phase::Guiding;
-        self.commanded_mode = self.custom_mode.filter(|_| self.cfg.dry_run || self.cfg.wait_for_guided).or(self.commanded_mode);
+        self.commanded_mode = self
+            .custom_mode
+            .filter(|_| self.cfg.dry_run || self.cfg.wait_for_guided)
+            .or(self.commanded_mode);
         self.mode_confirmed = self.cfg.dry_run || self.mode_confirmed;
         self.guiding_since_boot_s = self.boot_s().unwrap_or(0.0);
         self.event("guiding");
@@ -903,7 +1014,10 @@ impl<'c> Loop<'c> {
     fn failed(&mut self, e: String) -> LiveOutcome {
         let silent = self.last_message.elapsed();
         if silent > self.cfg.link_timeout {
-            let text = format!("link lost: no message from the autopilot for {:.1} s ({e})", silent.as_secs_f64());
+            let text = format!(
+                "link lost: no message from the autopilot for {:.1} s ({e})",
+                silent.as_secs_f64()
+            );
             self.event(&text);
             self.course_deg = None;
             return LiveOutcome::LinkLost {
@@ -944,7 +1058,10 @@ impl<'c> Loop<'c> {
                 });
             }
             Some(Event::Link(r)) => {
-                let is_state = matches!(r.message, MavMessage::GLOBAL_POSITION_INT(_) | MavMessage::ATTITUDE(_));
+                let is_state = matches!(
+                    r.message,
+                    MavMessage::GLOBAL_POSITION_INT(_) | MavMessage::ATTITUDE(_)
+                );
                 self.handle_message(&r);
                 if is_state {
                     self.place_pending();
@@ -963,12 +1080,17 @@ impl<'c> Loop<'c> {
         let silent = self.last_message.elapsed();
         if silent > self.cfg.link_timeout {
             if self.phase == Phase::Guiding {
-                let text = format!("link lost: no message from the autopilot for {:.1} s", silent.as_secs_f64());
+                let text = format!(
+                    "link lost: no message from the autopilot for {:.1} s",
+                    silent.as_secs_f64()
+                );
                 self.event(&text);
                 self.course_deg = None;
                 if !self.cfg.dry_run {
                     // Best effort: the autopilot's own failsafe acts if this is not heard.
-                    if let GuidanceMessage::CommandLong { command, params } = self.cfg.autopilot.set_mode(Mode::Loiter) {
+                    if let GuidanceMessage::CommandLong { command, params } =
+                        self.cfg.autopilot.set_mode(Mode::Loiter)
+                    {
                         if let Ok(m) = self.link.command_long(command, params, 0) {
                             let _ = self.link.send(&m);
                         }
@@ -980,7 +1102,10 @@ impl<'c> Loop<'c> {
             }
             if !self.link_warned {
                 self.link_warned = true;
-                let text = format!("link: no message from the autopilot for {:.1} s", silent.as_secs_f64());
+                let text = format!(
+                    "link: no message from the autopilot for {:.1} s",
+                    silent.as_secs_f64()
+                );
                 self.event(&text);
             }
         }
@@ -1006,13 +1131,21 @@ impl<'c> Loop<'c> {
                     if let (Some(now), Some(mine)) = (self.custom_mode, self.commanded_mode) {
                         if self.mode_confirmed && now != mine {
                             let mode = self.cfg.autopilot.mode_name(now);
-                            let text = format!("the pilot selected {mode}: lob's guidance ends now");
+                            let text =
+                                format!("the pilot selected {mode}: lob's guidance ends now");
                             self.course_deg = None;
                             self.event(&text);
                             return Some(LiveOutcome::PilotTookOver { mode });
                         }
-                        if !self.mode_confirmed && self.mode_commanded_at.elapsed() > Duration::from_secs(5) {
-                            return Some(self.safe_stop("the autopilot acknowledged the mode but never showed it".to_string()));
+                        if !self.mode_confirmed
+                            && self.mode_commanded_at.elapsed() > Duration::from_secs(5)
+                        {
+                            return Some(
+                                self.safe_stop(
+                                    "the autopilot acknowledged the mode but never showed it"
+                                        .to_string(),
+                                ),
+                            );
                         }
                     }
                 }
@@ -1024,7 +1157,10 @@ impl<'c> Loop<'c> {
                 if self.result.placed >= self.mission.config.stop.max_measurements as usize {
                     self.handover();
                     return Some(LiveOutcome::Ended {
-                        reason: format!("the measurement limit ({})", self.mission.config.stop.max_measurements),
+                        reason: format!(
+                            "the measurement limit ({})",
+                            self.mission.config.stop.max_measurements
+                        ),
                     });
                 }
                 if let Some(now) = self.boot_s() {
@@ -1071,14 +1207,19 @@ pub fn run(cfg: &LiveConfig) -> Result<LiveResult, LiveError> {
         .spawn_heartbeat(Arc::clone(&stop))
         .map_err(|e| LiveError::io("start the heartbeat", e))?;
     let stx = tx.clone();
-    let src_thread = source::spawn(cfg.bearings.clone(), cfg.poll, Arc::clone(&stop), move |e| {
-        stx.send(match e {
-            SourceEvent::Line(l) => Event::Line(l),
-            SourceEvent::Problem(p) => Event::SourceProblem(p),
-            SourceEvent::Ended => Event::SourceEnded,
-        })
-        .is_ok()
-    })
+    let src_thread = source::spawn(
+        cfg.bearings.clone(),
+        cfg.poll,
+        Arc::clone(&stop),
+        move |e| {
+            stx.send(match e {
+                SourceEvent::Line(l) => Event::Line(l),
+                SourceEvent::Problem(p) => Event::SourceProblem(p),
+                SourceEvent::Ended => Event::SourceEnded,
+            })
+            .is_ok()
+        },
+    )
     .map_err(|e| LiveError::io("start the bearing source", e))?;
     let itx = tx.clone();
     // Only one handler per process: a second session in the same process keeps the first.
@@ -1154,7 +1295,13 @@ pub fn run(cfg: &LiveConfig) -> Result<LiveResult, LiveError> {
 
 impl Loop<'_> {
     fn drive(&mut self) -> Result<LiveOutcome, LiveError> {
-        self.session.event(&format!("lob live: vehicle {}, bearings {:?}, mavlink {}, dry run {}", self.cfg.autopilot.name(), self.cfg.bearings, self.cfg.mavlink, self.cfg.dry_run));
+        self.session.event(&format!(
+            "lob live: vehicle {}, bearings {:?}, mavlink {}, dry run {}",
+            self.cfg.autopilot.name(),
+            self.cfg.bearings,
+            self.cfg.mavlink,
+            self.cfg.dry_run
+        ));
         // The autopilot's heartbeat.
         let until = Instant::now() + self.cfg.connect_timeout;
         while !self.heard_autopilot {
@@ -1192,20 +1339,21 @@ impl Loop<'_> {
         self.session.event(&text);
         self.result.outcome = outcome;
         if let Some(loc) = &self.localizer {
-            let path = self
-                .session
-                .dir()
-                .map_or("bearings.csv".to_string(), |d| d.join("bearings.csv").display().to_string());
+            let path = self.session.dir().map_or("bearings.csv".to_string(), |d| {
+                d.join("bearings.csv").display().to_string()
+            });
             self.result.report = loc.report(&path)?;
             let cmd = loc.replay_command(&path);
             self.session.write_file("replay.txt", &format!("{cmd}\n"))?;
             self.result.replay_command = Some(cmd);
         }
         self.session.flush()?;
-        let summary = serde_json::to_string_pretty(&self.result).map_err(|e| LiveError::Usage(e.to_string()))?;
+        let summary = serde_json::to_string_pretty(&self.result)
+            .map_err(|e| LiveError::Usage(e.to_string()))?;
         self.session.write_file("live.json", &summary)?;
         if let Some(r) = &self.result.report {
-            let json = serde_json::to_string_pretty(r).map_err(|e| LiveError::Usage(e.to_string()))?;
+            let json =
+                serde_json::to_string_pretty(r).map_err(|e| LiveError::Usage(e.to_string()))?;
             self.session.write_file("summary.json", &json)?;
         }
         Ok(self.result)

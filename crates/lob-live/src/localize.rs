@@ -67,7 +67,11 @@ pub struct Localizer {
 impl Localizer {
     /// A localizer in `frame` with the replay `options` (their `origin` is the frame's);
     /// `goal_semi_major_m` marks a track done.
-    pub fn new(frame: GeoFrame, mut options: ReplayOptions, goal_semi_major_m: f64) -> Result<Self, lob_io::ReplayError> {
+    pub fn new(
+        frame: GeoFrame,
+        mut options: ReplayOptions,
+        goal_semi_major_m: f64,
+    ) -> Result<Self, lob_io::ReplayError> {
         options.origin = Some(frame.origin());
         options.validate()?;
         let config = TrackConfig {
@@ -130,8 +134,9 @@ impl Localizer {
     pub fn add(&mut self, b: &PlacedBearing) -> Result<String, lob_io::ReplayError> {
         let line = b.csv();
         let one = format!("{BEARINGS_HEADER}\n{line}\n");
-        let parsed = lob_io::log::parse("bearings.csv", &one)
-            .map_err(|e| lob_io::ReplayError::Internal(format!("bearings.csv line `{line}`: {e}")))?;
+        let parsed = lob_io::log::parse("bearings.csv", &one).map_err(|e| {
+            lob_io::ReplayError::Internal(format!("bearings.csv line `{line}`: {e}"))
+        })?;
         let r = parsed
             .rows
             .first()
@@ -142,7 +147,10 @@ impl Localizer {
         let id = u32::try_from(self.rows).unwrap_or(u32::MAX);
         self.rows += 1;
         let o = &self.options;
-        let target = r.target.clone().unwrap_or_else(|| DEFAULT_TARGET.to_string());
+        let target = r
+            .target
+            .clone()
+            .unwrap_or_else(|| DEFAULT_TARGET.to_string());
         let at = LatLonDeg {
             lat_deg: r.lat,
             lon_deg: r.lon,
@@ -176,13 +184,20 @@ impl Localizer {
         let weight = r
             .confidence
             .map_or(1.0, |c| (c / FULL_CONFIDENCE).clamp(f64::MIN_POSITIVE, 1.0));
-        let obs = Observation::new(id, Point::new(p[0], p[1]), Angle::from_deg(beta), half_width)
-            .with_time_s(r.time.unwrap_or(0.0))
-            .with_sigma_rad(sigma_rad)
-            .with_weight(weight)
-            .with_position_sigma_m(o.position_sigma_m);
-        self.last
-            .insert(target.clone(), (Point::new(p[0], p[1]), beta, r.time.unwrap_or(f64::NAN)));
+        let obs = Observation::new(
+            id,
+            Point::new(p[0], p[1]),
+            Angle::from_deg(beta),
+            half_width,
+        )
+        .with_time_s(r.time.unwrap_or(0.0))
+        .with_sigma_rad(sigma_rad)
+        .with_weight(weight)
+        .with_position_sigma_m(o.position_sigma_m);
+        self.last.insert(
+            target.clone(),
+            (Point::new(p[0], p[1]), beta, r.time.unwrap_or(f64::NAN)),
+        );
         let Some(track) = self.tracks.get_mut(&target) else {
             return Ok(line);
         };
@@ -226,7 +241,9 @@ impl Localizer {
                 c.push_str(&format!(" --max-drops {max_drops}"));
             }
             lob_core::integrity::Policy::InflateEpsilon { factor, max_deg } => {
-                c.push_str(&format!(" --inflate-factor {factor} --inflate-max-deg {max_deg}"));
+                c.push_str(&format!(
+                    " --inflate-factor {factor} --inflate-max-deg {max_deg}"
+                ));
             }
             _ => {}
         }
@@ -273,6 +290,8 @@ mod tests {
         assert_eq!(report.final_.estimate, Some([e.x, e.y]));
         assert_eq!(report.final_.semi_major, track.semi_major_m());
         assert_eq!(report.rows.len(), 25);
-        assert!(loc.replay_command("S/bearings.csv").contains("--origin -20.2,-67.5"));
+        assert!(loc
+            .replay_command("S/bearings.csv")
+            .contains("--origin -20.2,-67.5"));
     }
 }

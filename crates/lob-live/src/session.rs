@@ -38,8 +38,14 @@ pub struct Session {
 
 const FILES: [(&str, &str); 6] = [
     ("receiver.log", ""),
-    ("vehicle.csv", "time_boot_s,lat,lon,relative_alt_m,vn_mps,ve_mps,yaw_deg,mode,armed"),
-    ("commands.csv", "wall_unix_s,autopilot_boot_s,direction,message,detail"),
+    (
+        "vehicle.csv",
+        "time_boot_s,lat,lon,relative_alt_m,vn_mps,ve_mps,yaw_deg,mode,armed",
+    ),
+    (
+        "commands.csv",
+        "wall_unix_s,autopilot_boot_s,direction,message,detail",
+    ),
     ("events.log", ""),
     ("bearings.csv", BEARINGS_HEADER),
     ("rejected.csv", "receiver_line,time_unix_s,reason"),
@@ -54,10 +60,12 @@ impl Session {
                 .map_err(|e| LiveError::io(format!("create {}", d.display()), e))?;
             for (name, header) in FILES {
                 let p = d.join(name);
-                let f = File::create(&p).map_err(|e| LiveError::io(format!("create {}", p.display()), e))?;
+                let f = File::create(&p)
+                    .map_err(|e| LiveError::io(format!("create {}", p.display()), e))?;
                 let mut w = BufWriter::new(f);
                 if !header.is_empty() {
-                    writeln!(w, "{header}").map_err(|e| LiveError::io(format!("write {}", p.display()), e))?;
+                    writeln!(w, "{header}")
+                        .map_err(|e| LiveError::io(format!("write {}", p.display()), e))?;
                 }
                 files.push((name.to_string(), w));
             }
@@ -94,11 +102,20 @@ impl Session {
     }
 
     /// A message sent or received (`direction` `sent` / `ack` / …).
-    pub fn command(&mut self, autopilot_boot_s: Option<f64>, direction: &str, message: &str, detail: &str) {
+    pub fn command(
+        &mut self,
+        autopilot_boot_s: Option<f64>,
+        direction: &str,
+        message: &str,
+        detail: &str,
+    ) {
         let t = wall_unix_s();
         let b = autopilot_boot_s.map_or(String::new(), |b| format!("{b:.3}"));
         let detail = detail.replace('"', "'");
-        self.line("commands.csv", &format!("{t:.3},{b},{direction},{message},\"{detail}\""));
+        self.line(
+            "commands.csv",
+            &format!("{t:.3},{b},{direction},{message},\"{detail}\""),
+        );
     }
 
     /// An event.
@@ -115,14 +132,18 @@ impl Session {
     /// A rejected bearing.
     pub fn rejected(&mut self, receiver_line: usize, time_unix_s: f64, reason: &str) {
         let reason = reason.replace('"', "'");
-        self.line("rejected.csv", &format!("{receiver_line},{time_unix_s},\"{reason}\""));
+        self.line(
+            "rejected.csv",
+            &format!("{receiver_line},{time_unix_s},\"{reason}\""),
+        );
     }
 
     /// Writes a whole file (`replay.txt`, `summary.json`).
     pub fn write_file(&self, name: &str, text: &str) -> Result<(), LiveError> {
         if let Some(d) = &self.dir {
             let p = d.join(name);
-            std::fs::write(&p, text).map_err(|e| LiveError::io(format!("write {}", p.display()), e))?;
+            std::fs::write(&p, text)
+                .map_err(|e| LiveError::io(format!("write {}", p.display()), e))?;
         }
         Ok(())
     }
@@ -139,7 +160,8 @@ impl Session {
     pub fn flush(&mut self) -> Result<(), LiveError> {
         self.last_flush = Instant::now();
         for (name, w) in &mut self.files {
-            w.flush().map_err(|e| LiveError::io(format!("write {name}"), e))?;
+            w.flush()
+                .map_err(|e| LiveError::io(format!("write {name}"), e))?;
         }
         Ok(())
     }

@@ -145,7 +145,12 @@ fn poll_kraken<F: FnMut(SourceEvent) -> bool>(
                 }
             }
             Err(e) => {
-                if !failing && !emit(SourceEvent::Problem(format!("GET {}{}: {e}", url.authority, url.path))) {
+                if !failing
+                    && !emit(SourceEvent::Problem(format!(
+                        "GET {}{}: {e}",
+                        url.authority, url.path
+                    )))
+                {
                     return;
                 }
                 failing = true;
@@ -179,7 +184,9 @@ fn read_tcp<F: FnMut(SourceEvent) -> bool>(addr: &str, stop: &AtomicBool, emit: 
         match TcpStream::connect(addr) {
             Ok(s) => {
                 read_lines(BufReader::new(s), stop, emit);
-                if !emit(SourceEvent::Problem(format!("tcp:{addr}: the stream closed; reconnecting"))) {
+                if !emit(SourceEvent::Problem(format!(
+                    "tcp:{addr}: the stream closed; reconnecting"
+                ))) {
                     return;
                 }
             }
@@ -234,7 +241,10 @@ mod tests {
             SourceSpec::Kraken(u) => assert_eq!(u.path, "/DOA_value.html"),
             other => panic!("{other:?}"),
         }
-        assert!("udp:nowhere".parse::<SourceSpec>().unwrap_err().contains("HOST:PORT"));
+        assert!("udp:nowhere"
+            .parse::<SourceSpec>()
+            .unwrap_err()
+            .contains("HOST:PORT"));
         assert!("ftp:x".parse::<SourceSpec>().is_err());
     }
 

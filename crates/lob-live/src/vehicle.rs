@@ -40,8 +40,12 @@ impl PositionSample {
     /// Course over ground, degrees clockwise from north (`None` below 0.5 m/s).
     #[must_use]
     pub fn course_deg(&self) -> Option<f64> {
-        (self.vn_mps.hypot(self.ve_mps) >= 0.5)
-            .then(|| self.ve_mps.atan2(self.vn_mps).to_degrees().rem_euclid(360.0))
+        (self.vn_mps.hypot(self.ve_mps) >= 0.5).then(|| {
+            self.ve_mps
+                .atan2(self.vn_mps)
+                .to_degrees()
+                .rem_euclid(360.0)
+        })
     }
 }
 
@@ -111,12 +115,26 @@ pub enum Rejection {
 impl std::fmt::Display for Rejection {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Rejection::NoClock => write!(f, "no SYSTEM_TIME from the autopilot yet (no clock to place it)"),
+            Rejection::NoClock => write!(
+                f,
+                "no SYSTEM_TIME from the autopilot yet (no clock to place it)"
+            ),
             Rejection::NoState => write!(f, "no vehicle state around its time"),
-            Rejection::TooOld { age_s } => write!(f, "too old: {age_s:.2} s behind the latest vehicle state"),
-            Rejection::FromTheFuture { ahead_s } => write!(f, "from the future: {ahead_s:.2} s ahead of the latest vehicle state"),
-            Rejection::OutOfOrder { previous_s } => write!(f, "out of order: not later than the previous bearing (t = {previous_s})"),
-            Rejection::Turning { yaw_rate_deg_s } => write!(f, "taken during a turn: yaw rate {yaw_rate_deg_s:.1}°/s beyond the limit"),
+            Rejection::TooOld { age_s } => {
+                write!(f, "too old: {age_s:.2} s behind the latest vehicle state")
+            }
+            Rejection::FromTheFuture { ahead_s } => write!(
+                f,
+                "from the future: {ahead_s:.2} s ahead of the latest vehicle state"
+            ),
+            Rejection::OutOfOrder { previous_s } => write!(
+                f,
+                "out of order: not later than the previous bearing (t = {previous_s})"
+            ),
+            Rejection::Turning { yaw_rate_deg_s } => write!(
+                f,
+                "taken during a turn: yaw rate {yaw_rate_deg_s:.1}°/s beyond the limit"
+            ),
         }
     }
 }
@@ -225,7 +243,11 @@ impl VehicleHistory {
 
     /// A position; out-of-order samples (a reordered link) are dropped.
     pub fn push_position(&mut self, p: PositionSample) {
-        if self.positions.back().is_some_and(|b| p.time_boot_s <= b.time_boot_s) {
+        if self
+            .positions
+            .back()
+            .is_some_and(|b| p.time_boot_s <= b.time_boot_s)
+        {
             return;
         }
         self.positions.push_back(p);
@@ -234,7 +256,11 @@ impl VehicleHistory {
 
     /// An attitude; out-of-order samples are dropped.
     pub fn push_attitude(&mut self, a: AttitudeSample) {
-        if self.attitudes.back().is_some_and(|b| a.time_boot_s <= b.time_boot_s) {
+        if self
+            .attitudes
+            .back()
+            .is_some_and(|b| a.time_boot_s <= b.time_boot_s)
+        {
             return;
         }
         self.attitudes.push_back(a);
@@ -300,7 +326,12 @@ impl VehicleHistory {
     /// Places a bearing stamped `unix_s` (autopilot clock); `previous_s` is the time of
     /// the previous placed bearing of its target.
     #[must_use]
-    pub fn place(&self, unix_s: f64, previous_s: Option<f64>, limits: &PlacementLimits) -> PlaceResult {
+    pub fn place(
+        &self,
+        unix_s: f64,
+        previous_s: Option<f64>,
+        limits: &PlacementLimits,
+    ) -> PlaceResult {
         let Some(t) = self.boot_time_s(unix_s) else {
             return PlaceResult::Rejected(Rejection::NoClock);
         };
@@ -313,7 +344,9 @@ impl VehicleHistory {
             return PlaceResult::Rejected(Rejection::NoState);
         };
         if t > latest + limits.future_tolerance_s {
-            return PlaceResult::Rejected(Rejection::FromTheFuture { ahead_s: t - latest });
+            return PlaceResult::Rejected(Rejection::FromTheFuture {
+                ahead_s: t - latest,
+            });
         }
         if t > latest {
             return PlaceResult::Wait;
@@ -329,7 +362,9 @@ impl VehicleHistory {
             return PlaceResult::Rejected(Rejection::NoState);
         };
         if rate.abs() > limits.max_yaw_rate_deg_s {
-            return PlaceResult::Rejected(Rejection::Turning { yaw_rate_deg_s: rate });
+            return PlaceResult::Rejected(Rejection::Turning {
+                yaw_rate_deg_s: rate,
+            });
         }
         PlaceResult::Placed(Placement {
             time_boot_s: t,
@@ -387,19 +422,41 @@ mod tests {
         let h = history(2.0);
         let l = PlacementLimits::default();
         let r = |unix: f64, prev: Option<f64>| h.place(unix, prev, &l);
-        assert!(matches!(r(1010.0 + 3.0, None), PlaceResult::Rejected(Rejection::FromTheFuture { .. })));
+        assert!(matches!(
+            r(1010.0 + 3.0, None),
+            PlaceResult::Rejected(Rejection::FromTheFuture { .. })
+        ));
         assert_eq!(r(1010.5, None), PlaceResult::Wait);
-        assert!(matches!(r(990.0 + 9.0, None), PlaceResult::Rejected(Rejection::TooOld { .. })));
-        assert!(matches!(r(1005.0, Some(1005.0)), PlaceResult::Rejected(Rejection::OutOfOrder { .. })));
+        assert!(matches!(
+            r(990.0 + 9.0, None),
+            PlaceResult::Rejected(Rejection::TooOld { .. })
+        ));
+        assert!(matches!(
+            r(1005.0, Some(1005.0)),
+            PlaceResult::Rejected(Rejection::OutOfOrder { .. })
+        ));
         let fast = history(20.0);
-        assert!(matches!(fast.place(1005.0, None, &l), PlaceResult::Rejected(Rejection::Turning { .. })));
+        assert!(matches!(
+            fast.place(1005.0, None, &l),
+            PlaceResult::Rejected(Rejection::Turning { .. })
+        ));
         let none = VehicleHistory::new(60.0);
-        assert_eq!(none.place(1.0, None, &l), PlaceResult::Rejected(Rejection::NoClock));
+        assert_eq!(
+            none.place(1.0, None, &l),
+            PlaceResult::Rejected(Rejection::NoClock)
+        );
     }
 
     #[test]
     fn course_is_the_ground_velocity_direction() {
-        let p = PositionSample { time_boot_s: 0.0, lat_deg: 0.0, lon_deg: 0.0, relative_alt_m: 0.0, vn_mps: -1.0, ve_mps: -1.0 };
+        let p = PositionSample {
+            time_boot_s: 0.0,
+            lat_deg: 0.0,
+            lon_deg: 0.0,
+            relative_alt_m: 0.0,
+            vn_mps: -1.0,
+            ve_mps: -1.0,
+        };
         assert!((p.course_deg().unwrap() - 225.0).abs() < 1e-9);
     }
 }

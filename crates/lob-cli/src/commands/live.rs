@@ -102,21 +102,34 @@ fn usage(e: String) -> CliError {
 }
 
 fn duration(name: &str, s: f64) -> Result<Duration, CliError> {
-    Duration::try_from_secs_f64(s).map_err(|_| usage(format!("--{name} must be a non-negative number of seconds, got {s}")))
+    Duration::try_from_secs_f64(s).map_err(|_| {
+        usage(format!(
+            "--{name} must be a non-negative number of seconds, got {s}"
+        ))
+    })
 }
 
 /// The live configuration of the flags.
 pub fn config(a: &LiveArgs) -> Result<LiveConfig, CliError> {
     let scenario = lob_scenario::load(&a.scenario)?;
-    let bearings: SourceSpec = a.bearings.parse().map_err(|e| usage(format!("--bearings {e}")))?;
-    let autopilot: Autopilot = a.vehicle.parse().map_err(|e| usage(format!("--vehicle {e}")))?;
+    let bearings: SourceSpec = a
+        .bearings
+        .parse()
+        .map_err(|e| usage(format!("--bearings {e}")))?;
+    let autopilot: Autopilot = a
+        .vehicle
+        .parse()
+        .map_err(|e| usage(format!("--vehicle {e}")))?;
     lob_live::link::address(&a.mavlink).map_err(|e| usage(format!("--mavlink {e}")))?;
     let mut c = LiveConfig::new(scenario, bearings, a.mavlink.clone(), autopilot);
     c.preset = a.preset;
     c.out = a.out.clone();
     c.dry_run = a.dry_run;
     c.wait_for_guided = a.wait_for_guided;
-    c.handover = a.handover.parse::<Handover>().map_err(|e| usage(format!("--handover {e}")))?;
+    c.handover = a
+        .handover
+        .parse::<Handover>()
+        .map_err(|e| usage(format!("--handover {e}")))?;
     c.poll = Duration::from_millis(a.poll_ms);
     c.array_offset_deg = a.array_offset_deg;
     c.receiver_clock_offset_s = a.receiver_clock_offset_s;
@@ -128,7 +141,10 @@ pub fn config(a: &LiveArgs) -> Result<LiveConfig, CliError> {
     c.link_timeout = duration("link-timeout-s", a.link_timeout_s)?;
     c.airborne_alt_m = a.airborne_alt_m;
     c.system_id = a.system_id;
-    c.max_duration = a.max_duration_s.map(|s| duration("max-duration-s", s)).transpose()?;
+    c.max_duration = a
+        .max_duration_s
+        .map(|s| duration("max-duration-s", s))
+        .transpose()?;
     c.status_line = !a.quiet;
     Ok(c)
 }
