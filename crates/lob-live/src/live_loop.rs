@@ -39,7 +39,7 @@ use serde::Serialize;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -254,10 +254,7 @@ impl<'c> Loop<'c> {
         if let Some(e) = self.backlog.pop_front() {
             return Some(e);
         }
-        match self.rx.recv_timeout(timeout) {
-            Ok(e) => Some(e),
-            Err(RecvTimeoutError::Timeout | RecvTimeoutError::Disconnected) => None,
-        }
+        self.rx.recv_timeout(timeout).ok()
     }
 
     fn handle_message(&mut self, r: &link::Received) {
@@ -920,7 +917,7 @@ impl<'c> Loop<'c> {
 
     /// Takes over: fence, then GUIDED (or waits for the pilot to select it).
     fn take_over(&mut self) -> Result<(), String> {
-        let Some(frame) = self.frame().map(|l| l.frame().clone()) else {
+        let Some(frame) = self.frame().map(|l| *l.frame()) else {
             return Ok(());
         };
         if self.cfg.dry_run {

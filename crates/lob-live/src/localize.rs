@@ -266,7 +266,7 @@ mod tests {
             epsilon_deg: Some(3.0),
             ..ReplayOptions::default()
         };
-        let mut loc = Localizer::new(frame.clone(), options, 10.0).unwrap();
+        let mut loc = Localizer::new(frame, options, 10.0).unwrap();
         for i in 0..25 {
             let t = f64::from(i);
             let p = [160.0 * t, 40.0 * (t * 0.3).sin() * t];
