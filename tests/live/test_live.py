@@ -157,7 +157,11 @@ def test_a_session_replays_bit_for_bit(tmp_path: Path) -> None:
     replay = subprocess.run(
         [LOB_CLI, *command[1:], "--format", "json"], capture_output=True, text=True, timeout=60, check=True
     )
-    assert json.loads(replay.stdout) == report
+    again = json.loads(replay.stdout)
+    # The one difference: what the report calls the frame's origin (live: the vehicle's home).
+    assert report["origin_source"] == "home" and again["origin_source"] == "--origin"
+    again["origin_source"] = "home"
+    assert again == report
     # Relative bearings became azimuths with the autopilot's yaw, not the receiver's course.
     rows = (r.session / "bearings.csv").read_text().splitlines()
     assert rows[0] == "lat,lon,bearing_deg,time,heading_deg,confidence,target"

@@ -8,7 +8,7 @@
 //!   fields (position, heading = course over ground) are kept for the log only: the live
 //!   loop places the bearing with the *autopilot's* position and heading (ATTITUDE yaw) at
 //!   the bearing's time — in wind the course and the heading differ by the crab angle.
-//!   The line is validated by `lob_io::log` (the same reader as `lob-cli replay`).
+//!   The line is read by `lob_io::log::kraken::parse_line` (the reader of `lob-cli replay`).
 //! - **Generic** (docs/live.md): NDJSON `{"time_s": …, "bearing_deg": …, "reference":
 //!   "airframe" | "north", "confidence": …, "target": …}` or CSV
 //!   `time_s,bearing_deg,reference[,confidence[,target]]` (a header line starting with
@@ -16,7 +16,7 @@
 //!   its `SYSTEM_TIME`); `bearing_deg` is clockwise, from the nose (`airframe`) or from
 //!   true north (`north`).
 
-use lob_io::log::{self, LogFormat};
+use lob_io::log::kraken;
 
 /// What a bearing is measured from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -76,54 +76,22 @@ impl LineParser for LineFormat {
     }
 }
 
-/// A KrakenSDR line. Returns `Ok(None)` for an empty line.
+/// A KrakenSDR line (lob-io's per-line reader, the one `replay` uses for a KrakenSDR log).
+/// Returns `Ok(None)` for an empty line.
 pub fn parse_kraken(line: &str, array_offset_deg: f64) -> Result<Option<ReceivedBearing>, String> {
     let line = line.trim();
     if line.is_empty() {
         return Ok(None);
     }
-    let fields: Vec<&str> = line.split(',').collect();
-    let shape = fields.len() >= 12
-        && fields[0].trim().len() >= 12
-        && fields[0].trim().bytes().all(|b| b.is_ascii_digit())
-        && matches!(fields[5].trim(), "UCA" | "ULA" | "Custom");
-    if !shape {
-        return Err(format!(
-            "not a KrakenSDR DoA line ({} fields; expected ≥ 12: epoch ms, DoA, confidence, RSSI, frequency, UCA/ULA/Custom, latency, station, lat, lon, GPS heading, compass heading)",
-            fields.len()
-        ));
-    }
-    // Validated by lob-io's KrakenSDR reader (the one `replay` uses).
-    let parsed = log::parse("receiver", line).map_err(|e| {
-        let problems: Vec<String> = e.problems().iter().map(|p| p.message.clone()).collect();
-        if problems.is_empty() {
-            e.to_string()
-        } else {
-            problems.join("; ")
-        }
-    })?;
-    if parsed.format != LogFormat::Kraken {
-        return Err("not a KrakenSDR DoA line (expected epoch ms, DoA, confidence, RSSI, frequency, UCA/ULA/Custom, …)".to_string());
-    }
-    let row = parsed
-        .rows
-        .first()
-        .ok_or_else(|| "not a KrakenSDR DoA line".to_string())?;
-    // The DoA itself (field 2), relative to the array: the reader added the receiver's
-    // heading to it, which live does not use.
-    let doa_deg: f64 = line
-        .split(',')
-        .nth(1)
-        .and_then(|f| f.trim().parse().ok())
-        .ok_or_else(|| "field 2 (DoA) is not a number".to_string())?;
+    let k = kraken::parse_line(line, 1).map_err(|e| e.to_string())?;
     Ok(Some(ReceivedBearing {
-        time_unix_s: row.time.unwrap_or(f64::NAN),
-        bearing_deg: (doa_deg + array_offset_deg).rem_euclid(360.0),
+        time_unix_s: k.epoch_ms as f64 / 1000.0,
+        bearing_deg: (k.doa_deg + array_offset_deg).rem_euclid(360.0),
         reference: Reference::Airframe,
-        confidence: row.confidence,
+        confidence: Some(k.confidence),
         target: None,
-        receiver_latlon: Some([row.lat, row.lon]),
-        receiver_course_deg: row.heading_deg,
+        receiver_latlon: Some([k.lat_deg, k.lon_deg]),
+        receiver_course_deg: k.gps_heading_deg,
     }))
 }
 

@@ -595,7 +595,15 @@ impl<'c> Loop<'c> {
                 estimator: self.mission.config.resolved_planner(None).estimator,
                 ..ReplayOptions::default()
             };
-            match Localizer::new(frame, options, self.mission.goal_m) {
+            let source = if self.cfg.scenario.origin.is_some() {
+                "scenario"
+            } else {
+                "home"
+            };
+            let name = self.session.dir().map_or("bearings.csv".to_string(), |d| {
+                d.join("bearings.csv").display().to_string()
+            });
+            match Localizer::new(frame, source, options, self.mission.goal_m, &name) {
                 Ok(l) => {
                     let text = format!(
                         "local frame at {},{} ({})",
@@ -712,7 +720,7 @@ impl<'c> Loop<'c> {
             return;
         };
         match loc.add(b) {
-            Ok(line) => {
+            Ok((line, _outcome)) => {
                 self.session.bearing(&line);
                 self.result.placed += 1;
                 self.last_placed_boot_s = boot_s;
@@ -747,7 +755,7 @@ impl<'c> Loop<'c> {
             return (None, None);
         };
         let mut worst: Option<(f64, Point)> = None;
-        for t in loc.tracks().values() {
+        for t in loc.tracks() {
             let a = t.semi_major_m().unwrap_or(f64::INFINITY);
             if let Some(p) = t.point_estimate() {
                 if worst.is_none_or(|(w, _)| a > w) {
@@ -768,8 +776,7 @@ impl<'c> Loop<'c> {
         let Some(loc) = &self.localizer else {
             return false;
         };
-        loc.tracks().len() >= self.mission.targets
-            && loc.tracks().values().all(|t| t.reached_goal())
+        loc.all_at_goal(self.mission.targets)
     }
 
     /// The vehicle's state in the local frame: position and course (math convention).
@@ -802,8 +809,7 @@ impl<'c> Loop<'c> {
         let Some(loc) = &self.localizer else {
             return;
         };
-        let tracks: Vec<&lob_io::replay::ReplayTrack> =
-            loc.tracks().values().map(AsRef::as_ref).collect();
+        let tracks: Vec<&lob_io::replay::ReplayTrack> = loc.tracks().collect();
         let Ok(centers) = keep_out_centers(&tracks) else {
             return;
         };
@@ -1339,7 +1345,7 @@ impl Loop<'_> {
             let path = self.session.dir().map_or("bearings.csv".to_string(), |d| {
                 d.join("bearings.csv").display().to_string()
             });
-            self.result.report = loc.report(&path)?;
+            self.result.report = loc.report()?;
             let cmd = loc.replay_command(&path);
             self.session.write_file("replay.txt", &format!("{cmd}\n"))?;
             self.result.replay_command = Some(cmd);

@@ -1,21 +1,15 @@
 //! Localization of the live loop: the placed bearings as `bearings.csv` (lob-io's replay
-//! log format) and one [`Track`](lob_core::track::Track) per target, built exactly as
-//! `lob_io::replay` builds its tracks, so `lob-cli replay SESSION/bearings.csv` with the
-//! session's options ([`Localizer::replay_command`]) gives the live estimates bit for bit.
-//!
-//! The live estimates reported are `lob_io::replay` of the bearings so far (the text of
-//! `bearings.csv`, parsed by the same reader as the command line); the planner plans from
-//! the tracks. A test holds the two equal.
+//! log format), each pushed into lob-io's replay engine ([`ReplayEngine`]) as it is
+//! placed. The engine's tracks are what the planner plans from, and its report is the live
+//! estimate, so `lob-cli replay SESSION/bearings.csv` with the session's options
+//! ([`Localizer::replay_command`]) gives the live estimates bit for bit.
 
 use crate::session::BEARINGS_HEADER;
-use lob_core::angle::{Angle, HalfWidth};
-use lob_core::frame::Point;
-use lob_core::geometry::SearchArea;
-use lob_core::track::{Observation, TrackConfig};
-use lob_io::replay::{ReplayTrack, DEFAULT_TARGET, FULL_CONFIDENCE};
-use lob_io::{ReplayOptions, ReplayReport};
-use lob_scenario::{GeoFrame, LatLonDeg};
-use std::collections::BTreeMap;
+use lob_io::log::LogFormat;
+use lob_io::replay::{ReplayTrack, DEFAULT_TARGET};
+use lob_io::{FrameAnchor, PushOutcome, ReplayEngine, ReplayOptions, ReplayReport};
+use lob_scenario::GeoFrame;
+use std::collections::BTreeSet;
 
 /// One placed bearing: where and when, as an azimuth.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,40 +50,39 @@ impl PlacedBearing {
 /// The localization state of a live session.
 pub struct Localizer {
     frame: GeoFrame,
-    options: ReplayOptions,
-    config: TrackConfig,
+    engine: ReplayEngine,
     text: String,
     rows: usize,
-    tracks: BTreeMap<String, Box<ReplayTrack>>,
-    last: BTreeMap<String, (Point, f64, f64)>,
+    targets: BTreeSet<String>,
+    goal_semi_major_m: f64,
 }
 
 impl Localizer {
-    /// A localizer in `frame` with the replay `options` (their `origin` is the frame's);
-    /// `goal_semi_major_m` marks a track done.
+    /// A localizer in `frame` (the report calls its origin `origin_source`) with the replay
+    /// `options`; `name` is the report's `log` (the session's `bearings.csv` path).
     pub fn new(
         frame: GeoFrame,
-        mut options: ReplayOptions,
+        origin_source: &str,
+        options: ReplayOptions,
         goal_semi_major_m: f64,
+        name: &str,
     ) -> Result<Self, lob_io::ReplayError> {
-        options.origin = Some(frame.origin());
-        options.validate()?;
-        let config = TrackConfig {
-            policy: options.policy,
-            estimator: options.estimator,
-            ellipse: options.ellipse,
-            position_sigma_k: options.position_sigma_k,
-            goal_semi_major_m: Some(goal_semi_major_m),
-            ..TrackConfig::default()
+        let anchor = FrameAnchor::At {
+            origin: frame.origin(),
+            source: origin_source.to_string(),
         };
+        let options = ReplayOptions {
+            origin: Some(frame.origin()),
+            ..options
+        };
+        let engine = ReplayEngine::new(&options, anchor)?.with_source(name, LogFormat::Generic);
         Ok(Localizer {
             frame,
-            options,
-            config,
+            engine,
             text: format!("{BEARINGS_HEADER}\n"),
             rows: 0,
-            tracks: BTreeMap::new(),
-            last: BTreeMap::new(),
+            targets: BTreeSet::new(),
+            goal_semi_major_m,
         })
     }
 
@@ -102,7 +95,7 @@ impl Localizer {
     /// The replay options.
     #[must_use]
     pub fn options(&self) -> &ReplayOptions {
-        &self.options
+        self.engine.options()
     }
 
     /// Bearings given so far.
@@ -123,104 +116,69 @@ impl Localizer {
         &self.text
     }
 
-    /// The tracks, by target label.
-    #[must_use]
-    pub fn tracks(&self) -> &BTreeMap<String, Box<ReplayTrack>> {
-        &self.tracks
+    /// The tracks (one per target label seen).
+    pub fn tracks(&self) -> impl Iterator<Item = &ReplayTrack> + '_ {
+        self.targets.iter().filter_map(|t| self.engine.track(t))
     }
 
-    /// Adds a bearing; returns its `bearings.csv` line. The row is read back from its CSV
-    /// text by lob-io's reader, so the track sees the numbers replay will see.
-    pub fn add(&mut self, b: &PlacedBearing) -> Result<String, lob_io::ReplayError> {
+    /// How many targets have a track.
+    #[must_use]
+    pub fn target_count(&self) -> usize {
+        self.targets.len()
+    }
+
+    /// Has every target's selected ellipse reached the goal semi-major?
+    #[must_use]
+    pub fn all_at_goal(&self, targets: usize) -> bool {
+        self.targets.len() >= targets
+            && self.tracks().count() == self.targets.len()
+            && self.tracks().all(|t| {
+                t.semi_major_m()
+                    .is_some_and(|a| a <= self.goal_semi_major_m)
+            })
+    }
+
+    /// Adds a bearing: its `bearings.csv` line and what the engine made of it. The row is
+    /// read back from its CSV text by lob-io's reader, so the engine sees the numbers
+    /// replay will read from the file.
+    pub fn add(&mut self, b: &PlacedBearing) -> Result<(String, PushOutcome), lob_io::ReplayError> {
         let line = b.csv();
         let one = format!("{BEARINGS_HEADER}\n{line}\n");
         let parsed = lob_io::log::parse("bearings.csv", &one).map_err(|e| {
             lob_io::ReplayError::Internal(format!("bearings.csv line `{line}`: {e}"))
         })?;
-        let r = parsed
+        let mut r = parsed
             .rows
             .first()
             .ok_or_else(|| lob_io::ReplayError::Internal("bearings.csv: no row".to_string()))?
             .clone();
+        // Numbered as in the file (the header is line 1).
+        r.row = self.rows + 1;
+        r.line = self.rows + 2;
+        let outcome = self.engine.push(&r)?;
+        self.rows += 1;
+        self.targets.insert(
+            r.target
+                .clone()
+                .unwrap_or_else(|| DEFAULT_TARGET.to_string()),
+        );
         self.text.push_str(&line);
         self.text.push('\n');
-        let id = u32::try_from(self.rows).unwrap_or(u32::MAX);
-        self.rows += 1;
-        let o = &self.options;
-        let target = r
-            .target
-            .clone()
-            .unwrap_or_else(|| DEFAULT_TARGET.to_string());
-        let at = LatLonDeg {
-            lat_deg: r.lat,
-            lon_deg: r.lon,
-        };
-        let p = self.frame.to_local(at);
-        let beta = self.frame.azimuth_to_local_bearing_deg(at, r.bearing_deg);
-        // As replay: the target's track starts around its first row.
-        if !self.tracks.contains_key(&target) {
-            let area = SearchArea::default_around(Point::new(p[0], p[1]));
-            let t = ReplayTrack::new(&area, self.config)
-                .map_err(|e| lob_io::ReplayError::Internal(e.to_string()))?;
-            self.tracks.insert(target.clone(), Box::new(t));
-        }
-        // As replay: low confidence and repeated rows are kept out of the track.
-        if r.confidence.is_some_and(|c| c < o.min_confidence) {
-            return Ok(line);
-        }
-        if let Some((q, bb, t)) = self.last.get(&target) {
-            let same_time = r.time.is_none_or(|rt| rt == *t);
-            if (q.x - p[0]).hypot(q.y - p[1]) < 1e-6 && (bb - beta).abs() < 1e-9 && same_time {
-                return Ok(line);
-            }
-        }
-        let eps_deg = r
-            .epsilon_deg
-            .or(o.epsilon_deg)
-            .ok_or(lob_io::ReplayError::MissingEpsilon { row: self.rows })?;
-        let half_width = HalfWidth::from_deg(eps_deg)
-            .map_err(|e| lob_io::ReplayError::Internal(format!("ε = {eps_deg}: {e}")))?;
-        let sigma_rad = r.sigma_deg.map_or(half_width.rad() / 3.0, f64::to_radians);
-        let weight = r
-            .confidence
-            .map_or(1.0, |c| (c / FULL_CONFIDENCE).clamp(f64::MIN_POSITIVE, 1.0));
-        let obs = Observation::new(
-            id,
-            Point::new(p[0], p[1]),
-            Angle::from_deg(beta),
-            half_width,
-        )
-        .with_time_s(r.time.unwrap_or(0.0))
-        .with_sigma_rad(sigma_rad)
-        .with_weight(weight)
-        .with_position_sigma_m(o.position_sigma_m);
-        self.last.insert(
-            target.clone(),
-            (Point::new(p[0], p[1]), beta, r.time.unwrap_or(f64::NAN)),
-        );
-        let Some(track) = self.tracks.get_mut(&target) else {
-            return Ok(line);
-        };
-        // A track error (an integrity failure) leaves the row out of the track, as replay
-        // marks it not processed.
-        let _ = track.add(&obs);
-        Ok(line)
+        Ok((line, outcome))
     }
 
     /// The replay report of the bearings so far (`None` before the first).
-    pub fn report(&self, name: &str) -> Result<Option<ReplayReport>, lob_io::ReplayError> {
+    pub fn report(&self) -> Result<Option<ReplayReport>, lob_io::ReplayError> {
         if self.rows == 0 {
             return Ok(None);
         }
-        let log = lob_io::log::parse(name, &self.text)
-            .map_err(|e| lob_io::ReplayError::Internal(format!("bearings.csv: {e}")))?;
-        lob_io::replay(name, &log, &self.options).map(Some)
+        self.engine.report().map(Some)
     }
 
     /// The `lob-cli replay` command that replays `bearings_path` with these options.
     #[must_use]
     pub fn replay_command(&self, bearings_path: &str) -> String {
-        let o = &self.options;
+        let o = self.engine.options();
         let origin = self.frame.origin();
         let mut c = format!(
             "lob-cli replay {bearings_path} --origin {},{} --ellipse {} --estimator {} --min-confidence {} --position-sigma-m {} --policy {}",
@@ -254,6 +212,7 @@ impl Localizer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use lob_scenario::LatLonDeg;
 
     #[test]
     fn the_tracks_hold_the_estimates_replay_gives() {
@@ -266,7 +225,7 @@ mod tests {
             epsilon_deg: Some(3.0),
             ..ReplayOptions::default()
         };
-        let mut loc = Localizer::new(frame, options, 10.0).unwrap();
+        let mut loc = Localizer::new(frame, "home", options, 10.0, "live").unwrap();
         for i in 0..25 {
             let t = f64::from(i);
             let p = [160.0 * t, 40.0 * (t * 0.3).sin() * t];
@@ -284,12 +243,22 @@ mod tests {
             })
             .unwrap();
         }
-        let report = loc.report("live").unwrap().unwrap();
-        let track = &loc.tracks()[DEFAULT_TARGET];
+        let report = loc.report().unwrap().unwrap();
+        let track = loc.tracks().next().unwrap();
         let e = track.point_estimate().unwrap().position;
         assert_eq!(report.final_.estimate, Some([e.x, e.y]));
         assert_eq!(report.final_.semi_major, track.semi_major_m());
         assert_eq!(report.rows.len(), 25);
+        // The session file replayed from scratch gives the same report.
+        let log = lob_io::log::parse("live", loc.csv()).unwrap();
+        let o = ReplayOptions {
+            origin: Some(frame.origin()),
+            ..*loc.options()
+        };
+        let mut again = lob_io::replay("live", &log, &o).unwrap();
+        assert_eq!(again.origin_source, "--origin");
+        again.origin_source = "home".to_string();
+        assert_eq!(again, report);
         assert!(loc
             .replay_command("S/bearings.csv")
             .contains("--origin -20.2,-67.5"));
