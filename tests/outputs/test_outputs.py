@@ -394,6 +394,28 @@ def test_plot_renders(outputs: dict[str, pathlib.Path], tmp_path: pathlib.Path) 
         assert "ρ_d" not in svg and "class=\"legend\"" in svg and "north, m" in svg
 
 
+def test_gpx_and_kml_without_writable_times_are_valid(tmp_path: pathlib.Path) -> None:
+    """A log whose times are epoch milliseconds (no UTC stamp of years 1-9999 as seconds):
+    the track and map leave every time out, and stay valid against their schemas."""
+    rows = [l for l in (ROOT / "scenarios/logs/flight-1.csv").read_text().splitlines()
+            if l and not l.startswith("#")]
+    ms = [rows[0]] + [f"{1.7e12 + float(r.split(',', 1)[0]) * 1000},{r.split(',', 1)[1]}"
+                      for r in rows[1:]]
+    log = tmp_path / "ms.csv"
+    log.write_text("\n".join(ms) + "\n")
+    out = tmp_path / "out"
+    subprocess.run([cli(), "replay", str(log), "--epsilon-deg", "3", "--out", str(out)],
+                   check=True, capture_output=True, timeout=300)
+    gpx = out / "track.gpx"
+    assert "<time>" not in gpx.read_text()
+    r = xmllint(ROOT / "tests/schemas/gpx-1.1.xsd", gpx)
+    assert r.returncode == 0, r.stderr
+    kml = out / "map.kml"
+    assert "<when>" not in kml.read_text()
+    r = xmllint(kml_schema(), kml)
+    assert r.returncode == 0, r.stderr
+
+
 # ---------------------------------------------------------------- map.html
 
 def chromium() -> str:

@@ -809,3 +809,53 @@ fn sweep_values_print_as_written_and_output_directories_have_the_usual_mode() {
         assert_eq!(got, want, "{got:o} != {want:o}");
     }
 }
+
+#[test]
+fn times_no_utc_stamp_can_hold_are_left_out_not_made_up() {
+    // Issue 21 item 4: a `time` column in epoch milliseconds, read as seconds, is no UTC
+    // time of years 1-9999: GPX and KML hold no times (and say why), never 2000-01-01.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/logs/flight-1.csv")).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header = lines.next().unwrap().to_string();
+    let rows: Vec<String> = lines
+        .map(|l| {
+            let (t, rest) = l.split_once(',').unwrap();
+            let ms = 1.7e12 + t.parse::<f64>().unwrap() * 1000.0;
+            format!("{ms},{rest}")
+        })
+        .collect();
+    let log = write(
+        dir.path(),
+        "ms.csv",
+        &format!("{header}\n{}\n", rows.join("\n")),
+    );
+    let out = dir.path().join("out");
+    let o = lob(&[
+        "replay",
+        &log,
+        "--epsilon-deg",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let gpx = std::fs::read_to_string(out.join("track.gpx")).unwrap();
+    let kml = std::fs::read_to_string(out.join("map.kml")).unwrap();
+    for (name, t) in [("gpx", &gpx), ("kml", &kml)] {
+        assert!(!t.contains("2000-01-01"), "{name}: a made-up time");
+        assert!(
+            !t.contains("<time>") && !t.contains("<when>"),
+            "{name}: a time"
+        );
+        assert!(
+            t.contains("times left out: LOB 1 has time 1700000000000 s"),
+            "{name}"
+        );
+        assert!(
+            !t.contains("UTC.") && !t.contains("times UTC"),
+            "{name}: claims UTC"
+        );
+    }
+    assert!(kml.contains("<LineString><altitudeMode>relativeToGround"));
+}

@@ -2,7 +2,8 @@
 //! measurement position with elevation (home altitude above mean sea level + the flight
 //! altitude) and UTC time, and one waypoint per final target estimate. Valid against the
 //! GPX 1.1 schema (`tests/schemas/gpx-1.1.xsd`). A mission without `[vehicle] start_time`
-//! counts its times from the nominal start 2000-01-01T00:00:00Z (said in the metadata).
+//! counts its times from the nominal start 2000-01-01T00:00:00Z (said in the metadata); a
+//! report with a time no UTC time stamp can hold has no times at all (said there too).
 
 use super::model::RunReport;
 use super::xml::escape as esc;
@@ -12,23 +13,30 @@ use std::fmt::Write;
 /// The GPX document.
 pub fn track(r: &RunReport) -> String {
     let frame = GeoFrame::new(r.origin.latlon());
+    // Every time, or none (said in the metadata): never a made-up one.
+    let writable = r.times_writable();
     let time = |t: f64| {
         lob_scenario::time::format_utc(r.unix_time_or_nominal(t))
-            .unwrap_or_else(|| "2000-01-01T00:00:00Z".to_string())
+            .filter(|_| writable)
+            .map_or_else(String::new, |t| format!("<time>{t}</time>"))
     };
     let mut o = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<gpx version=\"1.1\" creator=\"lob-cli\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n",
     );
-    let note = if r.start_unix_s.is_some() {
-        "times UTC"
+    let note = if let Some(why) = r.unwritable_times_note() {
+        why
+    } else if r.start_unix_s.is_some() {
+        "times UTC".to_string()
     } else if r.is_replay() {
         "the log's times are relative: counted from the nominal start 2000-01-01T00:00:00Z"
+            .to_string()
     } else {
         "times counted from the nominal start 2000-01-01T00:00:00Z (no [vehicle] start_time)"
+            .to_string()
     };
     let _ = writeln!(
         o,
-        "  <metadata><name>{}</name><desc>{}</desc><time>{}</time></metadata>",
+        "  <metadata><name>{}</name><desc>{}</desc>{}</metadata>",
         esc(&r.scenario),
         esc(&format!(
             "lob {}: {} LOBs; elevation = home {} m AMSL + flight altitude; {note}",
@@ -68,7 +76,7 @@ pub fn track(r: &RunReport) -> String {
         let ele = r.vehicle.home_altitude_amsl_m + s.altitude_m.unwrap_or(r.altitude_m);
         let _ = writeln!(
             o,
-            "    <trkpt lat=\"{:.9}\" lon=\"{:.9}\"><ele>{ele:.2}</ele><time>{}</time></trkpt>",
+            "    <trkpt lat=\"{:.9}\" lon=\"{:.9}\"><ele>{ele:.2}</ele>{}</trkpt>",
             ll.lat_deg,
             ll.lon_deg,
             time(s.time_s)

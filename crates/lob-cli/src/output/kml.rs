@@ -14,7 +14,7 @@
 //! Times are UTC; a mission without `[vehicle] start_time` counts from the nominal start
 //! 2000-01-01T00:00:00Z (said in the document's description).
 
-use super::model::{RunReport, StepReport, Xy};
+use super::model::{RunReport, StepReport, TargetReport, Xy};
 use super::shapes::{along, circle, ellipse, lonlat_ring, ray_length_m, wedge};
 use super::xml::escape as esc;
 use lob_scenario::{GeoFrame, Zone};
@@ -39,6 +39,8 @@ struct Kml<'a> {
     out: String,
     frame: GeoFrame,
     report: &'a RunReport,
+    /// Are times written ([`RunReport::times_writable`])?
+    times: bool,
 }
 
 impl Kml<'_> {
@@ -47,9 +49,13 @@ impl Kml<'_> {
         format!("{:.9},{:.9},{alt}", ll.lon_deg, ll.lat_deg)
     }
 
-    fn time_text(&self, time_s: f64) -> String {
+    /// The UTC text of a mission time; `None` for every time when any of the report's
+    /// cannot be written ([`RunReport::times_writable`]): all times, or none.
+    fn time_text(&self, time_s: f64) -> Option<String> {
+        if !self.times {
+            return None;
+        }
         lob_scenario::time::format_utc(self.report.unix_time_or_nominal(time_s))
-            .unwrap_or_else(|| "2000-01-01T00:00:00Z".to_string())
     }
 
     /// Opens a placemark: name, description, time, style, extended data (in schema order).
@@ -157,82 +163,112 @@ fn lob_data(
 
 /// The KML document of a mission.
 pub fn map(r: &RunReport) -> String {
-    let frame = GeoFrame::new(r.origin.latlon());
     let mut k = Kml {
         out: String::new(),
-        frame,
+        frame: GeoFrame::new(r.origin.latlon()),
         report: r,
+        times: r.times_writable(),
     };
     k.out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\" xmlns:gx=\"http://www.google.com/kml/ext/2.2\">\n  <Document>\n");
-    let _ = writeln!(k.out, "    <name>{}</name>", esc(&r.scenario));
-    let times = if r.start_unix_s.is_some() {
-        "Times are UTC."
-    } else {
-        "Times are counted from the nominal start 2000-01-01T00:00:00Z (the scenario gives no [vehicle] start_time)."
-    };
-    let ray_m = ray_length_m(r);
-    let _ = writeln!(
-        k.out,
-        "    <description>{}</description>",
-        esc(&format!(
-            "lob {}: {} LOBs. Path and sensor positions at {} m above ground; LOB rays and wedges cut at {ray_m} m; regions, ellipses and zones on the ground. {times}",
-            if r.is_replay() { "replay" } else { "mission" },
-            r.steps.len(),
-            r.altitude_m
-        ))
-    );
-    // LookAt: the final estimates (else the path), with a range that shows them all.
-    let mut focus: Vec<Xy> = r.targets.iter().filter_map(|t| t.estimate).collect();
-    focus.extend(r.steps.iter().map(|s| s.position));
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in focus
-        .iter()
-        .filter(|p| p[0].is_finite() && p[1].is_finite())
-    {
-        for i in 0..2 {
-            lo[i] = lo[i].min(p[i]);
-            hi[i] = hi[i].max(p[i]);
+    k.document_head();
+    k.path();
+    k.lobs();
+    for t in &r.targets {
+        k.target(t);
+    }
+    k.zones_and_fence();
+    k.out.push_str("  </Document>\n</kml>\n");
+    k.out
+}
+
+impl Kml<'_> {
+    /// Name, description (what the file shows, and how its times are meant), the `LookAt`
+    /// on the final estimates, the mission's `TimeSpan` and the styles.
+    fn document_head(&mut self) {
+        let r = self.report;
+        let _ = writeln!(self.out, "    <name>{}</name>", esc(&r.scenario));
+        let times = if let Some(why) = r.unwritable_times_note() {
+            format!("No times: {why}.")
+        } else if r.start_unix_s.is_some() {
+            "Times are UTC.".to_string()
+        } else {
+            "Times are counted from the nominal start 2000-01-01T00:00:00Z (the scenario gives no [vehicle] start_time).".to_string()
+        };
+        let ray_m = ray_length_m(r);
+        let _ = writeln!(
+            self.out,
+            "    <description>{}</description>",
+            esc(&format!(
+                "lob {}: {} LOBs. Path and sensor positions at {} m above ground; LOB rays and wedges cut at {ray_m} m; regions, ellipses and zones on the ground. {times}",
+                if r.is_replay() { "replay" } else { "mission" },
+                r.steps.len(),
+                r.altitude_m
+            ))
+        );
+        self.look_at();
+        if let (Some(a), Some(b)) = (r.steps.first(), r.steps.last()) {
+            if let (Some(a), Some(b)) = (self.time_text(a.time_s), self.time_text(b.time_s)) {
+                let _ = writeln!(
+                    self.out,
+                    "    <TimeSpan><begin>{a}</begin><end>{b}</end></TimeSpan>"
+                );
+            }
+        }
+        for (id, line, width, fill) in STYLES {
+            let _ = writeln!(
+                self.out,
+                "    <Style id=\"{id}\"><IconStyle><color>{line}</color><scale>0.8</scale></IconStyle><LineStyle><color>{line}</color><width>{width}</width></LineStyle><PolyStyle><color>{fill}</color></PolyStyle></Style>"
+            );
         }
     }
-    let (centre, range) = if lo[0] <= hi[0] {
-        (
-            r.final_
-                .estimate
-                .unwrap_or([(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0]),
-            ((hi[0] - lo[0]).max(hi[1] - lo[1]) * 2.5).max(1000.0),
-        )
-    } else {
-        ([0.0, 0.0], 5000.0)
-    };
-    let c = frame.to_latlon(centre);
-    let _ = writeln!(
-        k.out,
-        "    <LookAt><longitude>{:.9}</longitude><latitude>{:.9}</latitude><altitude>0</altitude><heading>0</heading><tilt>0</tilt><range>{range:.0}</range><altitudeMode>relativeToGround</altitudeMode></LookAt>",
-        c.lon_deg, c.lat_deg
-    );
-    if let (Some(a), Some(b)) = (r.steps.first(), r.steps.last()) {
+
+    /// A `LookAt` on the final estimates (else the path), with a range that shows them all.
+    fn look_at(&mut self) {
+        let r = self.report;
+        let mut focus: Vec<Xy> = r.targets.iter().filter_map(|t| t.estimate).collect();
+        focus.extend(r.steps.iter().map(|s| s.position));
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in focus
+            .iter()
+            .filter(|p| p[0].is_finite() && p[1].is_finite())
+        {
+            for i in 0..2 {
+                lo[i] = lo[i].min(p[i]);
+                hi[i] = hi[i].max(p[i]);
+            }
+        }
+        let (centre, range) = if lo[0] <= hi[0] {
+            (
+                r.final_
+                    .estimate
+                    .unwrap_or([(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0]),
+                ((hi[0] - lo[0]).max(hi[1] - lo[1]) * 2.5).max(1000.0),
+            )
+        } else {
+            ([0.0, 0.0], 5000.0)
+        };
+        let c = self.frame.to_latlon(centre);
         let _ = writeln!(
-            k.out,
-            "    <TimeSpan><begin>{}</begin><end>{}</end></TimeSpan>",
-            k.time_text(a.time_s),
-            k.time_text(b.time_s)
+            self.out,
+            "    <LookAt><longitude>{:.9}</longitude><latitude>{:.9}</latitude><altitude>0</altitude><heading>0</heading><tilt>0</tilt><range>{range:.0}</range><altitudeMode>relativeToGround</altitudeMode></LookAt>",
+            c.lon_deg, c.lat_deg
         );
     }
-    for (id, line, width, fill) in STYLES {
-        let _ = writeln!(
-            k.out,
-            "    <Style id=\"{id}\"><IconStyle><color>{line}</color><scale>0.8</scale></IconStyle><LineStyle><color>{line}</color><width>{width}</width></LineStyle><PolyStyle><color>{fill}</color></PolyStyle></Style>"
-        );
-    }
-    // The flight as a gx:Track.
-    if !r.steps.is_empty() {
+
+    /// The flight as a `gx:Track` (time and position per measurement), or, when the times
+    /// cannot be written, as a `LineString` at the flight altitude.
+    fn path(&mut self) {
+        let r = self.report;
+        if r.steps.is_empty() {
+            return;
+        }
         let mut seen = std::collections::BTreeSet::new();
         let pts: Vec<&StepReport> = r
             .steps
             .iter()
             .filter(|s| seen.insert(s.measurement))
             .collect();
-        k.open(
+        self.open(
             if r.is_replay() {
                 "recorded path"
             } else {
@@ -243,87 +279,116 @@ pub fn map(r: &RunReport) -> String {
             "path",
             &[],
         );
-        k.out
+        if !self.times {
+            let coords: Vec<String> = pts
+                .iter()
+                .map(|s| self.coord(s.position, s.altitude_m.unwrap_or(r.altitude_m)))
+                .collect();
+            let _ = writeln!(
+                self.out,
+                "<LineString><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
+                coords.join(" ")
+            );
+            return;
+        }
+        self.out
             .push_str("<gx:Track><altitudeMode>relativeToGround</altitudeMode>");
         for s in &pts {
-            let _ = write!(k.out, "<when>{}</when>", k.time_text(s.time_s));
+            if let Some(t) = self.time_text(s.time_s) {
+                let _ = write!(self.out, "<when>{t}</when>");
+            }
         }
         for s in &pts {
-            let ll = frame.to_latlon(s.position);
+            let ll = self.frame.to_latlon(s.position);
             let alt = s.altitude_m.unwrap_or(r.altitude_m);
             let _ = write!(
-                k.out,
+                self.out,
                 "<gx:coord>{:.9} {:.9} {alt}</gx:coord>",
                 ll.lon_deg, ll.lat_deg
             );
         }
-        k.out.push_str("</gx:Track></Placemark>\n");
+        self.out.push_str("</gx:Track></Placemark>\n");
     }
-    k.out.push_str("    <Folder><name>LOBs</name>\n");
-    let end = r.steps.last().map_or(0.0, |s| s.time_s);
-    for s in &r.steps {
-        let when = k.time_text(s.time_s);
-        let data = lob_data(r, &frame, s, &when);
-        let style = if s.flagged() { "lob-flagged" } else { "lob" };
-        let ll = frame.to_latlon(s.position);
-        let what = format!(
-            "LOB {} to target {}: azimuth {:.2}°, ε {}°, {}{}",
-            s.index,
-            s.target + 1,
-            frame.local_bearing_to_azimuth_deg(ll, s.bearing),
-            s.epsilon_deg,
-            s.status,
-            if s.flagged() {
-                " (flagged inconsistent)"
-            } else {
-                ""
-            }
-        );
-        let stamp = format!("<TimeStamp><when>{when}</when></TimeStamp>");
-        let span = format!(
-            "<TimeSpan><begin>{when}</begin><end>{}</end></TimeSpan>",
-            k.time_text(end.max(s.time_s))
-        );
-        k.open(
-            &format!("LOB {}", s.index),
-            &what,
-            Some(&stamp),
-            if s.flagged() { "lob-flagged" } else { "sensor" },
-            &data,
-        );
-        k.point(s.position, Some(s.altitude_m.unwrap_or(r.altitude_m)));
-        k.open(
-            &format!("LOB {} ray", s.index),
-            &format!("{what}; ray of {ray_m} m"),
-            Some(&span),
-            style,
-            &data,
-        );
-        k.line(&[s.position, along(s.position, s.bearing, ray_m)]);
-        k.open(
-            &format!("LOB {} wedge", s.index),
-            &format!("{what}; wedge β ± ε cut at {ray_m} m"),
-            Some(&span),
-            style,
-            &data,
-        );
-        k.polygon(&wedge(s.position, s.bearing, s.epsilon_deg, ray_m, 8));
+
+    /// The folder of LOBs: per LOB the sensor position (at its time), the bearing ray and
+    /// the wedge β ± ε (from its time on).
+    fn lobs(&mut self) {
+        let r = self.report;
+        let frame = self.frame;
+        let ray_m = ray_length_m(r);
+        self.out.push_str("    <Folder><name>LOBs</name>\n");
+        let end = r.steps.last().map_or(0.0, |s| s.time_s);
+        for s in &r.steps {
+            let when = self.time_text(s.time_s);
+            let data = lob_data(r, &frame, s, when.as_deref().unwrap_or(""));
+            let style = if s.flagged() { "lob-flagged" } else { "lob" };
+            let ll = frame.to_latlon(s.position);
+            let what = format!(
+                "LOB {} to target {}: azimuth {:.2}°, ε {}°, {}{}",
+                s.index,
+                s.target + 1,
+                frame.local_bearing_to_azimuth_deg(ll, s.bearing),
+                s.epsilon_deg,
+                s.status,
+                if s.flagged() {
+                    " (flagged inconsistent)"
+                } else {
+                    ""
+                }
+            );
+            let stamp = when
+                .as_ref()
+                .map(|w| format!("<TimeStamp><when>{w}</when></TimeStamp>"));
+            let span = match (&when, self.time_text(end.max(s.time_s))) {
+                (Some(w), Some(e)) => Some(format!(
+                    "<TimeSpan><begin>{w}</begin><end>{e}</end></TimeSpan>"
+                )),
+                _ => None,
+            };
+            self.open(
+                &format!("LOB {}", s.index),
+                &what,
+                stamp.as_deref(),
+                if s.flagged() { "lob-flagged" } else { "sensor" },
+                &data,
+            );
+            self.point(s.position, Some(s.altitude_m.unwrap_or(r.altitude_m)));
+            self.open(
+                &format!("LOB {} ray", s.index),
+                &format!("{what}; ray of {ray_m} m"),
+                span.as_deref(),
+                style,
+                &data,
+            );
+            self.line(&[s.position, along(s.position, s.bearing, ray_m)]);
+            self.open(
+                &format!("LOB {} wedge", s.index),
+                &format!("{what}; wedge β ± ε cut at {ray_m} m"),
+                span.as_deref(),
+                style,
+                &data,
+            );
+            self.polygon(&wedge(s.position, s.bearing, s.epsilon_deg, ray_m, 8));
+        }
+        self.out.push_str("    </Folder>\n");
     }
-    k.out.push_str("    </Folder>\n");
-    for t in &r.targets {
+
+    /// One target: truth, estimate, keep-out circle, feasible region and ellipses.
+    fn target(&mut self, t: &TargetReport) {
+        let r = self.report;
         let n = t.target + 1;
         if let Some(p) = t.truth {
-            k.open(
+            self.open(
                 &format!("{} truth", t.name),
                 &format!("true position of target {n} (simulation)"),
                 None,
                 "truth",
                 &[("target", n.to_string())],
             );
-            k.point(p, None);
+            self.point(p, None);
         }
         if let Some(e) = t.estimate {
-            k.open(
+            self.open(
                 &format!("{} estimate", t.name),
                 &format!(
                     "final estimate of target {n}: semi-major {} m{}",
@@ -339,27 +404,27 @@ pub fn map(r: &RunReport) -> String {
                     ("miss_distance_m", opt(t.miss_distance)),
                 ],
             );
-            k.point(e, None);
+            self.point(e, None);
             if r.keep_out_m > 0.0 {
-                k.open(
+                self.open(
                     &format!("{} keep-out", t.name),
                     &format!("keep-out circle of {} m around the estimate", r.keep_out_m),
                     None,
                     "keepout",
                     &[("target", n.to_string())],
                 );
-                k.polygon(&circle(e, r.keep_out_m, 72));
+                self.polygon(&circle(e, r.keep_out_m, 72));
             }
         }
         if t.region.len() >= 3 {
-            k.open(
+            self.open(
                 &format!("{} region", t.name),
                 "feasible region: holds the target if every LOB error was within ε",
                 None,
                 "region",
                 &[("target", n.to_string())],
             );
-            k.polygon(&t.region);
+            self.polygon(&t.region);
         }
         for el in t.ellipse.iter().chain(t.confidence_ellipse.iter()) {
             let what = el.level.map_or_else(
@@ -371,7 +436,7 @@ pub fn map(r: &RunReport) -> String {
                     )
                 },
             );
-            k.open(
+            self.open(
                 &if el.level.is_some() {
                     format!("{} confidence ellipse", t.name)
                 } else {
@@ -390,34 +455,37 @@ pub fn map(r: &RunReport) -> String {
                     ("confidence_level", opt(el.level)),
                 ],
             );
-            k.polygon(&ellipse(el, 72));
+            self.polygon(&ellipse(el, 72));
         }
     }
-    for (i, z) in r.zones.iter().enumerate() {
-        let (v, name) = match z {
-            Zone::Circle {
-                name,
-                center,
-                radius_m,
-            } => (circle(*center, *radius_m, 72), name),
-            Zone::Polygon { name, vertices } => (vertices.clone(), name),
-        };
-        let label = name
-            .clone()
-            .unwrap_or_else(|| format!("no-fly zone {}", i + 1));
-        k.open(&label, "no-fly zone", None, "nofly", &[]);
-        k.polygon(&v);
+
+    /// The no-fly zones and the fence.
+    fn zones_and_fence(&mut self) {
+        let r = self.report;
+        for (i, z) in r.zones.iter().enumerate() {
+            let (v, name) = match z {
+                Zone::Circle {
+                    name,
+                    center,
+                    radius_m,
+                } => (circle(*center, *radius_m, 72), name),
+                Zone::Polygon { name, vertices } => (vertices.clone(), name),
+            };
+            let label = name
+                .clone()
+                .unwrap_or_else(|| format!("no-fly zone {}", i + 1));
+            self.open(&label, "no-fly zone", None, "nofly", &[]);
+            self.polygon(&v);
+        }
+        if let Some(f) = &r.fence {
+            self.open(
+                "fence",
+                "operating area: the vehicle stays inside",
+                None,
+                "fence",
+                &[],
+            );
+            self.polygon(f);
+        }
     }
-    if let Some(f) = &r.fence {
-        k.open(
-            "fence",
-            "operating area: the vehicle stays inside",
-            None,
-            "fence",
-            &[],
-        );
-        k.polygon(f);
-    }
-    k.out.push_str("  </Document>\n</kml>\n");
-    k.out
 }

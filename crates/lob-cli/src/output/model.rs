@@ -224,6 +224,27 @@ impl RunReport {
             .and_then(lob_scenario::time::format_utc)
     }
 
+    /// Can the map and track formats write every step's time as a UTC time stamp (years
+    /// 1–9999)? `false` e.g. for a log whose `time` column holds epoch milliseconds read
+    /// as seconds: GPX and KML then leave every time out, and say so, rather than write a
+    /// wrong one.
+    pub fn times_writable(&self) -> bool {
+        self.steps
+            .iter()
+            .all(|s| lob_scenario::time::format_utc(self.unix_time_or_nominal(s.time_s)).is_some())
+    }
+
+    /// Why GPX and KML hold no times, when [`RunReport::times_writable`] is false.
+    pub fn unwritable_times_note(&self) -> Option<String> {
+        let bad = self.steps.iter().find(|s| {
+            lob_scenario::time::format_utc(self.unix_time_or_nominal(s.time_s)).is_none()
+        })?;
+        Some(format!(
+            "times left out: LOB {} has time {} s, which is no UTC time of years 1-9999 (a time column in milliseconds?)",
+            bad.index, bad.time_s
+        ))
+    }
+
     /// Is this the replay of a recorded log?
     pub fn is_replay(&self) -> bool {
         self.kind == RunKind::Replay
