@@ -859,3 +859,50 @@ fn times_no_utc_stamp_can_hold_are_left_out_not_made_up() {
     }
     assert!(kml.contains("<LineString><altitudeMode>relativeToGround"));
 }
+
+#[cfg(unix)]
+#[test]
+fn an_interrupt_during_an_out_write_leaves_no_temporary_directory() {
+    // Issue 21 item 17: SIGINT and SIGTERM half-way through staging the files.
+    for signal in ["-INT", "-TERM"] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut child = cmd(&[
+            "run",
+            "scenarios/thesis-single.toml",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .env("LOB_TEST_STAGING_PAUSE_MS", "20000")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+        let staging = || {
+            std::fs::read_dir(dir.path()).unwrap().any(|e| {
+                e.unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .contains(".lob-new-")
+            })
+        };
+        let t0 = std::time::Instant::now();
+        while !staging() {
+            assert!(t0.elapsed().as_secs() < 120, "the write never started");
+            assert!(child.try_wait().unwrap().is_none(), "ended before writing");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let kill = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{signal}: {status:?}");
+        let left: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(left.is_empty(), "{signal}: left behind {left:?}");
+    }
+}

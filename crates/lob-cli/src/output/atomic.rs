@@ -21,6 +21,43 @@
 use std::hash::{BuildHasher, Hasher};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, Once};
+
+/// The temporary directories being staged now. An interrupt (SIGINT, SIGTERM, SIGHUP)
+/// while one exists removes them all and ends the process with exit 130, so no
+/// `.DIR.lob-new-*` is left behind; publishing holds the lock, so an interrupt then waits
+/// until the set is published whole (or not at all).
+static STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn staging() -> MutexGuard<'static, Vec<PathBuf>> {
+    STAGING.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Installs the interrupt handler that cleans up [`STAGING`], once, when the first set is
+/// staged (a process that already has a handler — `live` — keeps its own).
+fn clean_up_on_interrupt() {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        let _ = ctrlc::set_handler(|| {
+            let dirs = staging();
+            for d in dirs.iter() {
+                let _ = std::fs::remove_dir_all(d);
+            }
+            std::process::exit(130);
+        });
+    });
+}
+
+/// A pause after the first staged file, from `LOB_TEST_STAGING_PAUSE_MS` (tests only: it
+/// lets a test interrupt a write half-way).
+fn test_pause() {
+    if let Some(ms) = std::env::var("LOB_TEST_STAGING_PAUSE_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        std::thread::sleep(std::time::Duration::from_millis(ms.min(60_000)));
+    }
+}
 
 /// A file could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -170,13 +207,26 @@ pub fn write_set(
         }
     }
     std::fs::create_dir_all(&parent).map_err(err(&parent))?;
-    let tmp = fresh_dir(&parent, &stem, "lob-new")?;
+    clean_up_on_interrupt();
+    let tmp = {
+        let mut dirs = staging();
+        let tmp = fresh_dir(&parent, &stem, "lob-new")?;
+        dirs.push(tmp.clone());
+        tmp
+    };
     let staged = (|| {
-        for (name, bytes) in files {
+        for (i, (name, bytes)) in files.iter().enumerate() {
             write_new(&tmp.join(name), bytes)?;
+            if i == 0 {
+                test_pause();
+            }
         }
         Ok::<(), WriteError>(())
     })();
+    // From here to the end the interrupt handler waits: the set is published whole or
+    // removed.
+    let mut dirs = staging();
+    dirs.retain(|d| d != &tmp);
     let staged = staged.and_then(|()| give_usual_mode(&tmp));
     if let Err(e) = staged {
         let _ = std::fs::remove_dir_all(&tmp);
