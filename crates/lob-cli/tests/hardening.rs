@@ -906,3 +906,63 @@ fn an_interrupt_during_an_out_write_leaves_no_temporary_directory() {
         assert!(left.is_empty(), "{signal}: left behind {left:?}");
     }
 }
+
+#[test]
+fn steps_csv_has_the_same_columns_from_run_and_replay_with_both_estimates_named() {
+    // Issue 22: `estimate` is the ellipse centre for run and the point estimate for
+    // replay; both are written apart, in the same columns from both commands.
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let rep = dir.path().join("replay");
+    let o = lob(&[
+        "run",
+        "scenarios/thesis-single.toml",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = lob(&[
+        "replay",
+        "scenarios/logs/flight-1.csv",
+        "--epsilon-deg",
+        "3",
+        "--out",
+        rep.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let read = |d: &Path| std::fs::read_to_string(d.join("steps.csv")).unwrap();
+    let (a, b) = (read(&run), read(&rep));
+    let header = a.lines().next().unwrap();
+    assert_eq!(header, b.lines().next().unwrap());
+    let col = |name: &str| header.split(',').position(|c| c == name).unwrap();
+    let (ex, cx, px, bd) = (
+        col("estimate_x_m"),
+        col("ellipse_center_x_m"),
+        col("point_estimate_x_m"),
+        col("bounded"),
+    );
+    let rows = |t: &str| -> Vec<Vec<String>> {
+        t.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let run_rows = rows(&a);
+    let bounded: Vec<&Vec<String>> = run_rows.iter().filter(|r| r[bd] == "true").collect();
+    assert!(!bounded.is_empty());
+    for r in &bounded {
+        assert_eq!(
+            r[ex], r[cx],
+            "run: estimate is the ellipse centre once bounded"
+        );
+        assert!(!r[px].is_empty(), "run: the point estimate is written");
+    }
+    assert!(
+        bounded.iter().any(|r| r[px] != r[cx]),
+        "two different estimates"
+    );
+    for r in rows(&b) {
+        assert_eq!(r[ex], r[px], "replay: estimate is the point estimate");
+        assert!(r[cx].is_empty(), "replay rows carry no ellipse centre");
+    }
+}

@@ -119,6 +119,8 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
                 sigma_deg: Some(row.sigma_deg),
                 semi_major: row.semi_major,
                 estimate: row.estimate,
+                ellipse_center: None,
+                point_estimate: row.estimate,
                 miss_distance: None,
                 bounded: row.bounded,
                 status: row.status.name().to_string(),

@@ -2,7 +2,7 @@
 
 use super::model::*;
 use lob_core::frame::Point;
-use lob_core::sim::{IntegrityAction, MissionSummary, StepRecord, StepStatus};
+use lob_core::sim::{IntegrityAction, MissionSummary, StepRecord, StepStatus, TargetSummary};
 use lob_scenario::{defaults, Scenario};
 
 fn xy(p: Point) -> Xy {
@@ -62,94 +62,11 @@ pub fn run_report(
 ) -> RunReport {
     let origin = origin_of(s);
     let geo = lob_scenario::GeoFrame::new(origin.latlon());
-    let truth = |t: usize| s.targets.get(t).map(|t| t.position);
-    let steps: Vec<StepReport> = records
-        .iter()
-        .map(|r| {
-            let t = usize::from(r.target);
-            let estimate = r.estimate.map(xy);
-            let mut warnings = Vec::new();
-            if r.warnings.unsafe_turn {
-                warnings.push("unsafe_turn".to_string());
-            }
-            if r.warnings.zone_entry {
-                warnings.push("zone_entry".to_string());
-            }
-            if r.warnings.truth_keep_out_entry {
-                warnings.push("truth_keep_out_entry".to_string());
-            }
-            if r.warnings.region_simplified {
-                warnings.push("region_simplified".to_string());
-            }
-            StepReport {
-                index: r.index + 1,
-                measurement: r.epoch + 1,
-                time_s: r.time_s,
-                target: t,
-                position: xy(r.position),
-                heading: wrap_deg(r.heading_deg),
-                speed_mps: Some(s.agent.speed_mps),
-                altitude_m: None,
-                bearing: r.measured_bearing_deg,
-                true_bearing: Some(r.true_bearing_deg),
-                epsilon_deg: s.sensor.epsilon_deg,
-                sigma_deg: Some(s.sensor.sigma_deg.unwrap_or(s.sensor.epsilon_deg / 3.0)),
-                semi_major: r.semi_major_m,
-                estimate,
-                miss_distance: estimate.zip(truth(t)).map(|(e, p)| dist(e, p)),
-                bounded: r.bounded,
-                status: status_name(r.status).to_string(),
-                integrity: integrity_name(r.integrity).map(str::to_string),
-                warnings,
-            }
-        })
-        .collect();
+    let steps: Vec<StepReport> = records.iter().map(|r| step_report(s, r)).collect();
     let targets: Vec<TargetReport> = summary
         .targets
         .iter()
-        .map(|ts| {
-            let t = usize::from(ts.target);
-            let estimate = ts.estimate.map(xy);
-            let ellipse = match (
-                ts.ellipse_center,
-                ts.semi_major_m,
-                ts.semi_minor_m,
-                ts.orientation_deg,
-            ) {
-                (Some(c), Some(a), Some(b), Some(th)) => Some(EllipseReport {
-                    center: xy(c),
-                    semi_major: a,
-                    semi_minor: b,
-                    orientation_deg: th,
-                    level: None,
-                }),
-                _ => None,
-            };
-            TargetReport {
-                target: t,
-                name: s
-                    .targets
-                    .get(t)
-                    .map_or_else(|| format!("T{}", t + 1), |x| x.name.clone()),
-                truth: truth(t),
-                measurements: ts.measurements,
-                reached_goal: ts.reached_goal,
-                reached_at_measurement: ts.reached_at_measurement,
-                estimate,
-                estimate_latlon: estimate.map(|e| {
-                    let ll = geo.to_latlon(e);
-                    [ll.lat_deg, ll.lon_deg]
-                }),
-                semi_major: ts.semi_major_m,
-                miss_distance: ts.miss_distance_m,
-                ellipse,
-                confidence_ellipse: None,
-                region: regions.get(t).cloned().unwrap_or_default(),
-                region_contains_truth: Some(ts.region_contains_truth),
-                ellipse_contains_truth: Some(ts.ellipse_contains_truth),
-                inconsistent_lobs: ts.inconsistent_lobs,
-            }
-        })
+        .map(|ts| target_report(s, &geo, ts, regions))
         .collect();
     let final_ = summary
         .final_target()
@@ -158,19 +75,12 @@ pub fn run_report(
         .or_else(|| targets.first().cloned())
         .unwrap_or_else(|| empty_target(s));
     let mut warnings = s.warnings.clone();
-    if let Some(r) = summary.loop_limit_warning_m {
-        if !warnings.iter().any(|w| w.contains("loop limit")) {
-            warnings.push(format!(
-                "goal semi-major is below the loop limit ≈ {r:.1} m (SPEC §5.7)"
-            ));
-        }
-    }
-    if frame_warning && origin.is_default {
-        warnings.push(format!(
-            "the scenario has no [origin]: map and mission files place its local frame at the default origin ({}°, {}°)",
-            origin.lat_deg, origin.lon_deg
-        ));
-    }
+    warnings.extend(mission_warnings(
+        summary,
+        &origin,
+        frame_warning,
+        &s.warnings,
+    ));
     let mut report = RunReport {
         scenario: s.name.clone(),
         kind: RunKind::Mission,
@@ -211,6 +121,127 @@ pub fn run_report(
         ));
     }
     report
+}
+
+/// One LOB of a mission: `estimate` is the reported one (the ellipse centre once the region
+/// is bounded, else the point estimate), named apart as `ellipse_center` and
+/// `point_estimate`.
+fn step_report(s: &Scenario, r: &StepRecord) -> StepReport {
+    let truth = |t: usize| s.targets.get(t).map(|t| t.position);
+    let t = usize::from(r.target);
+    let estimate = r.estimate.map(xy);
+    let mut warnings = Vec::new();
+    if r.warnings.unsafe_turn {
+        warnings.push("unsafe_turn".to_string());
+    }
+    if r.warnings.zone_entry {
+        warnings.push("zone_entry".to_string());
+    }
+    if r.warnings.truth_keep_out_entry {
+        warnings.push("truth_keep_out_entry".to_string());
+    }
+    if r.warnings.region_simplified {
+        warnings.push("region_simplified".to_string());
+    }
+    StepReport {
+        index: r.index + 1,
+        measurement: r.epoch + 1,
+        time_s: r.time_s,
+        target: t,
+        position: xy(r.position),
+        heading: wrap_deg(r.heading_deg),
+        speed_mps: Some(s.agent.speed_mps),
+        altitude_m: None,
+        bearing: r.measured_bearing_deg,
+        true_bearing: Some(r.true_bearing_deg),
+        epsilon_deg: s.sensor.epsilon_deg,
+        sigma_deg: Some(s.sensor.sigma_deg.unwrap_or(s.sensor.epsilon_deg / 3.0)),
+        semi_major: r.semi_major_m,
+        estimate,
+        ellipse_center: estimate.filter(|_| r.bounded),
+        point_estimate: r.point_estimate.map(xy),
+        miss_distance: estimate.zip(truth(t)).map(|(e, p)| dist(e, p)),
+        bounded: r.bounded,
+        status: status_name(r.status).to_string(),
+        integrity: integrity_name(r.integrity).map(str::to_string),
+        warnings,
+    }
+}
+
+/// The end state of one target.
+fn target_report(
+    s: &Scenario,
+    geo: &lob_scenario::GeoFrame,
+    ts: &TargetSummary,
+    regions: &[Vec<Xy>],
+) -> TargetReport {
+    let truth = |t: usize| s.targets.get(t).map(|t| t.position);
+    let t = usize::from(ts.target);
+    let estimate = ts.estimate.map(xy);
+    let ellipse = match (
+        ts.ellipse_center,
+        ts.semi_major_m,
+        ts.semi_minor_m,
+        ts.orientation_deg,
+    ) {
+        (Some(c), Some(a), Some(b), Some(th)) => Some(EllipseReport {
+            center: xy(c),
+            semi_major: a,
+            semi_minor: b,
+            orientation_deg: th,
+            level: None,
+        }),
+        _ => None,
+    };
+    TargetReport {
+        target: t,
+        name: s
+            .targets
+            .get(t)
+            .map_or_else(|| format!("T{}", t + 1), |x| x.name.clone()),
+        truth: truth(t),
+        measurements: ts.measurements,
+        reached_goal: ts.reached_goal,
+        reached_at_measurement: ts.reached_at_measurement,
+        estimate,
+        estimate_latlon: estimate.map(|e| {
+            let ll = geo.to_latlon(e);
+            [ll.lat_deg, ll.lon_deg]
+        }),
+        semi_major: ts.semi_major_m,
+        miss_distance: ts.miss_distance_m,
+        ellipse,
+        confidence_ellipse: None,
+        region: regions.get(t).cloned().unwrap_or_default(),
+        region_contains_truth: Some(ts.region_contains_truth),
+        ellipse_contains_truth: Some(ts.ellipse_contains_truth),
+        inconsistent_lobs: ts.inconsistent_lobs,
+    }
+}
+
+/// The mission's own remarks beside the scenario's (`scenario_warnings`): the loop limit
+/// (once), and the default origin when map files are written.
+fn mission_warnings(
+    summary: &MissionSummary,
+    origin: &OriginReport,
+    frame_warning: bool,
+    scenario_warnings: &[String],
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if let Some(r) = summary.loop_limit_warning_m {
+        if !scenario_warnings.iter().any(|w| w.contains("loop limit")) {
+            warnings.push(format!(
+                "goal semi-major is below the loop limit ≈ {r:.1} m (SPEC §5.7)"
+            ));
+        }
+    }
+    if frame_warning && origin.is_default {
+        warnings.push(format!(
+            "the scenario has no [origin]: map and mission files place its local frame at the default origin ({}°, {}°)",
+            origin.lat_deg, origin.lon_deg
+        ));
+    }
+    warnings
 }
 
 fn empty_target(s: &Scenario) -> TargetReport {

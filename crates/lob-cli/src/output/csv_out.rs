@@ -1,4 +1,6 @@
-//! `steps.csv`: one row per LOB.
+//! `steps.csv`: one row per LOB, the same columns for `run` and `replay`: `estimate_*` is
+//! the reported estimate (run: the ellipse centre once bounded, else the point estimate;
+//! replay: the point estimate), `ellipse_center_*` and `point_estimate_*` the two apart.
 
 use super::model::RunReport;
 use lob_scenario::GeoFrame;
@@ -25,6 +27,10 @@ pub fn steps_csv(r: &RunReport) -> Result<String, csv::Error> {
         "semi_major_m",
         "estimate_x_m",
         "estimate_y_m",
+        "ellipse_center_x_m",
+        "ellipse_center_y_m",
+        "point_estimate_x_m",
+        "point_estimate_y_m",
         "miss_distance_m",
         "bounded",
         "status",
@@ -51,6 +57,10 @@ pub fn steps_csv(r: &RunReport) -> Result<String, csv::Error> {
             opt(s.semi_major),
             opt(s.estimate.map(|e| e[0])),
             opt(s.estimate.map(|e| e[1])),
+            opt(s.ellipse_center.map(|e| e[0])),
+            opt(s.ellipse_center.map(|e| e[1])),
+            opt(s.point_estimate.map(|e| e[0])),
+            opt(s.point_estimate.map(|e| e[1])),
             opt(s.miss_distance),
             s.bounded.to_string(),
             s.status.clone(),

@@ -180,8 +180,18 @@ pub struct StepReport {
     pub sigma_deg: Option<f64>,
     /// Semi-major axis after this LOB, m (`null` while the region is unbounded).
     pub semi_major: Option<f64>,
-    /// Estimate after this LOB, m.
+    /// The reported estimate after this LOB, m: for `run`, the centre of the goal's
+    /// ellipse once the region is bounded, else the point estimate; for `replay`, the
+    /// point estimate. The two are also given apart ([`StepReport::ellipse_center`],
+    /// [`StepReport::point_estimate`]).
     pub estimate: Option<Xy>,
+    /// The centre of the region's ellipse (the goal's method) after this LOB, m, once the
+    /// region is bounded (`run`; `null` in a replay, whose rows carry the point estimate).
+    #[serde(default)]
+    pub ellipse_center: Option<Xy>,
+    /// The point estimate after this LOB (the estimator's), m.
+    #[serde(default)]
+    pub point_estimate: Option<Xy>,
     /// Distance estimate → truth, m.
     pub miss_distance: Option<f64>,
     /// Is the region bounded?
