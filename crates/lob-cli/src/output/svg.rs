@@ -8,7 +8,7 @@
 //! Every loop over ticks or decades has a bounded count, whatever the data (a region that is
 //! never bounded leaves the chart without values).
 
-use super::model::{RunReport, Xy};
+use super::model::{RunReport, TargetReport, Xy};
 use super::shapes::{circle, ellipse};
 use super::xml::escape as esc;
 use lob_scenario::Zone;
@@ -197,6 +197,50 @@ fn centroid(v: &[Xy]) -> Xy {
 
 /// The SVG document.
 pub fn plot(r: &RunReport) -> String {
+    let view = MapView::fit(&map_extent(r), MAP_X, MAP_Y, MAP, 1.1);
+    let reach = view.span * 1.5;
+    let zoom_targets: Vec<&TargetReport> = r
+        .targets
+        .iter()
+        .filter(|t| t.region.len() >= 3 || t.ellipse.is_some())
+        .take(2)
+        .collect();
+    let height = if zoom_targets.is_empty() {
+        LEGEND_Y + 60.0
+    } else {
+        (LEGEND_Y + 60.0).max(ZOOM_Y + ZOOM + 50.0)
+    };
+    let mut o = String::new();
+    document_head(&mut o, r, height);
+    let mut legend = Legend::default();
+    map_axes(&mut o, &view);
+    let _ = writeln!(o, r##"<g clip-path="url(#map)">"##);
+    wedges(&mut o, r, &view, reach, &mut legend);
+    zones_and_fence(&mut o, r, &view, &mut legend);
+    for t in &r.targets {
+        target_layers(&mut o, r, t, &view, &mut legend);
+    }
+    path_and_start(&mut o, r, &view, &mut legend);
+    let zoom_views = zoom_views(&zoom_targets);
+    zoom_boxes(&mut o, &view, &zoom_views);
+    let _ = writeln!(o, "</g>");
+    let _ = writeln!(
+        o,
+        r##"<rect x="{MAP_X}" y="{MAP_Y}" width="{MAP}" height="{MAP}" fill="none" stroke="#666"/>"##
+    );
+    north_arrow(&mut o);
+    chart(&mut o, r);
+    for (k, (t, zv)) in zoom_targets.iter().zip(&zoom_views).enumerate() {
+        zoom_panel(&mut o, r, t, zv, k + 1);
+    }
+    legend_rows(&mut o, &legend);
+    o.push_str("</svg>\n");
+    o
+}
+
+/// Every point the map must show: the path, truths, estimates and their keep-out, zones,
+/// the fence.
+fn map_extent(r: &RunReport) -> Vec<Xy> {
     let mut extent: Vec<Xy> = r.steps.iter().map(|s| s.position).collect();
     for t in &r.targets {
         extent.extend(t.truth);
@@ -213,21 +257,11 @@ pub fn plot(r: &RunReport) -> String {
     if let Some(f) = &r.fence {
         extent.extend(f.iter().copied());
     }
-    let view = MapView::fit(&extent, MAP_X, MAP_Y, MAP, 1.1);
-    let reach = view.span * 1.5;
-    let zoom_targets: Vec<_> = r
-        .targets
-        .iter()
-        .filter(|t| t.region.len() >= 3 || t.ellipse.is_some())
-        .take(2)
-        .collect();
-    let height = if zoom_targets.is_empty() {
-        LEGEND_Y + 60.0
-    } else {
-        (LEGEND_Y + 60.0).max(ZOOM_Y + ZOOM + 50.0)
-    };
+    extent
+}
 
-    let mut o = String::new();
+/// The `<svg>` element, title, background, the map's clip path and the heading line.
+fn document_head(o: &mut String, r: &RunReport, height: f64) {
     let _ = writeln!(
         o,
         r##"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{height}" viewBox="0 0 {WIDTH} {height}" font-family="DejaVu Sans, sans-serif" font-size="12">"##
@@ -262,10 +296,10 @@ pub fn plot(r: &RunReport) -> String {
         o,
         r##"<text x="{MAP_X}" y="28" font-size="15" font-weight="bold">{heading}</text>"##
     );
-    let mut legend = Legend::default();
-    map_axes(&mut o, &view);
-    let _ = writeln!(o, r##"<g clip-path="url(#map)">"##);
-    wedges(&mut o, r, &view, reach, &mut legend);
+}
+
+/// The no-fly zones (named) and the fence.
+fn zones_and_fence(o: &mut String, r: &RunReport, view: &MapView, legend: &mut Legend) {
     for (i, z) in r.zones.iter().enumerate() {
         let (v, name) = zone_outline(z);
         let _ = writeln!(
@@ -299,81 +333,91 @@ pub fn plot(r: &RunReport) -> String {
                 .to_string(),
         );
     }
-    for t in &r.targets {
-        let colour = TARGET_COLOURS[t.target % TARGET_COLOURS.len()];
-        if t.region.len() >= 3 {
-            let _ = writeln!(
-                o,
-                r##"<polygon class="region" points="{}" fill="{colour}" fill-opacity="0.35" stroke="{colour}"/>"##,
-                view.pts(&t.region)
-            );
-            legend.add(
-                "feasible region",
-                format!(r##"<rect x="0" y="-6" width="18" height="12" fill="{colour}" fill-opacity="0.35" stroke="{colour}"/>"##),
-            );
-        }
-        if let Some(el) = &t.ellipse {
-            let _ = writeln!(
-                o,
-                r##"<polygon class="ellipse" points="{}" fill="none" stroke="{ELLIPSE}" stroke-width="1.5"/>"##,
-                view.pts(&ellipse(el, 72))
-            );
-            legend.add(
-                "ellipse",
-                format!(r##"<ellipse cx="9" cy="0" rx="9" ry="5" fill="none" stroke="{ELLIPSE}" stroke-width="1.5"/>"##),
-            );
-        }
-        if let Some(el) = &t.confidence_ellipse {
-            let _ = writeln!(
-                o,
-                r##"<polygon class="confidence-ellipse" points="{}" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##,
-                view.pts(&ellipse(el, 72))
-            );
-            legend.add(
-                if el.level.is_some_and(|p| (p - 0.95).abs() < 1e-9) {
-                    "95 % confidence ellipse"
-                } else {
-                    "confidence ellipse"
-                },
-                format!(r##"<ellipse cx="9" cy="0" rx="9" ry="5" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##),
-            );
-        }
-        if let Some(e) = t.estimate {
-            if r.keep_out_m > 0.0 {
-                let _ = writeln!(
-                    o,
-                    r##"<polygon class="keep-out" points="{}" fill="none" stroke="{ZONE}" stroke-dasharray="5 3"/>"##,
-                    view.pts(&circle(e, r.keep_out_m, 72))
-                );
-                legend.add(
-                    "keep-out around estimate",
-                    format!(r##"<circle cx="9" cy="0" r="6" fill="none" stroke="{ZONE}" stroke-dasharray="3 2"/>"##),
-                );
-            }
-            cross(&mut o, "estimate", view.x(e[0]), view.y(e[1]), 5.0);
-            legend.add(
-                "estimate",
-                format!(
-                    r##"<path d="M4,-5L14,5M4,5L14,-5" stroke="{ESTIMATE}" stroke-width="2"/>"##
-                ),
-            );
-        }
-        if let Some(p) = t.truth {
-            let _ = writeln!(
-                o,
-                r##"<circle class="truth" cx="{:.2}" cy="{:.2}" r="4" fill="black"/><text x="{:.2}" y="{:.2}">{}</text>"##,
-                view.x(p[0]),
-                view.y(p[1]),
-                view.x(p[0]) + 7.0,
-                view.y(p[1]) - 7.0,
-                esc(&t.name)
-            );
-            legend.add(
-                "true target",
-                r##"<circle cx="9" cy="0" r="4" fill="black"/>"##.to_string(),
-            );
-        }
+}
+
+/// One target's region, ellipses, keep-out circle, estimate and truth.
+fn target_layers(
+    o: &mut String,
+    r: &RunReport,
+    t: &TargetReport,
+    view: &MapView,
+    legend: &mut Legend,
+) {
+    let colour = TARGET_COLOURS[t.target % TARGET_COLOURS.len()];
+    if t.region.len() >= 3 {
+        let _ = writeln!(
+            o,
+            r##"<polygon class="region" points="{}" fill="{colour}" fill-opacity="0.35" stroke="{colour}"/>"##,
+            view.pts(&t.region)
+        );
+        legend.add(
+            "feasible region",
+            format!(r##"<rect x="0" y="-6" width="18" height="12" fill="{colour}" fill-opacity="0.35" stroke="{colour}"/>"##),
+        );
     }
+    if let Some(el) = &t.ellipse {
+        let _ = writeln!(
+            o,
+            r##"<polygon class="ellipse" points="{}" fill="none" stroke="{ELLIPSE}" stroke-width="1.5"/>"##,
+            view.pts(&ellipse(el, 72))
+        );
+        legend.add(
+            "ellipse",
+            format!(r##"<ellipse cx="9" cy="0" rx="9" ry="5" fill="none" stroke="{ELLIPSE}" stroke-width="1.5"/>"##),
+        );
+    }
+    if let Some(el) = &t.confidence_ellipse {
+        let _ = writeln!(
+            o,
+            r##"<polygon class="confidence-ellipse" points="{}" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##,
+            view.pts(&ellipse(el, 72))
+        );
+        legend.add(
+            if el.level.is_some_and(|p| (p - 0.95).abs() < 1e-9) {
+                "95 % confidence ellipse"
+            } else {
+                "confidence ellipse"
+            },
+            format!(r##"<ellipse cx="9" cy="0" rx="9" ry="5" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##),
+        );
+    }
+    if let Some(e) = t.estimate {
+        if r.keep_out_m > 0.0 {
+            let _ = writeln!(
+                o,
+                r##"<polygon class="keep-out" points="{}" fill="none" stroke="{ZONE}" stroke-dasharray="5 3"/>"##,
+                view.pts(&circle(e, r.keep_out_m, 72))
+            );
+            legend.add(
+                "keep-out around estimate",
+                format!(r##"<circle cx="9" cy="0" r="6" fill="none" stroke="{ZONE}" stroke-dasharray="3 2"/>"##),
+            );
+        }
+        cross(o, "estimate", view.x(e[0]), view.y(e[1]), 5.0);
+        legend.add(
+            "estimate",
+            format!(r##"<path d="M4,-5L14,5M4,5L14,-5" stroke="{ESTIMATE}" stroke-width="2"/>"##),
+        );
+    }
+    if let Some(p) = t.truth {
+        let _ = writeln!(
+            o,
+            r##"<circle class="truth" cx="{:.2}" cy="{:.2}" r="4" fill="black"/><text x="{:.2}" y="{:.2}">{}</text>"##,
+            view.x(p[0]),
+            view.y(p[1]),
+            view.x(p[0]) + 7.0,
+            view.y(p[1]) - 7.0,
+            esc(&t.name)
+        );
+        legend.add(
+            "true target",
+            r##"<circle cx="9" cy="0" r="4" fill="black"/>"##.to_string(),
+        );
+    }
+}
+
+/// The flown (or recorded) path and its start.
+fn path_and_start(o: &mut String, r: &RunReport, view: &MapView, legend: &mut Legend) {
     let path: Vec<Xy> = r.steps.iter().map(|s| s.position).collect();
     if path.len() >= 2 {
         let _ = writeln!(
@@ -403,8 +447,11 @@ pub fn plot(r: &RunReport) -> String {
                 .to_string(),
         );
     }
-    // Where the zoom panels look, outlined on the map.
-    let zoom_views: Vec<MapView> = zoom_targets
+}
+
+/// The views of the zoom panels: each target's region, ellipses, estimate and truth.
+fn zoom_views(zoom_targets: &[&TargetReport]) -> Vec<MapView> {
+    zoom_targets
         .iter()
         .enumerate()
         .map(|(k, t)| {
@@ -416,7 +463,11 @@ pub fn plot(r: &RunReport) -> String {
             pts.extend(t.truth);
             MapView::fit(&pts, COL_X + k as f64 * (ZOOM + 20.0), ZOOM_Y, ZOOM, 1.3)
         })
-        .collect();
+        .collect()
+}
+
+/// Where the zoom panels look, outlined (and numbered) on the map.
+fn zoom_boxes(o: &mut String, view: &MapView, zoom_views: &[MapView]) {
     for (k, zv) in zoom_views.iter().enumerate() {
         let side = (zv.span * view.scale).max(6.0);
         let (cx, cy) = (
@@ -433,19 +484,6 @@ pub fn plot(r: &RunReport) -> String {
             k + 1
         );
     }
-    let _ = writeln!(o, "</g>");
-    let _ = writeln!(
-        o,
-        r##"<rect x="{MAP_X}" y="{MAP_Y}" width="{MAP}" height="{MAP}" fill="none" stroke="#666"/>"##
-    );
-    north_arrow(&mut o);
-    chart(&mut o, r);
-    for (k, (t, zv)) in zoom_targets.iter().zip(&zoom_views).enumerate() {
-        zoom_panel(&mut o, r, t, zv, k + 1);
-    }
-    legend_rows(&mut o, &legend);
-    o.push_str("</svg>\n");
-    o
 }
 
 /// LOB wedges (and their bearing rays); flagged LOBs drawn on top in their own style.
