@@ -187,3 +187,54 @@ fn replay_out_draws_the_confidence_ellipse_beside_the_region() {
     let kml = std::fs::read_to_string(dir.path().join("map.kml")).unwrap();
     assert!(kml.contains("confidence ellipse"));
 }
+
+/// Issue 21 item 5: a mission speed from absurd times (1.28e-298 m/s reached
+/// `DO_CHANGE_SPEED`) is refused before any file is written; times that go backwards are
+/// reported in the run's warnings, never a silent default speed.
+#[test]
+fn replay_out_refuses_a_speed_from_absurd_times_and_reports_backwards_times() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("l.csv");
+    std::fs::write(
+        &log,
+        "lat,lon,bearing_deg,time\n47.0,8.0,34.3,0\n47.0,8.02,325.7,1e-300\n47.02,8.01,180,2e-300\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let args = |out: &std::path::Path| {
+        vec![
+            "replay".to_string(),
+            log.to_str().unwrap().to_string(),
+            "--epsilon-deg".into(),
+            "3".into(),
+            "--out".into(),
+            out.to_str().unwrap().to_string(),
+        ]
+    };
+    let a = args(&out);
+    let o = lob(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("above 343 m/s"), "{err}");
+    assert!(!out.exists());
+    std::fs::write(
+        &log,
+        "lat,lon,bearing_deg,time\n47.0,8.0,34.3,0\n47.0,8.02,325.7,100\n47.02,8.01,180,50\n",
+    )
+    .unwrap();
+    let a = args(&out);
+    let o = lob(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let warnings = summary["warnings"].to_string();
+    assert!(
+        warnings.contains("time goes backwards at rows 3"),
+        "{warnings}"
+    );
+}

@@ -7,6 +7,8 @@
 //! - [`ReplayEngine`] replays rows through [`lob_core::track::Track`] (SPEC §10) as they
 //!   arrive, one track per target (or fix) label, configured by [`ReplayOptions`]; every
 //!   row gets a status ([`RowStatus`]). [`replay()`] is the loop over a whole log.
+//! - [`motion`] derives the recorded track's heading, speed and duration (for the run files
+//!   and autopilot missions of `replay --out`).
 //! - [`report`] holds the result ([`ReplayReport`], the SPEC §9 JSON contract through serde),
 //!   its text rendering and `fixes.csv`.
 //!
@@ -23,6 +25,7 @@
 
 pub mod confidence;
 pub mod log;
+pub mod motion;
 pub mod options;
 pub mod replay;
 pub mod report;

@@ -69,7 +69,7 @@ fn write_outputs(
     force: bool,
 ) -> Result<Vec<std::path::PathBuf>, CliError> {
     Ok(output::write_run_outputs_with(
-        &super::replay_run::run_report(report),
+        &super::replay_run::run_report(report).map_err(|e| CliError::Usage(e.to_string()))?,
         &[(FIXES_FILE, report.fixes_csv())],
         dir,
         force,

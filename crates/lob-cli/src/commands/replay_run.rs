@@ -4,14 +4,11 @@
 //! `output/` know only the model).
 
 use crate::output::model::*;
+use lob_io::motion::{track_motion, MotionError};
 use lob_io::{FinalReport, ReplayReport};
 
 /// The preset name written for replays.
 pub const REPLAY_PRESET: &str = "replay";
-
-/// Times at or above this are Unix seconds (2001-09-09), below it seconds from the log's
-/// start.
-const UNIX_TIME_FROM_S: f64 = 1.0e9;
 
 fn target_report(index: usize, f: &FinalReport) -> TargetReport {
     let ellipse = match (
@@ -60,7 +57,10 @@ fn target_report(index: usize, f: &FinalReport) -> TargetReport {
 /// The run model of a replay: one step per input row that has a position (in order), the
 /// final region and ellipse per target, the recorded track as the mission path. There is no
 /// truth, no goal and no planner: `preset` is [`REPLAY_PRESET`] and `goal_semi_major_m` 0.
-pub fn run_report(r: &ReplayReport) -> RunReport {
+/// Heading, speed and duration are the library's ([`track_motion`]); a speed from absurd
+/// times is an error.
+pub fn run_report(r: &ReplayReport) -> Result<RunReport, MotionError> {
+    let motion = track_motion(r)?;
     let names: Vec<&str> = r.targets.iter().map(|t| t.target.as_str()).collect();
     let mut targets: Vec<TargetReport> = r
         .targets
@@ -84,34 +84,18 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
         .collect();
     let steps: Vec<StepReport> = located
         .iter()
+        .zip(&motion.steps)
         .enumerate()
-        .map(|(i, row)| {
+        .map(|(i, (row, m))| {
             let n = u32::try_from(i + 1).unwrap_or(u32::MAX);
-            let prev = i.checked_sub(1).map(|j| located[j]);
-            // The logged heading; without one, the recorded track (previous → this fix).
-            let heading = row.heading_local_deg.unwrap_or_else(|| {
-                prev.map(|p| p.position)
-                    .filter(|p| *p != row.position)
-                    .map_or(0.0, |p| {
-                        (row.position[1] - p[1])
-                            .atan2(row.position[0] - p[0])
-                            .to_degrees()
-                    })
-            });
-            // Speed from the time and distance since the previous fix with a time.
-            let speed_mps = prev.and_then(|p| {
-                let dt = row.time? - p.time?;
-                let d = (row.position[0] - p.position[0]).hypot(row.position[1] - p.position[1]);
-                (dt > 0.0).then(|| d / dt)
-            });
             StepReport {
                 index: n,
                 measurement: n,
                 time_s: row.time.unwrap_or(0.0),
                 target: names.iter().position(|t| *t == row.target).unwrap_or(0),
                 position: row.position,
-                heading,
-                speed_mps,
+                heading: m.heading_local_deg,
+                speed_mps: m.speed_mps,
                 altitude_m: None,
                 bearing: row.bearing_local_deg,
                 true_bearing: None,
@@ -133,12 +117,9 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
         .iter()
         .position(|t| t.target == r.final_.target)
         .unwrap_or(0);
-    let times: Vec<f64> = located.iter().filter_map(|row| row.time).collect();
-    let t_first = times.iter().copied().fold(f64::INFINITY, f64::min);
-    let t_last = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let speeds: Vec<f64> = steps.iter().filter_map(|s| s.speed_mps).collect();
-    let mean_speed = (!speeds.is_empty()).then(|| speeds.iter().sum::<f64>() / speeds.len() as f64);
-    RunReport {
+    let mut warnings = r.warnings.clone();
+    warnings.extend(motion.warnings.iter().cloned());
+    Ok(RunReport {
         scenario: r.log.clone(),
         kind: RunKind::Replay,
         seed: 0,
@@ -146,11 +127,7 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
         measurements: u32::try_from(steps.len()).unwrap_or(u32::MAX),
         lobs: u32::try_from(steps.len()).unwrap_or(u32::MAX),
         reached_goal: false,
-        time_s: if times.is_empty() {
-            0.0
-        } else {
-            t_last - t_first
-        },
+        time_s: motion.duration_s,
         goal_semi_major_m: 0.0,
         final_: target_report(final_index, &r.final_),
         final_position: steps.last().map_or([0.0, 0.0], |s| s.position),
@@ -165,15 +142,13 @@ pub fn run_report(r: &ReplayReport) -> RunReport {
             is_default: false,
         },
         altitude_m: lob_scenario::defaults::ALTITUDE_M,
-        speed_mps: mean_speed
-            .filter(|v| *v > 0.0)
-            .unwrap_or(lob_scenario::defaults::SPEED_MPS),
+        speed_mps: motion.mission_speed_mps,
         vehicle: VehicleReport::default(),
-        start_unix_s: (t_first >= UNIX_TIME_FROM_S && t_first.is_finite()).then_some(0.0),
+        start_unix_s: motion.unix_times.then_some(0.0),
         zone_entries: 0,
         truth_keep_out_entries: 0,
         unsafe_turns: 0,
         stopped_at_limit: false,
-        warnings: r.warnings.clone(),
-    }
+        warnings,
+    })
 }
