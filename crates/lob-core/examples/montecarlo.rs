@@ -53,10 +53,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t0 = Instant::now();
     let mc = run_monte_carlo(&config, 0..runs, 5)?;
     let wall = t0.elapsed().as_secs_f64();
-    let s = mc.stats().ok_or("no runs")?;
-    let miss = s
-        .miss_distance
-        .map_or((f64::NAN, f64::NAN), |m| (m.median, m.max));
+    let s = mc.stats();
+    let miss = (
+        s.miss_distance.median.unwrap_or(f64::NAN),
+        s.miss_distance.max.unwrap_or(f64::NAN),
+    );
     println!(
         "{name} {preset:?}: runs {} reached {} | measurements median {} mean {:.2} min {} max {} p90 {} | miss median {:.2} max {:.2} m | coverage region {:.2} ellipse {:.2} | zone entries {} | {wall:.3} s",
         s.runs,
@@ -68,7 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         s.measurements.p90,
         miss.0,
         miss.1,
-        s.coverage_region,
+        s.coverage,
         s.coverage_ellipse,
         s.zone_entries,
     );

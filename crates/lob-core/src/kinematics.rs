@@ -34,6 +34,8 @@ pub enum Motion {
     Arc,
 }
 
+crate::vocabulary::named!(Motion, "motion model", [Chord => "chord", Arc => "arc"]);
+
 /// Errors of the kinematics area.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -156,6 +158,22 @@ impl Kinematics {
     #[must_use]
     pub fn loop_limit_m(&self, half_width_rad: f64) -> f64 {
         self.turn_radius_m() * half_width_rad
+    }
+
+    /// The loop limit when the goal semi-major ρ_d is below it (the warning of SPEC §5.7),
+    /// else `None`, metres.
+    ///
+    /// ```
+    /// use lob_core::kinematics::{Kinematics, Motion};
+    /// let k = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+    /// let eps = 3f64.to_radians();
+    /// assert!(k.loop_limit_warning_m(eps, 10.0).is_some_and(|r| (r - 16.0).abs() < 0.1));
+    /// assert_eq!(k.loop_limit_warning_m(eps, 20.0), None);
+    /// ```
+    #[must_use]
+    pub fn loop_limit_warning_m(&self, half_width_rad: f64, goal_semi_major_m: f64) -> Option<f64> {
+        let limit = self.loop_limit_m(half_width_rad);
+        (goal_semi_major_m < limit).then_some(limit)
     }
 
     /// Clamp a requested heading change to ±ω_max·Δt (NaN becomes 0).

@@ -50,6 +50,11 @@ pub mod sim;
 pub mod track;
 pub mod vocabulary;
 
+/// `docs/mission-api.md`, whose Rust blocks run as doctests (the guidance step's example).
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/mission-api.md")]
+pub struct MissionApiDoc;
+
 /// The types most users need, in one import.
 pub mod prelude {
     pub use crate::angle::{Angle, Azimuth, HalfWidth};

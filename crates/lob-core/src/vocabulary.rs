@@ -9,6 +9,9 @@
 //! [`crate::plan::KeepOutMargin::from_parts`] (their kind names in `NAMES`) and, in the
 //! simulator, `NoiseModel` (serde).
 //!
+//! This module is a leaf: the trait and the `named!` macro. Each enum's names are given
+//! beside its definition (`named!(EllipseMethod, "ellipse method", [Vertex => "vertex", …])`).
+//!
 //! ```
 //! use lob_core::vocabulary::Named;
 //! use lob_core::ellipse::EllipseMethod;
@@ -16,12 +19,6 @@
 //! assert_eq!(EllipseMethod::Vertex.name(), "vertex");
 //! assert_eq!(EllipseMethod::CONCEPT, "ellipse method");
 //! ```
-
-use crate::ellipse::EllipseMethod;
-use crate::estimate::confidence::SigmaSource;
-use crate::estimate::Estimator;
-use crate::kinematics::Motion;
-use crate::plan::{AimPoint, CostKind, MultiTargetStrategy, Preset};
 
 /// A configuration enum without parameters, known by its snake_case names (its serde
 /// names).
@@ -46,9 +43,11 @@ pub trait Named: Sized + Copy + PartialEq + 'static {
     }
 }
 
+/// `named!(Enum, "concept", [Variant => "name", …])` implements [`Named`] for a field-less
+/// enum; each enum's names are given beside its definition.
 macro_rules! named {
     ($ty:ty, $concept:literal, [$($variant:ident => $name:literal),+ $(,)?]) => {
-        impl Named for $ty {
+        impl $crate::vocabulary::Named for $ty {
             const CONCEPT: &'static str = $concept;
             const ALL: &'static [Self] = &[$(<$ty>::$variant),+];
             fn name(&self) -> &'static str {
@@ -59,41 +58,17 @@ macro_rules! named {
         }
     };
 }
-
-named!(Motion, "motion model", [Chord => "chord", Arc => "arc"]);
-named!(Preset, "planner preset", [Thesis => "thesis", Default => "default"]);
-named!(CostKind, "planner cost", [
-    SemiMajor => "semi_major",
-    Area => "area",
-    CrlbSemiMajor => "crlb_semi_major",
-    CrlbDet => "crlb_det",
-    CrlbTrace => "crlb_trace",
-]);
-named!(EllipseMethod, "ellipse method", [
-    Vertex => "vertex",
-    Area => "area",
-    Enclosing => "enclosing",
-]);
-named!(MultiTargetStrategy, "multi-target strategy", [
-    NearestFirst => "nearest_first",
-    Max => "max",
-    Sum => "sum",
-]);
-named!(AimPoint, "aim point", [Ple => "ple", RegionCenter => "region_center"]);
-named!(Estimator, "estimator", [
-    Ple => "ple",
-    BiasCompensatedPle => "bias_compensated_ple",
-    Ml => "ml",
-    Huber => "huber",
-    Andrews => "andrews",
-    Stansfield => "stansfield",
-]);
-named!(SigmaSource, "sigma source", [Given => "given", Estimated => "estimated"]);
+pub(crate) use named;
 
 #[cfg(test)]
 #[cfg(feature = "serde")]
 mod tests {
     use super::*;
+    use crate::ellipse::EllipseMethod;
+    use crate::estimate::confidence::SigmaSource;
+    use crate::estimate::Estimator;
+    use crate::kinematics::Motion;
+    use crate::plan::{AimPoint, CostKind, MultiTargetStrategy, Preset};
 
     /// The names are the serde names: one spelling everywhere.
     fn check<T: Named + serde::Serialize + core::fmt::Debug>() {

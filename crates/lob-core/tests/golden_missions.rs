@@ -141,18 +141,18 @@ fn same_seed_same_mission() {
 #[test]
 fn default_preset_statistics_on_a_few_seeds() {
     let mc = run_monte_carlo(&MissionConfig::thesis_single(Preset::Default), 0..12, 5).unwrap();
-    let s = mc.stats().unwrap();
+    let s = mc.stats();
     assert_eq!(s.reached, 12);
     assert!(s.measurements.median <= 26.0, "{:?}", s.measurements);
-    assert!(s.miss_distance.unwrap().median <= 3.0);
-    assert_eq!(s.coverage_region, 1.0);
+    assert!(s.miss_distance.median.unwrap() <= 3.0);
+    assert_eq!(s.coverage, 1.0);
 }
 
 #[test]
 fn thesis_preset_median_on_a_few_seeds() {
     // 100 seeds give a median of 51 (reference re-derivation: 54.5, range 37–101).
     let mc = run_monte_carlo(&MissionConfig::thesis_single(Preset::Thesis), 0..16, 5).unwrap();
-    let s = mc.stats().unwrap();
+    let s = mc.stats();
     assert_eq!(s.reached, 16);
     assert!(
         (40.0..=70.0).contains(&s.measurements.median),
@@ -164,7 +164,7 @@ fn thesis_preset_median_on_a_few_seeds() {
 #[test]
 fn multi_default_statistics_on_a_few_seeds() {
     let mc = run_monte_carlo(&MissionConfig::thesis_multi(Preset::Default), 0..8, 5).unwrap();
-    let s = mc.stats().unwrap();
+    let s = mc.stats();
     assert_eq!(s.reached, 8);
     assert!(s.measurements.median <= 42.0, "{:?}", s.measurements);
 }

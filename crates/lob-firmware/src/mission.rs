@@ -1,8 +1,9 @@
 //! The onboard mission loop: every Δt read a bearing, update the target's track, plan the
 //! next heading from the track, fly it.
 //!
-//! The localization is [`lob_core::track::Track`] and the planning
-//! [`Planner::plan_tracks`] — the public engine every front end drives. Here the bearing
+//! Sense → track → plan is [`lob_core::plan::Guide`] — the guidance step the simulator and
+//! the live loop drive too: its [`lob_core::track::Track`] localizes, its planner and zones
+//! choose the next heading, its stop rule ends the mission. Here the bearing
 //! comes from the simulator's truth and noise (`sim::noise::BearingNoise` with the
 //! scenario's seed) and the flight from the kinematics model, so the run can be compared
 //! with the host; on a real board those two lines are the direction finder and the
@@ -15,13 +16,13 @@ use lob_core::angle::Angle;
 use lob_core::frame::Point;
 use lob_core::geometry::{ConvexRegion, SearchArea};
 use lob_core::kinematics::AgentState;
-use lob_core::plan::{PlanError, Planner, Zones};
+use lob_core::plan::{Guide, GuideError, PlanError, Planner};
 
 use crate::{Mission, OUTLIER_MAGNITUDE_DEG};
 use lob_core::sim::config::MissionConfig;
 use lob_core::sim::noise::BearingNoise;
 use lob_core::sim::SimError;
-use lob_core::track::{LobFate, Observation, RejectReason, Track, TrackError};
+use lob_core::track::{LobFate, Observation, RejectReason, Track};
 
 /// N: vertex capacity of the feasible region. A region of the thesis mission has at most
 /// a few tens of vertices; on overflow the region is simplified conservatively (it still
@@ -36,7 +37,7 @@ pub const LOB_HISTORY: usize = 128;
 /// `core::mem::size_of` of the mission state, largest parts first: (what, bytes). On the
 /// target this is the state the stack holds for one target.
 #[must_use]
-pub fn state_sizes() -> [(&'static str, usize); 5] {
+pub fn state_sizes() -> [(&'static str, usize); 6] {
     [
         (
             "Track<N, L> (region, LOB history, estimate, ellipse)",
@@ -55,11 +56,18 @@ pub fn state_sizes() -> [(&'static str, usize); 5] {
             core::mem::size_of::<ConvexRegion<REGION_VERTICES>>(),
         ),
         ("Planner", core::mem::size_of::<Planner>()),
+        (
+            "Guide<1, N, L> (the track, the planner, the zones' view)",
+            core::mem::size_of::<OnboardGuide<'static>>(),
+        ),
     ]
 }
 
 /// The firmware's track: [`REGION_VERTICES`] vertices, [`LOB_HISTORY`] LOBs.
 pub type OnboardTrack = Track<REGION_VERTICES, LOB_HISTORY>;
+
+/// The firmware's guidance step: one [`OnboardTrack`], the planner and the zones.
+pub type OnboardGuide<'z> = Guide<'z, 1, REGION_VERTICES, LOB_HISTORY>;
 
 /// The reference scenario the firmware flies: `thesis-single` (SPEC §8).
 pub const SCENARIO: &str = "thesis-single";
@@ -171,8 +179,8 @@ impl Counter for NoCounter {
 pub enum FlyError {
     /// The scenario configuration is invalid.
     Sim(SimError),
-    /// The track failed (configuration, geometry capacity).
-    Track(TrackError),
+    /// The guidance step failed (zones, track configuration, geometry capacity).
+    Guide(GuideError),
     /// The track refused a LOB (invalid input, full history).
     Rejected(RejectReason),
     /// The planner could not plan.
@@ -185,7 +193,7 @@ impl core::fmt::Display for FlyError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             FlyError::Sim(e) => write!(f, "scenario: {e}"),
-            FlyError::Track(e) => write!(f, "track: {e}"),
+            FlyError::Guide(e) => write!(f, "guidance: {e}"),
             FlyError::Rejected(r) => write!(f, "LOB rejected: {r:?}"),
             FlyError::Plan(e) => write!(f, "planner: {e}"),
             FlyError::Unsupported(what) => write!(f, "not supported onboard: {what}"),
@@ -218,14 +226,6 @@ pub fn fly(
     if config.baseline.is_some() || config.agent.second_fix.is_some() {
         return Err(FlyError::Unsupported("baseline paths and a second fix"));
     }
-    let z = &config.zones;
-    if z.keep_out_radius_m.is_some()
-        || !z.obstacles.is_empty()
-        || !z.polygon_obstacles.is_empty()
-        || z.fence.is_some()
-    {
-        return Err(FlyError::Unsupported("zones"));
-    }
     let truth = target.position;
     let kin = config.agent.kinematics().map_err(FlyError::Sim)?;
     let eps = config.sensor.half_width().map_err(FlyError::Sim)?;
@@ -233,14 +233,15 @@ pub fn fly(
     let planner = Planner::new(config.resolved_planner(None), kin, config.multi_target)
         .map_err(FlyError::Plan)?;
     let mut noise = BearingNoise::new(&config.sensor, seed).map_err(FlyError::Sim)?;
-    let zones = Zones::default();
 
     let start = config.agent.start;
     let area = SearchArea::square(
         config.search_area.center.unwrap_or(start),
         config.search_area.half_side_m,
     );
-    let mut track = OnboardTrack::new(&area, config.track_config()).map_err(FlyError::Track)?;
+    let mut guide: OnboardGuide<'_> =
+        Guide::new(planner, &config.zones, &area, config.track_config(), 1)
+            .map_err(FlyError::Guide)?;
     let mut state = AgentState::new(start, Angle::from_deg(config.agent.initial_heading_deg));
     let max_lobs = (config.stop.max_measurements as usize).min(LOB_HISTORY);
     let mut max_vertices: u16 = 0;
@@ -255,12 +256,12 @@ pub fn fly(
 
         // 2. Update the track.
         let t0 = counter.now();
-        let mut status = if track.is_acquired() {
+        let mut status = if guide.tracks()[0].is_acquired() {
             Status::Refining
         } else {
             Status::Acquiring
         };
-        let outcome = track.add(&obs).map_err(FlyError::Track)?;
+        let outcome = guide.observe(0, &obs).map_err(FlyError::Guide)?;
         match outcome.fate {
             LobFate::Used | LobFate::Unbounded => {}
             LobFate::Inconsistent { .. } => status = Status::Inconsistent,
@@ -270,6 +271,7 @@ pub fn fly(
             status = Status::Done;
         }
         let cost = counter.now().saturating_sub(t0);
+        let track = &guide.tracks()[0];
         let vertices = track.region().len() as u16;
         max_vertices = max_vertices.max(vertices);
         observer(&Event::Lob {
@@ -284,20 +286,19 @@ pub fn fly(
             },
             cost,
         });
-        if track.reached_goal() || track.is_stopped() || n + 1 == max_lobs {
+        if guide.is_done() || guide.is_halted() || n + 1 == max_lobs {
             break;
         }
 
-        // 3. Plan the next heading from the track; 4. fly it (here: the kinematics model).
+        // 3. Plan the next heading; 4. fly it (here: the kinematics model).
         let t0 = counter.now();
-        let outcome = planner
-            .plan_tracks(&state, &[&track], &zones)
-            .map_err(FlyError::Plan)?;
+        let outcome = guide.next_heading(&state).map_err(FlyError::Plan)?;
         state = kin.step(&state, outcome.turn_rad);
         let cost = counter.now().saturating_sub(t0);
         observer(&Event::Plan { index, cost });
     }
 
+    let track = &guide.tracks()[0];
     let estimate = track.estimate();
     Ok(Final {
         lobs: track.submitted(),

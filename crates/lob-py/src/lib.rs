@@ -43,6 +43,7 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::run_summary, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::run_steps, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::monte_carlo_stats, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::final_target, m)?)?;
     m.add_class::<geo::PyGeoFrame>()?;
     m.add_class::<replay::PyReplayResult>()?;
     m.add_function(wrap_pyfunction!(replay::replay_path, m)?)?;

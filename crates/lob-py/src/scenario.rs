@@ -256,7 +256,8 @@ pub fn run_steps<'py>(
 
 /// The Monte Carlo statistics of mission summaries (dicts of `run_summary`, any order) by
 /// the core aggregator `lob_core::sim::montecarlo::MonteCarlo` (the CLI's), histogram bins
-/// `bin_width` measurements wide. None without runs.
+/// `bin_width` measurements wide: the whole JSON shape of `lob-cli montecarlo` but its
+/// wall time (zeros without runs).
 #[pyfunction]
 #[pyo3(signature = (summaries, bin_width=1))]
 pub fn monte_carlo_stats<'py>(
@@ -280,4 +281,11 @@ pub fn monte_carlo_stats<'py>(
     let out = serde_json::to_string(&stats)
         .map_err(|e| crate::errors::InternalError::new_err(format!("stats to JSON: {e}")))?;
     py.import("json")?.call_method1("loads", (out,))
+}
+
+/// Index of the final target among per-target final semi-majors (None counts as
+/// infinite; the first on a tie; None for no targets): `lob_core::track::final_target`.
+#[pyfunction]
+pub fn final_target(semi_majors_m: Vec<Option<f64>>) -> Option<usize> {
+    lob_core::track::final_target(semi_majors_m)
 }

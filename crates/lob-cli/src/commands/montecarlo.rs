@@ -7,7 +7,7 @@ use crate::error::CliError;
 use crate::output::{self, ensemble::RunRow};
 use crate::resolve;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use lob_core::sim::montecarlo::{MeasurementStats, MonteCarlo, MonteCarloStats};
+use lob_core::sim::montecarlo::{MonteCarlo, MonteCarloStats};
 use lob_core::sim::{mission::run_mission, MissionConfig, MissionSummary};
 use lob_core::vocabulary::Named;
 use rayon::prelude::*;
@@ -15,16 +15,11 @@ use serde::Serialize;
 use std::io::IsTerminal;
 use std::time::Instant;
 
-/// Median and maximum of the final miss distance, m (`null` when no run has an estimate).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct MissStats {
-    /// Median, m.
-    pub median: Option<f64>,
-    /// Maximum, m.
-    pub max: Option<f64>,
-}
-
-/// The Monte Carlo result.
+/// The Monte Carlo result: the scenario, the preset and the first seed, the core's
+/// statistics ([`MonteCarloStats`], whose serde form is the JSON shape of SPEC §9:
+/// `runs`, `reached`, `measurements`, `miss_distance`, `coverage`, `coverage_ellipse`,
+/// `stopped_at_limit`, `zone_entries`, `truth_keep_out_entries`), the wall time and the
+/// threads used.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MonteCarloReport {
     /// Scenario name.
@@ -33,26 +28,9 @@ pub struct MonteCarloReport {
     pub preset: String,
     /// First seed.
     pub seed: u64,
-    /// Runs.
-    pub runs: u32,
-    /// Runs that reached the goal (every target).
-    pub reached: u32,
-    /// Measurements per run (a run that missed the goal counts with what it took):
-    /// median, mean, min, max, p90, histogram [{low, high, count}].
-    pub measurements: MeasurementStats,
-    /// Final miss distance of the mission's final target.
-    pub miss_distance: MissStats,
-    /// Fraction of runs whose final regions all contain their truth.
-    pub coverage: f64,
-    /// Fraction of runs whose final ellipses all contain their truth.
-    pub coverage_ellipse: f64,
-    /// Runs that stopped at a limit.
-    pub stopped_at_limit: u32,
-    /// Steps over all runs that entered a no-fly zone, the keep-out circle of the current
-    /// estimate, or left the fence.
-    pub zone_entries: u32,
-    /// Steps over all runs that entered the keep-out circle around the true target.
-    pub truth_keep_out_entries: u32,
+    /// The statistics, by the core's order-independent aggregator.
+    #[serde(flatten)]
+    pub summary: MonteCarloStats,
     /// Wall time, s.
     pub wall_time_s: f64,
     /// Threads used.
@@ -61,16 +39,12 @@ pub struct MonteCarloReport {
 
 /// Summary statistics of finished runs by the core's order-independent aggregator
 /// (histogram bins one measurement wide).
-pub fn aggregate(summaries: &[MissionSummary]) -> Result<(MonteCarloStats, u32), CliError> {
+pub fn aggregate(summaries: &[MissionSummary]) -> MonteCarloStats {
     let mut mc = MonteCarlo::new(1);
     for s in summaries {
         mc.add(s);
     }
-    let stats = mc
-        .stats()
-        .ok_or_else(|| CliError::Internal("Monte Carlo without runs".to_string()))?;
-    let limit = summaries.iter().filter(|s| s.stopped_at_limit).count() as u32;
-    Ok((stats, limit))
+    mc.stats()
 }
 
 /// A progress bar on a terminal; hidden otherwise.
@@ -153,23 +127,11 @@ pub fn report(
     summaries: &[MissionSummary],
     wall_time_s: f64,
 ) -> Result<MonteCarloReport, CliError> {
-    let (stats, stopped_at_limit) = aggregate(summaries)?;
     Ok(MonteCarloReport {
         scenario: scenario.to_string(),
         preset: preset.to_string(),
         seed,
-        runs: stats.runs,
-        reached: stats.reached,
-        measurements: stats.measurements,
-        miss_distance: MissStats {
-            median: stats.miss_distance.map(|m| m.median),
-            max: stats.miss_distance.map(|m| m.max),
-        },
-        coverage: stats.coverage_region,
-        coverage_ellipse: stats.coverage_ellipse,
-        stopped_at_limit,
-        zone_entries: stats.zone_entries,
-        truth_keep_out_entries: stats.truth_keep_out_entries,
+        summary: aggregate(summaries),
         wall_time_s,
         jobs,
     })
@@ -210,7 +172,7 @@ fn write_out(
     let rows = run_rows(summaries, None);
     let title = format!(
         "{} — {} runs (preset {}), measurements to the goal",
-        rep.scenario, rep.runs, rep.preset
+        rep.scenario, rep.summary.runs, rep.preset
     );
     let files = [
         (
@@ -270,6 +232,7 @@ fn opt(v: Option<f64>) -> String {
 /// Text summary.
 pub fn text(r: &MonteCarloReport) -> String {
     let mut o = String::new();
+    let st = &r.summary;
     use std::fmt::Write;
     let _ = writeln!(
         o,
@@ -277,18 +240,18 @@ pub fn text(r: &MonteCarloReport) -> String {
         r.scenario,
         r.preset,
         r.seed,
-        r.seed + u64::from(r.runs).saturating_sub(1),
+        r.seed + u64::from(st.runs).saturating_sub(1),
         r.jobs
     );
     let _ = writeln!(
         o,
         "runs {}, reached goal {} ({:.1} %), stopped at a limit {}",
-        r.runs,
-        r.reached,
-        100.0 * f64::from(r.reached) / f64::from(r.runs.max(1)),
-        r.stopped_at_limit
+        st.runs,
+        st.reached,
+        100.0 * f64::from(st.reached) / f64::from(st.runs.max(1)),
+        st.stopped_at_limit
     );
-    let m = &r.measurements;
+    let m = &st.measurements;
     let _ = writeln!(
         o,
         "measurements: median {:.1}, mean {:.2}, min {}, max {}, p90 {}",
@@ -297,19 +260,19 @@ pub fn text(r: &MonteCarloReport) -> String {
     let _ = writeln!(
         o,
         "miss distance: median {} m, max {} m",
-        opt(r.miss_distance.median),
-        opt(r.miss_distance.max)
+        opt(st.miss_distance.median),
+        opt(st.miss_distance.max)
     );
     let _ = writeln!(
         o,
         "coverage: region {:.1} %, ellipse {:.1} %",
-        100.0 * r.coverage,
-        100.0 * r.coverage_ellipse
+        100.0 * st.coverage,
+        100.0 * st.coverage_ellipse
     );
     let _ = writeln!(
         o,
         "zone entries: {} (keep-out of the true target: {})",
-        r.zone_entries, r.truth_keep_out_entries
+        st.zone_entries, st.truth_keep_out_entries
     );
     let _ = writeln!(o, "wall time {:.2} s", r.wall_time_s);
     let peak = m

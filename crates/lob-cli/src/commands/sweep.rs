@@ -151,15 +151,16 @@ fn write_out(
         .points
         .iter()
         .map(|p| {
-            let m = &p.stats.measurements;
+            let m = &p.stats.summary.measurements;
             ensemble::SweepValue {
                 value: p.value,
                 median: m.median,
                 p90: f64::from(m.p90),
                 min: f64::from(m.min),
                 max: f64::from(m.max),
-                reached: f64::from(p.stats.reached) / f64::from(p.stats.runs.max(1)),
-                coverage: p.stats.coverage,
+                reached: f64::from(p.stats.summary.reached)
+                    / f64::from(p.stats.summary.runs.max(1)),
+                coverage: p.stats.summary.coverage,
             }
         })
         .collect();
@@ -207,7 +208,7 @@ fn text(r: &SweepReport) -> String {
         r.param
     );
     for p in &r.points {
-        let s = &p.stats;
+        let s = &p.stats.summary;
         let _ = writeln!(
             o,
             "{:>14}  {:>7}  {:>9.2}  {:>11.1}  {:>8}  {:>13}  {:>7.1}%",

@@ -127,6 +127,12 @@ pub enum EllipseMethod {
     Enclosing,
 }
 
+crate::vocabulary::named!(EllipseMethod, "ellipse method", [
+    Vertex => "vertex",
+    Area => "area",
+    Enclosing => "enclosing",
+]);
+
 impl EllipseMethod {
     /// The ellipse of this method for the region with these vertices (see [`ellipse_of`]).
     pub fn ellipse(self, vertices: &[Point]) -> Result<Ellipse, EllipseError> {

@@ -39,6 +39,12 @@
 
 pub mod bias_compensated;
 pub mod confidence;
+// The names of `confidence::SigmaSource` (declared here: confidence.rs is the confidence
+// model's file).
+crate::vocabulary::named!(confidence::SigmaSource, "sigma source", [
+    Given => "given",
+    Estimated => "estimated",
+]);
 pub mod ml;
 pub mod ple;
 pub mod robust;
@@ -92,6 +98,15 @@ pub enum Estimator {
     /// Stansfield's estimator ([`stansfield()`]).
     Stansfield,
 }
+
+crate::vocabulary::named!(Estimator, "estimator", [
+    Ple => "ple",
+    BiasCompensatedPle => "bias_compensated_ple",
+    Ml => "ml",
+    Huber => "huber",
+    Andrews => "andrews",
+    Stansfield => "stansfield",
+]);
 
 impl Estimator {
     /// Run this estimator with its default options over `lobs`.

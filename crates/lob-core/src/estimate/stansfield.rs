@@ -54,8 +54,11 @@ pub fn stansfield_with(lobs: &[Lob], passes: u32) -> Result<PointEstimate, Estim
     let mut directions: heapless::Vec<(f64, f64), CACHED_DIRECTIONS> = heapless::Vec::new();
     if lobs.len() <= CACHED_DIRECTIONS {
         for lob in lobs {
-            // Within the capacity (checked above): the push cannot fail.
-            let _ = directions.push(lob.bearing.sin_cos());
+            let pushed = directions.push(lob.bearing.sin_cos());
+            debug_assert!(
+                pushed.is_ok(),
+                "lobs.len() <= CACHED_DIRECTIONS (checked above)"
+            );
         }
     }
     let accumulate = |weighting: PleWeighting| {

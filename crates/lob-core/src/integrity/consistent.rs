@@ -461,8 +461,11 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
     }
 
     fn push(&mut self, record: LobRecord) {
-        // `add` refuses a full history before it gets here: the push cannot fail.
-        let _ = self.history.push(record);
+        let pushed = self.history.push(record);
+        debug_assert!(
+            pushed.is_ok(),
+            "`add` refuses a LOB when the history is full"
+        );
     }
 
     /// Rebuild F from the initial region and every active LOB not in `skip`.
@@ -619,7 +622,8 @@ impl<const N: usize, const L: usize> ConsistentRegion<N, L> {
             .chain(conflict.lobs().as_slice().iter().copied())
         {
             if !candidates.contains(&i) {
-                let _ = candidates.push(i);
+                let pushed = candidates.push(i);
+                debug_assert!(pushed.is_ok(), "at most TOP ranked + the conflict's LOBs");
             }
         }
         let mut best: Option<(LobSet, ConvexRegion<N>, f64)> = None;

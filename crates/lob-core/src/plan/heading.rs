@@ -6,9 +6,10 @@ use crate::math;
 
 use core::cmp::Ordering;
 
-use super::cost::{primary_cost, secondary_cost, tie_compare, Score, StepConstants, TargetView};
+use super::cost::{primary_cost, secondary_cost, tie_compare, Score, TargetView};
 use super::lookahead::{Budget, MAX_HORIZON};
 use super::multi::{nearest, MultiTargetStrategy};
+use super::predicted_region::StepConstants;
 use super::standoff::stand_off_turn;
 use super::zones::Zones;
 use super::{Guidance, PlanError, PlannerSettings};

@@ -17,18 +17,23 @@ pub use crate::ellipse::EllipseMethod;
 
 mod baseline;
 pub mod cost;
+pub mod guide;
 mod heading;
 pub mod lookahead;
 mod multi;
+mod predicted_region;
 pub mod standoff;
 mod target;
+pub mod zone_config;
 pub mod zones;
 
 pub use baseline::BaselinePath;
 pub use cost::{Score, TargetView};
+pub use guide::{Guide, GuideError};
 pub use heading::{PlanOutcome, Planner, MAX_PLAN_TARGETS, SAFETY_MARGIN_M};
 pub use multi::{nearest, MultiTargetStrategy};
 pub use target::{keep_out_centers, PlanTarget};
+pub use zone_config::ZoneConfig;
 pub use zones::{Circle, Zones};
 
 /// Errors of the planner area.
@@ -58,6 +63,13 @@ pub enum PlanError {
         parameter: &'static str,
         /// The kind name it belongs to (`fixed`).
         applies_to: &'static str,
+    },
+    /// A zone is invalid (non-finite, beyond [`crate::frame::MAX_COORDINATE_M`], a radius
+    /// ≤ 0, a polygon of fewer than three vertices).
+    #[error("invalid zone: {what}")]
+    InvalidZone {
+        /// The zone (by its scenario key) and what is wrong with it.
+        what: &'static str,
     },
     /// More targets to serve than the planner's fixed capacity.
     #[error("more than {capacity} targets to plan for")]

@@ -18,6 +18,12 @@ pub enum MultiTargetStrategy {
     Sum,
 }
 
+crate::vocabulary::named!(MultiTargetStrategy, "multi-target strategy", [
+    NearestFirst => "nearest_first",
+    Max => "max",
+    Sum => "sum",
+]);
+
 impl MultiTargetStrategy {
     /// Combine per-target costs already accumulated in `acc` with a new one.
     #[inline]

@@ -34,6 +34,8 @@ pub enum Preset {
     Default,
 }
 
+crate::vocabulary::named!(Preset, "planner preset", [Thesis => "thesis", Default => "default"]);
+
 impl Preset {
     /// The full planner settings of this preset.
     ///
@@ -69,6 +71,14 @@ pub enum CostKind {
     CrlbTrace,
 }
 
+crate::vocabulary::named!(CostKind, "planner cost", [
+    SemiMajor => "semi_major",
+    Area => "area",
+    CrlbSemiMajor => "crlb_semi_major",
+    CrlbDet => "crlb_det",
+    CrlbTrace => "crlb_trace",
+]);
+
 impl CostKind {
     /// Is the cost computed from the Fisher information (no region clipping needed)?
     #[inline]
@@ -93,6 +103,8 @@ pub enum AimPoint {
     /// The centre of the selected ellipse of the feasible region.
     RegionCenter,
 }
+
+crate::vocabulary::named!(AimPoint, "aim point", [Ple => "ple", RegionCenter => "region_center"]);
 
 /// How the refine phase chooses the heading.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,12 +10,14 @@ use crate::frame::{cross, Point};
 use crate::kinematics::{segment_distance, StepPath};
 use crate::math;
 
-/// A circular zone.
+/// A circular zone (an obstacle of a scenario's `[zones]`, [`super::zone_config::CircleZone`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Circle {
     /// Centre, metres.
     pub center: Point,
-    /// Radius, metres.
+    /// Radius, metres (> 0).
     pub radius_m: f64,
 }
 

@@ -49,30 +49,24 @@
 
 use crate::angle::HalfWidth;
 use crate::estimate::Estimator;
-use crate::frame::Point;
+use crate::frame::{self, Point};
 pub use crate::integrity::Policy;
 use crate::kinematics::{Kinematics, Motion};
 pub use crate::plan::{BaselinePath, MultiTargetStrategy};
-use crate::plan::{CostKind, EllipseMethod, Guidance, KeepOutMargin, PlannerSettings, Preset};
+use crate::plan::{
+    CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner, PlannerSettings, Preset,
+};
 
+use super::mission::{track_error, MAX_LOBS_PER_TARGET};
 use super::SimError;
 
-/// Largest |x| or |y| of any position of a mission (start, targets, zones, fence), and the
-/// largest distance the agent may fly in all its steps, metres. Farther, distances between
-/// positions lose precision and can overflow; lob's local frame ends at a few hundred km.
-pub const MAX_COORDINATE_M: f64 = 1.0e9;
+pub use crate::frame::MAX_COORDINATE_M;
+pub use crate::plan::zone_config::{
+    CircleZone, Polygon, ZoneConfig, MAX_CIRCLES, MAX_POLYGONS, MAX_POLYGON_VERTICES,
+};
 
 /// Most targets in one mission.
 pub const MAX_TARGETS: usize = 8;
-/// Most circular obstacles.
-pub const MAX_CIRCLES: usize = 16;
-/// Most polygonal obstacles.
-pub const MAX_POLYGONS: usize = 8;
-/// Most vertices of one polygon (obstacle, fence or search area).
-pub const MAX_POLYGON_VERTICES: usize = 32;
-
-/// A polygon with a fixed capacity, vertices in order (either orientation), metres.
-pub type Polygon = heapless::Vec<Point, MAX_POLYGON_VERTICES>;
 
 /// The whole mission: agent, sensor, targets, planner, stopping rule and search area.
 /// (Reading it with serde needs `alloc`, for the tagged [`NoiseModel`].)
@@ -290,17 +284,6 @@ pub struct TargetConfig {
     pub position: Point,
 }
 
-/// A circular no-fly zone.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct CircleZone {
-    /// Centre, metres.
-    pub center: Point,
-    /// Radius, metres (> 0).
-    pub radius_m: f64,
-}
-
 /// The planner algorithm of a scenario: the preset and optional overrides of its settings.
 /// Everything about *where* the agent may fly is in [`ZoneConfig`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -332,22 +315,6 @@ pub struct PlannerConfig {
     pub guidance: Option<Guidance>,
     /// Override: the margin kept around the keep-out circles.
     pub keep_out_margin: Option<KeepOutMargin>,
-}
-
-/// The zones of a scenario (SPEC §5.6): a keep-out circle around each *estimated* target,
-/// circular and polygonal no-fly zones, and a fence the path must stay inside.
-#[derive(Debug, Clone, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
-pub struct ZoneConfig {
-    /// Keep-out radius around each *estimated* target, metres (thesis Eq. 4.1: 300).
-    pub keep_out_radius_m: Option<f64>,
-    /// Circular no-fly zones.
-    pub obstacles: heapless::Vec<CircleZone, MAX_CIRCLES>,
-    /// Polygonal no-fly zones (simple polygons, convex or not).
-    pub polygon_obstacles: heapless::Vec<Polygon, MAX_POLYGONS>,
-    /// The operating area the path must stay inside (a simple polygon).
-    pub fence: Option<Polygon>,
 }
 
 impl PlannerConfig {
@@ -450,10 +417,10 @@ impl MissionConfig {
     pub fn thesis_single(preset: Preset) -> Self {
         let mut c = MissionConfig::default();
         c.planner.preset = preset;
-        // One target at the origin; cannot overflow the capacity.
-        let _ = c.targets.push(TargetConfig {
+        let pushed = c.targets.push(TargetConfig {
             position: Point::new(0.0, 0.0),
         });
+        debug_assert!(pushed.is_ok(), "one target of MAX_TARGETS");
         c
     }
 
@@ -471,9 +438,10 @@ impl MissionConfig {
     #[must_use]
     pub fn thesis_multi(preset: Preset) -> Self {
         let mut c = Self::thesis_single(preset);
-        let _ = c.targets.push(TargetConfig {
+        let pushed = c.targets.push(TargetConfig {
             position: Point::new(0.0, 2000.0),
         });
+        debug_assert!(pushed.is_ok(), "two targets of MAX_TARGETS");
         c.multi_target = MultiTargetStrategy::NearestFirst;
         c
     }
@@ -496,10 +464,11 @@ impl MissionConfig {
             (1000.0, -1000.0, 500.0),
             (700.0, -200.0, 200.0),
         ] {
-            let _ = c.zones.obstacles.push(CircleZone {
+            let pushed = c.zones.obstacles.push(CircleZone {
                 center: Point::new(x, y),
                 radius_m: r,
             });
+            debug_assert!(pushed.is_ok(), "three obstacles of MAX_CIRCLES");
         }
         c
     }
@@ -561,6 +530,167 @@ impl MissionConfig {
             position_sigma_k: crate::track::DEFAULT_POSITION_SIGMA_K,
         }
     }
+}
+
+/// What a valid configuration runs with: the checked kinematics, ε, σ and planner, and
+/// the baseline orbit (see [`MissionConfig::validate`]).
+#[derive(Debug, Clone)]
+pub struct MissionParts {
+    /// The vehicle's kinematics.
+    pub kinematics: Kinematics,
+    /// The sensor's wedge half-width ε.
+    pub half_width: HalfWidth,
+    /// The σ the estimators assume, radians.
+    pub sigma_rad: f64,
+    /// The planner with the settings in force ([`MissionConfig::resolved_planner`]).
+    pub planner: Planner,
+    /// Centre of the `circle`/`spiral` baseline (default: the first target).
+    pub orbit_center: Point,
+    /// Radius of the `circle` baseline, metres.
+    pub orbit_radius_m: f64,
+}
+
+impl MissionConfig {
+    /// Check every value a mission depends on, in the order of the sections (agent and
+    /// sensor, stop, targets, planner, integrity policy, zones, baseline), and return what
+    /// the mission runs with. The first problem found is the error; `what` names its key.
+    ///
+    /// ```
+    /// use lob_core::plan::Preset;
+    /// use lob_core::sim::{MissionConfig, SimError};
+    /// let mut c = MissionConfig::thesis_single(Preset::Default);
+    /// assert!(c.validate().is_ok());
+    /// c.stop.goal_semi_major_m = 0.0;
+    /// assert_eq!(
+    ///     c.validate().err(),
+    ///     Some(SimError::InvalidConfig { what: "stop.goal_semi_major_m must be positive" })
+    /// );
+    /// ```
+    pub fn validate(&self) -> Result<MissionParts, SimError> {
+        let kinematics = self.agent.kinematics()?;
+        let half_width = self.sensor.half_width()?;
+        let sigma_rad = self.sensor.sigma_rad();
+        if !(sigma_rad.is_finite() && sigma_rad > 0.0) {
+            return Err(invalid("sensor.sigma_deg must be positive"));
+        }
+        self.validate_stop()?;
+        self.validate_positions()?;
+        let settings = self.resolved_planner(None);
+        settings.validate().map_err(SimError::Planner)?;
+        let planner = Planner::new(settings, kinematics, self.multi_target)
+            .map_err(|_| invalid("planner: samples must be >= 2 and 1 <= horizon <= 8"))?;
+        self.validate_policy(half_width)?;
+        self.track_config().validate().map_err(track_error)?;
+        self.zones.validate().map_err(|e| match e {
+            PlanError::InvalidZone { what } => invalid(what),
+            other => SimError::Planner(other),
+        })?;
+        let (orbit_center, orbit_radius_m) = self.orbit()?;
+        Ok(MissionParts {
+            kinematics,
+            half_width,
+            sigma_rad,
+            planner,
+            orbit_center,
+            orbit_radius_m,
+        })
+    }
+
+    fn validate_stop(&self) -> Result<(), SimError> {
+        let stop = &self.stop;
+        if !(stop.goal_semi_major_m.is_finite() && stop.goal_semi_major_m > 0.0) {
+            return Err(invalid("stop.goal_semi_major_m must be positive"));
+        }
+        if stop.max_measurements as usize > MAX_LOBS_PER_TARGET {
+            return Err(invalid("stop.max_measurements must be at most 512"));
+        }
+        Ok(())
+    }
+
+    /// The targets, the start, the second fix and the length of the whole flight.
+    fn validate_positions(&self) -> Result<(), SimError> {
+        let far = |p: Point| !frame::is_within_bounds(p);
+        if self.targets.is_empty() {
+            return Err(invalid("targets: at least one target is needed"));
+        }
+        if self.targets.iter().any(|t| !frame::is_finite(t.position)) {
+            return Err(invalid("targets: positions must be finite"));
+        }
+        if self.targets.iter().any(|t| far(t.position)) {
+            return Err(invalid("targets: |x| and |y| must be at most 1e9 m"));
+        }
+        let agent = &self.agent;
+        if !(frame::is_finite(agent.start) && agent.initial_heading_deg.is_finite()) {
+            return Err(invalid(
+                "agent.start and agent.initial_heading_deg must be finite",
+            ));
+        }
+        if far(agent.start) || agent.second_fix.is_some_and(far) {
+            return Err(invalid("agent.start: |x| and |y| must be at most 1e9 m"));
+        }
+        // The whole flight stays within the same bound: speed·Δt·steps ≤ 1e9 m.
+        if !(agent.speed_mps * agent.dt_s * f64::from(self.stop.max_measurements.max(1))
+            <= MAX_COORDINATE_M)
+        {
+            return Err(invalid(
+                "agent: speed_mps · dt_s · max_measurements must be at most 1e9 m",
+            ));
+        }
+        if let Some(fix) = agent.second_fix {
+            if !(frame::is_finite(fix) && (fix - agent.start).norm() > 0.0) {
+                return Err(invalid(
+                    "agent.second_fix must be finite and differ from agent.start",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The integrity policy (SPEC §6): an inflation must end above the measured ε.
+    fn validate_policy(&self, half_width: HalfWidth) -> Result<(), SimError> {
+        let policy = self.stop.on_inconsistent;
+        let problem = match policy {
+            Policy::InflateEpsilon { max_deg, .. } => (policy.validate().is_err()
+                || !(max_deg > half_width.deg()))
+            .then_some("stop.on_inconsistent: inflation factor > 1 and epsilon_deg < max_deg < 90"),
+            p => p
+                .validate()
+                .is_err()
+                .then_some("stop.on_inconsistent: max_drops must be 1 or 2"),
+        };
+        problem.map_or(Ok(()), |what| Err(invalid(what)))
+    }
+
+    /// The baseline's orbit centre and radius (checked whether or not a baseline is flown).
+    fn orbit(&self) -> Result<(Point, f64), SimError> {
+        if let Some(
+            BaselinePath::Circle { center: Some(c) }
+            | BaselinePath::Spiral {
+                center: Some(c), ..
+            },
+        ) = self.baseline
+        {
+            if !frame::is_finite(c) || !frame::is_within_bounds(c) {
+                return Err(invalid(
+                    "baseline: the centre must be finite, |x| and |y| at most 1e9 m",
+                ));
+            }
+        }
+        let orbit_center = match self.baseline {
+            Some(BaselinePath::Circle { center: Some(c) }) => c,
+            _ => self.targets[0].position,
+        };
+        let orbit_radius_m = match self.orbit_radius_m {
+            Some(r) if r > 0.0 && r <= MAX_COORDINATE_M => r,
+            Some(_) => return Err(invalid("orbit_radius_m must be positive, at most 1e9 m")),
+            None => (self.agent.start - orbit_center).norm(),
+        };
+        Ok((orbit_center, orbit_radius_m))
+    }
+}
+
+fn invalid(what: &'static str) -> SimError {
+    SimError::InvalidConfig { what }
 }
 
 #[cfg(test)]

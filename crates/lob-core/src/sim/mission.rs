@@ -11,14 +11,14 @@
 //! [`MissionSummary`] is returned at the end.
 
 use crate::angle::{Angle, HalfWidth};
-use crate::frame::{self, Point};
-use crate::geometry::{ConvexRegion, SearchArea};
-use crate::integrity::{LobSet, Policy};
+use crate::frame::Point;
+use crate::geometry::SearchArea;
+use crate::integrity::LobSet;
 use crate::kinematics::{AgentState, Kinematics, StepPath};
-use crate::plan::{keep_out_centers, Circle, PlanOutcome, Planner, Score, Zones};
+use crate::plan::{Guide, GuideError, PlanOutcome, Score};
 use crate::track::{IntegrityAction, LobFate, Observation, RejectReason, Track, TrackError};
 
-use super::config::{MissionConfig, MAX_CIRCLES, MAX_COORDINATE_M, MAX_POLYGONS, MAX_TARGETS};
+use super::config::{MissionConfig, MAX_TARGETS};
 use super::noise::BearingNoise;
 use super::SimError;
 
@@ -177,22 +177,13 @@ pub struct MissionSummary {
 }
 
 impl MissionSummary {
-    /// The target whose final semi-major is largest (the mission's "final" answer; for one
-    /// target simply that target).
+    /// The target whose final semi-major is largest, a missing one counting as infinite
+    /// (the mission's "final" answer, [`crate::track::final_target`]; for one target
+    /// simply that target).
     #[must_use]
     pub fn final_target(&self) -> Option<&TargetSummary> {
-        self.targets.iter().fold(None, |best, t| match best {
-            None => Some(t),
-            Some(b) => {
-                let a_t = t.semi_major_m.unwrap_or(f64::INFINITY);
-                let a_b = b.semi_major_m.unwrap_or(f64::INFINITY);
-                if a_t > a_b {
-                    Some(t)
-                } else {
-                    Some(b)
-                }
-            }
-        })
+        crate::track::final_target(self.targets.iter().map(|t| t.semi_major_m))
+            .and_then(|i| self.targets.get(i))
     }
 }
 
@@ -205,257 +196,48 @@ pub const MAX_LOBS_PER_TARGET: usize = 512;
 /// The track type of every simulated target.
 pub type MissionTrack = Track<REGION_CAPACITY, MAX_LOBS_PER_TARGET>;
 
-/// One simulated target: the truth and the track that localizes it.
-struct SimTarget {
-    truth: Point,
-    track: MissionTrack,
-    /// Epoch (1-based) at which the goal was reached.
-    reached_at: Option<u32>,
-}
+/// The guidance step of a simulated mission: `T` targets of [`MissionTrack`]s.
+pub type MissionGuide<'a, const T: usize> = Guide<'a, T, REGION_CAPACITY, MAX_LOBS_PER_TARGET>;
 
-/// The validated, borrowed pieces of a configuration a mission runs with.
+/// The validated values of a configuration a mission runs with (the planner and the zones
+/// live in the [`Guide`]).
 struct Setup<'a> {
     config: &'a MissionConfig,
     kin: Kinematics,
     eps: HalfWidth,
     sigma_rad: f64,
-    planner: Planner,
-    circles: heapless::Vec<Circle, MAX_CIRCLES>,
-    polygons: [&'a [Point]; MAX_POLYGONS],
-    n_polygons: usize,
     orbit_center: Point,
     orbit_radius_m: f64,
 }
 
 impl<'a> Setup<'a> {
-    /// Check every value of `config` a mission depends on.
-    fn new(config: &'a MissionConfig) -> Result<Self, SimError> {
-        let kin = config.agent.kinematics()?;
-        let eps = config.sensor.half_width()?;
-        let sigma_rad = config.sensor.sigma_rad();
-        if !(sigma_rad.is_finite() && sigma_rad > 0.0) {
-            return Err(invalid("sensor.sigma_deg must be positive"));
-        }
-        let stop = &config.stop;
-        if !(stop.goal_semi_major_m.is_finite() && stop.goal_semi_major_m > 0.0) {
-            return Err(invalid("stop.goal_semi_major_m must be positive"));
-        }
-        if stop.max_measurements as usize > MAX_LOBS_PER_TARGET {
-            return Err(invalid("stop.max_measurements must be at most 512"));
-        }
-        if config.targets.is_empty() {
-            return Err(invalid("targets: at least one target is needed"));
-        }
-        if config.targets.iter().any(|t| !frame::is_finite(t.position)) {
-            return Err(invalid("targets: positions must be finite"));
-        }
-        let far = |p: Point| !(p.x.abs() <= MAX_COORDINATE_M && p.y.abs() <= MAX_COORDINATE_M);
-        if config.targets.iter().any(|t| far(t.position)) {
-            return Err(invalid("targets: |x| and |y| must be at most 1e9 m"));
-        }
-        let agent = &config.agent;
-        if !(frame::is_finite(agent.start) && agent.initial_heading_deg.is_finite()) {
-            return Err(invalid(
-                "agent.start and agent.initial_heading_deg must be finite",
-            ));
-        }
-        if far(agent.start) || agent.second_fix.is_some_and(far) {
-            return Err(invalid("agent.start: |x| and |y| must be at most 1e9 m"));
-        }
-        // The whole flight stays within the same bound: speed·Δt·steps ≤ 1e9 m.
-        if !(agent.speed_mps * agent.dt_s * f64::from(stop.max_measurements.max(1))
-            <= MAX_COORDINATE_M)
-        {
-            return Err(invalid(
-                "agent: speed_mps · dt_s · max_measurements must be at most 1e9 m",
-            ));
-        }
-        if let Some(fix) = agent.second_fix {
-            if !(frame::is_finite(fix) && (fix - agent.start).norm() > 0.0) {
-                return Err(invalid(
-                    "agent.second_fix must be finite and differ from agent.start",
-                ));
-            }
-        }
-        let settings = config.resolved_planner(None);
-        settings.validate().map_err(SimError::Planner)?;
-        let planner = Planner::new(settings, kin, config.multi_target)
-            .map_err(|_| invalid("planner: samples must be >= 2 and 1 <= horizon <= 8"))?;
-        let policy_error = match stop.on_inconsistent {
-            Policy::InflateEpsilon { max_deg, .. } => (stop.on_inconsistent.validate().is_err()
-                || !(max_deg > eps.deg()))
-            .then_some("stop.on_inconsistent: inflation factor > 1 and epsilon_deg < max_deg < 90"),
-            p => p
-                .validate()
-                .is_err()
-                .then_some("stop.on_inconsistent: max_drops must be 1 or 2"),
-        };
-        if let Some(what) = policy_error {
-            return Err(invalid(what));
-        }
-        config.track_config().validate().map_err(track_error)?;
-        let zones = &config.zones;
-        let mut circles = heapless::Vec::new();
-        for z in &zones.obstacles {
-            if !(frame::is_finite(z.center) && z.radius_m.is_finite() && z.radius_m > 0.0) {
-                return Err(invalid("zones.obstacles: centre finite and radius_m > 0"));
-            }
-            if far(z.center) || !(z.radius_m <= MAX_COORDINATE_M) {
-                return Err(invalid(
-                    "zones.obstacles: |x|, |y| of the centre and radius_m must be at most 1e9 m",
-                ));
-            }
-            // Same capacity as the configuration's.
-            let _ = circles.push(Circle {
-                center: z.center,
-                radius_m: z.radius_m,
-            });
-        }
-        let mut polygons: [&[Point]; MAX_POLYGONS] = [&[]; MAX_POLYGONS];
-        for (slot, poly) in polygons.iter_mut().zip(zones.polygon_obstacles.iter()) {
-            if poly.len() < 3 || poly.iter().any(|p| !frame::is_finite(*p)) {
-                return Err(invalid(
-                    "zones.polygon_obstacles: at least 3 finite vertices each",
-                ));
-            }
-            if poly.iter().any(|p| far(*p)) {
-                return Err(invalid(
-                    "zones.polygon_obstacles: |x| and |y| must be at most 1e9 m",
-                ));
-            }
-            *slot = poly.as_slice();
-        }
-        if let Some(f) = &zones.fence {
-            if f.len() < 3 || f.iter().any(|p| !frame::is_finite(*p)) {
-                return Err(invalid("zones.fence: at least 3 finite vertices"));
-            }
-            if f.iter().any(|p| far(*p)) {
-                return Err(invalid("zones.fence: |x| and |y| must be at most 1e9 m"));
-            }
-        }
-        if let Some(r) = zones.keep_out_radius_m {
-            if !(r.is_finite() && r >= 0.0) {
-                return Err(invalid("zones.keep_out_radius_m must be >= 0"));
-            }
-            if r > MAX_COORDINATE_M {
-                return Err(invalid("zones.keep_out_radius_m must be at most 1e9 m"));
-            }
-        }
-        if let Some(
-            super::config::BaselinePath::Circle { center: Some(c) }
-            | super::config::BaselinePath::Spiral {
-                center: Some(c), ..
-            },
-        ) = config.baseline
-        {
-            if !frame::is_finite(c) || far(c) {
-                return Err(invalid(
-                    "baseline: the centre must be finite, |x| and |y| at most 1e9 m",
-                ));
-            }
-        }
-        let orbit_center = match config.baseline {
-            Some(super::config::BaselinePath::Circle { center: Some(c) }) => c,
-            _ => config.targets[0].position,
-        };
-        let orbit_radius_m = match config.orbit_radius_m {
-            Some(r) if r > 0.0 && r <= MAX_COORDINATE_M => r,
-            Some(_) => return Err(invalid("orbit_radius_m must be positive, at most 1e9 m")),
-            None => (agent.start - orbit_center).norm(),
-        };
-        Ok(Setup {
-            config,
-            kin,
-            eps,
-            sigma_rad,
-            planner,
-            circles,
-            polygons,
-            n_polygons: zones.polygon_obstacles.len(),
-            orbit_center,
-            orbit_radius_m,
-        })
-    }
-
-    /// The zones with keep-out circles around `centers` at the true radius.
-    fn zones<'z>(&'z self, centers: &'z [Point]) -> Zones<'z> {
-        let z = &self.config.zones;
-        Zones {
-            keep_out_radius_m: z.keep_out_radius_m,
-            estimates: centers,
-            circles: &self.circles,
-            polygons: &self.polygons[..self.n_polygons],
-            fence: z.fence.as_ref().map(|f| f.as_slice()),
-            keep_out_margin_m: 0.0,
-        }
-    }
-
-    /// The zones the planner plans with (SPEC §5.6): the keep-out radius and margin of the
-    /// preset's [`crate::plan::KeepOutMargin`], fed with the largest CRLB 1σ semi-major of
-    /// the acquired tracks at their estimates (the circles follow the estimates, which move
-    /// with every LOB; entries are still counted at the true radius).
-    fn planning_zones<'z>(&'z self, centers: &'z [Point], tracks: &[&MissionTrack]) -> Zones<'z> {
-        let zones = self.zones(centers);
-        let Some(r) = zones.keep_out_radius_m else {
-            return zones;
-        };
-        let margin = self.planner.settings().keep_out_margin;
-        let mut uncertainty: f64 = 0.0;
-        if margin.needs_uncertainty() {
-            for t in tracks.iter().filter(|t| t.is_acquired()) {
-                if let Some(j) = t.crlb() {
-                    uncertainty = uncertainty.max(j.semi_major_m());
-                }
-            }
-        }
-        let (radius, margin) = margin.planning_m(r, uncertainty);
-        Zones {
-            keep_out_radius_m: Some(radius),
-            keep_out_margin_m: margin,
-            ..zones
-        }
-    }
-
-    /// Does `path` enter the keep-out circle around any true target position?
-    fn enters_truth_keep_out<const T: usize>(
-        &self,
-        targets: &heapless::Vec<SimTarget, T>,
-        path: &StepPath,
-    ) -> bool {
-        let Some(r) = self.config.zones.keep_out_radius_m else {
-            return false;
-        };
-        targets.iter().any(|t| path.distance_to(t.truth) < r)
-    }
-
-    /// One empty track per target, pushed onto `targets` (built in place: a track is large).
-    fn push_targets<const T: usize>(
-        &self,
-        targets: &mut heapless::Vec<SimTarget, T>,
-    ) -> Result<(), SimError> {
+    /// Add one empty track per target of the configuration to `guide`, over the search
+    /// area (built in place: a track is large).
+    fn add_targets<const T: usize>(&self, guide: &mut MissionGuide<'a, T>) -> Result<(), SimError> {
         let c = self.config;
         let area_center = c.search_area.center.unwrap_or(c.agent.start);
         let area = match &c.search_area.polygon {
             Some(p) => SearchArea::polygon(p.as_slice()),
             None => SearchArea::square(area_center, c.search_area.half_side_m),
         };
-        let region0: ConvexRegion<REGION_CAPACITY> =
-            ConvexRegion::from_search_area(&area).map_err(SimError::Geometry)?;
-        let track_config = c.track_config();
-        track_config.validate().map_err(track_error)?;
-        if c.targets.len() > targets.capacity() - targets.len() {
-            return Err(invalid("targets: more than the mission's target capacity"));
-        }
-        for t in &c.targets {
-            // Room was checked above, so the push cannot fail. The track is built straight
-            // into the push (each move of it copies its whole history).
-            let _ = targets.push(SimTarget {
-                truth: t.position,
-                track: Track::from_valid_region(region0.clone(), track_config),
-                reached_at: None,
-            });
-        }
-        Ok(())
+        guide
+            .add_targets(&area, c.track_config(), c.targets.len())
+            .map_err(|e| match e {
+                GuideError::Geometry(g) => SimError::Geometry(g),
+                GuideError::Track(t) => track_error(t),
+                GuideError::TargetCount { .. } => {
+                    invalid("targets: more than the mission's target capacity")
+                }
+                _ => invalid("too many targets"),
+            })
+    }
+
+    /// Does `path` enter the keep-out circle around any true target position?
+    fn enters_truth_keep_out(&self, truths: &[Point], path: &StepPath) -> bool {
+        let Some(r) = self.config.zones.keep_out_radius_m else {
+            return false;
+        };
+        truths.iter().any(|t| path.distance_to(*t) < r)
     }
 }
 
@@ -520,6 +302,10 @@ fn drive<const T: usize>(
 /// next step. [`run_mission`] is `while mission.step(observer)? {}`. `T` is the capacity
 /// in targets (at most [`MAX_TARGETS`]); each holds one [`MissionTrack`].
 ///
+/// The sense → track → plan step is the [`Guide`] (the same one the firmware and a live
+/// loop drive); the mission adds only what a real vehicle would not have: the true
+/// targets, the simulated bearing and GPS errors, and the flown path.
+///
 /// ```
 /// use lob_core::plan::Preset;
 /// use lob_core::sim::{Mission, MissionConfig};
@@ -534,7 +320,10 @@ fn drive<const T: usize>(
 pub struct Mission<'a, const T: usize> {
     setup: Setup<'a>,
     noise: BearingNoise,
-    targets: heapless::Vec<SimTarget, T>,
+    guide: MissionGuide<'a, T>,
+    truths: heapless::Vec<Point, T>,
+    /// Per target, the epoch (1-based) at which the goal was reached.
+    reached_at: [Option<u32>; T],
     state: AgentState,
     summary: MissionSummary,
     warnings: StepWarnings,
@@ -544,10 +333,19 @@ pub struct Mission<'a, const T: usize> {
 }
 
 impl<'a, const T: usize> Mission<'a, T> {
-    /// A mission at its start, with every value of `config` checked. Errors when the
-    /// configuration has more than `T` targets.
+    /// A mission at its start, with every value of `config` checked
+    /// ([`MissionConfig::validate`]). Errors when the configuration has more than `T`
+    /// targets.
     pub fn new(config: &'a MissionConfig, seed: u64) -> Result<Self, SimError> {
-        let setup = Setup::new(config)?;
+        let parts = config.validate()?;
+        let setup = Setup {
+            config,
+            kin: parts.kinematics,
+            eps: parts.half_width,
+            sigma_rad: parts.sigma_rad,
+            orbit_center: parts.orbit_center,
+            orbit_radius_m: parts.orbit_radius_m,
+        };
         let noise = BearingNoise::new(&config.sensor, seed)?;
         let agent = &config.agent;
         let mut state = AgentState::new(agent.start, Angle::from_deg(agent.initial_heading_deg));
@@ -556,7 +354,6 @@ impl<'a, const T: usize> Mission<'a, T> {
             state.heading = Angle::of_vector(d.x, d.y);
         }
         let stop = &config.stop;
-        let loop_limit = setup.kin.loop_limit_m(setup.eps.rad());
         let summary = MissionSummary {
             seed,
             measurements: 0,
@@ -567,14 +364,22 @@ impl<'a, const T: usize> Mission<'a, T> {
             zone_entries: 0,
             truth_keep_out_entries: 0,
             unsafe_turns: 0,
-            loop_limit_warning_m: (stop.goal_semi_major_m < loop_limit).then_some(loop_limit),
+            loop_limit_warning_m: setup
+                .kin
+                .loop_limit_warning_m(setup.eps.rad(), stop.goal_semi_major_m),
             stopped_at_limit: false,
             final_position: state.position,
         };
+        // More targets than T: the guide refuses them below (after the search area).
+        let mut truths = heapless::Vec::new();
+        truths.extend(config.targets.iter().take(T).map(|t| t.position));
         let mut mission = Mission {
             setup,
             noise,
-            targets: heapless::Vec::new(),
+            // The zones were validated with the configuration.
+            guide: Guide::from_valid_zones(parts.planner, &config.zones),
+            truths,
+            reached_at: [None; T],
             state,
             summary,
             warnings: StepWarnings::default(),
@@ -582,7 +387,7 @@ impl<'a, const T: usize> Mission<'a, T> {
             epoch: 0,
             finished: stop.max_measurements == 0,
         };
-        mission.setup.push_targets(&mut mission.targets)?;
+        mission.setup.add_targets(&mut mission.guide)?;
         Ok(mission)
     }
 
@@ -606,33 +411,18 @@ impl<'a, const T: usize> Mission<'a, T> {
             time_s,
             warnings: self.warnings,
         };
-        let halted = measure_epoch(
-            &self.setup,
-            &mut self.targets,
-            &self.state,
-            &mut self.noise,
-            &clock,
-            &mut self.index,
-            &mut self.summary,
-            observer,
-        )?;
+        let halted = self.measure_epoch(&clock, observer)?;
         if halted {
             return Ok(self.finish(true));
         }
-        if self.targets.iter().all(|t| t.track.reached_goal()) {
+        if self.guide.is_done() {
             self.summary.reached_goal = true;
             return Ok(self.finish(false));
         }
         if epoch + 1 == stop.max_measurements {
             return Ok(self.finish(true));
         }
-        self.warnings = fly_step(
-            &self.setup,
-            &self.targets,
-            &mut self.state,
-            epoch,
-            &mut self.summary,
-        )?;
+        self.warnings = self.fly_step(epoch)?;
         self.epoch += 1;
         Ok(true)
     }
@@ -645,7 +435,13 @@ impl<'a, const T: usize> Mission<'a, T> {
 
     /// The tracks, one per target in configuration order.
     pub fn tracks(&self) -> impl Iterator<Item = &MissionTrack> + '_ {
-        self.targets.iter().map(|t| &t.track)
+        self.guide.tracks().iter()
+    }
+
+    /// The guidance step the mission drives (tracks, planner, zones).
+    #[must_use]
+    pub fn guide(&self) -> &MissionGuide<'a, T> {
+        &self.guide
     }
 
     /// The agent now.
@@ -664,10 +460,153 @@ impl<'a, const T: usize> Mission<'a, T> {
     #[must_use]
     pub fn summary(&self) -> MissionSummary {
         let mut summary = self.summary.clone();
-        for (ti, t) in self.targets.iter().enumerate() {
-            let _ = summary.targets.push(target_summary(ti as u8, t));
+        for (ti, (track, truth)) in self.guide.tracks().iter().zip(&self.truths).enumerate() {
+            let pushed =
+                summary
+                    .targets
+                    .push(target_summary(ti as u8, track, *truth, self.reached_at[ti]));
+            debug_assert!(pushed.is_ok(), "a configuration holds at most MAX_TARGETS");
         }
         summary
+    }
+
+    /// Measure one LOB to each unfinished target, give it to the guide and report it.
+    /// Returns `true` when a `stop` policy halted the mission.
+    fn measure_epoch(
+        &mut self,
+        clock: &Epoch,
+        observer: &mut impl FnMut(&StepRecord),
+    ) -> Result<bool, SimError> {
+        let setup = &self.setup;
+        let state = &self.state;
+        for (ti, truth_position) in self.truths.iter().enumerate() {
+            let track = &self.guide.tracks()[ti];
+            if track.reached_goal() {
+                continue;
+            }
+            let d = *truth_position - state.position;
+            if !(d.norm() > 0.0) {
+                return Err(invalid("the agent flew onto a target (bearing undefined)"));
+            }
+            let truth = Angle::of_vector(d.x, d.y);
+            let (err, _outlier) = self.noise.next_error();
+            let measured = Angle::from_rad(truth.rad() + err);
+            let mut status = if setup.config.baseline.is_some() {
+                StepStatus::Baseline
+            } else if track.is_acquired() {
+                StepStatus::Refining
+            } else {
+                StepStatus::Acquiring
+            };
+            // Measured from the true position, reported with the simulated GPS error.
+            let reported = state.position + self.noise.next_position_error();
+            let obs = Observation::new(self.index, reported, measured, setup.eps)
+                .with_sigma_rad(setup.sigma_rad)
+                .with_time_s(clock.time_s)
+                .with_position_sigma_m(self.noise.position_sigma_m());
+            let outcome = self.guide.observe(ti, &obs).map_err(guide_error)?;
+            let track = &self.guide.tracks()[ti];
+            let mut w = clock.warnings;
+            w.region_simplified = outcome.region_simplified;
+            let mut integrity = None;
+            let mut conflicts_with = LobSet::new();
+            let mut halt = false;
+            match outcome.fate {
+                LobFate::Used | LobFate::Unbounded => {}
+                LobFate::Inconsistent {
+                    conflicts_with: c,
+                    action,
+                } => {
+                    status = StepStatus::Inconsistent;
+                    integrity = Some(action);
+                    conflicts_with = c;
+                    halt = track.is_stopped();
+                }
+                LobFate::Rejected { reason } => return Err(rejected_error(reason)),
+            }
+            if outcome.reached_goal {
+                self.reached_at[ti] = Some(clock.epoch + 1);
+                status = StepStatus::Done;
+            }
+            observer(&StepRecord {
+                index: self.index,
+                epoch: clock.epoch,
+                time_s: clock.time_s,
+                target: ti as u8,
+                position: state.position,
+                heading_deg: state.heading.wrapped().deg(),
+                measured_bearing_deg: measured.wrapped().deg(),
+                true_bearing_deg: truth.deg(),
+                region_vertices: track.region().len() as u16,
+                bounded: track.is_bounded(),
+                semi_major_m: track.semi_major_m(),
+                estimate: track.estimate(),
+                point_estimate: track.point_estimate().map(|p| p.position),
+                status,
+                warnings: w,
+                integrity,
+                conflicts_with,
+            });
+            self.index += 1;
+            self.summary.lobs += 1;
+            if halt {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    /// Choose the next step (the second fix, the baseline path or the guide's plan), fly
+    /// it, and count zone entries of the flown path. Returns the warnings of the step for
+    /// the next epoch's records.
+    fn fly_step(&mut self, epoch: u32) -> Result<StepWarnings, SimError> {
+        let setup = &self.setup;
+        let zones = self.guide.zones();
+        let mut warnings = StepWarnings::default();
+        let path = if let (0, Some(fix)) = (epoch, setup.config.agent.second_fix) {
+            let segment = StepPath::Segment {
+                start: self.state.position,
+                end: fix,
+            };
+            self.state.position = fix;
+            segment
+        } else {
+            let outcome = if let Some(path) = &setup.config.baseline {
+                PlanOutcome {
+                    turn_rad: path.turn(
+                        &setup.kin,
+                        &self.state,
+                        setup.orbit_center,
+                        setup.orbit_radius_m,
+                    ),
+                    safe: true,
+                    score: Score::WORST,
+                    filtered: false,
+                    evaluated_steps: 0,
+                }
+            } else {
+                self.guide
+                    .next_heading(&self.state)
+                    .map_err(|_| invalid("too many targets"))?
+            };
+            if !outcome.safe {
+                self.summary.unsafe_turns += 1;
+                warnings.unsafe_turn = true;
+            }
+            let flown = setup.kin.flown_step(&self.state, outcome.turn_rad);
+            self.state = setup.kin.step(&self.state, outcome.turn_rad);
+            flown
+        };
+        if zones.clearance_m(&path) < 0.0 {
+            self.summary.zone_entries += 1;
+            warnings.zone_entry = true;
+        }
+        if setup.enters_truth_keep_out(&self.truths, &path) {
+            self.summary.truth_keep_out_entries += 1;
+            warnings.truth_keep_out_entry = true;
+        }
+        self.summary.final_position = self.state.position;
+        Ok(warnings)
     }
 }
 
@@ -678,165 +617,13 @@ struct Epoch {
     warnings: StepWarnings,
 }
 
-/// Measure one LOB to each unfinished target, add it to its track and report it. Returns
-/// `true` when a `stop` policy halted the mission.
-#[allow(clippy::too_many_arguments)]
-fn measure_epoch<const T: usize>(
-    setup: &Setup<'_>,
-    targets: &mut heapless::Vec<SimTarget, T>,
-    state: &AgentState,
-    noise: &mut BearingNoise,
-    clock: &Epoch,
-    index: &mut u32,
-    summary: &mut MissionSummary,
-    observer: &mut impl FnMut(&StepRecord),
-) -> Result<bool, SimError> {
-    for (ti, t) in targets.iter_mut().enumerate() {
-        if t.track.reached_goal() {
-            continue;
-        }
-        let d = t.truth - state.position;
-        if !(d.norm() > 0.0) {
-            return Err(invalid("the agent flew onto a target (bearing undefined)"));
-        }
-        let truth = Angle::of_vector(d.x, d.y);
-        let (err, _outlier) = noise.next_error();
-        let measured = Angle::from_rad(truth.rad() + err);
-        let mut status = if setup.config.baseline.is_some() {
-            StepStatus::Baseline
-        } else if t.track.is_acquired() {
-            StepStatus::Refining
-        } else {
-            StepStatus::Acquiring
-        };
-        // Measured from the true position, reported with the simulated GPS error.
-        let reported = state.position + noise.next_position_error();
-        let obs = Observation::new(*index, reported, measured, setup.eps)
-            .with_sigma_rad(setup.sigma_rad)
-            .with_time_s(clock.time_s)
-            .with_position_sigma_m(noise.position_sigma_m());
-        let outcome = t.track.add(&obs).map_err(track_error)?;
-        let mut w = clock.warnings;
-        w.region_simplified = outcome.region_simplified;
-        let mut integrity = None;
-        let mut conflicts_with = LobSet::new();
-        let mut halt = false;
-        match outcome.fate {
-            LobFate::Used | LobFate::Unbounded => {}
-            LobFate::Inconsistent {
-                conflicts_with: c,
-                action,
-            } => {
-                status = StepStatus::Inconsistent;
-                integrity = Some(action);
-                conflicts_with = c;
-                halt = t.track.is_stopped();
-            }
-            LobFate::Rejected { reason } => return Err(rejected_error(reason)),
-        }
-        if outcome.reached_goal {
-            t.reached_at = Some(clock.epoch + 1);
-            status = StepStatus::Done;
-        }
-        let track = &t.track;
-        observer(&StepRecord {
-            index: *index,
-            epoch: clock.epoch,
-            time_s: clock.time_s,
-            target: ti as u8,
-            position: state.position,
-            heading_deg: state.heading.wrapped().deg(),
-            measured_bearing_deg: measured.wrapped().deg(),
-            true_bearing_deg: truth.deg(),
-            region_vertices: track.region().len() as u16,
-            bounded: track.is_bounded(),
-            semi_major_m: track.semi_major_m(),
-            estimate: track.estimate(),
-            point_estimate: track.point_estimate().map(|p| p.position),
-            status,
-            warnings: w,
-            integrity,
-            conflicts_with,
-        });
-        *index += 1;
-        summary.lobs += 1;
-        if halt {
-            return Ok(true);
-        }
-    }
-    Ok(false)
-}
-
-/// Choose the next step (the second fix, the baseline path or the planner from the
-/// tracks), fly it, and count zone entries of the flown path. Returns the warnings of the
-/// step for the next epoch's records.
-fn fly_step<const T: usize>(
-    setup: &Setup<'_>,
-    targets: &heapless::Vec<SimTarget, T>,
-    state: &mut AgentState,
-    epoch: u32,
-    summary: &mut MissionSummary,
-) -> Result<StepWarnings, SimError> {
-    let mut warnings = StepWarnings::default();
-    let mut tracks: heapless::Vec<&MissionTrack, T> = heapless::Vec::new();
-    for t in targets {
-        let _ = tracks.push(&t.track);
-    }
-    let centers = keep_out_centers(&tracks).map_err(|_| invalid("too many targets"))?;
-    let zones = setup.zones(&centers);
-    if let (0, Some(fix)) = (epoch, setup.config.agent.second_fix) {
-        let path = StepPath::Segment {
-            start: state.position,
-            end: fix,
-        };
-        if zones.clearance_m(&path) < 0.0 {
-            summary.zone_entries += 1;
-            warnings.zone_entry = true;
-        }
-        if setup.enters_truth_keep_out(targets, &path) {
-            summary.truth_keep_out_entries += 1;
-            warnings.truth_keep_out_entry = true;
-        }
-        state.position = fix;
-        summary.final_position = fix;
-        return Ok(warnings);
-    }
-    let outcome = if let Some(path) = &setup.config.baseline {
-        PlanOutcome {
-            turn_rad: path.turn(&setup.kin, state, setup.orbit_center, setup.orbit_radius_m),
-            safe: true,
-            score: Score::WORST,
-            filtered: false,
-            evaluated_steps: 0,
-        }
-    } else {
-        let planning_zones = setup.planning_zones(&centers, &tracks);
-        setup
-            .planner
-            .plan_tracks(state, &tracks, &planning_zones)
-            .map_err(|_| invalid("too many targets"))?
-    };
-    if !outcome.safe {
-        summary.unsafe_turns += 1;
-        warnings.unsafe_turn = true;
-    }
-    let flown = setup.kin.flown_step(state, outcome.turn_rad);
-    if zones.clearance_m(&flown) < 0.0 {
-        summary.zone_entries += 1;
-        warnings.zone_entry = true;
-    }
-    if setup.enters_truth_keep_out(targets, &flown) {
-        summary.truth_keep_out_entries += 1;
-        warnings.truth_keep_out_entry = true;
-    }
-    *state = setup.kin.step(state, outcome.turn_rad);
-    summary.final_position = state.position;
-    Ok(warnings)
-}
-
 /// The end state of one target.
-fn target_summary(target: u8, t: &SimTarget) -> TargetSummary {
-    let track = &t.track;
+fn target_summary(
+    target: u8,
+    track: &MissionTrack,
+    truth: Point,
+    reached_at: Option<u32>,
+) -> TargetSummary {
     let ellipse = track.ellipse();
     let point = track.point_estimate().map(|p| p.position);
     let estimate = track.estimate();
@@ -844,17 +631,17 @@ fn target_summary(target: u8, t: &SimTarget) -> TargetSummary {
         target,
         measurements: track.submitted(),
         reached_goal: track.reached_goal(),
-        reached_at_measurement: t.reached_at,
+        reached_at_measurement: reached_at,
         estimate,
         point_estimate: point,
         ellipse_center: ellipse.map(|e| e.center),
         semi_major_m: ellipse.map(|e| e.semi_major_m),
         semi_minor_m: ellipse.map(|e| e.semi_minor_m),
         orientation_deg: ellipse.map(|e| e.orientation.deg()),
-        miss_distance_m: estimate.map(|e| (e - t.truth).norm()),
-        point_miss_distance_m: point.map(|e| (e - t.truth).norm()),
-        region_contains_truth: track.region().contains(t.truth),
-        ellipse_contains_truth: ellipse.is_some_and(|e| e.contains(t.truth)),
+        miss_distance_m: estimate.map(|e| (e - truth).norm()),
+        point_miss_distance_m: point.map(|e| (e - truth).norm()),
+        region_contains_truth: track.region().contains(truth),
+        ellipse_contains_truth: ellipse.is_some_and(|e| e.contains(truth)),
         inconsistent_lobs: track.inconsistent(),
         region_vertices: track.region().len() as u16,
     }
@@ -864,9 +651,18 @@ fn invalid(what: &'static str) -> SimError {
     SimError::InvalidConfig { what }
 }
 
+/// A guidance failure while measuring: a track failure (see [`track_error`]).
+fn guide_error(e: GuideError) -> SimError {
+    match e {
+        GuideError::Track(t) => track_error(t),
+        GuideError::Geometry(g) => SimError::Geometry(g),
+        _ => invalid("a LOB was tagged with a target the mission does not have"),
+    }
+}
+
 /// A track failure as a mission error: a geometry capacity error or an LP failure (the
 /// configuration was validated before the first LOB).
-fn track_error(e: TrackError) -> SimError {
+pub(super) fn track_error(e: TrackError) -> SimError {
     match e {
         TrackError::InvalidConfig { what } => invalid(what),
         TrackError::Integrity(crate::integrity::IntegrityError::Geometry(g)) => {

@@ -2,7 +2,10 @@
 //!
 //! Feed [`MissionSummary`]s (or [`RunResult`]s) from any number of workers in any order;
 //! [`MonteCarlo::merge`] joins partial aggregates; [`MonteCarlo::stats`] sorts by seed
-//! first, so the statistics are the same whatever the order or the parallelism.
+//! first, so the statistics are the same whatever the order or the parallelism. The serde
+//! form of [`MonteCarloStats`] is the JSON shape of `lob-cli montecarlo` (SPEC §9) and of
+//! Python's `MonteCarloResult.stats()`: both only add the wall time (and the CLI its
+//! scenario, preset, seed and threads).
 
 use alloc::vec::Vec;
 
@@ -33,6 +36,9 @@ pub struct RunResult {
     /// Entries of the run into the keep-out circles around the true targets.
     #[cfg_attr(feature = "serde", serde(default))]
     pub truth_keep_out_entries: u32,
+    /// Did the run stop at a limit (measurements, time, a `stop` policy) before the goal?
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub stopped_at_limit: bool,
 }
 
 impl RunResult {
@@ -50,6 +56,7 @@ impl RunResult {
             ellipse_contains_truth: summary.targets.iter().all(|t| t.ellipse_contains_truth),
             zone_entries: summary.zone_entries,
             truth_keep_out_entries: summary.truth_keep_out_entries,
+            stopped_at_limit: summary.stopped_at_limit,
         }
     }
 }
@@ -84,17 +91,19 @@ pub struct HistogramBin {
     pub count: u32,
 }
 
-/// Median and maximum of the miss distance, metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Median and maximum of the final miss distance over the runs with an estimate, metres
+/// (`None` when no run has one).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MissStats {
     /// Median.
-    pub median: f64,
+    pub median: Option<f64>,
     /// Maximum.
-    pub max: f64,
+    pub max: Option<f64>,
 }
 
-/// The statistics of a Monte Carlo.
+/// The statistics of a Monte Carlo (SPEC §7, §9), in the order and with the names of
+/// `lob-cli montecarlo --format json`.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MonteCarloStats {
@@ -102,17 +111,22 @@ pub struct MonteCarloStats {
     pub runs: u32,
     /// Runs that reached ρ_d for every target.
     pub reached: u32,
-    /// Measurements of all runs.
+    /// Measurements per run (a run that missed the goal counts with what it took).
     pub measurements: MeasurementStats,
-    /// Miss distance of runs with an estimate (`None` without any).
-    pub miss_distance: Option<MissStats>,
-    /// Fraction of runs whose final regions contain the truth.
-    pub coverage_region: f64,
-    /// Fraction of runs whose final selected ellipses contain the truth.
+    /// Final miss distance of each run's final target ([`crate::track::final_target`]).
+    pub miss_distance: MissStats,
+    /// Fraction of runs whose final regions all contain their truth.
+    pub coverage: f64,
+    /// Fraction of runs whose final selected ellipses all contain their truth.
     pub coverage_ellipse: f64,
-    /// Zone entries over all runs.
+    /// Runs that stopped at a limit (measurements, time, a `stop` policy).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub stopped_at_limit: u32,
+    /// Steps over all runs whose flown path entered a no-fly zone, the keep-out circle of
+    /// a current estimate, or left the fence.
     pub zone_entries: u32,
-    /// Entries into the keep-out circles around the true targets over all runs.
+    /// Steps over all runs whose flown path entered the keep-out circle around a true
+    /// target.
     #[cfg_attr(feature = "serde", serde(default))]
     pub truth_keep_out_entries: u32,
 }
@@ -157,67 +171,85 @@ impl MonteCarlo {
         r
     }
 
-    /// The statistics (`None` without runs).
+    /// The statistics. Without runs every count and statistic is 0, the histogram empty
+    /// and the miss distance `None`.
     #[must_use]
-    pub fn stats(&self) -> Option<MonteCarloStats> {
+    pub fn stats(&self) -> MonteCarloStats {
         let runs = self.runs();
-        if runs.is_empty() {
-            return None;
-        }
         let n = runs.len();
         let mut m: Vec<u32> = runs.iter().map(|r| r.measurements).collect();
         m.sort_unstable();
-        let median = if n % 2 == 1 {
-            f64::from(m[n / 2])
-        } else {
-            0.5 * (f64::from(m[n / 2 - 1]) + f64::from(m[n / 2]))
-        };
-        let mean = m.iter().map(|v| f64::from(*v)).sum::<f64>() / n as f64;
-        let p90_rank = (9 * n).div_ceil(10).max(1);
-        let w = self.bin_width;
-        let mut histogram: Vec<HistogramBin> = Vec::new();
-        for v in &m {
-            let low = v / w * w;
-            match histogram.last_mut() {
-                Some(b) if b.low == low => b.count += 1,
-                _ => histogram.push(HistogramBin {
-                    low,
-                    high: low + w,
-                    count: 1,
-                }),
-            }
-        }
-        let mut miss: Vec<f64> = runs.iter().filter_map(|r| r.miss_distance_m).collect();
-        miss.sort_by(f64::total_cmp);
-        let miss_distance = (!miss.is_empty()).then(|| {
-            let k = miss.len();
-            MissStats {
-                median: if k % 2 == 1 {
-                    miss[k / 2]
-                } else {
-                    0.5 * (miss[k / 2 - 1] + miss[k / 2])
-                },
-                max: miss[k - 1],
-            }
-        });
-        let count = |f: fn(&RunResult) -> bool| runs.iter().filter(|r| f(r)).count();
-        Some(MonteCarloStats {
+        let count = |f: fn(&RunResult) -> bool| runs.iter().filter(|r| f(r)).count() as u32;
+        let fraction = |k: u32| if n == 0 { 0.0 } else { f64::from(k) / n as f64 };
+        MonteCarloStats {
             runs: n as u32,
-            reached: count(|r| r.reached_goal) as u32,
-            measurements: MeasurementStats {
-                median,
-                mean,
-                min: m[0],
-                max: m[n - 1],
-                p90: m[p90_rank - 1],
-                histogram,
-            },
-            miss_distance,
-            coverage_region: count(|r| r.region_contains_truth) as f64 / n as f64,
-            coverage_ellipse: count(|r| r.ellipse_contains_truth) as f64 / n as f64,
+            reached: count(|r| r.reached_goal),
+            measurements: measurement_stats(&m, self.bin_width),
+            miss_distance: miss_stats(runs.iter().filter_map(|r| r.miss_distance_m).collect()),
+            coverage: fraction(count(|r| r.region_contains_truth)),
+            coverage_ellipse: fraction(count(|r| r.ellipse_contains_truth)),
+            stopped_at_limit: count(|r| r.stopped_at_limit),
             zone_entries: runs.iter().map(|r| r.zone_entries).sum(),
             truth_keep_out_entries: runs.iter().map(|r| r.truth_keep_out_entries).sum(),
-        })
+        }
+    }
+}
+
+/// The median of sorted values (the mean of the two middle ones for an even count).
+fn median_of_sorted(v: &[f64]) -> f64 {
+    let k = v.len();
+    if k % 2 == 1 {
+        v[k / 2]
+    } else {
+        0.5 * (v[k / 2 - 1] + v[k / 2])
+    }
+}
+
+/// The statistics of sorted measurement counts, histogram bins `bin_width` wide.
+fn measurement_stats(m: &[u32], bin_width: u32) -> MeasurementStats {
+    let n = m.len();
+    if n == 0 {
+        return MeasurementStats {
+            median: 0.0,
+            mean: 0.0,
+            min: 0,
+            max: 0,
+            p90: 0,
+            histogram: Vec::new(),
+        };
+    }
+    let values: Vec<f64> = m.iter().map(|v| f64::from(*v)).collect();
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let p90_rank = (9 * n).div_ceil(10).max(1);
+    let w = bin_width;
+    let mut histogram: Vec<HistogramBin> = Vec::new();
+    for v in m {
+        let low = v / w * w;
+        match histogram.last_mut() {
+            Some(b) if b.low == low => b.count += 1,
+            _ => histogram.push(HistogramBin {
+                low,
+                high: low + w,
+                count: 1,
+            }),
+        }
+    }
+    MeasurementStats {
+        median: median_of_sorted(&values),
+        mean,
+        min: m[0],
+        max: m[n - 1],
+        p90: m[p90_rank - 1],
+        histogram,
+    }
+}
+
+/// Median and maximum of the miss distances.
+fn miss_stats(mut miss: Vec<f64>) -> MissStats {
+    miss.sort_by(f64::total_cmp);
+    MissStats {
+        median: (!miss.is_empty()).then(|| median_of_sorted(&miss)),
+        max: miss.last().copied(),
     }
 }
 
@@ -249,6 +281,7 @@ mod tests {
             ellipse_contains_truth: seed % 2 == 0,
             zone_entries: 0,
             truth_keep_out_entries: 0,
+            stopped_at_limit: measurements >= 50,
         }
     }
 
@@ -269,7 +302,7 @@ mod tests {
             }
         }
         b.merge(&c);
-        let (sa, sb) = (a.stats().unwrap(), b.stats().unwrap());
+        let (sa, sb) = (a.stats(), b.stats());
         assert_eq!(sa, sb);
         assert_eq!(sa.runs, 10);
         assert_eq!(sa.reached, 8);
@@ -280,10 +313,17 @@ mod tests {
         let total: u32 = sa.measurements.histogram.iter().map(|h| h.count).sum();
         assert_eq!(total, 10);
         assert_eq!(sa.measurements.histogram[0].low, 20);
+        assert_eq!(sa.stopped_at_limit, 2);
+        assert_eq!(sa.miss_distance.max, Some(6.0));
     }
 
     #[test]
-    fn empty_has_no_stats() {
-        assert!(MonteCarlo::new(1).stats().is_none());
+    fn empty_has_zero_stats() {
+        let s = MonteCarlo::new(1).stats();
+        assert_eq!((s.runs, s.reached, s.stopped_at_limit), (0, 0, 0));
+        assert_eq!(s.measurements.median, 0.0);
+        assert!(s.measurements.histogram.is_empty());
+        assert_eq!(s.miss_distance, MissStats::default());
+        assert_eq!(s.coverage, 0.0);
     }
 }

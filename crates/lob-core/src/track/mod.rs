@@ -42,12 +42,14 @@
 //! ```
 
 mod config;
+mod final_target;
 mod observation;
 mod outcome;
 #[cfg(test)]
 mod tests;
 
 pub use config::{TrackConfig, DEFAULT_POSITION_SIGMA_K};
+pub use final_target::final_target;
 pub use observation::Observation;
 pub use outcome::{IntegrityAction, LobFate, LobOutcome, RejectReason, TrackError};
 
@@ -517,13 +519,16 @@ impl<const N: usize, const L: usize> Track<N, L> {
         position_sigmas.clear();
         for (seq, rec) in self.region.active_lobs() {
             if let Some(m) = self.meta.get(seq as usize) {
-                // Both have capacity L, the history's: a push cannot fail.
-                let _ = lobs.push(Lob {
+                let pushed = lobs.push(Lob {
                     position: m.position,
                     sigma_rad: rec.sigma_rad / math::sqrt(m.weight),
                     ..*rec
                 });
-                let _ = position_sigmas.push(m.position_sigma_m / math::sqrt(m.weight));
+                let pushed_sigma = position_sigmas.push(m.position_sigma_m / math::sqrt(m.weight));
+                debug_assert!(
+                    pushed.is_ok() && pushed_sigma.is_ok(),
+                    "both have capacity L, the history's: at most L active LOBs"
+                );
             }
         }
     }

@@ -36,13 +36,11 @@ def run_one(scenario_json: str, seed: int, preset: _Preset | None = None) -> dic
 
 
 def _final(summary: dict[str, Any]) -> dict[str, Any]:
-    best: dict[str, Any] = summary["targets"][0]
-    for t in summary["targets"][1:]:
-        a_t = float("inf") if t["semi_major_m"] is None else t["semi_major_m"]
-        a_b = float("inf") if best["semi_major_m"] is None else best["semi_major_m"]
-        if a_t > a_b:
-            best = t
-    return best
+    """The summary's final target (the core's rule: the largest final semi-major, a missing
+    one counting as infinite)."""
+    targets: list[dict[str, Any]] = summary["targets"]
+    index = _lobcore.final_target([t["semi_major_m"] for t in targets])
+    return targets[0 if index is None else index]
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,31 +75,11 @@ class MonteCarloResult:
         ellipses all hold the truth), ``zone_entries`` (steps whose flown path entered a zone,
         a keep-out circle of an estimate or left the fence) and ``truth_keep_out_entries``
         (steps inside the keep-out of a true target), summed over the runs,
-        ``stopped_at_limit``, ``wall_time_s``."""
-        core = _lobcore.monte_carlo_stats(self.summaries, bin_width)
-        if core is None:
-            measurements: dict[str, Any] = {
-                "median": 0.0, "mean": 0.0, "min": 0, "max": 0, "p90": 0, "histogram": []
-            }
-            miss: dict[str, Any] = {"median": None, "max": None}
-            coverage = coverage_ellipse = 0.0
-        else:
-            measurements = core["measurements"]
-            m = core["miss_distance"]
-            miss = {"median": None, "max": None} if m is None else {"median": m["median"], "max": m["max"]}
-            coverage, coverage_ellipse = core["coverage_region"], core["coverage_ellipse"]
-        return {
-            "runs": self.runs,
-            "reached": self.reached,
-            "measurements": measurements,
-            "miss_distance": miss,
-            "coverage": coverage,
-            "coverage_ellipse": coverage_ellipse,
-            "zone_entries": 0 if core is None else core["zone_entries"],
-            "truth_keep_out_entries": 0 if core is None else core["truth_keep_out_entries"],
-            "stopped_at_limit": sum(bool(s["stopped_at_limit"]) for s in self.summaries),
-            "wall_time_s": self.wall_time_s,
-        }
+        ``stopped_at_limit``, ``wall_time_s``. Everything but the wall time is the core's
+        summary (``lob_core::sim::montecarlo::MonteCarloStats``)."""
+        stats: dict[str, Any] = _lobcore.monte_carlo_stats(self.summaries, bin_width)
+        stats["wall_time_s"] = self.wall_time_s
+        return stats
 
     def to_pandas(self) -> Any:
         """One row per run, as a ``pandas.DataFrame`` (needs pandas)."""

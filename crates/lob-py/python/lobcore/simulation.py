@@ -69,17 +69,9 @@ class SimulationResult:
     @property
     def final(self) -> dict[str, Any]:
         """The target with the largest final semi-major axis (the CLI's ``final``)."""
-        targets = self.summary["targets"]
-
-        def a(t: dict[str, Any]) -> float:
-            v = t.get("semi_major_m")
-            return float("inf") if v is None else float(v)
-
-        best = targets[0]
-        for t in targets[1:]:
-            if a(t) > a(best):
-                best = t
-        return dict(best)
+        targets: list[dict[str, Any]] = self.summary["targets"]
+        index = _lobcore.final_target([t.get("semi_major_m") for t in targets])
+        return dict(targets[0 if index is None else index])
 
     def __len__(self) -> int:
         return len(self.index)
