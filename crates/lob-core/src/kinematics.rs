@@ -157,7 +157,7 @@ impl Kinematics {
     #[inline]
     #[must_use]
     pub fn loop_limit_m(&self, half_width_rad: f64) -> f64 {
-        self.turn_radius_m() * half_width_rad
+        loop_limit_m(self.speed_mps, self.max_turn_rate_rad_s, half_width_rad)
     }
 
     /// The loop limit when the goal semi-major ρ_d is below it (the warning of SPEC §5.7),
@@ -362,17 +362,20 @@ impl StepPath {
     }
 }
 
-/// Distance from `q` to the segment a–b.
+pub use crate::geometry::predicates::segment_distance;
+
+/// The loop limit r ≈ (V/ω_max)·ε of SPEC §5.7, metres: the turn radius V/ω_max times the
+/// half-width ε. [`Kinematics::loop_limit_m`] is this for validated kinematics; a front
+/// end warning about a scenario before it is run calls it directly.
+///
+/// ```
+/// let r = lob_core::kinematics::loop_limit_m(16.0, 3f64.to_radians(), 3f64.to_radians());
+/// assert!((r - 16.0).abs() < 0.1);
+/// ```
+#[inline]
 #[must_use]
-pub fn segment_distance(a: Point, b: Point, q: Point) -> f64 {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 {
-        ((q - a).dot(&ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + ab * t - q).norm()
+pub fn loop_limit_m(speed_mps: f64, max_turn_rate_rad_s: f64, half_width_rad: f64) -> f64 {
+    speed_mps / max_turn_rate_rad_s * half_width_rad
 }
 
 #[cfg(test)]

@@ -402,8 +402,11 @@ pub struct Scenario {
 impl Scenario {
     /// The loop limit r ≈ (V/ω_max)·ε of SPEC §5.7, m.
     pub fn loop_limit_m(&self) -> f64 {
-        let omega = self.agent.max_turn_rate_deg_s.to_radians();
-        self.agent.speed_mps / omega * self.sensor.epsilon_deg.to_radians()
+        lob_core::kinematics::loop_limit_m(
+            self.agent.speed_mps,
+            self.agent.max_turn_rate_deg_s.to_radians(),
+            self.sensor.epsilon_deg.to_radians(),
+        )
     }
 }
 

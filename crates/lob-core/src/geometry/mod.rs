@@ -5,6 +5,7 @@
 //! kept incrementally: each LOB clips it in O(V) with no allocation.
 
 mod halfplane;
+pub mod predicates;
 mod region;
 #[cfg(test)]
 mod region_tests;

@@ -139,7 +139,11 @@ impl Planner {
     /// Plan the next heading change for `targets` (the unfinished, acquired ones).
     ///
     /// Without targets it holds the heading (safely). Bounded work: at most the lookahead
-    /// budget of predicted steps per target plus the refinement and the filter.
+    /// budget of predicted steps per target plus the refinement and the filter. The parts,
+    /// in order: the targets served ([`Self::served`]), stand-off guidance when it applies
+    /// ([`Self::stand_off_if_applies`]), the sampled candidates ([`Self::best_sample`]),
+    /// the golden-section refinement ([`Self::refine`]) and the thesis filter
+    /// ([`Self::thesis_filter`]).
     #[must_use]
     pub fn plan<const N: usize>(
         &self,
@@ -150,7 +154,56 @@ impl Planner {
         if targets.is_empty() {
             return self.hold(state, zones);
         }
-        // The targets scored: the nearest one (nearest_first) or all (max, sum).
+        let (chosen, count) = self.served(state, targets);
+        let chosen = &chosen[..count];
+        if let Some(outcome) = self.stand_off_if_applies(state, targets, chosen, zones) {
+            return outcome;
+        }
+        // The optimizer keeps the whole margin out.
+        let widened = Zones {
+            keep_out_radius_m: zones.keep_out_radius_m.map(|r| r + zones.keep_out_margin_m),
+            keep_out_margin_m: 0.0,
+            ..*zones
+        };
+        let zones = &widened;
+        // Per-target constants of the predicted wedges, once per step (not per candidate).
+        let (cost, ellipse) = (self.settings.cost, self.settings.cost_ellipse);
+        let mut trig: [Option<StepConstants>; MAX_PLAN_TARGETS] =
+            [const { None }; MAX_PLAN_TARGETS];
+        for (slot, &i) in trig.iter_mut().zip(chosen) {
+            *slot = Some(StepConstants::new(cost, ellipse, &targets[i]));
+        }
+        let step = StepContext {
+            state,
+            targets,
+            chosen,
+            constants: &trig[..count],
+            zones,
+        };
+        let (best, evaluated) = self.best_sample(&step);
+        let Some(best) = best else {
+            return self.safest(state, zones, evaluated);
+        };
+        let (mut chosen_candidate, evaluated) = self.refine(&step, best, evaluated);
+        let score = self.score_of(&step, &mut chosen_candidate);
+        let (turn, filtered) =
+            self.thesis_filter(state, targets[chosen[0]].aim, chosen_candidate.turn, zones);
+        PlanOutcome {
+            turn_rad: turn,
+            safe: true,
+            score,
+            filtered,
+            evaluated_steps: evaluated,
+        }
+    }
+
+    /// The targets scored (indices into `targets`, and how many): the nearest one
+    /// (`nearest_first`), the one with the largest ellipse (`max`) or all (`sum`).
+    fn served<const N: usize>(
+        &self,
+        state: &AgentState,
+        targets: &[TargetView<'_, N>],
+    ) -> ([usize; MAX_PLAN_TARGETS], usize) {
         let mut chosen = [0usize; MAX_PLAN_TARGETS];
         let count = match self.strategy {
             MultiTargetStrategy::NearestFirst => {
@@ -178,74 +231,71 @@ impl Planner {
                 n
             }
         };
-        let chosen = &chosen[..count];
-        if let Guidance::StandOff { pass_by_m } = self.settings.guidance {
-            // One target served: for `sum`, the one with the largest ellipse.
-            let served = chosen.iter().copied().fold(chosen[0], |w, i| {
-                if targets[i].semi_major_m > targets[w].semi_major_m {
-                    i
-                } else {
-                    w
-                }
-            });
-            let view = &targets[served];
-            let keep_out = zones.keep_out_radius_m.is_some() && !zones.estimates.is_empty();
-            // In open sky a pass at `pass_by_m` narrows the region to about its wedge
-            // width there; a smaller region is refined by the optimizer.
-            let handover = PASS_BY_HANDOVER * pass_by_m * math::tan(view.half_width.rad());
-            if keep_out || view.semi_major_m > handover {
-                // In open sky pass the estimate if the region holds it, else the region's
-                // vertex mean (an outlier can throw the point estimate far off); with a keep-out the
-                // circle is centred on the estimate.
-                let vertices = view.region.vertices();
-                let aim = if keep_out || vertices.is_empty() || view.region.contains(view.aim) {
-                    view.aim
-                } else {
-                    vertices.iter().fold(Point::zeros(), |a, v| a + v) / vertices.len() as f64
-                };
-                return self.stand_off(state, aim, zones, pass_by_m);
-            }
-        }
-        // The optimizer keeps the whole margin out.
-        let widened = Zones {
-            keep_out_radius_m: zones.keep_out_radius_m.map(|r| r + zones.keep_out_margin_m),
-            keep_out_margin_m: 0.0,
-            ..*zones
-        };
-        let zones = &widened;
-        // Per-target constants of the predicted wedges, once per step (not per candidate).
-        let (cost, ellipse) = (self.settings.cost, self.settings.cost_ellipse);
-        let mut trig: [Option<StepConstants>; MAX_PLAN_TARGETS] =
-            [const { None }; MAX_PLAN_TARGETS];
-        for (slot, &i) in trig.iter_mut().zip(chosen) {
-            *slot = Some(StepConstants::new(cost, ellipse, &targets[i]));
-        }
-        let trig = &trig[..count];
-        let m = self.kinematics.max_turn_per_step_rad();
-        let h = self.budget.horizon;
-        let levels = self.budget.levels;
-        let mut evaluated: u32 = 0;
+        (chosen, count)
+    }
 
-        let step = StepContext {
-            state,
-            targets,
-            chosen,
-            constants: trig,
-            zones,
+    /// Stand-off guidance's plan when the settings ask for it and it applies: with a
+    /// keep-out, or while the served region is wider than a pass at `pass_by_m` narrows
+    /// it (a smaller region is refined by the optimizer).
+    fn stand_off_if_applies<const N: usize>(
+        &self,
+        state: &AgentState,
+        targets: &[TargetView<'_, N>],
+        chosen: &[usize],
+        zones: &Zones<'_>,
+    ) -> Option<PlanOutcome> {
+        let Guidance::StandOff { pass_by_m } = self.settings.guidance else {
+            return None;
         };
-        // The best candidate so far (ties: `prefer_turn`).
+        // One target served: for `sum`, the one with the largest ellipse.
+        let served = chosen.iter().copied().fold(chosen[0], |w, i| {
+            if targets[i].semi_major_m > targets[w].semi_major_m {
+                i
+            } else {
+                w
+            }
+        });
+        let view = &targets[served];
+        let keep_out = zones.keep_out_radius_m.is_some() && !zones.estimates.is_empty();
+        // In open sky a pass at `pass_by_m` narrows the region to about its wedge
+        // width there; a smaller region is refined by the optimizer.
+        let handover = PASS_BY_HANDOVER * pass_by_m * math::tan(view.half_width.rad());
+        if !(keep_out || view.semi_major_m > handover) {
+            return None;
+        }
+        // In open sky pass the estimate if the region holds it, else the region's
+        // vertex mean (an outlier can throw the point estimate far off); with a keep-out the
+        // circle is centred on the estimate.
+        let vertices = view.region.vertices();
+        let aim = if keep_out || vertices.is_empty() || view.region.contains(view.aim) {
+            view.aim
+        } else {
+            vertices.iter().fold(Point::zeros(), |a, v| a + v) / vertices.len() as f64
+        };
+        Some(self.stand_off(state, aim, zones, pass_by_m))
+    }
+
+    /// The best of the K sampled first turns, each with every lookahead family (SPEC §5.2,
+    /// §5.5; ties: [`prefer_turn`]), and the predicted steps scored; `None` when no
+    /// candidate is safe.
+    fn best_sample<const N: usize>(
+        &self,
+        step: &StepContext<'_, '_, N>,
+    ) -> (Option<Candidate>, u32) {
+        let h = self.budget.horizon;
+        let count = step.chosen.len();
+        let families = 1 + h.saturating_sub(1) * self.budget.levels;
+        let mut evaluated: u32 = 0;
         let mut best: Option<Candidate> = None;
-        let families = 1 + h.saturating_sub(1) * levels;
-        let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
         for k in 0..usize::from(self.settings.samples) {
             let a = self.sample_turn(k);
             for family in 0..families {
                 evaluated = evaluated.saturating_add((h * count) as u32);
-                let mut candidate = self.candidate(&step, a, family);
+                let mut candidate = self.candidate(step, a, family);
                 if candidate.primary.is_some() {
                     let replace = match &mut best {
                         None => true,
-                        Some(b) => match self.order(&step, &mut candidate, b) {
+                        Some(b) => match self.order(step, &mut candidate, b) {
                             Ordering::Less => true,
                             Ordering::Equal => prefer_turn(a, b.turn),
                             Ordering::Greater => false,
@@ -257,55 +307,65 @@ impl Planner {
                 }
             }
         }
+        (best, evaluated)
+    }
 
-        let Some(mut chosen_candidate) = best else {
-            return self.safest(state, zones, evaluated);
-        };
+    /// Golden-section refinement of the best sample's first turn (SPEC §5.2) within one
+    /// sample spacing, the rest of its sequence's shape kept (its first segment turns at
+    /// the refined rate); the better of the two and the steps scored so far.
+    fn refine<const N: usize>(
+        &self,
+        step: &StepContext<'_, '_, N>,
+        mut best: Candidate,
+        evaluated: u32,
+    ) -> (Candidate, u32) {
+        if self.settings.refine_iterations == 0 {
+            return (best, evaluated);
+        }
+        let m = self.kinematics.max_turn_per_step_rad();
+        let spacing = 2.0 * m / f64::from(self.settings.samples - 1);
+        let turn = best.turn;
+        let family = best.family;
+        let lo = (turn - spacing).max(-m);
+        let hi = (turn + spacing).min(m);
+        let (_, mut refined) = golden_section(
+            lo,
+            hi,
+            self.settings.refine_iterations,
+            |t| self.candidate(step, t, family),
+            |x, y| self.order(step, x, y),
+        );
+        let h = self.budget.horizon;
+        let evaluated = evaluated.saturating_add(
+            (u32::from(self.settings.refine_iterations) + 2) * (h * step.chosen.len()) as u32,
+        );
+        if self.order(step, &mut refined, &mut best) == Ordering::Less {
+            best = refined;
+        }
+        (best, evaluated)
+    }
 
-        // Golden-section refinement of the first turn (SPEC §5.2), the rest of the best
-        // sequence's shape kept: its first segment turns at the refined rate.
-        if self.settings.refine_iterations > 0 {
-            let turn = chosen_candidate.turn;
-            let family = chosen_candidate.family;
-            let lo = (turn - spacing).max(-m);
-            let hi = (turn + spacing).min(m);
-            let (_, mut refined) = golden_section(
-                lo,
-                hi,
-                self.settings.refine_iterations,
-                |t| self.candidate(&step, t, family),
-                |x, y| self.order(&step, x, y),
-            );
-            evaluated = evaluated.saturating_add(
-                (u32::from(self.settings.refine_iterations) + 2) * (h * count) as u32,
-            );
-            if self.order(&step, &mut refined, &mut chosen_candidate) == Ordering::Less {
-                chosen_candidate = refined;
+    /// The thesis filter (SPEC §5.4), when on: a `turn` that ends farther from `aim` than
+    /// now is replaced by the reachable turn nearest to it. Returns the turn and whether
+    /// it was replaced.
+    fn thesis_filter(
+        &self,
+        state: &AgentState,
+        aim: Point,
+        turn: f64,
+        zones: &Zones<'_>,
+    ) -> (f64, bool) {
+        if !self.settings.thesis_filter {
+            return (turn, false);
+        }
+        let now = (state.position - aim).norm_squared();
+        let next = self.kinematics.step(state, turn).position;
+        if (next - aim).norm_squared() > now {
+            if let Some(t) = self.nearest_to(state, aim, zones) {
+                return (t, true);
             }
         }
-        let mut turn = chosen_candidate.turn;
-        let score = self.score_of(&step, &mut chosen_candidate);
-
-        // The thesis filter (SPEC §5.4): never end farther from the estimate than now.
-        let mut filtered = false;
-        if self.settings.thesis_filter {
-            let aim = targets[chosen[0]].aim;
-            let now = (state.position - aim).norm_squared();
-            let next = self.kinematics.step(state, turn).position;
-            if (next - aim).norm_squared() > now {
-                if let Some(t) = self.nearest_to(state, aim, zones) {
-                    turn = t;
-                    filtered = true;
-                }
-            }
-        }
-        PlanOutcome {
-            turn_rad: turn,
-            safe: true,
-            score,
-            filtered,
-            evaluated_steps: evaluated,
-        }
+        (turn, false)
     }
 
     /// Stand-off guidance around `aim` ([`super::standoff`]): tangent to the planning

@@ -6,8 +6,10 @@
 //! fence. Circles are exact for segments and arcs; polygons are exact for segments and use
 //! eight sub-chords with their sagitta as a conservative margin for arcs.
 
-use crate::frame::{cross, Point};
-use crate::kinematics::{segment_distance, StepPath};
+use crate::frame::Point;
+use crate::geometry::predicates::segment_distance;
+pub use crate::geometry::predicates::{point_in_polygon, segments_intersect};
+use crate::kinematics::StepPath;
 use crate::math;
 
 /// A circular zone (an obstacle of a scenario's `[zones]`, [`super::zone_config::CircleZone`]).
@@ -167,47 +169,6 @@ fn point_boundary_distance(q: Point, poly: &[Point]) -> f64 {
     (0..n)
         .map(|i| segment_distance(poly[i], poly[(i + 1) % n], q))
         .fold(f64::INFINITY, f64::min)
-}
-
-/// Even–odd point-in-polygon test.
-#[must_use]
-pub fn point_in_polygon(q: Point, poly: &[Point]) -> bool {
-    let n = poly.len();
-    let mut inside = false;
-    let mut j = n.wrapping_sub(1);
-    for i in 0..n {
-        let (pi, pj) = (poly[i], poly[j]);
-        if (pi.y > q.y) != (pj.y > q.y) {
-            let x = pj.x + (q.y - pj.y) / (pi.y - pj.y) * (pi.x - pj.x);
-            if q.x < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
-
-/// Do the closed segments a–b and p–q intersect?
-#[must_use]
-pub fn segments_intersect(a: Point, b: Point, p: Point, q: Point) -> bool {
-    let d1 = cross(b - a, p - a);
-    let d2 = cross(b - a, q - a);
-    let d3 = cross(q - p, a - p);
-    let d4 = cross(q - p, b - p);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
-        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
-    {
-        return true;
-    }
-    let on = |u: Point, v: Point, w: Point, d: f64| {
-        d == 0.0
-            && w.x >= u.x.min(v.x)
-            && w.x <= u.x.max(v.x)
-            && w.y >= u.y.min(v.y)
-            && w.y <= u.y.max(v.y)
-    };
-    on(a, b, p, d1) || on(a, b, q, d2) || on(p, q, a, d3) || on(p, q, b, d4)
 }
 
 #[cfg(test)]
