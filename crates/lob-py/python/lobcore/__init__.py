@@ -18,6 +18,7 @@ from __future__ import annotations
 from typing import Any
 
 from ._lobcore import (
+    MAX_RUNS,
     REGION_CAPACITIES,
     TRACK_HISTORY_CAPACITY,
     TRACK_VERTEX_CAPACITY,
@@ -58,11 +59,12 @@ from ._lobcore import (
     stansfield,
 )
 from .montecarlo import MonteCarloResult, monte_carlo
-from .replay import replay
+from .replay import ReplayEngine, replay
 from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 
 __all__ = [
+    "MAX_RUNS",
     "REGION_CAPACITIES",
     "TRACK_HISTORY_CAPACITY",
     "TRACK_VERTEX_CAPACITY",
@@ -86,6 +88,7 @@ __all__ = [
     "InternalError",
     "LobError",
     "LogFileError",
+    "ReplayEngine",
     "ReplayResult",
     "replay",
     "Crlb",
