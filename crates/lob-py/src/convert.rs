@@ -203,45 +203,47 @@ pub fn broadcast(obj: &Bound<'_, PyAny>, n: usize, what: &str) -> PyResult<Vec<f
     vector(obj, n, what)
 }
 
-/// A half-width ε in radians, validated (0 < ε < π/2).
-pub fn half_width(rad: f64) -> PyResult<HalfWidth> {
-    HalfWidth::from_rad(rad).or_py()
+/// A half-width ε in degrees, validated (0 < ε < 90); `what` names the argument.
+pub fn half_width_deg(deg: f64, what: &str) -> PyResult<HalfWidth> {
+    HalfWidth::from_deg(scalar(deg, what)?).map_err(|e| input_error(format!("{what}: {e}")))
 }
 
-/// Build LOBs from positions (n, 2), bearings (n,) (math convention, radians), ε (scalar or
-/// (n,), radians) and σ (None → ε/3; scalar or (n,), radians).
+/// Build LOBs from positions (n, 2), bearings (n,) (math convention, degrees in
+/// [`BEARING_DEG_RANGE`]), ε (scalar or (n,), degrees) and σ (None → ε/3; scalar or (n,),
+/// degrees); errors name the argument and the row (`bearings_deg[3]`).
 pub fn lobs(
     positions: &Bound<'_, PyAny>,
-    bearings: &Bound<'_, PyAny>,
-    epsilon: &Bound<'_, PyAny>,
-    sigma: Option<&Bound<'_, PyAny>>,
+    bearings_deg: &Bound<'_, PyAny>,
+    epsilon_deg: &Bound<'_, PyAny>,
+    sigma_deg: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Vec<Lob>> {
     let p = points(positions, "positions")?;
     let n = p.len();
     let b = if n == 0 {
         // Accept an empty bearings list of any shape that numpy makes of [].
-        let a = array_f64(bearings, "bearings")?;
+        let a = array_f64(bearings_deg, "bearings_deg")?;
         if !a.is_empty() {
             return Err(input_error(format!(
-                "bearings must have shape (0,) like positions, got {}",
+                "bearings_deg must have shape (0,) like positions, got {}",
                 shape_str(a.shape())
             )));
         }
         Vec::new()
     } else {
-        vector(bearings, n, "bearings")?
+        vector(bearings_deg, n, "bearings_deg")?
     };
-    let e = broadcast(epsilon, n, "epsilon")?;
-    let s = match sigma {
-        Some(obj) => Some(broadcast(obj, n, "sigma")?),
+    let e = broadcast(epsilon_deg, n, "epsilon_deg")?;
+    let s = match sigma_deg {
+        Some(obj) => Some(broadcast(obj, n, "sigma_deg")?),
         None => None,
     };
     (0..n)
         .map(|i| {
-            let eps = half_width(e[i])?;
+            let bearing = bearing_deg(b[i], "math", &format!("bearings_deg[{i}]"))?;
+            let eps = half_width_deg(e[i], &format!("epsilon_deg[{i}]"))?;
             match &s {
-                Some(s) => Lob::with_sigma(p[i], Angle::from_rad(b[i]), eps, s[i]),
-                None => Lob::new(p[i], Angle::from_rad(b[i]), eps),
+                Some(s) => Lob::with_sigma(p[i], bearing, eps, s[i].to_radians()),
+                None => Lob::new(p[i], bearing, eps),
             }
             .or_py()
         })
@@ -432,8 +434,7 @@ pub fn observation(
         scalar(a.y, &format!("y{at}"))?,
     );
     let bearing = bearing_deg(a.bearing_deg, convention, &format!("bearing_deg{at}"))?;
-    let eps = HalfWidth::from_deg(a.epsilon_deg)
-        .map_err(|e| input_error(format!("epsilon_deg{at}: {e}")))?;
+    let eps = half_width_deg(a.epsilon_deg, &format!("epsilon_deg{at}"))?;
     let mut obs = Observation::new(id, position, bearing, eps)
         .with_time_s(a.time_s)
         .with_weight(a.weight)

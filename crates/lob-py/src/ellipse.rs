@@ -11,8 +11,8 @@ use crate::convert;
 use crate::errors::{guard, input_error, OrPyErr};
 use crate::region::PyRegion;
 
-/// An ellipse: centre, semi-axes a ≥ b (metres), orientation θ of the major axis (radians,
-/// math convention, in (−π/2, π/2]) and area πab (m²).
+/// An ellipse: centre, semi-axes a ≥ b (metres), orientation θ of the major axis (degrees,
+/// math convention, in (−90, 90]) and area πab (m²).
 #[pyclass(module = "lobcore", name = "Ellipse", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyEllipse {
@@ -35,16 +35,17 @@ pub fn of_vertices(vertices: &[lob_core::frame::Point], name: &str) -> PyResult<
 #[pymethods]
 impl PyEllipse {
     #[new]
+    #[pyo3(signature = (center, semi_major, semi_minor, *, orientation_deg))]
     fn new(
         center: &Bound<'_, PyAny>,
         semi_major: f64,
         semi_minor: f64,
-        orientation: f64,
+        orientation_deg: f64,
     ) -> PyResult<Self> {
         let center = convert::point(center, "center")?;
         let a = convert::scalar(semi_major, "semi_major")?;
         let b = convert::scalar(semi_minor, "semi_minor")?;
-        let theta = convert::scalar(orientation, "orientation")?;
+        let theta = convert::scalar(orientation_deg, "orientation_deg")?;
         if !(a >= b && b >= 0.0) {
             return Err(input_error(format!(
                 "need semi_major ≥ semi_minor ≥ 0, got {a} and {b}"
@@ -55,7 +56,7 @@ impl PyEllipse {
                 center,
                 semi_major_m: a,
                 semi_minor_m: b,
-                orientation: Angle::from_rad(theta).wrapped(),
+                orientation: Angle::from_deg(theta).wrapped(),
             },
         })
     }
@@ -95,10 +96,10 @@ impl PyEllipse {
         self.ellipse.semi_minor_m
     }
 
-    /// Orientation θ of the major axis, radians (math convention), in (−π/2, π/2].
+    /// Orientation θ of the major axis, degrees (math convention), in (−90, 90].
     #[getter]
-    fn orientation(&self) -> f64 {
-        self.ellipse.orientation.rad()
+    fn orientation_deg(&self) -> f64 {
+        self.ellipse.orientation.deg()
     }
 
     /// Area πab, m².
@@ -159,12 +160,12 @@ impl PyEllipse {
     fn __repr__(&self) -> String {
         let e = &self.ellipse;
         format!(
-            "Ellipse(center=({:?}, {:?}), semi_major={:?}, semi_minor={:?}, orientation={:?})",
+            "Ellipse(center=({:?}, {:?}), semi_major={:?}, semi_minor={:?}, orientation_deg={:?})",
             e.center.x,
             e.center.y,
             e.semi_major_m,
             e.semi_minor_m,
-            e.orientation.rad()
+            e.orientation.deg()
         )
     }
 }

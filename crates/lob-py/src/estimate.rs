@@ -91,26 +91,27 @@ impl PyEstimate {
     }
 }
 
-/// LOBs for an estimator: σ (radians, scalar or (n,)) is what the estimators use; the wedge
-/// half-width is set to 3σ (capped below 90°), which no estimator reads.
+/// LOBs for an estimator: σ (degrees, scalar or (n,)) is what the estimators use; the
+/// wedge half-width is set to 3σ (capped below 90°), which no estimator reads.
 fn lobs_for_estimate(
     positions: &Bound<'_, PyAny>,
-    bearings: &Bound<'_, PyAny>,
-    sigma: &Bound<'_, PyAny>,
+    bearings_deg: &Bound<'_, PyAny>,
+    sigma_deg: &Bound<'_, PyAny>,
 ) -> PyResult<Vec<Lob>> {
     let p = convert::points(positions, "positions")?;
-    let b = convert::vector(bearings, p.len(), "bearings")?;
-    let s = convert::broadcast(sigma, p.len(), "sigma")?;
+    let b = convert::vector(bearings_deg, p.len(), "bearings_deg")?;
+    let s = convert::broadcast(sigma_deg, p.len(), "sigma_deg")?;
     (0..p.len())
         .map(|i| {
             if !(s[i] > 0.0) {
                 return Err(input_error(format!(
-                    "sigma[{i}] must be positive, got {}",
+                    "sigma_deg[{i}] must be positive, got {}",
                     s[i]
                 )));
             }
-            let eps = convert::half_width((3.0 * s[i]).min(1.5))?;
-            Lob::with_sigma(p[i], lob_core::angle::Angle::from_rad(b[i]), eps, s[i]).or_py()
+            let bearing = convert::bearing_deg(b[i], "math", &format!("bearings_deg[{i}]"))?;
+            let eps = convert::half_width_deg((3.0 * s[i]).min(85.0), &format!("3 sigma_deg[{i}]"))?;
+            Lob::with_sigma(p[i], bearing, eps, s[i].to_radians()).or_py()
         })
         .collect()
 }
@@ -118,10 +119,10 @@ fn lobs_for_estimate(
 fn run(
     estimator: Estimator,
     positions: &Bound<'_, PyAny>,
-    bearings: &Bound<'_, PyAny>,
-    sigma: &Bound<'_, PyAny>,
+    bearings_deg: &Bound<'_, PyAny>,
+    sigma_deg: &Bound<'_, PyAny>,
 ) -> PyResult<PyEstimate> {
-    let lobs = lobs_for_estimate(positions, bearings, sigma)?;
+    let lobs = lobs_for_estimate(positions, bearings_deg, sigma_deg)?;
     let estimate = guard(|| estimator.estimate(&lobs).or_py())?;
     Ok(PyEstimate {
         estimate,
@@ -130,30 +131,31 @@ fn run(
 }
 
 /// Run the named estimator ("ple", "bias_compensated_ple", "ml", "huber", "andrews",
-/// "stansfield") over LOBs: positions (n, 2), bearings (n,) radians (math convention),
-/// sigma the 1σ bearing noise, radians (scalar or (n,)).
+/// "stansfield") over LOBs: positions (n, 2), `bearings_deg` (n,) degrees (math
+/// convention), `sigma_deg` the 1σ bearing noise, degrees (scalar or (n,)).
 #[pyfunction]
-#[pyo3(signature = (positions, bearings, sigma, method="ple"))]
+#[pyo3(signature = (positions, *, bearings_deg, sigma_deg, method="ple"))]
 pub fn estimate(
     positions: &Bound<'_, PyAny>,
-    bearings: &Bound<'_, PyAny>,
-    sigma: &Bound<'_, PyAny>,
+    bearings_deg: &Bound<'_, PyAny>,
+    sigma_deg: &Bound<'_, PyAny>,
     method: &str,
 ) -> PyResult<PyEstimate> {
     let estimator = convert::named::<Estimator>(method)?;
-    run(estimator, positions, bearings, sigma)
+    run(estimator, positions, bearings_deg, sigma_deg)
 }
 
 macro_rules! estimator_fn {
     ($name:ident, $variant:ident, $doc:literal) => {
         #[doc = $doc]
         #[pyfunction]
+        #[pyo3(signature = (positions, *, bearings_deg, sigma_deg))]
         pub fn $name(
             positions: &Bound<'_, PyAny>,
-            bearings: &Bound<'_, PyAny>,
-            sigma: &Bound<'_, PyAny>,
+            bearings_deg: &Bound<'_, PyAny>,
+            sigma_deg: &Bound<'_, PyAny>,
         ) -> PyResult<PyEstimate> {
-            run(Estimator::$variant, positions, bearings, sigma)
+            run(Estimator::$variant, positions, bearings_deg, sigma_deg)
         }
     };
 }
@@ -161,12 +163,12 @@ macro_rules! estimator_fn {
 estimator_fn!(
     ple,
     Ple,
-    "Pseudo-linear least squares (the thesis estimate): positions (n, 2), bearings (n,) radians, sigma radians."
+    "Pseudo-linear least squares (the thesis estimate): positions (n, 2), bearings_deg (n,), sigma_deg degrees."
 );
 estimator_fn!(
     bias_compensated_ple,
     BiasCompensatedPle,
-    "The PLE minus its noise-induced bias: positions (n, 2), bearings (n,) radians, sigma radians."
+    "The PLE minus its noise-induced bias: positions (n, 2), bearings_deg (n,), sigma_deg degrees."
 );
 estimator_fn!(
     ml,
@@ -253,20 +255,21 @@ impl PyCrlb {
 }
 
 /// The CRLB of bearings from sensors at `positions` (n, 2) toward `target` (2,) with 1σ
-/// noise `sigma` (radians, scalar or (n,)). Check values (SPEC §4.5): 12 sensors on a 1 km
-/// ring, σ = 1° → semi_major 7.125 m; two sensors 1 km away, 90° apart → 17.45 m.
+/// noise `sigma_deg` (degrees, scalar or (n,)). Check values (SPEC §4.5): 12 sensors on a
+/// 1 km ring, σ = 1° → semi_major 7.125 m; two sensors 1 km away, 90° apart → 17.45 m.
 #[pyfunction]
+#[pyo3(signature = (positions, target, *, sigma_deg))]
 pub fn crlb(
     positions: &Bound<'_, PyAny>,
     target: &Bound<'_, PyAny>,
-    sigma: &Bound<'_, PyAny>,
+    sigma_deg: &Bound<'_, PyAny>,
 ) -> PyResult<PyCrlb> {
     let p = convert::points(positions, "positions")?;
     let t = convert::point(target, "target")?;
-    let s = convert::broadcast(sigma, p.len(), "sigma")?;
+    let s = convert::broadcast(sigma_deg, p.len(), "sigma_deg")?;
     let mut fim = FisherInformation::new();
-    for (sensor, sigma) in p.iter().zip(&s) {
-        guard(|| fim.add(*sensor, t, *sigma).or_py())?;
+    for (sensor, sigma_deg) in p.iter().zip(&s) {
+        guard(|| fim.add(*sensor, t, sigma_deg.to_radians()).or_py())?;
     }
     Ok(PyCrlb { fim })
 }

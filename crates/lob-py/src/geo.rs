@@ -62,7 +62,7 @@ impl PyGeoFrame {
     }
 
     /// Azimuths (degrees clockwise from true north *at each sensor*) measured at `latlon_deg`
-    /// ((n, 2) or (2,)) → math bearings in the local frame, radians (meridian convergence
+    /// ((n, 2) or (2,)) → math bearings in the local frame, degrees (meridian convergence
     /// included). `azimuth_deg` is a scalar or (n,).
     fn azimuth_to_bearing<'py>(
         &self,
@@ -79,7 +79,7 @@ impl PyGeoFrame {
         for (p, a) in points.iter().zip(&az) {
             let ll = latlon(p.x, p.y)?;
             let a = crate::convert::scalar(*a, "azimuth_deg")?;
-            out.push(guard_value(|| self.frame.bearing_at(ll, Azimuth::from_deg(a)))?.rad());
+            out.push(guard_value(|| self.frame.bearing_at(ll, Azimuth::from_deg(a)))?.deg());
         }
         if single {
             out.first().copied().unwrap_or(f64::NAN).into_py_any(py)

@@ -164,15 +164,15 @@ impl PyRegion {
 
 #[pymethods]
 impl PyRegion {
-    /// Region(positions=None, bearings=None, epsilon=None, sigma=None, *, search_area=None,
-    /// capacity=64, tolerance_m=1e-6)
+    /// Region(positions=None, *, bearings_deg=None, epsilon_deg=None, sigma_deg=None,
+    /// search_area=None, capacity=64, tolerance_m=1e-6); angles in degrees.
     #[new]
-    #[pyo3(signature = (positions=None, bearings=None, epsilon=None, sigma=None, *, search_area=None, capacity=64, tolerance_m=1e-6))]
+    #[pyo3(signature = (positions=None, *, bearings_deg=None, epsilon_deg=None, sigma_deg=None, search_area=None, capacity=64, tolerance_m=1e-6))]
     fn new(
         positions: Option<&Bound<'_, PyAny>>,
-        bearings: Option<&Bound<'_, PyAny>>,
-        epsilon: Option<&Bound<'_, PyAny>>,
-        sigma: Option<&Bound<'_, PyAny>>,
+        bearings_deg: Option<&Bound<'_, PyAny>>,
+        epsilon_deg: Option<&Bound<'_, PyAny>>,
+        sigma_deg: Option<&Bound<'_, PyAny>>,
         search_area: Option<&Bound<'_, PyAny>>,
         capacity: usize,
         tolerance_m: f64,
@@ -200,44 +200,46 @@ impl PyRegion {
         if let AreaSpec::Polygon(_) = region.area {
             region.built(Point::zeros())?;
         }
-        match (positions, bearings, epsilon) {
+        match (positions, bearings_deg, epsilon_deg) {
             (None, None, None) => {
-                if sigma.is_some() {
-                    return Err(input_error("sigma given without positions and bearings"));
+                if sigma_deg.is_some() {
+                    return Err(input_error(
+                        "sigma_deg given without positions and bearings_deg",
+                    ));
                 }
             }
             (Some(p), Some(b), Some(e)) => {
-                for lob in convert::lobs(p, b, e, sigma)? {
+                for lob in convert::lobs(p, b, e, sigma_deg)? {
                     region.add_one(&lob)?;
                 }
             }
             _ => {
                 return Err(input_error(
-                    "positions, bearings and epsilon must be given together",
+                    "positions, bearings_deg and epsilon_deg must be given together",
                 ))
             }
         }
         Ok(region)
     }
 
-    /// Add one LOB: the sensor position (2,), the bearing (radians, math convention), the
-    /// half-width ε (radians) and optionally σ (radians, default ε/3). Returns what the
+    /// Add one LOB: the sensor position (2,), `bearing_deg` (degrees, math convention),
+    /// the half-width `epsilon_deg` and optionally `sigma_deg` (degrees, default ε/3). Returns what the
     /// wedge did: "unchanged", "clipped" or "clipped_and_simplified". Raises
     /// InconsistentError (and leaves the region unchanged) if it would empty the region;
     /// `lobcore.Track` names the conflicting LOBs and recovers by a policy.
-    #[pyo3(signature = (position, bearing, epsilon, sigma=None))]
+    #[pyo3(signature = (position, *, bearing_deg, epsilon_deg, sigma_deg=None))]
     fn add(
         &mut self,
         position: &Bound<'_, PyAny>,
-        bearing: f64,
-        epsilon: f64,
-        sigma: Option<f64>,
+        bearing_deg: f64,
+        epsilon_deg: f64,
+        sigma_deg: Option<f64>,
     ) -> PyResult<&'static str> {
         let p = convert::point(position, "position")?;
-        let bearing = Angle::from_rad(convert::scalar(bearing, "bearing")?);
-        let eps = convert::half_width(epsilon)?;
-        let lob = match sigma {
-            Some(s) => Lob::with_sigma(p, bearing, eps, s),
+        let bearing = convert::bearing_deg(bearing_deg, "math", "bearing_deg")?;
+        let eps = convert::half_width_deg(epsilon_deg, "epsilon_deg")?;
+        let lob = match sigma_deg {
+            Some(s) => Lob::with_sigma(p, bearing, eps, convert::scalar(s, "sigma_deg")?.to_radians()),
             None => Lob::new(p, bearing, eps),
         }
         .or_py()?;
@@ -246,23 +248,29 @@ impl PyRegion {
 
     /// Add LOBs in order (as `add`, one by one). Returns the outcome of each. If LOB k would
     /// empty the region, InconsistentError is raised; the LOBs before k stay added.
-    #[pyo3(signature = (positions, bearings, epsilon, sigma=None))]
+    #[pyo3(signature = (positions, *, bearings_deg, epsilon_deg, sigma_deg=None))]
     fn extend(
         &mut self,
         positions: &Bound<'_, PyAny>,
-        bearings: &Bound<'_, PyAny>,
-        epsilon: &Bound<'_, PyAny>,
-        sigma: Option<&Bound<'_, PyAny>>,
+        bearings_deg: &Bound<'_, PyAny>,
+        epsilon_deg: &Bound<'_, PyAny>,
+        sigma_deg: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Vec<&'static str>> {
-        let lobs = convert::lobs(positions, bearings, epsilon, sigma)?;
+        let lobs = convert::lobs(positions, bearings_deg, epsilon_deg, sigma_deg)?;
         lobs.iter().map(|lob| self.add_one(lob)).collect()
     }
 
-    /// Would this LOB leave the region non-empty? (The region is not changed.)
-    fn admits(&self, position: &Bound<'_, PyAny>, bearing: f64, epsilon: f64) -> PyResult<bool> {
+    /// Would this LOB (degrees) leave the region non-empty? (The region is not changed.)
+    #[pyo3(signature = (position, *, bearing_deg, epsilon_deg))]
+    fn admits(
+        &self,
+        position: &Bound<'_, PyAny>,
+        bearing_deg: f64,
+        epsilon_deg: f64,
+    ) -> PyResult<bool> {
         let p = convert::point(position, "position")?;
-        let bearing = Angle::from_rad(convert::scalar(bearing, "bearing")?);
-        let wedge = Wedge::new(p, bearing, convert::half_width(epsilon)?);
+        let bearing = convert::bearing_deg(bearing_deg, "math", "bearing_deg")?;
+        let wedge = Wedge::new(p, bearing, convert::half_width_deg(epsilon_deg, "epsilon_deg")?);
         match &self.region {
             Some(r) => guard_value(|| r.admits(&wedge)),
             None => Ok(true),
@@ -397,8 +405,8 @@ impl PyRegion {
     }
 }
 
-/// The wedge of one LOB: apex at the sensor, bisector `bearing` (radians, math convention),
-/// half-width `epsilon` (radians, 0 < ε < π/2).
+/// The wedge of one LOB: apex at the sensor, bisector `bearing_deg` (degrees, math
+/// convention), half-width `epsilon_deg` (degrees, 0 < ε < 90).
 #[pyclass(module = "lobcore", name = "Wedge", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct PyWedge {
@@ -408,11 +416,12 @@ pub struct PyWedge {
 #[pymethods]
 impl PyWedge {
     #[new]
-    fn new(apex: &Bound<'_, PyAny>, bearing: f64, epsilon: f64) -> PyResult<Self> {
+    #[pyo3(signature = (apex, *, bearing_deg, epsilon_deg))]
+    fn new(apex: &Bound<'_, PyAny>, bearing_deg: f64, epsilon_deg: f64) -> PyResult<Self> {
         let apex = convert::point(apex, "apex")?;
-        let bearing = Angle::from_rad(convert::scalar(bearing, "bearing")?);
+        let bearing = convert::bearing_deg(bearing_deg, "math", "bearing_deg")?;
         Ok(PyWedge {
-            wedge: Wedge::new(apex, bearing, convert::half_width(epsilon)?),
+            wedge: Wedge::new(apex, bearing, convert::half_width_deg(epsilon_deg, "epsilon_deg")?),
         })
     }
 
@@ -422,16 +431,16 @@ impl PyWedge {
         convert::point_to_array(py, self.wedge.apex)
     }
 
-    /// The bisector β, radians (math convention).
+    /// The bisector β, degrees (math convention).
     #[getter]
-    fn bearing(&self) -> f64 {
-        self.wedge.bearing.rad()
+    fn bearing_deg(&self) -> f64 {
+        self.wedge.bearing.deg()
     }
 
-    /// The half-width ε, radians.
+    /// The half-width ε, degrees.
     #[getter]
-    fn epsilon(&self) -> f64 {
-        self.wedge.half_width.rad()
+    fn epsilon_deg(&self) -> f64 {
+        self.wedge.half_width.deg()
     }
 
     /// Unit directions of the two boundary rays (β − ε, β + ε) as a (2, 2) array (one row
@@ -455,36 +464,37 @@ impl PyWedge {
 
     fn __repr__(&self) -> String {
         format!(
-            "Wedge(apex=({:?}, {:?}), bearing={:?}, epsilon={:?})",
+            "Wedge(apex=({:?}, {:?}), bearing_deg={:?}, epsilon_deg={:?})",
             self.wedge.apex.x,
             self.wedge.apex.y,
-            self.wedge.bearing.rad(),
-            self.wedge.half_width.rad()
+            self.wedge.bearing.deg(),
+            self.wedge.half_width.deg()
         )
     }
 }
 
-/// Math-convention bearing (radians) from an azimuth (degrees clockwise from north):
-/// β = 90° − azimuth (SPEC §2). Accepts a scalar or an array.
+/// Math-convention bearing (degrees, counter-clockwise from east) from an azimuth
+/// (degrees clockwise from north): β = 90° − azimuth (SPEC §2), in (−180, 180]. Accepts a
+/// scalar or an array.
 #[pyfunction]
 pub fn azimuth_to_bearing<'py>(
     py: Python<'py>,
     azimuth_deg: &Bound<'py, PyAny>,
 ) -> PyResult<Py<PyAny>> {
     map_angles(py, azimuth_deg, "azimuth_deg", |az| {
-        lob_core::angle::Azimuth::from_deg(az).to_angle().rad()
+        lob_core::angle::Azimuth::from_deg(az).to_angle().wrapped().deg()
     })
 }
 
 /// Azimuth (degrees clockwise from north, in [0, 360)) from a math-convention bearing
-/// (radians). Accepts a scalar or an array.
+/// (degrees). Accepts a scalar or an array.
 #[pyfunction]
 pub fn bearing_to_azimuth<'py>(
     py: Python<'py>,
-    bearing: &Bound<'py, PyAny>,
+    bearing_deg: &Bound<'py, PyAny>,
 ) -> PyResult<Py<PyAny>> {
-    map_angles(py, bearing, "bearing", |b| {
-        Angle::from_rad(b).to_azimuth().deg()
+    map_angles(py, bearing_deg, "bearing_deg", |b| {
+        Angle::from_deg(b).to_azimuth().deg()
     })
 }
 

@@ -341,16 +341,16 @@ pub fn run_steps<'py>(
     out.set_item("time_s", convert::vec_to_array(py, col(&|s| s.time_s)))?;
     out.set_item("positions", positions.into_pyarray(py))?;
     out.set_item(
-        "headings",
-        convert::vec_to_array(py, col(&|s| s.heading_deg.to_radians())),
+        "headings_deg",
+        convert::vec_to_array(py, col(&|s| s.heading_deg)),
     )?;
     out.set_item(
-        "bearings",
-        convert::vec_to_array(py, col(&|s| s.measured_bearing_deg.to_radians())),
+        "bearings_deg",
+        convert::vec_to_array(py, col(&|s| s.measured_bearing_deg)),
     )?;
     out.set_item(
-        "true_bearings",
-        convert::vec_to_array(py, col(&|s| s.true_bearing_deg.to_radians())),
+        "true_bearings_deg",
+        convert::vec_to_array(py, col(&|s| s.true_bearing_deg)),
     )?;
     out.set_item(
         "semi_major",

@@ -501,7 +501,7 @@ fn op_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Op> {
     if name != "add" {
         return Err(input_error("invalid Track state: bad operation"));
     }
-    let eps = convert::half_width(e)?;
+    let eps = lob_core::angle::HalfWidth::from_rad(e).or_py()?;
     Ok(Op::Add(Observation {
         id,
         time_s,

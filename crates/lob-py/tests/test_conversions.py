@@ -26,12 +26,12 @@ def test_a_bearing_beyond_two_turns_is_refused() -> None:
 def test_a_masked_array_is_refused_unless_nothing_is_masked() -> None:
     p = np.ma.masked_array([[0.0, 0.0], [5000.0, 0.0]], mask=[[False, False], [True, False]])
     with pytest.raises(lobcore.InputError, match=r"positions\[1, 0\] is masked"):
-        lobcore.Region(p, [math.pi / 4, 3 * math.pi / 4], 0.05)
+        lobcore.Region(p, bearings_deg=np.degrees([math.pi / 4, 3 * math.pi / 4]), epsilon_deg=np.degrees(0.05))
     t = lobcore.Track()
     with pytest.raises(lobcore.InputError, match=r"bearings_deg\[0\] is masked"):
         t.extend(p.data, np.ma.masked_array([45.0, 135.0], mask=[True, False]), 5.0)
     unmasked = np.ma.masked_array(p.data, mask=False)
-    r = lobcore.Region(unmasked, [math.pi / 4, 3 * math.pi / 4], 0.05)
+    r = lobcore.Region(unmasked, bearings_deg=np.degrees([math.pi / 4, 3 * math.pi / 4]), epsilon_deg=np.degrees(0.05))
     assert r.bounded
 
 
@@ -47,15 +47,15 @@ def test_a_masked_array_is_refused_unless_nothing_is_masked() -> None:
 )
 def test_dates_and_text_are_not_metres(values: np.ndarray, what: str) -> None:
     with pytest.raises(lobcore.InputError, match=f"positions must be an array of numbers, got .*{what}"):
-        lobcore.Region(values, [0.1], 0.05)
+        lobcore.Region(values, bearings_deg=np.degrees([0.1]), epsilon_deg=np.degrees(0.05))
     with pytest.raises(lobcore.InputError, match="positions must be an array of numbers"):
         lobcore.Track().extend(values, [10.0], 5.0)
 
 
 def test_numbers_of_any_numeric_dtype_still_convert() -> None:
-    r = lobcore.Region(np.array([[0, 0], [5000, 0]], dtype=np.int32), np.array([0.7, 2.4], dtype=np.float32), 0.05)
+    r = lobcore.Region(np.array([[0, 0], [5000, 0]], dtype=np.int32), bearings_deg=np.degrees(np.array([0.7, 2.4], dtype=np.float32)), epsilon_deg=np.degrees(0.05))
     assert r.bounded
-    assert lobcore.Region(np.array([[0, 0], [5000, 0]], dtype=object), [0.7, 2.4], 0.05).bounded
+    assert lobcore.Region(np.array([[0, 0], [5000, 0]], dtype=object), bearings_deg=np.degrees([0.7, 2.4]), epsilon_deg=np.degrees(0.05)).bounded
 
 
 def test_an_asymmetric_covariance_is_refused() -> None:

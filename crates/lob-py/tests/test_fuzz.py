@@ -33,11 +33,11 @@ def test_region_never_panics(pos: list[tuple[float, float]], bearings: list[floa
     b = bearings[: len(pos)]
     r = lobcore.Region()
     for p, bi in zip(pos, b):
-        call(r.add, p, bi, eps)
+        call(r.add, p, bearing_deg=bi, epsilon_deg=eps)
     call(r.contains, pos[0])
     for m in ("vertex", "area", "enclosing"):
         call(r.ellipse, m)
-    call(lobcore.Region, pos, b, eps, capacity=8)
+    call(lobcore.Region, pos, bearings_deg=b, epsilon_deg=eps, capacity=8)
     call(lobcore.Region, search_area=pos)
 
 
@@ -46,18 +46,18 @@ def test_estimators_never_panic(pos: list[tuple[float, float]], bearings: list[f
     b = bearings[: len(pos)]
     for m in ("ple", "bias_compensated_ple", "ml", "huber", "andrews", "stansfield"):
         try:
-            est = lobcore.estimate(pos, b, sigma, method=m)  # type: ignore[arg-type]
+            est = lobcore.estimate(pos, bearings_deg=b, sigma_deg=sigma, method=m)  # type: ignore[arg-type]
         except lobcore.LobError:
             continue
         call(est.ellipse, 0.95)
-    call(lobcore.crlb, pos, pos[0], sigma)
+    call(lobcore.crlb, pos, pos[0], sigma_deg=sigma)
 
 
 @given(points, anyfloat, anyfloat, anyfloat)
 def test_ellipses_never_panic(vertices: list[tuple[float, float]], a: float, b: float, t: float) -> None:
     for m in ("vertex", "area", "enclosing"):
         call(lobcore.ellipse, vertices or [], m)
-    call(lobcore.Ellipse, [0.0, 0.0], a, b, t)
+    call(lobcore.Ellipse, [0.0, 0.0], a, b, orientation_deg=t)
     call(lobcore.Ellipse.from_covariance, [0.0, 0.0], [[a, t], [t, b]])
     call(lobcore.cep50, a, b)
     call(lobcore.confidence_scale, t)

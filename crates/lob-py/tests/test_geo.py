@@ -27,11 +27,11 @@ def test_azimuth_at_the_sensor() -> None:
     g = lobcore.GeoFrame(48.0, 11.0)
     # At the origin the azimuth maps to β = 90° − azimuth.
     assert g.azimuth_to_bearing([48.0, 11.0], 90.0) == pytest.approx(0.0, abs=1e-8)
-    assert g.azimuth_to_bearing([48.0, 11.0], 0.0) == pytest.approx(math.pi / 2, abs=1e-8)
+    assert g.azimuth_to_bearing([48.0, 11.0], 0.0) == pytest.approx(90.0, abs=1e-8)
     # 1° of longitude east, true north is rotated by the meridian convergence ≈ Δλ·sin φ.
     b = g.azimuth_to_bearing([[48.0, 12.0]], [0.0])
-    convergence = math.radians(1.0) * math.sin(math.radians(48.0))
-    assert b[0] == pytest.approx(math.pi / 2 + convergence, abs=2e-4)
+    convergence_deg = 1.0 * math.sin(math.radians(48.0))
+    assert b[0] == pytest.approx(90.0 + convergence_deg, abs=1e-2)
 
 
 def test_bad_latlon() -> None:

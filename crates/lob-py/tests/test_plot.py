@@ -26,9 +26,8 @@ def test_mission_plot(scenarios_dir: pathlib.Path) -> None:
 
     s = lobcore.load_scenario(scenarios_dir / "thesis-single.toml")
     r = lobcore.simulate(s, seed=1)
-    eps = math.radians(s.sensor.epsilon_deg)
     fig, (a, b) = plt.subplots(1, 2)
-    lobcore.plot.mission(r, eps, a, truth=[[0.0, 0.0]])
+    lobcore.plot.mission(r, s.sensor.epsilon_deg, a, truth=[[0.0, 0.0]])
     # One wedge patch per LOB plus the region polygon.
     assert len(a.patches) == len(r) + 1
     # The final region is the track's, as the mission left it.
@@ -50,8 +49,8 @@ def test_primitives() -> None:
 
     fig, ax = plt.subplots()
     pos = np.array([[-1000.0, 0.0], [0.0, -1000.0]])
-    lobcore.plot.wedges(pos, [0.0, math.pi / 2], math.radians(3.0), ax)
-    reg = lobcore.Region(pos, [0.0, math.pi / 2], math.radians(3.0))
+    lobcore.plot.wedges(pos, [0.0, 90.0], 3.0, ax)
+    reg = lobcore.Region(pos, bearings_deg=np.degrees([0.0, math.pi / 2]), epsilon_deg=3.0)
     lobcore.plot.region(reg, ax)
     lobcore.plot.ellipse(reg.ellipse("enclosing"), ax)
     assert len(ax.patches) == 3 and len(ax.get_lines()) == 2
@@ -60,5 +59,5 @@ def test_primitives() -> None:
     lobcore.plot.region(track, ax)
     np.testing.assert_array_equal(ax.patches[-1].get_xy()[:-1], track.region)
     with pytest.raises(lobcore.InputError):
-        lobcore.plot.wedges(pos, [0.0], 0.1, ax)
+        lobcore.plot.wedges(pos, [0.0], 3.0, ax)
     plt.close(fig)

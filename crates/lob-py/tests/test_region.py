@@ -16,9 +16,7 @@ EPS3 = math.radians(3.0)
 
 
 def test_two_crossing_lobs_bound_the_target() -> None:
-    r = lobcore.Region(
-        [[-1000.0, -1000.0], [1000.0, -1000.0]], np.radians([45.0, 135.0]), EPS3
-    )
+    r = lobcore.Region([[-1000.0, -1000.0], [1000.0, -1000.0]], bearings_deg=[45.0, 135.0], epsilon_deg=3.0)
     assert r.bounded
     assert r.lob_count == 2
     assert r.contains([0.0, 0.0])
@@ -43,7 +41,7 @@ def test_single_lob_is_not_bounded_and_default_area_is_100km() -> None:
     r = lobcore.Region()
     assert len(r) == 0 and r.area == math.inf and not r.bounded
     assert r.contains([1e9, 1e9])  # no constraint yet
-    assert r.add([0.0, 0.0], 0.0, EPS3) == "clipped"
+    assert r.add([0.0, 0.0], bearing_deg=0.0, epsilon_deg=3.0) == "clipped"
     assert not r.bounded
     assert np.max(np.abs(r.vertices)) == pytest.approx(100_000.0)
     assert r.contains([50_000.0, 0.0]) and not r.contains([-10.0, 0.0])
@@ -53,31 +51,31 @@ def test_incremental_equals_batch() -> None:
     target = np.array([300.0, 2000.0])
     pos = np.array([[-2000.0, -2000.0], [-1500.0, -1800.0], [-800.0, -1900.0], [0.0, -2100.0]])
     b = bearings_to(target, pos)
-    batch = lobcore.Region(pos, b, EPS3)
+    batch = lobcore.Region(pos, bearings_deg=np.degrees(b), epsilon_deg=3.0)
     inc = lobcore.Region()
-    outcomes = [inc.add(p, bi, EPS3) for p, bi in zip(pos, b)]
+    outcomes = [inc.add(p, bearing_deg=np.degrees(bi), epsilon_deg=3.0) for p, bi in zip(pos, b)]
     assert all(o in ("unchanged", "clipped", "clipped_and_simplified") for o in outcomes)
     np.testing.assert_array_equal(batch.vertices, inc.vertices)
     ext = lobcore.Region()
-    assert len(ext.extend(pos, b, EPS3)) == 4
+    assert len(ext.extend(pos, bearings_deg=np.degrees(b), epsilon_deg=3.0)) == 4
     np.testing.assert_array_equal(batch.vertices, ext.vertices)
 
 
 def test_wedge_containing_region_changes_nothing() -> None:
-    r = lobcore.Region([[-1000.0, 0.0], [0.0, -1000.0]], [0.0, math.pi / 2], EPS3)
+    r = lobcore.Region([[-1000.0, 0.0], [0.0, -1000.0]], bearings_deg=np.degrees([0.0, math.pi / 2]), epsilon_deg=3.0)
     before = r.vertices.copy()
     # A wide wedge from far away that holds the whole region.
-    assert r.add([0.0, -50_000.0], math.pi / 2, math.radians(30.0)) == "unchanged"
+    assert r.add([0.0, -50_000.0], bearing_deg=90.0, epsilon_deg=30.0) == "unchanged"
     np.testing.assert_array_equal(before, r.vertices)
     assert r.lob_count == 3
 
 
 def test_inconsistent_lob_is_refused_and_state_kept() -> None:
-    r = lobcore.Region([[-1000.0, 0.0], [0.0, -1000.0]], [0.0, math.pi / 2], EPS3)
+    r = lobcore.Region([[-1000.0, 0.0], [0.0, -1000.0]], bearings_deg=np.degrees([0.0, math.pi / 2]), epsilon_deg=3.0)
     before = r.vertices.copy()
-    assert not r.admits([0.0, 1000.0], 0.0, EPS3)  # points away from F
+    assert not r.admits([0.0, 1000.0], bearing_deg=0.0, epsilon_deg=3.0)  # points away from F
     with pytest.raises(lobcore.InconsistentError) as info:
-        r.add([0.0, 1000.0], 0.0, EPS3)
+        r.add([0.0, 1000.0], bearing_deg=0.0, epsilon_deg=3.0)
     assert info.value.lob_index == 2
     assert isinstance(info.value, lobcore.GeometryError)
     assert isinstance(info.value, lobcore.LobError)
@@ -93,7 +91,7 @@ def test_extend_keeps_lobs_before_the_inconsistent_one() -> None:
     r = lobcore.Region()
     pos = [[-1000.0, 0.0], [0.0, -1000.0], [0.0, 1000.0]]
     with pytest.raises(lobcore.InconsistentError) as info:
-        r.extend(pos, [0.0, math.pi / 2, 0.0], EPS3)
+        r.extend(pos, bearings_deg=np.degrees([0.0, math.pi / 2, 0.0]), epsilon_deg=3.0)
     assert info.value.lob_index == 2
     assert r.lob_count == 2 and r.bounded
 
@@ -107,7 +105,7 @@ def test_search_area_polygon_and_capacity() -> None:
     # simplified conservatively and still contains the truth.
     pos = ring(24, 5.0)
     b = bearings_to(np.zeros(2), pos)
-    outcomes = r.extend(pos, b, math.radians(10.0))
+    outcomes = r.extend(pos, bearings_deg=np.degrees(b), epsilon_deg=10.0)
     assert "clipped_and_simplified" in outcomes
     assert r.simplified and len(r) <= 8 and r.contains([0.0, 0.0])
 
@@ -119,21 +117,21 @@ def test_capacity_must_be_supported() -> None:
 
 
 def test_contains_vectorized() -> None:
-    r = lobcore.Region([[-1000.0, -1000.0], [1000.0, -1000.0]], np.radians([45.0, 135.0]), EPS3)
+    r = lobcore.Region([[-1000.0, -1000.0], [1000.0, -1000.0]], bearings_deg=[45.0, 135.0], epsilon_deg=3.0)
     inside = r.contains(np.array([[0.0, 0.0], [0.0, 900.0], [5.0, 5.0]]))
     assert inside.dtype == np.bool_
     assert inside.tolist() == [True, False, True]
 
 
 def test_copy_is_independent() -> None:
-    r = lobcore.Region([[-1000.0, 0.0]], [0.0], EPS3)
+    r = lobcore.Region([[-1000.0, 0.0]], bearings_deg=np.degrees([0.0]), epsilon_deg=3.0)
     c = r.copy()
-    c.add([0.0, -1000.0], math.pi / 2, EPS3)
+    c.add([0.0, -1000.0], bearing_deg=90.0, epsilon_deg=3.0)
     assert r.lob_count == 1 and c.lob_count == 2
 
 
 def test_wedge() -> None:
-    w = lobcore.Wedge([0.0, 0.0], math.pi / 2, EPS3)
+    w = lobcore.Wedge([0.0, 0.0], bearing_deg=90.0, epsilon_deg=3.0)
     assert w.contains([0.0, 100.0])
     assert not w.contains([0.0, -100.0])  # the opposite cone
     assert not w.contains([10.0, 100.0])  # 5.7° off the bisector
@@ -142,14 +140,14 @@ def test_wedge() -> None:
     np.testing.assert_allclose(np.arctan2(d[:, 1], d[:, 0]), [math.pi / 2 - EPS3, math.pi / 2 + EPS3])
     assert w.contains(np.array([[0.0, 1.0], [1.0, 0.0]])).tolist() == [True, False]
     np.testing.assert_array_equal(w.apex, [0.0, 0.0])
-    assert w.bearing == pytest.approx(math.pi / 2) and w.epsilon == pytest.approx(EPS3)
+    assert w.bearing_deg == pytest.approx(90.0) and w.epsilon_deg == pytest.approx(3.0)
 
 
 def test_azimuth_conversion() -> None:
     assert lobcore.azimuth_to_bearing(90.0) == pytest.approx(0.0)
-    assert lobcore.azimuth_to_bearing(0.0) == pytest.approx(math.pi / 2)
-    np.testing.assert_allclose(lobcore.azimuth_to_bearing([0.0, 90.0, 180.0]), [math.pi / 2, 0.0, -math.pi / 2])
-    assert lobcore.bearing_to_azimuth(math.pi) == pytest.approx(270.0)
+    assert lobcore.azimuth_to_bearing(0.0) == pytest.approx(90.0)
+    np.testing.assert_allclose(lobcore.azimuth_to_bearing([0.0, 90.0, 180.0]), [90.0, 0.0, -90.0])
+    assert lobcore.bearing_to_azimuth(180.0) == pytest.approx(270.0)
     np.testing.assert_allclose(
         lobcore.bearing_to_azimuth(lobcore.azimuth_to_bearing(np.array([10.0, 200.0, 359.0]))),
         [10.0, 200.0, 359.0],
@@ -176,7 +174,7 @@ def consistent_lobs(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray
 @given(consistent_lobs())
 def test_truth_inside_when_errors_within_epsilon(case: tuple[np.ndarray, np.ndarray, np.ndarray, float]) -> None:
     target, pos, b, eps = case
-    r = lobcore.Region(pos, b, eps, capacity=16)
+    r = lobcore.Region(pos, bearings_deg=np.degrees(b), epsilon_deg=np.degrees(eps), capacity=16)
     assert r.contains(target)
     assert r.area > 0.0
 
@@ -184,7 +182,7 @@ def test_truth_inside_when_errors_within_epsilon(case: tuple[np.ndarray, np.ndar
 @given(consistent_lobs())
 def test_vertices_convex_counter_clockwise(case: tuple[np.ndarray, np.ndarray, np.ndarray, float]) -> None:
     target, pos, b, eps = case
-    r = lobcore.Region(pos, b, eps)
+    r = lobcore.Region(pos, bearings_deg=np.degrees(b), epsilon_deg=np.degrees(eps))
     v = r.vertices
     assert v.ndim == 2 and v.shape[1] == 2 and len(v) >= 3
     e = np.roll(v, -1, axis=0) - v
@@ -203,7 +201,7 @@ def test_vertices_convex_counter_clockwise(case: tuple[np.ndarray, np.ndarray, n
 @given(consistent_lobs())
 def test_enclosing_ellipse_contains_truth(case: tuple[np.ndarray, np.ndarray, np.ndarray, float]) -> None:
     target, pos, b, eps = case
-    r = lobcore.Region(pos, b, eps)
+    r = lobcore.Region(pos, bearings_deg=np.degrees(b), epsilon_deg=np.degrees(eps))
     e = r.ellipse("enclosing")
     assert e.scaled(1.0 + 1e-6).contains(target)
     assert e.scaled(1.0 + 1e-6).contains(r.vertices).all()

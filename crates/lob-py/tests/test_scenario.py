@@ -119,7 +119,7 @@ def test_simulate_arrays(single: lobcore.Scenario) -> None:
     n = len(r)
     assert n == r.summary["lobs"] and n == r.measurements  # one target: one LOB per epoch
     assert r.positions.shape == (n, 2) and r.estimates.shape == (n, 2)
-    for a in (r.headings, r.bearings, r.true_bearings, r.semi_major, r.time_s):
+    for a in (r.headings_deg, r.bearings_deg, r.true_bearings_deg, r.semi_major, r.time_s):
         assert a.shape == (n,) and a.dtype == np.float64
     np.testing.assert_array_equal(r.index, np.arange(n))
     np.testing.assert_array_equal(r.positions[0], [-2000.0, -2000.0])
@@ -127,10 +127,10 @@ def test_simulate_arrays(single: lobcore.Scenario) -> None:
     steps = np.hypot(*np.diff(r.positions, axis=0).T)
     np.testing.assert_allclose(steps, 160.0, rtol=1e-9)
     # Heading changes are within ±ω_max·Δt = 30°.
-    dpsi = np.angle(np.exp(1j * np.diff(r.headings)))
+    dpsi = np.angle(np.exp(1j * np.radians(np.diff(r.headings_deg))))
     assert np.all(np.abs(dpsi) <= math.radians(30.0) + 1e-9)
     # Bearing noise is the thesis's U[0°, 1°).
-    err = np.degrees(np.angle(np.exp(1j * (r.bearings - r.true_bearings))))
+    err = np.degrees(np.angle(np.exp(1j * np.radians(r.bearings_deg - r.true_bearings_deg))))
     assert np.all((err >= 0.0) & (err < 1.0))
     assert set(r.status) <= {"acquiring", "refining", "baseline", "done", "inconsistent"}
     assert r.status[0] == "acquiring"
@@ -143,7 +143,7 @@ def test_simulate_arrays(single: lobcore.Scenario) -> None:
     np.testing.assert_array_equal(again.positions, r.positions)
     assert again.summary == r.summary
     other = lobcore.simulate(single, seed=2)
-    assert not np.array_equal(other.bearings[:5], r.bearings[:5])
+    assert not np.array_equal(other.bearings_deg[:5], r.bearings_deg[:5])
     # The scenario's own seed is the default.
     assert lobcore.simulate(single).seed == single.seed
 

@@ -354,7 +354,7 @@ def track_of_mission(s: lobcore.Scenario, r: lobcore.SimulationResult, target: i
     sigma = s.sensor.sigma_deg
     out = t.extend(
         r.positions[rows],
-        np.degrees(r.bearings[rows]),
+        r.bearings_deg[rows],
         float(s.sensor.epsilon_deg),
         None if sigma is None else float(sigma),
         time_s=r.time_s[rows],

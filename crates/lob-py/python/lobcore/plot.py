@@ -35,8 +35,8 @@ def _axes(ax: Axes | None) -> Axes:
 
 def wedges(
     positions: npt.ArrayLike,
-    bearings: npt.ArrayLike,
-    epsilon: float,
+    bearings_deg: npt.ArrayLike,
+    epsilon_deg: float,
     ax: Axes | None = None,
     *,
     length: float | None = None,
@@ -44,13 +44,15 @@ def wedges(
     alpha: float = 0.12,
     **kwargs: Any,
 ) -> Axes:
-    """Draw the wedge of each LOB (apex at the sensor, half-width ``epsilon`` radians) out
+    """Draw the wedge of each LOB (apex at the sensor, bisector ``bearings_deg`` and
+    half-width ``epsilon_deg``, degrees, math convention) out
     to ``length`` metres (default: 1.5 × the extent of the positions, at least 1 km)."""
     ax = _axes(ax)
     p = np.asarray(positions, dtype=float).reshape(-1, 2)
-    b = np.asarray(bearings, dtype=float).reshape(-1)
+    b = np.radians(np.asarray(bearings_deg, dtype=float).reshape(-1))
+    epsilon = math.radians(epsilon_deg)
     if len(p) != len(b):
-        raise _lobcore.InputError("positions and bearings must have the same length")
+        raise _lobcore.InputError("positions and bearings_deg must have the same length")
     if length is None:
         span = float(np.ptp(p, axis=0).max()) if len(p) else 0.0
         length = max(1.5 * span, 1000.0)
@@ -119,7 +121,7 @@ def _bounded_at_end(result: SimulationResult, target: int) -> bool:
 
 def mission(
     result: SimulationResult,
-    epsilon: float,
+    epsilon_deg: float,
     ax: Axes | None = None,
     *,
     truth: npt.ArrayLike | None = None,
@@ -134,7 +136,7 @@ def mission(
     """
     ax = _axes(ax)
     if show_wedges:
-        wedges(result.positions, result.bearings, epsilon, ax)
+        wedges(result.positions, result.bearings_deg, epsilon_deg, ax)
     ax.plot(result.positions[:, 0], result.positions[:, 1], ".-", color="tab:blue", lw=1, ms=3, label="path")
     ax.plot(*result.positions[0], "o", color="tab:blue", label="start")
     boxes = []

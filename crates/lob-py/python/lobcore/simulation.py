@@ -25,7 +25,7 @@ class SimulationResult:
     """Per-LOB records of one mission as numpy arrays (one row per LOB, in order), and the
     mission summary.
 
-    Angles are radians (math convention); ``semi_major`` is NaN while the region is
+    Angles are degrees (math convention: counter-clockwise from east), named ``_deg``; ``semi_major`` is NaN while the region is
     unbounded and ``estimates`` NaN before two LOBs. ``regions[t]`` is target ``t``'s final
     feasible region, (n, 2) counter-clockwise vertices, read from its track (after the
     scenario's integrity policy, as ``lob-cli run`` reports it).
@@ -37,9 +37,9 @@ class SimulationResult:
     target: npt.NDArray[np.uint8]
     time_s: FloatArray
     positions: FloatArray
-    headings: FloatArray
-    bearings: FloatArray
-    true_bearings: FloatArray
+    headings_deg: FloatArray
+    bearings_deg: FloatArray
+    true_bearings_deg: FloatArray
     semi_major: FloatArray
     estimates: FloatArray
     region_vertices: npt.NDArray[np.uint16]
@@ -98,9 +98,9 @@ class SimulationResult:
                 "time_s": self.time_s,
                 "x": self.positions[:, 0],
                 "y": self.positions[:, 1],
-                "heading": self.headings,
-                "bearing": self.bearings,
-                "true_bearing": self.true_bearings,
+                "heading_deg": self.headings_deg,
+                "bearing_deg": self.bearings_deg,
+                "true_bearing_deg": self.true_bearings_deg,
                 "semi_major": self.semi_major,
                 "estimate_x": self.estimates[:, 0],
                 "estimate_y": self.estimates[:, 1],
@@ -132,9 +132,9 @@ def simulate(scenario: Scenario, seed: int | None = None, preset: _Preset | None
         target=d["target"],
         time_s=d["time_s"],
         positions=d["positions"],
-        headings=d["headings"],
-        bearings=d["bearings"],
-        true_bearings=d["true_bearings"],
+        headings_deg=d["headings_deg"],
+        bearings_deg=d["bearings_deg"],
+        true_bearings_deg=d["true_bearings_deg"],
         semi_major=d["semi_major"],
         estimates=d["estimates"],
         region_vertices=d["region_vertices"],
