@@ -5,10 +5,12 @@ The Python face of the lob toolkit (Rust core): the localization engine :class:`
 wedges, error ellipses, point estimators, the CRLB, and (through the shared scenario format)
 the simulator and Monte Carlo.
 
-Conventions (as in the core): local frame in metres, x = east, y = north; bearings and
-headings are *math* angles, counter-clockwise from east, in **radians**; the wedge
-half-width ε is in radians with 0 < ε < π/2. Direction finders give azimuths (degrees
-clockwise from north): convert with :func:`azimuth_to_bearing`.
+Conventions: local frame in metres, x = east, y = north; every angle is in **degrees**,
+with the unit in its name (``bearing_deg``, ``epsilon_deg``, ``sigma_deg``,
+``orientation_deg``); bearings and headings are *math* angles, counter-clockwise from
+east; the wedge half-width ε satisfies 0 < ε < 90. Direction finders give azimuths
+(clockwise from north): convert with :func:`azimuth_to_bearing` or pass
+``convention="azimuth"`` to :class:`Track`.
 
 Every error is a :class:`LobError` (a ``ValueError``) subclass.
 """

@@ -25,7 +25,7 @@ class SimulationResult:
     """Per-LOB records of one mission as numpy arrays (one row per LOB, in order), and the
     mission summary.
 
-    Angles are degrees (math convention: counter-clockwise from east), named ``_deg``; ``semi_major`` is NaN while the region is
+    Angles are degrees (math convention), named ``_deg``; ``semi_major`` is NaN while the region is
     unbounded and ``estimates`` NaN before two LOBs. ``regions[t]`` is target ``t``'s final
     feasible region, (n, 2) counter-clockwise vertices, read from its track (after the
     scenario's integrity policy, as ``lob-cli run`` reports it).
