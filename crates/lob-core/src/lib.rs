@@ -31,6 +31,7 @@ compile_error!("lob-core needs either the `std` or the `libm` feature for float 
 extern crate alloc;
 
 pub mod angle;
+pub mod calibration;
 pub mod crlb;
 pub mod ellipse;
 pub mod estimate;
