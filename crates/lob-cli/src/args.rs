@@ -89,6 +89,17 @@ pub enum Command {
         "Every row gets a status; inconsistent rows are flagged and recovered, never dropped silently.",
     ))]
     Replay(ReplayArgs),
+    /// Calibrate a direction finder from bearings with known emitter positions (SPEC §12).
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli calibrate ../shared/data/df-trials/pippy-park-2018.csv\n",
+        "  lob-cli calibrate trials.csv --leave-one-out --synthetic 1000 --format json\n",
+        "  lob-cli calibrate trials.csv --emitter 47.58,-52.73 --out out/calibration\n",
+        "\n",
+        "--out DIR writes error-model.toml (read by replay --error-model), errors.csv,\n",
+        "fixes.csv, histogram.svg and error-range.svg.",
+    ))]
+    Calibrate(crate::commands::calibrate::CalibrateArgs),
     /// Re-export a saved run (summary.json) into every output format.
     #[command(after_help = concat!(
         "Examples:\n",

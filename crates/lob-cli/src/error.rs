@@ -17,6 +17,9 @@ pub enum CliError {
     /// A saved run that is not a `summary.json` (exit 4).
     #[error("{0}")]
     BadSavedRun(String),
+    /// A calibration log whose bearings or truth cannot be used (exit 4).
+    #[error("{0}")]
+    Calibration(String),
     /// Cannot read or write a file (exit 5).
     #[error("{0}")]
     Io(String),
@@ -58,7 +61,7 @@ impl CliError {
             CliError::Scenario(ScenarioError::Io { .. }) => 5,
             CliError::Scenario(_) => 3,
             CliError::Log(e) if e.is_io() => 5,
-            CliError::Log(_) | CliError::BadSavedRun(_) => 4,
+            CliError::Log(_) | CliError::BadSavedRun(_) | CliError::Calibration(_) => 4,
             CliError::Io(_) => 5,
             CliError::Mission(_) => 6,
             CliError::Inconsistent(_) => 7,

@@ -30,6 +30,7 @@ fn main() -> ExitCode {
         args::Command::Sweep(a) => commands::sweep::run(a),
         args::Command::Validate(a) => commands::validate::run(a),
         args::Command::Replay(a) => commands::replay::run(a),
+        args::Command::Calibrate(a) => commands::calibrate::run(a),
         args::Command::Export(a) => commands::export::run(a),
     };
     match result {

@@ -20,7 +20,9 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod calibration;
 pub mod confidence;
+pub mod credible;
 pub mod log;
 pub mod options;
 pub mod replay;

@@ -1,5 +1,6 @@
 //! Recorded bearing logs (CSV): the generic `lat,lon,bearing_deg[,time,heading_deg,
-//! epsilon_deg,sigma_deg,target,confidence,position_sigma_m,hdop,declination_deg]` format
+//! epsilon_deg,sigma_deg,target,confidence,position_sigma_m,hdop,declination_deg,true_lat,
+//! true_lon]` format
 //! with a header row (columns in any order, `#` comment lines allowed; `fix` is another name
 //! for `target`; a log's own headers map to these names with [`ReadOptions::columns`];
 //! unknown columns are kept out and named in [`Log::ignored_columns`], or refused with
@@ -52,6 +53,10 @@ pub struct LogRow {
     /// Magnetic declination at the row, degrees east of true north (column
     /// `declination_deg`; added to a magnetic bearing).
     pub declination_deg: Option<f64>,
+    /// The emitter's surveyed latitude, degrees (column `true_lat`: calibration data, SPEC §12).
+    pub true_lat: Option<f64>,
+    /// The emitter's surveyed longitude, degrees (column `true_lon`).
+    pub true_lon: Option<f64>,
 }
 
 /// How a generic log's header is read.
@@ -158,7 +163,7 @@ impl LogError {
 }
 
 /// Columns of the generic format.
-pub const COLUMNS: [&str; 12] = [
+pub const COLUMNS: [&str; 14] = [
     "lat",
     "lon",
     "bearing_deg",
@@ -171,6 +176,8 @@ pub const COLUMNS: [&str; 12] = [
     "position_sigma_m",
     "hdop",
     "declination_deg",
+    "true_lat",
+    "true_lon",
 ];
 
 /// Other names of columns: `fix` is the `target` column (one result per fix).
@@ -401,6 +408,11 @@ fn num(
     raw: &str,
 ) -> Option<f64> {
     let t = raw.trim();
+    if name == "time" {
+        if let Some(v) = iso_time_s(t) {
+            return Some(v);
+        }
+    }
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Some(v),
         Ok(_) => {
@@ -426,8 +438,38 @@ fn num(
     }
 }
 
+/// An ISO 8601 date-time `YYYY-MM-DDTHH:MM:SS[.f]` in a `time` column, as Unix seconds:
+/// with `Z` or a `±HH:MM` offset exactly; without a zone it is read as UTC (differences
+/// between rows, which is what a replay uses, are exact either way).
+fn iso_time_s(t: &str) -> Option<f64> {
+    if t.len() < 19 || t.as_bytes().get(10) != Some(&b'T') {
+        return None;
+    }
+    let split = t.len() - 6;
+    let (clock, offset_s) = match (t.get(..split), t.get(split..)) {
+        (Some(c), Some(o))
+            if (o.starts_with('+') || o.starts_with('-')) && o.get(3..4) == Some(":") =>
+        {
+            let sign = if o.starts_with('-') { -1.0 } else { 1.0 };
+            let (h, m): (f64, f64) = (o.get(1..3)?.parse().ok()?, o.get(4..6)?.parse().ok()?);
+            (c, sign * (h * 3600.0 + m * 60.0))
+        }
+        _ => (t.strip_suffix('Z').unwrap_or(t), 0.0),
+    };
+    lob_scenario::time::parse_utc(&format!("{clock}Z")).map(|s| s - offset_s)
+}
+
 fn check_row(ctx: &mut Ctx<'_>, r: &LogRow, idx: &dyn Fn(&str) -> Option<usize>) -> bool {
     let before = ctx.problems.len();
+    if r.true_lat.is_some() != r.true_lon.is_some() {
+        ctx.problem(
+            r.row,
+            r.line,
+            idx(if r.true_lat.is_some() { "true_lon" } else { "true_lat" }),
+            "true_lat and true_lon come together (the emitter's surveyed position)".to_string(),
+            "half a truth",
+        );
+    }
     if !(-90.0..=90.0).contains(&r.lat) {
         ctx.problem(
             r.row,
@@ -521,6 +563,17 @@ fn check_row(ctx: &mut Ctx<'_>, r: &LogRow, idx: &dyn Fn(&str) -> Option<usize>)
                 idx("declination_deg"),
                 format!("declination_deg = {d} is out of range [-180, 180]"),
                 "declination out of range",
+            );
+        }
+    }
+    for (name, value, limit) in [("true_lat", r.true_lat, 90.0), ("true_lon", r.true_lon, 180.0)] {
+        if value.is_some_and(|v| !(-limit..=limit).contains(&v)) {
+            ctx.problem(
+                r.row,
+                r.line,
+                idx(name),
+                format!("{name} = {} is out of range [-{limit}, {limit}]", value.unwrap_or(0.0)),
+                "truth out of range",
             );
         }
     }
@@ -655,6 +708,9 @@ fn generic_rows(
             get(ctx, "hdop"),
             get(ctx, "declination_deg"),
         );
+        let (Some(true_lat), Some(true_lon)) = (get(ctx, "true_lat"), get(ctx, "true_lon")) else {
+            continue;
+        };
         let (
             Some(Some(lat)),
             Some(Some(lon)),
@@ -690,6 +746,8 @@ fn generic_rows(
             position_sigma_m,
             hdop,
             declination_deg,
+            true_lat,
+            true_lon,
         };
         if check_row(ctx, &r, &col) {
             rows.push(r);
@@ -744,6 +802,8 @@ fn kraken_rows(ctx: &mut Ctx<'_>, lines: &[(usize, &str)]) -> Vec<LogRow> {
             position_sigma_m: None,
             hdop: None,
             declination_deg: None,
+            true_lat: None,
+            true_lon: None,
         };
         let idx = |name: &str| match name {
             "lat" => Some(8),

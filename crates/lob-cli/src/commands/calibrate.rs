@@ -1,0 +1,176 @@
+//! `lob-cli calibrate`: flags → [`lob_io::calibration::CalibrateOptions`] →
+//! [`lob_io::calibration::calibrate`] → text, JSON and `--out` files (SPEC §12).
+
+use crate::args::{BearingConvention, Format};
+use crate::error::CliError;
+use crate::output;
+use clap::Args;
+use lob_io::calibration::plot::{error_range_svg, histogram_svg};
+use lob_io::calibration::{calibrate, BootstrapOptions, CalibrateError, CalibrateOptions, Truth};
+use lob_io::log::ReadOptions;
+use std::path::PathBuf;
+
+/// The error-model file `--out DIR` writes.
+pub const MODEL_FILE: &str = "error-model.toml";
+
+/// The most bootstrap resamples or synthetic fixes one run accepts.
+pub const MAX_RESAMPLES: u32 = 100_000;
+
+/// `lob-cli calibrate` flags.
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// The calibration log (CSV): lat,lon,bearing_deg and the truth as true_lat,true_lon
+    /// (per row or per fix; `fix` labels the fixes), or --emitter.
+    pub log: PathBuf,
+    /// One emitter for every row, `LAT,LON` degrees (instead of true_lat,true_lon columns).
+    #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
+    pub emitter: Option<String>,
+    /// Bearing convention of the log.
+    #[arg(long, value_enum, default_value = "azimuth")]
+    pub bearing_convention: BearingConvention,
+    /// The bearings are magnetic: add this declination (degrees east; a row's
+    /// `declination_deg` overrides it).
+    #[arg(long, allow_hyphen_values = true)]
+    pub declination_deg: Option<f64>,
+    /// The probability p of the reported ε(p): the wedge half-width that holds the truth with
+    /// probability p.
+    #[arg(long, default_value_t = 0.95)]
+    pub probability: f64,
+    /// Bootstrap resamples over fixes.
+    #[arg(long, default_value_t = 1000)]
+    pub bootstrap: u32,
+    /// Seed of the bootstrap (and of the synthetic fixes).
+    #[arg(long, default_value_t = BootstrapOptions::default().seed)]
+    pub seed: u64,
+    /// The credible region prior's max range, m (default: 2 × the largest calibration range).
+    #[arg(long)]
+    pub max_range_m: Option<f64>,
+    /// Also locate each fix under the model fitted to the others and count how often its
+    /// credible region and calibrated-σ ellipse hold the truth.
+    #[arg(long)]
+    pub leave_one_out: bool,
+    /// Also locate this many synthetic fixes (the log's geometry, errors drawn from the
+    /// fitted model) and count how often the credible region holds the truth.
+    #[arg(long, value_name = "N")]
+    pub synthetic: Option<u32>,
+    /// Probability of the credible regions and ellipses of --leave-one-out and --synthetic.
+    #[arg(long, default_value_t = 0.95)]
+    pub level: f64,
+    /// Read the log's column HEADER as lob's column NAME (repeatable).
+    #[arg(long = "column", value_name = "NAME=HEADER")]
+    pub columns: Vec<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: Format,
+    /// Write error-model.toml, errors.csv, fixes.csv, histogram.svg and error-range.svg here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Write into `--out DIR` even when it holds files lob did not write (they are kept).
+    #[arg(long)]
+    pub force: bool,
+}
+
+fn options(a: &CalibrateArgs) -> Result<CalibrateOptions, CliError> {
+    let truth = match &a.emitter {
+        Some(e) => Truth::Emitter(parse_emitter(e)?),
+        None => Truth::Columns,
+    };
+    if a.bootstrap > MAX_RESAMPLES || a.synthetic.is_some_and(|n| n > MAX_RESAMPLES) {
+        return Err(CliError::Limit(format!(
+            "--bootstrap and --synthetic are limited to {MAX_RESAMPLES}"
+        )));
+    }
+    if !(a.level > 0.0 && a.level < 1.0) {
+        return Err(CliError::Usage(format!("--level must satisfy 0 < p < 1, got {}", a.level)));
+    }
+    Ok(CalibrateOptions {
+        truth,
+        convention: match a.bearing_convention {
+            BearingConvention::Azimuth => lob_io::BearingConvention::Azimuth,
+            BearingConvention::Math => lob_io::BearingConvention::Math,
+        },
+        declination_deg: a.declination_deg,
+        epsilon_probability: a.probability,
+        bootstrap: BootstrapOptions {
+            resamples: a.bootstrap,
+            seed: a.seed,
+            ..BootstrapOptions::default()
+        },
+        max_range_m: a.max_range_m,
+        leave_one_out: a.leave_one_out.then_some(a.level),
+        synthetic: a.synthetic.map(|n| n as usize),
+        ..CalibrateOptions::default()
+    })
+}
+
+/// `LAT,LON` in degrees, each in range.
+fn parse_emitter(s: &str) -> Result<[f64; 2], CliError> {
+    let bad = || CliError::Usage(format!("--emitter must be LAT,LON in degrees, got `{s}`"));
+    let (lat, lon) = s.split_once(',').ok_or_else(bad)?;
+    let (lat, lon): (f64, f64) = (
+        lat.trim().parse().map_err(|_| bad())?,
+        lon.trim().parse().map_err(|_| bad())?,
+    );
+    if !((-90.0..=90.0).contains(&lat) && (-180.0..=180.0).contains(&lon)) {
+        return Err(bad());
+    }
+    Ok([lat, lon])
+}
+
+fn read_options(a: &CalibrateArgs) -> Result<ReadOptions, CliError> {
+    let columns = a
+        .columns
+        .iter()
+        .map(|c| {
+            c.split_once('=')
+                .map(|(n, h)| (n.trim().to_string(), h.trim().to_string()))
+                .filter(|(n, h)| !n.is_empty() && !h.is_empty())
+                .ok_or_else(|| CliError::Usage(format!("--column must be NAME=HEADER, got `{c}`")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(ReadOptions {
+        columns,
+        strict_columns: false,
+    })
+}
+
+/// The command.
+pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
+    let options = options(a)?;
+    let log = lob_io::log::load_with(&a.log, &read_options(a)?)?;
+    let name = a.log.display().to_string();
+    let report = calibrate(&name, &log, &options).map_err(|e| match e {
+        CalibrateError::Option(m) => CliError::Usage(m),
+        other => CliError::Calibration(format!("{name}: {other}")),
+    })?;
+    let written = match &a.out {
+        Some(dir) => output::write_files(
+            dir,
+            &[
+                (MODEL_FILE, report.model_file.to_toml()),
+                ("errors.csv", report.errors_csv()),
+                ("fixes.csv", report.fixes_csv()),
+                ("histogram.svg", histogram_svg(&report)),
+                ("error-range.svg", error_range_svg(&report)),
+            ],
+            a.force,
+        )?,
+        None => Vec::new(),
+    };
+    match a.format {
+        Format::Json => crate::console::outln(
+            &serde_json::to_string_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?,
+        )?,
+        Format::Text => {
+            let mut t = report.to_text();
+            if !written.is_empty() {
+                t.push_str("\nwrote:\n");
+                for p in &written {
+                    t.push_str(&format!("  {}\n", p.display()));
+                }
+            }
+            crate::console::out_text(&t)?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,284 @@
+//! The measures of a calibration's honesty (SPEC §12): the coverage of credible regions and
+//! ellipses on fixes the model did not see.
+//!
+//! - [`locate_fix`]: one fix located under a model — its credible region (does it hold the
+//!   truth?), the confidence ellipse with the calibrated σ around Stansfield's fix of the
+//!   bias-corrected bearings (σ given, χ²₂ scale), and the misses of plain least squares
+//!   (PLE of the bearings as measured) and of the posterior mode.
+//! - [`leave_one_out`]: each fix located under the model fitted to all the other fixes.
+//! - [`synthetic_coverage`]: fixes with the geometry of real ones and errors drawn from a
+//!   model, located under that model.
+
+use super::fit::{compare_models, fit, median};
+use super::model_file::Prior;
+use super::{fixes_of, BearingError};
+use crate::credible::{credible_region, CredibleOptions, CredibleRegion};
+use lob_core::angle::{Angle, Azimuth, HalfWidth};
+use lob_core::calibration::{wrap_deg, ErrorModel, ErrorModelKind};
+use lob_core::estimate::confidence::{fix_confidence, ConfidenceOptions, SigmaSource};
+use lob_core::estimate::{ple, Estimator};
+use lob_core::frame::Point;
+use lob_core::geodesy::{LatLon, LocalFrame};
+use lob_core::lob::Lob;
+use lob_core::sim::SimRng;
+use serde::{Deserialize, Serialize};
+
+/// Which model a held-out fix is located under.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelChoice {
+    /// The kind AIC prefers on the training fixes.
+    Preferred,
+    /// Always this kind.
+    Kind(ErrorModelKind),
+}
+
+/// One fix located under a model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FixLocation {
+    /// The fix label.
+    pub fix: String,
+    /// Its bearings.
+    pub bearings: usize,
+    /// The model it was located under.
+    pub model: ErrorModel,
+    /// Does the credible region hold the truth? (`null`: no region, see `credible_error`.)
+    pub credible_holds: Option<bool>,
+    /// The credible region's area, m².
+    pub credible_area_m2: Option<f64>,
+    /// Why there is no credible region.
+    pub credible_error: Option<String>,
+    /// Distance from the posterior mode to the truth, m.
+    pub mode_miss_m: Option<f64>,
+    /// Does the calibrated-σ ellipse hold the truth? (`null`: a verdict, see `ellipse_error`.)
+    pub ellipse_holds: Option<bool>,
+    /// Its semi-major axis, m.
+    pub ellipse_semi_major_m: Option<f64>,
+    /// The verdict instead of an ellipse.
+    pub ellipse_error: Option<String>,
+    /// Distance from the plain least-squares fix (PLE, bearings as measured) to the truth, m.
+    pub least_squares_miss_m: Option<f64>,
+}
+
+/// A coverage count.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Coverage {
+    /// Fixes whose region held the truth.
+    pub holds: usize,
+    /// Fixes that got a region.
+    pub answered: usize,
+    /// Fixes in all.
+    pub fixes: usize,
+}
+
+fn coverage(fixes: &[FixLocation], pick: impl Fn(&FixLocation) -> Option<bool>) -> Coverage {
+    Coverage {
+        holds: fixes.iter().filter(|f| pick(f) == Some(true)).count(),
+        answered: fixes.iter().filter(|f| pick(f).is_some()).count(),
+        fixes: fixes.len(),
+    }
+}
+
+fn median_of(fixes: &[FixLocation], pick: impl Fn(&FixLocation) -> Option<f64>) -> Option<f64> {
+    let mut v: Vec<f64> = fixes.iter().filter_map(pick).collect();
+    (!v.is_empty()).then(|| median(&mut v))
+}
+
+/// Coverage and misses over a set of located fixes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HoldoutReport {
+    /// The stated probability of the regions.
+    pub level: f64,
+    /// Credible-region coverage.
+    pub credible: Coverage,
+    /// Calibrated-σ ellipse coverage.
+    pub ellipse: Coverage,
+    /// Median miss of the posterior mode, m.
+    pub median_mode_miss_m: Option<f64>,
+    /// Median miss of plain least squares, m.
+    pub median_least_squares_miss_m: Option<f64>,
+    /// Every fix.
+    pub fixes: Vec<FixLocation>,
+}
+
+impl HoldoutReport {
+    fn of(level: f64, fixes: Vec<FixLocation>) -> Self {
+        HoldoutReport {
+            level,
+            credible: coverage(&fixes, |f| f.credible_holds),
+            ellipse: coverage(&fixes, |f| f.ellipse_holds),
+            median_mode_miss_m: median_of(&fixes, |f| f.mode_miss_m),
+            median_least_squares_miss_m: median_of(&fixes, |f| f.least_squares_miss_m),
+            fixes,
+        }
+    }
+}
+
+/// The bearings of one fix in a local frame at its first observer: (LOBs as measured, the
+/// truth).
+fn fix_lobs(bearings: &[&BearingError], bias_deg: f64, sigma_deg: f64) -> Option<(Vec<Lob>, Point)> {
+    let first = bearings.first()?;
+    let origin = LatLon::new(first.observer[0], first.observer[1]).ok()?;
+    let frame = LocalFrame::new(origin).ok()?;
+    let eps = HalfWidth::from_deg(45.0).ok()?;
+    let mut lobs = Vec::with_capacity(bearings.len());
+    for b in bearings {
+        let at = LatLon::new(b.observer[0], b.observer[1]).ok()?;
+        let bearing: Angle =
+            frame.bearing_at(at, Azimuth::from_deg(b.measured_azimuth_deg - bias_deg));
+        lobs.push(Lob::with_sigma(frame.to_local(at), bearing, eps, sigma_deg.to_radians()).ok()?);
+    }
+    let truth = frame.to_local(LatLon::new(first.emitter[0], first.emitter[1]).ok()?);
+    Some((lobs, truth))
+}
+
+/// Locate one fix (its bearings) under `model` with `prior`, at `level` (see the
+/// [module docs](self)); `grid` cells per side of the credible region's grid.
+#[must_use]
+pub fn locate_fix(
+    fix: &str,
+    bearings: &[&BearingError],
+    model: &ErrorModel,
+    prior: Prior,
+    level: f64,
+    grid: usize,
+) -> FixLocation {
+    let mut out = FixLocation {
+        fix: fix.to_string(),
+        bearings: bearings.len(),
+        model: *model,
+        credible_holds: None,
+        credible_area_m2: None,
+        credible_error: None,
+        mode_miss_m: None,
+        ellipse_holds: None,
+        ellipse_semi_major_m: None,
+        ellipse_error: None,
+        least_squares_miss_m: None,
+    };
+    let (Some((raw, truth)), Some((corrected, _))) = (
+        fix_lobs(bearings, 0.0, model.sigma_deg),
+        fix_lobs(bearings, model.bias_deg, model.sigma_deg),
+    ) else {
+        out.credible_error = Some("invalid positions".to_string());
+        return out;
+    };
+    let options = CredibleOptions { level, prior, grid };
+    match credible_region(model, &raw, &options) {
+        Ok(c) => record_credible(&mut out, &c, model, &raw, truth),
+        Err(e) => out.credible_error = Some(e.to_string()),
+    }
+    let ellipse_options = ConfidenceOptions {
+        level,
+        sigma: SigmaSource::Given,
+    };
+    match fix_confidence(&corrected, &[], Estimator::Stansfield, &ellipse_options) {
+        Ok(c) => {
+            let d = truth - c.ellipse.center;
+            let inside = c
+                .covariance
+                .try_inverse()
+                .map(|inv| (d.transpose() * inv * d)[(0, 0)] <= c.scale * c.scale);
+            out.ellipse_holds = inside;
+            out.ellipse_semi_major_m = Some(c.ellipse.semi_major_m);
+        }
+        Err(e) => out.ellipse_error = Some(format!("unreliable: {}", e.status())),
+    }
+    out.least_squares_miss_m = ple(&raw).ok().map(|p| (p.position - truth).norm());
+    out
+}
+
+fn record_credible(out: &mut FixLocation, c: &CredibleRegion, model: &ErrorModel, lobs: &[Lob], truth: Point) {
+    out.credible_holds = Some(c.contains(model, lobs, truth));
+    out.credible_area_m2 = Some(c.area_m2);
+    out.mode_miss_m = Some((Point::new(c.mode[0], c.mode[1]) - truth).norm());
+}
+
+/// Leave one fix out: each fix located under the model fitted to the others (`choice`), with
+/// the prior's max range `range_factor` × the training fixes' largest range.
+#[must_use]
+pub fn leave_one_out(
+    errors: &[BearingError],
+    choice: ModelChoice,
+    range_factor: f64,
+    level: f64,
+    grid: usize,
+) -> HoldoutReport {
+    let fixes = fixes_of(errors);
+    let mut located = Vec::with_capacity(fixes.len());
+    for (held, (name, idx)) in fixes.iter().enumerate() {
+        let train: Vec<&BearingError> = fixes
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != held)
+            .flat_map(|(_, (_, v))| v.iter().map(|i| &errors[*i]))
+            .collect();
+        let e: Vec<f64> = train.iter().map(|b| b.error_deg).collect();
+        let model = match choice {
+            ModelChoice::Preferred => compare_models(&e).map(|c| c.best().model),
+            ModelChoice::Kind(k) => fit(&e, k).map(|f| f.model),
+        };
+        let bearings: Vec<&BearingError> = idx.iter().map(|i| &errors[*i]).collect();
+        let Ok(model) = model else {
+            continue;
+        };
+        let max_range = train.iter().map(|b| b.range_m).fold(0.0, f64::max);
+        let prior = Prior {
+            max_range_m: range_factor * max_range,
+        };
+        located.push(locate_fix(name, &bearings, &model, prior, level, grid));
+    }
+    HoldoutReport::of(level, located)
+}
+
+/// Draw an error from `model`, degrees (portable: the uniform tail, else the normal).
+#[must_use]
+pub fn draw_error_deg(model: &ErrorModel, rng: &mut SimRng) -> f64 {
+    let tail = rng.uniform();
+    let z = rng.gaussian();
+    let u = rng.uniform_range(-180.0, 180.0);
+    if tail < model.outlier_fraction {
+        u
+    } else {
+        wrap_deg(model.bias_deg + model.sigma_deg * z)
+    }
+}
+
+/// `count` synthetic fixes: fix i has the geometry (observers, emitter) of real fix
+/// i mod (number of fixes) and errors drawn from `model` (seeded); each is located under
+/// `model` with `prior`.
+#[must_use]
+pub fn synthetic_coverage(
+    geometry: &[BearingError],
+    model: &ErrorModel,
+    prior: Prior,
+    count: usize,
+    seed: u64,
+    level: f64,
+    grid: usize,
+) -> HoldoutReport {
+    let fixes = fixes_of(geometry);
+    let mut rng = SimRng::new(seed, 1);
+    let mut located = Vec::with_capacity(count);
+    if fixes.is_empty() {
+        return HoldoutReport::of(level, located);
+    }
+    for i in 0..count {
+        let (name, idx) = &fixes[i % fixes.len()];
+        let drawn: Vec<BearingError> = idx
+            .iter()
+            .map(|k| {
+                let b = &geometry[*k];
+                let e = draw_error_deg(model, &mut rng);
+                BearingError {
+                    measured_azimuth_deg: (b.true_azimuth_deg + e).rem_euclid(360.0),
+                    error_deg: e,
+                    ..b.clone()
+                }
+            })
+            .collect();
+        let refs: Vec<&BearingError> = drawn.iter().collect();
+        located.push(locate_fix(&format!("{name}#{i}"), &refs, model, prior, level, grid));
+    }
+    HoldoutReport::of(level, located)
+}
