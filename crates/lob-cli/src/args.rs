@@ -253,6 +253,13 @@ pub struct ReplayArgs {
     /// Wedge half-width ε, degrees (a row's `epsilon_deg` column overrides it).
     #[arg(long)]
     pub epsilon_deg: Option<f64>,
+    /// A calibrated error model (`lob-cli calibrate --out`): bearings corrected by its bias,
+    /// the ellipse with its σ, ε its ε(p) unless given, and a credible region per target.
+    #[arg(long, value_name = "FILE")]
+    pub error_model: Option<PathBuf>,
+    /// The device's σ floor, degrees: the confidence ellipse's σ is never below it.
+    #[arg(long, default_value_t = lob_io::confidence::DEFAULT_DEVICE_SIGMA_DEG)]
+    pub device_sigma_deg: f64,
     /// Bearing convention of the log.
     #[arg(long, value_enum, default_value = "azimuth")]
     pub bearing_convention: BearingConvention,

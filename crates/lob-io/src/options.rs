@@ -90,6 +90,9 @@ pub struct ReplayOptions {
     /// σ of the confidence ellipse: `estimated` from the residuals (default) or `given` (the
     /// rows' `sigma_deg`, else ε/3, is the noise).
     pub sigma: SigmaSource,
+    /// The device's σ floor, degrees: the confidence ellipse's σ is never below it (default
+    /// [`DEFAULT_DEVICE_SIGMA_DEG`](crate::confidence::DEFAULT_DEVICE_SIGMA_DEG) = 1°).
+    pub device_sigma_deg: f64,
 }
 
 impl Default for ReplayOptions {
@@ -108,6 +111,7 @@ impl Default for ReplayOptions {
             uere_m: None,
             position_sigma_k: DEFAULT_POSITION_SIGMA_K,
             declination_deg: None,
+            device_sigma_deg: crate::confidence::DEFAULT_DEVICE_SIGMA_DEG,
             confidence_level: DEFAULT_CONFIDENCE_LEVEL,
             sigma: SigmaSource::Estimated,
         }
@@ -177,6 +181,15 @@ impl ReplayOptions {
                     "--epsilon-deg {e} is out of range: must satisfy 0 < ε < 90"
                 ));
             }
+        }
+        if !(self.device_sigma_deg.is_finite()
+            && self.device_sigma_deg >= 0.0
+            && self.device_sigma_deg < 90.0)
+        {
+            return bad(format!(
+                "--device-sigma-deg {} must satisfy 0 ≤ σ < 90",
+                self.device_sigma_deg
+            ));
         }
         if let Some(d) = self.near_field_m {
             if !(d.is_finite() && d >= 0.0) {

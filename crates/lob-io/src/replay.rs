@@ -4,7 +4,7 @@
 //! the device has a near-field distance) near-field rows are kept out and listed; nothing
 //! is dropped silently.
 
-use crate::confidence::confidence_ellipse;
+use crate::confidence::confidence_ellipse_with_floor;
 use crate::log::{compact_rows, Log, LogFormat, LogRow};
 use crate::options::{frame_at, BearingConvention, ReplayError, ReplayOptions};
 use crate::report::{FinalReport, ReplayReport, RowReport};
@@ -553,7 +553,9 @@ fn final_of(
         .filter(|l| l.status == LobStatus::Active)
         .count();
     let estimate = track.point_estimate().map(|e| xy(e.position));
-    let confidence = estimate.map(|_| confidence_ellipse(track, o.confidence_level, o.sigma));
+    let confidence = estimate.map(|_| {
+        confidence_ellipse_with_floor(track, o.confidence_level, o.sigma, o.device_sigma_deg)
+    });
     let verts: Vec<[f64; 2]> = track.region().vertices().iter().map(|v| xy(*v)).collect();
     FinalReport {
         target: name.to_string(),
@@ -574,6 +576,7 @@ fn final_of(
         region_latlon: verts.iter().map(|v| latlon(frame, *v)).collect(),
         region: verts,
         confidence_ellipse: confidence.and_then(Result::ok),
+        credible_region: None,
         inconsistent: rows
             .iter()
             .filter(|r| r.target == name && r.status == "inconsistent")

@@ -115,6 +115,9 @@ pub struct FinalReport {
     pub region_latlon: Vec<[f64; 2]>,
     /// The estimator's confidence ellipse, when the estimator succeeded.
     pub confidence_ellipse: Option<ConfidenceEllipse>,
+    /// The credible region under an error model (`replay --error-model`; absent without).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub credible_region: Option<crate::credible::CredibleRegion>,
     /// Rows of this target flagged inconsistent (1-based data rows).
     pub inconsistent: Vec<usize>,
 }
@@ -230,6 +233,18 @@ impl ReplayReport {
                     c.semi_minor,
                     c.orientation_deg,
                     c.basis
+                );
+            }
+            if let Some(c) = &t.credible_region {
+                let _ = writeln!(
+                    o,
+                    "          {:.0} % credible region: {:.0} m² in {} polygon(s), mode ({:.1}, {:.1}) m — {}",
+                    c.level * 100.0,
+                    c.area_m2,
+                    c.polygons.len(),
+                    c.mode[0],
+                    c.mode[1],
+                    c.guarantee
                 );
             }
         }

@@ -7,6 +7,8 @@ use crate::output;
 use clap::Args;
 use lob_io::calibration::plot::{error_range_svg, histogram_svg};
 use lob_io::calibration::{calibrate, BootstrapOptions, CalibrateError, CalibrateOptions, Truth};
+use lob_core::calibration::ErrorModelKind;
+use lob_io::calibration::holdout::ModelChoice;
 use lob_io::log::ReadOptions;
 use std::path::PathBuf;
 
@@ -53,6 +55,10 @@ pub struct CalibrateArgs {
     /// fitted model) and count how often the credible region holds the truth.
     #[arg(long, value_name = "N")]
     pub synthetic: Option<u32>,
+    /// The model to use: `preferred` (the lower AIC), `wrapped_normal` or
+    /// `wrapped_normal_uniform`.
+    #[arg(long, default_value = "preferred")]
+    pub model: String,
     /// Probability of the credible regions and ellipses of --leave-one-out and --synthetic.
     #[arg(long, default_value_t = 0.95)]
     pub level: f64,
@@ -99,6 +105,19 @@ fn options(a: &CalibrateArgs) -> Result<CalibrateOptions, CliError> {
         max_range_m: a.max_range_m,
         leave_one_out: a.leave_one_out.then_some(a.level),
         synthetic: a.synthetic.map(|n| n as usize),
+        model: match a.model.as_str() {
+            "preferred" => ModelChoice::Preferred,
+            name => ModelChoice::Kind(
+                ErrorModelKind::ALL
+                    .into_iter()
+                    .find(|k| k.name() == name)
+                    .ok_or_else(|| {
+                        CliError::Usage(format!(
+                            "--model {name}: expected preferred, wrapped_normal or wrapped_normal_uniform"
+                        ))
+                    })?,
+            ),
+        },
         ..CalibrateOptions::default()
     })
 }

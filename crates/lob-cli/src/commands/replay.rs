@@ -38,6 +38,7 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
         declination_deg: a.declination_deg,
         confidence_level: a.confidence,
         sigma: a.sigma,
+        device_sigma_deg: a.device_sigma_deg,
         ..ReplayOptions::default()
     };
     options.validate()?;
@@ -80,7 +81,14 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let options = options(a)?;
     let log = lob_io::log::load_with(&a.log, &read_options(a)?)?;
     let name = a.log.display().to_string();
-    let report = lob_io::replay(&name, &log, &options)?;
+    let report = match &a.error_model {
+        Some(path) => {
+            let model = lob_io::calibration::load_error_model(path)
+                .map_err(|e| CliError::Calibration(e.to_string()))?;
+            lob_io::calibration::replay_with_model(&name, &log, &options, &model)?
+        }
+        None => lob_io::replay(&name, &log, &options)?,
+    };
     let written = match &a.out {
         Some(dir) => write_outputs(&report, dir, a.force)?,
         None => Vec::new(),

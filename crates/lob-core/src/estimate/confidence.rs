@@ -176,6 +176,43 @@ pub struct ConfidenceEllipse {
     pub estimator: Estimator,
 }
 
+/// The default device σ floor, degrees: without an error model, the σ of a confidence
+/// ellipse (stated or estimated from the residuals) is never taken below this. Identical or
+/// integer-rounded bearings have residuals of zero, which is not a σ of zero.
+pub const DEFAULT_DEVICE_SIGMA_DEG: f64 = 1.0;
+
+impl ConfidenceEllipse {
+    /// The 1σ bearing error this ellipse assumed, radians: the estimated σ, or the RMS of the
+    /// LOBs' stated σ (`stated_rms_rad`) for a given σ.
+    #[must_use]
+    pub fn sigma_used_rad(&self, stated_rms_rad: f64) -> f64 {
+        match self.sigma {
+            SigmaUsed::Given => stated_rms_rad,
+            SigmaUsed::Estimated { sigma_rad, .. } => sigma_rad,
+        }
+    }
+
+    /// The ellipse with its σ raised to at least `floor_rad` (the device's σ floor): the
+    /// covariance scaled by (floor/σ)² and the axes by floor/σ when σ is below it
+    /// (`stated_rms_rad` as in [`Self::sigma_used_rad`]). The scaling also grows the
+    /// sensor-position term, which only errs on the large side. Returns whether it was raised.
+    pub fn with_sigma_floor(&mut self, floor_rad: f64, stated_rms_rad: f64) -> bool {
+        let sigma = self.sigma_used_rad(stated_rms_rad);
+        if !(floor_rad > 0.0) || sigma >= floor_rad {
+            return false;
+        }
+        let ratio = floor_rad / sigma.max(floor_rad * 1e-12);
+        self.covariance *= ratio * ratio;
+        self.ellipse.semi_major_m *= ratio;
+        self.ellipse.semi_minor_m *= ratio;
+        if let SigmaUsed::Estimated { sigma_rad, scale } = &mut self.sigma {
+            *scale *= ratio;
+            *sigma_rad = floor_rad;
+        }
+        true
+    }
+}
+
 /// Why a fix has no confidence ellipse: the reliability verdict (SPEC §6).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]

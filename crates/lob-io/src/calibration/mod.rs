@@ -17,12 +17,14 @@
 //!   Python's `to_dict()`).
 
 pub mod bootstrap;
+pub mod calibrated_replay;
 pub mod fit;
 pub mod holdout;
 pub mod model_file;
 pub mod plot;
 pub mod report;
 
+pub use calibrated_replay::replay_with_model;
 pub use bootstrap::{bootstrap, BootstrapOptions, BootstrapSummary, Interval};
 pub use fit::{compare_models, fit, FitError, FittedModel, ModelComparison};
 pub use model_file::{load_error_model, ErrorModelFile, ModelFileError};

@@ -39,6 +39,9 @@ pub struct CalibrateOptions {
     /// Also locate this many synthetic fixes (real geometry, errors drawn from the preferred
     /// model, seeded by the bootstrap seed) at the leave-one-out level (else 0.95).
     pub synthetic: Option<usize>,
+    /// The model the report, the file and the checks use: the one AIC prefers (default) or
+    /// a kind.
+    pub model: ModelChoice,
     /// Cells per side of the credible region's grid.
     pub grid: usize,
 }
@@ -54,6 +57,7 @@ impl Default for CalibrateOptions {
             max_range_m: None,
             leave_one_out: None,
             synthetic: None,
+            model: ModelChoice::Preferred,
             grid: crate::credible::DEFAULT_GRID,
         }
     }
@@ -102,7 +106,7 @@ pub struct CalibrationReport {
     pub summary: ErrorSummary,
     /// The models fitted and which the likelihood (AIC) prefers.
     pub comparison: ModelComparison,
-    /// The preferred model.
+    /// The model used (the preferred one unless a kind was asked for).
     pub model: ErrorModel,
     /// Bootstrap intervals over fixes, one per model kind.
     pub bootstrap: Vec<BootstrapSummary>,
@@ -221,7 +225,10 @@ pub fn calibrate(
     let fixes = fixes_of(&errors);
     let e: Vec<f64> = errors.iter().map(|b| b.error_deg).collect();
     let comparison = compare_models(&e)?;
-    let model = comparison.best().model;
+    let model = match options.model {
+        ModelChoice::Preferred => comparison.best().model,
+        ModelChoice::Kind(k) => comparison.fit_of(k).unwrap_or(comparison.best()).model,
+    };
     let by_fix: Vec<Vec<f64>> = fixes
         .iter()
         .map(|(_, idx)| idx.iter().map(|i| errors[*i].error_deg).collect())
@@ -250,7 +257,7 @@ pub fn calibrate(
     let leave_one_out = options.leave_one_out.map(|level| {
         leave_one_out(
             &errors,
-            ModelChoice::Preferred,
+            options.model,
             DEFAULT_RANGE_FACTOR,
             level,
             options.grid,
