@@ -1,6 +1,7 @@
 //! Python bindings for lob: the native module `lobcore._lobcore` behind the Python package
 //! `lobcore` (SPEC §9). Thin: conversions live in [`convert`], exceptions in [`errors`];
 //! every other module wraps one core area.
+mod calibrate;
 mod convert;
 mod ellipse;
 mod errors;
@@ -47,6 +48,8 @@ fn _lobcore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<replay::PyReplayResult>()?;
     m.add_function(wrap_pyfunction!(replay::replay_path, m)?)?;
     m.add_function(wrap_pyfunction!(replay::replay_table, m)?)?;
+    m.add_class::<calibrate::PyCalibrationResult>()?;
+    m.add_function(wrap_pyfunction!(calibrate::calibrate_path, m)?)?;
     track::register(m)?;
     Ok(())
 }

@@ -19,7 +19,7 @@ use pyo3::types::{PyBool, PyDict, PyString};
 use crate::errors::{guard, input_error, with_attrs, InternalError, LogFileError};
 
 /// The keys `options` may hold (the keywords of `lobcore.replay`).
-const KEYS: [&str; 19] = [
+const KEYS: [&str; 21] = [
     "epsilon_deg",
     "bearing_convention",
     "origin",
@@ -39,6 +39,8 @@ const KEYS: [&str; 19] = [
     "sigma",
     "columns",
     "strict_columns",
+    "device_sigma_deg",
+    "error_model",
 ];
 
 fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Option<T>> {
@@ -119,6 +121,7 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(ReplayOptions, ReadOptions)> {
         declination_deg: get(d, "declination_deg")?,
         confidence_level: get(d, "confidence")?.unwrap_or(defaults.confidence_level),
         sigma,
+        device_sigma_deg: get(d, "device_sigma_deg")?.unwrap_or(defaults.device_sigma_deg),
         ..defaults
     };
     o.validate().map_err(replay_error)?;
@@ -142,7 +145,7 @@ fn replay_error(e: ReplayError) -> PyErr {
 }
 
 /// The [`LogFileError`] of a log that cannot be read, with every problem's position.
-fn log_error(e: LogError) -> PyErr {
+pub(crate) fn log_error(e: LogError) -> PyErr {
     let problems: Vec<_> = e.problems().to_vec();
     let err = LogFileError::new_err(e.to_string());
     with_attrs(err, |x| {
@@ -166,9 +169,30 @@ fn log_error(e: LogError) -> PyErr {
     })
 }
 
-fn run(py: Python<'_>, name: &str, log: Log, o: &ReplayOptions) -> PyResult<PyReplayResult> {
+/// The error-model file named by the `error_model` option, read and checked.
+fn error_model(d: &Bound<'_, PyDict>) -> PyResult<Option<lob_io::calibration::ErrorModelFile>> {
+    get::<String>(d, "error_model")?
+        .map(|p| lob_io::calibration::load_error_model(std::path::Path::new(&p)))
+        .transpose()
+        .map_err(|e| input_error(e.to_string()))
+}
+
+fn run(
+    py: Python<'_>,
+    name: &str,
+    log: Log,
+    o: &ReplayOptions,
+    model: Option<&lob_io::calibration::ErrorModelFile>,
+) -> PyResult<PyReplayResult> {
     let report = py
-        .detach(|| guard(|| Ok(lob_io::replay(name, &log, o))))?
+        .detach(|| {
+            guard(|| {
+                Ok(match model {
+                    Some(m) => lob_io::calibration::replay_with_model(name, &log, o, m),
+                    None => lob_io::replay(name, &log, o),
+                })
+            })
+        })?
         .map_err(replay_error)?;
     Ok(PyReplayResult { report })
 }
@@ -184,7 +208,7 @@ pub fn replay_path(
     let log = py
         .detach(|| guard(|| Ok(lob_io::log::load_with(std::path::Path::new(path), &read))))?
         .map_err(log_error)?;
-    run(py, path, log, &o)
+    run(py, path, log, &o, error_model(options)?.as_ref())
 }
 
 fn cell(v: &Bound<'_, PyAny>) -> PyResult<Cell> {
@@ -222,7 +246,7 @@ pub fn replay_table(
         .map(|c| c.iter().map(cell).collect::<PyResult<Vec<_>>>())
         .collect::<PyResult<Vec<_>>>()?;
     let log = lob_io::log::from_table(name, &headers, &cells, &read).map_err(log_error)?;
-    run(py, name, log, &o)
+    run(py, name, log, &o, error_model(options)?.as_ref())
 }
 
 /// The result of `lobcore.replay`: `to_dict()` is the CLI's `replay --format json`.

@@ -58,6 +58,7 @@ from ._lobcore import (
     stansfield,
 )
 from .montecarlo import MonteCarloResult, monte_carlo
+from .calibrate import CalibrationResult, calibrate
 from .replay import replay
 from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
@@ -88,6 +89,8 @@ __all__ = [
     "LogFileError",
     "ReplayResult",
     "replay",
+    "calibrate",
+    "CalibrationResult",
     "Crlb",
     "Ellipse",
     "Estimate",

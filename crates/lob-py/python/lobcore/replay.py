@@ -72,6 +72,8 @@ def replay(
     columns: Mapping[str, str] | None = None,
     strict_columns: bool = False,
     name: str | None = None,
+    device_sigma_deg: float = 1.0,
+    error_model: str | os.PathLike[str] | None = None,
 ) -> ReplayResult:
     """Localize the emitter(s) of a recorded log; every row gets a status.
 
@@ -86,6 +88,11 @@ def replay(
     ``hdop`` × ``uere_m`` overrides it); ``declination_deg`` turns magnetic bearings true. Rows farther than 200 km
     from ``origin`` (default: the first row) are an :class:`InputError` unless
     ``allow_far_origin`` (then a warning: the local frame distorts them).
+
+    ``device_sigma_deg`` is the floor of the confidence ellipse's σ (default 1°);
+    ``error_model`` an error-model file of :func:`lobcore.calibrate` (bearings corrected by its
+    bias, the ellipse with its σ, ε its ε(confidence) unless given, and a ``credible_region``
+    per target; docs/confidence.md).
 
     Raises :class:`InputError` for an option out of range and :class:`LogFileError` for a
     log that cannot be read (with ``row``, ``line``, ``column``).
@@ -110,6 +117,8 @@ def replay(
         "sigma": sigma,
         "columns": dict(columns) if columns is not None else None,
         "strict_columns": strict_columns,
+        "device_sigma_deg": device_sigma_deg,
+        "error_model": os.fspath(error_model) if error_model is not None else None,
     }
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)
