@@ -496,7 +496,10 @@ mod tests {
         let b = Angle::of_vector(truth.x, truth.y).rad() - 10f64.to_radians();
         let lob = Lob::new(s, Angle::from_rad(b), eps).unwrap();
         assert!((azimuth_error_deg(&lob, truth) - 10.0).abs() < 1e-9);
-        assert_eq!(ln_likelihood_at(&m, &lobs, lobs[0].position), f64::NEG_INFINITY);
+        assert_eq!(
+            ln_likelihood_at(&m, &lobs, lobs[0].position),
+            f64::NEG_INFINITY
+        );
     }
 
     #[test]

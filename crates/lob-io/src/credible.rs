@@ -213,8 +213,14 @@ pub fn credible_region(
             bl = (bl.0.min(i), bl.1.min(j));
             bh = (bh.0.max(i), bh.1.max(j));
         }
-        let (i0, j0) = (bl.0.saturating_sub(ZOOM_MARGIN), bl.1.saturating_sub(ZOOM_MARGIN));
-        let (i1, j1) = ((bh.0 + 1 + ZOOM_MARGIN).min(n), (bh.1 + 1 + ZOOM_MARGIN).min(n));
+        let (i0, j0) = (
+            bl.0.saturating_sub(ZOOM_MARGIN),
+            bl.1.saturating_sub(ZOOM_MARGIN),
+        );
+        let (i1, j1) = (
+            (bh.0 + 1 + ZOOM_MARGIN).min(n),
+            (bh.1 + 1 + ZOOM_MARGIN).min(n),
+        );
         let cells_side = (i1 - i0).max(j1 - j0);
         if region_cells >= MIN_REGION_CELLS || level_no >= MAX_LEVELS || 2 * cells_side > n {
             let chosen = &order[..region_cells];
@@ -274,7 +280,9 @@ impl CredibleRegion {
 /// The outline of a set of grid cells: rings of boundary edges, each cell counter-clockwise.
 fn outline(grid: &Grid, set: &std::collections::HashSet<usize>) -> Vec<Vec<[f64; 2]>> {
     let n = grid.n as i64;
-    let has = |i: i64, j: i64| i >= 0 && j >= 0 && i < n && j < n && set.contains(&((j * n + i) as usize));
+    let has = |i: i64, j: i64| {
+        i >= 0 && j >= 0 && i < n && j < n && set.contains(&((j * n + i) as usize))
+    };
     // Directed edges between lattice vertices (i, j), the region on the left.
     let mut next: HashMap<(i64, i64), Vec<(i64, i64)>> = HashMap::new();
     let mut cells: Vec<usize> = set.iter().copied().collect();
@@ -381,10 +389,16 @@ mod tests {
     fn region_holds_the_truth_its_outline_matches_its_area() {
         let model = ErrorModel::wrapped_normal_uniform(0.0, 10.0, 0.1).unwrap();
         let truth = Point::new(0.0, 0.0);
-        let lobs = lobs_toward(truth, &[(-400.0, -300.0), (500.0, -200.0), (100.0, 450.0)], &[3.0, -5.0, 2.0]);
+        let lobs = lobs_toward(
+            truth,
+            &[(-400.0, -300.0), (500.0, -200.0), (100.0, 450.0)],
+            &[3.0, -5.0, 2.0],
+        );
         let o = CredibleOptions {
             level: 0.95,
-            prior: Prior { max_range_m: 1500.0 },
+            prior: Prior {
+                max_range_m: 1500.0,
+            },
             grid: 64,
         };
         let c = credible_region(&model, &lobs, &o).unwrap();
@@ -392,7 +406,11 @@ mod tests {
         assert!(!c.contains(&model, &lobs, Point::new(5000.0, 0.0)));
         assert!(c.cells >= MIN_REGION_CELLS || c.cell_m < 20.0, "{c:?}");
         let area: f64 = c.polygons.iter().map(|r| shoelace(r)).sum();
-        assert!((area - c.area_m2).abs() < 1e-6 * c.area_m2, "{area} {}", c.area_m2);
+        assert!(
+            (area - c.area_m2).abs() < 1e-6 * c.area_m2,
+            "{area} {}",
+            c.area_m2
+        );
         // A higher level is a larger region.
         let c99 = credible_region(&model, &lobs, &CredibleOptions { level: 0.99, ..o }).unwrap();
         assert!(c99.area_m2 > c.area_m2);
@@ -404,6 +422,9 @@ mod tests {
             prior: Prior { max_range_m: 100.0 },
             ..o
         };
-        assert!(matches!(credible_region(&model, &lobs, &far), Err(CredibleError::EmptyPrior { .. })));
+        assert!(matches!(
+            credible_region(&model, &lobs, &far),
+            Err(CredibleError::EmptyPrior { .. })
+        ));
     }
 }

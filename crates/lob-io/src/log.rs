@@ -465,7 +465,11 @@ fn check_row(ctx: &mut Ctx<'_>, r: &LogRow, idx: &dyn Fn(&str) -> Option<usize>)
         ctx.problem(
             r.row,
             r.line,
-            idx(if r.true_lat.is_some() { "true_lon" } else { "true_lat" }),
+            idx(if r.true_lat.is_some() {
+                "true_lon"
+            } else {
+                "true_lat"
+            }),
             "true_lat and true_lon come together (the emitter's surveyed position)".to_string(),
             "half a truth",
         );
@@ -566,13 +570,19 @@ fn check_row(ctx: &mut Ctx<'_>, r: &LogRow, idx: &dyn Fn(&str) -> Option<usize>)
             );
         }
     }
-    for (name, value, limit) in [("true_lat", r.true_lat, 90.0), ("true_lon", r.true_lon, 180.0)] {
+    for (name, value, limit) in [
+        ("true_lat", r.true_lat, 90.0),
+        ("true_lon", r.true_lon, 180.0),
+    ] {
         if value.is_some_and(|v| !(-limit..=limit).contains(&v)) {
             ctx.problem(
                 r.row,
                 r.line,
                 idx(name),
-                format!("{name} = {} is out of range [-{limit}, {limit}]", value.unwrap_or(0.0)),
+                format!(
+                    "{name} = {} is out of range [-{limit}, {limit}]",
+                    value.unwrap_or(0.0)
+                ),
                 "truth out of range",
             );
         }

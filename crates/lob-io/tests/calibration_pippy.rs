@@ -14,7 +14,12 @@ fn pippy() -> (String, lob_io::log::Log) {
     let text = std::fs::read_to_string(&copy).expect("the shipped copy");
     let shared = here.join("../../../shared/data/df-trials/pippy-park-2018.csv");
     if let Ok(original) = std::fs::read_to_string(&shared) {
-        assert_eq!(text, original, "tests/data copy differs from {}", shared.display());
+        assert_eq!(
+            text,
+            original,
+            "tests/data copy differs from {}",
+            shared.display()
+        );
     }
     let log = lob_io::log::parse("pippy-park-2018.csv", &text).expect("the log reads");
     ("pippy-park-2018.csv".to_string(), log)
@@ -52,10 +57,17 @@ fn the_mixture_is_preferred_and_its_epsilon_is_wide() {
 #[test]
 fn leave_one_fix_out_coverage() {
     let (name, log) = pippy();
-    let r = calibrate(&name, &log, &CalibrateOptions {
-        bootstrap: BootstrapOptions { resamples: 1, ..BootstrapOptions::default() },
-        ..CalibrateOptions::default()
-    })
+    let r = calibrate(
+        &name,
+        &log,
+        &CalibrateOptions {
+            bootstrap: BootstrapOptions {
+                resamples: 1,
+                ..BootstrapOptions::default()
+            },
+            ..CalibrateOptions::default()
+        },
+    )
     .unwrap();
     let grid = lob_io::credible::DEFAULT_GRID;
     // The figures of docs/confidence.md.

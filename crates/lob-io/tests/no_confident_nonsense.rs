@@ -24,7 +24,10 @@ fn log_of(rows: &[([f64; 2], f64)]) -> log::Log {
 }
 
 fn azimuth_to(from: [f64; 2], to: [f64; 2]) -> f64 {
-    (to[0] - from[0]).atan2(to[1] - from[1]).to_degrees().rem_euclid(360.0)
+    (to[0] - from[0])
+        .atan2(to[1] - from[1])
+        .to_degrees()
+        .rem_euclid(360.0)
 }
 
 fn options() -> ReplayOptions {
@@ -48,18 +51,29 @@ fn repeated_identical_bearings_get_a_verdict() {
         }
         let r = replay("degenerate.csv", &log_of(&rows), &options()).unwrap();
         let t = &r.targets[0];
-        assert!(t.confidence_ellipse.is_none(), "{stations}: {:?}", t.confidence_ellipse);
         assert!(
-            t.estimator_status.starts_with("unreliable: repeated_bearings"),
+            t.confidence_ellipse.is_none(),
+            "{stations}: {:?}",
+            t.confidence_ellipse
+        );
+        assert!(
+            t.estimator_status
+                .starts_with("unreliable: repeated_bearings"),
             "{stations}: {}",
             t.estimator_status
         );
     }
     // The same rows once each: an ellipse, its σ at least the device floor (1°).
     let sensors = [[0.0, 0.0], [800.0, 100.0], [100.0, 1400.0]];
-    let rows: Vec<_> = sensors.iter().map(|s| (*s, azimuth_to(*s, emitter).round())).collect();
+    let rows: Vec<_> = sensors
+        .iter()
+        .map(|s| (*s, azimuth_to(*s, emitter).round()))
+        .collect();
     let r = replay("once.csv", &log_of(&rows), &options()).unwrap();
-    let c = r.targets[0].confidence_ellipse.as_ref().expect("an ellipse");
+    let c = r.targets[0]
+        .confidence_ellipse
+        .as_ref()
+        .expect("an ellipse");
     assert!(c.sigma_deg.unwrap() >= 1.0 - 1e-12, "{c:?}");
     assert!(c.semi_minor > 1.0, "{c:?}");
 }
@@ -69,9 +83,15 @@ fn exact_bearings_keep_the_device_sigma_floor() {
     // Exact bearings: zero residuals; the ellipse is that of σ = the floor, not 2e-11 m.
     let emitter = [300.0, 700.0];
     let sensors = [[0.0, 0.0], [800.0, 100.0], [100.0, 1400.0], [-500.0, 600.0]];
-    let rows: Vec<_> = sensors.iter().map(|s| (*s, azimuth_to(*s, emitter))).collect();
+    let rows: Vec<_> = sensors
+        .iter()
+        .map(|s| (*s, azimuth_to(*s, emitter)))
+        .collect();
     let r = replay("exact.csv", &log_of(&rows), &options()).unwrap();
-    let c = r.targets[0].confidence_ellipse.as_ref().expect("an ellipse");
+    let c = r.targets[0]
+        .confidence_ellipse
+        .as_ref()
+        .expect("an ellipse");
     assert!((c.sigma_deg.unwrap() - 1.0).abs() < 1e-9, "{c:?}");
     assert!(c.basis.contains("device σ floor"), "{}", c.basis);
     assert!(c.semi_minor > 5.0, "{c:?}");
@@ -83,7 +103,12 @@ fn exact_bearings_keep_the_device_sigma_floor() {
     let small = replay("exact.csv", &log_of(&rows), &o).unwrap();
     let s = small.targets[0].confidence_ellipse.as_ref().unwrap();
     assert!((s.semi_major / c.semi_major - 0.1).abs() < 1e-6);
-    assert!(ReplayOptions { device_sigma_deg: f64::NAN, ..options() }.validate().is_err());
+    assert!(ReplayOptions {
+        device_sigma_deg: f64::NAN,
+        ..options()
+    }
+    .validate()
+    .is_err());
 }
 
 #[test]
@@ -98,7 +123,11 @@ fn near_parallel_bearings_from_a_drive_east_get_a_verdict() {
     let r = replay("parallel.csv", &log_of(&rows), &options()).unwrap();
     let t = &r.targets[0];
     assert!(t.confidence_ellipse.is_none(), "{:?}", t.confidence_ellipse);
-    assert!(t.estimator_status.starts_with("unreliable: "), "{}", t.estimator_status);
+    assert!(
+        t.estimator_status.starts_with("unreliable: "),
+        "{}",
+        t.estimator_status
+    );
 }
 
 #[test]
@@ -107,7 +136,10 @@ fn an_estimate_outside_the_frame_gets_a_verdict() {
     // rule for rows, but the fix is beyond the frame's validity.
     let emitter = [0.0, 250_000.0];
     let sensors = [[-40_000.0, 0.0], [0.0, 0.0], [40_000.0, 0.0]];
-    let rows: Vec<_> = sensors.iter().map(|s| (*s, azimuth_to(*s, emitter))).collect();
+    let rows: Vec<_> = sensors
+        .iter()
+        .map(|s| (*s, azimuth_to(*s, emitter)))
+        .collect();
     // ε = 30°: the wedges overlap inside the default ±100 km search area.
     let o = ReplayOptions {
         epsilon_deg: Some(30.0),

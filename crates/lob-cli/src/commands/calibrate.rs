@@ -5,10 +5,10 @@ use crate::args::{BearingConvention, Format};
 use crate::error::CliError;
 use crate::output;
 use clap::Args;
-use lob_io::calibration::plot::{error_range_svg, histogram_svg};
-use lob_io::calibration::{calibrate, BootstrapOptions, CalibrateError, CalibrateOptions, Truth};
 use lob_core::calibration::ErrorModelKind;
 use lob_io::calibration::holdout::ModelChoice;
+use lob_io::calibration::plot::{error_range_svg, histogram_svg};
+use lob_io::calibration::{calibrate, BootstrapOptions, CalibrateError, CalibrateOptions, Truth};
 use lob_io::log::ReadOptions;
 use std::path::PathBuf;
 
@@ -87,7 +87,10 @@ fn options(a: &CalibrateArgs) -> Result<CalibrateOptions, CliError> {
         )));
     }
     if !(a.level > 0.0 && a.level < 1.0) {
-        return Err(CliError::Usage(format!("--level must satisfy 0 < p < 1, got {}", a.level)));
+        return Err(CliError::Usage(format!(
+            "--level must satisfy 0 < p < 1, got {}",
+            a.level
+        )));
     }
     Ok(CalibrateOptions {
         truth,
@@ -178,7 +181,8 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     };
     match a.format {
         Format::Json => crate::console::outln(
-            &serde_json::to_string_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?,
+            &serde_json::to_string_pretty(&report)
+                .map_err(|e| CliError::Internal(e.to_string()))?,
         )?,
         Format::Text => {
             let mut t = report.to_text();

@@ -151,7 +151,11 @@ mod tests {
         let fixes: Vec<Vec<f64>> = (0..20)
             .map(|i| {
                 let i = f64::from(i);
-                vec![(i * 7.3) % 20.0 - 10.0, (i * 3.1) % 16.0 - 8.0, (i * 5.7) % 24.0 - 12.0]
+                vec![
+                    (i * 7.3) % 20.0 - 10.0,
+                    (i * 3.1) % 16.0 - 8.0,
+                    (i * 5.7) % 24.0 - 12.0,
+                ]
             })
             .collect();
         let all: Vec<f64> = fixes.concat();

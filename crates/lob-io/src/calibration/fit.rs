@@ -304,7 +304,10 @@ mod tests {
         // Identical errors: σ stays at its floor instead of collapsing.
         let same = fit(&[5.0; 10], ErrorModelKind::WrappedNormal).unwrap();
         assert_eq!(same.model.sigma_deg, MIN_SIGMA_DEG);
-        assert!(matches!(fit(&[1.0, 2.0], ErrorModelKind::WrappedNormal), Err(FitError::TooFew { .. })));
+        assert!(matches!(
+            fit(&[1.0, 2.0], ErrorModelKind::WrappedNormal),
+            Err(FitError::TooFew { .. })
+        ));
         assert!(matches!(
             fit(&[1.0, f64::NAN, 2.0], ErrorModelKind::WrappedNormal),
             Err(FitError::NonFinite { index: 1 })

@@ -116,7 +116,11 @@ impl HoldoutReport {
 
 /// The bearings of one fix in a local frame at its first observer: (LOBs as measured, the
 /// truth).
-fn fix_lobs(bearings: &[&BearingError], bias_deg: f64, sigma_deg: f64) -> Option<(Vec<Lob>, Point)> {
+fn fix_lobs(
+    bearings: &[&BearingError],
+    bias_deg: f64,
+    sigma_deg: f64,
+) -> Option<(Vec<Lob>, Point)> {
     let first = bearings.first()?;
     let origin = LatLon::new(first.observer[0], first.observer[1]).ok()?;
     let frame = LocalFrame::new(origin).ok()?;
@@ -188,7 +192,13 @@ pub fn locate_fix(
     out
 }
 
-fn record_credible(out: &mut FixLocation, c: &CredibleRegion, model: &ErrorModel, lobs: &[Lob], truth: Point) {
+fn record_credible(
+    out: &mut FixLocation,
+    c: &CredibleRegion,
+    model: &ErrorModel,
+    lobs: &[Lob],
+    truth: Point,
+) {
     out.credible_holds = Some(c.contains(model, lobs, truth));
     out.credible_area_m2 = Some(c.area_m2);
     out.mode_miss_m = Some((Point::new(c.mode[0], c.mode[1]) - truth).norm());
@@ -278,7 +288,14 @@ pub fn synthetic_coverage(
             })
             .collect();
         let refs: Vec<&BearingError> = drawn.iter().collect();
-        located.push(locate_fix(&format!("{name}#{i}"), &refs, model, prior, level, grid));
+        located.push(locate_fix(
+            &format!("{name}#{i}"),
+            &refs,
+            model,
+            prior,
+            level,
+            grid,
+        ));
     }
     HoldoutReport::of(level, located)
 }

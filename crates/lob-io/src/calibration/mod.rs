@@ -24,8 +24,8 @@ pub mod model_file;
 pub mod plot;
 pub mod report;
 
-pub use calibrated_replay::replay_with_model;
 pub use bootstrap::{bootstrap, BootstrapOptions, BootstrapSummary, Interval};
+pub use calibrated_replay::replay_with_model;
 pub use fit::{compare_models, fit, FitError, FittedModel, ModelComparison};
 pub use model_file::{load_error_model, ErrorModelFile, ModelFileError};
 pub use report::{calibrate, CalibrateError, CalibrateOptions, CalibrationReport, ErrorSummary};
@@ -74,7 +74,9 @@ pub struct BearingError {
 #[non_exhaustive]
 pub enum CalibrationInputError {
     /// A row has no truth and none was given.
-    #[error("row {row} (line {line}): no true_lat,true_lon (give the columns or --emitter LAT,LON)")]
+    #[error(
+        "row {row} (line {line}): no true_lat,true_lon (give the columns or --emitter LAT,LON)"
+    )]
     NoTruth {
         /// 1-based data row.
         row: usize,
@@ -147,13 +149,12 @@ pub fn bearing_errors(
             line,
             what: "the observer",
         })?;
-        let at = LatLon::new(emitter[0], emitter[1]).map_err(|_| {
-            CalibrationInputError::Position {
+        let at =
+            LatLon::new(emitter[0], emitter[1]).map_err(|_| CalibrationInputError::Position {
                 row,
                 line,
                 what: "the emitter",
-            }
-        })?;
+            })?;
         let frame = LocalFrame::new(observer).map_err(|_| CalibrationInputError::Position {
             row,
             line,
@@ -170,7 +171,10 @@ pub fn bearing_errors(
             BearingConvention::Azimuth => r.bearing_deg,
             BearingConvention::Math => 90.0 - r.bearing_deg,
         } + declination;
-        let fix = r.target.clone().unwrap_or_else(|| DEFAULT_TARGET.to_string());
+        let fix = r
+            .target
+            .clone()
+            .unwrap_or_else(|| DEFAULT_TARGET.to_string());
         if let Some(first) = out.iter().find(|b| b.fix == fix) {
             let moved_m = LocalFrame::new(at)
                 .map(|f| {
@@ -239,7 +243,10 @@ mod tests {
     fn missing_or_moving_truth_is_refused() {
         let log = log::parse("c.csv", "lat,lon,bearing_deg\n47.0,8.0,5\n").unwrap();
         let err = bearing_errors(&log, Truth::Columns, BearingConvention::Azimuth, None);
-        assert!(matches!(err, Err(CalibrationInputError::NoTruth { row: 1, .. })));
+        assert!(matches!(
+            err,
+            Err(CalibrationInputError::NoTruth { row: 1, .. })
+        ));
         let ok = bearing_errors(
             &log,
             Truth::Emitter([47.01, 8.0]),
@@ -251,9 +258,15 @@ mod tests {
                     a,47.0,8.0,5,47.009,8.0\na,47.0,8.01,5,47.01,8.0\n";
         let log = log::parse("c.csv", text).unwrap();
         let err = bearing_errors(&log, Truth::Columns, BearingConvention::Azimuth, None);
-        assert!(matches!(err, Err(CalibrationInputError::EmitterMoved { row: 2, .. })));
+        assert!(matches!(
+            err,
+            Err(CalibrationInputError::EmitterMoved { row: 2, .. })
+        ));
         // Half a truth is a log problem with its place.
         let bad = log::parse("c.csv", "lat,lon,bearing_deg,true_lat\n47.0,8.0,5,47.1\n");
-        assert!(bad.unwrap_err().to_string().contains("true_lat and true_lon"));
+        assert!(bad
+            .unwrap_err()
+            .to_string()
+            .contains("true_lat and true_lon"));
     }
 }

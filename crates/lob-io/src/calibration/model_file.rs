@@ -119,7 +119,10 @@ impl ErrorModelFile {
         if m.format != FORMAT {
             return Err(bad(
                 key_span("format"),
-                format!("format = {:?}: not an error-model file (expected {FORMAT:?})", m.format),
+                format!(
+                    "format = {:?}: not an error-model file (expected {FORMAT:?})",
+                    m.format
+                ),
             ));
         }
         if m.version != ERROR_MODEL_VERSION {
@@ -137,7 +140,10 @@ impl ErrorModelFile {
         if !(m.prior.max_range_m.is_finite() && m.prior.max_range_m > 0.0) {
             return Err(bad(
                 key_span("max_range_m"),
-                format!("max_range_m = {} must be finite and > 0", m.prior.max_range_m),
+                format!(
+                    "max_range_m = {} must be finite and > 0",
+                    m.prior.max_range_m
+                ),
             ));
         }
         Ok(m)
@@ -203,7 +209,13 @@ mod tests {
     #[test]
     fn round_trips_and_refuses_bad_files() {
         let m = ErrorModel::wrapped_normal_uniform(-3.0, 14.0, 0.08).unwrap();
-        let f = ErrorModelFile::new(m, Prior { max_range_m: 1200.0 }, None);
+        let f = ErrorModelFile::new(
+            m,
+            Prior {
+                max_range_m: 1200.0,
+            },
+            None,
+        );
         let text = f.to_toml();
         assert!(text.contains("kind = \"wrapped_normal_uniform\""));
         assert_eq!(ErrorModelFile::parse("m.toml", &text).unwrap(), f);

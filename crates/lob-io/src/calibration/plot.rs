@@ -129,8 +129,16 @@ pub fn histogram_svg(report: &CalibrationReport) -> String {
         "bearings per 5° bin",
     );
     let step = (a.y1 / 5.0).ceil().max(1.0);
-    let ys: Vec<f64> = (0..=5).map(|i| i as f64 * step).filter(|y| *y <= a.y1).collect();
-    a.ticks(&mut t, &[-180.0, -90.0, -45.0, 0.0, 45.0, 90.0, 180.0], &ys, |y| format!("{y:.0}"));
+    let ys: Vec<f64> = (0..=5)
+        .map(|i| i as f64 * step)
+        .filter(|y| *y <= a.y1)
+        .collect();
+    a.ticks(
+        &mut t,
+        &[-180.0, -90.0, -45.0, 0.0, 45.0, 90.0, 180.0],
+        &ys,
+        |y| format!("{y:.0}"),
+    );
     for (k, c) in counts.iter().enumerate() {
         if *c == 0 {
             continue;
@@ -150,15 +158,38 @@ pub fn histogram_svg(report: &CalibrationReport) -> String {
         for i in 0..=720 {
             let x = -180.0 + 0.5 * f64::from(i);
             let y = f.model.density_per_deg(x) * n * bin;
-            let _ = write!(d, "{}{:.1},{:.1} ", if i == 0 { "M" } else { "L" }, a.x(x), a.y(y));
+            let _ = write!(
+                d,
+                "{}{:.1},{:.1} ",
+                if i == 0 { "M" } else { "L" },
+                a.x(x),
+                a.y(y)
+            );
         }
-        let dash = if f.model.kind == ErrorModelKind::WrappedNormal { r#" stroke-dasharray="6 4""# } else { "" };
-        let _ = writeln!(t, r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#);
+        let dash = if f.model.kind == ErrorModelKind::WrappedNormal {
+            r#" stroke-dasharray="6 4""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            t,
+            r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#
+        );
     }
-    for (i, (f, colour)) in report.comparison.fits.iter().zip(["#e6550d", "#31a354"]).enumerate() {
+    for (i, (f, colour)) in report
+        .comparison
+        .fits
+        .iter()
+        .zip(["#e6550d", "#31a354"])
+        .enumerate()
+    {
         let m = f.model;
         let y = TOP + 18.0 + 16.0 * i as f64;
-        let mark = if m.kind == report.comparison.preferred { " (preferred)" } else { "" };
+        let mark = if m.kind == report.comparison.preferred {
+            " (preferred)"
+        } else {
+            ""
+        };
         let _ = writeln!(
             t,
             r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}: bias {:+.1}°, σ {:.1}°, w {:.2}, AIC {:.1}{mark}</text>"#,
@@ -194,8 +225,16 @@ pub fn error_range_svg(report: &CalibrationReport) -> String {
         "error (degrees)",
     );
     let step = (x1 / 5.0 / 100.0).ceil() * 100.0;
-    let xs: Vec<f64> = (0..=5).map(|i| i as f64 * step).filter(|x| *x <= x1).collect();
-    a.ticks(&mut t, &xs, &[-180.0, -90.0, -45.0, 0.0, 45.0, 90.0, 180.0], |y| format!("{y:.0}"));
+    let xs: Vec<f64> = (0..=5)
+        .map(|i| i as f64 * step)
+        .filter(|x| *x <= x1)
+        .collect();
+    a.ticks(
+        &mut t,
+        &xs,
+        &[-180.0, -90.0, -45.0, 0.0, 45.0, 90.0, 180.0],
+        |y| format!("{y:.0}"),
+    );
     let m = report.model;
     let _ = writeln!(
         t,
@@ -227,9 +266,9 @@ pub fn error_range_svg(report: &CalibrationReport) -> String {
             b.range_m
         );
     }
-    let eps = report
-        .epsilon_deg
-        .map_or("ε unreachable".to_string(), |e| format!("±ε({:.2}) = {e:.1}°", report.epsilon_probability));
+    let eps = report.epsilon_deg.map_or("ε unreachable".to_string(), |e| {
+        format!("±ε({:.2}) = {e:.1}°", report.epsilon_probability)
+    });
     let _ = writeln!(
         t,
         r#"<text x="{:.1}" y="{:.1}">solid: bias {:+.1}°; dashed: bias {eps} ({})</text>"#,

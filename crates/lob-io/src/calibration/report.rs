@@ -214,7 +214,12 @@ pub fn calibrate(
             )));
         }
     }
-    let errors = bearing_errors(log, options.truth, options.convention, options.declination_deg)?;
+    let errors = bearing_errors(
+        log,
+        options.truth,
+        options.convention,
+        options.declination_deg,
+    )?;
     if errors.len() < MIN_ERRORS {
         return Err(CalibrationInputError::TooFew {
             needed: MIN_ERRORS,
@@ -284,7 +289,10 @@ pub fn calibrate(
         bootstrap: boot,
         epsilon_probability: p,
         epsilon_deg: epsilon.epsilon_deg,
-        epsilon_table: EPSILON_TABLE.iter().map(|q| epsilon_row(&model, *q)).collect(),
+        epsilon_table: EPSILON_TABLE
+            .iter()
+            .map(|q| epsilon_row(&model, *q))
+            .collect(),
         comparison,
         model_file,
         leave_one_out,
@@ -298,7 +306,11 @@ impl CalibrationReport {
     pub fn to_text(&self) -> String {
         let mut t = String::new();
         let s = &self.summary;
-        let _ = writeln!(t, "calibration of {}: {} bearings in {} fixes, ranges {:.0}–{:.0} m", self.log, s.bearings, s.fixes, s.range_m[0], s.range_m[1]);
+        let _ = writeln!(
+            t,
+            "calibration of {}: {} bearings in {} fixes, ranges {:.0}–{:.0} m",
+            self.log, s.bearings, s.fixes, s.range_m[0], s.range_m[1]
+        );
         let _ = writeln!(
             t,
             "errors (measured − true azimuth): median {:+.1}°, circular mean {:+.1}°, robust σ {:.1}°, RMS {:.1}°, max |e| {:.1}°, {} beyond 45° of the median",
@@ -311,7 +323,11 @@ impl CalibrationReport {
             let iv = |x: Option<crate::calibration::Interval>| {
                 x.map_or(String::new(), |i| format!(" [{:.2}, {:.2}]", i.low, i.high))
             };
-            let mark = if m.kind == self.comparison.preferred { " ← preferred" } else { "" };
+            let mark = if m.kind == self.comparison.preferred {
+                " ← preferred"
+            } else {
+                ""
+            };
             let _ = writeln!(
                 t,
                 "  {:<24} ln L {:8.2}  AIC {:7.2}  bias {:+.2}°{}  σ {:.2}°{}  w {:.3}{}{}",
@@ -344,7 +360,11 @@ impl CalibrationReport {
                     let _ = writeln!(t, "  p = {:.2}: ε = {e:.1}°", r.probability);
                 }
                 (None, Some(q)) => {
-                    let _ = writeln!(t, "  p = {:.2}: unreachable (ε → 90° holds with {q:.3})", r.probability);
+                    let _ = writeln!(
+                        t,
+                        "  p = {:.2}: unreachable (ε → 90° holds with {q:.3})",
+                        r.probability
+                    );
                 }
                 _ => {}
             }
@@ -353,7 +373,11 @@ impl CalibrationReport {
             let _ = writeln!(
                 t,
                 "  ε({:.2}) interval [{:.1}, {:.1}]° ({} of {} resamples unreachable)",
-                b.epsilon_probability, b.epsilon_deg.low, b.epsilon_deg.high, b.epsilon_unreachable, b.fitted
+                b.epsilon_probability,
+                b.epsilon_deg.low,
+                b.epsilon_deg.high,
+                b.epsilon_unreachable,
+                b.fitted
             );
         }
         if let Some(h) = &self.leave_one_out {
