@@ -53,6 +53,8 @@ pub struct CredibleRegion {
     pub area_m2: f64,
     /// The highest-density cell's centre (the posterior mode on the grid), local metres.
     pub mode: [f64; 2],
+    /// The posterior mean over the last grid, local metres.
+    pub mean: [f64; 2],
     /// The outline: rings of [x, y] (local metres), outer rings counter-clockwise, holes
     /// clockwise, each closed implicitly (the last vertex joins the first).
     pub polygons: Vec<Vec<[f64; 2]>>,
@@ -227,11 +229,16 @@ pub fn credible_region(
             let threshold = chosen.last().map_or(max, |k| grid.ln[*k]);
             let set: std::collections::HashSet<usize> = chosen.iter().copied().collect();
             let mode = grid.centre(order[0]);
+            let mean = (0..mass.len())
+                .filter(|k| mass[*k] > 0.0)
+                .fold(Point::new(0.0, 0.0), |acc, k| acc + grid.centre(k) * mass[k])
+                / inside;
             return Ok(CredibleRegion {
                 level,
                 guarantee: GUARANTEE.to_string(),
                 area_m2: region_cells as f64 * area,
                 mode: [mode.x, mode.y],
+                mean: [mean.x, mean.y],
                 polygons: outline(&grid, &set),
                 polygons_latlon: Vec::new(),
                 cell_m: grid.cell,

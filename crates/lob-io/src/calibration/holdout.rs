@@ -50,6 +50,8 @@ pub struct FixLocation {
     pub credible_error: Option<String>,
     /// Distance from the posterior mode to the truth, m.
     pub mode_miss_m: Option<f64>,
+    /// Distance from the posterior mean to the truth, m.
+    pub mean_miss_m: Option<f64>,
     /// Does the calibrated-σ ellipse hold the truth? (`null`: a verdict, see `ellipse_error`.)
     pub ellipse_holds: Option<bool>,
     /// Its semi-major axis, m.
@@ -95,6 +97,8 @@ pub struct HoldoutReport {
     pub ellipse: Coverage,
     /// Median miss of the posterior mode, m.
     pub median_mode_miss_m: Option<f64>,
+    /// Median miss of the posterior mean, m.
+    pub median_mean_miss_m: Option<f64>,
     /// Median miss of plain least squares, m.
     pub median_least_squares_miss_m: Option<f64>,
     /// Every fix.
@@ -108,6 +112,7 @@ impl HoldoutReport {
             credible: coverage(&fixes, |f| f.credible_holds),
             ellipse: coverage(&fixes, |f| f.ellipse_holds),
             median_mode_miss_m: median_of(&fixes, |f| f.mode_miss_m),
+            median_mean_miss_m: median_of(&fixes, |f| f.mean_miss_m),
             median_least_squares_miss_m: median_of(&fixes, |f| f.least_squares_miss_m),
             fixes,
         }
@@ -155,6 +160,7 @@ pub fn locate_fix(
         credible_area_m2: None,
         credible_error: None,
         mode_miss_m: None,
+        mean_miss_m: None,
         ellipse_holds: None,
         ellipse_semi_major_m: None,
         ellipse_error: None,
@@ -202,6 +208,7 @@ fn record_credible(
     out.credible_holds = Some(c.contains(model, lobs, truth));
     out.credible_area_m2 = Some(c.area_m2);
     out.mode_miss_m = Some((Point::new(c.mode[0], c.mode[1]) - truth).norm());
+    out.mean_miss_m = Some((Point::new(c.mean[0], c.mean[1]) - truth).norm());
 }
 
 /// Leave one fix out: each fix located under the model fitted to the others (`choice`), with

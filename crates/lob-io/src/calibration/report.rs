@@ -383,7 +383,7 @@ impl CalibrationReport {
         if let Some(h) = &self.leave_one_out {
             let _ = writeln!(
                 t,
-                "leave-one-fix-out at {:.0} %: credible region holds the truth in {} of {} fixes; calibrated-σ ellipse in {} of {} ({} answered); median miss: posterior mode {:.1} m, least squares {:.1} m",
+                "leave-one-fix-out at {:.0} %: credible region holds the truth in {} of {} fixes; calibrated-σ ellipse in {} of {} ({} answered); median miss: posterior mode {:.1} m, posterior mean {:.1} m, least squares {:.1} m",
                 100.0 * h.level,
                 h.credible.holds,
                 h.credible.fixes,
@@ -391,6 +391,7 @@ impl CalibrationReport {
                 h.ellipse.fixes,
                 h.ellipse.answered,
                 h.median_mode_miss_m.unwrap_or(f64::NAN),
+                h.median_mean_miss_m.unwrap_or(f64::NAN),
                 h.median_least_squares_miss_m.unwrap_or(f64::NAN)
             );
         }
