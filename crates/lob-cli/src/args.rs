@@ -107,6 +107,10 @@ pub enum Command {
         "  lob-cli export out/single/summary.json --out out/single-again\n",
     ))]
     Export(ExportArgs),
+    /// Fly a vehicle to the emitter: bearings from a direction finder, guidance to the
+    /// autopilot over MAVLink (docs/live.md).
+    #[command(after_help = crate::commands::live::AFTER_HELP)]
+    Live(crate::commands::live::LiveArgs),
 }
 
 /// Output format of a command.
@@ -134,15 +138,6 @@ pub fn named<T: Named>(s: &str) -> Result<T, String> {
 /// An estimator by its core name or the alias `bc-ple` ([`lob_io::options::estimator_from_name`]).
 pub fn estimator_arg(s: &str) -> Result<Estimator, String> {
     lob_io::options::estimator_from_name(s).map_err(|e| e.to_string())
-}
-
-/// Bearing convention of a log.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BearingConvention {
-    /// Degrees clockwise from north (what direction finders report).
-    Azimuth,
-    /// Degrees counter-clockwise from east (the core's convention).
-    Math,
 }
 
 /// Options shared by the simulating commands.
@@ -261,8 +256,8 @@ pub struct ReplayArgs {
     #[arg(long, default_value_t = lob_io::confidence::DEFAULT_DEVICE_SIGMA_DEG)]
     pub device_sigma_deg: f64,
     /// Bearing convention of the log.
-    #[arg(long, value_enum, default_value = "azimuth")]
-    pub bearing_convention: BearingConvention,
+    #[arg(long, value_parser = named::<lob_io::BearingConvention>, default_value = "azimuth", value_name = "azimuth|math")]
+    pub bearing_convention: lob_io::BearingConvention,
     /// Origin of the local frame, `LAT,LON` degrees (default: the first row's position).
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub origin: Option<String>,

@@ -32,6 +32,7 @@ fn main() -> ExitCode {
         args::Command::Replay(a) => commands::replay::run(a),
         args::Command::Calibrate(a) => commands::calibrate::run(a),
         args::Command::Export(a) => commands::export::run(a),
+        args::Command::Live(a) => commands::live::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

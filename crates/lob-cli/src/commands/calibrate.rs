@@ -1,7 +1,7 @@
 //! `lob-cli calibrate`: flags → [`lob_io::calibration::CalibrateOptions`] →
 //! [`lob_io::calibration::calibrate`] → text, JSON and `--out` files (SPEC §12).
 
-use crate::args::{BearingConvention, Format};
+use crate::args::{named, Format};
 use crate::error::CliError;
 use crate::output;
 use clap::Args;
@@ -28,8 +28,8 @@ pub struct CalibrateArgs {
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub emitter: Option<String>,
     /// Bearing convention of the log.
-    #[arg(long, value_enum, default_value = "azimuth")]
-    pub bearing_convention: BearingConvention,
+    #[arg(long, value_parser = named::<lob_io::BearingConvention>, default_value = "azimuth", value_name = "azimuth|math")]
+    pub bearing_convention: lob_io::BearingConvention,
     /// The bearings are magnetic: add this declination (degrees east; a row's
     /// `declination_deg` overrides it).
     #[arg(long, allow_hyphen_values = true)]
@@ -94,10 +94,7 @@ fn options(a: &CalibrateArgs) -> Result<CalibrateOptions, CliError> {
     }
     Ok(CalibrateOptions {
         truth,
-        convention: match a.bearing_convention {
-            BearingConvention::Azimuth => lob_io::BearingConvention::Azimuth,
-            BearingConvention::Math => lob_io::BearingConvention::Math,
-        },
+        convention: a.bearing_convention,
         declination_deg: a.declination_deg,
         epsilon_probability: a.probability,
         bootstrap: BootstrapOptions {

@@ -2,6 +2,7 @@
 
 pub mod calibrate;
 pub mod export;
+pub mod live;
 pub mod montecarlo;
 pub mod replay;
 pub mod replay_run;

@@ -7,7 +7,7 @@ use super::model_file::ErrorModelFile;
 use crate::credible::{credible_region, CredibleOptions, DEFAULT_GRID};
 use crate::log::Log;
 use crate::options::{BearingConvention, ReplayError, ReplayOptions};
-use crate::report::{FinalReport, ReplayReport};
+use crate::report::{FinalReport, ReplayReport, RowStatus};
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::estimate::confidence::SigmaSource;
 use lob_core::frame::Point;
@@ -17,7 +17,8 @@ use lob_scenario::LatLonDeg;
 
 /// Row statuses whose bearings enter the credible region (every measured bearing the replay
 /// read; the model's tail weighs the inconsistent ones).
-pub const CREDIBLE_ROW_STATUSES: [&str; 3] = ["ok", "unbounded", "inconsistent"];
+pub const CREDIBLE_ROW_STATUSES: [RowStatus; 3] =
+    [RowStatus::Ok, RowStatus::Unbounded, RowStatus::Inconsistent];
 
 /// The log with every bearing corrected by the model's bias and, where a row states no σ,
 /// the model's core σ.
@@ -78,7 +79,7 @@ pub fn replay_with_model(
         let eps = HalfWidth::from_deg(45.0).ok();
         let lobs: Vec<Lob> = rows
             .iter()
-            .filter(|r| r.target == t.target && CREDIBLE_ROW_STATUSES.contains(&r.status.as_str()))
+            .filter(|r| r.target == t.target && CREDIBLE_ROW_STATUSES.contains(&r.status))
             .filter_map(|r| {
                 Lob::new(
                     Point::new(r.position[0], r.position[1]),
