@@ -23,7 +23,9 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod calibration;
 pub mod confidence;
+pub mod credible;
 pub mod log;
 pub mod motion;
 pub mod options;

@@ -164,6 +164,9 @@ pub(super) fn generic_rows(
                 {
                     Some(None)
                 }
+                Some(i) if name == "time" && iso_time_s(fields[i].trim()).is_some() => {
+                    Some(iso_time_s(fields[i].trim()))
+                }
                 Some(i) => num(ctx, row, line, i, name, fields[i]).map(Some),
             }
         };
@@ -180,6 +183,9 @@ pub(super) fn generic_rows(
             get(ctx, "hdop"),
             get(ctx, "declination_deg"),
         );
+        let (Some(true_lat), Some(true_lon)) = (get(ctx, "true_lat"), get(ctx, "true_lon")) else {
+            continue;
+        };
         let (
             Some(Some(lat)),
             Some(Some(lon)),
@@ -215,10 +221,47 @@ pub(super) fn generic_rows(
             position_sigma_m,
             hdop,
             declination_deg,
+            true_lat,
+            true_lon,
         };
         if check_row(ctx, &r, &col) {
             rows.push(r);
         }
     }
     rows
+}
+
+/// An ISO 8601 date-time `YYYY-MM-DDTHH:MM:SS[.f]` in a `time` column, as Unix seconds:
+/// with `Z` or a `±HH:MM` offset exactly; without a zone it is read as UTC (differences
+/// between rows, which is what a replay uses, are exact either way).
+fn iso_time_s(t: &str) -> Option<f64> {
+    if t.len() < 19 || t.as_bytes().get(10) != Some(&b'T') {
+        return None;
+    }
+    let split = t.len() - 6;
+    let (clock, offset_s) = match (t.get(..split), t.get(split..)) {
+        (Some(c), Some(o))
+            if (o.starts_with('+') || o.starts_with('-')) && o.get(3..4) == Some(":") =>
+        {
+            let sign = if o.starts_with('-') { -1.0 } else { 1.0 };
+            let (h, m): (f64, f64) = (o.get(1..3)?.parse().ok()?, o.get(4..6)?.parse().ok()?);
+            (c, sign * (h * 3600.0 + m * 60.0))
+        }
+        _ => (t.strip_suffix('Z').unwrap_or(t), 0.0),
+    };
+    lob_scenario::time::parse_utc(&format!("{clock}Z")).map(|s| s - offset_s)
+}
+
+#[cfg(test)]
+mod iso_time_tests {
+    use super::iso_time_s;
+
+    #[test]
+    fn iso_times_with_and_without_a_zone() {
+        let utc = iso_time_s("2018-05-25T15:01:39Z").unwrap();
+        assert_eq!(iso_time_s("2018-05-25T15:01:39"), Some(utc));
+        assert_eq!(iso_time_s("2018-05-25T12:31:39-02:30"), Some(utc));
+        assert_eq!(iso_time_s("2018-05-25T15:01:3é"), None);
+        assert_eq!(iso_time_s("12.5"), None);
+    }
 }

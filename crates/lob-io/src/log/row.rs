@@ -35,6 +35,10 @@ pub struct LogRow {
     /// Magnetic declination at the row, degrees east of true north (column
     /// `declination_deg`; added to a magnetic bearing).
     pub declination_deg: Option<f64>,
+    /// The emitter's surveyed latitude, degrees (column `true_lat`: calibration data, SPEC §12).
+    pub true_lat: Option<f64>,
+    /// The emitter's surveyed longitude, degrees (column `true_lon`).
+    pub true_lon: Option<f64>,
 }
 
 impl LogRow {
@@ -57,6 +61,8 @@ impl LogRow {
             position_sigma_m: None,
             hdop: None,
             declination_deg: None,
+            true_lat: None,
+            true_lon: None,
         }
     }
 }
@@ -162,6 +168,33 @@ pub(super) fn check_row(
                 idx("declination_deg"),
                 format!("declination_deg = {d} is out of range [-180, 180]"),
                 "declination out of range",
+            );
+        }
+    }
+    if r.true_lat.is_some() != r.true_lon.is_some() {
+        ctx.problem(
+            r.row,
+            r.line,
+            idx(if r.true_lat.is_some() {
+                "true_lon"
+            } else {
+                "true_lat"
+            }),
+            "true_lat and true_lon come together (the emitter's surveyed position)".to_string(),
+            "half a truth",
+        );
+    }
+    for (name, value, limit) in [
+        ("true_lat", r.true_lat, 90.0),
+        ("true_lon", r.true_lon, 180.0),
+    ] {
+        if let Some(v) = value.filter(|v| !(-limit..=limit).contains(v)) {
+            ctx.problem(
+                r.row,
+                r.line,
+                idx(name),
+                format!("{name} = {v} is out of range [-{limit}, {limit}]"),
+                "truth out of range",
             );
         }
     }

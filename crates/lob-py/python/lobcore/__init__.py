@@ -61,6 +61,7 @@ from ._lobcore import (
     stansfield,
 )
 from .montecarlo import MonteCarloResult, monte_carlo
+from .calibrate import CalibrationResult, calibrate
 from .replay import ReplayEngine, replay
 from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
@@ -93,6 +94,8 @@ __all__ = [
     "ReplayEngine",
     "ReplayResult",
     "replay",
+    "calibrate",
+    "CalibrationResult",
     "Crlb",
     "Ellipse",
     "Estimate",
