@@ -21,6 +21,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod autopilot_mission;
 pub mod confidence;
 pub mod log;
 pub mod options;

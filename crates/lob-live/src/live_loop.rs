@@ -32,6 +32,7 @@ use lob_core::frame::Point;
 use lob_core::kinematics::{AgentState, Kinematics};
 use lob_core::plan::{keep_out_centers, Circle, Planner, Zones};
 use lob_core::sim::MissionConfig;
+use lob_io::autopilot_mission;
 use lob_io::{ReplayOptions, ReplayReport};
 use lob_scenario::{GeoFrame, LatLonDeg};
 use mavlink::dialects::ardupilotmega as apm;
@@ -487,28 +488,14 @@ impl<'c> Loop<'c> {
         }
     }
 
-    /// The fence items of the scenario's zones, `(MAV_CMD, param1, lat, lon)`.
+    /// The fence items of the scenario's zones and fence (the model the mission files use).
     fn fence_items(&self, frame: &GeoFrame) -> Vec<(u16, f32, f64, f64)> {
-        let z = &self.mission.config.zones;
-        let ll = |p: Point| frame.to_latlon([p.x, p.y]);
-        let mut items = Vec::new();
-        if let Some(f) = &z.fence {
-            for v in f {
-                let q = ll(*v);
-                items.push((5001u16, f.len() as f32, q.lat_deg, q.lon_deg));
-            }
-        }
-        for poly in &z.polygon_obstacles {
-            for v in poly {
-                let q = ll(*v);
-                items.push((5002, poly.len() as f32, q.lat_deg, q.lon_deg));
-            }
-        }
-        for c in &z.obstacles {
-            let q = ll(c.center);
-            items.push((5004, c.radius_m as f32, q.lat_deg, q.lon_deg));
-        }
-        items
+        let sc = &self.cfg.scenario;
+        let fence = autopilot_mission::fence_of_zones(&sc.zones, sc.fence.as_deref());
+        autopilot_mission::fence_mission_items(&fence, frame)
+            .iter()
+            .map(|i| (i.command, i.param1 as f32, i.lat_deg, i.lon_deg))
+            .collect()
     }
 
     /// Uploads the fence (mission protocol, MAV_MISSION_TYPE_FENCE) and enables it. An
