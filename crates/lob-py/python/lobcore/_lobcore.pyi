@@ -1,5 +1,6 @@
 """Native module of lobcore (Rust, pyo3). Import from :mod:`lobcore` instead."""
 
+from collections.abc import Mapping
 from typing import Any, Final, Literal, Self, final, overload
 
 import numpy as np
@@ -20,6 +21,7 @@ __all__ = [
     "LogFileError",
     "InternalError",
     "REGION_CAPACITIES",
+    "MAX_RUNS",
     "Region",
     "Wedge",
     "azimuth_to_bearing",
@@ -45,6 +47,7 @@ __all__ = [
     "run_steps",
     "monte_carlo_stats",
     "GeoFrame",
+    "ReplayEngine",
     "ReplayResult",
     "replay_path",
     "replay_table",
@@ -56,6 +59,8 @@ __all__ = [
 
 __version__: Final[str]
 REGION_CAPACITIES: Final[list[int]]
+#: Most Monte Carlo runs of one ``monte_carlo`` (the limit of ``lob-cli montecarlo --runs``).
+MAX_RUNS: Final[int]
 
 _ArrayLike = npt.ArrayLike
 _FloatArray = npt.NDArray[np.float64]
@@ -266,7 +271,7 @@ def crlb(positions: _ArrayLike, target: _ArrayLike, sigma: _ArrayLike) -> Crlb: 
 
 def parse_scenario(text: str, file: str = "<string>") -> str: ...
 def load_scenario_file(path: str) -> str: ...
-def check_scenario(json: str) -> None: ...
+def check_scenario(data: str | Mapping[str, Any]) -> str: ...
 def run_summary(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...
 def run_steps(json: str, seed: int, preset: str | None = None) -> dict[str, Any]: ...
 def monte_carlo_stats(summaries: list[dict[str, Any]], bin_width: int = 1) -> dict[str, Any] | None: ...
@@ -305,6 +310,16 @@ class ReplayResult:
     def estimate_latlon(self) -> tuple[float, float] | None: ...
     @property
     def semi_major(self) -> float | None: ...
+    def __len__(self) -> int: ...
+
+@final
+class ReplayEngine:
+    """The push engine of :func:`lobcore.replay`: rows in one at a time, ``finish()`` the result."""
+
+    def __new__(cls, options: dict[str, Any], name: str = ...) -> ReplayEngine: ...
+    def push(self, row: dict[str, Any]) -> dict[str, Any]: ...
+    def report(self) -> ReplayResult: ...
+    def finish(self) -> ReplayResult: ...
     def __len__(self) -> int: ...
 
 def replay_path(path: str, options: dict[str, Any]) -> ReplayResult: ...
@@ -423,6 +438,8 @@ class Track:
     def estimate(self) -> _FloatArray | None: ...
     @property
     def point_estimate(self) -> Estimate | None: ...
+    @property
+    def point_estimate_error(self) -> str | None: ...
     @property
     def covariance(self) -> _FloatArray | None: ...
     @property
