@@ -49,6 +49,22 @@ E2 = 6.69437999014e-3
 
 PLANE_MODES = {"MANUAL": 0, "FBWA": 5, "CRUISE": 7, "RTL": 11, "LOITER": 12, "TAKEOFF": 13, "GUIDED": 15}
 COPTER_MODES = {"STABILIZE": 0, "ALT_HOLD": 2, "GUIDED": 4, "LOITER": 5, "RTL": 6}
+
+
+def px4_mode(main: int, sub: int = 0) -> int:
+    """PX4's HEARTBEAT custom_mode: main mode in bits 16–23, sub mode in bits 24–31."""
+    return (main << 16) | (sub << 24)
+
+
+#: PX4 (multicopter), by the names the harness uses: GUIDED is OFFBOARD, LOITER is
+#: AUTO.LOITER (Hold), STABILIZE is MANUAL, ALT_HOLD is ALTCTL.
+PX4_MODES = {
+    "STABILIZE": px4_mode(1),
+    "ALT_HOLD": px4_mode(2),
+    "GUIDED": px4_mode(6),
+    "LOITER": px4_mode(4, 3),
+    "RTL": px4_mode(4, 5),
+}
 CMD_GUIDED_CHANGE_HEADING = 43002
 
 
@@ -144,7 +160,8 @@ class FakeAutopilot:
         self.emitter_xy = emitter_xy
         self.emitter_latlon = self.frame.to_latlon(*emitter_xy)
         self.rng = random.Random(script.noise_seed)
-        self.modes = PLANE_MODES if script.vehicle == "plane" else COPTER_MODES
+        self.modes = {"plane": PLANE_MODES, "copter": COPTER_MODES, "px4": PX4_MODES}[script.vehicle]
+        self.multirotor = script.vehicle in ("copter", "px4")
         self.mode = self.modes["MANUAL" if script.vehicle == "plane" else "STABILIZE"]
         self.armed = False
         self.t = 0.0
@@ -244,7 +261,8 @@ class FakeAutopilot:
             self.command(m, t)
         elif t == "SET_POSITION_TARGET_GLOBAL_INT":
             self.setpoints += 1
-            if self.s.vehicle == "copter" and self.mode == self.modes["GUIDED"]:
+            # PX4 takes setpoints before OFFBOARD (it needs the stream to switch).
+            if self.multirotor and (self.mode == self.modes["GUIDED"] or self.s.vehicle == "px4"):
                 self.vel_target = (m.vx, m.vy, math.degrees(m.yaw) % 360.0)
                 self.vel_target_t = self.t
         elif t == "MISSION_COUNT" and m.mission_type == mav.MAV_MISSION_TYPE_FENCE:
@@ -273,7 +291,11 @@ class FakeAutopilot:
             self.lob_arm_or_takeoff += 1
             self.ack(c, mav.MAV_RESULT_DENIED)
         elif c == mav.MAV_CMD_DO_SET_MODE:
-            target = int(m.param2)
+            target = px4_mode(int(m.param2), int(m.param3)) if self.s.vehicle == "px4" else int(m.param2)
+            if self.s.vehicle == "px4" and target == self.modes["GUIDED"] and self.t - self.vel_target_t > 1.0:
+                # PX4 refuses OFFBOARD without a live setpoint stream.
+                self.ack(c, mav.MAV_RESULT_DENIED)
+                return
             if self.s.refuse_mode is not None and target == self.modes.get(self.s.refuse_mode):
                 self.ack(c, mav.MAV_RESULT_DENIED)
                 return
@@ -396,7 +418,9 @@ class FakeAutopilot:
         if self.mode == gm["LOITER"] and self.alt < self.s.cruise_alt_m and self.guided_entered_s is None:
             self.alt = min(self.s.cruise_alt_m, self.alt + 3.0 * dt)
         if self.mode == gm["GUIDED"] and self.vel_target is not None:
-            if self.t - self.vel_target_t > 3.0:
+            if self.s.vehicle == "px4" and self.t - self.vel_target_t > 1.0:
+                self.set_mode(gm["LOITER"], "offboard-loss failsafe")  # PX4: COM_OF_LOSS_T
+            elif self.t - self.vel_target_t > 3.0:
                 self.vel_target = None  # ArduCopter: a velocity target times out
             else:
                 target = self.vel_target
@@ -456,8 +480,9 @@ class FakeAutopilot:
         if self.due(0):
             base = mav.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (mav.MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0)
             kind = mav.MAV_TYPE_FIXED_WING if self.s.vehicle == "plane" else mav.MAV_TYPE_QUADROTOR
+            family = mav.MAV_AUTOPILOT_PX4 if self.s.vehicle == "px4" else mav.MAV_AUTOPILOT_ARDUPILOTMEGA
             state = mav.MAV_STATE_ACTIVE if self.armed else mav.MAV_STATE_STANDBY
-            self.send(mav.MAVLink_heartbeat_message(kind, mav.MAV_AUTOPILOT_ARDUPILOTMEGA, base, self.mode, state, 3))
+            self.send(mav.MAVLink_heartbeat_message(kind, family, base, self.mode, state, 3))
         if self.due(2):
             self.send(mav.MAVLink_system_time_message(int(round(self.unix_s() * 1e6)), self.boot_ms()))
         if self.due(33):

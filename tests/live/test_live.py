@@ -148,6 +148,16 @@ def test_the_mission_reaches_the_goal_through_the_peer(tmp_path: Path, vehicle: 
             assert r.ap.setpoints >= 50
 
 
+def test_px4_offboard_reaches_the_goal_through_the_peer(tmp_path: Path) -> None:
+    # Designed from PX4's documentation and tested against the fake only: the setpoint
+    # stream starts before OFFBOARD, which the fake (as PX4) refuses without it.
+    with Run(tmp_path, Script(vehicle="px4")) as r:
+        code, out, err = r.wait()
+        check_mission(r, code, out, err)
+        assert r.ap.setpoints >= 50
+        assert any("GUIDED by lob" in m for _, m in r.ap.mode_log)
+
+
 def test_a_session_replays_bit_for_bit(tmp_path: Path) -> None:
     with Run(tmp_path, Script(vehicle="plane", wind_mps=5.0)) as r:
         code, out, err = r.wait()
