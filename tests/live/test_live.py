@@ -76,6 +76,10 @@ class Run:
             "10",
             "--airborne-alt-m",
             "30",
+            # At 20× a wall-clock stall of a loaded CI machine is 20× longer on the autopilot's
+            # clock: allow bearings up to 20 autopilot seconds (1 s of wall time) old.
+            "--max-bearing-age-s",
+            "20",
             *(["--max-duration-s", str(WALL_LIMIT_S - 10)] if "--max-duration-s" not in self.extra else []),
             *self.extra,
         ]
