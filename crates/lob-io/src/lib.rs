@@ -23,6 +23,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod autopilot_mission;
 pub mod calibration;
 pub mod confidence;
 pub mod credible;
