@@ -27,7 +27,7 @@
 
 use super::row::{apply_outcome, classify, fill_estimate, row_report, TargetState, AFTER_STOP};
 use super::summary::{summarize, SummaryInput};
-use super::{ReplayTrack, DEFAULT_TARGET, FULL_CONFIDENCE, HISTORY};
+use super::{ReplayTrack, DEFAULT_TARGET, FULL_CONFIDENCE, HISTORY, SEARCH_HALF_SIDE_M};
 use crate::log::{compact_rows, LogFormat, LogRow};
 use crate::options::{frame_at, ReplayError, ReplayOptions};
 use crate::report::{ReplayReport, RowReport, RowStatus};
@@ -295,7 +295,10 @@ impl ReplayEngine {
             return Ok(self.record(row, Vec::new()));
         }
         if !self.states.contains_key(&target) {
-            let area = SearchArea::default_around(Point::new(row.position[0], row.position[1]));
+            let area = SearchArea::square(
+                Point::new(row.position[0], row.position[1]),
+                SEARCH_HALF_SIDE_M,
+            );
             let track = ReplayTrack::new(&area, self.config)
                 .map_err(|e| ReplayError::Internal(e.to_string()))?;
             self.states.insert(

@@ -363,3 +363,34 @@ fn hdop_without_uere_is_a_warning() {
     assert!(r.warnings.iter().all(|w| !w.contains("hdop")));
     assert_eq!(r.rows[0].position_sigma_m, 3.0);
 }
+
+/// Issue 21 item 2: exact bearings to an emitter 150 km from the first fix were flagged
+/// inconsistent (10 of 13) because it lay outside the ±100 km search area; the replay's
+/// search area holds every emitter the frame can place.
+#[test]
+fn exact_bearings_to_an_emitter_150_km_away_are_all_used() {
+    let truth = [150_000.0, 20_000.0];
+    let pts: Vec<[f64; 2]> = (0..13)
+        .map(|i| {
+            [
+                3_000.0 * (f64::from(i) * 0.7).sin(),
+                -18_000.0 + 3_000.0 * f64::from(i),
+            ]
+        })
+        .collect();
+    let log = log_toward(truth, &pts, &[], "");
+    let r = replay("t", &log, &options(1.0)).unwrap();
+    assert!(r.inconsistent.is_empty(), "{:?}", r.inconsistent);
+    assert!(r.rows.iter().all(|row| row.status.is_used()));
+    assert!(r.final_.bounded);
+    let e = r.final_.estimate.unwrap();
+    assert!((e[0] - truth[0]).hypot(e[1] - truth[1]) < 100.0, "{e:?}");
+    // The region holds the emitter.
+    let region: Vec<[f64; 2]> = r.final_.region.clone();
+    let inside = (0..region.len()).all(|i| {
+        let (a, b) = (region[i], region[(i + 1) % region.len()]);
+        (b[0] - a[0]) * (truth[1] - a[1]) - (b[1] - a[1]) * (truth[0] - a[0]) >= -1e-6
+    });
+    assert!(inside, "{region:?}");
+    const { assert!(SEARCH_HALF_SIDE_M >= 2.0 * lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) };
+}
