@@ -47,6 +47,22 @@ impl BearingConvention {
     }
 }
 
+/// The largest 1σ sensor-position error accepted, metres (`--position-sigma-m`, `--uere-m`,
+/// a row's `position_sigma_m` or `hdop` × UERE): a GPS error beyond 10 km is not a
+/// position at all.
+pub const MAX_POSITION_SIGMA_M: f64 = 10_000.0;
+
+/// A number for a message: as written for ordinary magnitudes, in exponent form when huge
+/// or tiny (`1e300`, not 301 digits).
+#[must_use]
+pub fn number_text(v: f64) -> String {
+    if v == 0.0 || (1e-6..1e15).contains(&v.abs()) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// The level of the confidence ellipse when none is asked for (SPEC §6).
 pub const DEFAULT_CONFIDENCE_LEVEL: f64 = 0.95;
 /// KrakenSDR rows with a confidence below this are dropped as low-confidence by default.
@@ -138,6 +154,15 @@ pub enum ReplayError {
         /// The 1-based data row.
         row: usize,
     },
+    /// A row the replay cannot take; the message says why (a σ_pos beyond
+    /// [`MAX_POSITION_SIGMA_M`], a missing target label that would merge with `T1`).
+    #[error("row {row}: {message}")]
+    Row {
+        /// The 1-based data row.
+        row: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// The log has no rows.
     #[error("the log has no rows")]
     Empty,
@@ -191,15 +216,18 @@ impl ReplayOptions {
         if !self.min_confidence.is_finite() {
             return bad("--min-confidence must be finite".to_string());
         }
-        if !(self.position_sigma_m.is_finite() && self.position_sigma_m >= 0.0) {
+        if !(0.0..=MAX_POSITION_SIGMA_M).contains(&self.position_sigma_m) {
             return bad(format!(
-                "--position-sigma-m {} must be finite and ≥ 0",
-                self.position_sigma_m
+                "--position-sigma-m {} is out of range [0, {MAX_POSITION_SIGMA_M}] m",
+                number_text(self.position_sigma_m)
             ));
         }
         if let Some(u) = self.uere_m {
-            if !(u.is_finite() && u >= 0.0) {
-                return bad(format!("--uere-m {u} must be finite and ≥ 0"));
+            if !(0.0..=MAX_POSITION_SIGMA_M).contains(&u) {
+                return bad(format!(
+                    "--uere-m {} is out of range [0, {MAX_POSITION_SIGMA_M}] m",
+                    number_text(u)
+                ));
             }
         }
         if !(self.position_sigma_k.is_finite() && self.position_sigma_k >= 0.0) {

@@ -1,6 +1,7 @@
 //! One row of a log ([`LogRow`]) and the range checks every format shares.
 
 use super::problems::Ctx;
+use crate::options::MAX_POSITION_SIGMA_M;
 
 /// One row of a log.
 #[derive(Debug, Clone, PartialEq)]
@@ -140,6 +141,17 @@ pub(super) fn check_row(
                 idx("position_sigma_m"),
                 format!("position_sigma_m = {s} must be >= 0"),
                 "negative σ_pos",
+            );
+        } else if s > MAX_POSITION_SIGMA_M {
+            ctx.problem(
+                r.row,
+                r.line,
+                idx("position_sigma_m"),
+                format!(
+                    "position_sigma_m = {} is out of range [0, {MAX_POSITION_SIGMA_M}] m",
+                    crate::options::number_text(s)
+                ),
+                "σ_pos out of range",
             );
         }
     }

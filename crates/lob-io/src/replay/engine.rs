@@ -25,11 +25,13 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use super::row::{apply_outcome, classify, fill_estimate, row_report, TargetState, AFTER_STOP};
+use super::row::{
+    apply_outcome, classify, fill_estimate, position_sigma_m, row_report, TargetState, AFTER_STOP,
+};
 use super::summary::{summarize, SummaryInput};
 use super::{ReplayTrack, DEFAULT_TARGET, FULL_CONFIDENCE, HISTORY, SEARCH_HALF_SIDE_M};
 use crate::log::{compact_rows, LogFormat, LogRow};
-use crate::options::{frame_at, ReplayError, ReplayOptions};
+use crate::options::{frame_at, ReplayError, ReplayOptions, MAX_POSITION_SIGMA_M};
 use crate::report::{ReplayReport, RowReport, RowStatus};
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::frame::Point;
@@ -104,6 +106,10 @@ pub struct ReplayEngine {
     rows_of: BTreeMap<String, usize>,
     /// Rows beyond [`MAX_ORIGIN_DISTANCE_M`] and their distances, m.
     far: Vec<(usize, f64)>,
+    /// Rows without a target label (replayed as [`DEFAULT_TARGET`]).
+    unlabelled: Vec<usize>,
+    /// The first row labelled [`DEFAULT_TARGET`] explicitly.
+    default_labelled: Option<usize>,
     /// Did a row carry an `hdop` that no UERE turned into σ_pos?
     hdop_unused: bool,
     stopped: bool,
@@ -137,6 +143,8 @@ impl ReplayEngine {
             not_processed: BTreeMap::new(),
             rows_of: BTreeMap::new(),
             far: Vec::new(),
+            unlabelled: Vec::new(),
+            default_labelled: None,
             hdop_unused: false,
             stopped: false,
         })
@@ -266,9 +274,49 @@ impl ReplayEngine {
                 r.row
             )));
         }
-        r.epsilon_deg
+        let eps = r
+            .epsilon_deg
             .or(self.options.epsilon_deg)
-            .ok_or(ReplayError::MissingEpsilon { row: r.row })
+            .ok_or(ReplayError::MissingEpsilon { row: r.row })?;
+        let sigma = position_sigma_m(&self.options, r);
+        if !(sigma <= MAX_POSITION_SIGMA_M) {
+            return Err(ReplayError::Row {
+                row: r.row,
+                message: format!(
+                    "σ_pos = {} m (position_sigma_m, or hdop × --uere-m) is out of range [0, {MAX_POSITION_SIGMA_M}] m",
+                    crate::options::number_text(sigma)
+                ),
+            });
+        }
+        self.check_label(r)?;
+        match r.target.as_deref() {
+            None => self.unlabelled.push(r.row),
+            Some(DEFAULT_TARGET) => {
+                self.default_labelled.get_or_insert(r.row);
+            }
+            Some(_) => {}
+        }
+        Ok(eps)
+    }
+
+    /// Rows without a label are replayed as [`DEFAULT_TARGET`]; a row labelled so
+    /// explicitly beside unlabelled rows would merge two emitters into one, silently: an
+    /// error naming both rows.
+    fn check_label(&self, r: &LogRow) -> Result<(), ReplayError> {
+        let clash = match r.target.as_deref() {
+            None => self.default_labelled.map(|at| (r.row, at)),
+            Some(DEFAULT_TARGET) => self.unlabelled.first().map(|&at| (at, r.row)),
+            Some(_) => None,
+        };
+        match clash {
+            Some((unlabelled, labelled)) => Err(ReplayError::Row {
+                row: r.row,
+                message: format!(
+                    "row {unlabelled} has no target label and row {labelled} is labelled `{DEFAULT_TARGET}`, the name unlabelled rows are given: they would merge into one emitter; label every row (or use another label than `{DEFAULT_TARGET}`)"
+                ),
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Replays one row. `Ok`: the row's report and the earlier rows it changed. `Err`: the
@@ -394,6 +442,13 @@ impl ReplayEngine {
             warnings.push(format!(
                 "{}; distances and bearings there are distorted (--allow-far-origin)",
                 self.far_summary(&self.far)
+            ));
+        }
+        if !self.unlabelled.is_empty() && self.states.keys().any(|t| t != DEFAULT_TARGET) {
+            warnings.push(format!(
+                "{} row(s) have no target label: replayed as target `{DEFAULT_TARGET}`: rows {}",
+                self.unlabelled.len(),
+                compact_rows(&self.unlabelled)
             ));
         }
         summarize(SummaryInput {

@@ -29,6 +29,14 @@ pub(super) fn latlon(frame: &GeoFrame, p: [f64; 2]) -> [f64; 2] {
     [ll.lat_deg, ll.lon_deg]
 }
 
+/// The row's 1σ sensor-position error, m: its `position_sigma_m`, else its `hdop` × UERE,
+/// else [`ReplayOptions::position_sigma_m`] (SPEC §6).
+pub(super) fn position_sigma_m(o: &ReplayOptions, r: &LogRow) -> f64 {
+    r.position_sigma_m
+        .or_else(|| r.hdop.zip(o.uere_m).map(|(h, u)| h * u))
+        .unwrap_or(o.position_sigma_m)
+}
+
 /// The row's report with its position and bearing in the local frame (convention,
 /// declination and meridian convergence applied, SPEC §2) and status `ok`.
 pub(super) fn row_report(
@@ -63,10 +71,7 @@ pub(super) fn row_report(
         heading_local_deg: r.heading_deg.map(to_local),
         epsilon_deg: eps_deg,
         sigma_deg: r.sigma_deg.unwrap_or(eps_deg / 3.0),
-        position_sigma_m: r
-            .position_sigma_m
-            .or_else(|| r.hdop.zip(o.uere_m).map(|(h, u)| h * u))
-            .unwrap_or(o.position_sigma_m),
+        position_sigma_m: position_sigma_m(o, r),
         status: RowStatus::Ok,
         note: None,
         weight: 0.0,

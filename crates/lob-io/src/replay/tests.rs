@@ -394,3 +394,83 @@ fn exact_bearings_to_an_emitter_150_km_away_are_all_used() {
     assert!(inside, "{region:?}");
     const { assert!(SEARCH_HALF_SIDE_M >= 2.0 * lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) };
 }
+
+/// Issue 21 item 9: rows with an empty label merged silently with rows labelled `T1` (two
+/// emitters became one). Unlabelled rows beside other labels are replayed as `T1` with a
+/// warning naming them; beside rows labelled `T1` they are an error naming both rows.
+#[test]
+fn an_empty_label_never_merges_silently_with_t1() {
+    let text = "lat,lon,bearing_deg,target\n47.0,8.0,34.3,A\n47.0,8.02,325.7,\n47.02,8.01,180,A\n47.0,8.0,30,\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let r = replay("t", &log, &options(3.0)).unwrap();
+    assert_eq!(r.targets.len(), 2);
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w == "2 row(s) have no target label: replayed as target `T1`: rows 2, 4"),
+        "{:?}",
+        r.warnings
+    );
+    let text =
+        "lat,lon,bearing_deg,target\n47.0,8.0,34.3,T1\n47.0,8.02,325.7,\n47.02,8.01,180,T1\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let e = replay("t", &log, &options(3.0)).unwrap_err();
+    assert!(matches!(e, ReplayError::Row { row: 2, .. }), "{e:?}");
+    let m = e.to_string();
+    assert!(
+        m.contains("row 2 has no target label and row 1 is labelled `T1`") && m.contains("merge"),
+        "{m}"
+    );
+    // No target column at all: every row is `T1`, no warning.
+    let log = log::parse(
+        "t.csv",
+        "lat,lon,bearing_deg\n47.0,8.0,34.3\n47.0,8.02,325.7\n",
+    )
+    .unwrap();
+    let r = replay("t", &log, &options(3.0)).unwrap();
+    assert!(
+        r.warnings.iter().all(|w| !w.contains("target label")),
+        "{:?}",
+        r.warnings
+    );
+}
+
+/// Issue 21 item 8: σ_pos near the float maximum made every row "inconsistent with rows :";
+/// it is a range error with the stated bound.
+#[test]
+fn a_position_sigma_beyond_the_bound_is_a_range_error() {
+    use crate::options::MAX_POSITION_SIGMA_M;
+    let o = ReplayOptions {
+        position_sigma_m: 1e300,
+        ..options(3.0)
+    };
+    let e = o.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("--position-sigma-m 1e300 is out of range [0, 10000] m"),
+        "{e}"
+    );
+    let text = "lat,lon,bearing_deg,hdop\n47.0,8.0,34.3,1e200\n47.0,8.02,325.7,1\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let o = ReplayOptions {
+        uere_m: Some(2.0),
+        ..options(3.0)
+    };
+    let e = replay("t", &log, &o).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.starts_with("row 1: σ_pos = 2e200 m")
+            && m.contains(&format!("[0, {MAX_POSITION_SIGMA_M}] m")),
+        "{m}"
+    );
+    let e = log::parse(
+        "t.csv",
+        "lat,lon,bearing_deg,position_sigma_m\n47.0,8.0,34.3,1e308\n",
+    )
+    .unwrap_err();
+    assert!(
+        e.problems()[0]
+            .message
+            .contains("out of range [0, 10000] m"),
+        "{e}"
+    );
+}
