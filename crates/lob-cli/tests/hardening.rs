@@ -347,6 +347,8 @@ fn replay_origin_far_from_the_data_is_refused_unless_allowed() {
         "{e}"
     );
     assert!(e.contains("--allow-far-origin"), "{e}");
+    // Issue 21 item 3: --allow-far-origin accepts distortion, never a wrong place — the
+    // swapped origin maps the rows back 1,472 km away: refused.
     let o = lob(&[
         "replay",
         log,
@@ -354,6 +356,17 @@ fn replay_origin_far_from_the_data_is_refused_unless_allowed() {
         "3",
         "--origin",
         "8.54,47.37",
+        "--allow-far-origin",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("not a wrong place"), "{}", stderr(&o));
+    let o = lob(&[
+        "replay",
+        log,
+        "--epsilon-deg",
+        "3",
+        "--origin",
+        "47.37,2.0",
         "--allow-far-origin",
         "--format",
         "json",

@@ -172,7 +172,10 @@ def test_rows_far_from_the_origin_raise_unless_allowed(tmp_path: pathlib.Path) -
     swapped = (8.0, 47.0)
     with pytest.raises(lobcore.InputError, match="beyond the local frame's limit of 200 km"):
         lobcore.replay(p, epsilon_deg=3.0, origin=swapped)
-    r = lobcore.replay(p, epsilon_deg=3.0, origin=swapped, allow_far_origin=True)
+    # --allow-far-origin accepts distortion, never a wrong place (issue 21 item 3).
+    with pytest.raises(lobcore.InputError, match="not a wrong place"):
+        lobcore.replay(p, epsilon_deg=3.0, origin=swapped, allow_far_origin=True)
+    r = lobcore.replay(p, epsilon_deg=3.0, origin=(47.0, 2.0), allow_far_origin=True)
     assert any("distorted (--allow-far-origin)" in w for w in r.warnings), r.warnings
     with pytest.raises(lobcore.InputError, match="cannot anchor a local frame"):
         lobcore.replay(p, epsilon_deg=3.0, origin=(90.0, 0.0))

@@ -41,8 +41,15 @@ use lob_scenario::limits::MAX_ORIGIN_DISTANCE_M;
 use lob_scenario::{GeoFrame, LatLonDeg};
 use std::collections::BTreeMap;
 
+/// How far a row beyond the frame's limit may land from itself when its local position is
+/// mapped back to lat/lon, m (farther: refused, even with
+/// [`ReplayOptions::allow_far_origin`]).
+pub const ROUND_TRIP_TOLERANCE_M: f64 = 1.0;
+
 /// The report's `origin_source` of a frame anchored at the first row.
 pub const FIRST_ROW: &str = "first_row";
+/// The mean Earth radius of the distortion estimate, m.
+const EARTH_RADIUS_M: f64 = 6_371_000.0;
 /// The report's `origin_source` of [`ReplayOptions::origin`].
 pub const ORIGIN_OPTION: &str = "--origin";
 
@@ -259,12 +266,35 @@ impl ReplayEngine {
         // Every row must lie within the frame's limit: farther (an `--origin` with lat/lon
         // swapped, a log spanning continents) the tangent plane distorts the geometry.
         if !(d <= MAX_ORIGIN_DISTANCE_M) {
-            self.far.push((r.row, d));
             if !self.options.allow_far_origin {
+                self.far.push((r.row, d));
                 return Err(ReplayError::FarFromOrigin {
                     summary: self.far_summary(&[(r.row, d)]),
                 });
             }
+            // Accepted with its distortion stated, but never mapped to a wrong place: the
+            // tangent plane folds back beyond 90° of arc (near the antipode a row lands
+            // ~40 km from the origin), so a row whose local position does not map back to
+            // it is refused even with --allow-far-origin.
+            let at = LatLonDeg {
+                lat_deg: r.lat,
+                lon_deg: r.lon,
+            };
+            let back = frame.to_latlon(frame.to_local(at));
+            let miss_m = GeoFrame::new(at).distance_m(back);
+            if !(miss_m <= ROUND_TRIP_TOLERANCE_M) {
+                return Err(ReplayError::Row {
+                    row: r.row,
+                    message: format!(
+                        "it lies {} from the origin {},{}, where the local frame cannot place it (its local position maps back {} away); --allow-far-origin accepts distortion, not a wrong place: give an --origin near the log",
+                        lob_scenario::geo::km(d),
+                        frame.origin().lat_deg,
+                        frame.origin().lon_deg,
+                        lob_scenario::geo::km(miss_m)
+                    ),
+                });
+            }
+            self.far.push((r.row, d));
         }
         // The rows of each target must fit its track's history: an error at the first row
         // beyond, never rows quietly left out.
@@ -439,9 +469,14 @@ impl ReplayEngine {
         }
         let mut warnings = Vec::new();
         if !self.far.is_empty() {
+            // The orthographic tangent plane shrinks radial distances by cos c at an arc c
+            // from the origin (chord d = 2R sin(c/2)).
+            let worst = self.far.iter().map(|(_, d)| *d).fold(0.0f64, f64::max);
+            let arc = 2.0 * (worst / (2.0 * EARTH_RADIUS_M)).min(1.0).asin();
             warnings.push(format!(
-                "{}; distances and bearings there are distorted (--allow-far-origin)",
-                self.far_summary(&self.far)
+                "{}; distances and bearings there are distorted (--allow-far-origin): radial distances up to {:.1} % short, and bearing lines curve away from the true great circles",
+                self.far_summary(&self.far),
+                100.0 * (1.0 - arc.cos())
             ));
         }
         if !self.unlabelled.is_empty() && self.states.keys().any(|t| t != DEFAULT_TARGET) {

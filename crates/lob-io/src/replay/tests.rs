@@ -163,6 +163,18 @@ fn rows_far_from_the_origin_are_refused_unless_allowed() {
         allow_far_origin: true,
         ..swapped
     };
+    // Allowed, the swapped origin would still place the rows in a wrong place: refused.
+    assert!(matches!(
+        replay("t", &log, &allowed),
+        Err(ReplayError::Row { .. })
+    ));
+    let allowed = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: 47.0,
+            lon_deg: 2.0,
+        }),
+        ..allowed
+    };
     let r = replay("t", &log, &allowed).unwrap();
     assert!(
         r.warnings
@@ -473,4 +485,62 @@ fn a_position_sigma_beyond_the_bound_is_a_range_error() {
             .contains("out of range [0, 10000] m"),
         "{e}"
     );
+}
+
+/// Issue 21 item 3: with --allow-far-origin, an origin near the antipode folded every row
+/// back to ~40 km from it (a "0.0 × 0.0 m" ellipse in the South Pacific, exit 0); such rows
+/// are refused. A far origin the frame can still invert is accepted with its distortion
+/// stated.
+#[test]
+fn a_far_origin_never_places_rows_in_a_wrong_place() {
+    let log = log_toward([0.0, 0.0], &ring(8, 2000.0), &[], "");
+    let antipode = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: -47.0,
+            lon_deg: -172.0,
+        }),
+        allow_far_origin: true,
+        ..options(3.0)
+    };
+    let e = replay("t", &log, &antipode).unwrap_err();
+    assert!(matches!(e, ReplayError::Row { row: 1, .. }), "{e:?}");
+    let m = e.to_string();
+    assert!(
+        m.contains("where the local frame cannot place it") && m.contains("not a wrong place"),
+        "{m}"
+    );
+    let west = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: 47.0,
+            lon_deg: -8.0,
+        }),
+        ..antipode
+    };
+    // 1215 km west the frame maps the rows back 21 km away (the issue's 21 km error): refused.
+    let e = replay("t", &log, &west).unwrap_err().to_string();
+    assert!(e.contains("maps back 21 km away"), "{e}");
+    // 450 km west the frame still inverts: accepted, the distortion stated.
+    let west = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: 47.0,
+            lon_deg: 2.0,
+        }),
+        ..west
+    };
+    let r = replay("t", &log, &west).unwrap();
+    let w = r
+        .warnings
+        .iter()
+        .find(|w| w.contains("distorted (--allow-far-origin)"))
+        .unwrap();
+    assert!(w.contains("% short"), "{w}");
+    // Every row maps back to itself.
+    let frame = GeoFrame::new(LatLonDeg {
+        lat_deg: 47.0,
+        lon_deg: 2.0,
+    });
+    for row in &r.rows {
+        let back = frame.to_latlon(row.position);
+        assert!((back.lat_deg - row.lat).abs() < 1e-6 && (back.lon_deg - row.lon).abs() < 1e-6);
+    }
 }
