@@ -343,6 +343,24 @@ pub fn log_kraken(data: &[u8]) {
         .map(|l| format!("1700000000000,{l}\n"))
         .collect();
     check_log(&lines);
+    // The one-line parser the live KrakenSDR source uses: a range-checked line, or located
+    // problems whose spans lie in the line.
+    for (i, l) in lines.lines().enumerate() {
+        match lob_io::log::kraken::parse_line(l, i + 1) {
+            Ok(k) => {
+                assert!((0.0..=360.0).contains(&k.doa_deg));
+                assert!((0.0..=lob_io::log::kraken::MAX_CONFIDENCE).contains(&k.confidence));
+                assert!((0.0..360.0).contains(&k.azimuth_deg()));
+                assert!(k.time_s().is_finite());
+            }
+            Err(e) => {
+                assert!(!e.problems.is_empty());
+                for p in &e.problems {
+                    assert!(p.span.end <= l.len() && l.is_char_boundary(p.span.start));
+                }
+            }
+        }
+    }
 }
 
 /// summary.json import (`lob-cli export`): parse, then the output gate.

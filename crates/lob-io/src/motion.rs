@@ -19,7 +19,7 @@ pub const UNIX_TIME_FROM_S: f64 = 1.0e9;
 pub const DEFAULT_MISSION_SPEED_MPS: f64 = lob_scenario::defaults::SPEED_MPS;
 
 /// One located row's motion.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StepMotion {
     /// The row (1-based data row).
     pub row: usize,
@@ -30,8 +30,8 @@ pub struct StepMotion {
     pub speed_mps: Option<f64>,
 }
 
-/// The motion of a replayed log.
-#[derive(Debug, Clone, PartialEq)]
+/// The motion of a replayed log (serialized as Python's `ReplayResult.motion()`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TrackMotion {
     /// One per row with a finite local position, in order.
     pub steps: Vec<StepMotion>,

@@ -199,6 +199,18 @@ impl PyReplayResult {
         self.report.fixes_csv()
     }
 
+    /// The recorded track's motion, as `lob-cli replay --out` writes it: `steps` (per
+    /// located row: `row`, `heading_local_deg`, `speed_mps`), `duration_s`,
+    /// `mean_speed_mps`, `mission_speed_mps`, `unix_times`, `warnings`. A speed from
+    /// absurd times raises `InputError`.
+    fn motion<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = lob_io::motion::track_motion(&self.report)
+            .map_err(|e| input_error(e.to_string()))?;
+        let text = serde_json::to_string(&m)
+            .map_err(|e| InternalError::new_err(format!("motion to JSON: {e}")))?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
     /// Rows flagged inconsistent (1-based data rows).
     #[getter]
     fn inconsistent(&self) -> Vec<usize> {

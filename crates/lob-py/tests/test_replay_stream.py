@@ -122,3 +122,21 @@ def test_options_are_checked_by_the_same_builder_as_replay() -> None:
     e2 = lobcore.ReplayEngine(epsilon_deg=3.0)
     e2.push({"lat": 47.0, "lon": 8.0, "bearing_deg": 10.0})
     assert e2.finish().to_dict()["estimator"] == "stansfield"
+
+
+def test_the_motion_of_a_replay_is_the_cli_s() -> None:
+    rows = toward((0.0, 0.0), [(-800.0, -600.0), (900.0, -700.0), (100.0, 900.0)], {})
+    cols = columns_of(rows)
+    cols["time"] = [0.0, 200.0, 400.0]
+    m = lobcore.replay(cols, epsilon_deg=3.0).motion()
+    assert [s["row"] for s in m["steps"]] == [1, 2, 3]
+    assert m["duration_s"] == 400.0
+    assert m["mission_speed_mps"] == pytest.approx(m["mean_speed_mps"])
+    assert m["warnings"] == []
+    # A speed from absurd times is refused, never handed to a mission (issue 21 item 5).
+    cols["time"] = [0.0, 1e-300, 2e-300]
+    with pytest.raises(lobcore.InputError, match="above 343 m/s"):
+        lobcore.replay(cols, epsilon_deg=3.0).motion()
+    cols["time"] = [0.0, 200.0, 100.0]
+    m = lobcore.replay(cols, epsilon_deg=3.0).motion()
+    assert any("backwards at rows 3" in w for w in m["warnings"]), m["warnings"]
