@@ -117,6 +117,9 @@ pub struct ReplayOptions {
     /// σ of the confidence ellipse: `estimated` from the residuals (default) or `given` (the
     /// rows' `sigma_deg`, else ε/3, is the noise).
     pub sigma: SigmaSource,
+    /// The device's σ floor, degrees: the confidence ellipse's σ is never below it (default
+    /// [`DEFAULT_DEVICE_SIGMA_DEG`](crate::confidence::DEFAULT_DEVICE_SIGMA_DEG) = 1°).
+    pub device_sigma_deg: f64,
 }
 
 impl Default for ReplayOptions {
@@ -135,6 +138,7 @@ impl Default for ReplayOptions {
             uere_m: None,
             position_sigma_k: DEFAULT_POSITION_SIGMA_K,
             declination_deg: None,
+            device_sigma_deg: crate::confidence::DEFAULT_DEVICE_SIGMA_DEG,
             confidence_level: DEFAULT_CONFIDENCE_LEVEL,
             sigma: SigmaSource::Estimated,
         }
@@ -207,6 +211,15 @@ impl ReplayOptions {
                     "--epsilon-deg {e} is out of range: must satisfy 0 < ε < 90"
                 ));
             }
+        }
+        if !(self.device_sigma_deg.is_finite()
+            && self.device_sigma_deg >= 0.0
+            && self.device_sigma_deg < 90.0)
+        {
+            return bad(format!(
+                "--device-sigma-deg {} must satisfy 0 ≤ σ < 90",
+                self.device_sigma_deg
+            ));
         }
         if let Some(d) = self.near_field_m {
             if !(d.is_finite() && d >= 0.0) {
@@ -354,7 +367,7 @@ impl From<&str> for OptionValue {
 
 /// The names [`ReplayOptionsBuilder::set`] takes (the keywords of `lobcore.replay`, the
 /// CLI flags with `_` for `-`).
-pub const OPTION_NAMES: [&str; 17] = [
+pub const OPTION_NAMES: [&str; 18] = [
     "epsilon_deg",
     "bearing_convention",
     "origin",
@@ -372,6 +385,7 @@ pub const OPTION_NAMES: [&str; 17] = [
     "declination_deg",
     "confidence",
     "sigma",
+    "device_sigma_deg",
 ];
 
 /// Flat name/value pairs → validated [`ReplayOptions`]: the one builder the CLI flags and
@@ -473,6 +487,7 @@ impl ReplayOptionsBuilder {
             "uere_m" => o.uere_m = Some(number()?),
             "declination_deg" => o.declination_deg = Some(number()?),
             "confidence" => o.confidence_level = number()?,
+            "device_sigma_deg" => o.device_sigma_deg = number()?,
             "sigma" => {
                 let t = text()?;
                 o.sigma = <SigmaSource as Named>::from_name(t).ok_or_else(|| {

@@ -89,6 +89,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     let base = lob_scenario::load(&a.file)?;
     let sweep = sweep_of(a, base.sweep.as_ref())?;
     let seed = a.seed.unwrap_or(base.montecarlo_seed);
+    lob_scenario::limits::last_seed(seed, sweep.runs).map_err(CliError::Usage)?;
     let jobs = montecarlo::default_jobs(a.jobs)?;
     let values = sweep.values().map_err(CliError::Usage)?;
     for v in &values {
@@ -151,15 +152,16 @@ fn write_out(
         .points
         .iter()
         .map(|p| {
-            let m = &p.stats.measurements;
+            let m = &p.stats.summary.measurements;
             ensemble::SweepValue {
                 value: p.value,
                 median: m.median,
                 p90: f64::from(m.p90),
                 min: f64::from(m.min),
                 max: f64::from(m.max),
-                reached: f64::from(p.stats.reached) / f64::from(p.stats.runs.max(1)),
-                coverage: p.stats.coverage,
+                reached: f64::from(p.stats.summary.reached)
+                    / f64::from(p.stats.summary.runs.max(1)),
+                coverage: p.stats.summary.coverage,
             }
         })
         .collect();
@@ -207,7 +209,7 @@ fn text(r: &SweepReport) -> String {
         r.param
     );
     for p in &r.points {
-        let s = &p.stats;
+        let s = &p.stats.summary;
         let _ = writeln!(
             o,
             "{:>14}  {:>7}  {:>9.2}  {:>11.1}  {:>8}  {:>13}  {:>7.1}%",
