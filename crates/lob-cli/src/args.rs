@@ -89,6 +89,17 @@ pub enum Command {
         "Every row gets a status; inconsistent rows are flagged and recovered, never dropped silently.",
     ))]
     Replay(ReplayArgs),
+    /// Calibrate a direction finder from bearings with known emitter positions (SPEC §12).
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  lob-cli calibrate ../shared/data/df-trials/pippy-park-2018.csv\n",
+        "  lob-cli calibrate trials.csv --leave-one-out --synthetic 1000 --format json\n",
+        "  lob-cli calibrate trials.csv --emitter 47.58,-52.73 --out out/calibration\n",
+        "\n",
+        "--out DIR writes error-model.toml (read by replay --error-model), errors.csv,\n",
+        "fixes.csv, histogram.svg and error-range.svg.",
+    ))]
+    Calibrate(crate::commands::calibrate::CalibrateArgs),
     /// Re-export a saved run (summary.json) into every output format.
     #[command(after_help = concat!(
         "Examples:\n",
@@ -96,6 +107,10 @@ pub enum Command {
         "  lob-cli export out/single/summary.json --out out/single-again\n",
     ))]
     Export(ExportArgs),
+    /// Fly a vehicle to the emitter: bearings from a direction finder, guidance to the
+    /// autopilot over MAVLink (docs/live.md).
+    #[command(after_help = crate::commands::live::AFTER_HELP)]
+    Live(crate::commands::live::LiveArgs),
 }
 
 /// Output format of a command.
@@ -123,15 +138,6 @@ pub fn named<T: Named>(s: &str) -> Result<T, String> {
 /// An estimator by its core name or the alias `bc-ple` ([`lob_io::options::estimator_from_name`]).
 pub fn estimator_arg(s: &str) -> Result<Estimator, String> {
     lob_io::options::estimator_from_name(s).map_err(|e| e.to_string())
-}
-
-/// Bearing convention of a log.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BearingConvention {
-    /// Degrees clockwise from north (what direction finders report).
-    Azimuth,
-    /// Degrees counter-clockwise from east (the core's convention).
-    Math,
 }
 
 /// Options shared by the simulating commands.
@@ -242,9 +248,16 @@ pub struct ReplayArgs {
     /// Wedge half-width ε, degrees (a row's `epsilon_deg` column overrides it).
     #[arg(long)]
     pub epsilon_deg: Option<f64>,
+    /// A calibrated error model (`lob-cli calibrate --out`): bearings corrected by its bias,
+    /// the ellipse with its σ, ε its ε(p) unless given, and a credible region per target.
+    #[arg(long, value_name = "FILE")]
+    pub error_model: Option<PathBuf>,
+    /// The device's σ floor, degrees: the confidence ellipse's σ is never below it.
+    #[arg(long, default_value_t = lob_io::confidence::DEFAULT_DEVICE_SIGMA_DEG)]
+    pub device_sigma_deg: f64,
     /// Bearing convention of the log.
-    #[arg(long, value_enum, default_value = "azimuth")]
-    pub bearing_convention: BearingConvention,
+    #[arg(long, value_parser = named::<lob_io::BearingConvention>, default_value = "azimuth", value_name = "azimuth|math")]
+    pub bearing_convention: lob_io::BearingConvention,
     /// Origin of the local frame, `LAT,LON` degrees (default: the first row's position).
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub origin: Option<String>,

@@ -17,6 +17,9 @@ pub enum CliError {
     /// A saved run that is not a `summary.json` (exit 4).
     #[error("{0}")]
     BadSavedRun(String),
+    /// A calibration log whose bearings or truth cannot be used (exit 4).
+    #[error("{0}")]
+    Calibration(String),
     /// Cannot read or write a file (exit 5).
     #[error("{0}")]
     Io(String),
@@ -45,6 +48,15 @@ pub enum CliError {
     /// A bug (exit 1).
     #[error("internal error: {0}")]
     Internal(String),
+    /// A live session ended without its goal (`lob-cli live`; the code is the outcome's,
+    /// docs/live.md).
+    #[error("{message}")]
+    LiveEnded {
+        /// What ended it.
+        message: String,
+        /// The exit code.
+        code: u8,
+    },
 }
 
 impl CliError {
@@ -58,11 +70,12 @@ impl CliError {
             CliError::Scenario(ScenarioError::Io { .. }) => 5,
             CliError::Scenario(_) => 3,
             CliError::Log(e) if e.is_io() => 5,
-            CliError::Log(_) | CliError::BadSavedRun(_) => 4,
+            CliError::Log(_) | CliError::BadSavedRun(_) | CliError::Calibration(_) => 4,
             CliError::Io(_) => 5,
             CliError::Mission(_) => 6,
             CliError::Inconsistent(_) => 7,
             CliError::Validation { code, .. } => *code,
+            CliError::LiveEnded { code, .. } => *code,
         }
     }
 }

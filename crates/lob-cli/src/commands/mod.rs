@@ -1,6 +1,8 @@
 //! One module per subcommand.
 
+pub mod calibrate;
 pub mod export;
+pub mod live;
 pub mod montecarlo;
 pub mod replay;
 pub mod replay_run;

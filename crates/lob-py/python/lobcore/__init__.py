@@ -61,7 +61,8 @@ from ._lobcore import (
     stansfield,
 )
 from .montecarlo import MonteCarloResult, monte_carlo
-from .replay import replay
+from .calibrate import CalibrationResult, calibrate
+from .replay import ReplayEngine, replay
 from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 
@@ -90,8 +91,11 @@ __all__ = [
     "InternalError",
     "LobError",
     "LogFileError",
+    "ReplayEngine",
     "ReplayResult",
     "replay",
+    "calibrate",
+    "CalibrationResult",
     "Crlb",
     "Ellipse",
     "Estimate",
