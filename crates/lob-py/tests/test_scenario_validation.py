@@ -54,7 +54,7 @@ def test_the_200_km_rule_applies_to_data_and_edits(single: lobcore.Scenario) -> 
     with pytest.raises(lobcore.ScenarioError, match=r"agent\.start: .*limit of 200 km"):
         lobcore.Scenario(d)
     with pytest.raises(lobcore.ScenarioError, match="200 km"):
-        single.replace({"search_area.half_side_m": 100.0, "zones": [
+        single.replace({"zones": [
             {"kind": "circle", "name": None, "center": [0.0, 210_000.0], "radius_m": 5.0}]})
 
 
@@ -105,3 +105,9 @@ def test_a_valid_edit_is_resolved_again(single: lobcore.Scenario) -> None:
     s.goal.semi_major_m = 0.01                  # below the loop limit: the resolver warns
     assert any("loop limit" in w for w in s.warnings)
     assert lobcore.Scenario(s.to_dict()) == s
+
+
+def test_rules_added_to_the_file_resolver_apply_to_edits_at_once(single: lobcore.Scenario) -> None:
+    # The search area must hold every target (a file rule): an edit is judged by it too.
+    with pytest.raises(lobcore.ScenarioError, match=r"targets\.0: .*outside the search area"):
+        single.replace({"search_area.half_side_m": 100.0})
