@@ -231,7 +231,9 @@ pub fn credible_region(
             let mode = grid.centre(order[0]);
             let mean = (0..mass.len())
                 .filter(|k| mass[*k] > 0.0)
-                .fold(Point::new(0.0, 0.0), |acc, k| acc + grid.centre(k) * mass[k])
+                .fold(Point::new(0.0, 0.0), |acc, k| {
+                    acc + grid.centre(k) * mass[k]
+                })
                 / inside;
             return Ok(CredibleRegion {
                 level,
@@ -317,11 +319,7 @@ fn outline(grid: &Grid, set: &std::collections::HashSet<usize>) -> Vec<Vec<[f64;
             let mut ring = vec![s];
             let mut at = s;
             let mut came = (0, 0);
-            loop {
-                let Some(outs) = next.get_mut(&at) else { break };
-                if outs.is_empty() {
-                    break;
-                }
+            while let Some(outs) = next.get_mut(&at).filter(|o| !o.is_empty()) {
                 // At a vertex where two cells touch by a corner, turn left (keep cells apart).
                 let pick = if outs.len() > 1 {
                     let left = (-came.1, came.0);

@@ -44,7 +44,7 @@ pub fn replay_with_model(
     options: &ReplayOptions,
     model: &ErrorModelFile,
 ) -> Result<ReplayReport, ReplayError> {
-    let mut o = options.clone();
+    let mut o = *options;
     o.sigma = SigmaSource::Given;
     if o.epsilon_deg.is_none() && log.rows.iter().all(|r| r.epsilon_deg.is_none()) {
         o.epsilon_deg = Some(model.model.epsilon_deg(o.confidence_level).map_err(|e| {

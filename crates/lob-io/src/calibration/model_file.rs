@@ -114,7 +114,7 @@ impl ErrorModelFile {
         let key_span = |key: &str| {
             text.find(&format!("\n{key}"))
                 .map(|i| i + 1..i + 1 + key.len())
-                .or(text.starts_with(key).then(|| 0..key.len()))
+                .or(text.starts_with(key).then_some(0..key.len()))
         };
         if m.format != FORMAT {
             return Err(bad(
