@@ -2,6 +2,8 @@
 //! `tests/data/df-trials/README.md`): the fitted model, ε(0.95) and the leave-one-fix-out
 //! coverage that docs/confidence.md reports (`lob-cli calibrate … --leave-one-out`).
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)] // test code
+
 use lob_core::calibration::ErrorModelKind;
 use lob_io::calibration::holdout::{leave_one_out, ModelChoice};
 use lob_io::calibration::{calibrate, BootstrapOptions, CalibrateOptions};

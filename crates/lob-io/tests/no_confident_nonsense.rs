@@ -1,6 +1,8 @@
 //! Degenerate input gets a verdict, never a confident number (issue 20 item 3,
 //! docs/confidence.md "When there is no ellipse").
 
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)] // test code
+
 use lob_io::{log, replay, ReplayOptions};
 use lob_scenario::geo::GeoFrame;
 use lob_scenario::LatLonDeg;
