@@ -127,6 +127,15 @@ fn finite(name: &str, v: f64) -> Result<f64, String> {
 
 /// A generic NDJSON or CSV line. Returns `Ok(None)` for an empty line, a `#` comment or the
 /// CSV header.
+///
+/// ```
+/// use lob_live::bearing::{parse_generic, Reference};
+/// let b = parse_generic(r#"{"time_s": 1700000000.5, "bearing_deg": -10, "reference": "airframe"}"#)?.unwrap();
+/// assert_eq!((b.bearing_deg, b.reference), (350.0, Reference::Airframe));
+/// assert_eq!(parse_generic("1700000000.5,350,airframe")?, Some(b));
+/// assert!(parse_generic("1700000000.5,350").is_err());
+/// # Ok::<(), String>(())
+/// ```
 pub fn parse_generic(line: &str) -> Result<Option<ReceivedBearing>, String> {
     let line = line.trim();
     if line.is_empty() || line.starts_with('#') || line.starts_with("time_s") {

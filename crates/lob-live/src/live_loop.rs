@@ -720,7 +720,7 @@ impl<'c> Loop<'c> {
         }
         let (semi, est) = self.summary_now();
         let text = format!(
-            "LOB {} (line {n}) a = {} estimate {} mode {}",
+            "LOB {} (line {n}) a = {} estimate {} mode {} link age {:.1} s, bearing age {:.1} s",
             self.result.placed,
             semi.map_or("—".to_string(), |a| format!("{a:.1} m")),
             est.map_or("—".to_string(), |e| format!(
@@ -729,6 +729,8 @@ impl<'c> Loop<'c> {
             )),
             self.custom_mode
                 .map_or("?".to_string(), |m| self.cfg.autopilot.mode_name(m)),
+            self.last_message.elapsed().as_secs_f64(),
+            self.boot_s().map_or(f64::NAN, |now| now - boot_s),
         );
         self.status(&text);
         if self.phase == Phase::Guiding {

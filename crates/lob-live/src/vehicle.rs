@@ -166,6 +166,19 @@ pub enum PlaceResult {
 }
 
 /// The state history (a bounded window) and the clock relation.
+///
+/// ```
+/// use lob_live::vehicle::{AttitudeSample, PlaceResult, PlacementLimits, PositionSample, VehicleHistory};
+/// let mut h = VehicleHistory::new(60.0);
+/// h.system_time(1_600_000_100_000_000, 100_000); // Unix 1 600 000 100 s = boot 100 s
+/// for t in [99.0, 100.0] {
+///     h.push_position(PositionSample { time_boot_s: t, lat_deg: 47.0, lon_deg: 8.0 + (t - 99.0) * 1e-4,
+///                                      relative_alt_m: 80.0, vn_mps: 0.0, ve_mps: 7.6 });
+///     h.push_attitude(AttitudeSample { time_boot_s: t, yaw_deg: 80.0 });
+/// }
+/// let PlaceResult::Placed(p) = h.place(1_600_000_099.5, None, &PlacementLimits::default()) else { panic!() };
+/// assert!((p.lon_deg - 8.00005).abs() < 1e-12 && p.yaw_deg == 80.0);
+/// ```
 #[derive(Debug, Clone, Default)]
 pub struct VehicleHistory {
     positions: VecDeque<PositionSample>,

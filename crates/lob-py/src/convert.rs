@@ -54,9 +54,7 @@ pub fn array_f64(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<ArrayD<f64>> {
         "m" => Some("time spans (timedelta64)"),
         "V" => Some("structured records"),
         "O" => {
-            let numbers = py
-                .import("numbers")?
-                .getattr("Real")?;
+            let numbers = py.import("numbers")?.getattr("Real")?;
             let flat = plain.call_method0("ravel")?;
             let mut bad = None;
             for item in flat.try_iter()? {
@@ -534,7 +532,11 @@ pub fn json_value(obj: &Bound<'_, PyAny>, path: &str) -> Result<serde_json::Valu
             .cast::<PySequence>()
             .map_err(|e| format!("{here}: {e}"))?;
         let mut out = Vec::new();
-        for (i, item) in seq.try_iter().map_err(|e| format!("{here}: {e}"))?.enumerate() {
+        for (i, item) in seq
+            .try_iter()
+            .map_err(|e| format!("{here}: {e}"))?
+            .enumerate()
+        {
             let item = item.map_err(|e| format!("{here}: {e}"))?;
             out.push(json_value(&item, &at(&i.to_string()))?);
         }

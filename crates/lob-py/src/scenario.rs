@@ -160,10 +160,7 @@ fn unknown_keys(
                         let p = at(key);
                         out.push((
                             p.clone(),
-                            format!(
-                                "unknown key `{p}` (the keys here are {})",
-                                known.join(", ")
-                            ),
+                            format!("unknown key `{p}` (the keys here are {})", known.join(", ")),
                         ));
                     }
                 }

@@ -19,8 +19,8 @@ use lob_core::track::{
 use lob_core::vocabulary::Named;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple};
 use pyo3::sync::MutexExt;
+use pyo3::types::{PyDict, PyList, PyTuple};
 use pyo3::IntoPyObjectExt;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
@@ -840,9 +840,7 @@ impl PyTrack {
     #[getter]
     fn ellipse(&self) -> Option<PyEllipse> {
         let st = self.state();
-        st.core()
-            .and_then(CoreTrack::ellipse)
-            .map(PyEllipse::from)
+        st.core().and_then(CoreTrack::ellipse).map(PyEllipse::from)
     }
 
     /// The selected ellipse's semi-major axis, metres, or None while unbounded.
@@ -867,10 +865,7 @@ impl PyTrack {
     #[getter]
     fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let st = self.state();
-        let lobs: Vec<_> = st
-            .core()
-            .map(|t| t.history().collect())
-            .unwrap_or_default();
+        let lobs: Vec<_> = st.core().map(|t| t.history().collect()).unwrap_or_default();
         let col = |f: &dyn Fn(&lob_core::track::TrackLob) -> f64| {
             convert::vec_to_array(py, lobs.iter().map(f).collect())
         };
@@ -986,8 +981,16 @@ impl PyTrack {
             "Track(policy={:?}, lobs={}, bounded={}, acquired={}, semi_major={})",
             st.config.policy.name(),
             t.map_or(0, CoreTrack::len),
-            if t.is_some_and(CoreTrack::is_bounded) { "True" } else { "False" },
-            if t.is_some_and(CoreTrack::is_acquired) { "True" } else { "False" },
+            if t.is_some_and(CoreTrack::is_bounded) {
+                "True"
+            } else {
+                "False"
+            },
+            if t.is_some_and(CoreTrack::is_acquired) {
+                "True"
+            } else {
+                "False"
+            },
             t.and_then(CoreTrack::semi_major_m)
                 .map_or("None".to_owned(), |a| format!("{a:?}"))
         )

@@ -293,7 +293,10 @@ fn sensor(s: &Scenario) -> Value {
         ("noise", Some(noise)),
         ("bias_deg", Some(float(n.bias_deg))),
         ("outlier_rate", Some(float(n.outlier_rate))),
-        ("outlier_magnitude_deg", Some(float(n.outlier_magnitude_deg))),
+        (
+            "outlier_magnitude_deg",
+            Some(float(n.outlier_magnitude_deg)),
+        ),
         ("position_sigma_m", Some(float(n.position_sigma_m))),
     ])
 }
@@ -400,14 +403,20 @@ mod tests {
             .iter()
             .filter_map(|p| super::field_at(&text, p.line))
             .collect();
-        assert!(fields.contains(&"sensor.epsilon_deg".to_owned()), "{fields:?}");
+        assert!(
+            fields.contains(&"sensor.epsilon_deg".to_owned()),
+            "{fields:?}"
+        );
         assert!(fields.contains(&"agent.speed_mps".to_owned()), "{fields:?}");
         let mut far = s.clone();
         far.targets[0].position = [0.0, 300_000.0];
         let text = far.to_toml();
         let err = far.checked().unwrap_err();
         let line = err.problems()[0].line;
-        assert_eq!(super::field_at(&text, line).as_deref(), Some("targets.0.position"));
+        assert_eq!(
+            super::field_at(&text, line).as_deref(),
+            Some("targets.0.position")
+        );
         let mut seed = s;
         seed.seed = u64::MAX;
         assert!(seed.checked().is_err());
