@@ -128,6 +128,8 @@ class Script:
     #: The pilot selects this mode this long after lob's GUIDED (None: never).
     pilot_mode_after_guided_s: float | None = None
     pilot_mode: str = "FBWA"
+    #: The pilot selects GUIDED at this simulated time (None: never).
+    pilot_guided_at_s: float | None = None
     #: Commands the autopilot refuses (MAV_CMD → MAV_RESULT).
     refuse: dict[int, int] = field(default_factory=dict)
     #: Refuse a DO_SET_MODE to this mode.
@@ -351,6 +353,8 @@ class FakeAutopilot:
         if self.armed and s.vehicle == "plane" and self.mode == self.modes["TAKEOFF"] and self.alt >= s.cruise_alt_m:
             self.set_mode(self.modes["CRUISE"], "pilot")
             self.course_target = 90.0
+        if s.pilot_guided_at_s is not None and abs(self.t - s.pilot_guided_at_s) < s.dt_s / 2:
+            self.set_mode(self.modes["GUIDED"], "pilot")
         if (
             s.pilot_mode_after_guided_s is not None
             and self.guided_entered_s is not None

@@ -278,6 +278,19 @@ def test_a_line_stream_with_duplicates_reordering_a_clock_offset_and_a_bad_line(
     assert len(log) == live["receiver_lines"]
 
 
+def test_wait_for_guided_leaves_the_mode_to_the_pilot(tmp_path: Path) -> None:
+    script = Script(vehicle="plane", pilot_guided_at_s=60.0)
+    with Run(tmp_path, script, extra=["--wait-for-guided", "--max-duration-s", "14"]) as r:
+        code, _, err = r.wait()
+        assert code in (0, 11), err[-3000:]
+        set_mode = [t for t, c, _ in r.ap.commands if c == 176]
+        heading = [t for t, c, _ in r.ap.commands if c == 43002]
+        assert heading and min(heading) >= 60.0
+        # lob's only mode change is the handover at the end, after the pilot's GUIDED.
+        assert all(t > 60.0 for t in set_mode)
+        assert any(m == "GUIDED by pilot" for _, m in r.ap.mode_log)
+
+
 def test_dry_run_never_commands(tmp_path: Path) -> None:
     script = Script(vehicle="plane", max_sim_s=400.0)
     with Run(tmp_path, script, extra=["--dry-run", "--max-duration-s", "12"]) as r:
