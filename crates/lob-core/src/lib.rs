@@ -31,6 +31,7 @@ compile_error!("lob-core needs either the `std` or the `libm` feature for float 
 extern crate alloc;
 
 pub mod angle;
+pub mod calibration;
 pub mod crlb;
 pub mod ellipse;
 pub mod estimate;
@@ -49,6 +50,11 @@ pub mod reference;
 pub mod sim;
 pub mod track;
 pub mod vocabulary;
+
+/// `docs/mission-api.md`, whose Rust blocks run as doctests (the guidance step's example).
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/mission-api.md")]
+pub struct MissionApiDoc;
 
 /// The types most users need, in one import.
 pub mod prelude {

@@ -338,16 +338,16 @@ pub fn run_steps<'py>(
     out.set_item("time_s", convert::vec_to_array(py, col(&|s| s.time_s)))?;
     out.set_item("positions", positions.into_pyarray(py))?;
     out.set_item(
-        "headings",
-        convert::vec_to_array(py, col(&|s| s.heading_deg.to_radians())),
+        "headings_deg",
+        convert::vec_to_array(py, col(&|s| s.heading_deg)),
     )?;
     out.set_item(
-        "bearings",
-        convert::vec_to_array(py, col(&|s| s.measured_bearing_deg.to_radians())),
+        "bearings_deg",
+        convert::vec_to_array(py, col(&|s| s.measured_bearing_deg)),
     )?;
     out.set_item(
-        "true_bearings",
-        convert::vec_to_array(py, col(&|s| s.true_bearing_deg.to_radians())),
+        "true_bearings_deg",
+        convert::vec_to_array(py, col(&|s| s.true_bearing_deg)),
     )?;
     out.set_item(
         "semi_major",
@@ -394,7 +394,8 @@ pub fn run_steps<'py>(
 
 /// The Monte Carlo statistics of mission summaries (dicts of `run_summary`, any order) by
 /// the core aggregator `lob_core::sim::montecarlo::MonteCarlo` (the CLI's), histogram bins
-/// `bin_width` measurements wide. None without runs.
+/// `bin_width` measurements wide: the whole JSON shape of `lob-cli montecarlo` but its
+/// wall time (zeros without runs).
 #[pyfunction]
 #[pyo3(signature = (summaries, bin_width=1))]
 pub fn monte_carlo_stats<'py>(
@@ -418,4 +419,11 @@ pub fn monte_carlo_stats<'py>(
     let out = serde_json::to_string(&stats)
         .map_err(|e| crate::errors::InternalError::new_err(format!("stats to JSON: {e}")))?;
     py.import("json")?.call_method1("loads", (out,))
+}
+
+/// Index of the final target among per-target final semi-majors (None counts as
+/// infinite; the first on a tie; None for no targets): `lob_core::track::final_target`.
+#[pyfunction]
+pub fn final_target(semi_majors_m: Vec<Option<f64>>) -> Option<usize> {
+    lob_core::track::final_target(semi_majors_m)
 }

@@ -89,6 +89,8 @@ def replay(
     columns: Mapping[str, str] | None = None,
     strict_columns: bool | None = None,
     name: str | None = None,
+    device_sigma_deg: float | None = None,
+    error_model: str | os.PathLike[str] | None = None,
 ) -> ReplayResult:
     """Localize the emitter(s) of a recorded log; every row gets a status.
 
@@ -104,6 +106,11 @@ def replay(
     from ``origin`` (default: the first row) are an :class:`InputError` unless
     ``allow_far_origin`` (then a warning: the local frame distorts them). Every keyword
     left at ``None`` takes the library's default.
+
+    ``device_sigma_deg`` is the floor of the confidence ellipse's σ (default 1°);
+    ``error_model`` an error-model file of :func:`lobcore.calibrate` (bearings corrected by its
+    bias, the ellipse with its σ, ε its ε(confidence) unless given, and a ``credible_region``
+    per target; docs/confidence.md).
 
     Raises :class:`InputError` for an option out of range and :class:`LogFileError` for a
     log that cannot be read (with ``row``, ``line``, ``column``).
@@ -128,6 +135,8 @@ def replay(
         sigma=sigma,
         columns=columns,
         strict_columns=strict_columns,
+        device_sigma_deg=device_sigma_deg,
+        error_model=os.fspath(error_model) if error_model is not None else None,
     )
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)
