@@ -76,6 +76,10 @@ class Run:
             "10",
             "--airborne-alt-m",
             "30",
+            # At 20× a wall-clock stall of a loaded CI machine is 20× longer on the autopilot's
+            # clock: allow bearings up to 20 autopilot seconds (1 s of wall time) old.
+            "--max-bearing-age-s",
+            "20",
             *(["--max-duration-s", str(WALL_LIMIT_S - 10)] if "--max-duration-s" not in self.extra else []),
             *self.extra,
         ]
@@ -146,6 +150,16 @@ def test_the_mission_reaches_the_goal_through_the_peer(tmp_path: Path, vehicle: 
             assert r.ap.heading_commands >= 10
         else:
             assert r.ap.setpoints >= 50
+
+
+def test_px4_offboard_reaches_the_goal_through_the_peer(tmp_path: Path) -> None:
+    # Designed from PX4's documentation and tested against the fake only: the setpoint
+    # stream starts before OFFBOARD, which the fake (as PX4) refuses without it.
+    with Run(tmp_path, Script(vehicle="px4")) as r:
+        code, out, err = r.wait()
+        check_mission(r, code, out, err)
+        assert r.ap.setpoints >= 50
+        assert any("GUIDED by lob" in m for _, m in r.ap.mode_log)
 
 
 def test_a_session_replays_bit_for_bit(tmp_path: Path) -> None:
@@ -262,6 +276,19 @@ def test_a_line_stream_with_duplicates_reordering_a_clock_offset_and_a_bad_line(
     assert any("out of order" in x["reason"] for x in live["rejected"])
     log = (r.session / "receiver.log").read_text().splitlines()
     assert len(log) == live["receiver_lines"]
+
+
+def test_wait_for_guided_leaves_the_mode_to_the_pilot(tmp_path: Path) -> None:
+    script = Script(vehicle="plane", pilot_guided_at_s=60.0)
+    with Run(tmp_path, script, extra=["--wait-for-guided", "--max-duration-s", "14"]) as r:
+        code, _, err = r.wait()
+        assert code in (0, 11), err[-3000:]
+        set_mode = [t for t, c, _ in r.ap.commands if c == 176]
+        heading = [t for t, c, _ in r.ap.commands if c == 43002]
+        assert heading and min(heading) >= 60.0
+        # lob's only mode change is the handover at the end, after the pilot's GUIDED.
+        assert all(t > 60.0 for t in set_mode)
+        assert any(m == "GUIDED by pilot" for _, m in r.ap.mode_log)
 
 
 def test_dry_run_never_commands(tmp_path: Path) -> None:

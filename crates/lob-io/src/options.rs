@@ -47,6 +47,22 @@ impl BearingConvention {
     }
 }
 
+/// The largest 1σ sensor-position error accepted, metres (`--position-sigma-m`, `--uere-m`,
+/// a row's `position_sigma_m` or `hdop` × UERE): a GPS error beyond 10 km is not a
+/// position at all.
+pub const MAX_POSITION_SIGMA_M: f64 = 10_000.0;
+
+/// A number for a message: as written for ordinary magnitudes, in exponent form when huge
+/// or tiny (`1e300`, not 301 digits).
+#[must_use]
+pub fn number_text(v: f64) -> String {
+    if v == 0.0 || (1e-6..1e15).contains(&v.abs()) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// The level of the confidence ellipse when none is asked for (SPEC §6).
 pub const DEFAULT_CONFIDENCE_LEVEL: f64 = 0.95;
 /// KrakenSDR rows with a confidence below this are dropped as low-confidence by default.
@@ -101,6 +117,9 @@ pub struct ReplayOptions {
     /// σ of the confidence ellipse: `estimated` from the residuals (default) or `given` (the
     /// rows' `sigma_deg`, else ε/3, is the noise).
     pub sigma: SigmaSource,
+    /// The device's σ floor, degrees: the confidence ellipse's σ is never below it (default
+    /// [`DEFAULT_DEVICE_SIGMA_DEG`](crate::confidence::DEFAULT_DEVICE_SIGMA_DEG) = 1°).
+    pub device_sigma_deg: f64,
 }
 
 impl Default for ReplayOptions {
@@ -119,6 +138,7 @@ impl Default for ReplayOptions {
             uere_m: None,
             position_sigma_k: DEFAULT_POSITION_SIGMA_K,
             declination_deg: None,
+            device_sigma_deg: crate::confidence::DEFAULT_DEVICE_SIGMA_DEG,
             confidence_level: DEFAULT_CONFIDENCE_LEVEL,
             sigma: SigmaSource::Estimated,
         }
@@ -137,6 +157,15 @@ pub enum ReplayError {
     MissingEpsilon {
         /// The 1-based data row.
         row: usize,
+    },
+    /// A row the replay cannot take; the message says why (a σ_pos beyond
+    /// [`MAX_POSITION_SIGMA_M`], a missing target label that would merge with `T1`).
+    #[error("row {row}: {message}")]
+    Row {
+        /// The 1-based data row.
+        row: usize,
+        /// What is wrong.
+        message: String,
     },
     /// The log has no rows.
     #[error("the log has no rows")]
@@ -183,6 +212,15 @@ impl ReplayOptions {
                 ));
             }
         }
+        if !(self.device_sigma_deg.is_finite()
+            && self.device_sigma_deg >= 0.0
+            && self.device_sigma_deg < 90.0)
+        {
+            return bad(format!(
+                "--device-sigma-deg {} must satisfy 0 ≤ σ < 90",
+                self.device_sigma_deg
+            ));
+        }
         if let Some(d) = self.near_field_m {
             if !(d.is_finite() && d >= 0.0) {
                 return bad(format!("--near-field-m {d} must be finite and ≥ 0"));
@@ -191,15 +229,18 @@ impl ReplayOptions {
         if !self.min_confidence.is_finite() {
             return bad("--min-confidence must be finite".to_string());
         }
-        if !(self.position_sigma_m.is_finite() && self.position_sigma_m >= 0.0) {
+        if !(0.0..=MAX_POSITION_SIGMA_M).contains(&self.position_sigma_m) {
             return bad(format!(
-                "--position-sigma-m {} must be finite and ≥ 0",
-                self.position_sigma_m
+                "--position-sigma-m {} is out of range [0, {MAX_POSITION_SIGMA_M}] m",
+                number_text(self.position_sigma_m)
             ));
         }
         if let Some(u) = self.uere_m {
-            if !(u.is_finite() && u >= 0.0) {
-                return bad(format!("--uere-m {u} must be finite and ≥ 0"));
+            if !(0.0..=MAX_POSITION_SIGMA_M).contains(&u) {
+                return bad(format!(
+                    "--uere-m {} is out of range [0, {MAX_POSITION_SIGMA_M}] m",
+                    number_text(u)
+                ));
             }
         }
         if !(self.position_sigma_k.is_finite() && self.position_sigma_k >= 0.0) {
@@ -326,7 +367,7 @@ impl From<&str> for OptionValue {
 
 /// The names [`ReplayOptionsBuilder::set`] takes (the keywords of `lobcore.replay`, the
 /// CLI flags with `_` for `-`).
-pub const OPTION_NAMES: [&str; 17] = [
+pub const OPTION_NAMES: [&str; 18] = [
     "epsilon_deg",
     "bearing_convention",
     "origin",
@@ -344,6 +385,7 @@ pub const OPTION_NAMES: [&str; 17] = [
     "declination_deg",
     "confidence",
     "sigma",
+    "device_sigma_deg",
 ];
 
 /// Flat name/value pairs → validated [`ReplayOptions`]: the one builder the CLI flags and
@@ -445,6 +487,7 @@ impl ReplayOptionsBuilder {
             "uere_m" => o.uere_m = Some(number()?),
             "declination_deg" => o.declination_deg = Some(number()?),
             "confidence" => o.confidence_level = number()?,
+            "device_sigma_deg" => o.device_sigma_deg = number()?,
             "sigma" => {
                 let t = text()?;
                 o.sigma = <SigmaSource as Named>::from_name(t).ok_or_else(|| {

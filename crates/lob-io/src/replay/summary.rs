@@ -3,7 +3,7 @@
 
 use super::row::{latlon, xy, TargetState};
 use super::FULL_CONFIDENCE;
-use crate::confidence::confidence_ellipse;
+use crate::confidence::confidence_ellipse_with_floor;
 use crate::log::{compact_rows, LogFormat};
 use crate::options::{ReplayError, ReplayOptions};
 use crate::report::{FinalReport, ReplayReport, RowReport, RowStatus};
@@ -43,7 +43,9 @@ fn final_of(
         .filter(|l| l.status == LobStatus::Active)
         .count();
     let estimate = track.point_estimate().map(|e| xy(e.position));
-    let confidence = estimate.map(|_| confidence_ellipse(track, o.confidence_level, o.sigma));
+    let confidence = estimate.map(|_| {
+        confidence_ellipse_with_floor(track, o.confidence_level, o.sigma, o.device_sigma_deg)
+    });
     let verts: Vec<[f64; 2]> = track.region().vertices().iter().map(|v| xy(*v)).collect();
     FinalReport {
         target: name.to_string(),
@@ -64,6 +66,7 @@ fn final_of(
         region_latlon: verts.iter().map(|v| latlon(frame, *v)).collect(),
         region: verts,
         confidence_ellipse: confidence.and_then(Result::ok),
+        credible_region: None,
         inconsistent: rows
             .iter()
             .filter(|r| r.target == name && r.status == RowStatus::Inconsistent)

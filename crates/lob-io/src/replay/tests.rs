@@ -163,6 +163,18 @@ fn rows_far_from_the_origin_are_refused_unless_allowed() {
         allow_far_origin: true,
         ..swapped
     };
+    // Allowed, the swapped origin would still place the rows in a wrong place: refused.
+    assert!(matches!(
+        replay("t", &log, &allowed),
+        Err(ReplayError::Row { .. })
+    ));
+    let allowed = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: 47.0,
+            lon_deg: 2.0,
+        }),
+        ..allowed
+    };
     let r = replay("t", &log, &allowed).unwrap();
     assert!(
         r.warnings
@@ -362,4 +374,173 @@ fn hdop_without_uere_is_a_warning() {
     let r = replay("t", &log, &o).unwrap();
     assert!(r.warnings.iter().all(|w| !w.contains("hdop")));
     assert_eq!(r.rows[0].position_sigma_m, 3.0);
+}
+
+/// Issue 21 item 2: exact bearings to an emitter 150 km from the first fix were flagged
+/// inconsistent (10 of 13) because it lay outside the ±100 km search area; the replay's
+/// search area holds every emitter the frame can place.
+#[test]
+fn exact_bearings_to_an_emitter_150_km_away_are_all_used() {
+    let truth = [150_000.0, 20_000.0];
+    let pts: Vec<[f64; 2]> = (0..13)
+        .map(|i| {
+            [
+                3_000.0 * (f64::from(i) * 0.7).sin(),
+                -18_000.0 + 3_000.0 * f64::from(i),
+            ]
+        })
+        .collect();
+    let log = log_toward(truth, &pts, &[], "");
+    let r = replay("t", &log, &options(1.0)).unwrap();
+    assert!(r.inconsistent.is_empty(), "{:?}", r.inconsistent);
+    assert!(r.rows.iter().all(|row| row.status.is_used()));
+    assert!(r.final_.bounded);
+    let e = r.final_.estimate.unwrap();
+    assert!((e[0] - truth[0]).hypot(e[1] - truth[1]) < 100.0, "{e:?}");
+    // The region holds the emitter.
+    let region: Vec<[f64; 2]> = r.final_.region.clone();
+    let inside = (0..region.len()).all(|i| {
+        let (a, b) = (region[i], region[(i + 1) % region.len()]);
+        (b[0] - a[0]) * (truth[1] - a[1]) - (b[1] - a[1]) * (truth[0] - a[0]) >= -1e-6
+    });
+    assert!(inside, "{region:?}");
+    const { assert!(SEARCH_HALF_SIDE_M >= 2.0 * lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) };
+}
+
+/// Issue 21 item 9: rows with an empty label merged silently with rows labelled `T1` (two
+/// emitters became one). Unlabelled rows beside other labels are replayed as `T1` with a
+/// warning naming them; beside rows labelled `T1` they are an error naming both rows.
+#[test]
+fn an_empty_label_never_merges_silently_with_t1() {
+    let text = "lat,lon,bearing_deg,target\n47.0,8.0,34.3,A\n47.0,8.02,325.7,\n47.02,8.01,180,A\n47.0,8.0,30,\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let r = replay("t", &log, &options(3.0)).unwrap();
+    assert_eq!(r.targets.len(), 2);
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w == "2 row(s) have no target label: replayed as target `T1`: rows 2, 4"),
+        "{:?}",
+        r.warnings
+    );
+    let text =
+        "lat,lon,bearing_deg,target\n47.0,8.0,34.3,T1\n47.0,8.02,325.7,\n47.02,8.01,180,T1\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let e = replay("t", &log, &options(3.0)).unwrap_err();
+    assert!(matches!(e, ReplayError::Row { row: 2, .. }), "{e:?}");
+    let m = e.to_string();
+    assert!(
+        m.contains("row 2 has no target label and row 1 is labelled `T1`") && m.contains("merge"),
+        "{m}"
+    );
+    // No target column at all: every row is `T1`, no warning.
+    let log = log::parse(
+        "t.csv",
+        "lat,lon,bearing_deg\n47.0,8.0,34.3\n47.0,8.02,325.7\n",
+    )
+    .unwrap();
+    let r = replay("t", &log, &options(3.0)).unwrap();
+    assert!(
+        r.warnings.iter().all(|w| !w.contains("target label")),
+        "{:?}",
+        r.warnings
+    );
+}
+
+/// Issue 21 item 8: σ_pos near the float maximum made every row "inconsistent with rows :";
+/// it is a range error with the stated bound.
+#[test]
+fn a_position_sigma_beyond_the_bound_is_a_range_error() {
+    use crate::options::MAX_POSITION_SIGMA_M;
+    let o = ReplayOptions {
+        position_sigma_m: 1e300,
+        ..options(3.0)
+    };
+    let e = o.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("--position-sigma-m 1e300 is out of range [0, 10000] m"),
+        "{e}"
+    );
+    let text = "lat,lon,bearing_deg,hdop\n47.0,8.0,34.3,1e200\n47.0,8.02,325.7,1\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let o = ReplayOptions {
+        uere_m: Some(2.0),
+        ..options(3.0)
+    };
+    let e = replay("t", &log, &o).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.starts_with("row 1: σ_pos = 2e200 m")
+            && m.contains(&format!("[0, {MAX_POSITION_SIGMA_M}] m")),
+        "{m}"
+    );
+    let e = log::parse(
+        "t.csv",
+        "lat,lon,bearing_deg,position_sigma_m\n47.0,8.0,34.3,1e308\n",
+    )
+    .unwrap_err();
+    assert!(
+        e.problems()[0]
+            .message
+            .contains("out of range [0, 10000] m"),
+        "{e}"
+    );
+}
+
+/// Issue 21 item 3: with --allow-far-origin, an origin near the antipode folded every row
+/// back to ~40 km from it (a "0.0 × 0.0 m" ellipse in the South Pacific, exit 0); such rows
+/// are refused. A far origin the frame can still invert is accepted with its distortion
+/// stated.
+#[test]
+fn a_far_origin_never_places_rows_in_a_wrong_place() {
+    let log = log_toward([0.0, 0.0], &ring(8, 2000.0), &[], "");
+    let antipode = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: -47.0,
+            lon_deg: -172.0,
+        }),
+        allow_far_origin: true,
+        ..options(3.0)
+    };
+    let e = replay("t", &log, &antipode).unwrap_err();
+    assert!(matches!(e, ReplayError::Row { row: 1, .. }), "{e:?}");
+    let m = e.to_string();
+    assert!(
+        m.contains("where the local frame cannot place it") && m.contains("not a wrong place"),
+        "{m}"
+    );
+    let west = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: 47.0,
+            lon_deg: -8.0,
+        }),
+        ..antipode
+    };
+    // 1215 km west the frame maps the rows back 21 km away (the issue's 21 km error): refused.
+    let e = replay("t", &log, &west).unwrap_err().to_string();
+    assert!(e.contains("maps back 21 km away"), "{e}");
+    // 450 km west the frame still inverts: accepted, the distortion stated.
+    let west = ReplayOptions {
+        origin: Some(LatLonDeg {
+            lat_deg: 47.0,
+            lon_deg: 2.0,
+        }),
+        ..west
+    };
+    let r = replay("t", &log, &west).unwrap();
+    let w = r
+        .warnings
+        .iter()
+        .find(|w| w.contains("distorted (--allow-far-origin)"))
+        .unwrap();
+    assert!(w.contains("% short"), "{w}");
+    // Every row maps back to itself.
+    let frame = GeoFrame::new(LatLonDeg {
+        lat_deg: 47.0,
+        lon_deg: 2.0,
+    });
+    for row in &r.rows {
+        let back = frame.to_latlon(row.position);
+        assert!((back.lat_deg - row.lat).abs() < 1e-6 && (back.lon_deg - row.lon).abs() < 1e-6);
+    }
 }
