@@ -231,7 +231,9 @@ pub fn credible_region(
             let mode = grid.centre(order[0]);
             let mean = (0..mass.len())
                 .filter(|k| mass[*k] > 0.0)
-                .fold(Point::new(0.0, 0.0), |acc, k| acc + grid.centre(k) * mass[k])
+                .fold(Point::new(0.0, 0.0), |acc, k| {
+                    acc + grid.centre(k) * mass[k]
+                })
                 / inside;
             return Ok(CredibleRegion {
                 level,

@@ -110,7 +110,8 @@ fn lobs_for_estimate(
                 )));
             }
             let bearing = convert::bearing_deg(b[i], "math", &format!("bearings_deg[{i}]"))?;
-            let eps = convert::half_width_deg((3.0 * s[i]).min(85.0), &format!("3 sigma_deg[{i}]"))?;
+            let eps =
+                convert::half_width_deg((3.0 * s[i]).min(85.0), &format!("3 sigma_deg[{i}]"))?;
             Lob::with_sigma(p[i], bearing, eps, s[i].to_radians()).or_py()
         })
         .collect()

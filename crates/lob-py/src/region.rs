@@ -239,7 +239,12 @@ impl PyRegion {
         let bearing = convert::bearing_deg(bearing_deg, "math", "bearing_deg")?;
         let eps = convert::half_width_deg(epsilon_deg, "epsilon_deg")?;
         let lob = match sigma_deg {
-            Some(s) => Lob::with_sigma(p, bearing, eps, convert::scalar(s, "sigma_deg")?.to_radians()),
+            Some(s) => Lob::with_sigma(
+                p,
+                bearing,
+                eps,
+                convert::scalar(s, "sigma_deg")?.to_radians(),
+            ),
             None => Lob::new(p, bearing, eps),
         }
         .or_py()?;
@@ -270,7 +275,11 @@ impl PyRegion {
     ) -> PyResult<bool> {
         let p = convert::point(position, "position")?;
         let bearing = convert::bearing_deg(bearing_deg, "math", "bearing_deg")?;
-        let wedge = Wedge::new(p, bearing, convert::half_width_deg(epsilon_deg, "epsilon_deg")?);
+        let wedge = Wedge::new(
+            p,
+            bearing,
+            convert::half_width_deg(epsilon_deg, "epsilon_deg")?,
+        );
         match &self.region {
             Some(r) => guard_value(|| r.admits(&wedge)),
             None => Ok(true),
@@ -421,7 +430,11 @@ impl PyWedge {
         let apex = convert::point(apex, "apex")?;
         let bearing = convert::bearing_deg(bearing_deg, "math", "bearing_deg")?;
         Ok(PyWedge {
-            wedge: Wedge::new(apex, bearing, convert::half_width_deg(epsilon_deg, "epsilon_deg")?),
+            wedge: Wedge::new(
+                apex,
+                bearing,
+                convert::half_width_deg(epsilon_deg, "epsilon_deg")?,
+            ),
         })
     }
 
@@ -482,7 +495,10 @@ pub fn azimuth_to_bearing<'py>(
     azimuth_deg: &Bound<'py, PyAny>,
 ) -> PyResult<Py<PyAny>> {
     map_angles(py, azimuth_deg, "azimuth_deg", |az| {
-        lob_core::angle::Azimuth::from_deg(az).to_angle().wrapped().deg()
+        lob_core::angle::Azimuth::from_deg(az)
+            .to_angle()
+            .wrapped()
+            .deg()
     })
 }
 

@@ -1,5 +1,5 @@
 //! The end of a replay: the final answer per target ([`final_of`]), the report's `final`
-//! target and its warnings ([`summarize`]).
+//! target (the core's [`final_target`] rule) and its warnings ([`summarize`]).
 
 use super::row::{latlon, xy, TargetState};
 use super::FULL_CONFIDENCE;
@@ -8,6 +8,7 @@ use crate::log::{compact_rows, LogFormat};
 use crate::options::{ReplayError, ReplayOptions};
 use crate::report::{FinalReport, ReplayReport, RowReport, RowStatus};
 use lob_core::integrity::LobStatus;
+use lob_core::track::final_target;
 use lob_core::vocabulary::Named;
 use lob_scenario::GeoFrame;
 use std::collections::BTreeMap;
@@ -73,16 +74,6 @@ fn final_of(
             .map(|r| r.row)
             .collect(),
     }
-}
-
-/// The final target: the one with the largest semi-major (a missing one counts as
-/// infinite).
-fn final_target(targets: &[FinalReport]) -> Option<&FinalReport> {
-    targets.iter().max_by(|x, y| {
-        let a = x.semi_major.unwrap_or(f64::INFINITY);
-        let b = y.semi_major.unwrap_or(f64::INFINITY);
-        a.total_cmp(&b)
-    })
 }
 
 /// One warning per kind of row kept out or flagged, then per target whose estimate is
@@ -165,7 +156,9 @@ pub(super) fn summarize(input: SummaryInput<'_>) -> Result<ReplayReport, ReplayE
         .iter()
         .map(|(name, st)| final_of(frame, o, name, st, input.rows))
         .collect();
-    let final_ = final_target(&targets)
+    // The core's rule (SPEC §5.8): the largest semi-major, a missing one infinite.
+    let final_ = final_target(targets.iter().map(|t| t.semi_major))
+        .and_then(|i| targets.get(i))
         .cloned()
         .ok_or_else(|| ReplayError::Internal("no target".to_string()))?;
     let pick = |status: RowStatus| {
