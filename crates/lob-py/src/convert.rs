@@ -547,7 +547,7 @@ pub fn json_value(obj: &Bound<'_, PyAny>, path: &str) -> Result<serde_json::Valu
     let numpy = obj
         .get_type()
         .module()
-        .is_ok_and(|m| m.to_string() == "numpy");
+        .is_ok_and(|m| m.to_str().is_ok_and(|name| name == "numpy"));
     if numpy {
         if let Ok(plain) = obj.call_method0("tolist") {
             return json_value(&plain, path);
