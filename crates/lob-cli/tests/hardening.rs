@@ -347,6 +347,8 @@ fn replay_origin_far_from_the_data_is_refused_unless_allowed() {
         "{e}"
     );
     assert!(e.contains("--allow-far-origin"), "{e}");
+    // Issue 21 item 3: --allow-far-origin accepts distortion, never a wrong place — the
+    // swapped origin maps the rows back 1,472 km away: refused.
     let o = lob(&[
         "replay",
         log,
@@ -354,6 +356,17 @@ fn replay_origin_far_from_the_data_is_refused_unless_allowed() {
         "3",
         "--origin",
         "8.54,47.37",
+        "--allow-far-origin",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("not a wrong place"), "{}", stderr(&o));
+    let o = lob(&[
+        "replay",
+        log,
+        "--epsilon-deg",
+        "3",
+        "--origin",
+        "47.37,2.0",
         "--allow-far-origin",
         "--format",
         "json",
@@ -807,5 +820,102 @@ fn sweep_values_print_as_written_and_output_directories_have_the_usual_mode() {
         let want = std::fs::metadata(&usual).unwrap().permissions().mode() & 0o777;
         let got = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
         assert_eq!(got, want, "{got:o} != {want:o}");
+    }
+}
+
+#[test]
+fn times_no_utc_stamp_can_hold_are_left_out_not_made_up() {
+    // Issue 21 item 4: a `time` column in epoch milliseconds, read as seconds, is no UTC
+    // time of years 1-9999: GPX and KML hold no times (and say why), never 2000-01-01.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/logs/flight-1.csv")).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header = lines.next().unwrap().to_string();
+    let rows: Vec<String> = lines
+        .map(|l| {
+            let (t, rest) = l.split_once(',').unwrap();
+            let ms = 1.7e12 + t.parse::<f64>().unwrap() * 1000.0;
+            format!("{ms},{rest}")
+        })
+        .collect();
+    let log = write(
+        dir.path(),
+        "ms.csv",
+        &format!("{header}\n{}\n", rows.join("\n")),
+    );
+    let out = dir.path().join("out");
+    let o = lob(&[
+        "replay",
+        &log,
+        "--epsilon-deg",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let gpx = std::fs::read_to_string(out.join("track.gpx")).unwrap();
+    let kml = std::fs::read_to_string(out.join("map.kml")).unwrap();
+    for (name, t) in [("gpx", &gpx), ("kml", &kml)] {
+        assert!(!t.contains("2000-01-01"), "{name}: a made-up time");
+        assert!(
+            !t.contains("<time>") && !t.contains("<when>"),
+            "{name}: a time"
+        );
+        assert!(
+            t.contains("times left out: LOB 1 has time 1700000000000 s"),
+            "{name}"
+        );
+        assert!(
+            !t.contains("UTC.") && !t.contains("times UTC"),
+            "{name}: claims UTC"
+        );
+    }
+    assert!(kml.contains("<LineString><altitudeMode>relativeToGround"));
+}
+
+#[cfg(unix)]
+#[test]
+fn an_interrupt_during_an_out_write_leaves_no_temporary_directory() {
+    // Issue 21 item 17: SIGINT and SIGTERM half-way through staging the files.
+    for signal in ["-INT", "-TERM"] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut child = cmd(&[
+            "run",
+            "scenarios/thesis-single.toml",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .env("LOB_TEST_STAGING_PAUSE_MS", "20000")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+        let staging = || {
+            std::fs::read_dir(dir.path()).unwrap().any(|e| {
+                e.unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .contains(".lob-new-")
+            })
+        };
+        let t0 = std::time::Instant::now();
+        while !staging() {
+            assert!(t0.elapsed().as_secs() < 120, "the write never started");
+            assert!(child.try_wait().unwrap().is_none(), "ended before writing");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let kill = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{signal}: {status:?}");
+        let left: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(left.is_empty(), "{signal}: left behind {left:?}");
     }
 }
