@@ -12,13 +12,14 @@ secs="${1:-60}"
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(scenario_toml log_csv log_kraken summary_json core_track core_estimators core_ellipses core_plan)
+  targets=(scenario_toml log_csv log_kraken summary_json live_lines core_track core_estimators core_ellipses core_plan)
 fi
 # Seed corpora from the shipped scenarios and logs (libFuzzer adds what it finds).
 mkdir -p fuzz/corpus/scenario_toml fuzz/corpus/log_csv fuzz/corpus/log_kraken fuzz/corpus/summary_json
 cp -n scenarios/*.toml scenarios/logs/*.toml fuzz/corpus/scenario_toml/ 2>/dev/null || true
 cp -n scenarios/logs/*.csv fuzz/corpus/log_csv/ 2>/dev/null || true
 printf '90.5,87,-45.1,144000000,UCA,12,st1,47.0,8.0,0,0\n' > fuzz/corpus/log_kraken/seed1
+mkdir -p fuzz/corpus/live_lines && cp -n fuzz/seeds/live_lines/* fuzz/corpus/live_lines/ 2>/dev/null || true
 if [ -d fuzz/regressions ]; then
   for d in fuzz/regressions/*/; do
     t=$(basename "$d"); mkdir -p "fuzz/corpus/$t"; cp -n "$d"* "fuzz/corpus/$t/" 2>/dev/null || true

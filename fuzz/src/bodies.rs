@@ -363,6 +363,39 @@ pub fn log_kraken(data: &[u8]) {
     }
 }
 
+/// The live loop's line parsers (lob-live, docs/live.md): every line of the input through
+/// the generic NDJSON/CSV reader and the KrakenSDR reader. A line gives a bearing whose
+/// numbers are finite and whose bearing is wrapped to [0, 360), nothing, or an error that
+/// says something; never a panic.
+pub fn live_lines(data: &[u8]) {
+    use lob_live::bearing::{LineFormat, LineParser};
+    let text = String::from_utf8_lossy(data);
+    for format in [
+        LineFormat::Generic,
+        LineFormat::Kraken {
+            array_offset_deg: 0.0,
+        },
+        LineFormat::Kraken {
+            array_offset_deg: -90.0,
+        },
+    ] {
+        for line in text.lines() {
+            match format.parse_line(line) {
+                Ok(Some(b)) => {
+                    assert!(b.time_unix_s.is_finite(), "{line:?}: time");
+                    assert!((0.0..360.0).contains(&b.bearing_deg), "{line:?}: {b:?}");
+                    assert!(b.confidence.is_none_or(f64::is_finite), "{line:?}: {b:?}");
+                    if let Some(t) = &b.target {
+                        assert!(!t.contains(',') && !t.contains('"'), "{line:?}: {t}");
+                    }
+                }
+                Ok(None) => {}
+                Err(e) => assert!(!e.is_empty(), "{line:?}: an empty error"),
+            }
+        }
+    }
+}
+
 /// summary.json import (`lob-cli export`): parse, then the output gate.
 pub fn summary_json(data: &[u8]) {
     if let Ok(r) = serde_json::from_slice::<RunReport>(data) {

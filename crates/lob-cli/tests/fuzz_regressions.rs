@@ -19,6 +19,7 @@ fn body(target: &str) -> fn(&[u8]) {
         "scenario_toml" => bodies::scenario_toml,
         "log_csv" => bodies::log_csv,
         "log_kraken" => bodies::log_kraken,
+        "live_lines" => bodies::live_lines,
         "summary_json" => bodies::summary_json,
         "core_track" => bodies::core_track,
         "core_estimators" => bodies::core_estimators,
@@ -66,5 +67,8 @@ fn seed_inputs_replay_clean() {
         if s.extension().is_some_and(|e| e == "csv") {
             bodies::log_csv(&std::fs::read(&s).unwrap());
         }
+    }
+    for s in files(&root().join("fuzz/seeds/live_lines")) {
+        bodies::live_lines(&std::fs::read(&s).unwrap());
     }
 }
