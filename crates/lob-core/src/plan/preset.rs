@@ -230,9 +230,9 @@ pub enum KeepOutMargin {
 impl KeepOutMargin {
     /// The keep-out radius and the soft margin the planner plans with
     /// ([`super::Zones::keep_out_radius_m`], [`super::Zones::keep_out_margin_m`]) for the
-    /// keep-out radius `keep_out_m` and the largest 1σ position uncertainty
+    /// keep-out radius `keep_out_radius_m` and the largest 1σ position uncertainty
     /// `uncertainty_m` of the estimates the circles are centred on. A fixed margin widens
-    /// the keep-out itself; an uncertainty margin is soft and at most `keep_out_m`.
+    /// the keep-out itself; an uncertainty margin is soft and at most `keep_out_radius_m`.
     ///
     /// ```
     /// use lob_core::plan::KeepOutMargin;
@@ -242,13 +242,13 @@ impl KeepOutMargin {
     /// assert_eq!(KeepOutMargin::Fixed { margin_m: 5.0 }.planning_m(300.0, 3.0), (305.0, 0.0));
     /// ```
     #[must_use]
-    pub fn planning_m(&self, keep_out_m: f64, uncertainty_m: f64) -> (f64, f64) {
+    pub fn planning_m(&self, keep_out_radius_m: f64, uncertainty_m: f64) -> (f64, f64) {
         match *self {
-            KeepOutMargin::Fixed { margin_m } => (keep_out_m + margin_m.max(0.0), 0.0),
+            KeepOutMargin::Fixed { margin_m } => (keep_out_radius_m + margin_m.max(0.0), 0.0),
             KeepOutMargin::Uncertainty { factor, min_m } => {
                 let m = factor * uncertainty_m;
                 let m = if m.is_nan() { f64::INFINITY } else { m };
-                (keep_out_m, m.min(keep_out_m).max(min_m).max(0.0))
+                (keep_out_radius_m, m.min(keep_out_radius_m).max(min_m).max(0.0))
             }
         }
     }
