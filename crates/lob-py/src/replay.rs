@@ -15,8 +15,9 @@ use pyo3::types::{PyBool, PyDict, PyString};
 
 use crate::errors::{guard, input_error, with_attrs, InternalError, LogFileError};
 
-/// The keys of `options` that are not replay options but say how a log is read.
-const READ_KEYS: [&str; 2] = ["columns", "strict_columns"];
+/// The keys of `options` that are not replay options but say how a log is read (and the
+/// error-model file of a calibrated replay).
+const READ_KEYS: [&str; 3] = ["columns", "strict_columns", "error_model"];
 
 fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Option<T>> {
     match d.get_item(key)? {
@@ -87,7 +88,7 @@ fn replay_error(e: ReplayError) -> PyErr {
 }
 
 /// The [`LogFileError`] of a log that cannot be read, with every problem's position.
-fn log_error(e: LogError) -> PyErr {
+pub(crate) fn log_error(e: LogError) -> PyErr {
     let problems: Vec<_> = e.problems().to_vec();
     let err = LogFileError::new_err(e.to_string());
     with_attrs(err, |x| {
@@ -111,9 +112,30 @@ fn log_error(e: LogError) -> PyErr {
     })
 }
 
-fn run(py: Python<'_>, name: &str, log: Log, o: &ReplayOptions) -> PyResult<PyReplayResult> {
+/// The error-model file named by the `error_model` option, read and checked.
+fn error_model(d: &Bound<'_, PyDict>) -> PyResult<Option<lob_io::calibration::ErrorModelFile>> {
+    get::<String>(d, "error_model")?
+        .map(|p| lob_io::calibration::load_error_model(std::path::Path::new(&p)))
+        .transpose()
+        .map_err(|e| input_error(e.to_string()))
+}
+
+fn run(
+    py: Python<'_>,
+    name: &str,
+    log: Log,
+    o: &ReplayOptions,
+    model: Option<&lob_io::calibration::ErrorModelFile>,
+) -> PyResult<PyReplayResult> {
     let report = py
-        .detach(|| guard(|| Ok(lob_io::replay(name, &log, o))))?
+        .detach(|| {
+            guard(|| {
+                Ok(match model {
+                    Some(m) => lob_io::calibration::replay_with_model(name, &log, o, m),
+                    None => lob_io::replay(name, &log, o),
+                })
+            })
+        })?
         .map_err(replay_error)?;
     Ok(PyReplayResult { report })
 }
@@ -129,7 +151,7 @@ pub fn replay_path(
     let log = py
         .detach(|| guard(|| Ok(lob_io::log::load_with(std::path::Path::new(path), &read))))?
         .map_err(log_error)?;
-    run(py, path, log, &o)
+    run(py, path, log, &o, error_model(options)?.as_ref())
 }
 
 fn cell(v: &Bound<'_, PyAny>) -> PyResult<Cell> {
@@ -167,7 +189,7 @@ pub fn replay_table(
         .map(|c| c.iter().map(cell).collect::<PyResult<Vec<_>>>())
         .collect::<PyResult<Vec<_>>>()?;
     let log = lob_io::log::from_table(name, &headers, &cells, &read).map_err(log_error)?;
-    run(py, name, log, &o)
+    run(py, name, log, &o, error_model(options)?.as_ref())
 }
 
 /// The result of `lobcore.replay`: `to_dict()` is the CLI's `replay --format json`.
@@ -197,6 +219,18 @@ impl PyReplayResult {
     /// `fixes.csv`: one line per fix (target), as `lob-cli replay --out` writes it.
     fn fixes_csv(&self) -> String {
         self.report.fixes_csv()
+    }
+
+    /// The recorded track's motion, as `lob-cli replay --out` writes it: `steps` (per
+    /// located row: `row`, `heading_local_deg`, `speed_mps`), `duration_s`,
+    /// `mean_speed_mps`, `mission_speed_mps`, `unix_times`, `warnings`. A speed from
+    /// absurd times raises `InputError`.
+    fn motion<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = lob_io::motion::track_motion(&self.report)
+            .map_err(|e| input_error(e.to_string()))?;
+        let text = serde_json::to_string(&m)
+            .map_err(|e| InternalError::new_err(format!("motion to JSON: {e}")))?;
+        py.import("json")?.call_method1("loads", (text,))
     }
 
     /// Rows flagged inconsistent (1-based data rows).
@@ -293,6 +327,11 @@ impl PyReplayEngine {
     #[new]
     #[pyo3(signature = (options, name = "<stream>".to_string()))]
     fn new(options: &Bound<'_, PyDict>, name: String) -> PyResult<Self> {
+        if error_model(options)?.is_some() {
+            return Err(input_error(
+                "ReplayEngine: error_model is not supported (use lobcore.replay)",
+            ));
+        }
         let (o, read) = self::options(options)?;
         let engine = ReplayEngine::new(&o, FrameAnchor::of_options(&o))
             .map_err(replay_error)?

@@ -42,6 +42,7 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
     set("declination_deg", num(a.declination_deg))?;
     set("confidence", num(Some(a.confidence)))?;
     set("sigma", Some(a.sigma.name().into()))?;
+    set("device_sigma_deg", num(Some(a.device_sigma_deg)))?;
     Ok(b.build()?)
 }
 
@@ -69,7 +70,7 @@ fn write_outputs(
     force: bool,
 ) -> Result<Vec<std::path::PathBuf>, CliError> {
     Ok(output::write_run_outputs_with(
-        &super::replay_run::run_report(report),
+        &super::replay_run::run_report(report).map_err(|e| CliError::Usage(e.to_string()))?,
         &[(FIXES_FILE, report.fixes_csv())],
         dir,
         force,
@@ -81,7 +82,14 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let options = options(a)?;
     let log = lob_io::log::load_with(&a.log, &read_options(a)?)?;
     let name = a.log.display().to_string();
-    let report = lob_io::replay(&name, &log, &options)?;
+    let report = match &a.error_model {
+        Some(path) => {
+            let model = lob_io::calibration::load_error_model(path)
+                .map_err(|e| CliError::Calibration(e.to_string()))?;
+            lob_io::calibration::replay_with_model(&name, &log, &options, &model)?
+        }
+        None => lob_io::replay(&name, &log, &options)?,
+    };
     let written = match &a.out {
         Some(dir) => write_outputs(&report, dir, a.force)?,
         None => Vec::new(),

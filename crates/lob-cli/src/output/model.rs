@@ -11,6 +11,27 @@ use serde::{Deserialize, Serialize};
 /// `[x, y]`, metres.
 pub type Xy = [f64; 2];
 
+/// A target's number in every output — `steps.csv`, `summary.json` (`steps[].target`,
+/// `targets[].target`), GeoJSON, KML, text — is 1-based, as in the scenario file (`T1` is
+/// target 1) and on the command line; the model holds the 0-based index, and this is the
+/// one conversion between them.
+mod target_number {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(index: &usize, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(*index as u64 + 1)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+        let n = u64::deserialize(d)?;
+        n.checked_sub(1)
+            .and_then(|i| usize::try_from(i).ok())
+            .ok_or_else(|| {
+                serde::de::Error::custom("a target number is 1-based (1 is the first target)")
+            })
+    }
+}
+
 /// The geodetic origin used for lat/lon outputs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OriginReport {
@@ -88,7 +109,9 @@ pub struct EllipseReport {
 /// The end state of one target (and, as `final`, of the mission).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TargetReport {
-    /// Index into the scenario's targets.
+    /// The target's index into the scenario's targets (0-based here; its number, 1-based,
+    /// in every output).
+    #[serde(with = "target_number")]
     pub target: usize,
     /// The target's name.
     pub name: String,
@@ -133,7 +156,8 @@ pub struct StepReport {
     pub measurement: u32,
     /// Mission time, s (a replay: the log's `time`; Unix seconds when the log has them).
     pub time_s: f64,
-    /// Target index (0-based; outputs for people write it 1-based).
+    /// Target index (0-based here; its number, 1-based, in every output).
+    #[serde(with = "target_number")]
     pub target: usize,
     /// Agent position, m.
     pub position: Xy,
@@ -198,6 +222,27 @@ impl RunReport {
     pub fn iso_time(&self, time_s: f64) -> Option<String> {
         self.unix_time(time_s)
             .and_then(lob_scenario::time::format_utc)
+    }
+
+    /// Can the map and track formats write every step's time as a UTC time stamp (years
+    /// 1–9999)? `false` e.g. for a log whose `time` column holds epoch milliseconds read
+    /// as seconds: GPX and KML then leave every time out, and say so, rather than write a
+    /// wrong one.
+    pub fn times_writable(&self) -> bool {
+        self.steps
+            .iter()
+            .all(|s| lob_scenario::time::format_utc(self.unix_time_or_nominal(s.time_s)).is_some())
+    }
+
+    /// Why GPX and KML hold no times, when [`RunReport::times_writable`] is false.
+    pub fn unwritable_times_note(&self) -> Option<String> {
+        let bad = self.steps.iter().find(|s| {
+            lob_scenario::time::format_utc(self.unix_time_or_nominal(s.time_s)).is_none()
+        })?;
+        Some(format!(
+            "times left out: LOB {} has time {} s, which is no UTC time of years 1-9999 (a time column in milliseconds?)",
+            bad.index, bad.time_s
+        ))
     }
 
     /// Is this the replay of a recorded log?

@@ -1,5 +1,6 @@
 //! Recorded bearing logs (CSV): the generic `lat,lon,bearing_deg[,time,heading_deg,
-//! epsilon_deg,sigma_deg,target,confidence,position_sigma_m,hdop,declination_deg]` format
+//! epsilon_deg,sigma_deg,target,confidence,position_sigma_m,hdop,declination_deg,true_lat,
+//! true_lon]` format
 //! with a header row (columns in any order, `#` comment lines allowed; `fix` is another name
 //! for `target`; a log's own headers map to these names with [`ReadOptions::columns`];
 //! unknown columns are kept out and named in [`Log::ignored_columns`], or refused with
@@ -51,7 +52,7 @@ pub struct Log {
 }
 
 /// Columns of the generic format.
-pub const COLUMNS: [&str; 12] = [
+pub const COLUMNS: [&str; 14] = [
     "lat",
     "lon",
     "bearing_deg",
@@ -64,6 +65,8 @@ pub const COLUMNS: [&str; 12] = [
     "position_sigma_m",
     "hdop",
     "declination_deg",
+    "true_lat",
+    "true_lon",
 ];
 
 /// Other names of columns: `fix` is the `target` column (one result per fix).
@@ -77,10 +80,11 @@ pub fn load(path: &std::path::Path) -> Result<Log, LogError> {
 /// Reads and parses a log file.
 pub fn load_with(path: &std::path::Path, options: &ReadOptions) -> Result<Log, LogError> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| LogError::Io {
-        path: shown.clone(),
-        source,
-    })?;
+    let text = lob_scenario::limits::read_input(path, lob_scenario::limits::InputKind::LogCsv)
+        .map_err(|source| LogError::Io {
+            path: shown.clone(),
+            source,
+        })?;
     parse_with(&shown, &text, options)
 }
 

@@ -25,11 +25,13 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use super::row::{apply_outcome, classify, fill_estimate, row_report, TargetState, AFTER_STOP};
+use super::row::{
+    apply_outcome, classify, fill_estimate, position_sigma_m, row_report, TargetState, AFTER_STOP,
+};
 use super::summary::{summarize, SummaryInput};
-use super::{ReplayTrack, DEFAULT_TARGET, FULL_CONFIDENCE, HISTORY};
+use super::{ReplayTrack, DEFAULT_TARGET, FULL_CONFIDENCE, HISTORY, SEARCH_HALF_SIDE_M};
 use crate::log::{compact_rows, LogFormat, LogRow};
-use crate::options::{frame_at, ReplayError, ReplayOptions};
+use crate::options::{frame_at, ReplayError, ReplayOptions, MAX_POSITION_SIGMA_M};
 use crate::report::{ReplayReport, RowReport, RowStatus};
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::frame::Point;
@@ -39,8 +41,15 @@ use lob_scenario::limits::MAX_ORIGIN_DISTANCE_M;
 use lob_scenario::{GeoFrame, LatLonDeg};
 use std::collections::BTreeMap;
 
+/// How far a row beyond the frame's limit may land from itself when its local position is
+/// mapped back to lat/lon, m (farther: refused, even with
+/// [`ReplayOptions::allow_far_origin`]).
+pub const ROUND_TRIP_TOLERANCE_M: f64 = 1.0;
+
 /// The report's `origin_source` of a frame anchored at the first row.
 pub const FIRST_ROW: &str = "first_row";
+/// The mean Earth radius of the distortion estimate, m.
+const EARTH_RADIUS_M: f64 = 6_371_000.0;
 /// The report's `origin_source` of [`ReplayOptions::origin`].
 pub const ORIGIN_OPTION: &str = "--origin";
 
@@ -104,6 +113,10 @@ pub struct ReplayEngine {
     rows_of: BTreeMap<String, usize>,
     /// Rows beyond [`MAX_ORIGIN_DISTANCE_M`] and their distances, m.
     far: Vec<(usize, f64)>,
+    /// Rows without a target label (replayed as [`DEFAULT_TARGET`]).
+    unlabelled: Vec<usize>,
+    /// The first row labelled [`DEFAULT_TARGET`] explicitly.
+    default_labelled: Option<usize>,
     /// Did a row carry an `hdop` that no UERE turned into σ_pos?
     hdop_unused: bool,
     stopped: bool,
@@ -137,6 +150,8 @@ impl ReplayEngine {
             not_processed: BTreeMap::new(),
             rows_of: BTreeMap::new(),
             far: Vec::new(),
+            unlabelled: Vec::new(),
+            default_labelled: None,
             hdop_unused: false,
             stopped: false,
         })
@@ -251,12 +266,35 @@ impl ReplayEngine {
         // Every row must lie within the frame's limit: farther (an `--origin` with lat/lon
         // swapped, a log spanning continents) the tangent plane distorts the geometry.
         if !(d <= MAX_ORIGIN_DISTANCE_M) {
-            self.far.push((r.row, d));
             if !self.options.allow_far_origin {
+                self.far.push((r.row, d));
                 return Err(ReplayError::FarFromOrigin {
                     summary: self.far_summary(&[(r.row, d)]),
                 });
             }
+            // Accepted with its distortion stated, but never mapped to a wrong place: the
+            // tangent plane folds back beyond 90° of arc (near the antipode a row lands
+            // ~40 km from the origin), so a row whose local position does not map back to
+            // it is refused even with --allow-far-origin.
+            let at = LatLonDeg {
+                lat_deg: r.lat,
+                lon_deg: r.lon,
+            };
+            let back = frame.to_latlon(frame.to_local(at));
+            let miss_m = GeoFrame::new(at).distance_m(back);
+            if !(miss_m <= ROUND_TRIP_TOLERANCE_M) {
+                return Err(ReplayError::Row {
+                    row: r.row,
+                    message: format!(
+                        "it lies {} from the origin {},{}, where the local frame cannot place it (its local position maps back {} away); --allow-far-origin accepts distortion, not a wrong place: give an --origin near the log",
+                        lob_scenario::geo::km(d),
+                        frame.origin().lat_deg,
+                        frame.origin().lon_deg,
+                        lob_scenario::geo::km(miss_m)
+                    ),
+                });
+            }
+            self.far.push((r.row, d));
         }
         // The rows of each target must fit its track's history: an error at the first row
         // beyond, never rows quietly left out.
@@ -266,9 +304,49 @@ impl ReplayEngine {
                 r.row
             )));
         }
-        r.epsilon_deg
+        let eps = r
+            .epsilon_deg
             .or(self.options.epsilon_deg)
-            .ok_or(ReplayError::MissingEpsilon { row: r.row })
+            .ok_or(ReplayError::MissingEpsilon { row: r.row })?;
+        let sigma = position_sigma_m(&self.options, r);
+        if !(sigma <= MAX_POSITION_SIGMA_M) {
+            return Err(ReplayError::Row {
+                row: r.row,
+                message: format!(
+                    "σ_pos = {} m (position_sigma_m, or hdop × --uere-m) is out of range [0, {MAX_POSITION_SIGMA_M}] m",
+                    crate::options::number_text(sigma)
+                ),
+            });
+        }
+        self.check_label(r)?;
+        match r.target.as_deref() {
+            None => self.unlabelled.push(r.row),
+            Some(DEFAULT_TARGET) => {
+                self.default_labelled.get_or_insert(r.row);
+            }
+            Some(_) => {}
+        }
+        Ok(eps)
+    }
+
+    /// Rows without a label are replayed as [`DEFAULT_TARGET`]; a row labelled so
+    /// explicitly beside unlabelled rows would merge two emitters into one, silently: an
+    /// error naming both rows.
+    fn check_label(&self, r: &LogRow) -> Result<(), ReplayError> {
+        let clash = match r.target.as_deref() {
+            None => self.default_labelled.map(|at| (r.row, at)),
+            Some(DEFAULT_TARGET) => self.unlabelled.first().map(|&at| (at, r.row)),
+            Some(_) => None,
+        };
+        match clash {
+            Some((unlabelled, labelled)) => Err(ReplayError::Row {
+                row: r.row,
+                message: format!(
+                    "row {unlabelled} has no target label and row {labelled} is labelled `{DEFAULT_TARGET}`, the name unlabelled rows are given: they would merge into one emitter; label every row (or use another label than `{DEFAULT_TARGET}`)"
+                ),
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Replays one row. `Ok`: the row's report and the earlier rows it changed. `Err`: the
@@ -295,7 +373,10 @@ impl ReplayEngine {
             return Ok(self.record(row, Vec::new()));
         }
         if !self.states.contains_key(&target) {
-            let area = SearchArea::default_around(Point::new(row.position[0], row.position[1]));
+            let area = SearchArea::square(
+                Point::new(row.position[0], row.position[1]),
+                SEARCH_HALF_SIDE_M,
+            );
             let track = ReplayTrack::new(&area, self.config)
                 .map_err(|e| ReplayError::Internal(e.to_string()))?;
             self.states.insert(
@@ -388,9 +469,21 @@ impl ReplayEngine {
         }
         let mut warnings = Vec::new();
         if !self.far.is_empty() {
+            // The orthographic tangent plane shrinks radial distances by cos c at an arc c
+            // from the origin (chord d = 2R sin(c/2)).
+            let worst = self.far.iter().map(|(_, d)| *d).fold(0.0f64, f64::max);
+            let arc = 2.0 * (worst / (2.0 * EARTH_RADIUS_M)).min(1.0).asin();
             warnings.push(format!(
-                "{}; distances and bearings there are distorted (--allow-far-origin)",
-                self.far_summary(&self.far)
+                "{}; distances and bearings there are distorted (--allow-far-origin): radial distances up to {:.1} % short, and bearing lines curve away from the true great circles",
+                self.far_summary(&self.far),
+                100.0 * (1.0 - arc.cos())
+            ));
+        }
+        if !self.unlabelled.is_empty() && self.states.keys().any(|t| t != DEFAULT_TARGET) {
+            warnings.push(format!(
+                "{} row(s) have no target label: replayed as target `{DEFAULT_TARGET}`: rows {}",
+                self.unlabelled.len(),
+                compact_rows(&self.unlabelled)
             ));
         }
         summarize(SummaryInput {
