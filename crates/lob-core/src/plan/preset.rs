@@ -248,7 +248,10 @@ impl KeepOutMargin {
             KeepOutMargin::Uncertainty { factor, min_m } => {
                 let m = factor * uncertainty_m;
                 let m = if m.is_nan() { f64::INFINITY } else { m };
-                (keep_out_radius_m, m.min(keep_out_radius_m).max(min_m).max(0.0))
+                (
+                    keep_out_radius_m,
+                    m.min(keep_out_radius_m).max(min_m).max(0.0),
+                )
             }
         }
     }
