@@ -16,7 +16,7 @@ use lob_core::angle::Angle;
 use lob_core::frame::Point;
 use lob_core::geometry::{ConvexRegion, SearchArea};
 use lob_core::kinematics::AgentState;
-use lob_core::plan::{Guide, GuideError, PlanError, Planner};
+use lob_core::plan::{Guide, GuideError, PlanError, Planner, ZoneConfig};
 
 use crate::{Mission, OUTLIER_MAGNITUDE_DEG};
 use lob_core::sim::config::MissionConfig;
@@ -226,6 +226,17 @@ pub fn fly(
     if config.baseline.is_some() || config.agent.second_fix.is_some() {
         return Err(FlyError::Unsupported("baseline paths and a second fix"));
     }
+    let z = &config.zones;
+    if z.keep_out_radius_m.is_some()
+        || !z.obstacles.is_empty()
+        || !z.polygon_obstacles.is_empty()
+        || z.fence.is_some()
+    {
+        return Err(FlyError::Unsupported("zones"));
+    }
+    // The mission flies no zones: an empty set built here (not the configuration's), so
+    // the compiler drops the zone checks the guide would make (flash).
+    let zones = ZoneConfig::default();
     let truth = target.position;
     let kin = config.agent.kinematics().map_err(FlyError::Sim)?;
     let eps = config.sensor.half_width().map_err(FlyError::Sim)?;
@@ -240,8 +251,7 @@ pub fn fly(
         config.search_area.half_side_m,
     );
     let mut guide: OnboardGuide<'_> =
-        Guide::new(planner, &config.zones, &area, config.track_config(), 1)
-            .map_err(FlyError::Guide)?;
+        Guide::new(planner, &zones, &area, config.track_config(), 1).map_err(FlyError::Guide)?;
     let mut state = AgentState::new(start, Angle::from_deg(config.agent.initial_heading_deg));
     let max_lobs = (config.stop.max_measurements as usize).min(LOB_HISTORY);
     let mut max_vertices: u16 = 0;
