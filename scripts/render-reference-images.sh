@@ -4,8 +4,7 @@
 # reviewable. Usage: scripts/render-reference-images.sh [LOB_CLI]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-target_dir=$(cargo metadata --format-version 1 --no-deps \
-  | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+target_dir=$(bash scripts/target-dir.sh)
 lob="${1:-$target_dir/debug/lob-cli}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT

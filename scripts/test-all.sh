@@ -13,6 +13,18 @@ bash scripts/system-packages.sh
 step "toolchain components"
 rustup component add rustfmt clippy >/dev/null 2>&1 || echo "WARNING: could not add rustfmt/clippy components"
 
+step "scripts find the builds under CARGO_TARGET_DIR when it is set"
+elsewhere=$(mktemp -d)
+for dir in . crates/lob-firmware; do
+  got=$(cd "$dir" && CARGO_TARGET_DIR="$elsewhere" bash "$OLDPWD/scripts/target-dir.sh")
+  if [ "$got" != "$elsewhere" ]; then
+    echo "FAIL: scripts/target-dir.sh in $dir gave $got with CARGO_TARGET_DIR=$elsewhere" >&2
+    exit 1
+  fi
+done
+rmdir "$elsewhere"
+echo "ok: . and crates/lob-firmware report CARGO_TARGET_DIR"
+
 step "format"
 cargo fmt --all -- --check
 

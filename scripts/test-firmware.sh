@@ -22,8 +22,7 @@ host=$(rustc -vV | sed -n 's/^host: //p')
 cd crates/lob-firmware
 # Where cargo puts this workspace's builds: crates/lob-firmware/target, or CARGO_TARGET_DIR
 # (or a build.target-dir setting) when one is set.
-target_dir=$(cargo metadata --format-version 1 --no-deps \
-  | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+target_dir=$(bash ../../scripts/target-dir.sh)
 log="$target_dir/firmware-qemu.log"
 mkdir -p "$target_dir"
 

@@ -18,5 +18,5 @@ py="$root/.venv/bin/python"
 "$py" -m pip install -q -r crates/lob-py/requirements-dev.txt
 
 cargo build --release -q -p lob-cli
-export LOB_CLI="$root/target/release/lob-cli"
+export LOB_CLI="$(bash scripts/target-dir.sh)/release/lob-cli"
 "$py" -m pytest -q -p no:cacheprovider tests/live

@@ -31,8 +31,7 @@ rm -rf "$wheels"
 
 step "the CLI binary for the parity tests"
 # The binary is where cargo puts it (target/, or CARGO_TARGET_DIR when set).
-target_dir=$(cargo metadata --format-version 1 --no-deps \
-  | "$py" -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+target_dir=$(bash scripts/target-dir.sh)
 if cargo build --release -q -p lob-cli 2>/dev/null && [ -x "$target_dir/release/lob-cli" ]; then
   export LOB_CLI="$target_dir/release/lob-cli"
 else
