@@ -30,7 +30,7 @@ use crate::vehicle::{AttitudeSample, PlaceResult, PositionSample, Rejection, Veh
 use lob_core::angle::Angle;
 use lob_core::frame::Point;
 use lob_core::kinematics::{AgentState, Kinematics};
-use lob_core::plan::{keep_out_centers, Circle, Planner, Zones};
+use lob_core::plan::{keep_out_centers, Planner};
 use lob_core::sim::MissionConfig;
 use lob_io::autopilot_mission;
 use lob_io::{ReplayOptions, ReplayReport};
@@ -150,7 +150,6 @@ struct Mission {
     kin: Kinematics,
     planner: Planner,
     config: MissionConfig,
-    circles: Vec<Circle>,
     targets: usize,
     goal_m: f64,
 }
@@ -168,22 +167,12 @@ impl Mission {
         let settings = config.resolved_planner(None);
         let planner = Planner::new(settings, kin, config.multi_target)
             .map_err(|e| LiveError::Scenario(e.to_string()))?;
-        let circles = config
-            .zones
-            .obstacles
-            .iter()
-            .map(|z| Circle {
-                center: z.center,
-                radius_m: z.radius_m,
-            })
-            .collect();
         Ok(Mission {
             kin,
             planner,
             targets: cfg.scenario.targets.len().max(1),
             goal_m: config.stop.goal_semi_major_m,
             config,
-            circles,
         })
     }
 }
@@ -802,30 +791,22 @@ impl<'c> Loop<'c> {
         let Ok(centers) = keep_out_centers(&tracks) else {
             return;
         };
-        let z = &self.mission.config.zones;
-        let polygons: Vec<&[Point]> = z.polygon_obstacles.iter().map(|p| p.as_slice()).collect();
-        let mut zones = Zones {
-            keep_out_radius_m: z.keep_out_radius_m,
-            estimates: &centers,
-            circles: &self.mission.circles,
-            polygons: &polygons,
-            fence: z.fence.as_ref().map(|f| f.as_slice()),
-            keep_out_margin_m: 0.0,
-        };
-        if let Some(r) = zones.keep_out_radius_m {
-            let margin = self.mission.planner.settings().keep_out_margin;
-            let mut uncertainty: f64 = 0.0;
-            if margin.needs_uncertainty() {
-                for t in tracks.iter().filter(|t| t.is_acquired()) {
-                    if let Some(j) = t.crlb() {
-                        uncertainty = uncertainty.max(j.semi_major_m());
-                    }
+        // The planning zones of the guidance step (plan/): the scenario's zones with the
+        // keep-out circles at the engine's estimates and the preset's keep-out margin.
+        let config = &self.mission.config.zones;
+        let polygons = config.polygon_slices();
+        let margin = self.mission.planner.settings().keep_out_margin;
+        let mut uncertainty_m: f64 = 0.0;
+        if margin.needs_uncertainty() {
+            for t in tracks.iter().filter(|t| t.is_acquired()) {
+                if let Some(j) = t.crlb() {
+                    uncertainty_m = uncertainty_m.max(j.semi_major_m());
                 }
             }
-            let (radius, m) = margin.planning_m(r, uncertainty);
-            zones.keep_out_radius_m = Some(radius);
-            zones.keep_out_margin_m = m;
         }
+        let zones = config
+            .zones(&centers, &polygons)
+            .with_keep_out_margin(margin, uncertainty_m);
         let outcome = match self.mission.planner.plan_tracks(&state, &tracks, &zones) {
             Ok(o) => o,
             Err(e) => {

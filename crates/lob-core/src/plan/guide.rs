@@ -139,14 +139,10 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
     /// `Result` around the (track-sized) guide, so a caller building it into a larger
     /// state, like the simulator, copies it one fewer time.
     pub(crate) fn from_valid_zones(planner: Planner, zones: &'z ZoneConfig) -> Self {
-        let mut polygons: [&'z [Point]; MAX_POLYGONS] = [&[]; MAX_POLYGONS];
-        for (slot, poly) in polygons.iter_mut().zip(zones.polygon_obstacles.iter()) {
-            *slot = poly.as_slice();
-        }
         Guide {
             planner,
             zones,
-            polygons,
+            polygons: zones.polygon_slices(),
             tracks: heapless::Vec::new(),
             centers: heapless::Vec::new(),
         }
@@ -262,14 +258,7 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
     /// is a zone entry.
     #[must_use]
     pub fn zones(&self) -> Zones<'_> {
-        Zones {
-            keep_out_radius_m: self.zones.keep_out_radius_m,
-            estimates: &self.centers,
-            circles: &self.zones.obstacles,
-            polygons: &self.polygons[..self.zones.polygon_obstacles.len()],
-            fence: self.zones.fence.as_ref().map(|f| f.as_slice()),
-            keep_out_margin_m: 0.0,
-        }
+        self.zones.zones(&self.centers, &self.polygons)
     }
 
     /// The zones the planner plans with (SPEC §5.6): [`Guide::zones`] with the keep-out
@@ -279,10 +268,6 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
     /// radius).
     #[must_use]
     pub fn planning_zones(&self) -> Zones<'_> {
-        let zones = self.zones();
-        let Some(r) = zones.keep_out_radius_m else {
-            return zones;
-        };
         let margin = self.planner.settings().keep_out_margin;
         let mut uncertainty: f64 = 0.0;
         if margin.needs_uncertainty() {
@@ -292,12 +277,7 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
                 }
             }
         }
-        let (radius, margin) = margin.planning_m(r, uncertainty);
-        Zones {
-            keep_out_radius_m: Some(radius),
-            keep_out_margin_m: margin,
-            ..zones
-        }
+        self.zones().with_keep_out_margin(margin, uncertainty)
     }
 }
 

@@ -7,7 +7,7 @@
 
 use crate::frame::{self, Point, MAX_COORDINATE_M};
 
-use super::zones::Circle;
+use super::zones::{Circle, Zones};
 use super::PlanError;
 
 /// Most circular obstacles.
@@ -92,6 +92,50 @@ impl ZoneConfig {
             }
         }
         Ok(())
+    }
+}
+
+impl ZoneConfig {
+    /// The polygonal obstacles as borrowed slices, the form [`ZoneConfig::zones`] takes
+    /// (slots past [`ZoneConfig::polygon_obstacles`]' length are empty).
+    #[must_use]
+    pub fn polygon_slices(&self) -> [&[Point]; MAX_POLYGONS] {
+        let mut polygons: [&[Point]; MAX_POLYGONS] = [&[]; MAX_POLYGONS];
+        for (slot, poly) in polygons.iter_mut().zip(self.polygon_obstacles.iter()) {
+            *slot = poly.as_slice();
+        }
+        polygons
+    }
+
+    /// The true zones (SPEC §5.6) with the keep-out circles at `estimates`: the configured
+    /// keep-out radius, the obstacles and the fence, no planning margin (add it with
+    /// [`Zones::with_keep_out_margin`]). `polygons` is [`ZoneConfig::polygon_slices`].
+    ///
+    /// ```
+    /// use lob_core::frame::Point;
+    /// use lob_core::plan::{KeepOutMargin, ZoneConfig};
+    /// let config = ZoneConfig { keep_out_radius_m: Some(300.0), ..ZoneConfig::default() };
+    /// let polygons = config.polygon_slices();
+    /// let estimates = [Point::new(0.0, 0.0)];
+    /// let zones = config.zones(&estimates, &polygons);
+    /// assert_eq!(zones.keep_out_radius_m, Some(300.0));
+    /// let planning = zones.with_keep_out_margin(KeepOutMargin::Fixed { margin_m: 50.0 }, 0.0);
+    /// assert_eq!(planning.keep_out_radius_m, Some(350.0));
+    /// ```
+    #[must_use]
+    pub fn zones<'a>(
+        &'a self,
+        estimates: &'a [Point],
+        polygons: &'a [&'a [Point]; MAX_POLYGONS],
+    ) -> Zones<'a> {
+        Zones {
+            keep_out_radius_m: self.keep_out_radius_m,
+            estimates,
+            circles: &self.obstacles,
+            polygons: &polygons[..self.polygon_obstacles.len()],
+            fence: self.fence.as_ref().map(|f| f.as_slice()),
+            keep_out_margin_m: 0.0,
+        }
     }
 }
 

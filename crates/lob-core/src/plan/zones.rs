@@ -48,7 +48,24 @@ pub struct Zones<'a> {
 /// Sub-chords per arc for polygon checks.
 const ARC_PIECES: usize = 8;
 
-impl Zones<'_> {
+impl<'a> Zones<'a> {
+    /// The zones the planner plans with (SPEC §5.6): the keep-out radius and margin of
+    /// `margin` ([`super::KeepOutMargin::planning_m`]) fed with `uncertainty_m` (the
+    /// largest CRLB 1σ semi-major of the acquired tracks; used only by the `uncertainty`
+    /// margin). Without a keep-out radius the zones are returned unchanged.
+    #[must_use]
+    pub fn with_keep_out_margin(self, margin: super::KeepOutMargin, uncertainty_m: f64) -> Self {
+        let Some(r) = self.keep_out_radius_m else {
+            return self;
+        };
+        let (radius, margin_m) = margin.planning_m(r, uncertainty_m);
+        Zones {
+            keep_out_radius_m: Some(radius),
+            keep_out_margin_m: margin_m,
+            ..self
+        }
+    }
+
     /// Are there any zones at all?
     #[must_use]
     pub fn is_empty(&self) -> bool {
