@@ -14,6 +14,8 @@
 //! - [`guidance`] turns a planned course into each autopilot's messages (ArduPlane and
 //!   ArduCopter GUIDED, PX4 offboard) and names its modes;
 //! - [`session`] writes the session directory as it happens;
+//! - [`telemetry`] reads a recorded flight's `.tlog` and places a recorded receiver log's
+//!   bearings in it (`lob-cli replay --telemetry`);
 //! - [`live_loop`] drives it all: [`live_loop::run`].
 //!
 //! Everything here is tested on 127.0.0.1 against the fake KrakenSDR and the fake autopilot
@@ -29,6 +31,7 @@ pub mod live_loop;
 pub mod localize;
 pub mod session;
 pub mod source;
+pub mod telemetry;
 pub mod vehicle;
 
 pub use config::{Handover, LiveConfig};

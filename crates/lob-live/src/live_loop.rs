@@ -305,14 +305,7 @@ impl<'c> Loop<'c> {
                 self.history.system_time(t.time_unix_usec, t.time_boot_ms)
             }
             MavMessage::GLOBAL_POSITION_INT(p) => {
-                let s = PositionSample {
-                    time_boot_s: f64::from(p.time_boot_ms) / 1e3,
-                    lat_deg: f64::from(p.lat) / 1e7,
-                    lon_deg: f64::from(p.lon) / 1e7,
-                    relative_alt_m: f64::from(p.relative_alt) / 1e3,
-                    vn_mps: f64::from(p.vx) / 100.0,
-                    ve_mps: f64::from(p.vy) / 100.0,
-                };
+                let s = PositionSample::from(p);
                 if self.first_position.is_none() {
                     self.first_position = Some(LatLonDeg {
                         lat_deg: s.lat_deg,
@@ -336,12 +329,9 @@ impl<'c> Loop<'c> {
                 ));
             }
             MavMessage::ATTITUDE(a) => {
-                let yaw = f64::from(a.yaw).to_degrees().rem_euclid(360.0);
-                self.yaw_deg = Some(yaw);
-                self.history.push_attitude(AttitudeSample {
-                    time_boot_s: f64::from(a.time_boot_ms) / 1e3,
-                    yaw_deg: yaw,
-                });
+                let sample = AttitudeSample::from(a);
+                self.yaw_deg = Some(sample.yaw_deg);
+                self.history.push_attitude(sample);
             }
             MavMessage::HOME_POSITION(h) => {
                 self.home = Some(LatLonDeg {

@@ -49,6 +49,19 @@ impl PositionSample {
     }
 }
 
+impl From<&mavlink::dialects::ardupilotmega::GLOBAL_POSITION_INT_DATA> for PositionSample {
+    fn from(p: &mavlink::dialects::ardupilotmega::GLOBAL_POSITION_INT_DATA) -> Self {
+        PositionSample {
+            time_boot_s: f64::from(p.time_boot_ms) / 1e3,
+            lat_deg: f64::from(p.lat) / 1e7,
+            lon_deg: f64::from(p.lon) / 1e7,
+            relative_alt_m: f64::from(p.relative_alt) / 1e3,
+            vn_mps: f64::from(p.vx) / 100.0,
+            ve_mps: f64::from(p.vy) / 100.0,
+        }
+    }
+}
+
 /// One ATTITUDE yaw.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct AttitudeSample {
@@ -56,6 +69,15 @@ pub struct AttitudeSample {
     pub time_boot_s: f64,
     /// Yaw (heading of the nose), degrees clockwise from north.
     pub yaw_deg: f64,
+}
+
+impl From<&mavlink::dialects::ardupilotmega::ATTITUDE_DATA> for AttitudeSample {
+    fn from(a: &mavlink::dialects::ardupilotmega::ATTITUDE_DATA) -> Self {
+        AttitudeSample {
+            time_boot_s: f64::from(a.time_boot_ms) / 1e3,
+            yaw_deg: f64::from(a.yaw).to_degrees().rem_euclid(360.0),
+        }
+    }
 }
 
 /// The limits of [`VehicleHistory::place`].
@@ -290,6 +312,18 @@ impl VehicleHistory {
     #[must_use]
     pub fn latest_attitude(&self) -> Option<&AttitudeSample> {
         self.attitudes.back()
+    }
+
+    /// The earliest position's time (boot s).
+    #[must_use]
+    pub fn first_position_time_s(&self) -> Option<f64> {
+        self.positions.front().map(|p| p.time_boot_s)
+    }
+
+    /// The earliest attitude's time (boot s).
+    #[must_use]
+    pub fn first_attitude_time_s(&self) -> Option<f64> {
+        self.attitudes.front().map(|a| a.time_boot_s)
     }
 
     /// The latest time for which both a position and an attitude are known (boot s).
