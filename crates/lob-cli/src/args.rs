@@ -252,6 +252,11 @@ pub struct ReplayArgs {
     /// the ellipse with its σ, ε its ε(p) unless given, and a credible region per target.
     #[arg(long, value_name = "FILE")]
     pub error_model: Option<PathBuf>,
+    /// The flight's MAVLink telemetry log (`.tlog`): each KrakenSDR row takes the vehicle's
+    /// heading (ATTITUDE yaw) and position at its time instead of the receiver's course
+    /// over ground and GPS fix; rows outside the telemetry are rejected with their reason.
+    #[arg(long, value_name = "FLIGHT.tlog")]
+    pub telemetry: Option<PathBuf>,
     /// The device's σ floor, degrees: the confidence ellipse's σ is never below it.
     #[arg(long, default_value_t = lob_io::confidence::DEFAULT_DEVICE_SIGMA_DEG)]
     pub device_sigma_deg: f64,

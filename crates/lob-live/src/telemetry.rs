@@ -355,6 +355,16 @@ pub fn align_log(
     })
 }
 
+/// The warning for a KrakenSDR log replayed without its telemetry: its DoA was turned by
+/// the receiver's heading field, a course over ground (in wind, off the airframe's heading
+/// by the crab angle). `None` for other logs and for a log without headings.
+#[must_use]
+pub fn course_warning(log: &Log) -> Option<&'static str> {
+    (log.format == LogFormat::Kraken && log.rows.iter().any(|r| r.heading_deg.is_some())).then_some(
+        "this KrakenSDR log's bearings are turned by the receiver's heading field, its GPS course over ground — not the airframe's heading; in wind they differ by the crab angle. Give the flight's telemetry (--telemetry FLIGHT.tlog) to use the autopilot's heading (ATTITUDE yaw)",
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
