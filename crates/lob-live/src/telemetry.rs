@@ -368,7 +368,9 @@ pub fn course_warning(log: &Log) -> Option<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mavlink::dialects::ardupilotmega::{ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, SYSTEM_TIME_DATA};
+    use mavlink::dialects::ardupilotmega::{
+        ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, SYSTEM_TIME_DATA,
+    };
     use mavlink::{MavHeader, MavlinkVersion};
 
     fn packet(bytes: &mut Vec<u8>, unix_us: u64, seq: u8, m: &MavMessage) {
@@ -398,15 +400,19 @@ mod tests {
         for i in 0..=10u32 {
             let boot_ms = i * 1000;
             let rx = unix0_us + u64::from(boot_ms) * 1000 + 200_000;
-            let mut g = GLOBAL_POSITION_INT_DATA::default();
-            g.time_boot_ms = boot_ms;
-            g.lat = 470_000_000;
-            g.lon = 80_000_000 + (i as i32) * 2_630; // ≈ 20 m/s east at 47°N
-            g.vy = 2000;
+            let g = GLOBAL_POSITION_INT_DATA {
+                time_boot_ms: boot_ms,
+                lat: 470_000_000,
+                lon: 80_000_000 + (i as i32) * 2_630, // ≈ 20 m/s east at 47°N
+                vy: 2000,
+                ..Default::default()
+            };
             packet(&mut b, rx, 1, &MavMessage::GLOBAL_POSITION_INT(g));
-            let mut a = ATTITUDE_DATA::default();
-            a.time_boot_ms = boot_ms;
-            a.yaw = 60f32.to_radians();
+            let a = ATTITUDE_DATA {
+                time_boot_ms: boot_ms,
+                yaw: 60f32.to_radians(),
+                ..Default::default()
+            };
             packet(&mut b, rx, 2, &MavMessage::ATTITUDE(a));
         }
         b
@@ -430,10 +436,7 @@ mod tests {
         let log = read_tlog(&bytes).unwrap();
         assert_eq!((log.packets.len(), log.skipped), (22, 1));
         let cut = &bytes[..bytes.len() - 3];
-        assert!(matches!(
-            read_tlog(cut),
-            Err(TelemetryError::Format { .. })
-        ));
+        assert!(matches!(read_tlog(cut), Err(TelemetryError::Format { .. })));
         let mut garbage = flight();
         garbage[8] = 0x00;
         assert!(matches!(

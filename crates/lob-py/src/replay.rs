@@ -226,8 +226,8 @@ impl PyReplayResult {
     /// `mean_speed_mps`, `mission_speed_mps`, `unix_times`, `warnings`. A speed from
     /// absurd times raises `InputError`.
     fn motion<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = lob_io::motion::track_motion(&self.report)
-            .map_err(|e| input_error(e.to_string()))?;
+        let m =
+            lob_io::motion::track_motion(&self.report).map_err(|e| input_error(e.to_string()))?;
         let text = serde_json::to_string(&m)
             .map_err(|e| InternalError::new_err(format!("motion to JSON: {e}")))?;
         py.import("json")?.call_method1("loads", (text,))

@@ -88,8 +88,12 @@ fn with_telemetry(
         TelemetryError::Io { .. } => CliError::Io(e.to_string()),
         other => CliError::Usage(format!("--telemetry {}: {other}", path.display())),
     })?;
-    let aligned = align_log(log, &telemetry, &lob_live::vehicle::PlacementLimits::default())
-        .map_err(|e| CliError::Usage(e.to_string()))?;
+    let aligned = align_log(
+        log,
+        &telemetry,
+        &lob_live::vehicle::PlacementLimits::default(),
+    )
+    .map_err(|e| CliError::Usage(e.to_string()))?;
     for r in &aligned.rejected {
         crate::console::errln(&format!(
             "warning: row {} (line {}) not placed in {}: {}",
