@@ -93,7 +93,7 @@ impl Session {
     /// A raw receiver line.
     pub fn receiver_line(&mut self, line: &str) {
         let t = wall_unix_s();
-        self.line("receiver.log", &format!("{t:.3}\t{line}"));
+        self.line("receiver.log", &format!("{t:.6}\t{line}"));
     }
 
     /// A vehicle state line (already CSV).
@@ -114,7 +114,7 @@ impl Session {
         let detail = detail.replace('"', "'");
         self.line(
             "commands.csv",
-            &format!("{t:.3},{b},{direction},{message},\"{detail}\""),
+            &format!("{t:.6},{b},{direction},{message},\"{detail}\""),
         );
     }
 
