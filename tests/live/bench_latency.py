@@ -1,12 +1,14 @@
 """Latency of the live loop through the fake peer (not a test: BENCHMARKS.md, "Live loop").
 
 One `lob-cli live` mission per vehicle against peer.py's fake ArduPilot and fake KrakenSDR
-(no wind). From the session files: for each new receiver line (`receiver.log`, its wall time
+(no wind). ArduPlane only: its course is one MAV_CMD_GUIDED_CHANGE_HEADING per plan, while
+copter and PX4 setpoints are also re-sent on a timer, so a setpoint after a bearing is not
+necessarily the one it caused. From the session files: for each new receiver line (`receiver.log`, its wall time
 when lob read it) the first course command sent after it (`commands.csv`, its wall time
 after the send), and lob-cli's CPU time (user + system, getrusage of the child) per
 placed bearing. Prints p50/p99 and the load average.
 
-    LOB_CLI=target/release/lob-cli .venv/bin/python tests/live/bench_latency.py [plane copter]
+    LOB_CLI=target/release/lob-cli .venv/bin/python tests/live/bench_latency.py [plane]
 """
 
 from __future__ import annotations
@@ -50,6 +52,9 @@ def one(vehicle: str) -> tuple[list[float], float, int]:
             for row in csv.DictReader(f):
                 if row["direction"] == "sent" and row["message"] in COURSE_COMMANDS:
                     sent.append(float(row["wall_unix_s"]))
+        if not sent:
+            names = {row["message"] for row in csv.DictReader((r.session / "commands.csv").open())}
+            raise SystemExit(f"{vehicle}: no course command in commands.csv (messages: {sorted(names)})")
         placed = sum(1 for _ in (r.session / "bearings.csv").open()) - 1
         latencies: list[float] = []
         for i, a in enumerate(arrivals):
@@ -61,7 +66,7 @@ def one(vehicle: str) -> tuple[list[float], float, int]:
 
 
 def main() -> None:
-    vehicles = sys.argv[1:] or ["plane", "copter"]
+    vehicles = sys.argv[1:] or ["plane"]
     print(f"lob-cli: {LOB_CLI}")
     for v in vehicles:
         lat, cpu_s, placed = one(v)
