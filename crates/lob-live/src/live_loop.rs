@@ -30,7 +30,7 @@ use crate::vehicle::{AttitudeSample, PlaceResult, PositionSample, Rejection, Veh
 use lob_core::angle::Angle;
 use lob_core::frame::Point;
 use lob_core::kinematics::{AgentState, Kinematics};
-use lob_core::plan::{keep_out_centers, Circle, Planner, Zones};
+use lob_core::plan::{keep_out_centers, Planner};
 use lob_core::sim::MissionConfig;
 use lob_io::autopilot_mission;
 use lob_io::{ReplayOptions, ReplayReport};
@@ -150,7 +150,6 @@ struct Mission {
     kin: Kinematics,
     planner: Planner,
     config: MissionConfig,
-    circles: Vec<Circle>,
     targets: usize,
     goal_m: f64,
 }
@@ -168,22 +167,12 @@ impl Mission {
         let settings = config.resolved_planner(None);
         let planner = Planner::new(settings, kin, config.multi_target)
             .map_err(|e| LiveError::Scenario(e.to_string()))?;
-        let circles = config
-            .zones
-            .obstacles
-            .iter()
-            .map(|z| Circle {
-                center: z.center,
-                radius_m: z.radius_m,
-            })
-            .collect();
         Ok(Mission {
             kin,
             planner,
             targets: cfg.scenario.targets.len().max(1),
             goal_m: config.stop.goal_semi_major_m,
             config,
-            circles,
         })
     }
 }
@@ -316,14 +305,7 @@ impl<'c> Loop<'c> {
                 self.history.system_time(t.time_unix_usec, t.time_boot_ms)
             }
             MavMessage::GLOBAL_POSITION_INT(p) => {
-                let s = PositionSample {
-                    time_boot_s: f64::from(p.time_boot_ms) / 1e3,
-                    lat_deg: f64::from(p.lat) / 1e7,
-                    lon_deg: f64::from(p.lon) / 1e7,
-                    relative_alt_m: f64::from(p.relative_alt) / 1e3,
-                    vn_mps: f64::from(p.vx) / 100.0,
-                    ve_mps: f64::from(p.vy) / 100.0,
-                };
+                let s = PositionSample::from(p);
                 if self.first_position.is_none() {
                     self.first_position = Some(LatLonDeg {
                         lat_deg: s.lat_deg,
@@ -347,12 +329,9 @@ impl<'c> Loop<'c> {
                 ));
             }
             MavMessage::ATTITUDE(a) => {
-                let yaw = f64::from(a.yaw).to_degrees().rem_euclid(360.0);
-                self.yaw_deg = Some(yaw);
-                self.history.push_attitude(AttitudeSample {
-                    time_boot_s: f64::from(a.time_boot_ms) / 1e3,
-                    yaw_deg: yaw,
-                });
+                let sample = AttitudeSample::from(a);
+                self.yaw_deg = Some(sample.yaw_deg);
+                self.history.push_attitude(sample);
             }
             MavMessage::HOME_POSITION(h) => {
                 self.home = Some(LatLonDeg {
@@ -802,30 +781,22 @@ impl<'c> Loop<'c> {
         let Ok(centers) = keep_out_centers(&tracks) else {
             return;
         };
-        let z = &self.mission.config.zones;
-        let polygons: Vec<&[Point]> = z.polygon_obstacles.iter().map(|p| p.as_slice()).collect();
-        let mut zones = Zones {
-            keep_out_radius_m: z.keep_out_radius_m,
-            estimates: &centers,
-            circles: &self.mission.circles,
-            polygons: &polygons,
-            fence: z.fence.as_ref().map(|f| f.as_slice()),
-            keep_out_margin_m: 0.0,
-        };
-        if let Some(r) = zones.keep_out_radius_m {
-            let margin = self.mission.planner.settings().keep_out_margin;
-            let mut uncertainty: f64 = 0.0;
-            if margin.needs_uncertainty() {
-                for t in tracks.iter().filter(|t| t.is_acquired()) {
-                    if let Some(j) = t.crlb() {
-                        uncertainty = uncertainty.max(j.semi_major_m());
-                    }
+        // The planning zones of the guidance step (plan/): the scenario's zones with the
+        // keep-out circles at the engine's estimates and the preset's keep-out margin.
+        let config = &self.mission.config.zones;
+        let polygons = config.polygon_slices();
+        let margin = self.mission.planner.settings().keep_out_margin;
+        let mut uncertainty_m: f64 = 0.0;
+        if margin.needs_uncertainty() {
+            for t in tracks.iter().filter(|t| t.is_acquired()) {
+                if let Some(j) = t.crlb() {
+                    uncertainty_m = uncertainty_m.max(j.semi_major_m());
                 }
             }
-            let (radius, m) = margin.planning_m(r, uncertainty);
-            zones.keep_out_radius_m = Some(radius);
-            zones.keep_out_margin_m = m;
         }
+        let zones = config
+            .zones(&centers, &polygons)
+            .with_keep_out_margin(margin, uncertainty_m);
         let outcome = match self.mission.planner.plan_tracks(&state, &tracks, &zones) {
             Ok(o) => o,
             Err(e) => {
