@@ -29,6 +29,31 @@ pub fn out_text(s: &str) -> Result<(), CliError> {
     out(&printable(s))
 }
 
+/// Prints a command's report: `--format json` as pretty JSON, `--format text` as its text
+/// (`text`, made only then) followed by the files that `--out` wrote, if any.
+pub fn report<T: serde::Serialize>(
+    format: crate::args::Format,
+    report: &T,
+    text: impl FnOnce() -> String,
+    written: &[std::path::PathBuf],
+) -> Result<(), CliError> {
+    match format {
+        crate::args::Format::Json => outln(
+            &serde_json::to_string_pretty(report).map_err(|e| CliError::Internal(e.to_string()))?,
+        ),
+        crate::args::Format::Text => {
+            let mut t = text();
+            if !written.is_empty() {
+                t.push_str("\nwrote:\n");
+                for p in written {
+                    t.push_str(&format!("  {}\n", p.display()));
+                }
+            }
+            out_text(&t)
+        }
+    }
+}
+
 /// Writes `s` and a newline to stderr; a failing stderr is ignored.
 pub fn errln(s: &str) {
     let mut e = std::io::stderr().lock();

@@ -176,21 +176,6 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
         )?,
         None => Vec::new(),
     };
-    match a.format {
-        Format::Json => crate::console::outln(
-            &serde_json::to_string_pretty(&report)
-                .map_err(|e| CliError::Internal(e.to_string()))?,
-        )?,
-        Format::Text => {
-            let mut t = report.to_text();
-            if !written.is_empty() {
-                t.push_str("\nwrote:\n");
-                for p in &written {
-                    t.push_str(&format!("  {}\n", p.display()));
-                }
-            }
-            crate::console::out_text(&t)?;
-        }
-    }
+    crate::console::report(a.format, &report, || report.to_text(), &written)?;
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! `lob-cli replay`: flags → [`lob_io::ReplayOptions`] → [`lob_io::replay()`] → writers.
 
-use crate::args::{Format, ReplayArgs};
+use crate::args::ReplayArgs;
 use crate::error::CliError;
 use crate::output;
 use lob_core::vocabulary::Named;
@@ -138,22 +138,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
         Some(dir) => write_outputs(&report, dir, a.force)?,
         None => Vec::new(),
     };
-    match a.format {
-        Format::Json => crate::console::outln(
-            &serde_json::to_string_pretty(&report)
-                .map_err(|e| CliError::Internal(e.to_string()))?,
-        )?,
-        Format::Text => {
-            let mut t = report.to_text();
-            if !written.is_empty() {
-                t.push_str("\nwrote:\n");
-                for p in &written {
-                    t.push_str(&format!("  {}\n", p.display()));
-                }
-            }
-            crate::console::out_text(&t)?;
-        }
-    }
+    crate::console::report(a.format, &report, || report.to_text(), &written)?;
     if report.stopped {
         let at = report.inconsistent.first().copied().unwrap_or(0);
         return Err(CliError::Inconsistent(format!(

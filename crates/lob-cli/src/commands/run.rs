@@ -1,6 +1,6 @@
 //! `lob-cli run`: one simulated mission.
 
-use crate::args::{Format, RunArgs};
+use crate::args::RunArgs;
 use crate::error::CliError;
 use crate::output::{self, convert, model::RunReport};
 use crate::resolve::{self, Resolved};
@@ -47,22 +47,10 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         Some(dir) => output::write_run_outputs(&report, dir, a.force)?,
         None => Vec::new(),
     };
-    match a.sim.format {
-        Format::Json => {
-            let s = serde_json::to_string_pretty(&report)
-                .map_err(|e| CliError::Internal(e.to_string()))?;
-            crate::console::outln(&s)?;
-        }
-        Format::Text => {
-            let mut t = output::text::run(&report);
-            if !written.is_empty() {
-                t.push_str("\nwrote:\n");
-                for p in &written {
-                    t.push_str(&format!("  {}\n", p.display()));
-                }
-            }
-            crate::console::out_text(&t)?;
-        }
-    }
-    Ok(())
+    crate::console::report(
+        a.sim.format,
+        &report,
+        || output::text::run(&report),
+        &written,
+    )
 }
