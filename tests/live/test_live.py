@@ -3,8 +3,9 @@ fake KrakenSDR, both on 127.0.0.1. Every test bounds its time and ends the `lob-
 process it started by its PID. The autopilot's simulated clock runs 20× faster than real
 time; lob aligns with that clock, never its own.
 
-Real SITL: with ARDUPILOT_SITL_DIR naming a folder holding `arduplane` and `arducopter`,
-test_real_sitl runs; otherwise it is skipped with a message.
+Real SITL: the runs against `arduplane`/`arducopter` are not written yet (issue 18):
+test_real_sitl is skipped with a message without ARDUPILOT_SITL_DIR, and an expected failure
+with it.
 """
 
 from __future__ import annotations
