@@ -56,12 +56,13 @@ pub fn get(url: &HttpUrl, timeout: Duration) -> Result<String, String> {
     s.set_read_timeout(Some(timeout)).map_err(io_err)?;
     s.set_write_timeout(Some(timeout)).map_err(io_err)?;
     let host = url.authority.split(':').next().unwrap_or("");
-    write!(
-        s,
+    // The whole request in one write: a server that reads it once and closes must not find
+    // half of it still unread (the close would then reset the connection).
+    let request = format!(
         "GET {} HTTP/1.1\r\nHost: {host}\r\nUser-Agent: lob-live\r\nAccept: */*\r\nConnection: close\r\n\r\n",
         url.path
-    )
-    .map_err(io_err)?;
+    );
+    s.write_all(request.as_bytes()).map_err(io_err)?;
     let mut raw = Vec::new();
     s.read_to_end(&mut raw).map_err(io_err)?;
     let text = String::from_utf8_lossy(&raw);
@@ -134,8 +135,15 @@ mod tests {
         let port = listener.local_addr().unwrap().port();
         let server = std::thread::spawn(move || {
             let (mut c, _) = listener.accept().unwrap();
+            // Read the whole request head before answering and closing.
+            let mut request = Vec::new();
             let mut buf = [0u8; 512];
-            let _ = c.read(&mut buf).unwrap();
+            while !request.windows(4).any(|w| w == b"\r\n\r\n") {
+                let n = c.read(&mut buf).unwrap();
+                assert!(n > 0, "the request ended before its blank line");
+                request.extend_from_slice(&buf[..n]);
+            }
+            assert!(request.starts_with(b"GET /DOA_value.html HTTP/1.1\r\n"));
             c.write_all(b"HTTP/1.0 200 OK\r\nContent-Length: 5\r\n\r\nhello")
                 .unwrap();
         });
