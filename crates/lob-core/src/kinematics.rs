@@ -8,6 +8,16 @@
 //! * [`Motion::Arc`] — the physically flown path: a constant turn rate Δψ/Δt over the step,
 //!   i.e. a circular arc of length VΔt and radius VΔt/|Δψ|.
 //!
+//!
+//! Wind and the autopilot (SPEC §5 item 6b): the vehicle holds its airspeed V along ψ, so
+//! its ground velocity is V(cos ψ, sin ψ) + w for the wind w ([`Kinematics::with_wind`]),
+//! and with a heading lag τ > 0 ([`Kinematics::with_heading_lag_s`]) the heading follows
+//! the commanded ψ + Δψ as a first-order response whose rate is limited to ω_max:
+//! dψ/dt = clamp((ψ_cmd − ψ)/τ, ±ω_max). With a lag the motion model (`chord`/`arc`, the
+//! τ = 0 idealisations) is replaced by that response, integrated over the step (Simpson on
+//! [`CURVE_PIECES`] pieces). With no wind and no lag every path is the one above, bit for
+//! bit.
+//!
 //! ```
 //! use lob_core::kinematics::{AgentState, Kinematics, Motion};
 //! use lob_core::prelude::*;
@@ -48,6 +58,17 @@ pub enum KinematicsError {
         /// The offending value.
         value: f64,
     },
+    /// A parameter that must be finite and ≥ 0 was not.
+    #[error("{what} must be finite and >= 0, got {value}")]
+    Negative {
+        /// Which parameter.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A wind that is not finite.
+    #[error("the wind velocity must be finite")]
+    NonFiniteWind,
 }
 
 /// The agent's state: position (metres, local frame) and heading ψ (math convention).
@@ -76,7 +97,17 @@ pub struct Kinematics {
     dt_s: f64,
     max_turn_rate_rad_s: f64,
     motion: Motion,
+    /// Heading lag τ of the autopilot, s (0: the heading turns as the motion model says).
+    heading_lag_s: f64,
+    /// Wind (the velocity of the air over the ground), m/s.
+    wind_mps: Point,
+    /// Extra distance a flown step may stray from its predicted path, metres (the
+    /// uncertainty of the wind over one step); zone checks subtract it.
+    drift_margin_m: f64,
 }
+
+/// Pieces of the polyline of a curved step ([`StepPath::Curve`]).
+pub const CURVE_PIECES: usize = 16;
 
 impl Kinematics {
     /// Kinematics from V (m/s), Δt (s), ω_max (rad/s) and the motion model.
@@ -100,7 +131,107 @@ impl Kinematics {
             dt_s,
             max_turn_rate_rad_s,
             motion,
+            heading_lag_s: 0.0,
+            wind_mps: Point::new(0.0, 0.0),
+            drift_margin_m: 0.0,
         })
+    }
+
+    /// The same kinematics with an autopilot heading lag τ (s, finite, ≥ 0; 0 = none).
+    ///
+    /// ```
+    /// use lob_core::kinematics::{AgentState, Kinematics, Motion};
+    /// use lob_core::prelude::*;
+    /// let k = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+    /// let lagged = k.with_heading_lag_s(2.0).unwrap();
+    /// let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
+    /// // Commanded +30°: the rate limit and the lag leave the heading short of it.
+    /// let end = lagged.step(&s, 30f64.to_radians()).heading.deg();
+    /// assert!(end > 20.0 && end < 30.0);
+    /// ```
+    pub fn with_heading_lag_s(self, heading_lag_s: f64) -> Result<Self, KinematicsError> {
+        if !(heading_lag_s.is_finite() && heading_lag_s >= 0.0) {
+            return Err(KinematicsError::Negative {
+                what: "heading_lag_s",
+                value: heading_lag_s,
+            });
+        }
+        Ok(Kinematics {
+            heading_lag_s,
+            ..self
+        })
+    }
+
+    /// The same kinematics in the wind `wind_mps` (the air's velocity over the ground, m/s,
+    /// local frame), with `drift_margin_m` (metres, ≥ 0) the distance the flown step may
+    /// stray from the predicted one (zone checks keep it as extra clearance).
+    ///
+    /// ```
+    /// use lob_core::kinematics::{AgentState, Kinematics, Motion};
+    /// use lob_core::prelude::*;
+    /// let k = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+    /// // 5 m/s towards the north: a step east ends 50 m north of the still-air one.
+    /// let windy = k.with_wind(Point::new(0.0, 5.0), 0.0).unwrap();
+    /// let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
+    /// let p = windy.step(&s, 0.0).position;
+    /// assert!((p.x - 160.0).abs() < 1e-9 && (p.y - 50.0).abs() < 1e-9);
+    /// ```
+    pub fn with_wind(self, wind_mps: Point, drift_margin_m: f64) -> Result<Self, KinematicsError> {
+        if !crate::frame::is_finite(wind_mps) {
+            return Err(KinematicsError::NonFiniteWind);
+        }
+        if !(drift_margin_m.is_finite() && drift_margin_m >= 0.0) {
+            return Err(KinematicsError::Negative {
+                what: "drift_margin_m",
+                value: drift_margin_m,
+            });
+        }
+        Ok(Kinematics {
+            wind_mps,
+            drift_margin_m,
+            ..self
+        })
+    }
+
+    /// The same kinematics in still air (no wind, no drift margin; the lag is kept): the
+    /// air-relative motion.
+    #[must_use]
+    pub fn in_still_air(&self) -> Self {
+        Kinematics {
+            wind_mps: Point::new(0.0, 0.0),
+            drift_margin_m: 0.0,
+            ..*self
+        }
+    }
+
+    /// The autopilot heading lag τ, s.
+    #[inline]
+    #[must_use]
+    pub fn heading_lag_s(&self) -> f64 {
+        self.heading_lag_s
+    }
+
+    /// The wind the motion is predicted with, m/s.
+    #[inline]
+    #[must_use]
+    pub fn wind_mps(&self) -> Point {
+        self.wind_mps
+    }
+
+    /// The drift margin of a step, metres.
+    #[inline]
+    #[must_use]
+    pub fn drift_margin_m(&self) -> f64 {
+        self.drift_margin_m
+    }
+
+    /// Is the motion the still-air, lag-free model (every path exact, as without wind)?
+    #[inline]
+    fn is_ideal(&self) -> bool {
+        self.heading_lag_s == 0.0
+            && self.wind_mps.x == 0.0
+            && self.wind_mps.y == 0.0
+            && self.drift_margin_m == 0.0
     }
 
     /// V, m/s.
@@ -192,6 +323,13 @@ impl Kinematics {
     #[must_use]
     pub fn step(&self, state: &AgentState, turn_rad: f64) -> AgentState {
         let turn = self.clamp_turn(turn_rad);
+        if self.heading_lag_s > 0.0 {
+            let (points, heading) = self.lagged_curve(state, turn);
+            return AgentState {
+                position: points[CURVE_PIECES],
+                heading,
+            };
+        }
         AgentState {
             position: self.point_along(state, turn, 1.0),
             heading: Angle::from_rad(state.heading.rad() + turn),
@@ -202,6 +340,19 @@ impl Kinematics {
     /// `turn_rad` (already within the limit): along the chord, or along the flown arc.
     #[must_use]
     pub fn point_along(&self, state: &AgentState, turn_rad: f64, u: f64) -> Point {
+        if self.heading_lag_s > 0.0 {
+            let (points, _) = self.lagged_curve(state, turn_rad);
+            return polyline_point(&points, u);
+        }
+        let air = self.still_air_point_along(state, turn_rad, u);
+        if self.wind_mps.x == 0.0 && self.wind_mps.y == 0.0 {
+            return air;
+        }
+        air + self.wind_mps * (self.dt_s * u)
+    }
+
+    /// [`Kinematics::point_along`] without wind and lag (the motion model's own path).
+    fn still_air_point_along(&self, state: &AgentState, turn_rad: f64, u: f64) -> Point {
         let length = self.step_length_m() * u;
         let psi = state.heading.rad();
         match self.motion {
@@ -228,6 +379,9 @@ impl Kinematics {
     #[must_use]
     pub fn flown_step(&self, state: &AgentState, turn_rad: f64) -> StepPath {
         let turn = self.clamp_turn(turn_rad);
+        if !self.is_ideal() {
+            return self.curved_step(state, turn);
+        }
         let end = self.point_along(state, turn, 1.0);
         match self.motion {
             Motion::Chord => StepPath::Segment {
@@ -259,6 +413,125 @@ impl Kinematics {
     }
 }
 
+impl Kinematics {
+    /// The step in wind, with a lag or a drift margin: a polyline of [`CURVE_PIECES`]
+    /// pieces whose slack covers the curve between its points and the drift margin. A
+    /// straight step in wind without a margin stays an exact segment.
+    fn curved_step(&self, state: &AgentState, turn: f64) -> StepPath {
+        let straight = self.heading_lag_s == 0.0
+            && (self.motion == Motion::Chord || math::abs(turn) < 1e-9);
+        if straight && self.drift_margin_m == 0.0 {
+            return StepPath::Segment {
+                start: state.position,
+                end: self.point_along(state, turn, 1.0),
+            };
+        }
+        let mut points = [state.position; CURVE_POINTS];
+        if self.heading_lag_s > 0.0 {
+            points = self.lagged_curve(state, turn).0;
+        } else {
+            for (i, p) in points.iter_mut().enumerate().skip(1) {
+                *p = self.point_along(state, turn, i as f64 / CURVE_PIECES as f64);
+            }
+        }
+        let rate = if straight {
+            0.0
+        } else if self.heading_lag_s > 0.0 {
+            self.max_turn_rate_rad_s
+        } else {
+            math::abs(turn) / self.dt_s
+        };
+        StepPath::Curve {
+            points,
+            slack_m: self.curve_slack_m(rate) + self.drift_margin_m,
+        }
+    }
+
+    /// How far the flown curve may stray from its polyline, metres: a curve of curvature
+    /// ≤ κ strays at most κℓ²/8 from a chord of length ℓ (and never more than ℓ/2). Over
+    /// the ground κ ≤ V·ψ̇_max / (V − |w|)²; a piece is at most (V + |w|)·Δt/[`CURVE_PIECES`].
+    fn curve_slack_m(&self, turn_rate_rad_s: f64) -> f64 {
+        let w = self.wind_mps.norm();
+        let piece = (self.speed_mps + w) * self.dt_s / CURVE_PIECES as f64;
+        let slow = self.speed_mps - w;
+        let half = 0.5 * piece;
+        if !(slow > 0.0) {
+            return half;
+        }
+        let curvature = self.speed_mps * turn_rate_rad_s / (slow * slow);
+        let bow = curvature * piece * piece / 8.0;
+        if bow < half {
+            bow
+        } else {
+            half
+        }
+    }
+
+    /// The heading change achieved after `t_s` of a commanded change `turn` under the lag:
+    /// the error closes at ω_max while it is above ω_max·τ, then decays as e^(−t/τ).
+    fn lagged_turn(&self, turn: f64, t_s: f64) -> f64 {
+        let tau = self.heading_lag_s;
+        let rate = self.max_turn_rate_rad_s;
+        let e0 = math::abs(turn);
+        let linear_s = (e0 - rate * tau) / rate;
+        let error = if linear_s > 0.0 && t_s <= linear_s {
+            e0 - rate * t_s
+        } else {
+            let start = if linear_s > 0.0 { linear_s } else { 0.0 };
+            let e1 = if e0 < rate * tau { e0 } else { rate * tau };
+            e1 * math::exp(-(t_s - start) / tau)
+        };
+        let done = e0 - error;
+        if turn < 0.0 {
+            -done
+        } else {
+            done
+        }
+    }
+
+    /// The lagged step ([`Kinematics::heading_lag_s`] > 0): its [`CURVE_POINTS`] points over
+    /// the ground (V along ψ(t), plus the wind; Simpson's rule on each piece) and the
+    /// heading at its end.
+    fn lagged_curve(&self, state: &AgentState, turn: f64) -> ([Point; CURVE_POINTS], Angle) {
+        let psi0 = state.heading.rad();
+        let h = self.dt_s / CURVE_PIECES as f64;
+        let velocity = |t: f64| {
+            let (s, c) = math::sin_cos(psi0 + self.lagged_turn(turn, t));
+            Point::new(c, s) * self.speed_mps
+        };
+        let mut points = [state.position; CURVE_POINTS];
+        let mut v_a = velocity(0.0);
+        let mut p = state.position;
+        for (i, point) in points.iter_mut().enumerate().skip(1) {
+            let t_b = h * i as f64;
+            let v_m = velocity(t_b - 0.5 * h);
+            let v_b = velocity(t_b);
+            p = p + (v_a + v_m * 4.0 + v_b) * (h / 6.0) + self.wind_mps * h;
+            *point = p;
+            v_a = v_b;
+        }
+        let heading = Angle::from_rad(psi0 + self.lagged_turn(turn, self.dt_s));
+        (points, heading)
+    }
+}
+
+/// Points of a curved step's polyline: [`CURVE_PIECES`] + 1.
+pub const CURVE_POINTS: usize = CURVE_PIECES + 1;
+
+/// The point at fraction `u` ∈ [0, 1] along a polyline of equal-time pieces.
+fn polyline_point(points: &[Point; CURVE_POINTS], u: f64) -> Point {
+    let x = u * CURVE_PIECES as f64;
+    let i = if x <= 0.0 {
+        0
+    } else if x >= CURVE_PIECES as f64 {
+        CURVE_PIECES - 1
+    } else {
+        math::floor(x) as usize
+    };
+    let f = x - i as f64;
+    points[i] + (points[i + 1] - points[i]) * f
+}
+
 /// The path flown during one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepPath {
@@ -284,6 +557,15 @@ pub enum StepPath {
         /// Signed swept angle (positive: counter-clockwise), radians.
         sweep_rad: f64,
     },
+    /// A curved step (in wind, under an autopilot lag, or with a drift margin): the flown
+    /// path stays within `slack_m` of this polyline of equal-time pieces, and distances
+    /// are the polyline's less the slack (a lower bound).
+    Curve {
+        /// The polyline, from the start to the end of the step.
+        points: [Point; CURVE_POINTS],
+        /// How far the flown path may be from the polyline, metres (≥ 0).
+        slack_m: f64,
+    },
 }
 
 impl StepPath {
@@ -293,6 +575,7 @@ impl StepPath {
     pub fn start(&self) -> Point {
         match *self {
             StepPath::Segment { start, .. } | StepPath::Arc { start, .. } => start,
+            StepPath::Curve { points, .. } => points[0],
         }
     }
 
@@ -302,6 +585,7 @@ impl StepPath {
     pub fn end(&self) -> Point {
         match *self {
             StepPath::Segment { end, .. } | StepPath::Arc { end, .. } => end,
+            StepPath::Curve { points, .. } => points[CURVE_PIECES],
         }
     }
 
@@ -310,6 +594,7 @@ impl StepPath {
     pub fn point_at(&self, u: f64) -> Point {
         match *self {
             StepPath::Segment { start, end } => start + (end - start) * u,
+            StepPath::Curve { ref points, .. } => polyline_point(points, u),
             StepPath::Arc {
                 center,
                 radius_m,
@@ -328,6 +613,16 @@ impl StepPath {
     pub fn distance_to(&self, q: Point) -> f64 {
         match *self {
             StepPath::Segment { start, end } => segment_distance(start, end, q),
+            StepPath::Curve { ref points, slack_m } => {
+                let mut d = f64::INFINITY;
+                for pair in points.windows(2) {
+                    let e = segment_distance(pair[0], pair[1], q);
+                    if e < d {
+                        d = e;
+                    }
+                }
+                d - slack_m
+            }
             StepPath::Arc {
                 start,
                 end,

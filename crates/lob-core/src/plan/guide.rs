@@ -235,6 +235,12 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
         &self.tracks
     }
 
+    /// Predict every step with `wind` from now on (`None`: still air; SPEC §5 item 6b):
+    /// see [`Planner::set_wind`].
+    pub fn set_wind(&mut self, wind: Option<super::WindEstimate>) {
+        self.planner.set_wind(wind);
+    }
+
     /// The planner.
     #[must_use]
     pub fn planner(&self) -> &Planner {

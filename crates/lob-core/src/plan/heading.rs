@@ -77,7 +77,7 @@ pub struct PlanOutcome {
 #[derive(Debug, Clone, Copy)]
 pub struct Planner {
     settings: PlannerSettings,
-    kinematics: Kinematics,
+    pub(super) kinematics: Kinematics,
     strategy: MultiTargetStrategy,
     budget: Budget,
 }

@@ -24,6 +24,7 @@ mod multi;
 mod predicted_region;
 pub mod standoff;
 mod target;
+pub mod wind;
 pub mod zone_config;
 pub mod zones;
 
@@ -33,6 +34,7 @@ pub use guide::{Guide, GuideError};
 pub use heading::{PlanOutcome, Planner, MAX_PLAN_TARGETS, SAFETY_MARGIN_M};
 pub use multi::{nearest, MultiTargetStrategy};
 pub use target::{keep_out_centers, PlanTarget};
+pub use wind::{WindEstimate, WindEstimator, WindMode};
 pub use zone_config::ZoneConfig;
 pub use zones::{Circle, Zones};
 

@@ -4,7 +4,8 @@
 //! chord segment or a circular arc) to any zone: positive when the path stays clear by that
 //! much, negative (by roughly the penetration depth) when it enters a zone or leaves the
 //! fence. Circles are exact for segments and arcs; polygons are exact for segments and use
-//! eight sub-chords with their sagitta as a conservative margin for arcs.
+//! eight sub-chords with their sagitta as a conservative margin for arcs; a curved step in
+//! wind ([`StepPath::Curve`]) is its polyline less its slack.
 
 use crate::frame::Point;
 use crate::geometry::predicates::segment_distance;
@@ -106,6 +107,16 @@ fn polygon_clearance(path: &StepPath, poly: &[Point], inside_ok: bool) -> f64 {
     }
     match *path {
         StepPath::Segment { start, end } => segment_polygon_clearance(start, end, poly, inside_ok),
+        StepPath::Curve {
+            ref points,
+            slack_m,
+        } => {
+            let mut c = f64::INFINITY;
+            for pair in points.windows(2) {
+                c = c.min(segment_polygon_clearance(pair[0], pair[1], poly, inside_ok) - slack_m);
+            }
+            c
+        }
         StepPath::Arc {
             radius_m,
             sweep_rad,

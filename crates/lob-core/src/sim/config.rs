@@ -55,7 +55,9 @@ use crate::kinematics::{Kinematics, Motion};
 pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 use crate::plan::{
     CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner, PlannerSettings, Preset,
+    WindMode,
 };
+pub use super::wind::EnvironmentConfig;
 
 use super::mission::{track_error, MAX_LOBS_PER_TARGET};
 use super::SimError;
@@ -96,6 +98,8 @@ pub struct MissionConfig {
     pub stop: StopConfig,
     /// The prior search area that bounds each region before the LOBs do.
     pub search_area: SearchAreaConfig,
+    /// The wind the vehicle flies in (SPEC §5 item 6b). Default still air.
+    pub environment: EnvironmentConfig,
 }
 
 /// The vehicle: start, speed, step, turn-rate limit, motion model.
@@ -119,6 +123,10 @@ pub struct AgentConfig {
     /// point; the initial track (and heading) is the direction start → second fix, which
     /// replaces `initial_heading_deg`.
     pub second_fix: Option<Point>,
+    /// Autopilot heading lag τ, s (≥ 0): the heading follows the commanded heading as a
+    /// first-order response, rate-limited to ω_max ([`Kinematics::with_heading_lag_s`]).
+    /// Default 0 (the motion model's own turn).
+    pub heading_lag_s: f64,
 }
 
 impl Default for AgentConfig {
@@ -131,6 +139,7 @@ impl Default for AgentConfig {
             max_turn_rate_deg_s: 3.0,
             motion: Motion::Chord,
             second_fix: None,
+            heading_lag_s: 0.0,
         }
     }
 }
@@ -144,6 +153,7 @@ impl AgentConfig {
             self.max_turn_rate_deg_s.to_radians(),
             self.motion,
         )
+        .and_then(|k| k.with_heading_lag_s(self.heading_lag_s))
         .map_err(SimError::Kinematics)
     }
 }
@@ -315,6 +325,10 @@ pub struct PlannerConfig {
     pub guidance: Option<Guidance>,
     /// Override: the margin kept around the keep-out circles.
     pub keep_out_margin: Option<KeepOutMargin>,
+    /// Where the planner's wind comes from (SPEC §5 item 6b). Default `estimated`. This
+    /// says what the planner knows about the air, not how it plans: a forced preset keeps
+    /// it ([`MissionConfig::with_forced_preset`]).
+    pub wind: WindMode,
 }
 
 impl PlannerConfig {
@@ -504,12 +518,14 @@ impl MissionConfig {
 
     /// The same mission with the preset forced (as `--preset` does): the preset replaces
     /// the scenario's, and the scenario's algorithm overrides are dropped. Zones, targets,
-    /// the multi-target strategy and the baseline path are not planner settings and stay.
+    /// the multi-target strategy, the baseline path, the environment and the planner's
+    /// wind mode (what it knows of the air) are not planner settings and stay.
     #[must_use]
     pub fn with_forced_preset(&self, preset: Preset) -> Self {
         let mut c = self.clone();
         c.planner = PlannerConfig {
             preset,
+            wind: self.planner.wind,
             ..PlannerConfig::default()
         };
         c
@@ -575,6 +591,7 @@ impl MissionConfig {
         }
         self.validate_stop()?;
         self.validate_positions()?;
+        self.environment.validate(self.agent.speed_mps)?;
         let settings = self.resolved_planner(None);
         settings.validate().map_err(SimError::Planner)?;
         let planner = Planner::new(settings, kinematics, self.multi_target)

@@ -15,11 +15,13 @@ use crate::frame::Point;
 use crate::geometry::SearchArea;
 use crate::integrity::LobSet;
 use crate::kinematics::{AgentState, Kinematics, StepPath};
+use crate::plan::wind::{WindEstimate, WindEstimator, WindMode, WIND_SAMPLES};
 use crate::plan::{Guide, GuideError, PlanOutcome, Score};
 use crate::track::{IntegrityAction, LobFate, Observation, RejectReason, Track, TrackError};
 
 use super::config::{MissionConfig, MAX_TARGETS};
 use super::noise::BearingNoise;
+use super::wind::WindField;
 use super::SimError;
 
 /// What the mission was doing when a LOB was taken.
@@ -320,6 +322,7 @@ fn drive<const T: usize>(
 pub struct Mission<'a, const T: usize> {
     setup: Setup<'a>,
     noise: BearingNoise,
+    air: MissionAir,
     guide: MissionGuide<'a, T>,
     truths: heapless::Vec<Point, T>,
     /// Per target, the epoch (1-based) at which the goal was reached.
@@ -347,6 +350,13 @@ impl<'a, const T: usize> Mission<'a, T> {
             orbit_radius_m: parts.orbit_radius_m,
         };
         let noise = BearingNoise::new(&config.sensor, seed)?;
+        let air = MissionAir {
+            field: WindField::new(&config.environment, setup.kin.dt_s(), seed),
+            estimator: WindEstimator::new(),
+            fix: None,
+            last_fix: None,
+            last_air_m: None,
+        };
         let agent = &config.agent;
         let mut state = AgentState::new(agent.start, Angle::from_deg(agent.initial_heading_deg));
         if let Some(fix) = agent.second_fix {
@@ -376,6 +386,7 @@ impl<'a, const T: usize> Mission<'a, T> {
         let mut mission = Mission {
             setup,
             noise,
+            air,
             // The zones were validated with the configuration.
             guide: Guide::from_valid_zones(parts.planner, &config.zones),
             truths,
@@ -388,6 +399,12 @@ impl<'a, const T: usize> Mission<'a, T> {
             finished: stop.max_measurements == 0,
         };
         mission.setup.add_targets(&mut mission.guide)?;
+        let env = &config.environment;
+        if config.planner.wind == WindMode::Known && !env.is_still() {
+            let known = WindEstimate::new(env.mean_wind_mps(), env.gust_sigma_mps)
+                .map_err(SimError::Planner)?;
+            mission.guide.set_wind(Some(known));
+        }
         Ok(mission)
     }
 
@@ -500,6 +517,9 @@ impl<'a, const T: usize> Mission<'a, T> {
             };
             // Measured from the true position, reported with the simulated GPS error.
             let reported = state.position + self.noise.next_position_error();
+            if self.air.fix.is_none() {
+                self.air.fix = Some(reported);
+            }
             let obs = Observation::new(self.index, reported, measured, setup.eps)
                 .with_sigma_rad(setup.sigma_rad)
                 .with_time_s(clock.time_s)
@@ -560,9 +580,12 @@ impl<'a, const T: usize> Mission<'a, T> {
     /// it, and count zone entries of the flown path. Returns the warnings of the step for
     /// the next epoch's records.
     fn fly_step(&mut self, epoch: u32) -> Result<StepWarnings, SimError> {
+        self.estimate_wind()?;
         let setup = &self.setup;
         let zones = self.guide.zones();
         let mut warnings = StepWarnings::default();
+        let wind_mps = self.air.field.next_step_mps();
+        let mut air_m = None;
         let path = if let (0, Some(fix)) = (epoch, setup.config.agent.second_fix) {
             let segment = StepPath::Segment {
                 start: self.state.position,
@@ -593,8 +616,15 @@ impl<'a, const T: usize> Mission<'a, T> {
                 self.summary.unsafe_turns += 1;
                 warnings.unsafe_turn = true;
             }
-            let flown = setup.kin.flown_step(&self.state, outcome.turn_rad);
-            self.state = setup.kin.step(&self.state, outcome.turn_rad);
+            // The vehicle flies in the step's wind; the air displacement is what the
+            // headings flown cover in still air (the wind estimator's reference).
+            let truth = setup
+                .kin
+                .with_wind(wind_mps, 0.0)
+                .map_err(SimError::Kinematics)?;
+            let flown = truth.flown_step(&self.state, outcome.turn_rad);
+            air_m = Some(setup.kin.step(&self.state, outcome.turn_rad).position - self.state.position);
+            self.state = truth.step(&self.state, outcome.turn_rad);
             flown
         };
         if zones.clearance_m(&path) < 0.0 {
@@ -606,8 +636,42 @@ impl<'a, const T: usize> Mission<'a, T> {
             warnings.truth_keep_out_entry = true;
         }
         self.summary.final_position = self.state.position;
+        self.air.last_fix = self.air.fix.take();
+        self.air.last_air_m = air_m;
         Ok(warnings)
     }
+
+    /// With `wind = "estimated"`: add the step just flown (the GPS fixes at its two ends
+    /// against its air displacement) to the estimator and give its estimate to the planner.
+    fn estimate_wind(&mut self) -> Result<(), SimError> {
+        if self.setup.config.planner.wind != WindMode::Estimated {
+            return Ok(());
+        }
+        let air = &mut self.air;
+        if let (Some(from), Some(to), Some(air_m)) = (air.last_fix, air.fix, air.last_air_m) {
+            air.estimator
+                .observe(
+                    to - from,
+                    air_m,
+                    self.setup.kin.dt_s(),
+                    self.noise.position_sigma_m(),
+                )
+                .map_err(SimError::Planner)?;
+            self.guide.set_wind(air.estimator.estimate());
+        }
+        Ok(())
+    }
+}
+
+/// The simulated air and what the vehicle learns of it: the wind of each step, the wind
+/// estimator, and the GPS fix of this epoch and the last one with the air displacement
+/// of the step between them.
+struct MissionAir {
+    field: WindField,
+    estimator: WindEstimator<WIND_SAMPLES>,
+    fix: Option<Point>,
+    last_fix: Option<Point>,
+    last_air_m: Option<Point>,
 }
 
 /// The clock of one measurement epoch and the warnings of the step flown to reach it.

@@ -5,6 +5,7 @@
 //! * `montecarlo` (feature `alloc`) — order-independent statistics over seeds.
 //! * [`noise`] — the simulated bearing errors.
 //! * [`rng`] — the seeded, portable RNG.
+//! * [`wind`] — the simulated wind and gust (SPEC §5 item 6b).
 
 pub mod config;
 pub mod mission;
@@ -12,6 +13,7 @@ pub mod mission;
 pub mod montecarlo;
 pub mod noise;
 pub mod rng;
+pub mod wind;
 
 pub use crate::track::IntegrityAction;
 pub use config::MissionConfig;
@@ -20,6 +22,7 @@ pub use mission::{
     StepStatus, StepWarnings, TargetSummary,
 };
 pub use rng::SimRng;
+pub use wind::EnvironmentConfig;
 
 /// Errors of the simulation area: a configuration that cannot be run.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
