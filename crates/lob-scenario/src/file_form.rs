@@ -105,6 +105,17 @@ impl Scenario {
                     v.start_unix_s
                         .map(|t| crate::time::format_utc(t).map_or(float(t), |u| text(&u))),
                 ),
+                ("heading_lag_s", Some(float(v.heading_lag_s))),
+            ]),
+        );
+        let e = &s.environment;
+        root.insert(
+            "environment".into(),
+            table([
+                ("wind_speed_mps", Some(float(e.wind_speed_mps))),
+                ("wind_from_deg", Some(float(e.wind_from_deg))),
+                ("gust_sigma_mps", Some(float(e.gust_sigma_mps))),
+                ("gust_time_constant_s", Some(float(e.gust_time_constant_s))),
             ]),
         );
         root.insert("sensor".into(), sensor(s));
@@ -326,6 +337,7 @@ fn planner(s: &Scenario) -> Value {
     };
     table([
         ("preset", Some(text(p.preset.name()))),
+        ("wind", Some(text(p.wind.name()))),
         ("path", Some(text(path))),
         ("orbit_center", orbit_center.map(point)),
         ("orbit_radius_m", orbit_radius_m.map(float)),

@@ -118,6 +118,7 @@ impl Scenario {
             estimator: pl.estimator,
             guidance: pl.guidance,
             keep_out_margin: pl.keep_out_margin,
+            wind: pl.wind,
             ..PlannerConfig::default()
         };
         let zones = ZoneConfig {
@@ -141,6 +142,7 @@ impl Scenario {
                 max_turn_rate_deg_s: self.agent.max_turn_rate_deg_s,
                 motion: self.agent.motion,
                 second_fix: self.agent.second_fix.map(p),
+                heading_lag_s: self.vehicle.heading_lag_s,
             },
             sensor: SensorConfig {
                 epsilon_deg: s.epsilon_deg,
@@ -183,6 +185,7 @@ impl Scenario {
                     ..SearchAreaConfig::default()
                 },
             },
+            environment: self.environment,
         };
         Ok(match forced {
             Some(f) => config.with_forced_preset(f),

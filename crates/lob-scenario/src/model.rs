@@ -6,7 +6,11 @@
 pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
-pub use lob_core::plan::{CostKind, Guidance, KeepOutMargin, MultiTargetStrategy, Preset};
+pub use lob_core::plan::{
+    CostKind, Guidance, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
+};
+/// `[environment]`: the simulated wind (SPEC §5 item 6b), the core's own configuration.
+pub use lob_core::sim::EnvironmentConfig as Environment;
 pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
@@ -114,6 +118,9 @@ pub struct Vehicle {
     /// UTC start as Unix seconds; `None`: the nominal start
     /// ([`crate::defaults::NOMINAL_START_UNIX_S`]).
     pub start_unix_s: Option<f64>,
+    /// Autopilot heading lag τ, s (0: none).
+    #[serde(default)]
+    pub heading_lag_s: f64,
 }
 
 /// The direction finder.
@@ -200,6 +207,9 @@ pub struct Planner {
     pub keep_out_margin: Option<KeepOutMargin>,
     /// Keep-out radius around estimated targets, m (0 = none).
     pub keep_out_m: f64,
+    /// Where the planner's wind comes from.
+    #[serde(default)]
+    pub wind: WindMode,
 }
 
 /// Stop rule (SPEC §5.7).
@@ -386,6 +396,9 @@ pub struct Scenario {
     pub agent: Agent,
     /// Autopilot the missions are written for.
     pub vehicle: Vehicle,
+    /// The simulated wind.
+    #[serde(default)]
+    pub environment: Environment,
     /// Sensor.
     pub sensor: Sensor,
     /// Truth targets (at least one).

@@ -59,6 +59,8 @@ pub struct ScenarioFile {
     pub agent: Spanned<AgentFile>,
     /// The autopilot the missions are written for (`[vehicle]`).
     pub vehicle: Option<VehicleFile>,
+    /// The wind the simulated vehicle flies in (`[environment]`).
+    pub environment: Option<EnvironmentFile>,
     /// The direction finder and its simulated noise.
     pub sensor: Option<SensorFile>,
     /// Truth targets (`[[targets]]`), at least one.
@@ -136,6 +138,22 @@ pub struct VehicleFile {
     /// UTC start time of the mission, ISO 8601 (`2026-05-01T09:30:00Z`): the time stamps of
     /// map and track outputs.
     pub start_time: Option<Spanned<String>>,
+    /// Autopilot heading lag τ, s (first-order response to the commanded heading).
+    pub heading_lag_s: Option<Spanned<f64>>,
+}
+
+/// `[environment]`: the simulated wind (SPEC §5 item 6b).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentFile {
+    /// Mean wind speed, m/s.
+    pub wind_speed_mps: Option<Spanned<f64>>,
+    /// The azimuth the wind blows from, degrees clockwise from north.
+    pub wind_from_deg: Option<Spanned<f64>>,
+    /// Gust standard deviation per axis, m/s.
+    pub gust_sigma_mps: Option<Spanned<f64>>,
+    /// Gust correlation time, s.
+    pub gust_time_constant_s: Option<Spanned<f64>>,
 }
 
 /// `[sensor]`.
@@ -223,6 +241,8 @@ pub struct PlannerFile {
     pub keep_out_margin_min_m: Option<Spanned<f64>>,
     /// Keep-out radius around each estimated target, m (0 = none).
     pub keep_out_m: Option<Spanned<f64>>,
+    /// Where the planner's wind comes from: `known`, `estimated` or `ignored`.
+    pub wind: Option<Spanned<String>>,
     /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target).
     pub orbit_center: Option<Spanned<Pair>>,
     /// `circle` baseline: orbit radius, m (> 0; default: the start's distance from the

@@ -6,6 +6,7 @@
 //! file order and assembles the result.
 
 mod agent;
+mod environment;
 mod fence;
 mod goal;
 mod integrity;
@@ -125,6 +126,8 @@ impl Resolver<'_> {
         let seed = self.seed(&raw.seed, d::SEED, "seed");
         let agent = self.agent(raw.agent, geo);
         let vehicle = self.vehicle(raw.vehicle.as_ref(), agent.altitude_m);
+        let speed_mps = agent.agent.as_ref().map(|a| a.speed_mps);
+        let environment = self.environment(raw.environment.as_ref(), speed_mps);
         let (sensor, epsilon_deg) = self.sensor(raw.sensor.unwrap_or_default());
         let entries = self.targets(&raw.targets, geo);
         let targets: Vec<Target> = entries.iter().map(|e| e.target.clone()).collect();
@@ -151,6 +154,7 @@ impl Resolver<'_> {
             origin,
             agent: agent.agent?,
             vehicle: vehicle?,
+            environment,
             sensor: sensor?,
             targets,
             planner: planner?,

@@ -55,6 +55,7 @@ impl Resolver<'_> {
             .horizon
             .as_ref()
             .map(|_| self.count_in(&p.horizon, 1, 8, "horizon"));
+        let wind = self.choice(&p.wind, WindMode::default().name(), "wind", WindMode::ALL);
         let keep_out_m = self.num(
             &p.keep_out_m,
             d::KEEP_OUT_M,
@@ -75,6 +76,7 @@ impl Resolver<'_> {
             guidance: guidance?,
             keep_out_margin: keep_out_margin?,
             keep_out_m,
+            wind: wind?,
         })
     }
 

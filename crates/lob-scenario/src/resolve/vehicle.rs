@@ -23,6 +23,13 @@ impl Resolver<'_> {
         );
         let takeoff_altitude_m =
             self.altitude(&v.takeoff_altitude_m, altitude_m, "takeoff_altitude_m");
+        let heading_lag_s = self.num(
+            &v.heading_lag_s,
+            0.0,
+            "heading_lag_s",
+            |t| (0.0..=super::environment::MAX_HEADING_LAG_S).contains(&t),
+            "must be in [0, 60] s",
+        );
         let start_unix_s = match &v.start_time {
             None => None,
             Some(t) => match crate::time::parse_utc(t.get_ref()) {
@@ -46,6 +53,7 @@ impl Resolver<'_> {
             home_altitude_amsl_m,
             takeoff_altitude_m,
             start_unix_s,
+            heading_lag_s,
         })
     }
 }
