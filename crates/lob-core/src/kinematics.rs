@@ -750,4 +750,97 @@ mod tests {
         assert!(Kinematics::new(1.0, f64::NAN, 1.0, Motion::Chord).is_err());
         assert!(Kinematics::new(1.0, 1.0, -1.0, Motion::Arc).is_err());
     }
+
+    #[test]
+    fn a_wind_from_the_north_pushes_the_vehicle_south() {
+        // A 5 m/s north wind (the air moves towards −y) for a step east.
+        for motion in [Motion::Chord, Motion::Arc] {
+            let k = kin(motion).with_wind(Point::new(0.0, -5.0), 0.0).unwrap();
+            let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
+            let n = k.step(&s, 0.0);
+            assert!((n.position - Point::new(160.0, -50.0)).norm() < 1e-9, "{motion:?}");
+            assert_eq!(n.heading, Angle::ZERO);
+        }
+    }
+
+    #[test]
+    fn without_wind_and_lag_the_paths_are_the_still_air_ones_bit_for_bit() {
+        for motion in [Motion::Chord, Motion::Arc] {
+            let k = kin(motion);
+            let same = k.with_wind(Point::new(0.0, 0.0), 0.0).unwrap();
+            let same = same.with_heading_lag_s(0.0).unwrap();
+            let s = AgentState::new(Point::new(3.0, -7.0), Angle::from_deg(20.0));
+            for turn in [-0.4, 0.0, 0.2] {
+                assert_eq!(k.flown_step(&s, turn), same.flown_step(&s, turn));
+                assert_eq!(k.step(&s, turn), same.step(&s, turn));
+            }
+        }
+    }
+
+    #[test]
+    fn the_lag_closes_the_heading_error_at_the_rate_limit_then_exponentially() {
+        let k = kin(Motion::Chord).with_heading_lag_s(2.0).unwrap();
+        let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
+        let turn = 30f64.to_radians();
+        // ω τ = 6°: 24° at 3°/s (8 s), then 6°·(1 − e^(−1)) in the last 2 s.
+        let expected = 24.0 + 6.0 * (1.0 - (-1.0f64).exp());
+        let n = k.step(&s, turn);
+        assert!((n.heading.deg() - expected).abs() < 1e-9, "{}", n.heading.deg());
+        // A small command is followed exponentially: 2°·(1 − e^(−5)).
+        let small = k.step(&s, 2f64.to_radians()).heading.deg();
+        assert!((small - 2.0 * (1.0 - (-5.0f64).exp())).abs() < 1e-9, "{small}");
+        // The path bends less than the lag-free chord (which turns at once) and the
+        // step's length is V·Δt along the curve (≥ the straight end distance).
+        let chord = kin(Motion::Chord).step(&s, turn).position;
+        assert!(n.position.y < chord.y);
+        assert!(n.position.norm() <= 160.0 + 1e-9 && n.position.norm() > 150.0);
+        // The negative turn mirrors the positive one.
+        let m = k.step(&s, -turn);
+        assert!((m.heading.deg() + n.heading.deg()).abs() < 1e-9);
+        assert!((m.position.y + n.position.y).abs() < 1e-9);
+        assert!(Kinematics::new(16.0, 10.0, 0.05, Motion::Chord)
+            .unwrap()
+            .with_heading_lag_s(-1.0)
+            .is_err());
+    }
+
+    /// The curve's distances are lower bounds: the exact path (an arc plus the wind's
+    /// drift, sampled finely) is never closer to a point than the curve says.
+    #[test]
+    fn a_drifting_arc_is_never_closer_than_its_curve_says() {
+        let w = Point::new(6.0, 3.0);
+        let k = kin(Motion::Arc).with_wind(w, 0.0).unwrap();
+        let still = kin(Motion::Arc);
+        let s = AgentState::new(Point::new(10.0, 20.0), Angle::from_deg(35.0));
+        let mut rng = crate::sim::SimRng::new(5, 0);
+        for _ in 0..200 {
+            let turn = rng.uniform_range(-0.52, 0.52);
+            let path = k.flown_step(&s, turn);
+            assert!(matches!(path, StepPath::Curve { .. }));
+            let q = Point::new(rng.uniform_range(-300.0, 400.0), rng.uniform_range(-300.0, 400.0));
+            let exact = (0..=4000)
+                .map(|i| {
+                    let u = f64::from(i) / 4000.0;
+                    (still.point_along(&s, turn, u) + w * (10.0 * u) - q).norm()
+                })
+                .fold(f64::INFINITY, f64::min);
+            let bound = path.distance_to(q);
+            assert!(bound <= exact + 1e-9, "{bound} > {exact}");
+            assert!(bound > exact - 2.0, "{bound} much below {exact}");
+            let end = still.point_along(&s, turn, 1.0) + w * 10.0;
+            assert!((path.end() - end).norm() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_drift_margin_is_kept_as_clearance() {
+        let k = kin(Motion::Chord).with_wind(Point::new(0.0, 4.0), 7.5).unwrap();
+        let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
+        let path = k.flown_step(&s, 0.0);
+        // The straight path ends at (160, 40); a point 20 m beside it is 12.5 m clear.
+        let beside = Point::new(80.0, 20.0) + Point::new(-40.0, 160.0).normalize() * 20.0;
+        assert!((path.distance_to(beside) - 12.5).abs() < 1e-9);
+        assert!(k.with_wind(Point::new(f64::NAN, 0.0), 0.0).is_err());
+        assert!(k.with_wind(Point::new(0.0, 0.0), -1.0).is_err());
+    }
 }

@@ -129,6 +129,19 @@ pub fn stand_off_turn(
 ) -> f64 {
     let psi = state.heading.rad();
     match kinematics.motion() {
+        Motion::Chord if wind_is_known(kinematics) => {
+            // In wind: the same chord over the ground, flown with the wind correction.
+            let (v, w) = (kinematics.speed_mps(), kinematics.wind_mps());
+            let (s, c) = math::sin_cos(psi);
+            let track = Point::new(c, s) * v + w;
+            let course = math::atan2(track.y, track.x);
+            let (_, ground) = super::wind::heading_for_course(course, v, w);
+            let step = ground.max(0.0) * kinematics.dt_s();
+            let chord =
+                orbit_direction_rad(state.position, course, center, radius_m, hard_radius_m, step);
+            let (heading, _) = super::wind::heading_for_course(chord, v, w);
+            kinematics.clamp_turn(wrap(heading - psi))
+        }
         Motion::Chord => {
             let step = kinematics.step_length_m();
             let chord =
@@ -173,6 +186,12 @@ pub fn stand_off_turn(
             outside
         }
     }
+}
+
+/// Does the planner predict with a wind ([`super::Planner::set_wind`])?
+fn wind_is_known(kinematics: &Kinematics) -> bool {
+    let w = kinematics.wind_mps();
+    w.x != 0.0 || w.y != 0.0
 }
 
 /// Wrap an angle to (−π, π].

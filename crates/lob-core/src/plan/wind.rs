@@ -264,6 +264,34 @@ impl<const N: usize> WindEstimator<N> {
     }
 }
 
+/// The heading (radians) that makes good the ground course `course_rad` at airspeed
+/// `speed_mps` in the wind `wind_mps` — the wind correction angle: V·sin(ψ − χ) cancels the
+/// wind across the course, ψ = χ − asin(w⊥/V) — and the ground speed along the course it
+/// gives, m/s. A cross wind of V or more is met head on (ψ = χ ∓ 90°). Exactly `course_rad`
+/// and V in still air.
+///
+/// ```
+/// use lob_core::frame::Point;
+/// use lob_core::plan::wind::heading_for_course;
+/// // Course north in an 8 m/s wind towards the east: head 30° west of north, 13.86 m/s.
+/// let (psi, ground) = heading_for_course(90f64.to_radians(), 16.0, Point::new(8.0, 0.0));
+/// assert!((psi.to_degrees() - 120.0).abs() < 1e-9);
+/// assert!((ground - 192f64.sqrt()).abs() < 1e-9);
+/// ```
+#[must_use]
+pub fn heading_for_course(course_rad: f64, speed_mps: f64, wind_mps: Point) -> (f64, f64) {
+    if wind_mps.x == 0.0 && wind_mps.y == 0.0 {
+        return (course_rad, speed_mps);
+    }
+    let (s, c) = math::sin_cos(course_rad);
+    let across = -s * wind_mps.x + c * wind_mps.y;
+    let along = c * wind_mps.x + s * wind_mps.y;
+    let ratio = (across / speed_mps).clamp(-1.0, 1.0);
+    let correction = math::asin(ratio);
+    let ground = along + speed_mps * math::cos(correction);
+    (course_rad - correction, ground)
+}
+
 impl Planner {
     /// Predict every step with `wind` from now on (`None`: still air). The planner's
     /// kinematics move with the wind and keep its drift margin
