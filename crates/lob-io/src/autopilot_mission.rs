@@ -22,11 +22,12 @@
 //!
 //! ```
 //! use lob_io::autopilot_mission::{fence_of_zones, fence_mission_items, FenceItem, FENCE_CIRCLE_EXCLUSION};
-//! use lob_scenario::{GeoFrame, LatLonDeg, Zone};
+//! use lob_core::geodesy::{GeoFrame, LatLon};
+//! use lob_scenario::Zone;
 //! let zones = [Zone::Circle { name: None, center: [100.0, 0.0], radius_m: 50.0 }];
 //! let fence = fence_of_zones(&zones, None);
 //! assert_eq!(fence, vec![FenceItem::ExclusionCircle([100.0, 0.0], 50.0)]);
-//! let frame = GeoFrame::new(LatLonDeg { lat_deg: 47.0, lon_deg: 8.0 });
+//! let frame = GeoFrame::new(LatLon { lat_deg: 47.0, lon_deg: 8.0 });
 //! let items = fence_mission_items(&fence, &frame);
 //! assert_eq!(items[0].command, FENCE_CIRCLE_EXCLUSION);
 //! assert_eq!(items[0].param1, 50.0);
@@ -35,7 +36,8 @@
 use lob_core::frame::Point;
 use lob_core::kinematics::StepPath;
 use lob_core::plan::zones::point_in_polygon;
-use lob_scenario::{Firmware, GeoFrame, LatLonDeg, VehicleType, Xy, Zone};
+use lob_core::geodesy::{GeoFrame, LatLon};
+use lob_scenario::{Firmware, VehicleType, Xy, Zone};
 
 /// MAV_CMD_NAV_WAYPOINT.
 pub const NAV_WAYPOINT: u16 = 16;
@@ -125,7 +127,7 @@ pub struct Mission {
 #[derive(Debug, Clone, Copy)]
 pub struct MissionInput<'a> {
     /// Origin of the local frame.
-    pub origin: LatLonDeg,
+    pub origin: LatLon,
     /// The measurement positions, in order (the first is home), local metres.
     pub positions: &'a [Xy],
     /// The no-fly zones.
@@ -355,7 +357,7 @@ mod tests {
         estimates: &'a [Xy],
     ) -> MissionInput<'a> {
         MissionInput {
-            origin: LatLonDeg {
+            origin: LatLon {
                 lat_deg: -20.2,
                 lon_deg: -67.5,
             },
@@ -421,7 +423,7 @@ mod tests {
             radius_m: 5.0,
         }];
         let f = fence_of_zones(&zones, Some(&fence));
-        let frame = GeoFrame::new(LatLonDeg {
+        let frame = GeoFrame::new(LatLon {
             lat_deg: 0.0,
             lon_deg: 0.0,
         });

@@ -24,7 +24,7 @@ pub use lob_core::estimate::confidence::DEFAULT_DEVICE_SIGMA_DEG;
 use lob_core::estimate::confidence::{SigmaSource, SigmaUsed};
 use lob_core::integrity::LobStatus;
 use lob_core::track::Track;
-pub use lob_scenario::limits::MAX_ORIGIN_DISTANCE_M;
+pub use lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
 
 /// The `level` confidence ellipse of the track's fix with the default device σ floor, or why
 /// the fix is unreliable (see the [module docs](self)).

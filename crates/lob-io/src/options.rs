@@ -13,7 +13,7 @@ use lob_core::estimate::Estimator;
 use lob_core::integrity::Policy;
 use lob_core::track::DEFAULT_POSITION_SIGMA_K;
 use lob_core::vocabulary::Named;
-use lob_scenario::{GeoFrame, LatLonDeg};
+use lob_core::geodesy::{GeoFrame, LatLon};
 
 /// Bearing convention of a log's `bearing_deg` column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -78,10 +78,10 @@ pub struct ReplayOptions {
     /// Convention of the bearings.
     pub convention: BearingConvention,
     /// Origin of the local frame (default: the first row's position). Every row must lie
-    /// within [`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) of it.
-    pub origin: Option<LatLonDeg>,
+    /// within [`MAX_ORIGIN_DISTANCE_M`](lob_core::geodesy::MAX_ORIGIN_DISTANCE_M) of it.
+    pub origin: Option<LatLon>,
     /// Accept rows farther than
-    /// [`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) from the
+    /// [`MAX_ORIGIN_DISTANCE_M`](lob_core::geodesy::MAX_ORIGIN_DISTANCE_M) from the
     /// origin, with a warning (their distances and bearings are distorted by the tangent
     /// plane). Default `false`: such rows are an error ([`ReplayError::FarFromOrigin`]).
     pub allow_far_origin: bool,
@@ -184,7 +184,7 @@ pub enum ReplayError {
         reason: String,
     },
     /// Rows lie farther than
-    /// [`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) from the
+    /// [`MAX_ORIGIN_DISTANCE_M`](lob_core::geodesy::MAX_ORIGIN_DISTANCE_M) from the
     /// origin (an `--origin` with lat and lon swapped, a log spanning continents) and
     /// [`ReplayOptions::allow_far_origin`] is off.
     #[error("{summary}. Check --origin (LAT,LON order) or split the log; --allow-far-origin accepts the distortion")]
@@ -271,7 +271,7 @@ impl ReplayOptions {
 
 /// The local frame around `origin` (`source_name`: `--origin` or `first_row`, for the
 /// message); a pole or a lat/lon out of range is [`ReplayError::UnusableOrigin`].
-pub fn frame_at(origin: LatLonDeg, source_name: &str) -> Result<GeoFrame, ReplayError> {
+pub fn frame_at(origin: LatLon, source_name: &str) -> Result<GeoFrame, ReplayError> {
     GeoFrame::try_new(origin).map_err(|e| ReplayError::UnusableOrigin {
         lat_deg: origin.lat_deg,
         lon_deg: origin.lon_deg,
@@ -306,7 +306,7 @@ pub fn policy_name(name: &str) -> &str {
 }
 
 /// `LAT,LON` in degrees (the `--origin` flag), range-checked.
-pub fn parse_lat_lon(s: &str) -> Result<LatLonDeg, ReplayError> {
+pub fn parse_lat_lon(s: &str) -> Result<LatLon, ReplayError> {
     let bad =
         || ReplayError::InvalidOption(format!("--origin must be LAT,LON in degrees, got `{s}`"));
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
@@ -321,13 +321,13 @@ pub fn parse_lat_lon(s: &str) -> Result<LatLonDeg, ReplayError> {
 }
 
 /// A range-checked position (lat in [−90, 90], lon in [−180, 180]).
-pub fn lat_lon(lat: f64, lon: f64) -> Result<LatLonDeg, ReplayError> {
+pub fn lat_lon(lat: f64, lon: f64) -> Result<LatLon, ReplayError> {
     if !((-90.0..=90.0).contains(&lat) && (-180.0..=180.0).contains(&lon)) {
         return Err(ReplayError::InvalidOption(format!(
             "--origin {lat},{lon} is out of range (lat in [-90, 90], lon in [-180, 180])"
         )));
     }
-    Ok(LatLonDeg {
+    Ok(LatLon {
         lat_deg: lat,
         lon_deg: lon,
     })
@@ -608,7 +608,7 @@ mod tests {
     #[test]
     fn an_origin_at_a_pole_cannot_anchor_a_frame() {
         let o = ReplayOptions {
-            origin: Some(LatLonDeg {
+            origin: Some(LatLon {
                 lat_deg: 90.0,
                 lon_deg: 0.0,
             }),

@@ -4,11 +4,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)] // test code
 
 use lob_io::{log, replay, ReplayOptions};
-use lob_scenario::geo::GeoFrame;
-use lob_scenario::LatLonDeg;
+use lob_core::geodesy::{GeoFrame, LatLon};
 
 fn frame() -> GeoFrame {
-    GeoFrame::new(LatLonDeg {
+    GeoFrame::new(LatLon {
         lat_deg: 47.0,
         lon_deg: 8.0,
     })

@@ -1,9 +1,9 @@
 //! `lobcore.GeoFrame`: WGS84 lat/lon ↔ the local east-north frame (SPEC §2), over the
-//! core's `lob_core::geodesy::LocalFrame` (the CLI's conversions, so both give the same
+//! core's `lob_core::geodesy::GeoFrame` (the CLI's conversions, so both give the same
 //! metres).
 
 use lob_core::angle::Azimuth;
-use lob_core::geodesy::{LatLon, LocalFrame as GeoFrame};
+use lob_core::geodesy::{GeoFrame, LatLon};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
@@ -28,7 +28,7 @@ impl PyGeoFrame {
     #[new]
     fn new(lat_deg: f64, lon_deg: f64) -> PyResult<Self> {
         Ok(PyGeoFrame {
-            frame: GeoFrame::new(latlon(lat_deg, lon_deg)?).or_py()?,
+            frame: GeoFrame::try_new(latlon(lat_deg, lon_deg)?).or_py()?,
         })
     }
 
@@ -48,7 +48,7 @@ impl PyGeoFrame {
     ) -> PyResult<Py<PyAny>> {
         self.map(py, latlon_deg, "latlon_deg", |frame, p| {
             let ll = latlon(p.x, p.y)?;
-            let q = guard_value(|| frame.to_local(ll))?;
+            let q = guard_value(|| frame.local_point(ll))?;
             Ok([q.x, q.y])
         })
     }
@@ -56,7 +56,7 @@ impl PyGeoFrame {
     /// Local [x, y] metres (shape (2,) or (n, 2)) → [lat, lon] degrees, same shape.
     fn to_latlon<'py>(&self, py: Python<'py>, xy: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
         self.map(py, xy, "xy", |frame, p| {
-            let ll = guard(|| frame.to_latlon(p).or_py())?;
+            let ll = guard(|| frame.try_to_latlon(p).or_py())?;
             Ok([ll.lat_deg(), ll.lon_deg()])
         })
     }

@@ -21,8 +21,9 @@ pub const MAX_ZONES: usize = 1_000;
 /// Most truth targets of a scenario (the core's capacity applies too).
 pub const MAX_TARGETS: usize = 1_000;
 /// Largest distance of a geodetic point from the scenario or replay `origin`, m. Beyond it the
-/// local tangent-plane frame is refused (bearings and distances would be distorted).
-pub const MAX_ORIGIN_DISTANCE_M: f64 = 200_000.0;
+/// local tangent-plane frame is refused (bearings and distances would be distorted). Defined
+/// with the frame in the core.
+pub use lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
 /// Lowest mission altitude above home (`[agent] altitude_m`, `[vehicle] takeoff_altitude_m`),
 /// m: the resolution the mission files carry is far finer, so a positive altitude is never
 /// written as 0.

@@ -13,14 +13,9 @@ use serde::{Deserialize, Serialize};
 /// A point in the local frame, metres `[x, y]`.
 pub type Xy = [f64; 2];
 
-/// A geodetic position, degrees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct LatLonDeg {
-    /// Latitude, degrees.
-    pub lat_deg: f64,
-    /// Longitude, degrees.
-    pub lon_deg: f64,
-}
+/// A geodetic position, degrees: the core's [`lob_core::geodesy::LatLon`] under the name
+/// the scenario model has always used.
+pub use lob_core::geodesy::LatLon as LatLonDeg;
 
 /// The vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -18,7 +18,7 @@ pub fn check(report: &RunReport) -> Result<(), String> {
             "the result has a non-finite value at `{path}`; no files written"
         ));
     }
-    let limit = lob_core::geodesy::LocalFrame::MAX_RANGE_M;
+    let limit = lob_core::geodesy::GeoFrame::MAX_RANGE_M;
     let far = |what: &str, p: &[f64; 2]| -> Result<(), String> {
         let d = p[0].hypot(p[1]);
         if d > limit {

@@ -12,8 +12,7 @@ use lob_core::angle::{Angle, HalfWidth};
 use lob_core::estimate::confidence::SigmaSource;
 use lob_core::frame::Point;
 use lob_core::lob::Lob;
-use lob_scenario::geo::GeoFrame;
-use lob_scenario::LatLonDeg;
+use lob_core::geodesy::{GeoFrame, LatLon as LatLonDeg};
 
 /// Row statuses whose bearings enter the credible region (every measured bearing the replay
 /// read; the model's tail weighs the inconsistent ones).

@@ -18,7 +18,7 @@ use lob_core::calibration::{wrap_deg, ErrorModel, ErrorModelKind};
 use lob_core::estimate::confidence::{fix_confidence, ConfidenceOptions, SigmaSource};
 use lob_core::estimate::{ple, Estimator};
 use lob_core::frame::Point;
-use lob_core::geodesy::{LatLon, LocalFrame};
+use lob_core::geodesy::{GeoFrame, LatLon};
 use lob_core::lob::Lob;
 use lob_core::sim::SimRng;
 use serde::{Deserialize, Serialize};
@@ -128,16 +128,16 @@ fn fix_lobs(
 ) -> Option<(Vec<Lob>, Point)> {
     let first = bearings.first()?;
     let origin = LatLon::new(first.observer[0], first.observer[1]).ok()?;
-    let frame = LocalFrame::new(origin).ok()?;
+    let frame = GeoFrame::try_new(origin).ok()?;
     let eps = HalfWidth::from_deg(45.0).ok()?;
     let mut lobs = Vec::with_capacity(bearings.len());
     for b in bearings {
         let at = LatLon::new(b.observer[0], b.observer[1]).ok()?;
         let bearing: Angle =
             frame.bearing_at(at, Azimuth::from_deg(b.measured_azimuth_deg - bias_deg));
-        lobs.push(Lob::with_sigma(frame.to_local(at), bearing, eps, sigma_deg.to_radians()).ok()?);
+        lobs.push(Lob::with_sigma(frame.local_point(at), bearing, eps, sigma_deg.to_radians()).ok()?);
     }
-    let truth = frame.to_local(LatLon::new(first.emitter[0], first.emitter[1]).ok()?);
+    let truth = frame.local_point(LatLon::new(first.emitter[0], first.emitter[1]).ok()?);
     Some((lobs, truth))
 }
 

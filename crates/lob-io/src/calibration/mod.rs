@@ -34,7 +34,7 @@ use crate::log::Log;
 use crate::options::BearingConvention;
 use crate::replay::DEFAULT_TARGET;
 use lob_core::calibration::wrap_deg;
-use lob_core::geodesy::{LatLon, LocalFrame};
+use lob_core::geodesy::{GeoFrame, LatLon};
 use serde::{Deserialize, Serialize};
 
 /// Where the emitter's true position comes from.
@@ -155,12 +155,12 @@ pub fn bearing_errors(
                 line,
                 what: "the emitter",
             })?;
-        let frame = LocalFrame::new(observer).map_err(|_| CalibrationInputError::Position {
+        let frame = GeoFrame::try_new(observer).map_err(|_| CalibrationInputError::Position {
             row,
             line,
             what: "the observer",
         })?;
-        let d = frame.to_local(at);
+        let d = frame.local_point(at);
         let range_m = d.norm();
         if !(range_m > SAME_EMITTER_M) {
             return Err(CalibrationInputError::AtEmitter { row, line, range_m });
@@ -176,9 +176,9 @@ pub fn bearing_errors(
             .clone()
             .unwrap_or_else(|| DEFAULT_TARGET.to_string());
         if let Some(first) = out.iter().find(|b| b.fix == fix) {
-            let moved_m = LocalFrame::new(at)
+            let moved_m = GeoFrame::try_new(at)
                 .map(|f| {
-                    f.to_local(LatLon::new(first.emitter[0], first.emitter[1]).unwrap_or(at))
+                    f.local_point(LatLon::new(first.emitter[0], first.emitter[1]).unwrap_or(at))
                         .norm()
                 })
                 .unwrap_or(0.0);

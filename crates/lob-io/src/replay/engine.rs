@@ -37,8 +37,8 @@ use lob_core::angle::{Angle, HalfWidth};
 use lob_core::frame::Point;
 use lob_core::geometry::SearchArea;
 use lob_core::track::{Observation, TrackConfig};
-use lob_scenario::limits::MAX_ORIGIN_DISTANCE_M;
-use lob_scenario::{GeoFrame, LatLonDeg};
+use lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
+use lob_core::geodesy::{GeoFrame, LatLon};
 use std::collections::BTreeMap;
 
 /// How far a row beyond the frame's limit may land from itself when its local position is
@@ -60,7 +60,7 @@ pub enum FrameAnchor {
     /// loop calls it: `scenario`, `home`).
     At {
         /// The origin.
-        origin: LatLonDeg,
+        origin: LatLon,
         /// What the report calls it.
         source: String,
     },
@@ -209,7 +209,7 @@ impl ReplayEngine {
         if let Some((f, _)) = &self.frame {
             return Ok(*f);
         }
-        let origin = LatLonDeg {
+        let origin = LatLon {
             lat_deg: r.lat,
             lon_deg: r.lon,
         };
@@ -224,7 +224,7 @@ impl ReplayEngine {
         let rows: Vec<usize> = far.iter().map(|(r, _)| *r).collect();
         let (origin, source) = self.frame.as_ref().map_or(
             (
-                LatLonDeg {
+                LatLon {
                     lat_deg: f64::NAN,
                     lon_deg: f64::NAN,
                 },
@@ -238,7 +238,7 @@ impl ReplayEngine {
             MAX_ORIGIN_DISTANCE_M / 1000.0,
             origin.lat_deg,
             origin.lon_deg,
-            lob_scenario::geo::km(worst),
+            lob_core::geodesy::Km(worst),
             compact_rows(&rows)
         )
     }
@@ -259,7 +259,7 @@ impl ReplayEngine {
     /// error leaves the engine as it was, except that a far row is remembered for
     /// [`ReplayEngine::far_from_origin_error`].
     fn precheck(&mut self, r: &LogRow, frame: &GeoFrame, target: &str) -> Result<f64, ReplayError> {
-        let d = frame.distance_m(LatLonDeg {
+        let d = frame.distance_m(LatLon {
             lat_deg: r.lat,
             lon_deg: r.lon,
         });
@@ -276,7 +276,7 @@ impl ReplayEngine {
             // tangent plane folds back beyond 90° of arc (near the antipode a row lands
             // ~40 km from the origin), so a row whose local position does not map back to
             // it is refused even with --allow-far-origin.
-            let at = LatLonDeg {
+            let at = LatLon {
                 lat_deg: r.lat,
                 lon_deg: r.lon,
             };
@@ -287,10 +287,10 @@ impl ReplayEngine {
                     row: r.row,
                     message: format!(
                         "it lies {} from the origin {},{}, where the local frame cannot place it (its local position maps back {} away); --allow-far-origin accepts distortion, not a wrong place: give an --origin near the log",
-                        lob_scenario::geo::km(d),
+                        lob_core::geodesy::Km(d),
                         frame.origin().lat_deg,
                         frame.origin().lon_deg,
-                        lob_scenario::geo::km(miss_m)
+                        lob_core::geodesy::Km(miss_m)
                     ),
                 });
             }

@@ -30,11 +30,11 @@ pub const REGION_VERTICES: usize = 64;
 /// ([`MAX_LOG_ROWS_PER_TARGET`]); a row beyond it is refused ([`ReplayError::Limit`]).
 pub const HISTORY: usize = MAX_LOG_ROWS_PER_TARGET;
 /// Half the side of each target's search area, m, a square around the target's first row:
-/// twice the frame's limit ([`MAX_ORIGIN_DISTANCE_M`](lob_scenario::limits::MAX_ORIGIN_DISTANCE_M)),
+/// twice the frame's limit ([`MAX_ORIGIN_DISTANCE_M`](lob_core::geodesy::MAX_ORIGIN_DISTANCE_M)),
 /// so that it holds every emitter the frame can place — anything within the limit of the
 /// origin, seen from any row within it — and exact bearings are never flagged because the
 /// area cut the region off (issue 21 item 2: the core's default ±100 km did).
-pub const SEARCH_HALF_SIDE_M: f64 = 2.0 * lob_scenario::limits::MAX_ORIGIN_DISTANCE_M;
+pub const SEARCH_HALF_SIDE_M: f64 = 2.0 * lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
 /// Confidence at and above which a KrakenSDR LOB has full weight.
 pub const FULL_CONFIDENCE: f64 = 10.0;
 /// The label of rows without a `target` (or `fix`) value.

@@ -10,7 +10,7 @@ use crate::report::{RowReport, RowStatus};
 use lob_core::frame::Point;
 use lob_core::integrity::Policy;
 use lob_core::track::{IntegrityAction, LobFate, LobOutcome, RejectReason};
-use lob_scenario::{GeoFrame, LatLonDeg};
+use lob_core::geodesy::{GeoFrame, LatLon};
 use std::collections::BTreeMap;
 
 /// One target's track and its latest row.
@@ -46,7 +46,7 @@ pub(super) fn row_report(
     target: String,
     eps_deg: f64,
 ) -> RowReport {
-    let at = LatLonDeg {
+    let at = LatLon {
         lat_deg: r.lat,
         lon_deg: r.lon,
     };

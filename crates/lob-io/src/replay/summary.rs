@@ -10,7 +10,7 @@ use crate::report::{FinalReport, ReplayReport, RowReport, RowStatus};
 use lob_core::integrity::LobStatus;
 use lob_core::track::final_target;
 use lob_core::vocabulary::Named;
-use lob_scenario::GeoFrame;
+use lob_core::geodesy::GeoFrame;
 use std::collections::BTreeMap;
 
 /// Everything the report is made of.

@@ -2,12 +2,12 @@ use super::*;
 use crate::log;
 use crate::report::RowStatus;
 use lob_core::vocabulary::Named;
-use lob_scenario::{GeoFrame, LatLonDeg};
+use lob_core::geodesy::{GeoFrame, LatLon};
 
 /// Rows from sensors at `points` toward `truth` (local metres around 47, 8), with
 /// `errors_deg` added.
 fn log_toward(truth: [f64; 2], points: &[[f64; 2]], errors_deg: &[f64], extra: &str) -> Log {
-    let frame = GeoFrame::new(LatLonDeg {
+    let frame = GeoFrame::new(LatLon {
         lat_deg: 47.0,
         lon_deg: 8.0,
     });
@@ -34,7 +34,7 @@ fn log_toward(truth: [f64; 2], points: &[[f64; 2]], errors_deg: &[f64], extra: &
 fn options(eps: f64) -> ReplayOptions {
     ReplayOptions {
         epsilon_deg: Some(eps),
-        origin: Some(LatLonDeg {
+        origin: Some(LatLon {
             lat_deg: 47.0,
             lon_deg: 8.0,
         }),
@@ -144,7 +144,7 @@ fn rows_far_from_the_origin_are_refused_unless_allowed() {
     let log = log_toward([0.0, 0.0], &ring(6, 300.0), &[], "");
     // Lat and lon swapped: every row is ~4,500 km away.
     let swapped = ReplayOptions {
-        origin: Some(LatLonDeg {
+        origin: Some(LatLon {
             lat_deg: 8.0,
             lon_deg: 47.0,
         }),
@@ -169,7 +169,7 @@ fn rows_far_from_the_origin_are_refused_unless_allowed() {
         Err(ReplayError::Row { .. })
     ));
     let allowed = ReplayOptions {
-        origin: Some(LatLonDeg {
+        origin: Some(LatLon {
             lat_deg: 47.0,
             lon_deg: 2.0,
         }),
@@ -303,7 +303,7 @@ fn the_frame_is_anchored_lazily_at_the_first_row() {
     assert!(engine.rows()[0].position.iter().all(|c| c.abs() < 1e-6));
     // A live source names its own origin.
     let anchor = FrameAnchor::At {
-        origin: LatLonDeg {
+        origin: LatLon {
             lat_deg: 47.0,
             lon_deg: 8.0,
         },
@@ -404,7 +404,7 @@ fn exact_bearings_to_an_emitter_150_km_away_are_all_used() {
         (b[0] - a[0]) * (truth[1] - a[1]) - (b[1] - a[1]) * (truth[0] - a[0]) >= -1e-6
     });
     assert!(inside, "{region:?}");
-    const { assert!(SEARCH_HALF_SIDE_M >= 2.0 * lob_scenario::limits::MAX_ORIGIN_DISTANCE_M) };
+    const { assert!(SEARCH_HALF_SIDE_M >= 2.0 * lob_core::geodesy::MAX_ORIGIN_DISTANCE_M) };
 }
 
 /// Issue 21 item 9: rows with an empty label merged silently with rows labelled `T1` (two
@@ -495,7 +495,7 @@ fn a_position_sigma_beyond_the_bound_is_a_range_error() {
 fn a_far_origin_never_places_rows_in_a_wrong_place() {
     let log = log_toward([0.0, 0.0], &ring(8, 2000.0), &[], "");
     let antipode = ReplayOptions {
-        origin: Some(LatLonDeg {
+        origin: Some(LatLon {
             lat_deg: -47.0,
             lon_deg: -172.0,
         }),
@@ -510,7 +510,7 @@ fn a_far_origin_never_places_rows_in_a_wrong_place() {
         "{m}"
     );
     let west = ReplayOptions {
-        origin: Some(LatLonDeg {
+        origin: Some(LatLon {
             lat_deg: 47.0,
             lon_deg: -8.0,
         }),
@@ -521,7 +521,7 @@ fn a_far_origin_never_places_rows_in_a_wrong_place() {
     assert!(e.contains("maps back 21 km away"), "{e}");
     // 450 km west the frame still inverts: accepted, the distortion stated.
     let west = ReplayOptions {
-        origin: Some(LatLonDeg {
+        origin: Some(LatLon {
             lat_deg: 47.0,
             lon_deg: 2.0,
         }),
@@ -535,7 +535,7 @@ fn a_far_origin_never_places_rows_in_a_wrong_place() {
         .unwrap();
     assert!(w.contains("% short"), "{w}");
     // Every row maps back to itself.
-    let frame = GeoFrame::new(LatLonDeg {
+    let frame = GeoFrame::new(LatLon {
         lat_deg: 47.0,
         lon_deg: 2.0,
     });

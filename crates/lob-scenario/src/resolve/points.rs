@@ -121,8 +121,8 @@ impl Resolver<'_> {
     ) -> Option<Xy> {
         match g.to_local_checked(ll) {
             Ok(xy) => Some(xy),
-            Err(msg) => {
-                self.problem(span, format!("`{key}`: {msg}"), "too far from the origin");
+            Err(e) => {
+                self.problem(span, format!("`{key}`: {e}"), "too far from the origin");
                 None
             }
         }
