@@ -20,11 +20,27 @@
 //!   convergence, the fix behind the sensors, on a sensor.
 
 use crate::report::ConfidenceEllipse;
-pub use lob_core::estimate::confidence::DEFAULT_DEVICE_SIGMA_DEG;
+pub use lob_core::estimate::confidence::{EstimatorStatus, DEFAULT_DEVICE_SIGMA_DEG};
 use lob_core::estimate::confidence::{SigmaSource, SigmaUsed};
 use lob_core::integrity::LobStatus;
 use lob_core::track::Track;
 pub use lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
+
+/// Why a fix gets no confidence ellipse: the verdict and its explanation, written
+/// `"{status}: {reason}"`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Unreliable {
+    /// The verdict.
+    pub status: EstimatorStatus,
+    /// What was found.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Unreliable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.status, self.reason)
+    }
+}
 
 /// The `level` confidence ellipse of the track's fix with the default device σ floor, or why
 /// the fix is unreliable (see the [module docs](self)).
@@ -32,7 +48,7 @@ pub fn confidence_ellipse<const N: usize, const L: usize>(
     track: &Track<N, L>,
     level: f64,
     sigma: SigmaSource,
-) -> Result<ConfidenceEllipse, String> {
+) -> Result<ConfidenceEllipse, Unreliable> {
     confidence_ellipse_with_floor(track, level, sigma, DEFAULT_DEVICE_SIGMA_DEG)
 }
 
@@ -43,7 +59,7 @@ pub fn confidence_ellipse_with_floor<const N: usize, const L: usize>(
     level: f64,
     sigma: SigmaSource,
     device_sigma_deg: f64,
-) -> Result<ConfidenceEllipse, String> {
+) -> Result<ConfidenceEllipse, Unreliable> {
     let active: Vec<_> = track
         .history()
         .filter(|l| l.status == LobStatus::Active)
@@ -60,24 +76,33 @@ pub fn confidence_ellipse_with_floor<const N: usize, const L: usize>(
     distinct.sort_unstable();
     distinct.dedup();
     if active.len() >= 2 && 2 * distinct.len() < active.len() {
-        return Err(format!(
-            "repeated_bearings: {} bearings are only {} distinct (sensor, bearing) pairs; \
-             repeated readings share one error and are not independent",
-            active.len(),
-            distinct.len()
-        ));
+        return Err(Unreliable {
+            status: EstimatorStatus::RepeatedBearings,
+            reason: format!(
+                "{} bearings are only {} distinct (sensor, bearing) pairs; \
+                 repeated readings share one error and are not independent",
+                active.len(),
+                distinct.len()
+            ),
+        });
     }
     let mut c = track
         .confidence_ellipse(level, sigma)
-        .map_err(|e| format!("{}: {e}", e.status()))?;
+        .map_err(|e| Unreliable {
+            status: e.status(),
+            reason: e.to_string(),
+        })?;
     let centre = c.ellipse.center;
     if centre.norm() > MAX_ORIGIN_DISTANCE_M {
-        return Err(format!(
-            "outside_frame: the fix lies {:.0} km from the local frame's origin, beyond its \
-             limit of {:.0} km (near-parallel bearings?)",
-            centre.norm() / 1000.0,
-            MAX_ORIGIN_DISTANCE_M / 1000.0
-        ));
+        return Err(Unreliable {
+            status: EstimatorStatus::OutsideFrame,
+            reason: format!(
+                "the fix lies {:.0} km from the local frame's origin, beyond its \
+                 limit of {:.0} km (near-parallel bearings?)",
+                centre.norm() / 1000.0,
+                MAX_ORIGIN_DISTANCE_M / 1000.0
+            ),
+        });
     }
     let n = active.len().max(1) as f64;
     let stated_rms = (active

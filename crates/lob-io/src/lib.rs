@@ -35,4 +35,7 @@ pub mod report;
 
 pub use options::{BearingConvention, ReplayError, ReplayOptions};
 pub use replay::{replay, FrameAnchor, PushOutcome, ReplayEngine};
-pub use report::{ConfidenceEllipse, FinalReport, ReplayReport, RowReport, RowStatus};
+pub use report::{
+    ConfidenceEllipse, EstimatorStatus, EstimatorVerdict, FinalReport, ReplayReport, RowReport,
+    RowStatus,
+};

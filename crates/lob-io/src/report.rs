@@ -3,6 +3,7 @@
 //! Python's `to_dict()`. [`ReplayReport::to_text`] is the readable summary and
 //! [`ReplayReport::fixes_csv`] the one-line-per-fix table.
 
+pub use lob_core::estimate::confidence::EstimatorStatus;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
@@ -76,6 +77,85 @@ impl RowStatus {
 impl std::fmt::Display for RowStatus {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+/// A target's estimator verdict (`targets[].estimator_status`), written as one string:
+/// the status name (`ok`; `too_few_lobs` or `failed` when there is no estimate), or
+/// `unreliable: {status}: {reason}` for an estimate whose confidence ellipse is refused.
+///
+/// ```
+/// use lob_io::{EstimatorStatus, EstimatorVerdict};
+/// let v = EstimatorVerdict::unreliable(EstimatorStatus::IllConditioned, "parallel".into());
+/// assert_eq!(v.to_string(), "unreliable: ill_conditioned: parallel");
+/// let json = serde_json::to_string(&v).unwrap();
+/// assert_eq!(serde_json::from_str::<EstimatorVerdict>(&json).unwrap(), v);
+/// assert!(EstimatorVerdict::of(EstimatorStatus::Ok).is_ok());
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
+pub struct EstimatorVerdict {
+    /// The status.
+    pub status: EstimatorStatus,
+    /// Why the estimate is unreliable; `None` for a plain status.
+    pub reason: Option<String>,
+}
+
+impl EstimatorVerdict {
+    /// A plain status (no reason).
+    #[must_use]
+    pub fn of(status: EstimatorStatus) -> Self {
+        EstimatorVerdict {
+            status,
+            reason: None,
+        }
+    }
+
+    /// An estimate refused by the reliability check, with the reason.
+    #[must_use]
+    pub fn unreliable(status: EstimatorStatus, reason: String) -> Self {
+        EstimatorVerdict {
+            status,
+            reason: Some(reason),
+        }
+    }
+
+    /// Is it `ok`?
+    #[must_use]
+    pub fn is_ok(&self) -> bool {
+        self.status == EstimatorStatus::Ok && self.reason.is_none()
+    }
+}
+
+impl std::fmt::Display for EstimatorVerdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.reason {
+            None => f.write_str(self.status.name()),
+            Some(r) => write!(f, "unreliable: {}: {r}", self.status),
+        }
+    }
+}
+
+impl From<EstimatorVerdict> for String {
+    fn from(v: EstimatorVerdict) -> String {
+        v.to_string()
+    }
+}
+
+impl TryFrom<String> for EstimatorVerdict {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        let unknown = || format!("unknown estimator status `{s}`");
+        match s.strip_prefix("unreliable: ") {
+            Some(rest) => {
+                let (name, reason) = rest.split_once(": ").ok_or_else(unknown)?;
+                let status = EstimatorStatus::from_name(name).ok_or_else(unknown)?;
+                Ok(EstimatorVerdict::unreliable(status, reason.to_string()))
+            }
+            None => EstimatorStatus::from_name(&s)
+                .map(EstimatorVerdict::of)
+                .ok_or_else(unknown),
+        }
     }
 }
 
@@ -170,7 +250,7 @@ pub struct FinalReport {
     /// `ok`; `too_few_lobs` or `failed` (no estimate); `unreliable: …` (an estimate the
     /// core's reliability check refuses, with the reason: parallel bearings, no
     /// convergence, the fix behind the sensors, too few bearings to estimate σ).
-    pub estimator_status: String,
+    pub estimator_status: EstimatorVerdict,
     /// Semi-major axis of the region's ellipse, m (`null` while unbounded).
     pub semi_major: Option<f64>,
     /// Semi-minor axis, m.
@@ -289,7 +369,7 @@ impl ReplayReport {
             if let Some(e) = t.estimate {
                 let _ = writeln!(o, "          local ({:.1}, {:.1}) m", e[0], e[1]);
             }
-            if t.estimate.is_some() && t.estimator_status != "ok" {
+            if t.estimate.is_some() && !t.estimator_status.is_ok() {
                 let _ = writeln!(
                     o,
                     "          UNRELIABLE fix ({}): do not trust this estimate",

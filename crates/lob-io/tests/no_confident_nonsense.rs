@@ -59,6 +59,7 @@ fn repeated_identical_bearings_get_a_verdict() {
         );
         assert!(
             t.estimator_status
+                .to_string()
                 .starts_with("unreliable: repeated_bearings"),
             "{stations}: {}",
             t.estimator_status
@@ -125,7 +126,7 @@ fn near_parallel_bearings_from_a_drive_east_get_a_verdict() {
     let t = &r.targets[0];
     assert!(t.confidence_ellipse.is_none(), "{:?}", t.confidence_ellipse);
     assert!(
-        t.estimator_status.starts_with("unreliable: "),
+        t.estimator_status.to_string().starts_with("unreliable: "),
         "{}",
         t.estimator_status
     );
@@ -151,7 +152,7 @@ fn an_estimate_outside_the_frame_gets_a_verdict() {
     let t = &r.targets[0];
     assert!(t.confidence_ellipse.is_none(), "{:?}", t.confidence_ellipse);
     assert!(
-        t.estimator_status.starts_with("unreliable: outside_frame"),
+        t.estimator_status.to_string().starts_with("unreliable: outside_frame"),
         "{}",
         t.estimator_status
     );

@@ -64,7 +64,7 @@
 //! }).collect();
 //! let verdict = fix_confidence(&parallel, &[], Estimator::Ml, &given).unwrap_err();
 //! assert!(matches!(verdict, ConfidenceError::IllConditioned { .. }));
-//! assert_eq!(verdict.status(), "ill_conditioned");
+//! assert_eq!(verdict.status().name(), "ill_conditioned");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
@@ -283,22 +283,115 @@ pub enum ConfidenceError {
 }
 
 impl ConfidenceError {
-    /// A short snake_case name of the verdict for reports (`too_few_lobs`, `ill_conditioned`,
+    /// The verdict's [`EstimatorStatus`] for reports (`too_few_lobs`, `ill_conditioned`,
     /// `no_convergence`, `behind_sensors`, `at_sensor`, `non_finite`, `invalid_level`,
     /// `position_sigmas`, `estimator_failed`).
     #[must_use]
-    pub const fn status(&self) -> &'static str {
+    pub const fn status(&self) -> EstimatorStatus {
         match self {
-            ConfidenceError::InvalidLevel { .. } => "invalid_level",
-            ConfidenceError::PositionSigmas { .. } => "position_sigmas",
-            ConfidenceError::TooFewLobs { .. } => "too_few_lobs",
-            ConfidenceError::IllConditioned { .. } => "ill_conditioned",
-            ConfidenceError::NoConvergence { .. } => "no_convergence",
-            ConfidenceError::BehindSensors { .. } => "behind_sensors",
-            ConfidenceError::AtSensor { .. } => "at_sensor",
-            ConfidenceError::NonFinite { .. } => "non_finite",
-            ConfidenceError::Estimator(_) => "estimator_failed",
+            ConfidenceError::InvalidLevel { .. } => EstimatorStatus::InvalidLevel,
+            ConfidenceError::PositionSigmas { .. } => EstimatorStatus::PositionSigmas,
+            ConfidenceError::TooFewLobs { .. } => EstimatorStatus::TooFewLobs,
+            ConfidenceError::IllConditioned { .. } => EstimatorStatus::IllConditioned,
+            ConfidenceError::NoConvergence { .. } => EstimatorStatus::NoConvergence,
+            ConfidenceError::BehindSensors { .. } => EstimatorStatus::BehindSensors,
+            ConfidenceError::AtSensor { .. } => EstimatorStatus::AtSensor,
+            ConfidenceError::NonFinite { .. } => EstimatorStatus::NonFinite,
+            ConfidenceError::Estimator(_) => EstimatorStatus::EstimatorFailed,
         }
+    }
+}
+
+/// The estimator's verdict on a target's fix, as reports name it (replay's
+/// `targets[].estimator_status`, calibration's hold-out): serialized as its snake_case name.
+///
+/// ```
+/// use lob_core::estimate::confidence::EstimatorStatus;
+/// assert_eq!(EstimatorStatus::IllConditioned.name(), "ill_conditioned");
+/// assert_eq!(EstimatorStatus::from_name("outside_frame"), Some(EstimatorStatus::OutsideFrame));
+/// assert!(EstimatorStatus::ALL.iter().all(|s| EstimatorStatus::from_name(s.name()) == Some(*s)));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum EstimatorStatus {
+    /// A point estimate and a confidence ellipse that can be trusted.
+    Ok,
+    /// The confidence level is not in (0, 1) ([`ConfidenceError::InvalidLevel`]).
+    InvalidLevel,
+    /// Position sigmas do not match the LOBs ([`ConfidenceError::PositionSigmas`]).
+    PositionSigmas,
+    /// Too few bearings ([`ConfidenceError::TooFewLobs`]).
+    TooFewLobs,
+    /// (Near-)parallel bearings ([`ConfidenceError::IllConditioned`]).
+    IllConditioned,
+    /// The iterative estimator did not converge ([`ConfidenceError::NoConvergence`]).
+    NoConvergence,
+    /// The fix lies behind the sensors ([`ConfidenceError::BehindSensors`]).
+    BehindSensors,
+    /// The fix coincides with a sensor ([`ConfidenceError::AtSensor`]).
+    AtSensor,
+    /// A computed quantity was not finite ([`ConfidenceError::NonFinite`]).
+    NonFinite,
+    /// Any other failure of the estimator ([`ConfidenceError::Estimator`]).
+    EstimatorFailed,
+    /// Most bearings are exact repeats (the same sensor position and bearing): repeated
+    /// readings share one error and are not independent.
+    RepeatedBearings,
+    /// The fix lies beyond the local frame's limit from its origin.
+    OutsideFrame,
+    /// No point estimate although the region has two or more LOBs.
+    Failed,
+}
+
+impl EstimatorStatus {
+    /// Every status, in the order above.
+    pub const ALL: [EstimatorStatus; 13] = [
+        EstimatorStatus::Ok,
+        EstimatorStatus::InvalidLevel,
+        EstimatorStatus::PositionSigmas,
+        EstimatorStatus::TooFewLobs,
+        EstimatorStatus::IllConditioned,
+        EstimatorStatus::NoConvergence,
+        EstimatorStatus::BehindSensors,
+        EstimatorStatus::AtSensor,
+        EstimatorStatus::NonFinite,
+        EstimatorStatus::EstimatorFailed,
+        EstimatorStatus::RepeatedBearings,
+        EstimatorStatus::OutsideFrame,
+        EstimatorStatus::Failed,
+    ];
+
+    /// The serde name.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            EstimatorStatus::Ok => "ok",
+            EstimatorStatus::InvalidLevel => "invalid_level",
+            EstimatorStatus::PositionSigmas => "position_sigmas",
+            EstimatorStatus::TooFewLobs => "too_few_lobs",
+            EstimatorStatus::IllConditioned => "ill_conditioned",
+            EstimatorStatus::NoConvergence => "no_convergence",
+            EstimatorStatus::BehindSensors => "behind_sensors",
+            EstimatorStatus::AtSensor => "at_sensor",
+            EstimatorStatus::NonFinite => "non_finite",
+            EstimatorStatus::EstimatorFailed => "estimator_failed",
+            EstimatorStatus::RepeatedBearings => "repeated_bearings",
+            EstimatorStatus::OutsideFrame => "outside_frame",
+            EstimatorStatus::Failed => "failed",
+        }
+    }
+
+    /// The status of a serde name.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<EstimatorStatus> {
+        EstimatorStatus::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+impl core::fmt::Display for EstimatorStatus {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -721,7 +814,7 @@ mod tests {
         });
         let v = fix_confidence(&away, &[], Estimator::Ple, &GIVEN).unwrap_err();
         assert_eq!(v, ConfidenceError::BehindSensors { behind: 4, lobs: 4 });
-        assert_eq!(v.status(), "behind_sensors");
+        assert_eq!(v.status(), EstimatorStatus::BehindSensors);
         // A fix on a sensor, a non-finite fix, a bad level, mismatched position sigmas.
         let on = lobs[0].position;
         assert_eq!(

@@ -6,7 +6,7 @@ use super::FULL_CONFIDENCE;
 use crate::confidence::confidence_ellipse_with_floor;
 use crate::log::{compact_rows, LogFormat};
 use crate::options::{ReplayError, ReplayOptions};
-use crate::report::{FinalReport, ReplayReport, RowReport, RowStatus};
+use crate::report::{EstimatorStatus, EstimatorVerdict, FinalReport, ReplayReport, RowReport, RowStatus};
 use lob_core::integrity::LobStatus;
 use lob_core::track::final_target;
 use lob_core::vocabulary::Named;
@@ -54,10 +54,10 @@ fn final_of(
         estimate,
         estimate_latlon: estimate.map(|e| latlon(frame, e)),
         estimator_status: match (&confidence, lobs_used) {
-            (Some(Ok(_)), _) => "ok".to_string(),
-            (Some(Err(why)), _) => format!("unreliable: {why}"),
-            (None, n) if n < 2 => "too_few_lobs".to_string(),
-            (None, _) => "failed".to_string(),
+            (Some(Ok(_)), _) => EstimatorVerdict::of(EstimatorStatus::Ok),
+            (Some(Err(why)), _) => EstimatorVerdict::unreliable(why.status, why.reason.clone()),
+            (None, n) if n < 2 => EstimatorVerdict::of(EstimatorStatus::TooFewLobs),
+            (None, _) => EstimatorVerdict::of(EstimatorStatus::Failed),
         },
         semi_major: ellipse.map(|e| e.semi_major_m),
         semi_minor: ellipse.map(|e| e.semi_minor_m),
@@ -130,7 +130,7 @@ fn row_warnings(
         ));
     }
     for t in targets {
-        if t.estimate.is_some() && t.estimator_status != "ok" {
+        if t.estimate.is_some() && !t.estimator_status.is_ok() {
             warnings.push(format!(
                 "target {}: the fix is {} — no confidence ellipse",
                 t.target, t.estimator_status

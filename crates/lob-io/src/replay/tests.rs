@@ -107,7 +107,7 @@ fn an_outlier_row_is_flagged_with_its_conflict() {
         .contains("inconsistent with rows"));
     assert_eq!(r.rows[7].weight, 0.0);
     assert_eq!(r.final_.inconsistent, vec![8]);
-    assert_eq!(r.final_.estimator_status, "ok");
+    assert!(r.final_.estimator_status.is_ok());
     let c = r.final_.confidence_ellipse.unwrap();
     assert_eq!(c.level, 0.95);
     assert!(c.semi_major >= c.semi_minor && c.semi_minor > 0.0);
