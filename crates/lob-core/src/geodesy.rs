@@ -437,7 +437,10 @@ impl GeoFrame {
     /// dropped).
     #[must_use]
     pub fn to_latlon(&self, p: [f64; 2]) -> LatLon {
-        match self.center.map(|_| self.try_to_latlon(Point::new(p[0], p[1]))) {
+        match self
+            .center
+            .map(|_| self.try_to_latlon(Point::new(p[0], p[1])))
+        {
             Some(Ok(ll)) => ll,
             _ => {
                 let (lat, lon, _h) = map_3d::enu2geodetic(
@@ -645,7 +648,9 @@ mod tests {
     #[test]
     fn bearing_at_follows_the_geodesic() {
         let frame = GeoFrame::try_new(LatLon::new(52.0, 5.0).unwrap()).unwrap();
-        let sensor = frame.try_to_latlon(Point::new(-42_000.0, 27_000.0)).unwrap();
+        let sensor = frame
+            .try_to_latlon(Point::new(-42_000.0, 27_000.0))
+            .unwrap();
         let at = frame.local_point(sensor);
         for az in [0.0, 33.0, 90.0, 145.0, 200.0, 271.0, 359.0] {
             let step = frame.local_point(destination(sensor, az, 10.0)) - at;

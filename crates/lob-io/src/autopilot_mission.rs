@@ -34,9 +34,9 @@
 //! ```
 
 use lob_core::frame::Point;
+use lob_core::geodesy::{GeoFrame, LatLon};
 use lob_core::kinematics::StepPath;
 use lob_core::plan::zones::point_in_polygon;
-use lob_core::geodesy::{GeoFrame, LatLon};
 use lob_scenario::{Firmware, VehicleType, Xy, Zone};
 
 /// MAV_CMD_NAV_WAYPOINT.

@@ -22,9 +22,9 @@
 use crate::report::ConfidenceEllipse;
 pub use lob_core::estimate::confidence::{EstimatorStatus, DEFAULT_DEVICE_SIGMA_DEG};
 use lob_core::estimate::confidence::{SigmaSource, SigmaUsed};
+pub use lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
 use lob_core::integrity::LobStatus;
 use lob_core::track::Track;
-pub use lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
 
 /// Why a fix gets no confidence ellipse: the verdict and its explanation, written
 /// `"{status}: {reason}"`.

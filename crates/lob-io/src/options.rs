@@ -10,10 +10,10 @@
 use lob_core::ellipse::EllipseMethod;
 use lob_core::estimate::confidence::SigmaSource;
 use lob_core::estimate::Estimator;
+use lob_core::geodesy::{GeoFrame, LatLon};
 use lob_core::integrity::Policy;
 use lob_core::track::DEFAULT_POSITION_SIGMA_K;
 use lob_core::vocabulary::Named;
-use lob_core::geodesy::{GeoFrame, LatLon};
 
 /// Bearing convention of a log's `bearing_deg` column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]

@@ -3,8 +3,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)] // test code
 
-use lob_io::{log, replay, ReplayOptions};
 use lob_core::geodesy::{GeoFrame, LatLon};
+use lob_io::{log, replay, ReplayOptions};
 
 fn frame() -> GeoFrame {
     GeoFrame::new(LatLon {
@@ -152,7 +152,9 @@ fn an_estimate_outside_the_frame_gets_a_verdict() {
     let t = &r.targets[0];
     assert!(t.confidence_ellipse.is_none(), "{:?}", t.confidence_ellipse);
     assert!(
-        t.estimator_status.to_string().starts_with("unreliable: outside_frame"),
+        t.estimator_status
+            .to_string()
+            .starts_with("unreliable: outside_frame"),
         "{}",
         t.estimator_status
     );

@@ -11,8 +11,8 @@ use crate::report::{FinalReport, ReplayReport, RowStatus};
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::estimate::confidence::SigmaSource;
 use lob_core::frame::Point;
-use lob_core::lob::Lob;
 use lob_core::geodesy::{GeoFrame, LatLon as LatLonDeg};
+use lob_core::lob::Lob;
 
 /// Row statuses whose bearings enter the credible region (every measured bearing the replay
 /// read; the model's tail weighs the inconsistent ones).

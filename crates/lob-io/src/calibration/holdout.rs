@@ -135,7 +135,9 @@ fn fix_lobs(
         let at = LatLon::new(b.observer[0], b.observer[1]).ok()?;
         let bearing: Angle =
             frame.bearing_at(at, Azimuth::from_deg(b.measured_azimuth_deg - bias_deg));
-        lobs.push(Lob::with_sigma(frame.local_point(at), bearing, eps, sigma_deg.to_radians()).ok()?);
+        lobs.push(
+            Lob::with_sigma(frame.local_point(at), bearing, eps, sigma_deg.to_radians()).ok()?,
+        );
     }
     let truth = frame.local_point(LatLon::new(first.emitter[0], first.emitter[1]).ok()?);
     Some((lobs, truth))

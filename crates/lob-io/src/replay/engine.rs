@@ -35,10 +35,10 @@ use crate::options::{frame_at, ReplayError, ReplayOptions, MAX_POSITION_SIGMA_M}
 use crate::report::{ReplayReport, RowReport, RowStatus};
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::frame::Point;
-use lob_core::geometry::SearchArea;
-use lob_core::track::{Observation, TrackConfig};
 use lob_core::geodesy::MAX_ORIGIN_DISTANCE_M;
 use lob_core::geodesy::{GeoFrame, LatLon};
+use lob_core::geometry::SearchArea;
+use lob_core::track::{Observation, TrackConfig};
 use std::collections::BTreeMap;
 
 /// How far a row beyond the frame's limit may land from itself when its local position is

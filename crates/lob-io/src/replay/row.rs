@@ -8,9 +8,9 @@ use crate::log::LogRow;
 use crate::options::{BearingConvention, ReplayOptions};
 use crate::report::{RowReport, RowStatus};
 use lob_core::frame::Point;
+use lob_core::geodesy::{GeoFrame, LatLon};
 use lob_core::integrity::Policy;
 use lob_core::track::{IntegrityAction, LobFate, LobOutcome, RejectReason};
-use lob_core::geodesy::{GeoFrame, LatLon};
 use std::collections::BTreeMap;
 
 /// One target's track and its latest row.

@@ -6,11 +6,13 @@ use super::FULL_CONFIDENCE;
 use crate::confidence::confidence_ellipse_with_floor;
 use crate::log::{compact_rows, LogFormat};
 use crate::options::{ReplayError, ReplayOptions};
-use crate::report::{EstimatorStatus, EstimatorVerdict, FinalReport, ReplayReport, RowReport, RowStatus};
+use crate::report::{
+    EstimatorStatus, EstimatorVerdict, FinalReport, ReplayReport, RowReport, RowStatus,
+};
+use lob_core::geodesy::GeoFrame;
 use lob_core::integrity::LobStatus;
 use lob_core::track::final_target;
 use lob_core::vocabulary::Named;
-use lob_core::geodesy::GeoFrame;
 use std::collections::BTreeMap;
 
 /// Everything the report is made of.

@@ -1,8 +1,8 @@
 use super::*;
 use crate::log;
 use crate::report::RowStatus;
-use lob_core::vocabulary::Named;
 use lob_core::geodesy::{GeoFrame, LatLon};
+use lob_core::vocabulary::Named;
 
 /// Rows from sensors at `points` toward `truth` (local metres around 47, 8), with
 /// `errors_deg` added.
