@@ -35,4 +35,4 @@ pub mod time;
 pub use error::{Problem, ProblemKind, ScenarioError};
 pub use geo::GeoFrame;
 pub use model::*;
-pub use resolve::{load, parse_str};
+pub use resolve::{load, parse_str, ScenarioWarning, WarningKind};

@@ -404,10 +404,22 @@ pub struct Scenario {
     /// Sweep, if any.
     pub sweep: Option<Sweep>,
     /// Non-fatal remarks (e.g. ρ_d below the loop limit, SPEC §5.7).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::ScenarioWarning>,
 }
 
 impl Scenario {
+    /// Is there a remark of this kind?
+    #[must_use]
+    pub fn has_warning(&self, kind: crate::WarningKind) -> bool {
+        self.warnings.iter().any(|w| w.kind == kind)
+    }
+
+    /// The remarks' texts.
+    #[must_use]
+    pub fn warning_texts(&self) -> Vec<String> {
+        self.warnings.iter().map(ToString::to_string).collect()
+    }
+
     /// The loop limit r ≈ (V/ω_max)·ε of SPEC §5.7, m.
     pub fn loop_limit_m(&self) -> f64 {
         lob_core::kinematics::loop_limit_m(

@@ -71,7 +71,8 @@ fn thesis_single_warns_about_the_loop_limit() {
         "{}",
         s.loop_limit_m()
     );
-    assert!(s.warnings.iter().any(|w| w.contains("loop limit")));
+    assert!(s.has_warning(lob_scenario::WarningKind::BelowLoopLimit));
+    assert!(s.warnings.iter().any(|w| w.message.contains("loop limit")));
 }
 
 #[test]

@@ -3,7 +3,7 @@
 use super::model::*;
 use lob_core::frame::Point;
 use lob_core::sim::{IntegrityAction, MissionSummary, StepRecord, StepStatus, TargetSummary};
-use lob_scenario::{defaults, Scenario};
+use lob_scenario::{defaults, Scenario, WarningKind};
 
 fn xy(p: Point) -> Xy {
     [p.x, p.y]
@@ -74,13 +74,8 @@ pub fn run_report(
         .cloned()
         .or_else(|| targets.first().cloned())
         .unwrap_or_else(|| empty_target(s));
-    let mut warnings = s.warnings.clone();
-    warnings.extend(mission_warnings(
-        summary,
-        &origin,
-        frame_warning,
-        &s.warnings,
-    ));
+    let mut warnings = s.warning_texts();
+    warnings.extend(mission_warnings(summary, &origin, frame_warning, s));
     let mut report = RunReport {
         scenario: s.name.clone(),
         kind: RunKind::Mission,
@@ -219,17 +214,18 @@ fn target_report(
     }
 }
 
-/// The mission's own remarks beside the scenario's (`scenario_warnings`): the loop limit
-/// (once), and the default origin when map files are written.
+/// The mission's own remarks beside the scenario's: the loop limit (once: not when the
+/// scenario already has its [`WarningKind::BelowLoopLimit`]), and the default origin when
+/// map files are written.
 fn mission_warnings(
     summary: &MissionSummary,
     origin: &OriginReport,
     frame_warning: bool,
-    scenario_warnings: &[String],
+    s: &Scenario,
 ) -> Vec<String> {
     let mut warnings = Vec::new();
     if let Some(r) = summary.loop_limit_warning_m {
-        if !scenario_warnings.iter().any(|w| w.contains("loop limit")) {
+        if !s.has_warning(WarningKind::BelowLoopLimit) {
             warnings.push(format!(
                 "goal semi-major is below the loop limit ≈ {r:.1} m (SPEC §5.7)"
             ));

@@ -26,7 +26,7 @@ mod warnings;
 mod zones;
 
 pub use sweep::check_param;
-pub use warnings::warnings;
+pub use warnings::{warnings, ScenarioWarning, WarningKind};
 
 use crate::defaults as d;
 use crate::error::{Problem, ScenarioError};
