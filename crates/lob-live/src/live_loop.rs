@@ -786,14 +786,11 @@ impl<'c> Loop<'c> {
         let config = &self.mission.config.zones;
         let polygons = config.polygon_slices();
         let margin = self.mission.planner.settings().keep_out_margin;
-        let mut uncertainty_m: f64 = 0.0;
-        if margin.needs_uncertainty() {
-            for t in tracks.iter().filter(|t| t.is_acquired()) {
-                if let Some(j) = t.crlb() {
-                    uncertainty_m = uncertainty_m.max(j.semi_major_m());
-                }
-            }
-        }
+        let uncertainty_m = if margin.needs_uncertainty() {
+            lob_core::track::largest_acquired_crlb_semi_major_m(tracks.iter().copied())
+        } else {
+            0.0
+        };
         let zones = config
             .zones(&centers, &polygons)
             .with_keep_out_margin(margin, uncertainty_m);

@@ -269,14 +269,11 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
     #[must_use]
     pub fn planning_zones(&self) -> Zones<'_> {
         let margin = self.planner.settings().keep_out_margin;
-        let mut uncertainty: f64 = 0.0;
-        if margin.needs_uncertainty() {
-            for t in self.tracks.iter().filter(|t| t.is_acquired()) {
-                if let Some(j) = t.crlb() {
-                    uncertainty = uncertainty.max(j.semi_major_m());
-                }
-            }
-        }
+        let uncertainty = if margin.needs_uncertainty() {
+            crate::track::largest_acquired_crlb_semi_major_m(&self.tracks)
+        } else {
+            0.0
+        };
         self.zones().with_keep_out_margin(margin, uncertainty)
     }
 }

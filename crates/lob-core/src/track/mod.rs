@@ -41,6 +41,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod acquired_uncertainty;
 mod config;
 mod final_target;
 mod observation;
@@ -48,6 +49,7 @@ mod outcome;
 #[cfg(test)]
 mod tests;
 
+pub use acquired_uncertainty::largest_acquired_crlb_semi_major_m;
 pub use config::{TrackConfig, DEFAULT_POSITION_SIGMA_K};
 pub use final_target::final_target;
 pub use observation::Observation;
