@@ -17,7 +17,7 @@ use lob_io::BearingConvention;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{guard, input_error, InternalError};
+use crate::errors::{guard, input_error};
 use crate::replay::log_error;
 
 /// The keys `options` may hold (the keywords of `lobcore.calibrate`).
@@ -169,18 +169,17 @@ pub struct PyCalibrationResult {
 impl PyCalibrationResult {
     /// The report as a dict: the same keys and values as `lob-cli calibrate --format json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        py.import("json")?.call_method1("loads", (self.to_json()?,))
+        crate::report::to_dict(py, &self.report)
     }
 
     /// The report as JSON text.
     fn to_json(&self) -> PyResult<String> {
-        serde_json::to_string(&self.report)
-            .map_err(|e| InternalError::new_err(format!("calibration report to JSON: {e}")))
+        crate::report::to_json(&self.report)
     }
 
     /// The readable summary (`lob-cli calibrate --format text`).
     fn to_text(&self) -> String {
-        self.report.to_text()
+        crate::report::to_text(&self.report)
     }
 
     /// The error-model file (TOML) that `replay(error_model=…)` reads.

@@ -9,6 +9,7 @@ mod estimate;
 mod geo;
 mod region;
 mod replay;
+mod report;
 mod scenario;
 mod track;
 

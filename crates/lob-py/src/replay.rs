@@ -202,18 +202,17 @@ pub struct PyReplayResult {
 impl PyReplayResult {
     /// The report as a dict: the same keys and values as `lob-cli replay --format json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        py.import("json")?.call_method1("loads", (self.to_json()?,))
+        crate::report::to_dict(py, &self.report)
     }
 
     /// The report as JSON text.
     fn to_json(&self) -> PyResult<String> {
-        serde_json::to_string(&self.report)
-            .map_err(|e| InternalError::new_err(format!("replay report to JSON: {e}")))
+        crate::report::to_json(&self.report)
     }
 
     /// The readable summary and row table (`lob-cli replay --format text`).
     fn to_text(&self) -> String {
-        self.report.to_text()
+        crate::report::to_text(&self.report)
     }
 
     /// `fixes.csv`: one line per fix (target), as `lob-cli replay --out` writes it.

@@ -9,7 +9,6 @@ use lob_core::calibration::ErrorModelKind;
 use lob_io::calibration::holdout::ModelChoice;
 use lob_io::calibration::plot::{error_range_svg, histogram_svg};
 use lob_io::calibration::{calibrate, BootstrapOptions, CalibrateError, CalibrateOptions, Truth};
-use lob_io::log::ReadOptions;
 use std::path::PathBuf;
 
 /// The error-model file `--out DIR` writes.
@@ -136,27 +135,10 @@ fn parse_emitter(s: &str) -> Result<[f64; 2], CliError> {
     Ok([lat, lon])
 }
 
-fn read_options(a: &CalibrateArgs) -> Result<ReadOptions, CliError> {
-    let columns = a
-        .columns
-        .iter()
-        .map(|c| {
-            c.split_once('=')
-                .map(|(n, h)| (n.trim().to_string(), h.trim().to_string()))
-                .filter(|(n, h)| !n.is_empty() && !h.is_empty())
-                .ok_or_else(|| CliError::Usage(format!("--column must be NAME=HEADER, got `{c}`")))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(ReadOptions {
-        columns,
-        strict_columns: false,
-    })
-}
-
 /// The command.
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let options = options(a)?;
-    let log = lob_io::log::load_with(&a.log, &read_options(a)?)?;
+    let log = super::replay::read_log(&a.log, &a.columns, false)?;
     let name = a.log.display().to_string();
     let report = calibrate(&name, &log, &options).map_err(|e| match e {
         CalibrateError::Option(m) => CliError::Usage(m),

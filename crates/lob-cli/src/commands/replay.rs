@@ -47,9 +47,8 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
 }
 
 /// How the log's header is read (`--column NAME=HEADER`, `--strict-columns`).
-pub fn read_options(a: &ReplayArgs) -> Result<ReadOptions, CliError> {
-    let columns = a
-        .columns
+pub fn read_options(columns: &[String], strict_columns: bool) -> Result<ReadOptions, CliError> {
+    let columns = columns
         .iter()
         .map(|c| {
             c.split_once('=')
@@ -60,8 +59,21 @@ pub fn read_options(a: &ReplayArgs) -> Result<ReadOptions, CliError> {
         .collect::<Result<Vec<_>, _>>()?;
     Ok(ReadOptions {
         columns,
-        strict_columns: a.strict_columns,
+        strict_columns,
     })
+}
+
+/// The log at `path`, its header read with `--column NAME=HEADER` mappings and
+/// `--strict-columns`: the one log reader of `replay` and `calibrate`.
+pub fn read_log(
+    path: &std::path::Path,
+    columns: &[String],
+    strict_columns: bool,
+) -> Result<lob_io::log::Log, CliError> {
+    Ok(lob_io::log::load_with(
+        path,
+        &read_options(columns, strict_columns)?,
+    )?)
 }
 
 fn write_outputs(
@@ -115,7 +127,7 @@ fn with_telemetry(
 /// The command.
 pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let options = options(a)?;
-    let log = lob_io::log::load_with(&a.log, &read_options(a)?)?;
+    let log = read_log(&a.log, &a.columns, a.strict_columns)?;
     let name = a.log.display().to_string();
     let log = match &a.telemetry {
         Some(path) => with_telemetry(&log, path)?,

@@ -14,12 +14,12 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
-from typing import Any, Literal
+from typing import Any, Literal, TypedDict, Unpack
 
 from ._lobcore import InputError, ReplayResult, replay_path, replay_table
 from ._lobcore import ReplayEngine as _NativeReplayEngine
 
-__all__ = ["replay", "ReplayEngine", "ReplayResult"]
+__all__ = ["replay", "ReplayEngine", "ReplayResult", "ReplayKeywords", "FileReplayKeywords"]
 
 
 def _cell(v: Any) -> Any:
@@ -57,40 +57,61 @@ def _table(data: Any) -> tuple[list[str], list[list[Any]]]:
     )
 
 
-def _options(**keywords: Any) -> dict[str, Any]:
+class ReplayKeywords(TypedDict, total=False):
+    """The replay options shared by :func:`replay` and :class:`ReplayEngine`, each the CLI
+    flag of the same name (``--epsilon-deg`` → ``epsilon_deg``); ``None`` or absent takes
+    the library's default."""
+
+    epsilon_deg: float | None
+    bearing_convention: Literal["azimuth", "math"] | None
+    origin: tuple[float, float] | None
+    allow_far_origin: bool | None
+    policy: str | None
+    max_drops: int | None
+    inflate_factor: float | None
+    inflate_max_deg: float | None
+    ellipse: Literal["vertex", "area", "enclosing"] | None
+    estimator: str | None
+    near_field_m: float | None
+    min_confidence: float | None
+    position_sigma_m: float | None
+    uere_m: float | None
+    declination_deg: float | None
+    confidence: float | None
+    sigma: Literal["estimated", "given"] | None
+    columns: Mapping[str, str] | None
+    strict_columns: bool | None
+
+
+class FileReplayKeywords(ReplayKeywords, total=False):
+    """:class:`ReplayKeywords` and the options of a whole-log :func:`replay`."""
+
+    device_sigma_deg: float | None
+
+
+def _options(caller: str, allowed: frozenset[str], keywords: Mapping[str, Any]) -> dict[str, Any]:
     """The options dict of the native replay: the keywords that were given (``None``: the
-    library's default)."""
+    library's default); a keyword the caller does not take is a :class:`TypeError`, as for
+    any Python function."""
+    unknown = sorted(set(keywords) - allowed)
+    if unknown:
+        raise TypeError(f"{caller}() got an unexpected keyword argument {unknown[0]!r}")
     options = {k: v for k, v in keywords.items() if v is not None}
     if "columns" in options:
         options["columns"] = dict(options["columns"])
     return options
 
 
+_REPLAY_KEYWORDS = ReplayKeywords.__required_keys__ | ReplayKeywords.__optional_keys__
+_FILE_REPLAY_KEYWORDS = FileReplayKeywords.__required_keys__ | FileReplayKeywords.__optional_keys__
+
+
 def replay(
     source: str | os.PathLike[str] | Any,
     *,
-    epsilon_deg: float | None = None,
-    bearing_convention: Literal["azimuth", "math"] | None = None,
-    origin: tuple[float, float] | None = None,
-    allow_far_origin: bool | None = None,
-    policy: str | None = None,
-    max_drops: int | None = None,
-    inflate_factor: float | None = None,
-    inflate_max_deg: float | None = None,
-    ellipse: Literal["vertex", "area", "enclosing"] | None = None,
-    estimator: str | None = None,
-    near_field_m: float | None = None,
-    min_confidence: float | None = None,
-    position_sigma_m: float | None = None,
-    uere_m: float | None = None,
-    declination_deg: float | None = None,
-    confidence: float | None = None,
-    sigma: Literal["estimated", "given"] | None = None,
-    columns: Mapping[str, str] | None = None,
-    strict_columns: bool | None = None,
     name: str | None = None,
-    device_sigma_deg: float | None = None,
     error_model: str | os.PathLike[str] | None = None,
+    **keywords: Unpack[FileReplayKeywords],
 ) -> ReplayResult:
     """Localize the emitter(s) of a recorded log; every row gets a status.
 
@@ -99,7 +120,8 @@ def replay(
     ``bearing_deg`` and optionally ``time``, ``heading_deg``, ``epsilon_deg``, ``sigma_deg``,
     ``target`` (or ``fix``), ``confidence``, ``position_sigma_m``, ``hdop``,
     ``declination_deg``). A table is converted to exactly the rows the CSV reader makes of
-    the same values. ``columns`` maps lob's column names to the log's own headers
+    the same values. The keywords are :class:`FileReplayKeywords` (the CLI's flags).
+    ``columns`` maps lob's column names to the log's own headers
     (``{"bearing_deg": "DoA"}``). ``near_field_m`` is the device's near-field distance (off
     by default); ``position_sigma_m`` the 1σ GPS error (a row's ``position_sigma_m`` or
     ``hdop`` × ``uere_m`` overrides it); ``declination_deg`` turns magnetic bearings true. Rows farther than 200 km
@@ -115,29 +137,9 @@ def replay(
     Raises :class:`InputError` for an option out of range and :class:`LogFileError` for a
     log that cannot be read (with ``row``, ``line``, ``column``).
     """
-    options = _options(
-        epsilon_deg=epsilon_deg,
-        bearing_convention=bearing_convention,
-        origin=origin,
-        allow_far_origin=allow_far_origin,
-        policy=policy,
-        max_drops=max_drops,
-        inflate_factor=inflate_factor,
-        inflate_max_deg=inflate_max_deg,
-        ellipse=ellipse,
-        estimator=estimator,
-        near_field_m=near_field_m,
-        min_confidence=min_confidence,
-        position_sigma_m=position_sigma_m,
-        uere_m=uere_m,
-        declination_deg=declination_deg,
-        confidence=confidence,
-        sigma=sigma,
-        columns=columns,
-        strict_columns=strict_columns,
-        device_sigma_deg=device_sigma_deg,
-        error_model=os.fspath(error_model) if error_model is not None else None,
-    )
+    options = _options("replay", _FILE_REPLAY_KEYWORDS, keywords)
+    if error_model is not None:
+        options["error_model"] = os.fspath(error_model)
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)
         return replay_path(path, options)
@@ -148,7 +150,8 @@ def replay(
 class ReplayEngine:
     """:func:`replay` as a push engine: rows go in one at a time, as they arrive.
 
-    Takes the keywords of :func:`replay` (``name`` is what the report calls the source).
+    Takes the keywords of :func:`replay` (:class:`ReplayKeywords`; ``name`` is what the
+    report calls the source).
     :meth:`push` takes one row — a mapping of column → value, the columns of a log — and
     returns what happened to it: ``{"row": {...}, "changed": [...], "stopped": bool}``,
     ``row`` as in ``to_dict()["rows"]``, ``changed`` the earlier rows whose status this row
@@ -162,51 +165,8 @@ class ReplayEngine:
     'unbounded'
     """
 
-    def __init__(
-        self,
-        *,
-        epsilon_deg: float | None = None,
-        bearing_convention: Literal["azimuth", "math"] | None = None,
-        origin: tuple[float, float] | None = None,
-        allow_far_origin: bool | None = None,
-        policy: str | None = None,
-        max_drops: int | None = None,
-        inflate_factor: float | None = None,
-        inflate_max_deg: float | None = None,
-        ellipse: Literal["vertex", "area", "enclosing"] | None = None,
-        estimator: str | None = None,
-        near_field_m: float | None = None,
-        min_confidence: float | None = None,
-        position_sigma_m: float | None = None,
-        uere_m: float | None = None,
-        declination_deg: float | None = None,
-        confidence: float | None = None,
-        sigma: Literal["estimated", "given"] | None = None,
-        columns: Mapping[str, str] | None = None,
-        strict_columns: bool | None = None,
-        name: str = "<stream>",
-    ) -> None:
-        options = _options(
-            epsilon_deg=epsilon_deg,
-            bearing_convention=bearing_convention,
-            origin=origin,
-            allow_far_origin=allow_far_origin,
-            policy=policy,
-            max_drops=max_drops,
-            inflate_factor=inflate_factor,
-            inflate_max_deg=inflate_max_deg,
-            ellipse=ellipse,
-            estimator=estimator,
-            near_field_m=near_field_m,
-            min_confidence=min_confidence,
-            position_sigma_m=position_sigma_m,
-            uere_m=uere_m,
-            declination_deg=declination_deg,
-            confidence=confidence,
-            sigma=sigma,
-            columns=columns,
-            strict_columns=strict_columns,
-        )
+    def __init__(self, *, name: str = "<stream>", **keywords: Unpack[ReplayKeywords]) -> None:
+        options = _options("ReplayEngine", _REPLAY_KEYWORDS, keywords)
         self._engine = _NativeReplayEngine(options, name)
 
     def push(self, row: Mapping[str, Any]) -> dict[str, Any]:
