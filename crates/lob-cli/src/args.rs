@@ -305,9 +305,17 @@ pub struct ReplayArgs {
     #[arg(long, value_parser = named::<SigmaSource>, default_value = "estimated", value_name = "estimated|given")]
     pub sigma: SigmaSource,
     /// Integrity policy at an inconsistent LOB (SPEC §6): skip, stop, drop, drop_lp,
-    /// inflate (`drop-lp` is accepted for drop_lp; `--on-inconsistent` is an alias).
-    #[arg(long, default_value = "drop", alias = "on-inconsistent")]
+    /// inflate (`drop-lp` is accepted for drop_lp).
+    #[arg(long, default_value = "drop")]
     pub policy: String,
+    /// The deprecated spelling of `--policy`: accepted, with a warning.
+    #[arg(
+        long = "on-inconsistent",
+        hide = true,
+        conflicts_with = "policy",
+        value_name = "POLICY"
+    )]
+    pub on_inconsistent: Option<String>,
     /// `--policy drop|drop_lp`: most LOBs dropped at once (1 or 2; default 1).
     #[arg(long)]
     pub max_drops: Option<u8>,

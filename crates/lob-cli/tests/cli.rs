@@ -928,6 +928,12 @@ fn replay_stop_policy_exits_7_after_reporting() {
     assert_eq!(code(&o), 7, "{}", stderr(&o));
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["stopped"], true);
+    // The deprecated spelling of `--policy` is accepted, with a warning.
+    assert!(
+        stderr(&o).contains("`--on-inconsistent` is deprecated: use `--policy`"),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(
         v["rows"].as_array().unwrap().last().unwrap()["status"],
         "not_processed"

@@ -29,7 +29,7 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
     )?;
     set("origin", a.origin.as_deref().map(OptionValue::from))?;
     set("allow_far_origin", Some(a.allow_far_origin.into()))?;
-    set("policy", Some(a.policy.as_str().into()))?;
+    set("policy", Some(policy(a).into()))?;
     set("max_drops", num(a.max_drops.map(f64::from)))?;
     set("inflate_factor", num(a.inflate_factor))?;
     set("inflate_max_deg", num(a.inflate_max_deg))?;
@@ -44,6 +44,18 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
     set("sigma", Some(a.sigma.name().into()))?;
     set("device_sigma_deg", num(Some(a.device_sigma_deg)))?;
     Ok(b.build()?)
+}
+
+/// The integrity policy of the flags: `--policy`, or the deprecated `--on-inconsistent`.
+fn policy(a: &ReplayArgs) -> &str {
+    a.on_inconsistent.as_deref().unwrap_or(&a.policy)
+}
+
+/// The warning for a deprecated spelling among the flags, if any.
+pub fn deprecation_warning(a: &ReplayArgs) -> Option<&'static str> {
+    a.on_inconsistent
+        .as_ref()
+        .map(|_| "`--on-inconsistent` is deprecated: use `--policy` (the same values)")
 }
 
 /// How the log's header is read (`--column NAME=HEADER`, `--strict-columns`).
@@ -126,6 +138,9 @@ fn with_telemetry(
 
 /// The command.
 pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
+    if let Some(w) = deprecation_warning(a) {
+        crate::console::errln(&format!("warning: {w}"));
+    }
     let options = options(a)?;
     let log = read_log(&a.log, &a.columns, a.strict_columns)?;
     let name = a.log.display().to_string();
