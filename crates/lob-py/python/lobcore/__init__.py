@@ -62,7 +62,7 @@ from ._lobcore import (
 )
 from .montecarlo import MonteCarloResult, monte_carlo
 from .calibrate import CalibrationResult, calibrate
-from .replay import ReplayEngine, replay
+from .replay import FileReplayKeywords, ReplayEngine, ReplayKeywords, replay
 from .scenario import Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 
@@ -92,6 +92,8 @@ __all__ = [
     "LobError",
     "LogFileError",
     "ReplayEngine",
+    "ReplayKeywords",
+    "FileReplayKeywords",
     "ReplayResult",
     "replay",
     "calibrate",
