@@ -130,7 +130,7 @@ impl Planner {
 
     /// The k-th of K sampled heading changes, evenly over [−ω_maxΔt, +ω_maxΔt].
     #[inline]
-    fn sample_turn(&self, k: usize) -> f64 {
+    pub(super) fn sample_turn(&self, k: usize) -> f64 {
         let m = self.kinematics.max_turn_per_step_rad();
         let n = usize::from(self.settings.samples);
         -m + 2.0 * m * k as f64 / (n - 1) as f64

@@ -15,6 +15,7 @@ pub use preset::{
 
 pub use crate::ellipse::EllipseMethod;
 
+pub mod acquisition;
 mod baseline;
 pub mod cost;
 pub mod guide;
@@ -27,6 +28,7 @@ mod target;
 pub mod zone_config;
 pub mod zones;
 
+pub use acquisition::Acquisition;
 pub use baseline::BaselinePath;
 pub use cost::{Score, TargetView};
 pub use guide::{Guide, GuideError};

@@ -8,7 +8,7 @@
 //! * [`Preset::Thesis`] — the thesis method, faithful to SPEC §5.10.
 //! * [`Preset::Default`] — lob's best planner under the same V, Δt, ω_max, ε and noise.
 
-use super::{EllipseMethod, PlanError};
+use super::{Acquisition, EllipseMethod, PlanError};
 use crate::estimate::Estimator;
 
 /// The pass-by distance of [`Guidance::StandOff`] when none is given, metres (the
@@ -416,6 +416,9 @@ pub struct PlannerSettings {
     pub thesis_filter: bool,
     /// LOBs needed (at least) before leaving the acquire phase.
     pub acquire_min_lobs: u16,
+    /// How the acquire phase flies (SPEC §5.1): hold, or turn across the bearing while the
+    /// geometry is degenerate ([`super::acquisition`]).
+    pub acquisition: Acquisition,
     /// How the refine phase chooses the heading.
     pub guidance: Guidance,
     /// The extra radius kept around keep-out circles when planning.
@@ -440,6 +443,7 @@ impl PlannerSettings {
             lookahead_budget: 64,
             thesis_filter: true,
             acquire_min_lobs: 3,
+            acquisition: Acquisition::Hold,
             guidance: Guidance::Optimize,
             keep_out_margin: KeepOutMargin::Fixed {
                 margin_m: DEFAULT_FIXED_MARGIN_M,
@@ -463,6 +467,7 @@ impl PlannerSettings {
             lookahead_budget: 4608,
             thesis_filter: false,
             acquire_min_lobs: 3,
+            acquisition: Acquisition::CrossBearing,
             guidance: Guidance::StandOff {
                 pass_by_m: DEFAULT_PASS_BY_M,
             },

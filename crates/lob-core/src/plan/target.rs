@@ -5,7 +5,9 @@ use super::cost::TargetView;
 use super::heading::{Planner, MAX_PLAN_TARGETS};
 use super::{AimPoint, PlanError, PlanOutcome};
 use crate::frame::Point;
+use crate::integrity::LobStatus;
 use crate::kinematics::AgentState;
+use crate::lob::Lob;
 use crate::plan::Zones;
 use crate::track::Track;
 
@@ -19,6 +21,13 @@ pub trait PlanTarget<const N: usize> {
     /// The centre of the target's keep-out circle (SPEC §5.6: the estimate), once the
     /// target is acquired.
     fn keep_out_center(&self) -> Option<Point>;
+
+    /// The latest active LOB while the target is being acquired (not acquired yet, goal
+    /// not reached), for acquisition ([`super::acquisition`]). By default none: the
+    /// planner holds its heading until the target is acquired.
+    fn acquiring_lob(&self) -> Option<Lob> {
+        None
+    }
 }
 
 impl<const N: usize, const L: usize> PlanTarget<N> for Track<N, L> {
@@ -48,6 +57,16 @@ impl<const N: usize, const L: usize> PlanTarget<N> for Track<N, L> {
         } else {
             None
         }
+    }
+
+    fn acquiring_lob(&self) -> Option<Lob> {
+        if self.is_acquired() || self.reached_goal() {
+            return None;
+        }
+        self.history()
+            .filter(|l| l.status == LobStatus::Active)
+            .last()
+            .map(|l| l.lob)
     }
 }
 
@@ -105,6 +124,11 @@ impl Planner {
             views.push(v).map_err(|_| PlanError::TooManyTargets {
                 capacity: MAX_PLAN_TARGETS,
             })?;
+        }
+        if views.is_empty() {
+            // The acquire phase (SPEC §5.1), for the first target still being acquired.
+            let latest = tracks.iter().find_map(|t| t.acquiring_lob());
+            return Ok(self.acquire(state, latest.as_ref(), zones));
         }
         Ok(self.plan(state, &views, zones))
     }

@@ -54,7 +54,7 @@ pub use crate::integrity::Policy;
 use crate::kinematics::{Kinematics, Motion};
 pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 use crate::plan::{
-    CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner, PlannerSettings, Preset,
+    Acquisition, CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner, PlannerSettings, Preset,
 };
 
 use super::mission::{track_error, MAX_LOBS_PER_TARGET};
@@ -315,6 +315,8 @@ pub struct PlannerConfig {
     pub guidance: Option<Guidance>,
     /// Override: the margin kept around the keep-out circles.
     pub keep_out_margin: Option<KeepOutMargin>,
+    /// Override: how the acquire phase flies (hold, or turn across the bearing).
+    pub acquisition: Option<Acquisition>,
 }
 
 impl PlannerConfig {
@@ -354,6 +356,9 @@ impl PlannerConfig {
         }
         if let Some(v) = self.keep_out_margin {
             s.keep_out_margin = v;
+        }
+        if let Some(v) = self.acquisition {
+            s.acquisition = v;
         }
         s
     }
