@@ -16,7 +16,11 @@ use lob_core::plan::Acquisition;
 use lob_core::sim::montecarlo::run_monte_carlo;
 
 /// Median, 90th percentile and runs that reached the goal, over seeds 1..=runs.
-fn measure(g: &Geometry, acquisition: Acquisition, runs: u64) -> Result<(f64, u32, u32), Box<dyn std::error::Error>> {
+fn measure(
+    g: &Geometry,
+    acquisition: Acquisition,
+    runs: u64,
+) -> Result<(f64, u32, u32), Box<dyn std::error::Error>> {
     let mc = run_monte_carlo(&g.config(acquisition), 1..=runs, 5)?;
     let s = mc.stats();
     Ok((s.measurements.median, s.measurements.p90, s.reached as u32))
@@ -25,7 +29,9 @@ fn measure(g: &Geometry, acquisition: Acquisition, runs: u64) -> Result<(f64, u3
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let runs: u64 = match std::env::args().nth(1) {
         None => 100,
-        Some(a) => a.parse().map_err(|e| format!("RUNS: {a:?} is not a count: {e}"))?,
+        Some(a) => a
+            .parse()
+            .map_err(|e| format!("RUNS: {a:?} is not a count: {e}"))?,
     };
     println!(
         "| geometry | start (m) | heading | off bearing | R (m) | bound median / p90 | cross-bearing median / p90 / reached | hold median / p90 / reached |"

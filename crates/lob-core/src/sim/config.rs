@@ -52,10 +52,11 @@ use crate::estimate::Estimator;
 use crate::frame::{self, Point};
 pub use crate::integrity::Policy;
 use crate::kinematics::{Kinematics, Motion};
-pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 use crate::plan::{
-    Acquisition, CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner, PlannerSettings, Preset,
+    Acquisition, CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner,
+    PlannerSettings, Preset,
 };
+pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 
 use super::mission::{track_error, MAX_LOBS_PER_TARGET};
 use super::SimError;
