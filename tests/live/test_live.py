@@ -3,9 +3,10 @@ fake KrakenSDR, both on 127.0.0.1. Every test bounds its time and ends the `lob-
 process it started by its PID. The autopilot's simulated clock runs 20× faster than real
 time; lob aligns with that clock, never its own.
 
-Real SITL: the runs against `arduplane`/`arducopter` are not written yet (issue 18):
-test_real_sitl is skipped with a message without ARDUPILOT_SITL_DIR, and an expected failure
-with it.
+Real SITL: `test_real_sitl` flies the same mission on ArduPilot's own SITL (`arduplane`,
+`arducopter`; sitl.py) when ARDUPILOT_SITL_DIR names a folder holding those binaries and
+ArduPilot's default parameter files can be found (sitl.py says where it looks); it is
+skipped with a message naming what is missing otherwise.
 """
 
 from __future__ import annotations
@@ -16,17 +17,21 @@ import os
 import signal
 import subprocess
 import sys
+import time
+import tomllib
 from pathlib import Path
 
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 from peer import FakeAutopilot, FakeKraken, LineServer, Script, point_in_polygon  # noqa: E402
+from sitl import Sitl, SitlScript, SitlSetup  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIO = Path(__file__).parent / "field-single.toml"
 LOB_CLI = os.environ.get("LOB_CLI", str(ROOT / "target" / "debug" / "lob-cli"))
 WALL_LIMIT_S = 120.0
+SITL_WALL_LIMIT_S = 300.0
 
 
 def haversine_m(a: tuple[float, float], b: tuple[float, float]) -> float:
@@ -301,11 +306,123 @@ def test_dry_run_never_commands(tmp_path: Path) -> None:
         assert r.live_json()["placed"] > 3
 
 
-def test_real_sitl() -> None:
-    sitl = os.environ.get("ARDUPILOT_SITL_DIR")
-    if not sitl:
-        pytest.skip("ARDUPILOT_SITL_DIR is not set: the ArduPilot SITL runs are skipped")
+def test_the_sitl_runner_says_what_it_needs_and_builds_ardupilots_command_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.delenv("ARDUPILOT_DEFAULT_PARAMS_DIR", raising=False)
+    monkeypatch.delenv("ARDUPILOT_SITL_DIR", raising=False)
+    assert "ARDUPILOT_SITL_DIR is not set" in (SitlSetup.from_env().missing("plane") or "")
+    checkout = tmp_path / "ardupilot"
+    bin_dir = checkout / "build" / "sitl" / "bin"
+    bin_dir.mkdir(parents=True)
+    monkeypatch.setenv("ARDUPILOT_SITL_DIR", str(bin_dir))
+    assert "no executable arduplane" in (SitlSetup.from_env().missing("plane") or "")
     for name in ("arduplane", "arducopter"):
-        if not (Path(sitl) / name).exists():
-            pytest.skip(f"{sitl}/{name} not found")
-    pytest.xfail("the SITL runs (arduplane/arducopter started by the test) are not written yet: issue 18")
+        (bin_dir / name).write_text("#!/bin/sh\n")
+        (bin_dir / name).chmod(0o755)
+    missing = SitlSetup.from_env().missing("copter") or ""
+    assert "copter.parm not found" in missing and "Tools/autotest/default_params" in missing
+    params = checkout / "Tools" / "autotest" / "default_params"
+    params.mkdir(parents=True)
+    (params / "plane.parm").write_text("")
+    (params / "copter.parm").write_text("")
+    setup = SitlSetup.from_env()
+    assert setup.missing("plane") is None and setup.missing("copter") is None
+    sitl = Sitl(setup, SitlScript(vehicle="copter", speedup=10))
+    line = sitl.command_line()
+    i = sitl.instance
+    assert line == [
+        str(bin_dir / "arducopter"), "-S", "--model", "+", "--speedup", "10", "-I", str(i),
+        "--home", "-35.363261,149.16523,584,90", "--defaults", str(params / "copter.parm"), "-w",
+    ]  # fmt: skip
+    assert (sitl.harness_port, sitl.lob_port) == (5760 + 10 * i, 5762 + 10 * i)
+
+
+def scenario_fence() -> tuple[list[tuple[float, float]], list[tuple[float, float, float]]]:
+    """field-single.toml's fence polygon and no-fly circles (local metres at home)."""
+    sc = tomllib.loads(SCENARIO.read_text())
+    vertices = [(float(x), float(y)) for x, y in sc["fence"]["vertices"]]
+    circles = [(float(z["center"][0]), float(z["center"][1]), float(z["radius_m"])) for z in sc.get("zones", [])]
+    return vertices, circles
+
+
+@pytest.mark.parametrize("vehicle", ["plane", "copter"])
+@pytest.mark.parametrize("wind", [0.0, 5.0])
+def test_real_sitl(tmp_path: Path, vehicle: str, wind: float) -> None:
+    """The mission on a real ArduPilot SITL (sitl.py): the harness arms and takes off, serves
+    the bearings from the vehicle's own telemetry; lob takes GUIDED and localizes."""
+    setup = SitlSetup.from_env()
+    problem = setup.missing(vehicle)
+    if problem is not None:
+        pytest.skip(problem)
+    sitl = Sitl(setup, SitlScript(vehicle=vehicle, wind_mps=wind, wind_from_deg=300.0))
+    sitl.use_fence(*scenario_fence())
+    session = tmp_path / "session"
+    proc: subprocess.Popen | None = None
+    try:
+        sitl.start()
+        assert sitl.kraken is not None
+        # lob starts at once and waits, as on a field, until the vehicle is armed and airborne.
+        proc = subprocess.Popen(
+            [
+                LOB_CLI,
+                "live",
+                "--scenario",
+                str(SCENARIO),
+                "--bearings",
+                f"kraken:http://127.0.0.1:{sitl.kraken.port}",
+                "--mavlink",
+                f"tcp:127.0.0.1:{sitl.lob_port}",
+                "--vehicle",
+                vehicle,
+                "--out",
+                str(session),
+                "--format",
+                "json",
+                "--poll-ms",
+                "20",
+                "--airborne-alt-m",
+                "30",
+                "--max-bearing-age-s",
+                "20",
+                "--max-duration-s",
+                str(SITL_WALL_LIMIT_S - 20),
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        if not sitl.airborne.wait(timeout=SITL_WALL_LIMIT_S / 2):
+            pytest.fail(f"the harness could not fly SITL: {sitl.pilot_error or 'not airborne in time'}\n{sitl.log_tail()}")
+        try:
+            out, err = proc.communicate(timeout=SITL_WALL_LIMIT_S)
+        except subprocess.TimeoutExpired:
+            os.kill(proc.pid, signal.SIGKILL)
+            out, err = proc.communicate()
+            pytest.fail(f"lob-cli live did not end within {SITL_WALL_LIMIT_S} s\n{err[-3000:]}")
+        assert proc.returncode == 0, f"exit {proc.returncode}\n{err[-4000:]}\nSITL: {sitl.statustext[-10:]}"
+        report = json.loads(out)
+        final = report["final"]
+        miss = haversine_m(tuple(final["estimate_latlon"]), sitl.emitter_latlon)
+        assert final["semi_major"] <= 10.0
+        assert miss <= 10.0, f"miss {miss:.1f} m"
+        assert point_in_polygon(
+            (sitl.emitter_latlon[1], sitl.emitter_latlon[0]), [(lon, lat) for lat, lon in final["region_latlon"]]
+        )
+        assert sitl.breaches == 0 and sitl.fence_breach_count == 0
+        # lob never arms or takes off; it handed over in LOITER.
+        sent = [row.split(",")[3] for row in (session / "commands.csv").read_text().splitlines()[1:]]
+        assert not any(m in ("MAV_CMD_COMPONENT_ARM_DISARM", "MAV_CMD_NAV_TAKEOFF") for m in sent)
+        until = time.monotonic() + 5.0
+        while sitl.mode != sitl.kind["modes"]["LOITER"] and time.monotonic() < until:
+            time.sleep(0.1)
+        assert sitl.mode == sitl.kind["modes"]["LOITER"], f"mode {sitl.mode} after the handover"
+        print(
+            f"\nSITL {vehicle} wind {wind} m/s: LOBs to goal {len(report['rows'])} (simulator 20), "
+            f"miss {miss:.2f} m, semi-major {final['semi_major']:.2f} m"
+        )
+    finally:
+        if proc is not None and proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=10)
+        sitl.close()
