@@ -1,14 +1,15 @@
 """Latency of the live loop through the fake peer (not a test: BENCHMARKS.md, "Live loop").
 
-One `lob-cli live` mission per vehicle against peer.py's fake ArduPilot and fake KrakenSDR
-(no wind). ArduPlane only: its course is one MAV_CMD_GUIDED_CHANGE_HEADING per plan, while
-copter and PX4 setpoints are also re-sent on a timer, so a setpoint after a bearing is not
-necessarily the one it caused. From the session files: for each new receiver line (`receiver.log`, its wall time
-when lob read it) the first course command sent after it (`commands.csv`, its wall time
-after the send), and lob-cli's CPU time (user + system, getrusage of the child) per
-placed bearing. Prints p50/p99 and the load average.
+One `lob-cli live` mission per vehicle against peer.py's fake autopilot and fake KrakenSDR
+(no wind). The command a bearing causes: ArduPlane's MAV_CMD_GUIDED_CHANGE_HEADING (one per
+plan); for ArduCopter and PX4 the SET_POSITION_TARGET_GLOBAL_INT that carries the newly
+planned course (`commands.csv` marks it `(new course)`; the timer's repeats are `(resent)`
+and are not counted). From the session files: for each new receiver line (`receiver.log`,
+its wall time when lob read it) the first such command sent after it (`commands.csv`, its
+wall time after the send), and lob-cli's CPU time (user + system, getrusage of the child)
+per placed bearing. Prints p50/p99 and the load average.
 
-    LOB_CLI=target/release/lob-cli .venv/bin/python tests/live/bench_latency.py [plane]
+    LOB_CLI=target/release/lob-cli .venv/bin/python tests/live/bench_latency.py [plane] [copter] [px4]
 """
 
 from __future__ import annotations
@@ -50,7 +51,8 @@ def one(vehicle: str) -> tuple[list[float], float, int]:
         sent: list[float] = []
         with (r.session / "commands.csv").open() as f:
             for row in csv.DictReader(f):
-                if row["direction"] == "sent" and row["message"] in COURSE_COMMANDS:
+                new_setpoint = row["message"] == "SET_POSITION_TARGET_GLOBAL_INT" and "(new course)" in row["detail"]
+                if row["direction"] == "sent" and (row["message"] in COURSE_COMMANDS or new_setpoint):
                     sent.append(float(row["wall_unix_s"]))
         if not sent:
             names = {row["message"] for row in csv.DictReader((r.session / "commands.csv").open())}

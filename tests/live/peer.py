@@ -142,6 +142,8 @@ class Script:
     first_bearing_s: float = 10.0
     #: Stop serving bearings this long after GUIDED (a receiver gap).
     bearings_stop_after_guided_s: float | None = None
+    #: No bearings between these simulated times (a receiver gap that ends).
+    bearings_pause_s: tuple[float, float] | None = None
     #: Stamp bearings with the host's wall clock instead of the autopilot's (a wrong clock).
     stamp_with_host_clock: bool = False
     #: Added to the receiver's stamps (a receiver clock offset lob is told about).
@@ -517,6 +519,8 @@ class FakeAutopilot:
         k = round((self.t - s.first_bearing_s) / s.bearing_period_s)
         at = s.first_bearing_s + k * s.bearing_period_s
         if abs(self.t - at) > s.dt_s / 2:
+            return False
+        if s.bearings_pause_s is not None and s.bearings_pause_s[0] <= self.t < s.bearings_pause_s[1]:
             return False
         if s.bearings_stop_after_guided_s is not None and self.guided_entered_s is not None:
             if self.t > self.guided_entered_s + s.bearings_stop_after_guided_s:

@@ -240,6 +240,19 @@ def test_a_bearing_gap_loiters(tmp_path: Path) -> None:
         assert r.ap.mode_name() == "LOITER"
 
 
+def test_guidance_resumes_when_the_bearings_come_back_after_a_gap(tmp_path: Path) -> None:
+    # No bearing from 60 s to 130 s of the autopilot's clock: after the 30 s gap lob
+    # commands LOITER, and the first bearing after the pause takes GUIDED again.
+    script = Script(vehicle="plane", bearings_pause_s=(55.0, 130.0))
+    with Run(tmp_path, script) as r:
+        code, out, err = r.wait()
+        check_mission(r, code, out, err)
+        assert "bearing gap: no bearing for" in err and "bearings again: resuming guidance" in err
+        by_lob = [m for _, m in r.ap.mode_log if m.endswith("by lob")]
+        assert by_lob[:3] == ["GUIDED by lob", "LOITER by lob", "GUIDED by lob"], r.ap.mode_log
+        assert r.ap.commands_after_pilot == 0
+
+
 def test_bearings_on_the_wrong_clock_are_rejected_with_their_reason(tmp_path: Path) -> None:
     # The receiver stamps with the host's clock; the autopilot's clock is years behind.
     script = Script(vehicle="plane", stamp_with_host_clock=True)

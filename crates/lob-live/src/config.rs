@@ -67,6 +67,9 @@ pub struct LiveConfig {
     pub limits: PlacementLimits,
     /// No placed bearing for this long of the autopilot's clock while guiding → loiter, s.
     pub bearing_gap_s: f64,
+    /// After a bearing gap, how long (autopilot clock) lob holds LOITER for the next
+    /// bearing, which resumes the guidance; none by then → a safe stop, s.
+    pub bearing_hold_s: f64,
     /// No MAVLink message for this long (wall clock) → link lost, s.
     pub link_timeout: Duration,
     /// Waiting for an acknowledgement (wall clock) before a retry; three tries.
@@ -107,6 +110,7 @@ impl LiveConfig {
             handover: Handover::Loiter,
             limits: PlacementLimits::default(),
             bearing_gap_s: 3.0 * dt,
+            bearing_hold_s: 120.0,
             link_timeout: Duration::from_secs(3),
             ack_timeout: Duration::from_millis(1500),
             airborne_alt_m: 5.0,

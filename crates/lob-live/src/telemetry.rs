@@ -299,7 +299,7 @@ pub fn align_log(
     limits: &PlacementLimits,
 ) -> Result<AlignedLog, &'static str> {
     if log.format != LogFormat::Kraken {
-        return Err("--telemetry applies to KrakenSDR logs (their DoA is relative to the vehicle); a generic log's bearings are azimuths already");
+        return Err("the telemetry applies to KrakenSDR logs (their DoA is relative to the vehicle); a generic log's bearings are azimuths already");
     }
     let limits = PlacementLimits {
         max_age_s: f64::INFINITY,

@@ -10,6 +10,7 @@ mod geo;
 mod region;
 mod replay;
 mod scenario;
+mod telemetry;
 mod track;
 
 use pyo3::prelude::*;

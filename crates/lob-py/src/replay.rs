@@ -17,7 +17,12 @@ use crate::errors::{guard, input_error, with_attrs, InternalError, LogFileError}
 
 /// The keys of `options` that are not replay options but say how a log is read (and the
 /// error-model file of a calibrated replay).
-const READ_KEYS: [&str; 3] = ["columns", "strict_columns", "error_model"];
+const READ_KEYS: [&str; 4] = [
+    "columns",
+    "strict_columns",
+    "error_model",
+    crate::telemetry::TELEMETRY_KEY,
+];
 
 fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Option<T>> {
     match d.get_item(key)? {
@@ -151,6 +156,7 @@ pub fn replay_path(
     let log = py
         .detach(|| guard(|| Ok(lob_io::log::load_with(std::path::Path::new(path), &read))))?
         .map_err(log_error)?;
+    let log = crate::telemetry::placed_in_telemetry(py, log, options)?;
     run(py, path, log, &o, error_model(options)?.as_ref())
 }
 
@@ -189,6 +195,7 @@ pub fn replay_table(
         .map(|c| c.iter().map(cell).collect::<PyResult<Vec<_>>>())
         .collect::<PyResult<Vec<_>>>()?;
     let log = lob_io::log::from_table(name, &headers, &cells, &read).map_err(log_error)?;
+    let log = crate::telemetry::placed_in_telemetry(py, log, options)?;
     run(py, name, log, &o, error_model(options)?.as_ref())
 }
 

@@ -80,6 +80,10 @@ pub struct LiveArgs {
     /// No bearing for this long (autopilot clock) while guiding → LOITER, s (default 3·Δt).
     #[arg(long)]
     pub bearing_gap_s: Option<f64>,
+    /// After a bearing gap, hold LOITER this long (autopilot clock) for the next bearing,
+    /// which resumes the guidance; none by then → safe stop (exit 9), s.
+    #[arg(long, default_value_t = 120.0)]
+    pub bearing_hold_s: f64,
     /// No MAVLink message for this long → link lost, s.
     #[arg(long, default_value_t = 3.0)]
     pub link_timeout_s: f64,
@@ -138,6 +142,7 @@ pub fn config(a: &LiveArgs) -> Result<LiveConfig, CliError> {
     if let Some(g) = a.bearing_gap_s {
         c.bearing_gap_s = g;
     }
+    c.bearing_hold_s = duration("bearing-hold-s", a.bearing_hold_s)?.as_secs_f64();
     c.link_timeout = duration("link-timeout-s", a.link_timeout_s)?;
     c.airborne_alt_m = a.airborne_alt_m;
     c.system_id = a.system_id;

@@ -14,7 +14,8 @@
 //! 4. Guiding: each placed bearing plans the next course from the tracks
 //!    (`Planner::plan_tracks`, as the simulator) and sends it ([`crate::guidance`]).
 //! 5. Safety: the pilot's mode change ends the guidance at once; no bearing for
-//!    `bearing_gap_s` of the autopilot's clock → LOITER; no message for `link_timeout` →
+//!    `bearing_gap_s` of the autopilot's clock → LOITER, and the next bearing within
+//!    `bearing_hold_s` resumes the guidance; no message for `link_timeout` →
 //!    link lost; a refused or unacknowledged command → LOITER (a safe stop); at the goal
 //!    the handover (LOITER, RTL or none); Ctrl-C stops commanding and hands over.
 //!
@@ -71,6 +72,9 @@ enum Phase {
     WaitAirborne,
     WaitGuided,
     Guiding,
+    /// After a bearing gap: in LOITER, lob's mode, until a bearing resumes the guidance or
+    /// `bearing_hold_s` passes.
+    HoldingForBearings,
 }
 
 /// The mission: kinematics, planner and zones from the scenario.
@@ -140,6 +144,8 @@ struct Loop<'c> {
     last_setpoint_wall: Instant,
     guiding_since_boot_s: f64,
     last_placed_boot_s: f64,
+    hold_since_boot_s: f64,
+    hold_reason: String,
     // Result.
     result: LiveResult,
     started: Instant,
@@ -256,6 +262,8 @@ pub fn run(cfg: &LiveConfig) -> Result<LiveResult, LiveError> {
         last_setpoint_wall: Instant::now(),
         guiding_since_boot_s: 0.0,
         last_placed_boot_s: f64::NEG_INFINITY,
+        hold_since_boot_s: 0.0,
+        hold_reason: String::new(),
         result: LiveResult {
             outcome: LiveOutcome::Interrupted,
             report: None,

@@ -2,6 +2,7 @@
 //! over (fence, then GUIDED), guiding, and every way it ends — the pilot's mode change,
 //! the bearing gap, a refused command, link loss, the goal and its handover.
 
+use super::steering::SetpointCause;
 use super::*;
 
 impl Loop<'_> {
@@ -33,17 +34,102 @@ impl Loop<'_> {
             self.event("waiting for the pilot to select GUIDED");
             return Ok(());
         }
+        self.select_guided()?;
+        self.start_guiding();
+        Ok(())
+    }
+
+    /// Commands GUIDED (PX4: OFFBOARD, after the setpoint stream it needs).
+    fn select_guided(&mut self) -> Result<(), String> {
         if self.cfg.autopilot == Autopilot::Px4 {
             // PX4 accepts OFFBOARD only while setpoints already stream.
             self.course_deg = self.current_course();
             for _ in 0..5 {
-                self.send_setpoint();
+                self.send_setpoint(SetpointCause::BeforeOffboard);
                 std::thread::sleep(Duration::from_millis(20));
             }
         }
-        self.set_mode(Mode::Guided)?;
-        self.start_guiding();
-        Ok(())
+        self.set_mode(Mode::Guided)
+    }
+
+    /// The bearing gap: LOITER, then wait up to `bearing_hold_s` of the autopilot's clock
+    /// for a bearing to resume the guidance (see [`Phase::HoldingForBearings`]).
+    fn hold_for_bearings(&mut self, reason: String) -> Option<LiveOutcome> {
+        let text = format!(
+            "bearing gap: {reason}; commanding LOITER, guidance resumes with the next bearing within {} s",
+            self.cfg.bearing_hold_s
+        );
+        self.event(&text);
+        self.course_deg = None;
+        if !self.cfg.dry_run {
+            if let Err(e) = self.set_mode(Mode::Loiter) {
+                return Some(self.failed(e));
+            }
+        }
+        self.phase = Phase::HoldingForBearings;
+        self.hold_since_boot_s = self.boot_s().unwrap_or(0.0);
+        self.hold_reason = reason;
+        None
+    }
+
+    /// Holding in LOITER for bearings: a placed bearing resumes the guidance (GUIDED again;
+    /// with `--wait-for-guided` the pilot selects it); none within `bearing_hold_s` is a
+    /// safe stop (the vehicle stays in LOITER).
+    fn holding_for_bearings(&mut self) -> Option<LiveOutcome> {
+        if self.last_placed_boot_s > self.hold_since_boot_s {
+            if self.cfg.wait_for_guided && !self.cfg.dry_run {
+                self.event("bearings again: waiting for the pilot to select GUIDED");
+                self.phase = Phase::WaitGuided;
+                return None;
+            }
+            self.event("bearings again: resuming guidance");
+            if !self.cfg.dry_run {
+                if let Err(e) = self.select_guided() {
+                    return Some(self.failed(e));
+                }
+            }
+            let guided = self.commanded_mode;
+            self.start_guiding();
+            self.commanded_mode = guided;
+            return None;
+        }
+        let now = self.boot_s()?;
+        let held = now - self.hold_since_boot_s;
+        (held > self.cfg.bearing_hold_s).then(|| {
+            let text = format!(
+                "no bearing in {held:.1} s of LOITER (limit {} s): lob stops; the vehicle stays in LOITER",
+                self.cfg.bearing_hold_s
+            );
+            self.event(&text);
+            LiveOutcome::SafeStop {
+                reason: format!("{}, and none in {held:.1} s of LOITER", self.hold_reason),
+            }
+        })
+    }
+
+    /// Mode ownership: once the autopilot showed lob's mode, any other is the pilot's.
+    fn mode_ownership(&mut self) -> Option<LiveOutcome> {
+        if self.cfg.dry_run {
+            return None;
+        }
+        let (Some(now), Some(mine)) = (self.custom_mode, self.commanded_mode) else {
+            return None;
+        };
+        if self.mode_confirmed && now != mine {
+            let mode = self.cfg.autopilot.mode_name(now);
+            let text = format!("the pilot selected {mode}: lob's guidance ends now");
+            self.course_deg = None;
+            self.event(&text);
+            return Some(LiveOutcome::PilotTookOver { mode });
+        }
+        if !self.mode_confirmed && self.mode_commanded_at.elapsed() > Duration::from_secs(5) {
+            return Some(
+                self.safe_stop(
+                    "the autopilot acknowledged the mode but never showed it".to_string(),
+                ),
+            );
+        }
+        None
     }
 
     pub(super) fn start_guiding(&mut self) {
@@ -212,29 +298,15 @@ impl Loop<'_> {
                     self.start_guiding();
                 }
             }
+            Phase::HoldingForBearings => {
+                if let Some(o) = self.mode_ownership() {
+                    return Some(o);
+                }
+                return self.holding_for_bearings();
+            }
             Phase::Guiding => {
-                // Mode ownership: once the autopilot showed lob's mode, any other is the pilot's.
-                if !self.cfg.dry_run {
-                    if let (Some(now), Some(mine)) = (self.custom_mode, self.commanded_mode) {
-                        if self.mode_confirmed && now != mine {
-                            let mode = self.cfg.autopilot.mode_name(now);
-                            let text =
-                                format!("the pilot selected {mode}: lob's guidance ends now");
-                            self.course_deg = None;
-                            self.event(&text);
-                            return Some(LiveOutcome::PilotTookOver { mode });
-                        }
-                        if !self.mode_confirmed
-                            && self.mode_commanded_at.elapsed() > Duration::from_secs(5)
-                        {
-                            return Some(
-                                self.safe_stop(
-                                    "the autopilot acknowledged the mode but never showed it"
-                                        .to_string(),
-                                ),
-                            );
-                        }
-                    }
+                if let Some(o) = self.mode_ownership() {
+                    return Some(o);
                 }
                 if self.goal_reached() {
                     self.event("goal reached");
@@ -253,10 +325,10 @@ impl Loop<'_> {
                 if let Some(now) = self.boot_s() {
                     let since = now - self.last_placed_boot_s.max(self.guiding_since_boot_s);
                     if since > self.cfg.bearing_gap_s {
-                        return Some(self.safe_stop(format!(
+                        return self.hold_for_bearings(format!(
                             "no bearing for {since:.1} s of the autopilot's clock (limit {} s)",
                             self.cfg.bearing_gap_s
-                        )));
+                        ));
                     }
                     if self.cfg.autopilot.streams_setpoints()
                         && !self.cfg.dry_run
@@ -264,7 +336,7 @@ impl Loop<'_> {
                         && (now - self.last_setpoint_boot_s >= guidance::RESEND_PERIOD_S
                             || self.last_setpoint_wall.elapsed() >= Duration::from_millis(400))
                     {
-                        self.send_setpoint();
+                        self.send_setpoint(SetpointCause::Resent);
                     }
                 }
             }

@@ -3,6 +3,28 @@
 
 use super::*;
 
+/// Why a setpoint is sent (logged in `commands.csv`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum SetpointCause {
+    /// A newly planned course (after a bearing, or when guidance starts).
+    NewCourse,
+    /// The last course again, on the resend timer (ArduCopter drops a velocity target
+    /// after 3 s; PX4 leaves offboard without a stream).
+    Resent,
+    /// The stream PX4 needs before it accepts OFFBOARD.
+    BeforeOffboard,
+}
+
+impl SetpointCause {
+    fn word(self) -> &'static str {
+        match self {
+            SetpointCause::NewCourse => "new course",
+            SetpointCause::Resent => "resent",
+            SetpointCause::BeforeOffboard => "before OFFBOARD",
+        }
+    }
+}
+
 impl Loop<'_> {
     /// The vehicle's state in the local frame: position and course (math convention).
     pub(super) fn agent_state(&self) -> Option<AgentState> {
@@ -98,11 +120,13 @@ impl Loop<'_> {
                     self.fail = Some(e);
                 }
             }
-            GuidanceMessage::VelocityYaw { .. } => self.send_setpoint(),
+            GuidanceMessage::VelocityYaw { .. } => self.send_setpoint(SetpointCause::NewCourse),
         }
     }
 
-    pub(super) fn send_setpoint(&mut self) {
+    /// Sends the current course as a setpoint; `commands.csv` says whether it carries a new
+    /// course (`new course`) or repeats the last one on the resend timer (`resent`).
+    pub(super) fn send_setpoint(&mut self, cause: SetpointCause) {
         let Some(course) = self.course_deg else {
             return;
         };
@@ -123,7 +147,7 @@ impl Loop<'_> {
                 self.last_setpoint_wall = Instant::now();
                 self.log_sent(
                     "SET_POSITION_TARGET_GLOBAL_INT",
-                    &format!("course {course:.2}°"),
+                    &format!("course {course:.2}° ({})", cause.word()),
                 );
             }
             Err(e) => self.fail = Some(e),

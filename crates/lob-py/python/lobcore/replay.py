@@ -91,6 +91,7 @@ def replay(
     name: str | None = None,
     device_sigma_deg: float | None = None,
     error_model: str | os.PathLike[str] | None = None,
+    telemetry: str | os.PathLike[str] | None = None,
 ) -> ReplayResult:
     """Localize the emitter(s) of a recorded log; every row gets a status.
 
@@ -111,6 +112,11 @@ def replay(
     ``error_model`` an error-model file of :func:`lobcore.calibrate` (bearings corrected by its
     bias, the ellipse with its σ, ε its ε(confidence) unless given, and a ``credible_region``
     per target; docs/confidence.md).
+
+    ``telemetry`` is the flight's MAVLink telemetry log (``.tlog``) for a KrakenSDR log, as
+    ``lob-cli replay --telemetry``: each row takes the autopilot's position and heading
+    (ATTITUDE yaw) at its time and its bearing becomes the relative DoA plus that yaw; rows
+    that cannot be placed are named in a ``UserWarning`` (docs/live.md).
 
     Raises :class:`InputError` for an option out of range and :class:`LogFileError` for a
     log that cannot be read (with ``row``, ``line``, ``column``).
@@ -137,6 +143,7 @@ def replay(
         strict_columns=strict_columns,
         device_sigma_deg=device_sigma_deg,
         error_model=os.fspath(error_model) if error_model is not None else None,
+        telemetry=os.fspath(telemetry) if telemetry is not None else None,
     )
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)
