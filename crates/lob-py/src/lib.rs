@@ -11,6 +11,7 @@ mod region;
 mod replay;
 mod report;
 mod scenario;
+mod telemetry;
 mod track;
 
 use pyo3::prelude::*;

@@ -111,6 +111,7 @@ def replay(
     *,
     name: str | None = None,
     error_model: str | os.PathLike[str] | None = None,
+    telemetry: str | os.PathLike[str] | None = None,
     **keywords: Unpack[FileReplayKeywords],
 ) -> ReplayResult:
     """Localize the emitter(s) of a recorded log; every row gets a status.
@@ -134,12 +135,19 @@ def replay(
     bias, the ellipse with its σ, ε its ε(confidence) unless given, and a ``credible_region``
     per target; docs/confidence.md).
 
+    ``telemetry`` is the flight's MAVLink telemetry log (``.tlog``) for a KrakenSDR log, as
+    ``lob-cli replay --telemetry``: each row takes the autopilot's position and heading
+    (ATTITUDE yaw) at its time and its bearing becomes the relative DoA plus that yaw; rows
+    that cannot be placed are named in a ``UserWarning`` (docs/live.md).
+
     Raises :class:`InputError` for an option out of range and :class:`LogFileError` for a
     log that cannot be read (with ``row``, ``line``, ``column``).
     """
     options = _options("replay", _FILE_REPLAY_KEYWORDS, keywords)
     if error_model is not None:
         options["error_model"] = os.fspath(error_model)
+    if telemetry is not None:
+        options["telemetry"] = os.fspath(telemetry)
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)
         return replay_path(path, options)
