@@ -3,12 +3,11 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)] // test code
 
+use lob_core::geodesy::{GeoFrame, LatLon};
 use lob_io::{log, replay, ReplayOptions};
-use lob_scenario::geo::GeoFrame;
-use lob_scenario::LatLonDeg;
 
 fn frame() -> GeoFrame {
-    GeoFrame::new(LatLonDeg {
+    GeoFrame::new(LatLon {
         lat_deg: 47.0,
         lon_deg: 8.0,
     })
@@ -60,6 +59,7 @@ fn repeated_identical_bearings_get_a_verdict() {
         );
         assert!(
             t.estimator_status
+                .to_string()
                 .starts_with("unreliable: repeated_bearings"),
             "{stations}: {}",
             t.estimator_status
@@ -126,7 +126,7 @@ fn near_parallel_bearings_from_a_drive_east_get_a_verdict() {
     let t = &r.targets[0];
     assert!(t.confidence_ellipse.is_none(), "{:?}", t.confidence_ellipse);
     assert!(
-        t.estimator_status.starts_with("unreliable: "),
+        t.estimator_status.to_string().starts_with("unreliable: "),
         "{}",
         t.estimator_status
     );
@@ -152,7 +152,9 @@ fn an_estimate_outside_the_frame_gets_a_verdict() {
     let t = &r.targets[0];
     assert!(t.confidence_ellipse.is_none(), "{:?}", t.confidence_ellipse);
     assert!(
-        t.estimator_status.starts_with("unreliable: outside_frame"),
+        t.estimator_status
+            .to_string()
+            .starts_with("unreliable: outside_frame"),
         "{}",
         t.estimator_status
     );

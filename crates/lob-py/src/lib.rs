@@ -9,7 +9,9 @@ mod estimate;
 mod geo;
 mod region;
 mod replay;
+mod report;
 mod scenario;
+mod telemetry;
 mod track;
 
 use pyo3::prelude::*;

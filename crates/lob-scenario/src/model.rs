@@ -17,14 +17,9 @@ use serde::{Deserialize, Serialize};
 /// A point in the local frame, metres `[x, y]`.
 pub type Xy = [f64; 2];
 
-/// A geodetic position, degrees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct LatLonDeg {
-    /// Latitude, degrees.
-    pub lat_deg: f64,
-    /// Longitude, degrees.
-    pub lon_deg: f64,
-}
+/// A geodetic position, degrees: the core's [`lob_core::geodesy::LatLon`] under the name
+/// the scenario model has always used.
+pub use lob_core::geodesy::LatLon as LatLonDeg;
 
 /// The vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -422,10 +417,22 @@ pub struct Scenario {
     /// Sweep, if any.
     pub sweep: Option<Sweep>,
     /// Non-fatal remarks (e.g. ρ_d below the loop limit, SPEC §5.7).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::ScenarioWarning>,
 }
 
 impl Scenario {
+    /// Is there a remark of this kind?
+    #[must_use]
+    pub fn has_warning(&self, kind: crate::WarningKind) -> bool {
+        self.warnings.iter().any(|w| w.kind == kind)
+    }
+
+    /// The remarks' texts.
+    #[must_use]
+    pub fn warning_texts(&self) -> Vec<String> {
+        self.warnings.iter().map(ToString::to_string).collect()
+    }
+
     /// The loop limit r ≈ (V/ω_max)·ε of SPEC §5.7, m.
     pub fn loop_limit_m(&self) -> f64 {
         lob_core::kinematics::loop_limit_m(

@@ -53,11 +53,11 @@ use crate::estimate::Estimator;
 use crate::frame::{self, Point};
 pub use crate::integrity::Policy;
 use crate::kinematics::{Kinematics, Motion};
-pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 use crate::plan::{
-    CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner, PlannerSettings, Preset,
-    WindMode,
+    Acquisition, CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner,
+    PlannerSettings, Preset, WindMode,
 };
+pub use crate::plan::{BaselinePath, MultiTargetStrategy};
 
 use super::mission::{track_error, MAX_LOBS_PER_TARGET};
 use super::SimError;
@@ -325,6 +325,8 @@ pub struct PlannerConfig {
     pub guidance: Option<Guidance>,
     /// Override: the margin kept around the keep-out circles.
     pub keep_out_margin: Option<KeepOutMargin>,
+    /// Override: how the acquire phase flies (hold, or turn across the bearing).
+    pub acquisition: Option<Acquisition>,
     /// Where the planner's wind comes from (SPEC §5 item 6b). Default `estimated`. This
     /// says what the planner knows about the air, not how it plans: a forced preset keeps
     /// it ([`MissionConfig::with_forced_preset`]).
@@ -368,6 +370,9 @@ impl PlannerConfig {
         }
         if let Some(v) = self.keep_out_margin {
             s.keep_out_margin = v;
+        }
+        if let Some(v) = self.acquisition {
+            s.acquisition = v;
         }
         s
     }
