@@ -118,6 +118,8 @@ impl Scenario {
             estimator: pl.estimator,
             guidance: pl.guidance,
             keep_out_margin: pl.keep_out_margin,
+            keep_out: pl.keep_out,
+            min_range_m: pl.min_range_m,
             ..PlannerConfig::default()
         };
         let zones = ZoneConfig {

@@ -6,7 +6,9 @@
 pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
-pub use lob_core::plan::{CostKind, Guidance, KeepOutMargin, MultiTargetStrategy, Preset};
+pub use lob_core::plan::{
+    CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset,
+};
 pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
@@ -200,6 +202,12 @@ pub struct Planner {
     pub keep_out_margin: Option<KeepOutMargin>,
     /// Keep-out radius around estimated targets, m (0 = none).
     pub keep_out_m: f64,
+    /// Override of what the keep-out radius is kept from (estimates or regions).
+    #[serde(default)]
+    pub keep_out: Option<KeepOut>,
+    /// Override of the minimum range of the region keep-out, m.
+    #[serde(default)]
+    pub min_range_m: Option<f64>,
 }
 
 /// Stop rule (SPEC §5.7).

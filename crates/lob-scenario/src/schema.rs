@@ -223,6 +223,11 @@ pub struct PlannerFile {
     pub keep_out_margin_min_m: Option<Spanned<f64>>,
     /// Keep-out radius around each estimated target, m (0 = none).
     pub keep_out_m: Option<Spanned<f64>>,
+    /// What the keep-out radius is kept from: `estimate` or `region` (SPEC §5.6a).
+    pub keep_out: Option<Spanned<String>>,
+    /// `keep_out = "region"`: the emitter's least distance from the latest observation
+    /// point until the region is bounded, m (≥ 0).
+    pub min_range_m: Option<Spanned<f64>>,
     /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target).
     pub orbit_center: Option<Spanned<Pair>>,
     /// `circle` baseline: orbit radius, m (> 0; default: the start's distance from the

@@ -65,6 +65,7 @@ use crate::kinematics::AgentState;
 use crate::track::{LobOutcome, Observation, Track, TrackConfig, TrackError};
 
 use super::heading::MAX_PLAN_TARGETS;
+use super::region_keep_out::{region_keep_out, KeepOut, KeepOutPolygon};
 use super::target::PlanTarget;
 use super::zone_config::{ZoneConfig, MAX_POLYGONS};
 use super::{PlanError, PlanOutcome, Planner, Zones};
@@ -108,6 +109,8 @@ pub struct Guide<'z, const T: usize, const N: usize, const L: usize> {
     polygons: [&'z [Point]; MAX_POLYGONS],
     tracks: heapless::Vec<Track<N, L>, T>,
     centers: heapless::Vec<Point, MAX_PLAN_TARGETS>,
+    /// The targets' keep-out sets ([`KeepOut::Region`] with a keep-out radius only).
+    regions: heapless::Vec<KeepOutPolygon, T>,
 }
 
 impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
@@ -145,6 +148,7 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
             polygons: zones.polygon_slices(),
             tracks: heapless::Vec::new(),
             centers: heapless::Vec::new(),
+            regions: heapless::Vec::new(),
         }
     }
 
@@ -184,7 +188,8 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
     }
 
     /// Sense → track: add one LOB to target `target`'s track (SPEC §10) and move its
-    /// keep-out circle to the new estimate. Returns what happened to the LOB.
+    /// keep-out circle to the new estimate (with [`KeepOut::Region`], rebuild its keep-out
+    /// set). Returns what happened to the LOB.
     pub fn observe(&mut self, target: usize, obs: &Observation) -> Result<LobOutcome, GuideError> {
         let targets = self.tracks.len();
         let track = self
@@ -199,6 +204,16 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
                 pushed.is_ok(),
                 "at most MAX_PLAN_TARGETS tracks (checked in new)"
             );
+        }
+        let settings = self.planner.settings();
+        if settings.keep_out == KeepOut::Region && self.zones.keep_out_radius_m.is_some() {
+            self.regions.clear();
+            for t in &self.tracks {
+                if let Some(k) = region_keep_out(t, settings.min_range_m) {
+                    let pushed = self.regions.push(k);
+                    debug_assert!(pushed.is_ok(), "at most T tracks");
+                }
+            }
         }
         Ok(outcome)
     }
@@ -261,13 +276,34 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
         self.zones.zones(&self.centers, &self.polygons)
     }
 
+    /// The targets' keep-out sets now ([`KeepOut::Region`] with a keep-out radius; else
+    /// empty).
+    #[must_use]
+    pub fn keep_out_regions(&self) -> &[KeepOutPolygon] {
+        &self.regions
+    }
+
     /// The zones the planner plans with (SPEC §5.6): [`Guide::zones`] with the keep-out
     /// radius and margin of the preset's [`super::KeepOutMargin`], fed with the largest
     /// CRLB 1σ semi-major of the acquired tracks at their estimates (the circles follow
     /// the estimates, which move with every LOB; entries are still counted at the true
-    /// radius).
+    /// radius). With [`KeepOut::Region`] the keep-out sets are added
+    /// ([`Zones::keep_out_regions`], kept at the keep-out radius): the circles still guide
+    /// the orbit, and every flown step is checked against the regions too.
     #[must_use]
     pub fn planning_zones(&self) -> Zones<'_> {
+        let zones = self.estimate_planning_zones();
+        if self.regions.is_empty() {
+            return zones;
+        }
+        Zones {
+            keep_out_regions: &self.regions,
+            ..zones
+        }
+    }
+
+    /// [`Guide::planning_zones`] of the estimates alone.
+    fn estimate_planning_zones(&self) -> Zones<'_> {
         let margin = self.planner.settings().keep_out_margin;
         let mut uncertainty: f64 = 0.0;
         if margin.needs_uncertainty() {

@@ -8,6 +8,7 @@
 //! * [`Preset::Thesis`] — the thesis method, faithful to SPEC §5.10.
 //! * [`Preset::Default`] — lob's best planner under the same V, Δt, ω_max, ε and noise.
 
+use super::region_keep_out::{KeepOut, DEFAULT_MIN_RANGE_M};
 use super::{EllipseMethod, PlanError};
 use crate::estimate::Estimator;
 
@@ -420,6 +421,13 @@ pub struct PlannerSettings {
     pub guidance: Guidance,
     /// The extra radius kept around keep-out circles when planning.
     pub keep_out_margin: KeepOutMargin,
+    /// What the keep-out radius is kept from: the estimates or the regions (SPEC §5.6a,
+    /// [`super::region_keep_out`]).
+    pub keep_out: KeepOut,
+    /// With [`KeepOut::Region`]: until a region is bounded, the emitter is taken to be at
+    /// least this far from the latest observation point, metres (≥ 0; see
+    /// [`super::region_keep_out`]).
+    pub min_range_m: f64,
 }
 
 impl PlannerSettings {
@@ -444,11 +452,14 @@ impl PlannerSettings {
             keep_out_margin: KeepOutMargin::Fixed {
                 margin_m: DEFAULT_FIXED_MARGIN_M,
             },
+            keep_out: KeepOut::Estimate,
+            min_range_m: DEFAULT_MIN_RANGE_M,
         }
     }
 
     /// lob's default preset: eight-step lookahead over two-segment turn sequences scored by
-    /// the predicted CRLB semi-major at the PLE estimate, no filter.
+    /// the predicted CRLB semi-major at the PLE estimate, no filter; stand-off guidance;
+    /// the keep-out kept from the regions ([`KeepOut::Region`]).
     #[must_use]
     pub const fn lob_default() -> Self {
         PlannerSettings {
@@ -470,17 +481,35 @@ impl PlannerSettings {
                 factor: DEFAULT_UNCERTAINTY_FACTOR,
                 min_m: DEFAULT_UNCERTAINTY_MIN_M,
             },
+            keep_out: KeepOut::Region,
+            min_range_m: DEFAULT_MIN_RANGE_M,
         }
     }
 }
 
 impl PlannerSettings {
     /// Checks the parameters of the guidance and the keep-out margin
-    /// ([`Guidance::validate`], [`KeepOutMargin::validate`]). [`super::Planner::new`]
-    /// calls it and also checks the sampling and the horizon.
+    /// ([`Guidance::validate`], [`KeepOutMargin::validate`]) and the minimum range
+    /// (finite, ≥ 0). [`super::Planner::new`] calls it and also checks the sampling and
+    /// the horizon.
+    ///
+    /// ```
+    /// use lob_core::plan::PlannerSettings;
+    /// let mut s = PlannerSettings::lob_default();
+    /// assert!(s.validate().is_ok());
+    /// s.min_range_m = -1.0;
+    /// assert!(s.validate().is_err());
+    /// ```
     pub fn validate(&self) -> Result<(), PlanError> {
         self.guidance.validate()?;
-        self.keep_out_margin.validate()
+        self.keep_out_margin.validate()?;
+        if !(self.min_range_m.is_finite() && self.min_range_m >= 0.0) {
+            return Err(PlanError::InvalidParameter {
+                parameter: "min_range_m",
+                rule: "must be finite and ≥ 0",
+            });
+        }
+        Ok(())
     }
 }
 

@@ -135,6 +135,7 @@ impl ZoneConfig {
             polygons: &polygons[..self.polygon_obstacles.len()],
             fence: self.fence.as_ref().map(|f| f.as_slice()),
             keep_out_margin_m: 0.0,
+            keep_out_regions: &[],
         }
     }
 }

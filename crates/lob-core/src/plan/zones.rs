@@ -12,6 +12,8 @@ pub use crate::geometry::predicates::{point_in_polygon, segments_intersect};
 use crate::kinematics::StepPath;
 use crate::math;
 
+use super::region_keep_out::KeepOutPolygon;
+
 /// A circular zone (an obstacle of a scenario's `[zones]`, [`super::zone_config::CircleZone`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -37,6 +39,10 @@ pub struct Zones<'a> {
     pub keep_out_margin_m: f64,
     /// Current target estimates the keep-out circles are centred on.
     pub estimates: &'a [Point],
+    /// The targets' keep-out sets ([`super::KeepOut::Region`], SPEC §5.6a): a path closer
+    /// than the keep-out radius to any point of one is unsafe. Empty with
+    /// [`super::KeepOut::Estimate`].
+    pub keep_out_regions: &'a [KeepOutPolygon],
     /// Circular obstacles.
     pub circles: &'a [Circle],
     /// Polygonal obstacles (simple polygons, vertices in order).
@@ -69,7 +75,8 @@ impl<'a> Zones<'a> {
     /// Are there any zones at all?
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        (self.keep_out_radius_m.is_none() || self.estimates.is_empty())
+        (self.keep_out_radius_m.is_none()
+            || (self.estimates.is_empty() && self.keep_out_regions.is_empty()))
             && self.circles.is_empty()
             && self.polygons.is_empty()
             && self.fence.is_none()
@@ -83,6 +90,9 @@ impl<'a> Zones<'a> {
         if let Some(r) = self.keep_out_radius_m {
             for e in self.estimates {
                 c = c.min(path.distance_to(*e) - r);
+            }
+            for k in self.keep_out_regions {
+                c = c.min(polygon_clearance(path, k.vertices(), false) - r);
             }
         }
         for z in self.circles {

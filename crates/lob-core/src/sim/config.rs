@@ -315,6 +315,10 @@ pub struct PlannerConfig {
     pub guidance: Option<Guidance>,
     /// Override: the margin kept around the keep-out circles.
     pub keep_out_margin: Option<KeepOutMargin>,
+    /// Override: what the keep-out radius is kept from (estimates or regions).
+    pub keep_out: Option<crate::plan::KeepOut>,
+    /// Override: the minimum range of the region keep-out, metres.
+    pub min_range_m: Option<f64>,
 }
 
 impl PlannerConfig {
@@ -354,6 +358,12 @@ impl PlannerConfig {
         }
         if let Some(v) = self.keep_out_margin {
             s.keep_out_margin = v;
+        }
+        if let Some(v) = self.keep_out {
+            s.keep_out = v;
+        }
+        if let Some(v) = self.min_range_m {
+            s.min_range_m = v;
         }
         s
     }

@@ -55,6 +55,21 @@ impl Resolver<'_> {
             .horizon
             .as_ref()
             .map(|_| self.count_in(&p.horizon, 1, 8, "horizon"));
+        let keep_out = match &p.keep_out {
+            None => Some(None),
+            Some(_) => self
+                .choice(&p.keep_out, "", "keep_out", KeepOut::ALL)
+                .map(Some),
+        };
+        let min_range_m = p.min_range_m.as_ref().map(|_| {
+            self.num(
+                &p.min_range_m,
+                0.0,
+                "min_range_m",
+                |v| v >= 0.0,
+                "must be ≥ 0",
+            )
+        });
         let keep_out_m = self.num(
             &p.keep_out_m,
             d::KEEP_OUT_M,
@@ -75,6 +90,8 @@ impl Resolver<'_> {
             guidance: guidance?,
             keep_out_margin: keep_out_margin?,
             keep_out_m,
+            keep_out: keep_out?,
+            min_range_m,
         })
     }
 
