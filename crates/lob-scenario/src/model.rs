@@ -6,9 +6,7 @@
 pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
-pub use lob_core::plan::{
-    CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset,
-};
+pub use lob_core::plan::{CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset};
 pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 

@@ -157,6 +157,7 @@ pub fn run_rows(summaries: &[MissionSummary], value: Option<f64>) -> Vec<RunRow>
                 ellipse_contains_truth: s.targets.iter().all(|t| t.ellipse_contains_truth),
                 inconsistent_lobs: s.targets.iter().map(|t| t.inconsistent_lobs).sum(),
                 zone_entries: s.zone_entries,
+                truth_keep_out_entries: s.truth_keep_out_entries,
             }
         })
         .collect()
@@ -272,8 +273,8 @@ pub fn text(r: &MonteCarloReport) -> String {
     );
     let _ = writeln!(
         o,
-        "zone entries: {} (keep-out of the true target: {})",
-        st.zone_entries, st.truth_keep_out_entries
+        "zone entries: {} (keep-out of the true target: {} steps in {} of {} runs)",
+        st.zone_entries, st.truth_keep_out_entries, st.runs_with_truth_keep_out_entries, st.runs
     );
     let _ = writeln!(o, "wall time {:.2} s", r.wall_time_s);
     let peak = m

@@ -33,6 +33,8 @@ pub struct RunRow {
     pub inconsistent_lobs: u32,
     /// Steps whose path entered a zone.
     pub zone_entries: u32,
+    /// Steps whose path entered the keep-out circle around a true target.
+    pub truth_keep_out_entries: u32,
 }
 
 /// One value of a sweep, for the sweep plot.
@@ -73,6 +75,7 @@ pub fn runs_csv(rows: &[RunRow], param: Option<&str>) -> Result<String, csv::Err
         "ellipse_contains_truth",
         "inconsistent_lobs",
         "zone_entries",
+        "truth_keep_out_entries",
     ]);
     w.write_record(&head)?;
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
@@ -93,6 +96,7 @@ pub fn runs_csv(rows: &[RunRow], param: Option<&str>) -> Result<String, csv::Err
             r.ellipse_contains_truth.to_string(),
             r.inconsistent_lobs.to_string(),
             r.zone_entries.to_string(),
+            r.truth_keep_out_entries.to_string(),
         ]);
         w.write_record(&rec)?;
     }
@@ -429,6 +433,7 @@ mod tests {
             ellipse_contains_truth: false,
             inconsistent_lobs: 0,
             zone_entries: 0,
+            truth_keep_out_entries: 0,
         }
     }
 

@@ -288,16 +288,30 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
     /// CRLB 1σ semi-major of the acquired tracks at their estimates (the circles follow
     /// the estimates, which move with every LOB; entries are still counted at the true
     /// radius). With [`KeepOut::Region`] the keep-out sets are added
-    /// ([`Zones::keep_out_regions`], kept at the keep-out radius): the circles still guide
-    /// the orbit, and every flown step is checked against the regions too.
+    /// ([`Zones::keep_out_regions`], kept at the keep-out radius: every flown step is
+    /// checked against them), and the margin is at least the largest distance from an
+    /// acquired estimate to a vertex of its region, so the circle stand-off guidance
+    /// orbits contains the region grown by the radius.
     #[must_use]
     pub fn planning_zones(&self) -> Zones<'_> {
         let zones = self.estimate_planning_zones();
         if self.regions.is_empty() {
             return zones;
         }
+        // The circle stand-off guidance orbits (and the optimizer keeps out of) holds the
+        // region grown by the radius: the margin is at least the largest distance from an
+        // acquired estimate to a vertex of its bounded region.
+        let mut extent: f64 = 0.0;
+        for t in self.tracks.iter().filter(|t| t.region().is_bounded()) {
+            if let Some(c) = t.keep_out_center() {
+                for v in t.region().vertices() {
+                    extent = extent.max((v - c).norm());
+                }
+            }
+        }
         Zones {
             keep_out_regions: &self.regions,
+            keep_out_margin_m: zones.keep_out_margin_m.max(extent),
             ..zones
         }
     }

@@ -225,6 +225,9 @@ mod tests {
         });
         let k = KeepOutPolygon::of_points(pts);
         assert_eq!(k.vertices().len(), 4);
-        assert!(k.vertices().iter().all(|v| v.x.abs() >= 0.99 && v.y.abs() >= 0.99));
+        assert!(k
+            .vertices()
+            .iter()
+            .all(|v| v.x.abs() >= 0.99 && v.y.abs() >= 0.99));
     }
 }

@@ -129,6 +129,9 @@ pub struct MonteCarloStats {
     /// target.
     #[cfg_attr(feature = "serde", serde(default))]
     pub truth_keep_out_entries: u32,
+    /// Runs with at least one step entering the keep-out circle around a true target.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub runs_with_truth_keep_out_entries: u32,
 }
 
 /// An order-independent Monte Carlo aggregate.
@@ -191,6 +194,7 @@ impl MonteCarlo {
             stopped_at_limit: count(|r| r.stopped_at_limit),
             zone_entries: runs.iter().map(|r| r.zone_entries).sum(),
             truth_keep_out_entries: runs.iter().map(|r| r.truth_keep_out_entries).sum(),
+            runs_with_truth_keep_out_entries: count(|r| r.truth_keep_out_entries > 0),
         }
     }
 }
@@ -325,5 +329,40 @@ mod tests {
         assert!(s.measurements.histogram.is_empty());
         assert_eq!(s.miss_distance, MissStats::default());
         assert_eq!(s.coverage, 0.0);
+    }
+}
+
+/// The region keep-out (SPEC §5.6a) on seeded runs of the reference scenarios with a
+/// keep-out: with bounded noise (uniform on [0°, 1°), inside ε = 3°) the region holds the
+/// emitter, so no flown step may enter the keep-out circle around the truth.
+#[cfg(test)]
+mod region_keep_out_tests {
+    use super::*;
+    use crate::plan::{KeepOut, Preset};
+    use crate::sim::config::NoiseModel;
+
+    fn check(config: &MissionConfig) {
+        assert_eq!(config.resolved_planner(None).keep_out, KeepOut::Region);
+        let eps = config.sensor.epsilon_deg;
+        assert!(matches!(
+            config.sensor.noise,
+            NoiseModel::Uniform { low_deg, high_deg } if low_deg >= -eps && high_deg <= eps
+        ));
+        let mc = run_monte_carlo(config, 1..=12, 1).unwrap();
+        for r in mc.runs() {
+            assert!(r.reached_goal, "seed {}", r.seed);
+            assert_eq!(r.truth_keep_out_entries, 0, "seed {}", r.seed);
+            assert_eq!(r.zone_entries, 0, "seed {}", r.seed);
+        }
+    }
+
+    #[test]
+    fn no_truth_keep_out_entry_on_nofly() {
+        check(&MissionConfig::thesis_nofly(Preset::Default));
+    }
+
+    #[test]
+    fn no_truth_keep_out_entry_on_obstacles() {
+        check(&MissionConfig::thesis_obstacles(Preset::Default));
     }
 }
