@@ -6,21 +6,20 @@
 pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
-pub use lob_core::plan::{CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset};
+pub use lob_core::plan::{
+    CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
+};
+/// `[environment]`: the simulated wind (SPEC §5 item 6b), the core's own configuration.
+pub use lob_core::sim::EnvironmentConfig as Environment;
 pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
 /// A point in the local frame, metres `[x, y]`.
 pub type Xy = [f64; 2];
 
-/// A geodetic position, degrees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct LatLonDeg {
-    /// Latitude, degrees.
-    pub lat_deg: f64,
-    /// Longitude, degrees.
-    pub lon_deg: f64,
-}
+/// A geodetic position, degrees: the core's [`lob_core::geodesy::LatLon`] under the name
+/// the scenario model has always used.
+pub use lob_core::geodesy::LatLon as LatLonDeg;
 
 /// The vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -114,6 +113,9 @@ pub struct Vehicle {
     /// UTC start as Unix seconds; `None`: the nominal start
     /// ([`crate::defaults::NOMINAL_START_UNIX_S`]).
     pub start_unix_s: Option<f64>,
+    /// Autopilot heading lag τ, s (0: none).
+    #[serde(default)]
+    pub heading_lag_s: f64,
 }
 
 /// The direction finder.
@@ -206,6 +208,9 @@ pub struct Planner {
     /// Override of the minimum range of the region keep-out, m.
     #[serde(default)]
     pub min_range_m: Option<f64>,
+    /// Where the planner's wind comes from.
+    #[serde(default)]
+    pub wind: WindMode,
 }
 
 /// Stop rule (SPEC §5.7).
@@ -392,6 +397,9 @@ pub struct Scenario {
     pub agent: Agent,
     /// Autopilot the missions are written for.
     pub vehicle: Vehicle,
+    /// The simulated wind.
+    #[serde(default)]
+    pub environment: Environment,
     /// Sensor.
     pub sensor: Sensor,
     /// Truth targets (at least one).
@@ -415,10 +423,22 @@ pub struct Scenario {
     /// Sweep, if any.
     pub sweep: Option<Sweep>,
     /// Non-fatal remarks (e.g. ρ_d below the loop limit, SPEC §5.7).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::ScenarioWarning>,
 }
 
 impl Scenario {
+    /// Is there a remark of this kind?
+    #[must_use]
+    pub fn has_warning(&self, kind: crate::WarningKind) -> bool {
+        self.warnings.iter().any(|w| w.kind == kind)
+    }
+
+    /// The remarks' texts.
+    #[must_use]
+    pub fn warning_texts(&self) -> Vec<String> {
+        self.warnings.iter().map(ToString::to_string).collect()
+    }
+
     /// The loop limit r ≈ (V/ω_max)·ε of SPEC §5.7, m.
     pub fn loop_limit_m(&self) -> f64 {
         lob_core::kinematics::loop_limit_m(

@@ -70,6 +70,7 @@ impl Resolver<'_> {
                 "must be ≥ 0",
             )
         });
+        let wind = self.choice(&p.wind, WindMode::default().name(), "wind", WindMode::ALL);
         let keep_out_m = self.num(
             &p.keep_out_m,
             d::KEEP_OUT_M,
@@ -92,6 +93,7 @@ impl Resolver<'_> {
             keep_out_m,
             keep_out: keep_out?,
             min_range_m,
+            wind: wind?,
         })
     }
 
