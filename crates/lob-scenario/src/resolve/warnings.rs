@@ -22,11 +22,11 @@ pub enum WarningKind {
 /// `warnings` are a list of strings in JSON and in Python).
 ///
 /// ```
-/// let s = lob_scenario::parse_str(
-///     "[goal]\nsemi_major_m = 0.5\n[[targets]]\nposition = [0.0, 500.0]\n",
-///     "inline.toml",
-/// ).unwrap();
-/// assert!(s.has_warning(lob_scenario::WarningKind::BelowLoopLimit));
+/// use lob_scenario::{ScenarioWarning, WarningKind};
+/// let w: ScenarioWarning = serde_json::from_str("\"a remark\"").unwrap();
+/// assert_eq!(w.kind, WarningKind::Recorded);
+/// assert_eq!(w.to_string(), "a remark");
+/// assert_eq!(serde_json::to_string(&w).unwrap(), "\"a remark\"");
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(into = "String", from = "String")]
