@@ -33,10 +33,15 @@ def percentile(xs: list[float], q: float) -> float:
     return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
 
 
+#: The peer's clock speed-up per vehicle: PX4 leaves OFFBOARD after 1 s of its clock without
+#: a setpoint (COM_OF_LOSS_T), 50 ms of wall time at 20× — too tight for a loaded machine.
+SPEEDUP = {"plane": 20.0, "copter": 20.0, "px4": 10.0}
+
+
 def one(vehicle: str) -> tuple[list[float], float, int]:
     with tempfile.TemporaryDirectory() as d:
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        with Run(Path(d), Script(vehicle=vehicle)) as r:
+        with Run(Path(d), Script(vehicle=vehicle, speedup=SPEEDUP[vehicle])) as r:
             code, _out, err = r.wait()
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         assert code == 0, err[-2000:]
@@ -58,6 +63,9 @@ def one(vehicle: str) -> tuple[list[float], float, int]:
             names = {row["message"] for row in csv.DictReader((r.session / "commands.csv").open())}
             raise SystemExit(f"{vehicle}: no course command in commands.csv (messages: {sorted(names)})")
         placed = sum(1 for _ in (r.session / "bearings.csv").open()) - 1
+        # Only bearings that arrive while lob guides: the first command after a bearing that
+        # came before the take-over (fence upload, mode change) is not that bearing's.
+        arrivals = [a for a in arrivals if a > sent[0]]
         latencies: list[float] = []
         for i, a in enumerate(arrivals):
             nxt = arrivals[i + 1] if i + 1 < len(arrivals) else float("inf")

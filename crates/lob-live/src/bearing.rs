@@ -16,6 +16,7 @@
 //!   its `SYSTEM_TIME`); `bearing_deg` is clockwise, from the nose (`airframe`) or from
 //!   true north (`north`).
 
+use lob_core::vocabulary::Named;
 use lob_io::log::kraken;
 
 /// What a bearing is measured from.
@@ -27,6 +28,18 @@ pub enum Reference {
     Airframe,
     /// Clockwise from true north (an azimuth already).
     North,
+}
+
+/// The names of the generic line's `reference` field (its serde names).
+impl Named for Reference {
+    const CONCEPT: &'static str = "bearing reference";
+    const ALL: &'static [Self] = &[Reference::Airframe, Reference::North];
+    fn name(&self) -> &'static str {
+        match self {
+            Reference::Airframe => "airframe",
+            Reference::North => "north",
+        }
+    }
 }
 
 /// One bearing as the receiver reported it.
@@ -108,12 +121,28 @@ struct GenericJson {
 }
 
 fn reference(s: &str) -> Result<Reference, String> {
-    match s.trim() {
-        "airframe" => Ok(Reference::Airframe),
-        "north" => Ok(Reference::North),
-        other => Err(format!(
-            "reference `{other}` is neither `airframe` nor `north`"
-        )),
+    let s = s.trim();
+    Reference::from_name(s).ok_or_else(|| {
+        let names: Vec<String> = Reference::names().map(|n| format!("`{n}`")).collect();
+        format!(
+            "reference `{s}` is not a {} (one of {})",
+            Reference::CONCEPT,
+            names.join(", ")
+        )
+    })
+}
+
+/// The confidence on KrakenSDR's scale, 0 to [`kraken::MAX_CONFIDENCE`] (the range the
+/// KrakenSDR line reader checks).
+fn confidence_in_range(c: f64) -> Result<f64, String> {
+    let c = finite("confidence", c)?;
+    if (0.0..=kraken::MAX_CONFIDENCE).contains(&c) {
+        Ok(c)
+    } else {
+        Err(format!(
+            "confidence {c} is outside [0, {}] (KrakenSDR's scale)",
+            kraken::MAX_CONFIDENCE
+        ))
     }
 }
 
@@ -185,7 +214,7 @@ pub fn parse_generic(line: &str) -> Result<Option<ReceivedBearing>, String> {
         time_unix_s: finite("time_s", time_s)?,
         bearing_deg: finite("bearing_deg", bearing_deg)?.rem_euclid(360.0),
         reference,
-        confidence: confidence.map(|c| finite("confidence", c)).transpose()?,
+        confidence: confidence.map(confidence_in_range).transpose()?,
         target,
         receiver_latlon: None,
         receiver_course_deg: None,
@@ -253,5 +282,40 @@ mod tests {
             .unwrap_err()
             .contains("JSON"));
         assert!(parse_generic("nan,2,north").unwrap_err().contains("finite"));
+        let e = parse_generic("1,2,up").unwrap_err();
+        assert!(e.contains("`airframe`, `north`"), "{e}");
+    }
+
+    #[test]
+    fn a_generic_confidence_is_range_checked_like_krakensdrs() {
+        assert_eq!(
+            parse_generic("1,2,north,0").unwrap().unwrap().confidence,
+            Some(0.0)
+        );
+        assert_eq!(
+            parse_generic("1,2,north,100").unwrap().unwrap().confidence,
+            Some(100.0)
+        );
+        for bad in ["1,2,north,-1", "1,2,north,100.5", "1,2,north,1e9"] {
+            let e = parse_generic(bad).unwrap_err();
+            assert!(
+                e.contains("confidence") && e.contains("[0, 100]"),
+                "{bad}: {e}"
+            );
+        }
+        let e = parse_generic(
+            r#"{"time_s": 1, "bearing_deg": 2, "reference": "north", "confidence": 101}"#,
+        )
+        .unwrap_err();
+        assert!(e.contains("outside [0, 100]"), "{e}");
+    }
+
+    #[test]
+    fn the_reference_names_are_its_serde_names() {
+        for r in Reference::ALL {
+            let json = serde_json::to_string(r).unwrap();
+            assert_eq!(json, format!("\"{}\"", r.name()));
+            assert_eq!(Reference::from_name(r.name()), Some(*r));
+        }
     }
 }
