@@ -29,7 +29,7 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
     )?;
     set("origin", a.origin.as_deref().map(OptionValue::from))?;
     set("allow_far_origin", Some(a.allow_far_origin.into()))?;
-    set("policy", Some(a.policy.as_str().into()))?;
+    set("policy", Some(policy(a).into()))?;
     set("max_drops", num(a.max_drops.map(f64::from)))?;
     set("inflate_factor", num(a.inflate_factor))?;
     set("inflate_max_deg", num(a.inflate_max_deg))?;
@@ -46,10 +46,21 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
     Ok(b.build()?)
 }
 
+/// The integrity policy of the flags: `--policy`, or the deprecated `--on-inconsistent`.
+fn policy(a: &ReplayArgs) -> &str {
+    a.on_inconsistent.as_deref().unwrap_or(&a.policy)
+}
+
+/// The warning for a deprecated spelling among the flags, if any.
+pub fn deprecation_warning(a: &ReplayArgs) -> Option<&'static str> {
+    a.on_inconsistent
+        .as_ref()
+        .map(|_| "`--on-inconsistent` is deprecated: use `--policy` (the same values)")
+}
+
 /// How the log's header is read (`--column NAME=HEADER`, `--strict-columns`).
-pub fn read_options(a: &ReplayArgs) -> Result<ReadOptions, CliError> {
-    let columns = a
-        .columns
+pub fn read_options(columns: &[String], strict_columns: bool) -> Result<ReadOptions, CliError> {
+    let columns = columns
         .iter()
         .map(|c| {
             c.split_once('=')
@@ -60,8 +71,21 @@ pub fn read_options(a: &ReplayArgs) -> Result<ReadOptions, CliError> {
         .collect::<Result<Vec<_>, _>>()?;
     Ok(ReadOptions {
         columns,
-        strict_columns: a.strict_columns,
+        strict_columns,
     })
+}
+
+/// The log at `path`, its header read with `--column NAME=HEADER` mappings and
+/// `--strict-columns`: the one log reader of `replay` and `calibrate`.
+pub fn read_log(
+    path: &std::path::Path,
+    columns: &[String],
+    strict_columns: bool,
+) -> Result<lob_io::log::Log, CliError> {
+    Ok(lob_io::log::load_with(
+        path,
+        &read_options(columns, strict_columns)?,
+    )?)
 }
 
 fn write_outputs(
@@ -114,8 +138,11 @@ fn with_telemetry(
 
 /// The command.
 pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
+    if let Some(w) = deprecation_warning(a) {
+        crate::console::errln(&format!("warning: {w}"));
+    }
     let options = options(a)?;
-    let log = lob_io::log::load_with(&a.log, &read_options(a)?)?;
+    let log = read_log(&a.log, &a.columns, a.strict_columns)?;
     let name = a.log.display().to_string();
     let log = match &a.telemetry {
         Some(path) => with_telemetry(&log, path)?,
