@@ -418,8 +418,8 @@ impl Kinematics {
     /// pieces whose slack covers the curve between its points and the drift margin. A
     /// straight step in wind without a margin stays an exact segment.
     fn curved_step(&self, state: &AgentState, turn: f64) -> StepPath {
-        let straight = self.heading_lag_s == 0.0
-            && (self.motion == Motion::Chord || math::abs(turn) < 1e-9);
+        let straight =
+            self.heading_lag_s == 0.0 && (self.motion == Motion::Chord || math::abs(turn) < 1e-9);
         if straight && self.drift_margin_m == 0.0 {
             return StepPath::Segment {
                 start: state.position,
@@ -613,7 +613,10 @@ impl StepPath {
     pub fn distance_to(&self, q: Point) -> f64 {
         match *self {
             StepPath::Segment { start, end } => segment_distance(start, end, q),
-            StepPath::Curve { ref points, slack_m } => {
+            StepPath::Curve {
+                ref points,
+                slack_m,
+            } => {
                 let mut d = f64::INFINITY;
                 for pair in points.windows(2) {
                     let e = segment_distance(pair[0], pair[1], q);
@@ -758,7 +761,10 @@ mod tests {
             let k = kin(motion).with_wind(Point::new(0.0, -5.0), 0.0).unwrap();
             let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
             let n = k.step(&s, 0.0);
-            assert!((n.position - Point::new(160.0, -50.0)).norm() < 1e-9, "{motion:?}");
+            assert!(
+                (n.position - Point::new(160.0, -50.0)).norm() < 1e-9,
+                "{motion:?}"
+            );
             assert_eq!(n.heading, Angle::ZERO);
         }
     }
@@ -785,10 +791,17 @@ mod tests {
         // ω τ = 6°: 24° at 3°/s (8 s), then 6°·(1 − e^(−1)) in the last 2 s.
         let expected = 24.0 + 6.0 * (1.0 - (-1.0f64).exp());
         let n = k.step(&s, turn);
-        assert!((n.heading.deg() - expected).abs() < 1e-9, "{}", n.heading.deg());
+        assert!(
+            (n.heading.deg() - expected).abs() < 1e-9,
+            "{}",
+            n.heading.deg()
+        );
         // A small command is followed exponentially: 2°·(1 − e^(−5)).
         let small = k.step(&s, 2f64.to_radians()).heading.deg();
-        assert!((small - 2.0 * (1.0 - (-5.0f64).exp())).abs() < 1e-9, "{small}");
+        assert!(
+            (small - 2.0 * (1.0 - (-5.0f64).exp())).abs() < 1e-9,
+            "{small}"
+        );
         // The path bends less than the lag-free chord (which turns at once) and the
         // step's length is V·Δt along the curve (≥ the straight end distance).
         let chord = kin(Motion::Chord).step(&s, turn).position;
@@ -817,7 +830,10 @@ mod tests {
             let turn = rng.uniform_range(-0.52, 0.52);
             let path = k.flown_step(&s, turn);
             assert!(matches!(path, StepPath::Curve { .. }));
-            let q = Point::new(rng.uniform_range(-300.0, 400.0), rng.uniform_range(-300.0, 400.0));
+            let q = Point::new(
+                rng.uniform_range(-300.0, 400.0),
+                rng.uniform_range(-300.0, 400.0),
+            );
             let exact = (0..=4000)
                 .map(|i| {
                     let u = f64::from(i) / 4000.0;
@@ -834,7 +850,9 @@ mod tests {
 
     #[test]
     fn a_drift_margin_is_kept_as_clearance() {
-        let k = kin(Motion::Chord).with_wind(Point::new(0.0, 4.0), 7.5).unwrap();
+        let k = kin(Motion::Chord)
+            .with_wind(Point::new(0.0, 4.0), 7.5)
+            .unwrap();
         let s = AgentState::new(Point::new(0.0, 0.0), Angle::ZERO);
         let path = k.flown_step(&s, 0.0);
         // The straight path ends at (160, 40); a point 20 m beside it is 12.5 m clear.

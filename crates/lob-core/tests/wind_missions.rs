@@ -91,5 +91,8 @@ fn the_wind_aware_planner_beats_ignoring_the_wind() {
     let ignored = total(&c);
     c.planner.wind = WindMode::Estimated;
     let estimated = total(&c);
-    assert!(estimated < ignored, "estimated {estimated} vs ignored {ignored}");
+    assert!(
+        estimated < ignored,
+        "estimated {estimated} vs ignored {ignored}"
+    );
 }

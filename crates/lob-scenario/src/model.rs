@@ -9,9 +9,9 @@ pub use lob_core::kinematics::Motion;
 pub use lob_core::plan::{
     CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
 };
+pub use lob_core::sim::config::NoiseModel;
 /// `[environment]`: the simulated wind (SPEC §5 item 6b), the core's own configuration.
 pub use lob_core::sim::EnvironmentConfig as Environment;
-pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
 /// A point in the local frame, metres `[x, y]`.

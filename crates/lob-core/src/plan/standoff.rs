@@ -137,8 +137,14 @@ pub fn stand_off_turn(
             let course = math::atan2(track.y, track.x);
             let (_, ground) = super::wind::heading_for_course(course, v, w);
             let step = ground.max(0.0) * kinematics.dt_s();
-            let chord =
-                orbit_direction_rad(state.position, course, center, radius_m, hard_radius_m, step);
+            let chord = orbit_direction_rad(
+                state.position,
+                course,
+                center,
+                radius_m,
+                hard_radius_m,
+                step,
+            );
             let (heading, _) = super::wind::heading_for_course(chord, v, w);
             kinematics.clamp_turn(wrap(heading - psi))
         }

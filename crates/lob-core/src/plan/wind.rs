@@ -344,12 +344,21 @@ mod tests {
         assert!(est.estimate().is_none());
         est.clear();
         for d in [1.0, -2.0, 1.5] {
-            est.observe(Point::new(160.0 + d, 80.0 - d), Point::new(160.0, 0.0), 10.0, 2.0)
-                .unwrap();
+            est.observe(
+                Point::new(160.0 + d, 80.0 - d),
+                Point::new(160.0, 0.0),
+                10.0,
+                2.0,
+            )
+            .unwrap();
         }
         let e = est.estimate().unwrap();
         assert!((e.velocity_mps() - Point::new(0.0167, 7.9833)).norm() < 1e-3);
-        assert!(e.sigma_mps() > 0.1 && e.sigma_mps() < 0.5, "{}", e.sigma_mps());
+        assert!(
+            e.sigma_mps() > 0.1 && e.sigma_mps() < 0.5,
+            "{}",
+            e.sigma_mps()
+        );
     }
 
     #[test]

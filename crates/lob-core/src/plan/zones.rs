@@ -274,6 +274,62 @@ mod tests {
     }
 
     #[test]
+    fn a_step_is_kept_the_radius_from_every_point_of_a_keep_out_region() {
+        use crate::angle::HalfWidth;
+        use crate::geometry::SearchArea;
+        use crate::plan::region_keep_out::region_keep_out;
+        use crate::track::{Observation, Track, TrackConfig};
+        let mut t: Track<32, 64> = Track::new(
+            &SearchArea::square(Point::zeros(), 10_000.0),
+            TrackConfig::default(),
+        )
+        .unwrap();
+        let eps = HalfWidth::from_deg(3.0).unwrap();
+        for (i, p) in [Point::new(-2000.0, 0.0), Point::new(0.0, -2000.0)]
+            .into_iter()
+            .enumerate()
+        {
+            let obs = Observation::new(i as u32, p, Angle::of_vector(-p.x, -p.y), eps);
+            let _ = t.add(&obs).unwrap();
+        }
+        let k = [region_keep_out(&t, 1000.0).unwrap()];
+        let z = Zones {
+            keep_out_radius_m: Some(300.0),
+            keep_out_regions: &k,
+            ..Zones::default()
+        };
+        assert!(!z.is_empty());
+        // A step 200 m beside the region's far corner is unsafe; one 400 m off is clear,
+        // by the distance to the region less the radius.
+        let far = k[0]
+            .vertices()
+            .iter()
+            .copied()
+            .fold(
+                Point::zeros(),
+                |a, v| if v.norm() > a.norm() { v } else { a },
+            );
+        let dir = far.normalize();
+        for (offset, safe) in [(200.0, false), (400.0, true)] {
+            let p = far + dir * offset;
+            let path = StepPath::Segment {
+                start: p,
+                end: p + Point::new(-dir.y, dir.x) * 10.0,
+            };
+            assert_eq!(z.clearance_m(&path) > 0.0, safe, "{offset}");
+        }
+        // The estimate alone (no region) does not see it.
+        let e = [Point::zeros()];
+        let est = Zones {
+            keep_out_radius_m: Some(300.0),
+            estimates: &e,
+            ..Zones::default()
+        };
+        let p = far + dir * 200.0;
+        assert!(est.clearance_m(&StepPath::Segment { start: p, end: p }) > 0.0);
+    }
+
+    #[test]
     fn arc_bulging_into_a_circle_is_caught() {
         // An arc turning left bulges left of its chord; a zone just left of the chord's
         // middle is missed by the chord but hit by the arc.

@@ -47,6 +47,7 @@
 //! baseline path and its orbit radius are properties of the scenario and live outside
 //! [`PlannerConfig`], so a preset can never drop one.
 
+pub use super::wind::EnvironmentConfig;
 use crate::angle::HalfWidth;
 use crate::estimate::Estimator;
 use crate::frame::{self, Point};
@@ -57,7 +58,6 @@ use crate::plan::{
     PlannerSettings, Preset, WindMode,
 };
 pub use crate::plan::{BaselinePath, MultiTargetStrategy};
-pub use super::wind::EnvironmentConfig;
 
 use super::mission::{track_error, MAX_LOBS_PER_TARGET};
 use super::SimError;

@@ -623,7 +623,8 @@ impl<'a, const T: usize> Mission<'a, T> {
                 .with_wind(wind_mps, 0.0)
                 .map_err(SimError::Kinematics)?;
             let flown = truth.flown_step(&self.state, outcome.turn_rad);
-            air_m = Some(setup.kin.step(&self.state, outcome.turn_rad).position - self.state.position);
+            air_m =
+                Some(setup.kin.step(&self.state, outcome.turn_rad).position - self.state.position);
             self.state = truth.step(&self.state, outcome.turn_rad);
             flown
         };

@@ -75,9 +75,8 @@ impl Resolver<'_> {
 #[cfg(test)]
 mod tests {
     fn parse(extra: &str) -> Result<crate::Scenario, String> {
-        let text = format!(
-            "[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nxy = [0.0, 0.0]\n{extra}"
-        );
+        let text =
+            format!("[agent]\nstart = [-2000.0, -2000.0]\n[[targets]]\nxy = [0.0, 0.0]\n{extra}");
         crate::parse_str("wind.toml", &text).map_err(|e| format!("{e:?}"))
     }
 
@@ -106,10 +105,22 @@ mod tests {
     #[test]
     fn out_of_range_values_are_errors_at_their_line_and_column() {
         for (extra, key, line) in [
-            ("[environment]\nwind_speed_mps = 16.0\n", "wind_speed_mps", 6),
-            ("[environment]\nwind_speed_mps = -1.0\n", "wind_speed_mps", 6),
+            (
+                "[environment]\nwind_speed_mps = 16.0\n",
+                "wind_speed_mps",
+                6,
+            ),
+            (
+                "[environment]\nwind_speed_mps = -1.0\n",
+                "wind_speed_mps",
+                6,
+            ),
             ("[environment]\nwind_from_deg = 400.0\n", "wind_from_deg", 6),
-            ("[environment]\ngust_sigma_mps = 1.0\n", "gust_time_constant_s", 6),
+            (
+                "[environment]\ngust_sigma_mps = 1.0\n",
+                "gust_time_constant_s",
+                6,
+            ),
             ("[vehicle]\nheading_lag_s = -0.5\n", "heading_lag_s", 6),
             ("[planner]\nwind = \"guessed\"\n", "wind", 6),
         ] {
