@@ -61,9 +61,12 @@ fn thesis_sample_fixed_seed() {
 
 #[test]
 fn zones_are_never_entered_and_the_goal_is_reached() {
+    // The `default` preset keeps the keep-out radius from the whole region (SPEC §5.6a),
+    // which holds it off the long early region: 78 LOBs on seed 1 (53 with the keep-out
+    // around the estimate alone).
     for (config, expected) in [
-        (MissionConfig::thesis_nofly(Preset::Default), 53),
-        (MissionConfig::thesis_obstacles(Preset::Default), 53),
+        (MissionConfig::thesis_nofly(Preset::Default), 78),
+        (MissionConfig::thesis_obstacles(Preset::Default), 78),
     ] {
         let s = run(&config, 1);
         assert_eq!(s.zone_entries, 0);
