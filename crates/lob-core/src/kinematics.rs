@@ -107,7 +107,7 @@ pub struct Kinematics {
 }
 
 /// Pieces of the polyline of a curved step ([`StepPath::Curve`]).
-pub const CURVE_PIECES: usize = 16;
+pub const CURVE_PIECES: usize = 8;
 
 impl Kinematics {
     /// Kinematics from V (m/s), Δt (s), ω_max (rad/s) and the motion model.
@@ -842,7 +842,7 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             let bound = path.distance_to(q);
             assert!(bound <= exact + 1e-9, "{bound} > {exact}");
-            assert!(bound > exact - 2.0, "{bound} much below {exact}");
+            assert!(bound > exact - 3.0, "{bound} much below {exact}");
             let end = still.point_along(&s, turn, 1.0) + w * 10.0;
             assert!((path.end() - end).norm() < 1e-9);
         }
