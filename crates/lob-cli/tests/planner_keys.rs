@@ -1,7 +1,8 @@
-//! The `[planner]` keep-out margin key end to end: `lob-cli montecarlo` on `thesis-nofly`
-//! with the `default` preset and k = 2 enters the keep-out of the true target less often
-//! than with the preset's k = 0.5 (docs/planner.md, "What it costs"), and `--preset` drops
-//! the key.
+//! The `[planner]` keep-out keys end to end: `lob-cli montecarlo` on `thesis-nofly` with
+//! the `default` preset and the keep-out around the estimate, k = 2 enters the keep-out of
+//! the true target less often than the preset's k = 0.5 (docs/planner.md, "What it
+//! costs"); the preset's keep-out around the region enters it never; `--preset` drops the
+//! keys.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod support;
@@ -55,8 +56,22 @@ fn truth_entries(v: &Value) -> u64 {
 #[test]
 fn a_larger_keep_out_margin_k_enters_the_true_keep_out_less_often() {
     let dir = tempfile::tempdir().unwrap();
-    let k05 = nofly_with(dir.path(), "k05.toml", "keep_out_margin_k = 0.5\n");
-    let k2 = nofly_with(dir.path(), "k2.toml", "keep_out_margin_k = 2.0\n");
+    let estimate = "keep_out = \"estimate\"\n";
+    let k05 = nofly_with(
+        dir.path(),
+        "k05.toml",
+        &format!("{estimate}keep_out_margin_k = 0.5\n"),
+    );
+    let k2 = nofly_with(
+        dir.path(),
+        "k2.toml",
+        &format!("{estimate}keep_out_margin_k = 2.0\n"),
+    );
+    let region = nofly_with(
+        dir.path(),
+        "region.toml",
+        "keep_out = \"region\"\nmin_range_m = 1000.0\n",
+    );
     let a = montecarlo(&k05, &[]);
     let b = montecarlo(&k2, &[]);
     assert_eq!(a["runs"], 20);
@@ -68,7 +83,14 @@ fn a_larger_keep_out_margin_k_enters_the_true_keep_out_less_often() {
         truth_entries(&b),
         truth_entries(&a)
     );
-    // k = 0.5 is the preset's own value, and `--preset default` drops the key: both are the
-    // plain `default` preset.
-    assert_eq!(a, montecarlo(&k2, &["--preset", "default"]));
+    // The preset's own keep-out: around the region, with a 1 km minimum range.
+    let r = montecarlo(&region, &[]);
+    assert_eq!(
+        (r["reached"].as_u64(), truth_entries(&r)),
+        (Some(20), 0),
+        "{r}"
+    );
+    assert_eq!(r["zone_entries"], 0, "{r}");
+    // `--preset default` drops `keep_out` and `keep_out_margin_k`: the plain preset.
+    assert_eq!(r, montecarlo(&k2, &["--preset", "default"]));
 }
