@@ -167,7 +167,7 @@ fn run(fixes: &[Fix], reflected: bool) -> Results {
                     }
                     Err(v) => {
                         t.verdicts += 1;
-                        *t.statuses.entry(v.status()).or_default() += 1;
+                        *t.statuses.entry(v.status().name()).or_default() += 1;
                     }
                 }
             }
