@@ -1,14 +1,15 @@
 """Latency of the live loop through the fake peer (not a test: BENCHMARKS.md, "Live loop").
 
-One `lob-cli live` mission per vehicle against peer.py's fake ArduPilot and fake KrakenSDR
-(no wind). ArduPlane only: its course is one MAV_CMD_GUIDED_CHANGE_HEADING per plan, while
-copter and PX4 setpoints are also re-sent on a timer, so a setpoint after a bearing is not
-necessarily the one it caused. From the session files: for each new receiver line (`receiver.log`, its wall time
-when lob read it) the first course command sent after it (`commands.csv`, its wall time
-after the send), and lob-cli's CPU time (user + system, getrusage of the child) per
-placed bearing. Prints p50/p99 and the load average.
+One `lob-cli live` mission per vehicle against peer.py's fake autopilot and fake KrakenSDR
+(no wind). The command a bearing causes: ArduPlane's MAV_CMD_GUIDED_CHANGE_HEADING (one per
+plan); for ArduCopter and PX4 the SET_POSITION_TARGET_GLOBAL_INT that carries the newly
+planned course (`commands.csv` marks it `(new course)`; the timer's repeats are `(resent)`
+and are not counted). From the session files: for each new receiver line (`receiver.log`,
+its wall time when lob read it) the first such command sent after it (`commands.csv`, its
+wall time after the send), and lob-cli's CPU time (user + system, getrusage of the child)
+per placed bearing. Prints p50/p99 and the load average.
 
-    LOB_CLI=target/release/lob-cli .venv/bin/python tests/live/bench_latency.py [plane]
+    LOB_CLI=target/release/lob-cli .venv/bin/python tests/live/bench_latency.py [plane] [copter] [px4]
 """
 
 from __future__ import annotations
@@ -32,10 +33,15 @@ def percentile(xs: list[float], q: float) -> float:
     return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
 
 
+#: The peer's clock speed-up per vehicle: PX4 leaves OFFBOARD after 1 s of its clock without
+#: a setpoint (COM_OF_LOSS_T), 50 ms of wall time at 20× — too tight for a loaded machine.
+SPEEDUP = {"plane": 20.0, "copter": 20.0, "px4": 10.0}
+
+
 def one(vehicle: str) -> tuple[list[float], float, int]:
     with tempfile.TemporaryDirectory() as d:
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        with Run(Path(d), Script(vehicle=vehicle)) as r:
+        with Run(Path(d), Script(vehicle=vehicle, speedup=SPEEDUP[vehicle])) as r:
             code, _out, err = r.wait()
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         assert code == 0, err[-2000:]
@@ -50,12 +56,16 @@ def one(vehicle: str) -> tuple[list[float], float, int]:
         sent: list[float] = []
         with (r.session / "commands.csv").open() as f:
             for row in csv.DictReader(f):
-                if row["direction"] == "sent" and row["message"] in COURSE_COMMANDS:
+                new_setpoint = row["message"] == "SET_POSITION_TARGET_GLOBAL_INT" and "(new course)" in row["detail"]
+                if row["direction"] == "sent" and (row["message"] in COURSE_COMMANDS or new_setpoint):
                     sent.append(float(row["wall_unix_s"]))
         if not sent:
             names = {row["message"] for row in csv.DictReader((r.session / "commands.csv").open())}
             raise SystemExit(f"{vehicle}: no course command in commands.csv (messages: {sorted(names)})")
         placed = sum(1 for _ in (r.session / "bearings.csv").open()) - 1
+        # Only bearings that arrive while lob guides: the first command after a bearing that
+        # came before the take-over (fence upload, mode change) is not that bearing's.
+        arrivals = [a for a in arrivals if a > sent[0]]
         latencies: list[float] = []
         for i, a in enumerate(arrivals):
             nxt = arrivals[i + 1] if i + 1 < len(arrivals) else float("inf")

@@ -6,8 +6,12 @@
 pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
-pub use lob_core::plan::{CostKind, Guidance, KeepOutMargin, MultiTargetStrategy, Preset};
+pub use lob_core::plan::{
+    CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
+};
 pub use lob_core::sim::config::NoiseModel;
+/// `[environment]`: the simulated wind (SPEC §5 item 6b), the core's own configuration.
+pub use lob_core::sim::EnvironmentConfig as Environment;
 use serde::{Deserialize, Serialize};
 
 /// A point in the local frame, metres `[x, y]`.
@@ -109,6 +113,9 @@ pub struct Vehicle {
     /// UTC start as Unix seconds; `None`: the nominal start
     /// ([`crate::defaults::NOMINAL_START_UNIX_S`]).
     pub start_unix_s: Option<f64>,
+    /// Autopilot heading lag τ, s (0: none).
+    #[serde(default)]
+    pub heading_lag_s: f64,
 }
 
 /// The direction finder.
@@ -195,6 +202,15 @@ pub struct Planner {
     pub keep_out_margin: Option<KeepOutMargin>,
     /// Keep-out radius around estimated targets, m (0 = none).
     pub keep_out_m: f64,
+    /// Override of what the keep-out radius is kept from (estimates or regions).
+    #[serde(default)]
+    pub keep_out: Option<KeepOut>,
+    /// Override of the minimum range of the region keep-out, m.
+    #[serde(default)]
+    pub min_range_m: Option<f64>,
+    /// Where the planner's wind comes from.
+    #[serde(default)]
+    pub wind: WindMode,
 }
 
 /// Stop rule (SPEC §5.7).
@@ -381,6 +397,9 @@ pub struct Scenario {
     pub agent: Agent,
     /// Autopilot the missions are written for.
     pub vehicle: Vehicle,
+    /// The simulated wind.
+    #[serde(default)]
+    pub environment: Environment,
     /// Sensor.
     pub sensor: Sensor,
     /// Truth targets (at least one).
