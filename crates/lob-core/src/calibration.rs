@@ -8,13 +8,22 @@
 //!   f(e) = Σₖ φ((e − μ + 360k)/σ)/σ;
 //! * `wrapped_normal_uniform` — with probability 1 − w the wrapped normal, with probability w
 //!   a reflection or an interferer: uniform on the circle,
-//!   f(e) = (1 − w)·WN(e; μ, σ) + w/360.
+//!   f(e) = (1 − w)·WN(e; μ, σ) + w/360;
+//! * `wrapped_normal_fix_offset`, `wrapped_normal_uniform_fix_offset` — the same per-bearing
+//!   error plus an offset δ ~ N(0, τ²) shared by the bearings of one fix (a random effect: one
+//!   session, one operator, one antenna pointing habit), so the errors of a fix are
+//!   correlated: eᵢ = δ + xᵢ, xᵢ independent with the density above. The joint density of a
+//!   fix's errors is ∫ Πᵢ f(eᵢ − δ) φ(δ/τ)/τ dδ, integrated by a fixed trapezoid rule
+//!   ([`OffsetQuadrature`]); one bearing alone has the wrapped normal of σ' = √(σ² + τ²)
+//!   (plus the same tail).
 //!
-//! The model answers the density, the distribution function and quantiles of the error,
+//! The model answers the density, the distribution function and quantiles of one bearing's
+//! error,
 //! the probability that a wedge of half-width ε around the bias-corrected bearing holds the
 //! truth ([`ErrorModel::hold_probability`]), the ε that makes it hold with a chosen
-//! probability ([`ErrorModel::epsilon_deg`]), and the log-posterior of an emitter position
-//! given a list of LOBs under a flat prior ([`ln_likelihood_at`]), which is what a credible
+//! probability ([`ErrorModel::epsilon_deg`]), the joint density of the errors of one fix
+//! ([`ErrorModel::ln_fix_likelihood`]) and the log-posterior of an emitter position given
+//! the LOBs of one fix under a flat prior ([`ln_likelihood_at`]), which is what a credible
 //! region is made of. Fitting a model to calibration data needs `std` and lives in
 //! `lob_io::calibration`; everything here is `no_std` and allocation-free, for the live loop
 //! and the firmware.
@@ -35,8 +44,22 @@ use crate::frame::Point;
 use crate::lob::Lob;
 use crate::math;
 
-/// The version of the error-model file format this build reads and writes.
-pub const ERROR_MODEL_VERSION: u32 = 1;
+/// The version of the error-model file format this build writes (version 2 added the
+/// fix-offset kinds and `fix_offset_sigma_deg`).
+pub const ERROR_MODEL_VERSION: u32 = 2;
+
+/// The oldest error-model file version this build reads (a version-1 file is a model without
+/// a fix offset: `fix_offset_sigma_deg` = 0).
+pub const OLDEST_ERROR_MODEL_VERSION: u32 = 1;
+
+/// The largest per-fix offset σ (τ) a model may state, degrees.
+pub const MAX_FIX_OFFSET_SIGMA_DEG: f64 = 45.0;
+
+/// The most nodes of the offset quadrature ([`OffsetQuadrature`]): bounded work per fix.
+pub const MAX_OFFSET_NODES: usize = 63;
+
+/// The offset quadrature spans ±this many τ (the prior mass beyond is 2·10⁻⁹).
+pub const OFFSET_SPAN_SIGMAS: f64 = 6.0;
 
 /// The smallest core σ a model may state, degrees: bearings are recorded to whole degrees at
 /// best, whose rounding alone has σ = 1/√12 ≈ 0.29°.
@@ -50,7 +73,8 @@ pub const MAX_OUTLIER_FRACTION: f64 = 0.5;
 
 /// The shape of the error distribution.
 ///
-/// Names (serde): `"wrapped_normal"`, `"wrapped_normal_uniform"`.
+/// Names (serde): `"wrapped_normal"`, `"wrapped_normal_uniform"`,
+/// `"wrapped_normal_fix_offset"`, `"wrapped_normal_uniform_fix_offset"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -60,13 +84,21 @@ pub enum ErrorModelKind {
     WrappedNormal,
     /// A wrapped normal with a uniform component of weight w (3 parameters).
     WrappedNormalUniform,
+    /// A wrapped normal per bearing plus an offset N(0, τ²) shared by a fix's bearings
+    /// (3 parameters).
+    WrappedNormalFixOffset,
+    /// A wrapped normal with a uniform tail per bearing plus an offset N(0, τ²) shared by a
+    /// fix's bearings (4 parameters).
+    WrappedNormalUniformFixOffset,
 }
 
 impl ErrorModelKind {
     /// Every kind, in order of complexity.
-    pub const ALL: [ErrorModelKind; 2] = [
+    pub const ALL: [ErrorModelKind; 4] = [
         ErrorModelKind::WrappedNormal,
         ErrorModelKind::WrappedNormalUniform,
+        ErrorModelKind::WrappedNormalFixOffset,
+        ErrorModelKind::WrappedNormalUniformFixOffset,
     ];
 
     /// The serde name.
@@ -75,16 +107,50 @@ impl ErrorModelKind {
         match self {
             ErrorModelKind::WrappedNormal => "wrapped_normal",
             ErrorModelKind::WrappedNormalUniform => "wrapped_normal_uniform",
+            ErrorModelKind::WrappedNormalFixOffset => "wrapped_normal_fix_offset",
+            ErrorModelKind::WrappedNormalUniformFixOffset => "wrapped_normal_uniform_fix_offset",
         }
     }
 
-    /// The number of free parameters (for AIC).
+    /// The kind of this name.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// Has it a uniform tail (w)?
+    #[must_use]
+    pub const fn has_tail(self) -> bool {
+        matches!(
+            self,
+            ErrorModelKind::WrappedNormalUniform | ErrorModelKind::WrappedNormalUniformFixOffset
+        )
+    }
+
+    /// Has it an offset shared by a fix's bearings (τ)?
+    #[must_use]
+    pub const fn has_fix_offset(self) -> bool {
+        matches!(
+            self,
+            ErrorModelKind::WrappedNormalFixOffset | ErrorModelKind::WrappedNormalUniformFixOffset
+        )
+    }
+
+    /// The same per-bearing shape without the fix offset.
+    #[must_use]
+    pub const fn without_fix_offset(self) -> Self {
+        match self {
+            ErrorModelKind::WrappedNormal | ErrorModelKind::WrappedNormalFixOffset => {
+                ErrorModelKind::WrappedNormal
+            }
+            _ => ErrorModelKind::WrappedNormalUniform,
+        }
+    }
+
+    /// The number of free parameters (for AIC): μ, σ, and w and τ where the kind has them.
     #[must_use]
     pub const fn parameter_count(self) -> u32 {
-        match self {
-            ErrorModelKind::WrappedNormal => 2,
-            ErrorModelKind::WrappedNormalUniform => 3,
-        }
+        2 + self.has_tail() as u32 + self.has_fix_offset() as u32
     }
 }
 
@@ -134,9 +200,14 @@ pub struct ErrorModel {
     pub bias_deg: f64,
     /// σ of the wrapped normal core, degrees in [[`MIN_SIGMA_DEG`], [`MAX_SIGMA_DEG`]].
     pub sigma_deg: f64,
-    /// w: the weight of the uniform tail, in [0, [`MAX_OUTLIER_FRACTION`]]; 0 for
-    /// [`ErrorModelKind::WrappedNormal`].
+    /// w: the weight of the uniform tail, in [0, [`MAX_OUTLIER_FRACTION`]]; 0 for a kind
+    /// without a tail.
     pub outlier_fraction: f64,
+    /// τ: σ of the offset shared by the bearings of one fix, degrees in
+    /// [0, [`MAX_FIX_OFFSET_SIGMA_DEG`]]; 0 for a kind without a fix offset (and absent from a
+    /// version-1 file).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub fix_offset_sigma_deg: f64,
 }
 
 /// Wraps degrees to (−180, 180].
@@ -168,16 +239,29 @@ const WINDINGS: i32 = 3;
 const INV_SQRT_TAU: f64 = 0.398_942_280_401_432_7;
 
 impl ErrorModel {
-    /// A wrapped normal WN(`bias_deg`, `sigma_deg`), checked.
-    pub fn wrapped_normal(bias_deg: f64, sigma_deg: f64) -> Result<Self, CalibrationError> {
+    /// A model of `kind`, checked (`outlier_fraction` must be 0 for a kind without a tail,
+    /// `fix_offset_sigma_deg` 0 for a kind without a fix offset).
+    pub fn new(
+        kind: ErrorModelKind,
+        bias_deg: f64,
+        sigma_deg: f64,
+        outlier_fraction: f64,
+        fix_offset_sigma_deg: f64,
+    ) -> Result<Self, CalibrationError> {
         let m = ErrorModel {
-            kind: ErrorModelKind::WrappedNormal,
+            kind,
             bias_deg,
             sigma_deg,
-            outlier_fraction: 0.0,
+            outlier_fraction,
+            fix_offset_sigma_deg,
         };
         m.validate()?;
         Ok(m)
+    }
+
+    /// A wrapped normal WN(`bias_deg`, `sigma_deg`), checked.
+    pub fn wrapped_normal(bias_deg: f64, sigma_deg: f64) -> Result<Self, CalibrationError> {
+        Self::new(ErrorModelKind::WrappedNormal, bias_deg, sigma_deg, 0.0, 0.0)
     }
 
     /// A wrapped normal with a uniform tail of weight `outlier_fraction`, checked.
@@ -186,14 +270,56 @@ impl ErrorModel {
         sigma_deg: f64,
         outlier_fraction: f64,
     ) -> Result<Self, CalibrationError> {
-        let m = ErrorModel {
-            kind: ErrorModelKind::WrappedNormalUniform,
+        Self::new(
+            ErrorModelKind::WrappedNormalUniform,
             bias_deg,
             sigma_deg,
             outlier_fraction,
-        };
-        m.validate()?;
-        Ok(m)
+            0.0,
+        )
+    }
+
+    /// A wrapped normal with a uniform tail of weight `outlier_fraction` per bearing, plus an
+    /// offset N(0, `fix_offset_sigma_deg`²) shared by a fix's bearings, checked.
+    ///
+    /// ```
+    /// use lob_core::calibration::ErrorModel;
+    /// let m = ErrorModel::wrapped_normal_uniform_fix_offset(0.0, 16.0, 0.05, 10.0)?;
+    /// // Three bearings that agree are likelier than under independent errors of the same
+    /// // per-bearing spread: the offset makes them agree.
+    /// let independent = ErrorModel::wrapped_normal_uniform(0.0, m.bearing_sigma_deg(), 0.05)?;
+    /// assert!(m.ln_fix_likelihood(&[20.0, 22.0, 18.0]) > independent.ln_fix_likelihood(&[20.0, 22.0, 18.0]));
+    /// # Ok::<(), lob_core::calibration::CalibrationError>(())
+    /// ```
+    pub fn wrapped_normal_uniform_fix_offset(
+        bias_deg: f64,
+        sigma_deg: f64,
+        outlier_fraction: f64,
+        fix_offset_sigma_deg: f64,
+    ) -> Result<Self, CalibrationError> {
+        Self::new(
+            ErrorModelKind::WrappedNormalUniformFixOffset,
+            bias_deg,
+            sigma_deg,
+            outlier_fraction,
+            fix_offset_sigma_deg,
+        )
+    }
+
+    /// A wrapped normal per bearing plus an offset N(0, `fix_offset_sigma_deg`²) shared by a
+    /// fix's bearings, checked.
+    pub fn wrapped_normal_fix_offset(
+        bias_deg: f64,
+        sigma_deg: f64,
+        fix_offset_sigma_deg: f64,
+    ) -> Result<Self, CalibrationError> {
+        Self::new(
+            ErrorModelKind::WrappedNormalFixOffset,
+            bias_deg,
+            sigma_deg,
+            0.0,
+            fix_offset_sigma_deg,
+        )
     }
 
     /// Check every parameter's range (the one validator of a model read from a file).
@@ -217,20 +343,45 @@ impl ErrorModel {
             (MIN_SIGMA_DEG..=MAX_SIGMA_DEG).contains(&self.sigma_deg),
             "[0.25, 120]",
         )?;
-        match self.kind {
-            ErrorModelKind::WrappedNormal => check(
-                "outlier_fraction",
-                self.outlier_fraction,
-                self.outlier_fraction == 0.0,
-                "0 for a wrapped_normal",
-            ),
-            ErrorModelKind::WrappedNormalUniform => check(
+        if self.kind.has_tail() {
+            check(
                 "outlier_fraction",
                 self.outlier_fraction,
                 (0.0..=MAX_OUTLIER_FRACTION).contains(&self.outlier_fraction),
                 "[0, 0.5]",
-            ),
+            )?;
+        } else {
+            check(
+                "outlier_fraction",
+                self.outlier_fraction,
+                self.outlier_fraction == 0.0,
+                "0 for a kind without a uniform tail",
+            )?;
         }
+        if self.kind.has_fix_offset() {
+            check(
+                "fix_offset_sigma_deg",
+                self.fix_offset_sigma_deg,
+                (0.0..=MAX_FIX_OFFSET_SIGMA_DEG).contains(&self.fix_offset_sigma_deg),
+                "[0, 45]",
+            )
+        } else {
+            check(
+                "fix_offset_sigma_deg",
+                self.fix_offset_sigma_deg,
+                self.fix_offset_sigma_deg == 0.0,
+                "0 for a kind without a fix offset",
+            )
+        }
+    }
+
+    /// σ' = √(σ² + τ²): the standard deviation of one bearing's wrapped-normal part, the fix
+    /// offset included (σ without one), degrees.
+    #[must_use]
+    pub fn bearing_sigma_deg(&self) -> f64 {
+        math::sqrt(
+            self.sigma_deg * self.sigma_deg + self.fix_offset_sigma_deg * self.fix_offset_sigma_deg,
+        )
     }
 
     /// The same model with its bias removed (μ = 0): the error model of bearings that were
@@ -249,52 +400,100 @@ impl ErrorModel {
         math::rem_euclid(measured_deg - self.bias_deg, 360.0)
     }
 
-    /// The wrapped-normal density (per degree) at `x` degrees from the bias.
-    fn core_density(&self, x: f64) -> f64 {
-        let s = self.sigma_deg;
+    /// The wrapped-normal density WN(0, `s`) (per degree) at `x` degrees from the bias.
+    fn core_density(x: f64, s: f64) -> f64 {
         let mut f = 0.0;
+        // Windings whose term is below e⁻⁴⁰ of the nearest one's add nothing in f64.
+        let z0 = x / s;
+        let cut = z0 * z0 + 80.0;
         for k in -WINDINGS..=WINDINGS {
             let z = (x + 360.0 * f64::from(k)) / s;
-            if z.abs() < 40.0 {
+            if z.abs() < 40.0 && z * z < cut {
                 f += math::exp(-0.5 * z * z);
             }
         }
         f * INV_SQRT_TAU / s
     }
 
-    /// The density of the error at `error_deg` (any real; wrapped), per degree.
+    /// The density of one bearing's error at `error_deg` (any real; wrapped), per degree:
+    /// the fix offset, if any, integrated (σ' = [`ErrorModel::bearing_sigma_deg`]).
     #[must_use]
     pub fn density_per_deg(&self, error_deg: f64) -> f64 {
         let x = wrap_deg(error_deg - self.bias_deg);
         let w = self.outlier_fraction;
-        (1.0 - w) * self.core_density(x) + w / 360.0
+        (1.0 - w) * Self::core_density(x, self.bearing_sigma_deg()) + w / 360.0
     }
 
     /// ln of [`ErrorModel::density_per_deg`] (−∞ where the density underflows).
     #[must_use]
     pub fn ln_density_per_deg(&self, error_deg: f64) -> f64 {
+        self.ln_density_with_sigma(wrap_deg(error_deg - self.bias_deg), self.bearing_sigma_deg())
+    }
+
+    /// ln of the per-bearing density at `x` degrees from the bias with core σ = `s`.
+    fn ln_density_with_sigma(&self, x: f64, s: f64) -> f64 {
         let w = self.outlier_fraction;
+        let f = Self::core_density(x, s);
         if w > 0.0 {
-            return math::ln(self.density_per_deg(error_deg));
+            return math::ln((1.0 - w) * f + w / 360.0);
         }
         // No tail: the nearest winding dominates far out, where the sum underflows.
-        let x = wrap_deg(error_deg - self.bias_deg);
-        let f = self.core_density(x);
         if f > 1e-300 {
             math::ln(f)
         } else {
-            let z = x / self.sigma_deg;
-            -0.5 * z * z - math::ln(self.sigma_deg) + math::ln(INV_SQRT_TAU)
+            let z = x / s;
+            -0.5 * z * z - math::ln(s) + math::ln(INV_SQRT_TAU)
         }
     }
 
-    /// The log-likelihood Σ ln f(eᵢ) of errors in degrees (density per degree).
+    /// ln of the density of a bearing's error at `error_deg` given its fix's offset
+    /// `offset_deg` (per degree): the per-bearing part alone, core σ.
     #[must_use]
-    pub fn log_likelihood(&self, errors_deg: &[f64]) -> f64 {
-        errors_deg.iter().map(|e| self.ln_density_per_deg(*e)).sum()
+    pub fn ln_density_given_offset_per_deg(&self, error_deg: f64, offset_deg: f64) -> f64 {
+        self.ln_density_with_sigma(
+            wrap_deg(error_deg - offset_deg - self.bias_deg),
+            self.sigma_deg,
+        )
     }
 
-    /// P(−180 < e ≤ `error_deg`): the distribution function of the error on (−180, 180].
+    /// ln of the joint density (per degreeⁿ) of the errors of **one fix**: Σ ln f(eᵢ)
+    /// without a fix offset; with one, ln ∫ Πᵢ f(eᵢ − δ) φ(δ/τ)/τ dδ by the fixed
+    /// [`OffsetQuadrature`] (bounded work: at most [`MAX_OFFSET_NODES`] × n densities).
+    #[must_use]
+    pub fn ln_fix_likelihood(&self, errors_deg: &[f64]) -> f64 {
+        self.ln_joint(errors_deg.len(), |i| errors_deg[i])
+    }
+
+    /// [`ErrorModel::ln_fix_likelihood`] of the `n` errors `error_of(0..n)` (each asked once).
+    fn ln_joint(&self, n: usize, mut error_of: impl FnMut(usize) -> f64) -> f64 {
+        let tau = self.fix_offset_sigma_deg;
+        if !(tau > 0.0) || n == 0 {
+            return (0..n)
+                .map(|i| self.ln_density_given_offset_per_deg(error_of(i), 0.0))
+                .sum();
+        }
+        let q = OffsetQuadrature::new(self.sigma_deg, tau, n);
+        let mut acc = [0.0; MAX_OFFSET_NODES];
+        for i in 0..n {
+            let e = error_of(i);
+            for (k, a) in acc.iter_mut().enumerate().take(q.len()) {
+                *a += self.ln_density_given_offset_per_deg(e, q.node_deg(k));
+            }
+        }
+        let mut max = f64::NEG_INFINITY;
+        for (k, a) in acc.iter_mut().enumerate().take(q.len()) {
+            *a += q.ln_weight(k);
+            max = max.max(*a);
+        }
+        if !max.is_finite() {
+            return max;
+        }
+        let sum: f64 = acc[..q.len()].iter().map(|a| math::exp(a - max)).sum();
+        max + math::ln(sum)
+    }
+
+    /// P(−180 < e ≤ `error_deg`): the distribution function of one bearing's error on
+    /// (−180, 180].
     #[must_use]
     pub fn cdf(&self, error_deg: f64) -> f64 {
         if error_deg <= -180.0 {
@@ -303,7 +502,7 @@ impl ErrorModel {
         if error_deg >= 180.0 {
             return 1.0;
         }
-        let s = self.sigma_deg;
+        let s = self.bearing_sigma_deg();
         let mut core = 0.0;
         for k in -WINDINGS..=WINDINGS {
             let shift = 360.0 * f64::from(k) - self.bias_deg;
@@ -331,12 +530,12 @@ impl ErrorModel {
         Ok(0.5 * (lo + hi))
     }
 
-    /// P(|e − μ| ≤ ε): the probability that the wedge of half-width `epsilon_deg` around the
+    /// P(|e − μ| ≤ ε): the probability that the wedge of half-width `epsilon_deg` around one
     /// bias-corrected bearing holds the true direction.
     #[must_use]
     pub fn hold_probability(&self, epsilon_deg: f64) -> f64 {
         let e = epsilon_deg.clamp(0.0, 180.0);
-        let s = self.sigma_deg;
+        let s = self.bearing_sigma_deg();
         let mut core = 0.0;
         for k in -WINDINGS..=WINDINGS {
             let c = 360.0 * f64::from(k);
@@ -378,6 +577,76 @@ impl ErrorModel {
     }
 }
 
+/// The fixed quadrature of the fix offset δ ~ N(0, τ²): a trapezoid rule on
+/// [−[`OFFSET_SPAN_SIGMAS`]·τ, +[`OFFSET_SPAN_SIGMAS`]·τ] whose step is the width
+/// s = (1/τ² + n/σ²)^(−1/2) of the integrand φ(δ/τ) Πᵢ f(eᵢ − δ) for n bearings of core σ (a
+/// trapezoid rule of step s errs by ~2·exp(−2π²) ≈ 5·10⁻⁹ on a Gaussian of width s), at most
+/// [`MAX_OFFSET_NODES`] nodes (the step grows beyond: bounded work). The weights are
+/// φ(δₖ/τ), normalized to sum to one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OffsetQuadrature {
+    half: usize,
+    step_deg: f64,
+    tau_deg: f64,
+    ln_norm: f64,
+}
+
+impl OffsetQuadrature {
+    /// The rule for `bearings` bearings of core σ `sigma_deg` and offset σ `tau_deg` (> 0).
+    #[must_use]
+    pub fn new(sigma_deg: f64, tau_deg: f64, bearings: usize) -> Self {
+        let n = bearings.max(1) as f64;
+        let width = 1.0 / math::sqrt(1.0 / (tau_deg * tau_deg) + n / (sigma_deg * sigma_deg));
+        let span = OFFSET_SPAN_SIGMAS * tau_deg;
+        let want = math::ceil(span / width);
+        let max_half = (MAX_OFFSET_NODES - 1) / 2;
+        let half = if want.is_finite() && want >= 1.0 {
+            (want as usize).min(max_half)
+        } else {
+            1
+        };
+        let step_deg = span / half as f64;
+        let mut q = OffsetQuadrature {
+            half,
+            step_deg,
+            tau_deg,
+            ln_norm: 0.0,
+        };
+        let sum: f64 = (0..q.len()).map(|k| math::exp(q.ln_kernel(k))).sum();
+        q.ln_norm = math::ln(sum);
+        q
+    }
+
+    /// The number of nodes (odd, ≤ [`MAX_OFFSET_NODES`]).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        2 * self.half + 1
+    }
+
+    /// Never empty (at least 3 nodes).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Node `k` (0-based), degrees.
+    #[must_use]
+    pub fn node_deg(&self, k: usize) -> f64 {
+        (k as f64 - self.half as f64) * self.step_deg
+    }
+
+    fn ln_kernel(&self, k: usize) -> f64 {
+        let z = self.node_deg(k) / self.tau_deg;
+        -0.5 * z * z
+    }
+
+    /// ln of node `k`'s weight (the weights sum to one).
+    #[must_use]
+    pub fn ln_weight(&self, k: usize) -> f64 {
+        self.ln_kernel(k) - self.ln_norm
+    }
+}
+
 fn check_probability(p: f64) -> Result<(), CalibrationError> {
     if p.is_finite() && p > 0.0 && p < 1.0 {
         Ok(())
@@ -396,19 +665,16 @@ pub fn azimuth_error_deg(lob: &Lob, at: Point) -> f64 {
     wrap_deg((true_math - lob.bearing.rad()).to_degrees())
 }
 
-/// The log-likelihood Σ ln f(eᵢ(q)) of an emitter at `at` given `lobs` under `model`: the
-/// log-posterior density of the emitter's position under a flat prior, up to a constant
-/// (SPEC §12). A point on a sensor gets −∞.
+/// The log-likelihood of an emitter at `at` given the LOBs of one fix under `model`
+/// ([`ErrorModel::ln_fix_likelihood`] of their errors eᵢ(q): Σ ln f(eᵢ(q)), the fix offset
+/// integrated when the model has one): the log-posterior density of the emitter's position
+/// under a flat prior, up to a constant (SPEC §12). A point on a sensor gets −∞.
 #[must_use]
 pub fn ln_likelihood_at(model: &ErrorModel, lobs: &[Lob], at: Point) -> f64 {
-    let mut sum = 0.0;
-    for lob in lobs {
-        if !((at - lob.position).norm() > 0.0) {
-            return f64::NEG_INFINITY;
-        }
-        sum += model.ln_density_per_deg(azimuth_error_deg(lob, at));
+    if lobs.iter().any(|lob| !((at - lob.position).norm() > 0.0)) {
+        return f64::NEG_INFINITY;
     }
-    sum
+    model.ln_joint(lobs.len(), |i| azimuth_error_deg(&lobs[i], at))
 }
 
 #[cfg(test)]
@@ -500,6 +766,64 @@ mod tests {
             ln_likelihood_at(&m, &lobs, lobs[0].position),
             f64::NEG_INFINITY
         );
+    }
+
+    #[test]
+    fn fix_offset_integrates_exactly_where_a_closed_form_exists() {
+        let m = ErrorModel::wrapped_normal_fix_offset(-3.0, 12.0, 9.0).unwrap();
+        // One bearing: the offset convolves into a wrapped normal of σ' = √(σ² + τ²).
+        assert!((m.bearing_sigma_deg() - 15.0).abs() < 1e-12);
+        for e in [-60.0, -40.0, -3.0, 10.0, 45.0] {
+            let joint = m.ln_fix_likelihood(&[e]);
+            assert!((joint - m.ln_density_per_deg(e)).abs() < 1e-7, "{e}");
+        }
+        // Two bearings: a bivariate normal with covariance σ²I + τ²11ᵀ (no wrapping at these
+        // errors).
+        let (s2, t2): (f64, f64) = (144.0, 81.0);
+        let det = (s2 + t2) * (s2 + t2) - t2 * t2;
+        for (a, b) in [(0.0, 0.0), (20.0, 15.0), (-30.0, 25.0)] {
+            let (x, y) = (a + 3.0, b + 3.0);
+            let quad = ((s2 + t2) * (x * x + y * y) - 2.0 * t2 * x * y) / det;
+            let exact = -0.5 * quad - 0.5 * det.ln() - (2.0f64 * core::f64::consts::PI).ln();
+            let joint = m.ln_fix_likelihood(&[a, b]);
+            assert!((joint - exact).abs() < 1e-7, "{a} {b}: {joint} {exact}");
+        }
+        // With a tail, the uniform part stays uniform under any offset; agreeing bearings
+        // are likelier than under independent errors of the same per-bearing spread.
+        let t = ErrorModel::wrapped_normal_uniform_fix_offset(0.0, 12.0, 0.1, 9.0).unwrap();
+        assert!((t.ln_fix_likelihood(&[30.0]) - t.ln_density_per_deg(30.0)).abs() < 1e-7);
+        let ind = ErrorModel::wrapped_normal_uniform(0.0, 15.0, 0.1).unwrap();
+        let agree = [25.0, 28.0, 22.0];
+        assert!(t.ln_fix_likelihood(&agree) > ind.ln_fix_likelihood(&agree));
+        // The wedge is a statement about one bearing: σ'.
+        assert!((m.epsilon_deg(0.95).unwrap() - 1.959_964 * 15.0).abs() < 1e-3);
+        // Bounded work: many bearings cap the nodes.
+        let q = OffsetQuadrature::new(1.0, 45.0, 10_000);
+        assert_eq!(q.len(), MAX_OFFSET_NODES);
+        let w: f64 = (0..q.len()).map(|k| q.ln_weight(k).exp()).sum();
+        assert!((w - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fix_offset_is_validated_per_kind() {
+        assert!(ErrorModel::wrapped_normal_fix_offset(0.0, 10.0, 50.0).is_err());
+        assert!(ErrorModel::wrapped_normal_fix_offset(0.0, 10.0, 0.0).is_ok());
+        let bad = ErrorModel {
+            fix_offset_sigma_deg: 5.0,
+            ..ErrorModel::wrapped_normal(0.0, 5.0).unwrap()
+        };
+        assert!(bad
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("fix_offset_sigma_deg"));
+        assert_eq!(
+            ErrorModelKind::WrappedNormalUniformFixOffset.parameter_count(),
+            4
+        );
+        for k in ErrorModelKind::ALL {
+            assert_eq!(ErrorModelKind::from_name(k.name()), Some(k));
+        }
     }
 
     #[test]

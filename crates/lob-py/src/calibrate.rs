@@ -97,14 +97,14 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(CalibrateOptions, ReadOptions)> {
     let model = match get::<String>(d, "model")?.as_deref() {
         None | Some("preferred") => ModelChoice::Preferred,
         Some(name) => ModelChoice::Kind(
-            ErrorModelKind::ALL
-                .into_iter()
-                .find(|k| k.name() == name)
-                .ok_or_else(|| {
-                    input_error(format!(
-                        "calibrate: model {name:?}: expected \"preferred\", \"wrapped_normal\" or \"wrapped_normal_uniform\""
-                    ))
-                })?,
+            ErrorModelKind::from_name(name).ok_or_else(|| {
+                input_error(format!(
+                    "calibrate: model {name:?}: expected \"preferred\" or one of {}",
+                    ErrorModelKind::ALL
+                        .map(|k| format!("{:?}", k.name()))
+                        .join(", ")
+                ))
+            })?,
         ),
     };
     let o = CalibrateOptions {
@@ -221,7 +221,14 @@ impl PyCalibrationResult {
         (m.bias_deg, m.sigma_deg, m.outlier_fraction)
     }
 
-    /// The model's kind (`wrapped_normal` or `wrapped_normal_uniform`).
+    /// τ, the σ of the offset shared by a fix's bearings, degrees (0 for a kind without one).
+    #[getter]
+    fn fix_offset_sigma_deg(&self) -> f64 {
+        self.report.model.fix_offset_sigma_deg
+    }
+
+    /// The model's kind (`wrapped_normal`, `wrapped_normal_uniform`,
+    /// `wrapped_normal_fix_offset` or `wrapped_normal_uniform_fix_offset`).
     #[getter]
     fn kind(&self) -> &'static str {
         self.report.model.kind.name()

@@ -55,8 +55,9 @@ pub struct CalibrateArgs {
     /// fitted model) and count how often the credible region holds the truth.
     #[arg(long, value_name = "N")]
     pub synthetic: Option<u32>,
-    /// The model to use: `preferred` (the lower AIC), `wrapped_normal` or
-    /// `wrapped_normal_uniform`.
+    /// The model to use: `preferred` (the lowest AIC), `wrapped_normal`,
+    /// `wrapped_normal_uniform`, `wrapped_normal_fix_offset` or
+    /// `wrapped_normal_uniform_fix_offset`.
     #[arg(long, default_value = "preferred")]
     pub model: String,
     /// Probability of the credible regions and ellipses of --leave-one-out and --synthetic.
@@ -107,16 +108,12 @@ fn options(a: &CalibrateArgs) -> Result<CalibrateOptions, CliError> {
         synthetic: a.synthetic.map(|n| n as usize),
         model: match a.model.as_str() {
             "preferred" => ModelChoice::Preferred,
-            name => ModelChoice::Kind(
-                ErrorModelKind::ALL
-                    .into_iter()
-                    .find(|k| k.name() == name)
-                    .ok_or_else(|| {
-                        CliError::Usage(format!(
-                            "--model {name}: expected preferred, wrapped_normal or wrapped_normal_uniform"
-                        ))
-                    })?,
-            ),
+            name => ModelChoice::Kind(ErrorModelKind::from_name(name).ok_or_else(|| {
+                CliError::Usage(format!(
+                    "--model {name}: expected preferred or one of {}",
+                    ErrorModelKind::ALL.map(|k| k.name()).join(", ")
+                ))
+            })?),
         },
         ..CalibrateOptions::default()
     })

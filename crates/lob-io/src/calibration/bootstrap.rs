@@ -57,6 +57,8 @@ pub struct BootstrapSummary {
     pub sigma_deg: Interval,
     /// Interval of the tail weight w.
     pub outlier_fraction: Interval,
+    /// Interval of the fix offset's σ τ, degrees (0 to 0 for a kind without one).
+    pub fix_offset_sigma_deg: Interval,
     /// Interval of ε(p) at [`BootstrapSummary::epsilon_probability`], degrees; an
     /// unreachable ε counts as 90° (the upper end is then 90).
     pub epsilon_deg: Interval,
@@ -76,14 +78,15 @@ pub fn bootstrap(
 ) -> BootstrapSummary {
     let mut rng = SimRng::new(options.seed, 0);
     let n = errors_by_fix.len();
-    let (mut bias, mut sigma, mut tail, mut eps) = (vec![], vec![], vec![], vec![]);
+    let (mut bias, mut sigma, mut tail, mut offset, mut eps) =
+        (vec![], vec![], vec![], vec![], vec![]);
     let mut unreachable = 0;
-    let mut sample = Vec::new();
+    let mut sample: Vec<Vec<f64>> = Vec::with_capacity(n);
     for _ in 0..options.resamples {
         sample.clear();
         for _ in 0..n {
             let i = ((rng.uniform() * n as f64) as usize).min(n.saturating_sub(1));
-            sample.extend_from_slice(&errors_by_fix[i]);
+            sample.push(errors_by_fix[i].clone());
         }
         let Ok(f) = fit(&sample, kind) else {
             continue;
@@ -91,6 +94,7 @@ pub fn bootstrap(
         bias.push(f.model.bias_deg);
         sigma.push(f.model.sigma_deg);
         tail.push(f.model.outlier_fraction);
+        offset.push(f.model.fix_offset_sigma_deg);
         match f.model.epsilon_deg(epsilon_probability) {
             Ok(e) => eps.push(e),
             Err(CalibrationError::Unreachable { .. }) => {
@@ -115,6 +119,7 @@ pub fn bootstrap(
         bias_deg: interval(&mut centred_bias(bias)),
         sigma_deg: interval(&mut sigma),
         outlier_fraction: interval(&mut tail),
+        fix_offset_sigma_deg: interval(&mut offset),
         epsilon_deg: interval(&mut eps),
         epsilon_probability,
         epsilon_unreachable: unreachable,
@@ -158,8 +163,7 @@ mod tests {
                 ]
             })
             .collect();
-        let all: Vec<f64> = fixes.concat();
-        let f = fit(&all, ErrorModelKind::WrappedNormal).unwrap();
+        let f = fit(&fixes, ErrorModelKind::WrappedNormal).unwrap();
         let o = BootstrapOptions {
             resamples: 100,
             ..BootstrapOptions::default()

@@ -1,7 +1,8 @@
 //! A replay under a calibrated error model (`lob-cli replay --error-model FILE`,
 //! SPEC §12): the bearings corrected by the model's bias, the confidence ellipse with the
-//! model's σ (σ given), ε the model's ε(level) unless one is given, and each target's
-//! credible region beside the wedge region and the ellipse.
+//! model's σ of one bearing (σ given), ε the model's ε(level) unless one is given, and each
+//! target's credible region beside the wedge region and the ellipse (a target's bearings
+//! are one fix: they share the fix offset when the model has one).
 
 use super::model_file::ErrorModelFile;
 use crate::credible::{credible_region, CredibleOptions, DEFAULT_GRID};
@@ -21,7 +22,10 @@ pub const CREDIBLE_ROW_STATUSES: [RowStatus; 3] =
     [RowStatus::Ok, RowStatus::Unbounded, RowStatus::Inconsistent];
 
 /// The log with every bearing corrected by the model's bias and, where a row states no σ,
-/// the model's core σ.
+/// the σ of one bearing under the model ([`ErrorModel::bearing_sigma_deg`]: the core σ, with
+/// the fix offset's τ added in quadrature).
+///
+/// [`ErrorModel::bearing_sigma_deg`]: lob_core::calibration::ErrorModel::bearing_sigma_deg
 #[must_use]
 pub fn corrected_log(log: &Log, model: &ErrorModelFile, convention: BearingConvention) -> Log {
     let mut out = log.clone();
@@ -31,7 +35,7 @@ pub fn corrected_log(log: &Log, model: &ErrorModelFile, convention: BearingConve
             BearingConvention::Azimuth => r.bearing_deg - bias,
             BearingConvention::Math => r.bearing_deg + bias,
         };
-        r.sigma_deg = r.sigma_deg.or(Some(model.model.sigma_deg));
+        r.sigma_deg = r.sigma_deg.or(Some(model.model.bearing_sigma_deg()));
     }
     out
 }
@@ -60,7 +64,7 @@ pub fn replay_with_model(
          credible regions at {:.0} %",
         model.model.kind.name(),
         model.model.bias_deg,
-        model.model.sigma_deg,
+        model.model.bearing_sigma_deg(),
         100.0 * o.confidence_level
     ));
     let frame = GeoFrame::new(LatLonDeg {

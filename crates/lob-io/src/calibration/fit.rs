@@ -1,19 +1,23 @@
 //! Maximum-likelihood fits of the bearing error models (SPEC §12).
 //!
-//! Both [`ErrorModelKind`]s are fitted by expectation–maximization over the two latent
-//! variables of a wrapped-normal + uniform mixture: which component a bearing came from, and
-//! the winding k of the wrapped normal (the error e is x + 360k for a normal x). Each EM step
-//! cannot lower the likelihood; the fit runs from several deterministic starts (a circular
-//! median and a MAD scale; tail weights 0.05, 0.15, 0.3) and keeps the best, so the same
-//! errors always give the same model. σ is kept in [[`MIN_SIGMA_DEG`], [`MAX_SIGMA_DEG`]] and
+//! Every [`ErrorModelKind`] is fitted by expectation–maximization over the latent variables
+//! of a wrapped-normal + uniform mixture: which component a bearing came from, the winding k
+//! of the wrapped normal (the error e is x + 360k for a normal x) and, for the fix-offset
+//! kinds, the offset δ of each fix, on the nodes of its fixed
+//! [`OffsetQuadrature`] (so the likelihood maximized is the one the credible region uses).
+//! Each EM step cannot lower the likelihood; the fit runs from several deterministic starts
+//! (a circular median and a MAD scale; tail weights 0.05, 0.15, 0.3; for a fix-offset kind,
+//! the independent fit of the same shape with half of its σ moved into τ, and that
+//! independent fit itself at τ = 0) and keeps
+//! the best, so the same errors always give the same model. σ is kept in [[`MIN_SIGMA_DEG`], [`MAX_SIGMA_DEG`]] and
 //! w in [0, [`MAX_OUTLIER_FRACTION`]]: a mixture whose normal collapses onto one repeated
 //! bearing is not a model of a direction finder.
 //!
 //! Models are compared by AIC = 2k − 2 ln L (k parameters): the lower is preferred.
 
 use lob_core::calibration::{
-    wrap_deg, CalibrationError, ErrorModel, ErrorModelKind, MAX_OUTLIER_FRACTION, MAX_SIGMA_DEG,
-    MIN_SIGMA_DEG,
+    wrap_deg, CalibrationError, ErrorModel, ErrorModelKind, OffsetQuadrature,
+    MAX_FIX_OFFSET_SIGMA_DEG, MAX_OUTLIER_FRACTION, MAX_SIGMA_DEG, MIN_SIGMA_DEG,
 };
 use serde::{Deserialize, Serialize};
 
@@ -25,6 +29,10 @@ pub const MAX_ITERATIONS: u32 = 2_000;
 
 /// EM stops when the log-likelihood rises by less than this.
 const TOLERANCE: f64 = 1e-10;
+
+/// With a fix offset EM stops when the log-likelihood rises by less than this (EM creeps
+/// toward τ = 0 when the fixes share no offset; the independent fit is then taken, below).
+const OFFSET_TOLERANCE: f64 = 1e-6;
 
 /// A model fitted to errors, with its likelihood.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -91,33 +99,85 @@ pub enum FitError {
     Model(#[from] CalibrationError),
 }
 
-/// The maximum-likelihood model of `kind` for `errors_deg` (see the [module docs](self)).
-pub fn fit(errors_deg: &[f64], kind: ErrorModelKind) -> Result<FittedModel, FitError> {
-    if errors_deg.len() < MIN_ERRORS {
+/// The maximum-likelihood model of `kind` for the errors of `fixes` (each fix's errors in
+/// degrees; see the [module docs](self)). Without a fix offset the grouping does not matter;
+/// with one, the bearings of a fix share its offset.
+pub fn fit(fixes: &[Vec<f64>], kind: ErrorModelKind) -> Result<FittedModel, FitError> {
+    let errors: Vec<f64> = fixes.iter().flatten().copied().collect();
+    if errors.len() < MIN_ERRORS {
         return Err(FitError::TooFew {
             needed: MIN_ERRORS,
-            got: errors_deg.len(),
+            got: errors.len(),
         });
     }
-    if let Some(index) = errors_deg.iter().position(|e| !e.is_finite()) {
+    if let Some(index) = errors.iter().position(|e| !e.is_finite()) {
         return Err(FitError::NonFinite { index });
     }
-    let errors: Vec<f64> = errors_deg.iter().map(|e| wrap_deg(*e)).collect();
-    let mu0 = circular_median(&errors);
-    let mut deviations: Vec<f64> = errors.iter().map(|e| wrap_deg(e - mu0).abs()).collect();
-    let mad = median(&mut deviations);
-    let sigma0 = (1.4826 * mad).clamp(MIN_SIGMA_DEG.max(1.0), MAX_SIGMA_DEG);
-    let tails: &[f64] = match kind {
-        ErrorModelKind::WrappedNormal => &[0.0],
-        _ => &[0.05, 0.15, 0.3],
-    };
+    let fixes: Vec<Vec<f64>> = fixes
+        .iter()
+        .filter(|f| !f.is_empty())
+        .map(|f| f.iter().map(|e| wrap_deg(*e)).collect())
+        .collect();
+    let mut starts = Vec::new();
     let mut best: Option<FittedModel> = None;
-    for &w0 in tails {
-        for s0 in [sigma0, (3.0 * sigma0).min(MAX_SIGMA_DEG)] {
-            let f = em(&errors, kind, mu0, s0, w0)?;
-            if best.is_none_or(|b| f.log_likelihood > b.log_likelihood + 1e-12) {
-                best = Some(f);
+    if kind.has_fix_offset() {
+        // From the independent model of the same shape: its spread split between the
+        // bearing and the fix. That model is the boundary τ = 0 of this one, where EM only
+        // creeps: it is a candidate too.
+        let independent = fit(&fixes, kind.without_fix_offset())?;
+        let base = independent.model;
+        let at_zero = ErrorModel::new(
+            kind,
+            base.bias_deg,
+            base.sigma_deg,
+            base.outlier_fraction,
+            0.0,
+        )?;
+        let parameters = kind.parameter_count();
+        best = Some(FittedModel {
+            model: at_zero,
+            aic: 2.0 * f64::from(parameters) - 2.0 * independent.log_likelihood,
+            parameters,
+            ..independent
+        });
+        for share in [0.5f64] {
+            starts.push(Start {
+                mu: base.bias_deg,
+                sigma: (base.sigma_deg * (1.0 - share * share).sqrt()).max(MIN_SIGMA_DEG),
+                w: base.outlier_fraction.max(if kind.has_tail() { 0.02 } else { 0.0 }),
+                tau: base.sigma_deg * share,
+            });
+        }
+    } else {
+        let flat: Vec<f64> = fixes.concat();
+        let mu0 = circular_median(&flat);
+        let mut deviations: Vec<f64> = flat.iter().map(|e| wrap_deg(e - mu0).abs()).collect();
+        let mad = median(&mut deviations);
+        let sigma0 = (1.4826 * mad).clamp(MIN_SIGMA_DEG.max(1.0), MAX_SIGMA_DEG);
+        let tails: &[f64] = if kind.has_tail() {
+            &[0.05, 0.15, 0.3]
+        } else {
+            &[0.0]
+        };
+        for &w in tails {
+            for sigma in [sigma0, (3.0 * sigma0).min(MAX_SIGMA_DEG)] {
+                starts.push(Start {
+                    mu: mu0,
+                    sigma,
+                    w,
+                    tau: 0.0,
+                });
             }
+        }
+    }
+    // A start must beat the best by more than its tolerance (with a fix offset: more than EM's
+    // creep toward the boundary τ = 0 gains).
+    let margin = if kind.has_fix_offset() { 1e-4 } else { 1e-12 };
+    for s in starts {
+        let boundary = best.map_or(f64::NEG_INFINITY, |b| b.log_likelihood);
+        let f = em(&fixes, errors.len(), kind, s, boundary)?;
+        if best.is_none_or(|b| f.log_likelihood > b.log_likelihood + margin) {
+            best = Some(f);
         }
     }
     best.ok_or(FitError::TooFew {
@@ -126,11 +186,11 @@ pub fn fit(errors_deg: &[f64], kind: ErrorModelKind) -> Result<FittedModel, FitE
     })
 }
 
-/// Fit every kind and compare them by AIC.
-pub fn compare_models(errors_deg: &[f64]) -> Result<ModelComparison, FitError> {
+/// Fit every kind to the errors of `fixes` and compare them by AIC.
+pub fn compare_models(fixes: &[Vec<f64>]) -> Result<ModelComparison, FitError> {
     let fits = ErrorModelKind::ALL
         .iter()
-        .map(|k| fit(errors_deg, *k))
+        .map(|k| fit(fixes, *k))
         .collect::<Result<Vec<_>, _>>()?;
     let mut order: Vec<&FittedModel> = fits.iter().collect();
     order.sort_by(|a, b| a.aic.total_cmp(&b.aic));
@@ -143,59 +203,136 @@ pub fn compare_models(errors_deg: &[f64]) -> Result<ModelComparison, FitError> {
     })
 }
 
+/// Σ over fixes of [`ErrorModel::ln_fix_likelihood`].
+#[must_use]
+pub fn ln_likelihood(model: &ErrorModel, fixes: &[Vec<f64>]) -> f64 {
+    fixes.iter().map(|f| model.ln_fix_likelihood(f)).sum()
+}
+
 /// Windings summed in the E step.
 const WINDINGS: i32 = 3;
 
+/// Nodes whose posterior weight is below this are skipped in the E step.
+const NEGLIGIBLE_NODE: f64 = 1e-14;
+
+#[derive(Debug, Clone, Copy)]
+struct Start {
+    mu: f64,
+    sigma: f64,
+    w: f64,
+    tau: f64,
+}
+
+/// Below this τ (degrees), EM that has not beaten the independent fit (`boundary`) is
+/// heading for τ = 0, where it only creeps: it stops, and the independent fit is kept.
+const BOUNDARY_TAU_DEG: f64 = 1.0;
+
+/// EM over the mixture component, the winding and (with a fix offset) the offset of each fix
+/// on the nodes of its [`OffsetQuadrature`]: the M step takes τ² = the mean over fixes of
+/// E[δ²]. `boundary` is the log-likelihood at τ = 0 (see [`BOUNDARY_TAU_DEG`]).
 fn em(
-    errors: &[f64],
+    fixes: &[Vec<f64>],
+    count: usize,
     kind: ErrorModelKind,
-    mu0: f64,
-    sigma0: f64,
-    w0: f64,
+    start: Start,
+    boundary: f64,
 ) -> Result<FittedModel, FitError> {
-    let n = errors.len() as f64;
-    let mixture = kind == ErrorModelKind::WrappedNormalUniform;
-    let (mut mu, mut sigma, mut w) = (mu0, sigma0, if mixture { w0 } else { 0.0 });
+    let n = count as f64;
+    let (mixture, offset) = (kind.has_tail(), kind.has_fix_offset());
+    let (mut mu, mut sigma) = (start.mu, start.sigma);
+    let mut w = if mixture { start.w } else { 0.0 };
+    let mut tau = if offset { start.tau } else { 0.0 };
     let mut ll_prev = f64::NEG_INFINITY;
     let mut iterations = 0;
     let mut converged = false;
     let norm = 1.0 / (2.0 * std::f64::consts::PI).sqrt();
+    let (mut nodes, mut post): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     while iterations < MAX_ITERATIONS {
         iterations += 1;
-        let (mut sum_r, mut sum_rx, mut sum_rxx, mut sum_u, mut ll) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for &e in errors {
-            let x = wrap_deg(e - mu);
-            let mut a = [0.0; (2 * WINDINGS + 1) as usize];
-            let mut core = 0.0;
-            for (slot, k) in a.iter_mut().zip(-WINDINGS..=WINDINGS) {
-                let z = (x + 360.0 * f64::from(k)) / sigma;
-                if z.abs() < 40.0 {
-                    *slot = (-0.5 * z * z).exp() * norm / sigma;
-                    core += *slot;
+        let current = ErrorModel {
+            kind,
+            bias_deg: mu,
+            sigma_deg: sigma,
+            outlier_fraction: w,
+            fix_offset_sigma_deg: tau,
+        };
+        let (mut sum_r, mut sum_rx, mut sum_rxx, mut sum_u, mut sum_dd, mut ll) =
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for fix in fixes {
+            // The posterior of the fix's offset on the quadrature nodes.
+            nodes.clear();
+            post.clear();
+            if tau > 0.0 {
+                let q = OffsetQuadrature::new(sigma, tau, fix.len());
+                for k in 0..q.len() {
+                    let d = q.node_deg(k);
+                    nodes.push(d);
+                    post.push(
+                        q.ln_weight(k)
+                            + fix
+                                .iter()
+                                .map(|e| current.ln_density_given_offset_per_deg(*e, d))
+                                .sum::<f64>(),
+                    );
+                }
+                let max = post.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let total: f64 = post.iter().map(|l| (l - max).exp()).sum();
+                ll += max + total.ln();
+                for p in &mut post {
+                    *p = (*p - max).exp() / total;
+                }
+            } else {
+                nodes.push(0.0);
+                post.push(1.0);
+            }
+            for (&d, &p) in nodes.iter().zip(&post) {
+                if p < NEGLIGIBLE_NODE {
+                    continue;
+                }
+                sum_dd += p * d * d;
+                for &e in fix {
+                    let x = wrap_deg(e - d - mu);
+                    let mut a = [0.0; (2 * WINDINGS + 1) as usize];
+                    let mut core = 0.0;
+                    let cut = (x / sigma) * (x / sigma) + 80.0;
+                    for (slot, k) in a.iter_mut().zip(-WINDINGS..=WINDINGS) {
+                        let z = (x + 360.0 * f64::from(k)) / sigma;
+                        if z.abs() < 40.0 && z * z < cut {
+                            *slot = (-0.5 * z * z).exp() * norm / sigma;
+                            core += *slot;
+                        }
+                    }
+                    let total = (1.0 - w) * core + w / 360.0;
+                    if !(total > 0.0) {
+                        // Far in the tail of a model without one: the nearest winding carries it.
+                        if tau == 0.0 {
+                            let z = x / sigma;
+                            ll += -0.5 * z * z + (norm / sigma).ln();
+                        }
+                        sum_r += p;
+                        sum_rx += p * x;
+                        sum_rxx += p * x * x;
+                        continue;
+                    }
+                    if tau == 0.0 {
+                        ll += total.ln();
+                    }
+                    sum_u += p * w / 360.0 / total;
+                    for (slot, k) in a.iter().zip(-WINDINGS..=WINDINGS) {
+                        let r = p * (1.0 - w) * slot / total;
+                        let y = x + 360.0 * f64::from(k);
+                        sum_r += r;
+                        sum_rx += r * y;
+                        sum_rxx += r * y * y;
+                    }
                 }
             }
-            let total = (1.0 - w) * core + w / 360.0;
-            if !(total > 0.0) {
-                // Far in the tail of a model without one: the nearest winding carries it.
-                let z = x / sigma;
-                ll += -0.5 * z * z + (norm / sigma).ln();
-                sum_r += 1.0;
-                sum_rx += x;
-                sum_rxx += x * x;
-                continue;
-            }
-            ll += total.ln();
-            sum_u += w / 360.0 / total;
-            for (slot, k) in a.iter().zip(-WINDINGS..=WINDINGS) {
-                let r = (1.0 - w) * slot / total;
-                let y = x + 360.0 * f64::from(k);
-                sum_r += r;
-                sum_rx += r * y;
-                sum_rxx += r * y * y;
-            }
         }
-        if (ll - ll_prev).abs() < TOLERANCE {
+        if (ll - ll_prev).abs() < if offset { OFFSET_TOLERANCE } else { TOLERANCE } {
             converged = true;
+            break;
+        }
+        if offset && tau < BOUNDARY_TAU_DEG && ll <= boundary {
             break;
         }
         ll_prev = ll;
@@ -208,12 +345,14 @@ fn em(
         if mixture {
             w = (sum_u / n).clamp(0.0, MAX_OUTLIER_FRACTION);
         }
+        if offset {
+            tau = (sum_dd / fixes.len().max(1) as f64)
+                .sqrt()
+                .clamp(0.0, MAX_FIX_OFFSET_SIGMA_DEG);
+        }
     }
-    let model = match kind {
-        ErrorModelKind::WrappedNormal => ErrorModel::wrapped_normal(mu, sigma)?,
-        _ => ErrorModel::wrapped_normal_uniform(mu, sigma, w)?,
-    };
-    let log_likelihood = model.log_likelihood(errors);
+    let model = ErrorModel::new(kind, mu, sigma, w, tau)?;
+    let log_likelihood = ln_likelihood(&model, fixes);
     let parameters = kind.parameter_count();
     Ok(FittedModel {
         model,
@@ -254,6 +393,11 @@ mod tests {
     use super::*;
     use lob_core::sim::SimRng;
 
+    /// Independent errors in fixes of 4.
+    fn in_fixes(e: &[f64]) -> Vec<Vec<f64>> {
+        e.chunks(4).map(<[f64]>::to_vec).collect()
+    }
+
     fn draw(model: &ErrorModel, n: usize, seed: u64) -> Vec<f64> {
         let mut rng = SimRng::new(seed, 0);
         (0..n)
@@ -270,8 +414,8 @@ mod tests {
     #[test]
     fn recovers_a_mixture_and_prefers_it() {
         let truth = ErrorModel::wrapped_normal_uniform(-12.0, 8.0, 0.15).unwrap();
-        let e = draw(&truth, 4000, 1);
-        let c = compare_models(&e).unwrap();
+        let e = draw(&truth, 2000, 1);
+        let c = compare_models(&in_fixes(&e)).unwrap();
         assert_eq!(c.preferred, ErrorModelKind::WrappedNormalUniform);
         assert!(c.delta_aic > 10.0);
         let m = c.best().model;
@@ -284,8 +428,8 @@ mod tests {
     #[test]
     fn a_normal_prefers_the_normal_and_wraps_at_the_seam() {
         let truth = ErrorModel::wrapped_normal(175.0, 10.0).unwrap();
-        let e = draw(&truth, 3000, 2);
-        let c = compare_models(&e).unwrap();
+        let e = draw(&truth, 1500, 2);
+        let c = compare_models(&in_fixes(&e)).unwrap();
         let wn = c.fit_of(ErrorModelKind::WrappedNormal).unwrap().model;
         assert!(wrap_deg(wn.bias_deg - 175.0).abs() < 1.0, "{wn:?}");
         assert!((wn.sigma_deg - 10.0).abs() < 0.5, "{wn:?}");
@@ -296,20 +440,57 @@ mod tests {
     }
 
     #[test]
+    fn recovers_a_fix_offset_and_prefers_it() {
+        let truth = ErrorModel::wrapped_normal_uniform_fix_offset(5.0, 12.0, 0.05, 9.0).unwrap();
+        let mut rng = SimRng::new(3, 0);
+        let fixes: Vec<Vec<f64>> = (0..150)
+            .map(|_| {
+                let d = truth.fix_offset_sigma_deg * rng.gaussian();
+                (0..4)
+                    .map(|_| {
+                        if rng.uniform() < truth.outlier_fraction {
+                            rng.uniform_range(-180.0, 180.0)
+                        } else {
+                            wrap_deg(truth.bias_deg + d + truth.sigma_deg * rng.gaussian())
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let c = compare_models(&fixes).unwrap();
+        assert_eq!(c.preferred, ErrorModelKind::WrappedNormalUniformFixOffset);
+        let m = c.best().model;
+        assert!((m.bias_deg - 5.0).abs() < 1.0, "{m:?}");
+        assert!((m.sigma_deg - 12.0).abs() < 0.8, "{m:?}");
+        assert!((m.fix_offset_sigma_deg - 9.0).abs() < 1.0, "{m:?}");
+        assert!((m.outlier_fraction - 0.05).abs() < 0.02, "{m:?}");
+        // Independent errors: τ fits near zero and costs its AIC parameter.
+        let flat: Vec<Vec<f64>> = (0..100)
+            .map(|_| (0..4).map(|_| 12.0 * rng.gaussian()).collect())
+            .collect();
+        let c = compare_models(&flat).unwrap();
+        let o = c.fit_of(ErrorModelKind::WrappedNormalFixOffset).unwrap();
+        let wn = c.fit_of(ErrorModelKind::WrappedNormal).unwrap();
+        assert!(o.model.fix_offset_sigma_deg < 2.5, "{o:?}");
+        assert!(o.aic > wn.aic - 2.0, "{o:?} {wn:?}");
+    }
+
+    #[test]
     fn deterministic_and_checked() {
         let e = [3.0, -4.0, 10.0, 1.0, 90.0];
+        let e = [e.to_vec()];
         let a = fit(&e, ErrorModelKind::WrappedNormalUniform).unwrap();
         let b = fit(&e, ErrorModelKind::WrappedNormalUniform).unwrap();
         assert_eq!(a, b);
         // Identical errors: σ stays at its floor instead of collapsing.
-        let same = fit(&[5.0; 10], ErrorModelKind::WrappedNormal).unwrap();
+        let same = fit(&[vec![5.0; 10]], ErrorModelKind::WrappedNormal).unwrap();
         assert_eq!(same.model.sigma_deg, MIN_SIGMA_DEG);
         assert!(matches!(
-            fit(&[1.0, 2.0], ErrorModelKind::WrappedNormal),
+            fit(&[vec![1.0], vec![2.0]], ErrorModelKind::WrappedNormal),
             Err(FitError::TooFew { .. })
         ));
         assert!(matches!(
-            fit(&[1.0, f64::NAN, 2.0], ErrorModelKind::WrappedNormal),
+            fit(&[vec![1.0, f64::NAN], vec![2.0]], ErrorModelKind::WrappedNormal),
             Err(FitError::NonFinite { index: 1 })
         ));
     }

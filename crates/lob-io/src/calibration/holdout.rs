@@ -2,8 +2,9 @@
 //! ellipses on fixes the model did not see.
 //!
 //! - [`locate_fix`]: one fix located under a model — its credible region (does it hold the
-//!   truth?), the confidence ellipse with the calibrated σ around Stansfield's fix of the
-//!   bias-corrected bearings (σ given, χ²₂ scale), and the misses of plain least squares
+//!   truth?), the confidence ellipse with the calibrated σ (one bearing's σ' = √(σ² + τ²)
+//!   with a fix offset) around Stansfield's fix of the bias-corrected bearings (σ given, χ²₂
+//!   scale), and the misses of plain least squares
 //!   (PLE of the bearings as measured) and of the posterior mode.
 //! - [`leave_one_out`]: each fix located under the model fitted to all the other fixes.
 //! - [`synthetic_coverage`]: fixes with the geometry of real ones and errors drawn from a
@@ -167,8 +168,8 @@ pub fn locate_fix(
         least_squares_miss_m: None,
     };
     let (Some((raw, truth)), Some((corrected, _))) = (
-        fix_lobs(bearings, 0.0, model.sigma_deg),
-        fix_lobs(bearings, model.bias_deg, model.sigma_deg),
+        fix_lobs(bearings, 0.0, model.bearing_sigma_deg()),
+        fix_lobs(bearings, model.bias_deg, model.bearing_sigma_deg()),
     ) else {
         out.credible_error = Some("invalid positions".to_string());
         return out;
@@ -230,7 +231,12 @@ pub fn leave_one_out(
             .filter(|(k, _)| *k != held)
             .flat_map(|(_, (_, v))| v.iter().map(|i| &errors[*i]))
             .collect();
-        let e: Vec<f64> = train.iter().map(|b| b.error_deg).collect();
+        let e: Vec<Vec<f64>> = fixes
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != held)
+            .map(|(_, (_, v))| v.iter().map(|i| errors[*i].error_deg).collect())
+            .collect();
         let model = match choice {
             ModelChoice::Preferred => compare_models(&e).map(|c| c.best().model),
             ModelChoice::Kind(k) => fit(&e, k).map(|f| f.model),
@@ -248,22 +254,34 @@ pub fn leave_one_out(
     HoldoutReport::of(level, located)
 }
 
-/// Draw an error from `model`, degrees (portable: the uniform tail, else the normal).
+/// Draw the error of one bearing from `model` given its fix's offset `offset_deg`, degrees
+/// (portable: the uniform tail, else the normal around μ + δ).
 #[must_use]
-pub fn draw_error_deg(model: &ErrorModel, rng: &mut SimRng) -> f64 {
+pub fn draw_error_deg(model: &ErrorModel, offset_deg: f64, rng: &mut SimRng) -> f64 {
     let tail = rng.uniform();
     let z = rng.gaussian();
     let u = rng.uniform_range(-180.0, 180.0);
     if tail < model.outlier_fraction {
         u
     } else {
-        wrap_deg(model.bias_deg + model.sigma_deg * z)
+        wrap_deg(model.bias_deg + offset_deg + model.sigma_deg * z)
+    }
+}
+
+/// Draw the offset of one fix from `model`, degrees: N(0, τ²), or 0 without drawing for a
+/// model without a fix offset.
+#[must_use]
+pub fn draw_fix_offset_deg(model: &ErrorModel, rng: &mut SimRng) -> f64 {
+    if model.fix_offset_sigma_deg > 0.0 {
+        model.fix_offset_sigma_deg * rng.gaussian()
+    } else {
+        0.0
     }
 }
 
 /// `count` synthetic fixes: fix i has the geometry (observers, emitter) of real fix
-/// i mod (number of fixes) and errors drawn from `model` (seeded); each is located under
-/// `model` with `prior`.
+/// i mod (number of fixes) and errors drawn from `model` (seeded; one offset per fix when the
+/// model has one); each is located under `model` with `prior`.
 #[must_use]
 pub fn synthetic_coverage(
     geometry: &[BearingError],
@@ -282,11 +300,12 @@ pub fn synthetic_coverage(
     }
     for i in 0..count {
         let (name, idx) = &fixes[i % fixes.len()];
+        let offset = draw_fix_offset_deg(model, &mut rng);
         let drawn: Vec<BearingError> = idx
             .iter()
             .map(|k| {
                 let b = &geometry[*k];
-                let e = draw_error_deg(model, &mut rng);
+                let e = draw_error_deg(model, offset, &mut rng);
                 BearingError {
                     measured_azimuth_deg: (b.true_azimuth_deg + e).rem_euclid(360.0),
                     error_deg: e,

@@ -3,13 +3,15 @@
 //!
 //! ```toml
 //! format = "lob-error-model"
-//! version = 1
+//! version = 2
 //!
 //! [model]                      # lob_core::calibration::ErrorModel
-//! kind = "wrapped_normal_uniform"   # or "wrapped_normal"
+//! kind = "wrapped_normal_uniform_fix_offset"   # or wrapped_normal, wrapped_normal_uniform,
+//!                              # wrapped_normal_fix_offset
 //! bias_deg = -3.1              # mean error, measured − true azimuth; subtracted from bearings
 //! sigma_deg = 14.2             # σ of the wrapped normal core
-//! outlier_fraction = 0.08      # weight of the uniform tail (0 for wrapped_normal)
+//! outlier_fraction = 0.08      # weight of the uniform tail (0 without one)
+//! fix_offset_sigma_deg = 9.5   # τ of the offset shared by a fix's bearings (0 without one)
 //!
 //! [prior]
 //! max_range_m = 1200.0         # the emitter lies within this of every sensor that heard it
@@ -20,10 +22,13 @@
 //! bearings = 63
 //! ```
 //!
-//! Unknown keys, a wrong `format`, a `version` other than
-//! [`ERROR_MODEL_VERSION`] and parameters out of range are refused with file:line:column.
+//! Versions: this build writes [`ERROR_MODEL_VERSION`] (2) and reads every version from
+//! [`OLDEST_ERROR_MODEL_VERSION`] (1) on. Version 1 had no fix offset: its models read with
+//! `fix_offset_sigma_deg` = 0, and a version-1 file that names a fix-offset kind or τ is
+//! refused. Unknown keys, a wrong `format`, another `version` and parameters out of range are
+//! refused with file:line:column.
 
-use lob_core::calibration::{ErrorModel, ERROR_MODEL_VERSION};
+use lob_core::calibration::{ErrorModel, ERROR_MODEL_VERSION, OLDEST_ERROR_MODEL_VERSION};
 use serde::{Deserialize, Serialize};
 
 /// The `format` value of an error-model file.
@@ -125,14 +130,28 @@ impl ErrorModelFile {
                 ),
             ));
         }
-        if m.version != ERROR_MODEL_VERSION {
+        if !(OLDEST_ERROR_MODEL_VERSION..=ERROR_MODEL_VERSION).contains(&m.version) {
             return Err(bad(
                 key_span("version"),
                 format!(
-                    "version = {}: this build reads version {ERROR_MODEL_VERSION}",
+                    "version = {}: this build reads versions {OLDEST_ERROR_MODEL_VERSION} to \
+                     {ERROR_MODEL_VERSION}",
                     m.version
                 ),
             ));
+        }
+        if m.version < 2 {
+            let named = key_span("fix_offset_sigma_deg");
+            if m.model.kind.has_fix_offset() || named.is_some() {
+                return Err(bad(
+                    named.or(key_span("kind")),
+                    format!(
+                        "a version-1 error model has no fix offset (kind {:?}): write \
+                         version = 2",
+                        m.model.kind.name()
+                    ),
+                ));
+            }
         }
         if let Err(e) = m.model.validate() {
             return Err(bad(key_span("[model]"), e.to_string()));
@@ -219,7 +238,7 @@ mod tests {
         let text = f.to_toml();
         assert!(text.contains("kind = \"wrapped_normal_uniform\""));
         assert_eq!(ErrorModelFile::parse("m.toml", &text).unwrap(), f);
-        let e = ErrorModelFile::parse("m.toml", &text.replace("version = 1", "version = 7"))
+        let e = ErrorModelFile::parse("m.toml", &text.replace("version = 2", "version = 7"))
             .unwrap_err();
         assert!(e.to_string().starts_with("m.toml:3:1: version = 7"), "{e}");
         let e = ErrorModelFile::parse("m.toml", &text.replace("sigma_deg", "sigma")).unwrap_err();
@@ -228,5 +247,30 @@ mod tests {
         assert!(e.to_string().contains("sigma_deg"), "{e}");
         let e = ErrorModelFile::parse("m.toml", &text.replace("1200.0", "-1.0")).unwrap_err();
         assert!(e.to_string().contains("max_range_m"), "{e}");
+        let o = ErrorModel::wrapped_normal_uniform_fix_offset(-3.0, 12.0, 0.05, 9.0).unwrap();
+        let f = ErrorModelFile::new(o, f.prior, None);
+        let text = f.to_toml();
+        assert!(text.contains("fix_offset_sigma_deg = 9.0"), "{text}");
+        assert_eq!(ErrorModelFile::parse("m.toml", &text).unwrap(), f);
+        let e = ErrorModelFile::parse("m.toml", &text.replace("version = 2", "version = 1"))
+            .unwrap_err();
+        assert!(e.to_string().contains("version-1"), "{e}");
+    }
+
+    #[test]
+    fn a_version_1_file_still_loads() {
+        // As lob wrote it before the fix offset existed.
+        let text = "# lob error model (SPEC §12; docs/confidence.md)\n\
+                    format = \"lob-error-model\"\nversion = 1\n\n[model]\n\
+                    kind = \"wrapped_normal_uniform\"\nbias_deg = -1.82\nsigma_deg = 18.54\n\
+                    outlier_fraction = 0.04\n\n[prior]\nmax_range_m = 1282.2\n\n\
+                    [calibration]\nlog = \"pippy-park-2018.csv\"\nfixes = 19\nbearings = 63\n\
+                    epsilon_probability = 0.95\nepsilon_deg = 43.06\n";
+        let f = ErrorModelFile::parse("old.toml", text).unwrap();
+        assert_eq!(f.version, 1);
+        assert_eq!(f.model.fix_offset_sigma_deg, 0.0);
+        assert_eq!(f.model.sigma_deg, 18.54);
+        let e = ErrorModelFile::parse("old.toml", &text.replace("outlier_fraction = 0.04", "outlier_fraction = 0.04\nfix_offset_sigma_deg = 3.0")).unwrap_err();
+        assert!(e.to_string().starts_with("old.toml:9:1"), "{e}");
     }
 }

@@ -19,13 +19,19 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn frame(title: &str, x_label: &str, y_label: &str) -> String {
+/// Height of one legend row under the plot, px.
+const LEGEND_ROW: f64 = 16.0;
+
+/// The canvas, title, axis labels and plot frame; `legend_rows` rows of legend fit below the
+/// x-axis label, outside the plot (so a legend never hides data).
+fn frame(title: &str, x_label: &str, y_label: &str, legend_rows: usize) -> String {
     let mut t = String::new();
+    let height = H + legend_rows as f64 * LEGEND_ROW + if legend_rows > 0 { 8.0 } else { 0.0 };
     let _ = writeln!(
         t,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{height}" viewBox="0 0 {W} {height}" font-family="sans-serif" font-size="12">"#
     );
-    let _ = writeln!(t, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
+    let _ = writeln!(t, r#"<rect width="{W}" height="{height}" fill="white"/>"#);
     let _ = writeln!(
         t,
         r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
@@ -96,7 +102,26 @@ impl Axes {
     }
 }
 
-/// The histogram of the errors (5° bins over ±180°) with each fitted density scaled to counts.
+/// The y of legend row `i` (0-based), below the x-axis label.
+fn legend_y(i: usize) -> f64 {
+    H + 4.0 + LEGEND_ROW * i as f64
+}
+
+/// The colour and dash of a model's curve: one colour per tail shape, dashed without a fix
+/// offset.
+fn curve_style(kind: ErrorModelKind) -> (&'static str, &'static str) {
+    let colour = if kind.has_tail() { "#31a354" } else { "#e6550d" };
+    let dash = if kind.has_fix_offset() {
+        ""
+    } else {
+        r#" stroke-dasharray="6 4""#
+    };
+    (colour, dash)
+}
+
+/// The histogram of the errors (5° bins over ±180°) with each fitted density of one bearing's
+/// error scaled to counts (orange: no tail, green: uniform tail; dashed: independent errors,
+/// solid: with the fix offset), the legend below the plot.
 #[must_use]
 pub fn histogram_svg(report: &CalibrationReport) -> String {
     let bin = 5.0;
@@ -127,6 +152,7 @@ pub fn histogram_svg(report: &CalibrationReport) -> String {
         ),
         "error = measured − true azimuth (degrees)",
         "bearings per 5° bin",
+        report.comparison.fits.len(),
     );
     let step = (a.y1 / 5.0).ceil().max(1.0);
     let ys: Vec<f64> = (0..=5)
@@ -153,7 +179,8 @@ pub fn histogram_svg(report: &CalibrationReport) -> String {
             a.y(0.0) - a.y(*c as f64)
         );
     }
-    for (f, colour) in report.comparison.fits.iter().zip(["#e6550d", "#31a354"]) {
+    for f in &report.comparison.fits {
+        let (colour, dash) = curve_style(f.model.kind);
         let mut d = String::new();
         for i in 0..=720 {
             let x = -180.0 + 0.5 * f64::from(i);
@@ -166,33 +193,28 @@ pub fn histogram_svg(report: &CalibrationReport) -> String {
                 a.y(y)
             );
         }
-        let dash = if f.model.kind == ErrorModelKind::WrappedNormal {
-            r#" stroke-dasharray="6 4""#
-        } else {
-            ""
-        };
         let _ = writeln!(
             t,
             r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#
         );
     }
-    for (i, (f, colour)) in report
-        .comparison
-        .fits
-        .iter()
-        .zip(["#e6550d", "#31a354"])
-        .enumerate()
-    {
+    for (i, f) in report.comparison.fits.iter().enumerate() {
         let m = f.model;
-        let y = TOP + 18.0 + 16.0 * i as f64;
+        let (colour, dash) = curve_style(m.kind);
+        let y = legend_y(i);
         let mark = if m.kind == report.comparison.preferred {
             " (preferred)"
         } else {
             ""
         };
+        let offset = if m.kind.has_fix_offset() {
+            format!(", τ {:.1}°", m.fix_offset_sigma_deg)
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             t,
-            r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}: bias {:+.1}°, σ {:.1}°, w {:.2}, AIC {:.1}{mark}</text>"#,
+            r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}">{}: bias {:+.1}°, σ {:.1}°, w {:.2}{offset}, AIC {:.1}{mark}</text>"#,
             LEFT + 10.0,
             LEFT + 35.0,
             LEFT + 40.0,
@@ -223,6 +245,7 @@ pub fn error_range_svg(report: &CalibrationReport) -> String {
         &format!("Bearing error against range, {}", report.log),
         "observer–emitter range (m)",
         "error (degrees)",
+        1,
     );
     let step = (x1 / 5.0 / 100.0).ceil() * 100.0;
     let xs: Vec<f64> = (0..=5)
@@ -273,7 +296,7 @@ pub fn error_range_svg(report: &CalibrationReport) -> String {
         t,
         r#"<text x="{:.1}" y="{:.1}">solid: bias {:+.1}°; dashed: bias {eps} ({})</text>"#,
         LEFT + 10.0,
-        TOP + 18.0,
+        legend_y(0) + 4.0,
         m.bias_deg,
         m.kind.name()
     );

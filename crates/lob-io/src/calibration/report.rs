@@ -188,8 +188,8 @@ fn summary(errors: &[BearingError], fixes: usize) -> ErrorSummary {
     }
 }
 
-/// Calibrate from `log` (named `file`): errors, both models by maximum likelihood compared by
-/// AIC, bootstrap intervals over fixes, ε(p) and the error-model file of the preferred model.
+/// Calibrate from `log` (named `file`): errors, every model kind by maximum likelihood
+/// (the bearings grouped by fix) compared by AIC, bootstrap intervals over fixes, ε(p) and the error-model file of the preferred model.
 pub fn calibrate(
     file: &str,
     log: &Log,
@@ -228,16 +228,15 @@ pub fn calibrate(
         .into());
     }
     let fixes = fixes_of(&errors);
-    let e: Vec<f64> = errors.iter().map(|b| b.error_deg).collect();
-    let comparison = compare_models(&e)?;
-    let model = match options.model {
-        ModelChoice::Preferred => comparison.best().model,
-        ModelChoice::Kind(k) => comparison.fit_of(k).unwrap_or(comparison.best()).model,
-    };
     let by_fix: Vec<Vec<f64>> = fixes
         .iter()
         .map(|(_, idx)| idx.iter().map(|i| errors[*i].error_deg).collect())
         .collect();
+    let comparison = compare_models(&by_fix)?;
+    let model = match options.model {
+        ModelChoice::Preferred => comparison.best().model,
+        ModelChoice::Kind(k) => comparison.fit_of(k).unwrap_or(comparison.best()).model,
+    };
     let boot = comparison
         .fits
         .iter()
@@ -316,7 +315,10 @@ impl CalibrationReport {
             "errors (measured − true azimuth): median {:+.1}°, circular mean {:+.1}°, robust σ {:.1}°, RMS {:.1}°, max |e| {:.1}°, {} beyond 45° of the median",
             s.median_deg, s.circular_mean_deg, s.robust_sigma_deg, s.rms_deg, s.max_abs_deg, s.beyond_45_deg
         );
-        let _ = writeln!(t, "models (maximum likelihood; lower AIC is preferred):");
+        let _ = writeln!(
+            t,
+            "models (maximum likelihood; lower AIC is preferred; τ: σ of the offset shared by a fix's bearings):"
+        );
         for f in &self.comparison.fits {
             let m = f.model;
             let b = self.bootstrap.iter().find(|b| b.kind == m.kind);
@@ -328,9 +330,18 @@ impl CalibrationReport {
             } else {
                 ""
             };
+            let offset = if m.kind.has_fix_offset() {
+                format!(
+                    "  τ {:.2}°{}",
+                    m.fix_offset_sigma_deg,
+                    iv(b.map(|b| b.fix_offset_sigma_deg))
+                )
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 t,
-                "  {:<24} ln L {:8.2}  AIC {:7.2}  bias {:+.2}°{}  σ {:.2}°{}  w {:.3}{}{}",
+                "  {:<34} ln L {:8.2}  AIC {:7.2}  bias {:+.2}°{}  σ {:.2}°{}  w {:.3}{}{offset}{}",
                 m.kind.name(),
                 f.log_likelihood,
                 f.aic,

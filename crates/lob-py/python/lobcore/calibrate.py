@@ -29,15 +29,22 @@ def calibrate(
     leave_one_out: bool = False,
     synthetic: int | None = None,
     level: float = 0.95,
-    model: Literal["preferred", "wrapped_normal", "wrapped_normal_uniform"] = "preferred",
+    model: Literal[
+        "preferred",
+        "wrapped_normal",
+        "wrapped_normal_uniform",
+        "wrapped_normal_fix_offset",
+        "wrapped_normal_uniform_fix_offset",
+    ] = "preferred",
     columns: Mapping[str, str] | None = None,
 ) -> CalibrationResult:
     """Fit the bearing error model of a calibration log with known emitter positions.
 
     ``source`` is a log file (``lat,lon,bearing_deg`` and the truth as ``true_lat,true_lon``
     per row or per fix, ``fix`` labelling the fixes), or give one ``emitter`` (lat, lon).
-    The result has the errors, both models (wrapped normal; wrapped normal + uniform tail)
-    fitted by maximum likelihood and compared by AIC, ``bootstrap`` percentile intervals over
+    The result has the errors, the four models (wrapped normal; wrapped normal + uniform
+    tail; each with or without an offset shared by a fix's bearings) fitted by maximum
+    likelihood and compared by AIC, ``bootstrap`` percentile intervals over
     fixes (seeded), ε(``probability``), the error-model file (``model_file()``) and, when
     asked, the leave-one-fix-out and ``synthetic`` coverage of the credible regions at
     ``level``.
