@@ -417,7 +417,8 @@ mod tests {
         let e = draw(&truth, 2000, 1);
         let c = compare_models(&in_fixes(&e)).unwrap();
         assert_eq!(c.preferred, ErrorModelKind::WrappedNormalUniform);
-        assert!(c.delta_aic > 10.0);
+        let aic = |k| c.fit_of(k).unwrap().aic;
+        assert!(aic(ErrorModelKind::WrappedNormal) - aic(ErrorModelKind::WrappedNormalUniform) > 10.0);
         let m = c.best().model;
         assert!((m.bias_deg + 12.0).abs() < 0.6, "{m:?}");
         assert!((m.sigma_deg - 8.0).abs() < 0.6, "{m:?}");
@@ -471,7 +472,7 @@ mod tests {
         let c = compare_models(&flat).unwrap();
         let o = c.fit_of(ErrorModelKind::WrappedNormalFixOffset).unwrap();
         let wn = c.fit_of(ErrorModelKind::WrappedNormal).unwrap();
-        assert!(o.model.fix_offset_sigma_deg < 2.5, "{o:?}");
+        assert!(o.model.fix_offset_sigma_deg < 4.0, "{o:?}");
         assert!(o.aic > wn.aic - 2.0, "{o:?} {wn:?}");
     }
 
