@@ -65,6 +65,7 @@ use crate::kinematics::AgentState;
 use crate::track::{LobOutcome, Observation, Track, TrackConfig, TrackError};
 
 use super::heading::MAX_PLAN_TARGETS;
+use super::region_keep_out::{region_keep_out, KeepOut, KeepOutPolygon};
 use super::target::PlanTarget;
 use super::zone_config::{ZoneConfig, MAX_POLYGONS};
 use super::{PlanError, PlanOutcome, Planner, Zones};
@@ -108,6 +109,8 @@ pub struct Guide<'z, const T: usize, const N: usize, const L: usize> {
     polygons: [&'z [Point]; MAX_POLYGONS],
     tracks: heapless::Vec<Track<N, L>, T>,
     centers: heapless::Vec<Point, MAX_PLAN_TARGETS>,
+    /// The targets' keep-out sets ([`KeepOut::Region`] with a keep-out radius only).
+    regions: heapless::Vec<KeepOutPolygon, T>,
 }
 
 impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
@@ -145,6 +148,7 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
             polygons: zones.polygon_slices(),
             tracks: heapless::Vec::new(),
             centers: heapless::Vec::new(),
+            regions: heapless::Vec::new(),
         }
     }
 
@@ -184,7 +188,8 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
     }
 
     /// Sense → track: add one LOB to target `target`'s track (SPEC §10) and move its
-    /// keep-out circle to the new estimate. Returns what happened to the LOB.
+    /// keep-out circle to the new estimate (with [`KeepOut::Region`], rebuild its keep-out
+    /// set). Returns what happened to the LOB.
     pub fn observe(&mut self, target: usize, obs: &Observation) -> Result<LobOutcome, GuideError> {
         let targets = self.tracks.len();
         let track = self
@@ -199,6 +204,16 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
                 pushed.is_ok(),
                 "at most MAX_PLAN_TARGETS tracks (checked in new)"
             );
+        }
+        let settings = self.planner.settings();
+        if settings.keep_out == KeepOut::Region && self.zones.keep_out_radius_m.is_some() {
+            self.regions.clear();
+            for t in &self.tracks {
+                if let Some(k) = region_keep_out(t, settings.min_range_m) {
+                    let pushed = self.regions.push(k);
+                    debug_assert!(pushed.is_ok(), "at most T tracks");
+                }
+            }
         }
         Ok(outcome)
     }
@@ -235,6 +250,12 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
         &self.tracks
     }
 
+    /// Predict every step with `wind` from now on (`None`: still air; SPEC §5 item 6b):
+    /// see [`Planner::set_wind`].
+    pub fn set_wind(&mut self, wind: Option<super::WindEstimate>) {
+        self.planner.set_wind(wind);
+    }
+
     /// The planner.
     #[must_use]
     pub fn planner(&self) -> &Planner {
@@ -261,22 +282,54 @@ impl<'z, const T: usize, const N: usize, const L: usize> Guide<'z, T, N, L> {
         self.zones.zones(&self.centers, &self.polygons)
     }
 
+    /// The targets' keep-out sets now ([`KeepOut::Region`] with a keep-out radius; else
+    /// empty).
+    #[must_use]
+    pub fn keep_out_regions(&self) -> &[KeepOutPolygon] {
+        &self.regions
+    }
+
     /// The zones the planner plans with (SPEC §5.6): [`Guide::zones`] with the keep-out
     /// radius and margin of the preset's [`super::KeepOutMargin`], fed with the largest
     /// CRLB 1σ semi-major of the acquired tracks at their estimates (the circles follow
     /// the estimates, which move with every LOB; entries are still counted at the true
-    /// radius).
+    /// radius). With [`KeepOut::Region`] the keep-out sets are added
+    /// ([`Zones::keep_out_regions`], kept at the keep-out radius: every flown step is
+    /// checked against them), and the margin is at least the largest distance from an
+    /// acquired estimate to a vertex of its region, so the circle stand-off guidance
+    /// orbits contains the region grown by the radius.
     #[must_use]
     pub fn planning_zones(&self) -> Zones<'_> {
-        let margin = self.planner.settings().keep_out_margin;
-        let mut uncertainty: f64 = 0.0;
-        if margin.needs_uncertainty() {
-            for t in self.tracks.iter().filter(|t| t.is_acquired()) {
-                if let Some(j) = t.crlb() {
-                    uncertainty = uncertainty.max(j.semi_major_m());
+        let zones = self.estimate_planning_zones();
+        if self.regions.is_empty() {
+            return zones;
+        }
+        // The circle stand-off guidance orbits (and the optimizer keeps out of) holds the
+        // region grown by the radius: the margin is at least the largest distance from an
+        // acquired estimate to a vertex of its bounded region.
+        let mut extent: f64 = 0.0;
+        for t in self.tracks.iter().filter(|t| t.region().is_bounded()) {
+            if let Some(c) = t.keep_out_center() {
+                for v in t.region().vertices() {
+                    extent = extent.max((v - c).norm());
                 }
             }
         }
+        Zones {
+            keep_out_regions: &self.regions,
+            keep_out_margin_m: zones.keep_out_margin_m.max(extent),
+            ..zones
+        }
+    }
+
+    /// [`Guide::planning_zones`] of the estimates alone.
+    fn estimate_planning_zones(&self) -> Zones<'_> {
+        let margin = self.planner.settings().keep_out_margin;
+        let uncertainty = if margin.needs_uncertainty() {
+            crate::track::largest_acquired_crlb_semi_major_m(&self.tracks)
+        } else {
+            0.0
+        };
         self.zones().with_keep_out_margin(margin, uncertainty)
     }
 }

@@ -15,6 +15,7 @@ pub use preset::{
 
 pub use crate::ellipse::EllipseMethod;
 
+pub mod acquisition;
 mod baseline;
 pub mod cost;
 pub mod guide;
@@ -22,17 +23,22 @@ mod heading;
 pub mod lookahead;
 mod multi;
 mod predicted_region;
+pub mod region_keep_out;
 pub mod standoff;
 mod target;
+pub mod wind;
 pub mod zone_config;
 pub mod zones;
 
+pub use acquisition::Acquisition;
 pub use baseline::BaselinePath;
 pub use cost::{Score, TargetView};
 pub use guide::{Guide, GuideError};
 pub use heading::{PlanOutcome, Planner, MAX_PLAN_TARGETS, SAFETY_MARGIN_M};
 pub use multi::{nearest, MultiTargetStrategy};
+pub use region_keep_out::{KeepOut, DEFAULT_MIN_RANGE_M};
 pub use target::{keep_out_centers, PlanTarget};
+pub use wind::{WindEstimate, WindEstimator, WindMode};
 pub use zone_config::ZoneConfig;
 pub use zones::{Circle, Zones};
 

@@ -8,7 +8,8 @@
 //! * [`Preset::Thesis`] — the thesis method, faithful to SPEC §5.10.
 //! * [`Preset::Default`] — lob's best planner under the same V, Δt, ω_max, ε and noise.
 
-use super::{EllipseMethod, PlanError};
+use super::region_keep_out::{KeepOut, DEFAULT_MIN_RANGE_M};
+use super::{Acquisition, EllipseMethod, PlanError};
 use crate::estimate::Estimator;
 
 /// The pass-by distance of [`Guidance::StandOff`] when none is given, metres (the
@@ -416,10 +417,20 @@ pub struct PlannerSettings {
     pub thesis_filter: bool,
     /// LOBs needed (at least) before leaving the acquire phase.
     pub acquire_min_lobs: u16,
+    /// How the acquire phase flies (SPEC §5.1): hold, or turn across the bearing while the
+    /// geometry is degenerate ([`super::acquisition`]).
+    pub acquisition: Acquisition,
     /// How the refine phase chooses the heading.
     pub guidance: Guidance,
     /// The extra radius kept around keep-out circles when planning.
     pub keep_out_margin: KeepOutMargin,
+    /// What the keep-out radius is kept from: the estimates or the regions (SPEC §5.6a,
+    /// [`super::region_keep_out`]).
+    pub keep_out: KeepOut,
+    /// With [`KeepOut::Region`]: until a region is bounded, the emitter is taken to be at
+    /// least this far from the latest observation point, metres (≥ 0; see
+    /// [`super::region_keep_out`]).
+    pub min_range_m: f64,
 }
 
 impl PlannerSettings {
@@ -440,15 +451,19 @@ impl PlannerSettings {
             lookahead_budget: 64,
             thesis_filter: true,
             acquire_min_lobs: 3,
+            acquisition: Acquisition::Hold,
             guidance: Guidance::Optimize,
             keep_out_margin: KeepOutMargin::Fixed {
                 margin_m: DEFAULT_FIXED_MARGIN_M,
             },
+            keep_out: KeepOut::Estimate,
+            min_range_m: DEFAULT_MIN_RANGE_M,
         }
     }
 
     /// lob's default preset: eight-step lookahead over two-segment turn sequences scored by
-    /// the predicted CRLB semi-major at the PLE estimate, no filter.
+    /// the predicted CRLB semi-major at the PLE estimate, no filter; stand-off guidance;
+    /// the keep-out kept from the regions ([`KeepOut::Region`]).
     #[must_use]
     pub const fn lob_default() -> Self {
         PlannerSettings {
@@ -463,6 +478,7 @@ impl PlannerSettings {
             lookahead_budget: 4608,
             thesis_filter: false,
             acquire_min_lobs: 3,
+            acquisition: Acquisition::CrossBearing,
             guidance: Guidance::StandOff {
                 pass_by_m: DEFAULT_PASS_BY_M,
             },
@@ -470,17 +486,35 @@ impl PlannerSettings {
                 factor: DEFAULT_UNCERTAINTY_FACTOR,
                 min_m: DEFAULT_UNCERTAINTY_MIN_M,
             },
+            keep_out: KeepOut::Region,
+            min_range_m: DEFAULT_MIN_RANGE_M,
         }
     }
 }
 
 impl PlannerSettings {
     /// Checks the parameters of the guidance and the keep-out margin
-    /// ([`Guidance::validate`], [`KeepOutMargin::validate`]). [`super::Planner::new`]
-    /// calls it and also checks the sampling and the horizon.
+    /// ([`Guidance::validate`], [`KeepOutMargin::validate`]) and the minimum range
+    /// (finite, ≥ 0). [`super::Planner::new`] calls it and also checks the sampling and
+    /// the horizon.
+    ///
+    /// ```
+    /// use lob_core::plan::PlannerSettings;
+    /// let mut s = PlannerSettings::lob_default();
+    /// assert!(s.validate().is_ok());
+    /// s.min_range_m = -1.0;
+    /// assert!(s.validate().is_err());
+    /// ```
     pub fn validate(&self) -> Result<(), PlanError> {
         self.guidance.validate()?;
-        self.keep_out_margin.validate()
+        self.keep_out_margin.validate()?;
+        if !(self.min_range_m.is_finite() && self.min_range_m >= 0.0) {
+            return Err(PlanError::InvalidParameter {
+                parameter: "min_range_m",
+                rule: "must be finite and ≥ 0",
+            });
+        }
+        Ok(())
     }
 }
 
