@@ -277,7 +277,78 @@ pub fn credible_region(
     }
 }
 
+/// One polygon of a credible region's outline: an exterior ring (counter-clockwise) and the
+/// holes inside it (clockwise), local metres, each ring closed implicitly.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OutlinePolygon {
+    /// The exterior ring.
+    pub exterior: Vec<[f64; 2]>,
+    /// The holes.
+    pub holes: Vec<Vec<[f64; 2]>>,
+}
+
+/// Twice the signed area of a ring (> 0: counter-clockwise).
+fn signed_area2(ring: &[[f64; 2]]) -> f64 {
+    let m = ring.len();
+    (0..m)
+        .map(|t| {
+            let (a, b) = (ring[t], ring[(t + 1) % m]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum()
+}
+
+/// Is `p` inside `ring` (even-odd rule)?
+fn inside(ring: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let m = ring.len();
+    let mut odd = false;
+    for t in 0..m {
+        let (a, b) = (ring[t], ring[(t + 1) % m]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if p[0] < x {
+                odd = !odd;
+            }
+        }
+    }
+    odd
+}
+
 impl CredibleRegion {
+    /// The outline as polygons with holes (for GeoJSON, KML and plots): each clockwise ring of
+    /// [`CredibleRegion::polygons`] becomes a hole of the smallest counter-clockwise ring that
+    /// holds it.
+    #[must_use]
+    pub fn outline_polygons(&self) -> Vec<OutlinePolygon> {
+        let mut out: Vec<OutlinePolygon> = Vec::new();
+        let mut areas = Vec::new();
+        for r in self.polygons.iter().filter(|r| signed_area2(r) > 0.0) {
+            out.push(OutlinePolygon {
+                exterior: r.clone(),
+                holes: Vec::new(),
+            });
+            areas.push(signed_area2(r));
+        }
+        for h in self.polygons.iter().filter(|r| signed_area2(r) < 0.0) {
+            // A point inside the hole near its first edge: the middle of that edge, moved a
+            // hair to the hole's inside (its right: the hole runs clockwise).
+            let (a, b) = (h[0], h[1 % h.len()]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let eps = 1e-6;
+            let probe = [
+                0.5 * (a[0] + b[0]) + eps * dy,
+                0.5 * (a[1] + b[1]) - eps * dx,
+            ];
+            let owner = (0..out.len())
+                .filter(|k| inside(&out[*k].exterior, probe))
+                .min_by(|i, j| areas[*i].total_cmp(&areas[*j]));
+            if let Some(k) = owner {
+                out[k].holes.push(h.clone());
+            }
+        }
+        out
+    }
+
     /// Is `q` (local metres) in the region under `model` and `lobs` (the same as built it)?
     #[must_use]
     pub fn contains(&self, model: &ErrorModel, lobs: &[Lob], q: Point) -> bool {
@@ -365,6 +436,31 @@ mod tests {
     use super::*;
     use lob_core::angle::{Angle, HalfWidth};
 
+    #[test]
+    fn holes_go_to_the_ring_that_holds_them() {
+        let square = |x0: f64, y0: f64, s: f64| vec![[x0, y0], [x0 + s, y0], [x0 + s, y0 + s], [x0, y0 + s]];
+        let mut hole = square(2.0, 2.0, 1.0);
+        hole.reverse();
+        let far = square(20.0, 0.0, 2.0);
+        let c = CredibleRegion {
+            level: 0.95,
+            guarantee: GUARANTEE.to_string(),
+            area_m2: 32.0,
+            mode: [0.0, 0.0],
+            mean: [0.0, 0.0],
+            polygons: vec![far.clone(), square(0.0, 0.0, 6.0), hole.clone()],
+            polygons_latlon: Vec::new(),
+            cell_m: 1.0,
+            cells: 39,
+            ln_density_threshold: 0.0,
+            max_range_m: 100.0,
+        };
+        let o = c.outline_polygons();
+        assert_eq!(o.len(), 2);
+        assert!(o[0].holes.is_empty() && o[0].exterior == far);
+        assert_eq!(o[1].holes, vec![hole]);
+    }
+
     fn lobs_toward(truth: Point, sensors: &[(f64, f64)], errors_deg: &[f64]) -> Vec<Lob> {
         let eps = HalfWidth::from_deg(30.0).unwrap();
         sensors
@@ -416,6 +512,15 @@ mod tests {
             "{area} {}",
             c.area_m2
         );
+        let outline = c.outline_polygons();
+        assert!(!outline.is_empty());
+        let nested: f64 = outline
+            .iter()
+            .map(|p| {
+                shoelace(&p.exterior) + p.holes.iter().map(|h| shoelace(h)).sum::<f64>()
+            })
+            .sum();
+        assert!((nested - c.area_m2).abs() < 1e-6 * c.area_m2);
         // A higher level is a larger region.
         let c99 = credible_region(&model, &lobs, &CredibleOptions { level: 0.99, ..o }).unwrap();
         assert!(c99.area_m2 > c.area_m2);

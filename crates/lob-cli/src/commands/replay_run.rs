@@ -51,6 +51,12 @@ fn target_report(index: usize, f: &FinalReport) -> TargetReport {
         region_contains_truth: None,
         ellipse_contains_truth: None,
         inconsistent_lobs: 0,
+        credible_region: f.credible_region.as_ref().map(|c| CredibleRegionReport {
+            level: c.level,
+            area_m2: c.area_m2,
+            guarantee: c.guarantee.clone(),
+            polygons: c.outline_polygons(),
+        }),
     }
 }
 

@@ -211,6 +211,7 @@ fn target_report(
         region_contains_truth: Some(ts.region_contains_truth),
         ellipse_contains_truth: Some(ts.ellipse_contains_truth),
         inconsistent_lobs: ts.inconsistent_lobs,
+        credible_region: None,
     }
 }
 
@@ -261,5 +262,6 @@ fn empty_target(s: &Scenario) -> TargetReport {
         region_contains_truth: None,
         ellipse_contains_truth: None,
         inconsistent_lobs: 0,
+        credible_region: None,
     }
 }

@@ -6,8 +6,9 @@
 //! same length, each with `flagged` (inconsistent, SPEC §6) and, where the time is known,
 //! ISO 8601 `time`; per target `truth`, `estimate`, `keep_out`, `region` and `ellipse`
 //! (with `confidence_level`: the probability for a Gaussian confidence ellipse, `null` for
-//! a geometric ellipse of the region, and `guarantee` saying which); `no_fly` zones and the
-//! `fence`. `target` is 1-based, as on the command line.
+//! a geometric ellipse of the region, and `guarantee` saying which) and, with a calibrated
+//! error model, `credible_region` (a MultiPolygon with holes, `level`, `area_m2`,
+//! `guarantee`); `no_fly` zones and the `fence`. `target` is 1-based, as on the command line.
 
 use super::model::{RunReport, StepReport};
 use super::shapes::{along, circle, ellipse, lonlat_ring, ray_length_m, round9, wedge};
@@ -25,6 +26,31 @@ fn polygon(frame: &GeoFrame, v: &[[f64; 2]]) -> Value {
         .map(|c| json!([round9(c[0]), round9(c[1])]))
         .collect();
     json!({ "type": "Polygon", "coordinates": [ring] })
+}
+
+/// A MultiPolygon of polygons with holes: exterior rings counter-clockwise, holes clockwise
+/// (RFC 7946 §3.1.6).
+fn multipolygon(frame: &GeoFrame, polygons: &[lob_io::credible::OutlinePolygon]) -> Value {
+    let ring = |v: &[[f64; 2]], hole: bool| -> Value {
+        let mut r = lonlat_ring(frame, v);
+        if hole {
+            r.reverse();
+        }
+        Value::Array(
+            r.into_iter()
+                .map(|c| json!([round9(c[0]), round9(c[1])]))
+                .collect(),
+        )
+    };
+    let coordinates: Vec<Value> = polygons
+        .iter()
+        .map(|p| {
+            let mut rings = vec![ring(&p.exterior, false)];
+            rings.extend(p.holes.iter().map(|h| ring(h, true)));
+            Value::Array(rings)
+        })
+        .collect();
+    json!({ "type": "MultiPolygon", "coordinates": coordinates })
 }
 
 fn feature(geometry: Value, properties: Value) -> Value {
@@ -118,6 +144,13 @@ pub fn map(r: &RunReport) -> String {
                         "guarantee": el.level.map_or_else(
                             || "geometric ellipse fitted to the feasible region (no probability)".to_string(),
                             |p| format!("holds the target with probability {p} under the noise model")) }),
+            ));
+        }
+        if let Some(c) = t.credible_region.as_ref().filter(|c| !c.polygons.is_empty()) {
+            features.push(feature(
+                multipolygon(&frame, &c.polygons),
+                json!({ "kind": "credible_region", "target": t.target + 1, "name": t.name,
+                        "level": c.level, "area_m2": c.area_m2, "guarantee": c.guarantee }),
             ));
         }
     }

@@ -8,7 +8,8 @@
 //!   `TimeStamp`), the bearing ray and the wedge β ± ε (on the ground, from the LOB's time on:
 //!   `TimeSpan`), each with a `description` and `ExtendedData` (bearing, azimuth, ε, σ, time,
 //!   status, semi-major); flagged LOBs use the `lob-flagged` styles;
-//! - per target: truth, estimate, feasible region, ellipse, keep-out (on the ground);
+//! - per target: truth, estimate, feasible region, ellipse, keep-out and, with a calibrated
+//!   error model, the credible region (polygons with holes; on the ground);
 //! - no-fly zones and the fence.
 //!
 //! Times are UTC; a mission without `[vehicle] start_time` counts from the nominal start
@@ -21,12 +22,13 @@ use lob_scenario::{GeoFrame, Zone};
 use std::fmt::Write;
 
 /// Styles: id, line colour (aabbggrr), line width, fill colour, icon colour.
-const STYLES: [(&str, &str, f64, &str); 11] = [
+const STYLES: [(&str, &str, f64, &str); 12] = [
     ("path", "ff00a5ff", 3.0, "00000000"),
     ("lob", "ff00a5ff", 1.0, "2000a5ff"),
     ("lob-flagged", "ff5b18c2", 2.0, "405b18c2"),
     ("region", "ffb4771f", 2.0, "59b4771f"),
     ("ellipse", "ff2ca02c", 2.0, "202ca02c"),
+    ("credible", "ffbd2794", 2.0, "40bd2794"),
     ("nofly", "ff2827d6", 2.0, "402827d6"),
     ("keepout", "ff2827d6", 1.5, "00000000"),
     ("fence", "ff555555", 2.0, "00000000"),
@@ -114,6 +116,34 @@ impl Kml<'_> {
             "<Polygon><altitudeMode>clampToGround</altitudeMode><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>",
             coords.join(" ")
         );
+    }
+
+    /// A MultiGeometry of polygons with holes (a credible region's outline).
+    fn polygons_with_holes(&mut self, polygons: &[lob_io::credible::OutlinePolygon]) {
+        let ring = |frame: &GeoFrame, v: &[Xy]| {
+            lonlat_ring(frame, v)
+                .iter()
+                .map(|c| format!("{:.9},{:.9},0", c[0], c[1]))
+                .collect::<Vec<String>>()
+                .join(" ")
+        };
+        let _ = write!(self.out, "<MultiGeometry>");
+        for p in polygons {
+            let _ = write!(
+                self.out,
+                "<Polygon><altitudeMode>clampToGround</altitudeMode><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs>",
+                ring(&self.frame, &p.exterior)
+            );
+            for h in &p.holes {
+                let _ = write!(
+                    self.out,
+                    "<innerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></innerBoundaryIs>",
+                    ring(&self.frame, h)
+                );
+            }
+            let _ = write!(self.out, "</Polygon>");
+        }
+        let _ = writeln!(self.out, "</MultiGeometry></Placemark>");
     }
 
     fn line(&mut self, v: &[Xy]) {
@@ -456,6 +486,25 @@ impl Kml<'_> {
                 ],
             );
             self.polygon(&ellipse(el, 72));
+        }
+        if let Some(c) = t.credible_region.as_ref().filter(|c| !c.polygons.is_empty()) {
+            self.open(
+                &format!("{} credible region", t.name),
+                &format!(
+                    "{:.0} % credible region: {}; area {:.0} m²",
+                    c.level * 100.0,
+                    c.guarantee,
+                    c.area_m2
+                ),
+                None,
+                "credible",
+                &[
+                    ("target", n.to_string()),
+                    ("level", format!("{}", c.level)),
+                    ("area_m2", format!("{:.1}", c.area_m2)),
+                ],
+            );
+            self.polygons_with_holes(&c.polygons);
         }
     }
 

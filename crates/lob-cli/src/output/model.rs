@@ -145,9 +145,24 @@ pub struct TargetReport {
     pub ellipse_contains_truth: Option<bool>,
     /// LOBs flagged inconsistent (SPEC §6).
     pub inconsistent_lobs: u32,
+    /// The credible region of the emitter under a calibrated error model (SPEC §12; replay
+    /// with `--error-model`).
+    #[serde(default)]
+    pub credible_region: Option<CredibleRegionReport>,
 }
 
-/// One LOB of a mission.
+/// A credible region in the output model: what the GeoJSON, KML and plot draw.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CredibleRegionReport {
+    /// The stated probability (e.g. 0.95).
+    pub level: f64,
+    /// Its area, m².
+    pub area_m2: f64,
+    /// What it guarantees (`lob_io::credible::GUARANTEE`).
+    pub guarantee: String,
+    /// Its outline: polygons with holes, local metres.
+    pub polygons: Vec<lob_io::credible::OutlinePolygon>,
+}
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepReport {
     /// LOB number, 1-based.

@@ -8,7 +8,7 @@
 //! Every loop over ticks or decades has a bounded count, whatever the data (a region that is
 //! never bounded leaves the chart without values).
 
-use super::model::{RunReport, TargetReport, Xy};
+use super::model::{CredibleRegionReport, RunReport, TargetReport, Xy};
 use super::shapes::{circle, ellipse};
 use super::xml::escape as esc;
 use lob_scenario::Zone;
@@ -90,6 +90,32 @@ impl MapView {
             .collect::<Vec<_>>()
             .join(" ")
     }
+
+    /// An SVG path of polygons with holes (drawn with `fill-rule="evenodd"`).
+    fn path_with_holes(&self, polygons: &[lob_io::credible::OutlinePolygon]) -> String {
+        polygons
+            .iter()
+            .flat_map(|p| std::iter::once(&p.exterior).chain(p.holes.iter()))
+            .filter(|ring| !ring.is_empty())
+            .map(|ring| format!("M{}Z", self.pts(ring).replace(' ', " L")))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+}
+
+/// The colour of a credible region.
+const CREDIBLE: &str = "#9467bd";
+
+/// A credible region's outline (filled, holes open); `class` names it for the main map.
+fn credible_layer(o: &mut String, view: &MapView, c: &CredibleRegionReport, class: &str) {
+    if c.polygons.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        o,
+        r##"<path{class} d="{}" fill="{CREDIBLE}" fill-opacity="0.25" fill-rule="evenodd" stroke="{CREDIBLE}" stroke-width="1.2"/>"##,
+        view.path_with_holes(&c.polygons)
+    );
 }
 
 /// A round number near `x` (1, 2 or 5 × 10ⁿ); 1 for anything not positive and finite.
@@ -381,6 +407,17 @@ fn target_layers(
             format!(r##"<ellipse cx="9" cy="0" rx="9" ry="5" fill="none" stroke="{ELLIPSE}" stroke-width="1.2" stroke-dasharray="6 3"/>"##),
         );
     }
+    if let Some(c) = &t.credible_region {
+        credible_layer(o, view, c, r#" class="credible-region""#);
+        legend.add(
+            if (c.level - 0.95).abs() < 1e-9 {
+                "95 % credible region (calibrated model)"
+            } else {
+                "credible region (calibrated model)"
+            },
+            format!(r##"<rect x="0" y="-6" width="18" height="12" fill="{CREDIBLE}" fill-opacity="0.25" stroke="{CREDIBLE}"/>"##),
+        );
+    }
     if let Some(e) = t.estimate {
         if r.keep_out_m > 0.0 {
             let _ = writeln!(
@@ -458,6 +495,9 @@ fn zoom_views(zoom_targets: &[&TargetReport]) -> Vec<MapView> {
             let mut pts: Vec<Xy> = t.region.clone();
             for el in t.ellipse.iter().chain(t.confidence_ellipse.iter()) {
                 pts.extend(ellipse(el, 16));
+            }
+            if let Some(c) = &t.credible_region {
+                pts.extend(c.polygons.iter().flat_map(|p| p.exterior.iter().copied()));
             }
             pts.extend(t.estimate);
             pts.extend(t.truth);
@@ -664,6 +704,9 @@ fn zoom_panel(
             r##"<polygon points="{}" fill="{colour}" fill-opacity="0.35" stroke="{colour}"/>"##,
             view.pts(&t.region)
         );
+    }
+    if let Some(c) = &t.credible_region {
+        credible_layer(o, view, c, "");
     }
     if let Some(el) = &t.ellipse {
         let _ = writeln!(
