@@ -7,6 +7,8 @@
 - missions: pymavlink's ``mavwp`` loader (WPL 110) and QGroundControl's plan-file rules
   (.plan), with every waypoint and leg checked against every fence item;
 - plot: ``rsvg-convert`` renders it;
+- credible regions (``replay --error-model``, from ``calibrate --out``): the same KML XSD and
+  fastkml, ``ogrinfo`` reads them as MultiPolygons, ``rsvg-convert`` renders the plot;
 - map.html: headless Chromium loads it without console errors and with its layers.
 
 Needs LOB_CLI (the built binary). Under CI=true a missing tool fails; elsewhere it skips.
@@ -252,6 +254,75 @@ def test_geojson_content(outputs: dict[str, pathlib.Path]) -> None:
     veh = json.loads((outputs["vehicle"] / "map.geojson").read_text())
     ts = [f["properties"]["time"] for f in veh["features"] if f["properties"]["kind"] == "lob"]
     assert ts[0] == "2026-05-01T09:30:00Z" and all(t.endswith("Z") for t in ts)
+
+
+# ---------------------------------------------------------------- credible regions
+
+PIPPY = ROOT / "crates/lob-io/tests/data/df-trials/pippy-park-2018.csv"
+
+
+@pytest.fixture(scope="module")
+def credible(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
+    """`replay --error-model --out` of three pippy-park fixes under the model `calibrate
+    --out` fitted to all 19."""
+    exe = cli()
+    base = tmp_path_factory.mktemp("credible")
+    subprocess.run([exe, "calibrate", str(PIPPY), "--bootstrap", "2", "--out", str(base / "cal")],
+                   check=True, capture_output=True, timeout=600)
+    lines = PIPPY.read_text().splitlines()
+    fixes = list(dict.fromkeys(l.split(",")[0] for l in lines[1:]))[:3]
+    log = base / "three-fixes.csv"
+    log.write_text("\n".join([lines[0]] + [l for l in lines[1:] if l.split(",")[0] in fixes])
+                   + "\n")
+    out = base / "replay"
+    subprocess.run([exe, "replay", str(log), "--error-model", str(base / "cal/error-model.toml"),
+                    "--out", str(out)], check=True, capture_output=True, timeout=600)
+    return out
+
+
+def test_credible_regions_in_kml_are_valid(credible: pathlib.Path) -> None:
+    r = xmllint(kml_schema(), credible / "map.kml")
+    assert r.returncode == 0, r.stderr[-2000:]
+    from fastkml import kml
+    from lxml import etree
+
+    kml.KML.parse(credible / "map.kml", strict=True, validate=True)
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    marks = etree.parse(str(credible / "map.kml")).findall(
+        ".//k:Placemark[k:styleUrl='#credible']", ns)
+    assert len(marks) == 3
+    for m in marks:
+        assert m.find("k:MultiGeometry/k:Polygon/k:outerBoundaryIs", ns) is not None
+        assert "credible region" in m.findtext("k:description", namespaces=ns)
+
+
+def test_credible_regions_in_geojson_open_in_gdal(credible: pathlib.Path) -> None:
+    path = credible / "map.geojson"
+    doc = json.loads(path.read_text())
+    feats = [f for f in doc["features"] if f["properties"]["kind"] == "credible_region"]
+    assert len(feats) == 3
+    report = json.loads((credible / "summary.json").read_text())
+    for f in feats:
+        p = f["properties"]
+        assert p["level"] == 0.95 and p["area_m2"] > 0
+        assert "calibrated error model" in p["guarantee"]
+        assert f["geometry"]["type"] == "MultiPolygon"
+    r = subprocess.run([need("ogrinfo"), "-ro", "-al", "-q", "-where", "kind = 'credible_region'",
+                        str(path)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count("MULTIPOLYGON (") == 3
+    assert report["targets"], "the replay report is written"
+
+
+def test_credible_regions_in_the_plot_render(credible: pathlib.Path,
+                                             tmp_path: pathlib.Path) -> None:
+    svg = (credible / "plot.svg").read_text()
+    assert svg.count('class="credible-region"') == 3 and "credible region" in svg
+    png = tmp_path / "credible.png"
+    r = subprocess.run([need("rsvg-convert"), str(credible / "plot.svg"), "-o", str(png)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert png.stat().st_size > 10_000
 
 
 # ---------------------------------------------------------------- GPX
