@@ -427,7 +427,10 @@ impl ErrorModel {
     /// ln of [`ErrorModel::density_per_deg`] (−∞ where the density underflows).
     #[must_use]
     pub fn ln_density_per_deg(&self, error_deg: f64) -> f64 {
-        self.ln_density_with_sigma(wrap_deg(error_deg - self.bias_deg), self.bearing_sigma_deg())
+        self.ln_density_with_sigma(
+            wrap_deg(error_deg - self.bias_deg),
+            self.bearing_sigma_deg(),
+        )
     }
 
     /// ln of the per-bearing density at `x` degrees from the bias with core σ = `s`.

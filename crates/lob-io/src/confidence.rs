@@ -140,5 +140,6 @@ pub fn confidence_ellipse_with_floor<const N: usize, const L: usize>(
         basis,
         dof: c.dof,
         sigma_deg,
+        guarantee: crate::report::ELLIPSE_GUARANTEE.to_string(),
     })
 }

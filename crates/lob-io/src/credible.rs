@@ -438,7 +438,8 @@ mod tests {
 
     #[test]
     fn holes_go_to_the_ring_that_holds_them() {
-        let square = |x0: f64, y0: f64, s: f64| vec![[x0, y0], [x0 + s, y0], [x0 + s, y0 + s], [x0, y0 + s]];
+        let square =
+            |x0: f64, y0: f64, s: f64| vec![[x0, y0], [x0 + s, y0], [x0 + s, y0 + s], [x0, y0 + s]];
         let mut hole = square(2.0, 2.0, 1.0);
         hole.reverse();
         let far = square(20.0, 0.0, 2.0);
@@ -516,9 +517,7 @@ mod tests {
         assert!(!outline.is_empty());
         let nested: f64 = outline
             .iter()
-            .map(|p| {
-                shoelace(&p.exterior) + p.holes.iter().map(|h| shoelace(h)).sum::<f64>()
-            })
+            .map(|p| shoelace(&p.exterior) + p.holes.iter().map(|h| shoelace(h)).sum::<f64>())
             .sum();
         assert!((nested - c.area_m2).abs() < 1e-6 * c.area_m2);
         // A higher level is a larger region.

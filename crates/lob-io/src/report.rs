@@ -206,6 +206,13 @@ pub struct RowReport {
     pub bounded: bool,
 }
 
+/// What the wedge region guarantees, as reported beside it (SPEC §3, §6).
+pub const REGION_GUARANTEE: &str = "holds the emitter if every bearing error is within epsilon";
+
+/// What a confidence ellipse guarantees, as reported beside it (SPEC §4, §6).
+pub const ELLIPSE_GUARANTEE: &str =
+    "holds the emitter with the stated probability (level) under the Gaussian bearing-noise model";
+
 /// A probabilistic confidence ellipse of a point estimate (SPEC §6, §9): it holds the
 /// emitter with probability `level` under the noise model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -226,6 +233,9 @@ pub struct ConfidenceEllipse {
     pub dof: Option<u32>,
     /// The estimated 1σ bearing error, degrees (`null` for a stated σ).
     pub sigma_deg: Option<f64>,
+    /// What it guarantees ([`ELLIPSE_GUARANTEE`]).
+    #[serde(default)]
+    pub guarantee: String,
 }
 
 impl ConfidenceEllipse {
@@ -265,6 +275,9 @@ pub struct FinalReport {
     pub region: Vec<[f64; 2]>,
     /// Region vertices as [lat, lon].
     pub region_latlon: Vec<[f64; 2]>,
+    /// What the region guarantees ([`REGION_GUARANTEE`]).
+    #[serde(default)]
+    pub region_guarantee: String,
     /// The estimator's confidence ellipse, when the estimator succeeded.
     pub confidence_ellipse: Option<ConfidenceEllipse>,
     /// The credible region under an error model (`replay --error-model`; absent without).

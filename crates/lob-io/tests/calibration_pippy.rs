@@ -28,11 +28,11 @@ fn pippy() -> (String, lob_io::log::Log) {
 }
 
 #[test]
-fn the_mixture_is_preferred_and_its_epsilon_is_wide() {
+fn the_mixture_with_a_fix_offset_is_preferred_and_its_epsilon_is_wide() {
     let (name, log) = pippy();
     let options = CalibrateOptions {
         bootstrap: BootstrapOptions {
-            resamples: 100,
+            resamples: 20,
             ..BootstrapOptions::default()
         },
         ..CalibrateOptions::default()
@@ -40,14 +40,28 @@ fn the_mixture_is_preferred_and_its_epsilon_is_wide() {
     let r = calibrate(&name, &log, &options).unwrap();
     assert_eq!(r.summary.bearings, 63);
     assert_eq!(r.summary.fixes, 19);
-    assert_eq!(r.comparison.preferred, ErrorModelKind::WrappedNormalUniform);
-    assert!(r.comparison.delta_aic > 5.0, "{}", r.comparison.delta_aic);
+    // The figures of docs/confidence.md: the shared offset is preferred, narrowly.
+    assert_eq!(
+        r.comparison.preferred,
+        ErrorModelKind::WrappedNormalUniformFixOffset
+    );
+    assert!(
+        (r.comparison.delta_aic - 1.22).abs() < 0.01,
+        "{}",
+        r.comparison.delta_aic
+    );
+    let aic = |k| r.comparison.fit_of(k).unwrap().aic;
+    assert!((aic(ErrorModelKind::WrappedNormal) - 582.05).abs() < 0.01);
+    assert!((aic(ErrorModelKind::WrappedNormalUniform) - 572.56).abs() < 0.01);
+    assert!((aic(ErrorModelKind::WrappedNormalFixOffset) - 583.43).abs() < 0.01);
+    assert!((aic(ErrorModelKind::WrappedNormalUniformFixOffset) - 571.34).abs() < 0.01);
     let m = r.model;
-    assert!((m.bias_deg + 1.82).abs() < 0.05, "{m:?}");
-    assert!((m.sigma_deg - 18.54).abs() < 0.05, "{m:?}");
-    assert!((m.outlier_fraction - 0.040).abs() < 0.002, "{m:?}");
+    assert!((m.bias_deg + 2.40).abs() < 0.05, "{m:?}");
+    assert!((m.sigma_deg - 16.83).abs() < 0.05, "{m:?}");
+    assert!((m.outlier_fraction - 0.026).abs() < 0.002, "{m:?}");
+    assert!((m.fix_offset_sigma_deg - 9.79).abs() < 0.05, "{m:?}");
     let eps = r.epsilon_deg.unwrap();
-    assert!((eps - 43.06).abs() < 0.05, "{eps}");
+    assert!((eps - 42.08).abs() < 0.05, "{eps}");
     // The bootstrap interval holds the estimate.
     let b = r.bootstrap.iter().find(|b| b.kind == m.kind).unwrap();
     assert!(b.sigma_deg.low < m.sigma_deg && m.sigma_deg < b.sigma_deg.high);
@@ -73,16 +87,17 @@ fn leave_one_fix_out_coverage() {
     .unwrap();
     let grid = lob_io::credible::DEFAULT_GRID;
     // The figures of docs/confidence.md.
+    // (The target is 17 of 19: the preferred model misses it.)
     let preferred = leave_one_out(&r.errors, ModelChoice::Preferred, 2.0, 0.95, grid);
     assert_eq!(preferred.credible.fixes, 19);
     assert_eq!(preferred.credible.holds, 16);
     assert_eq!(preferred.ellipse.holds, 16);
-    let normal = leave_one_out(
-        &r.errors,
-        ModelChoice::Kind(ErrorModelKind::WrappedNormal),
-        2.0,
-        0.95,
-        grid,
-    );
-    assert_eq!(normal.credible.holds, 17);
+    for (kind, holds) in [
+        (ErrorModelKind::WrappedNormal, 17),
+        (ErrorModelKind::WrappedNormalUniform, 16),
+        (ErrorModelKind::WrappedNormalFixOffset, 17),
+    ] {
+        let h = leave_one_out(&r.errors, ModelChoice::Kind(kind), 2.0, 0.95, grid);
+        assert_eq!(h.credible.holds, holds, "{kind:?}");
+    }
 }

@@ -96,16 +96,14 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(CalibrateOptions, ReadOptions)> {
     }
     let model = match get::<String>(d, "model")?.as_deref() {
         None | Some("preferred") => ModelChoice::Preferred,
-        Some(name) => ModelChoice::Kind(
-            ErrorModelKind::from_name(name).ok_or_else(|| {
-                input_error(format!(
-                    "calibrate: model {name:?}: expected \"preferred\" or one of {}",
-                    ErrorModelKind::ALL
-                        .map(|k| format!("{:?}", k.name()))
-                        .join(", ")
-                ))
-            })?,
-        ),
+        Some(name) => ModelChoice::Kind(ErrorModelKind::from_name(name).ok_or_else(|| {
+            input_error(format!(
+                "calibrate: model {name:?}: expected \"preferred\" or one of {}",
+                ErrorModelKind::ALL
+                    .map(|k| format!("{:?}", k.name()))
+                    .join(", ")
+            ))
+        })?),
     };
     let o = CalibrateOptions {
         truth,

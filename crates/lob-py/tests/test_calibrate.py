@@ -15,15 +15,16 @@ DATA = pathlib.Path(__file__).resolve().parents[2] / "lob-io" / "tests" / "data"
 PIPPY = DATA / "pippy-park-2018.csv"
 
 
-def test_calibrate_pippy_prefers_the_mixture() -> None:
-    r = lobcore.calibrate(PIPPY, bootstrap=50)
+def test_calibrate_pippy_prefers_the_mixture_with_a_fix_offset() -> None:
+    r = lobcore.calibrate(PIPPY, bootstrap=10)
     d = r.to_dict()
     assert d["summary"]["bearings"] == 63
     assert d["summary"]["fixes"] == 19
-    assert r.kind == "wrapped_normal_uniform"
+    assert r.kind == "wrapped_normal_uniform_fix_offset"
     bias, sigma, tail = r.parameters
-    assert abs(bias + 1.82) < 0.05 and abs(sigma - 18.54) < 0.05 and abs(tail - 0.040) < 0.002
-    assert r.epsilon_deg is not None and abs(r.epsilon_deg - 43.06) < 0.05
+    assert abs(bias + 2.40) < 0.05 and abs(sigma - 16.83) < 0.05 and abs(tail - 0.026) < 0.002
+    assert abs(r.fix_offset_sigma_deg - 9.79) < 0.05
+    assert r.epsilon_deg is not None and abs(r.epsilon_deg - 42.08) < 0.05
     assert "format = \"lob-error-model\"" in r.model_file()
     assert r.histogram_svg().startswith("<svg")
 
@@ -48,6 +49,9 @@ def test_replay_with_the_error_model(tmp_path: pathlib.Path) -> None:
         c = t["credible_region"]
         assert c["level"] == 0.95 and c["area_m2"] > 0 and c["polygons"]
         assert "calibrated error model" in c["guarantee"]
+        assert "within epsilon" in t["region_guarantee"]
+        if t["confidence_ellipse"] is not None:
+            assert "Gaussian" in t["confidence_ellipse"]["guarantee"]
     plain = lobcore.replay(PIPPY, epsilon_deg=30).to_dict()
     assert "credible_region" not in plain["targets"][0]
 

@@ -146,7 +146,11 @@ pub fn map(r: &RunReport) -> String {
                             |p| format!("holds the target with probability {p} under the noise model")) }),
             ));
         }
-        if let Some(c) = t.credible_region.as_ref().filter(|c| !c.polygons.is_empty()) {
+        if let Some(c) = t
+            .credible_region
+            .as_ref()
+            .filter(|c| !c.polygons.is_empty())
+        {
             features.push(feature(
                 multipolygon(&frame, &c.polygons),
                 json!({ "kind": "credible_region", "target": t.target + 1, "name": t.name,

@@ -487,7 +487,11 @@ impl Kml<'_> {
             );
             self.polygon(&ellipse(el, 72));
         }
-        if let Some(c) = t.credible_region.as_ref().filter(|c| !c.polygons.is_empty()) {
+        if let Some(c) = t
+            .credible_region
+            .as_ref()
+            .filter(|c| !c.polygons.is_empty())
+        {
             self.open(
                 &format!("{} credible region", t.name),
                 &format!(

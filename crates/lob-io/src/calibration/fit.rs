@@ -144,7 +144,9 @@ pub fn fit(fixes: &[Vec<f64>], kind: ErrorModelKind) -> Result<FittedModel, FitE
             starts.push(Start {
                 mu: base.bias_deg,
                 sigma: (base.sigma_deg * (1.0 - share * share).sqrt()).max(MIN_SIGMA_DEG),
-                w: base.outlier_fraction.max(if kind.has_tail() { 0.02 } else { 0.0 }),
+                w: base
+                    .outlier_fraction
+                    .max(if kind.has_tail() { 0.02 } else { 0.0 }),
                 tau: base.sigma_deg * share,
             });
         }
@@ -418,7 +420,9 @@ mod tests {
         let c = compare_models(&in_fixes(&e)).unwrap();
         assert_eq!(c.preferred, ErrorModelKind::WrappedNormalUniform);
         let aic = |k| c.fit_of(k).unwrap().aic;
-        assert!(aic(ErrorModelKind::WrappedNormal) - aic(ErrorModelKind::WrappedNormalUniform) > 10.0);
+        assert!(
+            aic(ErrorModelKind::WrappedNormal) - aic(ErrorModelKind::WrappedNormalUniform) > 10.0
+        );
         let m = c.best().model;
         assert!((m.bias_deg + 12.0).abs() < 0.6, "{m:?}");
         assert!((m.sigma_deg - 8.0).abs() < 0.6, "{m:?}");
@@ -491,7 +495,10 @@ mod tests {
             Err(FitError::TooFew { .. })
         ));
         assert!(matches!(
-            fit(&[vec![1.0, f64::NAN], vec![2.0]], ErrorModelKind::WrappedNormal),
+            fit(
+                &[vec![1.0, f64::NAN], vec![2.0]],
+                ErrorModelKind::WrappedNormal
+            ),
             Err(FitError::NonFinite { index: 1 })
         ));
     }

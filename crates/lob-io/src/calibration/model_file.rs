@@ -270,7 +270,17 @@ mod tests {
         assert_eq!(f.version, 1);
         assert_eq!(f.model.fix_offset_sigma_deg, 0.0);
         assert_eq!(f.model.sigma_deg, 18.54);
-        let e = ErrorModelFile::parse("old.toml", &text.replace("outlier_fraction = 0.04", "outlier_fraction = 0.04\nfix_offset_sigma_deg = 3.0")).unwrap_err();
-        assert!(e.to_string().starts_with("old.toml:10:1: a version-1"), "{e}");
+        let e = ErrorModelFile::parse(
+            "old.toml",
+            &text.replace(
+                "outlier_fraction = 0.04",
+                "outlier_fraction = 0.04\nfix_offset_sigma_deg = 3.0",
+            ),
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().starts_with("old.toml:10:1: a version-1"),
+            "{e}"
+        );
     }
 }

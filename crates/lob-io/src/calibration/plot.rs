@@ -110,7 +110,11 @@ fn legend_y(i: usize) -> f64 {
 /// The colour and dash of a model's curve: one colour per tail shape, dashed without a fix
 /// offset.
 fn curve_style(kind: ErrorModelKind) -> (&'static str, &'static str) {
-    let colour = if kind.has_tail() { "#31a354" } else { "#e6550d" };
+    let colour = if kind.has_tail() {
+        "#31a354"
+    } else {
+        "#e6550d"
+    };
     let dash = if kind.has_fix_offset() {
         ""
     } else {

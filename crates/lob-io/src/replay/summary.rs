@@ -68,6 +68,7 @@ fn final_of(
         bounded: track.is_bounded(),
         region_latlon: verts.iter().map(|v| latlon(frame, *v)).collect(),
         region: verts,
+        region_guarantee: crate::report::REGION_GUARANTEE.to_string(),
         confidence_ellipse: confidence.and_then(Result::ok),
         credible_region: None,
         inconsistent: rows
