@@ -140,16 +140,15 @@ pub fn fit(fixes: &[Vec<f64>], kind: ErrorModelKind) -> Result<FittedModel, FitE
             parameters,
             ..independent
         });
-        for share in [0.5f64] {
-            starts.push(Start {
-                mu: base.bias_deg,
-                sigma: (base.sigma_deg * (1.0 - share * share).sqrt()).max(MIN_SIGMA_DEG),
-                w: base
-                    .outlier_fraction
-                    .max(if kind.has_tail() { 0.02 } else { 0.0 }),
-                tau: base.sigma_deg * share,
-            });
-        }
+        let share: f64 = 0.5;
+        starts.push(Start {
+            mu: base.bias_deg,
+            sigma: (base.sigma_deg * (1.0 - share * share).sqrt()).max(MIN_SIGMA_DEG),
+            w: base
+                .outlier_fraction
+                .max(if kind.has_tail() { 0.02 } else { 0.0 }),
+            tau: base.sigma_deg * share,
+        });
     } else {
         let flat: Vec<f64> = fixes.concat();
         let mu0 = circular_median(&flat);
