@@ -45,8 +45,16 @@ def haversine_m(a: tuple[float, float], b: tuple[float, float]) -> float:
 class Run:
     """One `lob-cli live` session against a fake autopilot and a bearing source."""
 
-    def __init__(self, tmp: Path, script: Script, source: str = "kraken", extra: list[str] | None = None):
+    def __init__(
+        self,
+        tmp: Path,
+        script: Script,
+        source: str = "kraken",
+        extra: list[str] | None = None,
+        scenario: Path = SCENARIO,
+    ):
         self.tmp = tmp
+        self.scenario = scenario
         self.ap = FakeAutopilot(script)
         self.source = source
         self.kraken = FakeKraken() if source == "kraken" else None
@@ -67,7 +75,7 @@ class Run:
             LOB_CLI,
             "live",
             "--scenario",
-            str(SCENARIO),
+            str(self.scenario),
             "--bearings",
             bearings,
             "--mavlink",
@@ -156,6 +164,30 @@ def test_the_mission_reaches_the_goal_through_the_peer(tmp_path: Path, vehicle: 
             assert r.ap.heading_commands >= 10
         else:
             assert r.ap.setpoints >= 50
+
+
+def test_a_known_wind_is_the_autopilots_wind_estimate(tmp_path: Path) -> None:
+    # `[planner] wind = "known"`: the planner predicts with the autopilot's WIND message.
+    scenario = tmp_path / "field-known-wind.toml"
+    text = SCENARIO.read_text()
+    assert 'preset = "default"\n' in text
+    scenario.write_text(text.replace('preset = "default"\n', 'preset = "default"\nwind = "known"\n'))
+    script = Script(vehicle="plane", wind_mps=5.0, wind_from_deg=300.0)
+    with Run(tmp_path, script, scenario=scenario) as r:
+        code, out, err = r.wait()
+        check_mission(r, code, out, err)
+    events = (r.session / "events.log").read_text()
+    assert "planner wind: known" in events
+    assert "planner wind: 5.0 m/s from 300° (the autopilot's WIND)" in events
+
+
+def test_without_a_known_wind_the_live_planner_says_it_plans_in_still_air(tmp_path: Path) -> None:
+    with Run(tmp_path, Script(vehicle="copter", max_sim_s=400.0), extra=["--dry-run", "--max-duration-s", "8"]) as r:
+        code, _, err = r.wait()
+        assert code in (0, 11), err[-3000:]
+    events = (r.session / "events.log").read_text()
+    assert "planner wind: estimated" in events and "still air" in events
+    assert "(the autopilot's WIND)" not in events
 
 
 def test_px4_offboard_reaches_the_goal_through_the_peer(tmp_path: Path) -> None:

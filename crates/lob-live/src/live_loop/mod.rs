@@ -21,7 +21,7 @@
 //!
 //! One concept a module: `autopilot_link` (the autopilot's messages, commands and their
 //! ACKs), `fence` (the fence upload), `placing` (receiver lines to localized bearings),
-//! `steering` (the planned course in the autopilot's terms), `safety` (the state
+//! `steering` (the planned course in the autopilot's terms), `wind` (the planner's wind), `safety` (the state
 //! machine and its failsafes), `outcome` (how a session ended); this file holds the loop's
 //! state, its events and [`run`].
 
@@ -31,6 +31,7 @@ mod outcome;
 mod placing;
 mod safety;
 mod steering;
+mod wind;
 
 pub use outcome::{LineProblem, LiveOutcome, LiveResult};
 
@@ -127,7 +128,11 @@ struct Loop<'c> {
     home: Option<LatLonDeg>,
     first_position: Option<LatLonDeg>,
     yaw_deg: Option<f64>,
+    /// The autopilot's latest WIND: (direction it comes from, °; speed, m/s).
     wind: Option<(f64, f64)>,
+    /// The WIND last given to the planner (`[planner] wind = "known"`).
+    planner_wind: Option<(f64, f64)>,
+    wind_announced: bool,
     link_warned: bool,
     // Localization.
     localizer: Option<Localizer>,
@@ -248,6 +253,8 @@ pub fn run(cfg: &LiveConfig) -> Result<LiveResult, LiveError> {
         first_position: None,
         yaw_deg: None,
         wind: None,
+        planner_wind: None,
+        wind_announced: false,
         link_warned: false,
         localizer: None,
         pending: Vec::new(),

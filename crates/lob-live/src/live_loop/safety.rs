@@ -141,6 +141,10 @@ impl Loop<'_> {
         self.mode_confirmed = self.cfg.dry_run || self.mode_confirmed;
         self.guiding_since_boot_s = self.boot_s().unwrap_or(0.0);
         self.event("guiding");
+        if !self.wind_announced {
+            self.wind_announced = true;
+            self.announce_wind();
+        }
         if let Some(c) = self.current_course() {
             self.send_course(c);
         }

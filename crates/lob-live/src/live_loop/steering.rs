@@ -26,7 +26,10 @@ impl SetpointCause {
 }
 
 impl Loop<'_> {
-    /// The vehicle's state in the local frame: position and course (math convention).
+    /// The vehicle's state in the local frame: position and direction of motion (math
+    /// convention) — the course over ground, or, when the planner predicts with a wind
+    /// (`[planner] wind = "known"`, ArduPlane), the airframe's heading (ATTITUDE yaw): the
+    /// planner's heading is then the air's, and the ground course follows from it.
     pub(super) fn agent_state(&self) -> Option<AgentState> {
         let loc = self.localizer.as_ref()?;
         let p = self.history.latest_position()?;
@@ -35,6 +38,7 @@ impl Loop<'_> {
             lon_deg: p.lon_deg,
         });
         let course = match self.cfg.autopilot {
+            Autopilot::ArduPlane if self.planner_has_wind() => self.yaw_deg.or(p.course_deg())?,
             Autopilot::ArduPlane => p.course_deg().or(self.yaw_deg)?,
             _ => self.course_deg.or(p.course_deg()).or(self.yaw_deg)?,
         };
@@ -50,6 +54,7 @@ impl Loop<'_> {
     }
 
     pub(super) fn plan_and_command(&mut self) {
+        self.update_planner_wind();
         let Some(state) = self.agent_state() else {
             return;
         };
@@ -81,7 +86,16 @@ impl Loop<'_> {
                 return;
             }
         };
-        let new_math_deg = state.heading.deg() + outcome.turn_rad.to_degrees();
+        let mut new_math_deg = state.heading.deg() + outcome.turn_rad.to_degrees();
+        if self.planner_has_wind() {
+            // The planned air heading ψ flies over the ground along V(cos ψ, sin ψ) + w: the
+            // course ArduPlane's GUIDED_CHANGE_HEADING (course over ground) is given.
+            let w = self.mission.planner.wind_mps();
+            let v = self.mission.kin.speed_mps();
+            let psi = new_math_deg.to_radians();
+            let ground = Point::new(v * psi.cos() + w.x, v * psi.sin() + w.y);
+            new_math_deg = ground.y.atan2(ground.x).to_degrees();
+        }
         let p = state.position;
         let at = loc.frame().to_latlon([p.x, p.y]);
         let course = loc
