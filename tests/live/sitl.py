@@ -26,7 +26,10 @@ How a run goes (ArduPilot's SITL documentation):
   their `PreArm:` STATUSTEXTs kept for the failure message; the plane takes off in
   TAKEOFF mode (selected before arming; it climbs to `TKOFF_ALT` and loiters there), the
   copter in GUIDED with `MAV_CMD_NAV_TAKEOFF` right after arming (ArduCopter disarms an
-  armed copter that does not take off);
+  armed copter that does not take off); lob's `--airborne-alt-m` is 95 % of the take-off
+  height, so it takes over once the take-off is done;
+- `FENCE_TYPE` is 4 (polygons and circles, what lob uploads): the autopilot's own circle
+  around home and altitude limit are not the scenario's fence;
 - the harness serves, every 10 s of the autopilot's clock from the arming on, the true
   bearing to the emitter relative to the airframe (the vehicle's GLOBAL_POSITION_INT and
   ATTITUDE yaw) plus U(0°, 1°), as KrakenSDR output stamped with the autopilot's clock
@@ -370,12 +373,24 @@ class Sitl:
         self.set_param("SIM_WIND_SPD", s.wind_mps)
         self.set_param("SIM_WIND_DIR", s.wind_from_deg)
         self.set_param("SIM_WIND_TURB", 0.0)
+        # The fence lob uploads is polygons and circles (FENCE_TYPE bit 4); the autopilot's
+        # own circle around home (2) and altitude limit (1) are not the scenario's fence.
+        self.set_param("FENCE_TYPE", 4.0)
         if s.vehicle == "plane":
             self.set_param("TKOFF_ALT", s.takeoff_alt_m)
         for name, value in s.params.items():
             self.set_param(name, value)
-        self.set_mode("TAKEOFF" if s.vehicle == "plane" else "GUIDED")
         deadline = time.monotonic() + s.arm_timeout_s
+        # Before the EKF has a position the autopilot refuses the mode: retried.
+        mode = "TAKEOFF" if s.vehicle == "plane" else "GUIDED"
+        while True:
+            try:
+                self.set_mode(mode)
+                break
+            except RuntimeError:
+                if time.monotonic() > deadline:
+                    raise
+                self.pump(lambda: False, 1.0)
         while True:
             r = self.command(CMD_ARM_DISARM, [1, 0, 0, 0, 0, 0, 0])
             if r == mav.MAV_RESULT_ACCEPTED and self.pump(lambda: self.armed, 3.0):
@@ -388,9 +403,14 @@ class Sitl:
             r = self.command(CMD_NAV_TAKEOFF, [0, 0, 0, 0, 0, 0, s.takeoff_alt_m])
             if r != mav.MAV_RESULT_ACCEPTED:
                 raise RuntimeError(f"SITL refused the copter's take-off: {r}")
-        if not self.pump(lambda: self.position is not None and self.position[3] >= 0.8 * s.takeoff_alt_m, 120.0):
-            raise RuntimeError(f"SITL did not climb to {0.8 * s.takeoff_alt_m} m: {self.statustext[-5:]}")
+        if not self.pump(lambda: self.position is not None and self.position[3] >= self.airborne_alt_m(), 120.0):
+            raise RuntimeError(f"SITL did not climb to {self.airborne_alt_m()} m: {self.statustext[-5:]}")
         self.airborne.set()
+
+    def airborne_alt_m(self) -> float:
+        """The height lob counts as airborne (`--airborne-alt-m`): the end of the take-off
+        (ArduCopter takes GUIDED velocity targets only once its take-off is complete)."""
+        return 0.95 * self.s.takeoff_alt_m
 
     def serve_bearing(self) -> None:
         """Every `bearing_period_s` of the autopilot's clock from the arming on: the true

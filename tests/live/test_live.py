@@ -427,7 +427,7 @@ def test_real_sitl(tmp_path: Path, vehicle: str, wind: float) -> None:
                 "--poll-ms",
                 "20",
                 "--airborne-alt-m",
-                "30",
+                f"{sitl.airborne_alt_m():g}",
                 "--max-bearing-age-s",
                 "20",
                 "--max-duration-s",
