@@ -7,11 +7,11 @@ pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
 pub use lob_core::plan::{
-    CostKind, Guidance, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
+    CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
 };
+pub use lob_core::sim::config::NoiseModel;
 /// `[environment]`: the simulated wind (SPEC §5 item 6b), the core's own configuration.
 pub use lob_core::sim::EnvironmentConfig as Environment;
-pub use lob_core::sim::config::NoiseModel;
 use serde::{Deserialize, Serialize};
 
 /// A point in the local frame, metres `[x, y]`.
@@ -202,6 +202,12 @@ pub struct Planner {
     pub keep_out_margin: Option<KeepOutMargin>,
     /// Keep-out radius around estimated targets, m (0 = none).
     pub keep_out_m: f64,
+    /// Override of what the keep-out radius is kept from (estimates or regions).
+    #[serde(default)]
+    pub keep_out: Option<KeepOut>,
+    /// Override of the minimum range of the region keep-out, m.
+    #[serde(default)]
+    pub min_range_m: Option<f64>,
     /// Where the planner's wind comes from.
     #[serde(default)]
     pub wind: WindMode,
