@@ -107,22 +107,36 @@ impl Loop<'_> {
         })
     }
 
-    /// Mode ownership: once the autopilot showed lob's mode, any other is the pilot's.
-    fn mode_ownership(&mut self) -> Option<LiveOutcome> {
+    /// The pilot's mode change, if the autopilot showed lob's mode and now shows another.
+    fn pilot_took_over(&mut self) -> Option<LiveOutcome> {
         if self.cfg.dry_run {
             return None;
         }
         let (Some(now), Some(mine)) = (self.custom_mode, self.commanded_mode) else {
             return None;
         };
-        if self.mode_confirmed && now != mine {
-            let mode = self.cfg.autopilot.mode_name(now);
-            let text = format!("the pilot selected {mode}: lob's guidance ends now");
-            self.course_deg = None;
-            self.event(&text);
-            return Some(LiveOutcome::PilotTookOver { mode });
+        if !(self.mode_confirmed && now != mine) {
+            return None;
         }
-        if !self.mode_confirmed && self.mode_commanded_at.elapsed() > Duration::from_secs(5) {
+        let mode = self.cfg.autopilot.mode_name(now);
+        let text = format!("the pilot selected {mode}: lob's guidance ends now");
+        self.course_deg = None;
+        self.event(&text);
+        Some(LiveOutcome::PilotTookOver { mode })
+    }
+
+    /// Mode ownership: once the autopilot showed lob's mode, any other is the pilot's.
+    fn mode_ownership(&mut self) -> Option<LiveOutcome> {
+        if self.cfg.dry_run {
+            return None;
+        }
+        if let Some(o) = self.pilot_took_over() {
+            return Some(o);
+        }
+        if self.commanded_mode.is_some()
+            && !self.mode_confirmed
+            && self.mode_commanded_at.elapsed() > Duration::from_secs(5)
+        {
             return Some(
                 self.safe_stop(
                     "the autopilot acknowledged the mode but never showed it".to_string(),
@@ -200,6 +214,13 @@ impl Loop<'_> {
             return LiveOutcome::LinkLost {
                 silent_s: silent.as_secs_f64(),
             };
+        }
+        // A command refused because the pilot changed the mode meanwhile: the pilot has
+        // the vehicle, and lob commands nothing more (no LOITER over the pilot's mode).
+        if let Some(o) = self.pilot_took_over() {
+            let text = format!("({e})");
+            self.session.event(&text);
+            return o;
         }
         self.safe_stop(e)
     }
