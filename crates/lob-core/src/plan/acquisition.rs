@@ -29,7 +29,6 @@ use crate::kinematics::AgentState;
 use crate::lob::Lob;
 use crate::math;
 
-use super::cost::Score;
 use super::heading::{PlanOutcome, Planner};
 use super::zones::Zones;
 
@@ -128,13 +127,7 @@ impl Planner {
             }
         }
         match best {
-            Some(t) => PlanOutcome {
-                turn_rad: t,
-                safe: true,
-                score: Score::WORST,
-                filtered: false,
-                evaluated_steps: 0,
-            },
+            Some(t) => PlanOutcome::unscored(t),
             None => self.hold(state, zones),
         }
     }

@@ -45,6 +45,20 @@ pub struct PlanOutcome {
     pub evaluated_steps: u32,
 }
 
+impl PlanOutcome {
+    /// A safe turn chosen without scoring a predicted region (a hold, an acquisition turn, a
+    /// baseline path's turn): `Score::WORST`, no filter, no predicted step.
+    pub const fn unscored(turn_rad: f64) -> Self {
+        Self {
+            turn_rad,
+            safe: true,
+            score: Score::WORST,
+            filtered: false,
+            evaluated_steps: 0,
+        }
+    }
+}
+
 /// The planner: settings, kinematics and the multi-target strategy. Stateless between
 /// steps; every call does bounded work and no allocation.
 ///
@@ -484,13 +498,7 @@ impl Planner {
             }
         }
         match best {
-            Some(t) => PlanOutcome {
-                turn_rad: t,
-                safe: true,
-                score: Score::WORST,
-                filtered: false,
-                evaluated_steps: 0,
-            },
+            Some(t) => PlanOutcome::unscored(t),
             None => self.safest(state, zones, 0),
         }
     }

@@ -16,7 +16,7 @@ use crate::geometry::SearchArea;
 use crate::integrity::LobSet;
 use crate::kinematics::{AgentState, Kinematics, StepPath};
 use crate::plan::wind::{WindEstimate, WindEstimator, WindMode, WIND_SAMPLES};
-use crate::plan::{Guide, GuideError, PlanOutcome, Score};
+use crate::plan::{Guide, GuideError, PlanOutcome};
 use crate::track::{IntegrityAction, LobFate, Observation, RejectReason, Track, TrackError};
 
 use super::config::{MissionConfig, MAX_TARGETS};
@@ -595,18 +595,12 @@ impl<'a, const T: usize> Mission<'a, T> {
             segment
         } else {
             let outcome = if let Some(path) = &setup.config.baseline {
-                PlanOutcome {
-                    turn_rad: path.turn(
-                        &setup.kin,
-                        &self.state,
-                        setup.orbit_center,
-                        setup.orbit_radius_m,
-                    ),
-                    safe: true,
-                    score: Score::WORST,
-                    filtered: false,
-                    evaluated_steps: 0,
-                }
+                PlanOutcome::unscored(path.turn(
+                    &setup.kin,
+                    &self.state,
+                    setup.orbit_center,
+                    setup.orbit_radius_m,
+                ))
             } else {
                 self.guide
                     .next_heading(&self.state)
