@@ -204,19 +204,25 @@ def _nofly_default(scenarios_dir: pathlib.Path, keys: str) -> str:
 
 def test_planner_keys_reach_python(scenarios_dir: pathlib.Path) -> None:
     """The estimator, guidance and keep-out margin keys resolve into the scenario, are
-    editable (and checked), and `preset=` drops them like `lob-cli --preset`."""
+    editable (and checked), and `preset=` drops them like `lob-cli --preset`. The margin
+    widens the keep-out around the *estimate* (`keep_out = "estimate"`); the `default`
+    preset's region keep-out does not use it."""
+    estimate_keep_out = 'keep_out = "estimate"\n'
     s = lobcore.Scenario.from_toml(
-        _nofly_default(scenarios_dir, 'estimator = "stansfield"\nkeep_out_margin_k = 2.0\n')
+        _nofly_default(
+            scenarios_dir, f'estimator = "stansfield"\nkeep_out_margin_k = 2.0\n{estimate_keep_out}'
+        )
     )
     assert s["planner.estimator"] == "stansfield"
     assert s["planner.keep_out_margin"] == {"uncertainty": {"factor": 2.0, "min_m": 0.5}}
     assert s["planner.guidance"] is None
-    plain = lobcore.Scenario.from_toml(_nofly_default(scenarios_dir, ""))
+    plain = lobcore.Scenario.from_toml(_nofly_default(scenarios_dir, estimate_keep_out))
     assert plain["planner.keep_out_margin"] is None
+    default = lobcore.Scenario.from_toml(_nofly_default(scenarios_dir, ""))
     k2 = lobcore.simulate(s, seed=1)
     forced = lobcore.simulate(s, seed=1, preset="default")
-    assert np.array_equal(forced.positions, lobcore.simulate(plain, seed=1).positions)
-    assert not np.array_equal(k2.positions, forced.positions)
+    assert np.array_equal(forced.positions, lobcore.simulate(default, seed=1).positions)
+    assert not np.array_equal(k2.positions, lobcore.simulate(plain, seed=1).positions)
     # An edit of the margin is the same as the key in the file.
     edited = plain.copy()
     edited["planner.keep_out_margin"] = {"uncertainty": {"factor": 2.0, "min_m": 0.5}}
