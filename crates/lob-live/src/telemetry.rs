@@ -350,6 +350,7 @@ pub fn align_log(
             format: log.format,
             rows,
             ignored_columns: log.ignored_columns.clone(),
+            warnings: log.warnings.clone(),
         },
         rejected,
     })

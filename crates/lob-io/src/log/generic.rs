@@ -164,9 +164,15 @@ pub(super) fn generic_rows(
                 {
                     Some(None)
                 }
-                Some(i) if name == "time" && iso_time_s(fields[i].trim()).is_some() => {
-                    Some(iso_time_s(fields[i].trim()))
-                }
+                Some(i) if name == "time" => match iso_time(fields[i].trim()) {
+                    Some(t) => {
+                        if !t.zone_given {
+                            ctx.time_without_zone(row, line, i, &header[i], fields[i].trim());
+                        }
+                        Some(Some(t.unix_s))
+                    }
+                    None => num(ctx, row, line, i, name, fields[i]).map(Some),
+                },
                 Some(i) => num(ctx, row, line, i, name, fields[i]).map(Some),
             }
         };
@@ -231,37 +237,54 @@ pub(super) fn generic_rows(
     rows
 }
 
+/// An ISO 8601 date-time of a `time` column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct IsoTime {
+    /// Unix seconds.
+    unix_s: f64,
+    /// Did the text give its zone (`Z` or `±HH:MM`)? Without one it is read as UTC.
+    zone_given: bool,
+}
+
 /// An ISO 8601 date-time `YYYY-MM-DDTHH:MM:SS[.f]` in a `time` column, as Unix seconds:
-/// with `Z` or a `±HH:MM` offset exactly; without a zone it is read as UTC (differences
-/// between rows, which is what a replay uses, are exact either way).
-fn iso_time_s(t: &str) -> Option<f64> {
+/// with `Z` or a `±HH:MM` offset exactly; without a zone it is read as UTC and says so
+/// ([`IsoTime::zone_given`]; the reader warns: differences between rows, which is what a
+/// replay uses, are exact either way, the absolute time is not).
+fn iso_time(t: &str) -> Option<IsoTime> {
     if t.len() < 19 || t.as_bytes().get(10) != Some(&b'T') {
         return None;
     }
     let split = t.len() - 6;
-    let (clock, offset_s) = match (t.get(..split), t.get(split..)) {
+    let (clock, offset_s, zone_given) = match (t.get(..split), t.get(split..)) {
         (Some(c), Some(o))
             if (o.starts_with('+') || o.starts_with('-')) && o.get(3..4) == Some(":") =>
         {
             let sign = if o.starts_with('-') { -1.0 } else { 1.0 };
             let (h, m): (f64, f64) = (o.get(1..3)?.parse().ok()?, o.get(4..6)?.parse().ok()?);
-            (c, sign * (h * 3600.0 + m * 60.0))
+            (c, sign * (h * 3600.0 + m * 60.0), true)
         }
-        _ => (t.strip_suffix('Z').unwrap_or(t), 0.0),
+        _ => match t.strip_suffix('Z') {
+            Some(c) => (c, 0.0, true),
+            None => (t, 0.0, false),
+        },
     };
-    lob_scenario::time::parse_utc(&format!("{clock}Z")).map(|s| s - offset_s)
+    let unix_s = lob_scenario::time::parse_utc(&format!("{clock}Z"))? - offset_s;
+    Some(IsoTime { unix_s, zone_given })
 }
 
 #[cfg(test)]
 mod iso_time_tests {
-    use super::iso_time_s;
+    use super::iso_time;
 
     #[test]
     fn iso_times_with_and_without_a_zone() {
-        let utc = iso_time_s("2018-05-25T15:01:39Z").unwrap();
-        assert_eq!(iso_time_s("2018-05-25T15:01:39"), Some(utc));
-        assert_eq!(iso_time_s("2018-05-25T12:31:39-02:30"), Some(utc));
-        assert_eq!(iso_time_s("2018-05-25T15:01:3é"), None);
-        assert_eq!(iso_time_s("12.5"), None);
+        let utc = iso_time("2018-05-25T15:01:39Z").unwrap();
+        assert!(utc.zone_given);
+        let local = iso_time("2018-05-25T15:01:39").unwrap();
+        assert_eq!((local.unix_s, local.zone_given), (utc.unix_s, false));
+        let offset = iso_time("2018-05-25T12:31:39-02:30").unwrap();
+        assert_eq!((offset.unix_s, offset.zone_given), (utc.unix_s, true));
+        assert_eq!(iso_time("2018-05-25T15:01:3é"), None);
+        assert_eq!(iso_time("12.5"), None);
     }
 }

@@ -15,10 +15,12 @@ mod generic;
 pub mod kraken;
 mod problems;
 mod row;
+mod warnings;
 
 pub use problems::{compact_rows, LogError, LogProblem};
 use problems::{invalid, Ctx};
 pub use row::LogRow;
+pub use warnings::LogWarning;
 
 /// Where a log row came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,6 +51,9 @@ pub struct Log {
     pub rows: Vec<LogRow>,
     /// Header names that are not lob columns and were not read (generic logs).
     pub ignored_columns: Vec<String>,
+    /// What the reader assumed where the log left it open (e.g. a time without a zone),
+    /// one per column; a replay passes them on into its report's warnings.
+    pub warnings: Vec<LogWarning>,
 }
 
 /// Columns of the generic format.
@@ -105,6 +110,7 @@ pub fn parse_with(file: &str, text: &str, options: &ReadOptions) -> Result<Log, 
         text,
         line_starts,
         problems: Vec::new(),
+        warnings: Vec::new(),
     };
     // Data lines: not empty, not comments.
     let lines: Vec<(usize, &str)> = text
@@ -200,6 +206,7 @@ pub fn parse_with(file: &str, text: &str, options: &ReadOptions) -> Result<Log, 
             format,
             rows,
             ignored_columns,
+            warnings: ctx.warnings,
         })
     } else {
         Err(invalid(ctx))
@@ -570,5 +577,65 @@ mod tests {
         assert_eq!(log.rows[0].bearing_deg, 120.0);
         assert_eq!(log.rows[0].confidence, Some(12.5));
         assert!((log.rows[0].time.unwrap() - 1_700_000_000.123).abs() < 1e-6);
+    }
+
+    /// Issue 20: an ISO time without a zone was read as UTC silently; it is one warning per
+    /// column naming file:line:column, the count and the first row, what was assumed and
+    /// how to make it explicit. Times with `Z` or `±HH:MM` give none.
+    #[test]
+    fn iso_times_without_a_zone_are_one_warning_per_column() {
+        let t = "lat,lon,bearing_deg,time\n\
+                 47.0,8.0,45,2018-05-25T15:01:39Z\n\
+                 47.0,8.001,50,2018-05-25T15:01:49\n\
+                 # a comment\n\
+                 47.0,8.002,55,2018-05-25T15:01:59\n\
+                 47.0,8.003,60,2018-05-25T17:32:09+02:30\n";
+        let log = parse("l.csv", t).unwrap();
+        assert_eq!(log.rows.len(), 4);
+        assert_eq!(
+            log.warnings,
+            vec![LogWarning::TimeWithoutZone {
+                file: "l.csv".into(),
+                header: "time".into(),
+                first_line: 3,
+                column: 15,
+                first_row: 2,
+                first_value: "2018-05-25T15:01:49".into(),
+                count: 2,
+            }]
+        );
+        let text = log.warnings[0].to_string();
+        assert!(
+            text.starts_with(
+                "l.csv:3:15: column `time`: 2 ISO 8601 time(s) without a zone (first: row 2,"
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains("read as UTC") && text.contains("append Z or +HH:MM"),
+            "{text}"
+        );
+        // The rows are still read, as UTC: 10 s apart as written.
+        assert_eq!(log.rows[1].time.unwrap() - log.rows[0].time.unwrap(), 10.0);
+        let zoned = "lat,lon,bearing_deg,time\n47.0,8.0,45,2018-05-25T15:01:39Z\n47.0,8.0,45,1527260509.5\n";
+        assert!(parse("l.csv", zoned).unwrap().warnings.is_empty());
+        // A table gives the same warning (its lines counted from the header, line 1).
+        let headers: Vec<String> = ["lat", "lon", "bearing_deg", "time"]
+            .map(String::from)
+            .to_vec();
+        let cols = vec![
+            vec![Cell::Number(47.0)],
+            vec![Cell::Number(8.0)],
+            vec![Cell::Number(45.0)],
+            vec![Cell::Text("2018-05-25T15:01:39".into())],
+        ];
+        let log = from_table("df", &headers, &cols, &ReadOptions::default()).unwrap();
+        assert!(
+            log.warnings[0]
+                .to_string()
+                .starts_with("df:2:9: column `time`: 1 ISO"),
+            "{}",
+            log.warnings[0]
+        );
     }
 }

@@ -91,6 +91,7 @@ pub(super) struct Ctx<'a> {
     pub(super) text: &'a str,
     pub(super) line_starts: Vec<usize>,
     pub(super) problems: Vec<LogProblem>,
+    pub(super) warnings: Vec<super::LogWarning>,
 }
 
 impl Ctx<'_> {
@@ -140,6 +141,41 @@ impl Ctx<'_> {
             message,
             span: SourceSpan::from(span),
             label: label.to_string(),
+        });
+    }
+}
+
+impl Ctx<'_> {
+    /// Notes an ISO time without a zone in field `idx` (header `header`) of data row `row`
+    /// on file line `line`: the column's one [`LogWarning::TimeWithoutZone`](super::LogWarning)
+    /// counts it, or starts with it.
+    pub(super) fn time_without_zone(
+        &mut self,
+        row: usize,
+        line: usize,
+        idx: usize,
+        header: &str,
+        value: &str,
+    ) {
+        use super::LogWarning::TimeWithoutZone;
+        for w in &mut self.warnings {
+            let TimeWithoutZone {
+                header: h, count, ..
+            } = w;
+            if h == header {
+                *count += 1;
+                return;
+            }
+        }
+        let (_, column) = self.field_span(line, Some(idx));
+        self.warnings.push(TimeWithoutZone {
+            file: self.file.to_string(),
+            header: header.to_string(),
+            first_line: line,
+            column,
+            first_row: row,
+            first_value: value.to_string(),
+            count: 1,
         });
     }
 }

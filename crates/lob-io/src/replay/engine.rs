@@ -30,7 +30,7 @@ use super::row::{
 };
 use super::summary::{summarize, SummaryInput};
 use super::{ReplayTrack, DEFAULT_TARGET, FULL_CONFIDENCE, HISTORY, SEARCH_HALF_SIDE_M};
-use crate::log::{compact_rows, LogFormat, LogRow};
+use crate::log::{compact_rows, LogFormat, LogRow, LogWarning};
 use crate::options::{frame_at, ReplayError, ReplayOptions, MAX_POSITION_SIGMA_M};
 use crate::report::{ReplayReport, RowReport, RowStatus};
 use lob_core::angle::{Angle, HalfWidth};
@@ -102,6 +102,8 @@ pub struct ReplayEngine {
     name: String,
     format: LogFormat,
     ignored_columns: Vec<String>,
+    /// The log reader's remarks on the source (first among the report's warnings).
+    log_warnings: Vec<LogWarning>,
     /// The frame and what the report calls its origin; `None` until the first row when
     /// anchored at it.
     frame: Option<(GeoFrame, String)>,
@@ -144,6 +146,7 @@ impl ReplayEngine {
             name: String::new(),
             format: LogFormat::Generic,
             ignored_columns: Vec::new(),
+            log_warnings: Vec::new(),
             frame,
             states: BTreeMap::new(),
             rows: Vec::new(),
@@ -170,6 +173,14 @@ impl ReplayEngine {
     #[must_use]
     pub fn with_ignored_columns(mut self, columns: Vec<String>) -> Self {
         self.ignored_columns = columns;
+        self
+    }
+
+    /// The log reader's remarks on the source ([`Log::warnings`](crate::log::Log::warnings),
+    /// e.g. times read as UTC): the report's warnings start with them, in their words.
+    #[must_use]
+    pub fn with_log_warnings(mut self, warnings: Vec<LogWarning>) -> Self {
+        self.log_warnings = warnings;
         self
     }
 
@@ -467,7 +478,7 @@ impl ReplayEngine {
         if self.rows.is_empty() {
             return Err(ReplayError::Empty);
         }
-        let mut warnings = Vec::new();
+        let mut warnings: Vec<String> = self.log_warnings.iter().map(ToString::to_string).collect();
         if !self.far.is_empty() {
             // The orthographic tangent plane shrinks radial distances by cos c at an arc c
             // from the origin (chord d = 2R sin(c/2)).

@@ -51,7 +51,8 @@ pub type ReplayTrack = Track<REGION_VERTICES, HISTORY>;
 pub fn replay(name: &str, log: &Log, o: &ReplayOptions) -> Result<ReplayReport, ReplayError> {
     let mut engine = ReplayEngine::new(o, FrameAnchor::of_options(o))?
         .with_source(name, log.format)
-        .with_ignored_columns(log.ignored_columns.clone());
+        .with_ignored_columns(log.ignored_columns.clone())
+        .with_log_warnings(log.warnings.clone());
     let mut limit = None;
     let mut other = None;
     for r in &log.rows {

@@ -544,3 +544,38 @@ fn a_far_origin_never_places_rows_in_a_wrong_place() {
         assert!((back.lat_deg - row.lat).abs() < 1e-6 && (back.lon_deg - row.lon).abs() < 1e-6);
     }
 }
+
+/// Issue 20: the log reader's warning about times without a zone reaches the replay
+/// report's warnings (the JSON's `warnings[]`), once, in the reader's words.
+#[test]
+fn a_time_without_a_zone_is_a_replay_warning() {
+    let text = "lat,lon,bearing_deg,time\n\
+                47.0,8.0,45,2018-05-25T15:01:39\n\
+                47.0,8.001,40,2018-05-25T15:01:49\n\
+                47.001,8.0,50,2018-05-25T15:01:59\n";
+    let log = log::parse("t.csv", text).unwrap();
+    let r = replay("t.csv", &log, &options(3.0)).unwrap();
+    let iso: Vec<&String> = r
+        .warnings
+        .iter()
+        .filter(|w| w.contains("without a zone"))
+        .collect();
+    assert_eq!(iso.len(), 1, "{:?}", r.warnings);
+    assert_eq!(*iso[0], log.warnings[0].to_string());
+    assert!(iso[0].starts_with("t.csv:2:13: column `time`: 3 ISO 8601 time(s)"));
+    let zoned = text
+        .replace(":39\n", ":39Z\n")
+        .replace(":49\n", ":49Z\n")
+        .replace(":59\n", ":59Z\n");
+    let r = replay(
+        "t.csv",
+        &log::parse("t.csv", &zoned).unwrap(),
+        &options(3.0),
+    )
+    .unwrap();
+    assert!(
+        r.warnings.iter().all(|w| !w.contains("without a zone")),
+        "{:?}",
+        r.warnings
+    );
+}
