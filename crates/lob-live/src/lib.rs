@@ -16,6 +16,9 @@
 //! - [`session`] writes the session directory as it happens;
 //! - [`telemetry`] reads a recorded flight's `.tlog` and places a recorded receiver log's
 //!   bearings in it (`lob-cli replay --telemetry`);
+//! - [`replay_log`] makes a recorded log ready for replay after a flight (placed in the
+//!   telemetry when given) with every warning, the one path of `lob-cli replay` and
+//!   `lobcore.replay`;
 //! - [`live_loop`] drives it all: [`live_loop::run`].
 //!
 //! Everything here is tested on 127.0.0.1 against the fake KrakenSDR and the fake autopilot
@@ -29,6 +32,7 @@ pub mod http;
 pub mod link;
 pub mod live_loop;
 pub mod localize;
+pub mod replay_log;
 pub mod session;
 pub mod source;
 pub mod telemetry;

@@ -356,18 +356,8 @@ pub fn align_log(
     })
 }
 
-/// The warning for a KrakenSDR log replayed without its telemetry: its DoA was turned by
-/// the receiver's heading field, a course over ground (in wind, off the airframe's heading
-/// by the crab angle). `None` for other logs and for a log without headings.
-#[must_use]
-pub fn course_warning(log: &Log) -> Option<&'static str> {
-    (log.format == LogFormat::Kraken && log.rows.iter().any(|r| r.heading_deg.is_some())).then_some(
-        "this KrakenSDR log's bearings are turned by the receiver's heading field, its GPS course over ground — not the airframe's heading; in wind they differ by the crab angle. Give the flight's telemetry (--telemetry FLIGHT.tlog) to use the autopilot's heading (ATTITUDE yaw)",
-    )
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use mavlink::dialects::ardupilotmega::{
         ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, SYSTEM_TIME_DATA,
@@ -386,7 +376,7 @@ mod tests {
 
     /// A flight east at 20 m/s, nose 30° left of the course (yaw 60°), boot 0–10 s =
     /// Unix 1 700 000 000–010 s, the recorder 0.2 s late.
-    fn flight() -> Vec<u8> {
+    pub(crate) fn flight() -> Vec<u8> {
         let mut b = Vec::new();
         let unix0_us = 1_700_000_000_000_000u64;
         packet(

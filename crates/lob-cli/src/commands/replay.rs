@@ -101,41 +101,6 @@ fn write_outputs(
     )?)
 }
 
-/// The log with each row placed in the flight's telemetry (`--telemetry`); every rejected
-/// row is reported on stderr with its reason.
-fn with_telemetry(
-    log: &lob_io::log::Log,
-    path: &std::path::Path,
-) -> Result<lob_io::log::Log, CliError> {
-    use lob_live::telemetry::{align_log, Telemetry, TelemetryError};
-    let telemetry = Telemetry::load(path).map_err(|e| match e {
-        TelemetryError::Io { .. } => CliError::Io(e.to_string()),
-        other => CliError::Usage(format!("--telemetry {}: {other}", path.display())),
-    })?;
-    let aligned = align_log(
-        log,
-        &telemetry,
-        &lob_live::vehicle::PlacementLimits::default(),
-    )
-    .map_err(|e| CliError::Usage(e.to_string()))?;
-    for r in &aligned.rejected {
-        crate::console::errln(&format!(
-            "warning: row {} (line {}) not placed in {}: {}",
-            r.row,
-            r.line,
-            path.display(),
-            r.reason
-        ));
-    }
-    if aligned.log.rows.is_empty() {
-        return Err(CliError::Usage(format!(
-            "no row of the log lies within the telemetry of {}",
-            path.display()
-        )));
-    }
-    Ok(aligned.log)
-}
-
 /// The command.
 pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     if let Some(w) = deprecation_warning(a) {
@@ -144,15 +109,17 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     let options = options(a)?;
     let log = read_log(&a.log, &a.columns, a.strict_columns)?;
     let name = a.log.display().to_string();
-    let log = match &a.telemetry {
-        Some(path) => with_telemetry(&log, path)?,
-        None => {
-            if let Some(w) = lob_live::telemetry::course_warning(&log) {
-                crate::console::errln(&format!("warning: {w}"));
-            }
-            log
+    let ready = lob_live::replay_log::prepare(log, a.telemetry.as_deref()).map_err(|e| {
+        if e.is_io() {
+            CliError::Io(e.to_string())
+        } else {
+            CliError::Usage(e.to_string())
         }
-    };
+    })?;
+    for w in &ready.warnings {
+        crate::console::errln(&format!("warning: {w}"));
+    }
+    let log = ready.log;
     let report = match &a.error_model {
         Some(path) => {
             let model = lob_io::calibration::load_error_model(path)
