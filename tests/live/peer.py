@@ -111,15 +111,32 @@ def point_in_polygon(p: tuple[float, float], poly: list[tuple[float, float]]) ->
     return inside
 
 
+#: PX4's offboard-loss timeout (COM_OF_LOSS_T, default 1 s): without a setpoint for this long,
+#: PX4 leaves OFFBOARD for its offboard-loss failsafe action (here Hold, AUTO.LOITER).
+PX4_OFFBOARD_LOSS_S = 1.0
+
+
 @dataclass
-class Script:
-    """What the harness's pilot and the environment do, in simulated seconds."""
+class FlightScript:
+    """What every flight of the live tests shares, on the fake peer or on a real SITL: the
+    vehicle, how much faster than real time the autopilot's clock runs, the wind and the
+    bearings the harness serves."""
 
     vehicle: str = "plane"
     speedup: float = 20.0
-    dt_s: float = 0.1
     wind_mps: float = 0.0
     wind_from_deg: float = 270.0
+    #: A bearing every `bearing_period_s` of the autopilot's clock.
+    bearing_period_s: float = 10.0
+    noise_seed: int = 1
+
+
+@dataclass
+class Script(FlightScript):
+    """The fake peer's flight: what the harness's pilot and the environment do, in simulated
+    seconds."""
+
+    dt_s: float = 0.1
     #: Unix time of boot on the autopilot's clock (far from the host's: a clock offset).
     unix_at_boot_s: float = 1_600_000_000.0
     prearm_pass_s: float = 3.0
@@ -137,8 +154,7 @@ class Script:
     #: The link goes silent (both ways) this long after GUIDED, for `link_loss_s` wall seconds.
     link_loss_after_guided_s: float | None = None
     link_loss_wall_s: float = 8.0
-    #: Bearings: every `bearing_period_s`, the first at `first_bearing_s`.
-    bearing_period_s: float = 10.0
+    #: The first bearing at `first_bearing_s` (then every `bearing_period_s`).
     first_bearing_s: float = 10.0
     #: Stop serving bearings this long after GUIDED (a receiver gap).
     bearings_stop_after_guided_s: float | None = None
@@ -148,7 +164,6 @@ class Script:
     stamp_with_host_clock: bool = False
     #: Added to the receiver's stamps (a receiver clock offset lob is told about).
     receiver_stamp_offset_s: float = 0.0
-    noise_seed: int = 1
     max_sim_s: float = 1500.0
 
 
@@ -176,6 +191,7 @@ class FakeAutopilot:
         self.lat_accel = 5.0
         self.vel_target: tuple[float, float, float] | None = None  # vn, ve, yaw deg
         self.vel_target_t = -1e9
+        self.vel_target_wall = -1e9  # time.monotonic() when that setpoint arrived
         self.loiter_center = (0.0, 0.0)
         self.guided_entered_s: float | None = None
         self.pilot_changed_s: float | None = None
@@ -195,6 +211,10 @@ class FakeAutopilot:
         self.bearings: list[str] = []
         self.bearing_listeners: list = []
         self.silent_until_wall = 0.0
+        #: Wall seconds the simulated clock waited for a due PX4 setpoint, and the fake's own
+        #: scheduling delays it did not make up in a burst (see `run`).
+        self.held_for_setpoint_wall_s = 0.0
+        self.own_delay_wall_s = 0.0
         self.link_lost_done = False
         self.mode_log: list[tuple[float, str]] = []
         self.stop = threading.Event()
@@ -269,6 +289,7 @@ class FakeAutopilot:
             if self.multirotor and (self.mode == self.modes["GUIDED"] or self.s.vehicle == "px4"):
                 self.vel_target = (m.vx, m.vy, math.degrees(m.yaw) % 360.0)
                 self.vel_target_t = self.t
+                self.vel_target_wall = time.monotonic()
         elif t == "MISSION_COUNT" and m.mission_type == mav.MAV_MISSION_TYPE_FENCE:
             self.fence_expected = m.count
             self.fence_items = []
@@ -296,7 +317,7 @@ class FakeAutopilot:
             self.ack(c, mav.MAV_RESULT_DENIED)
         elif c == mav.MAV_CMD_DO_SET_MODE:
             target = px4_mode(int(m.param2), int(m.param3)) if self.s.vehicle == "px4" else int(m.param2)
-            if self.s.vehicle == "px4" and target == self.modes["GUIDED"] and self.t - self.vel_target_t > 1.0:
+            if self.s.vehicle == "px4" and target == self.modes["GUIDED"] and self.offboard_stream_lost():
                 # PX4 refuses OFFBOARD without a live setpoint stream.
                 self.ack(c, mav.MAV_RESULT_DENIED)
                 return
@@ -340,6 +361,32 @@ class FakeAutopilot:
                 self.ack(c, mav.MAV_RESULT_UNSUPPORTED)
         else:
             self.ack(c, mav.MAV_RESULT_UNSUPPORTED)
+
+    # ---- PX4 offboard --------------------------------------------------------------------------
+    def offboard_stream_lost(self) -> bool:
+        """PX4's offboard loss: no setpoint for COM_OF_LOSS_T (`PX4_OFFBOARD_LOSS_S`). PX4
+        measures it on its own clock, which for a real PX4 is real time; this clock runs
+        `speedup` times faster, so a 50 ms stall of a loaded host would be a whole second
+        here. The gap must therefore last COM_OF_LOSS_T on both clocks: a companion that
+        stops streaming loses OFFBOARD as on a real PX4, a host stall of less than a second
+        does not (`run` also holds this clock while a setpoint is due, so the flight does
+        not run ahead of the companion meanwhile)."""
+        return (
+            self.t - self.vel_target_t > PX4_OFFBOARD_LOSS_S
+            and time.monotonic() - self.vel_target_wall > PX4_OFFBOARD_LOSS_S
+        )
+
+    def waiting_for_setpoint(self) -> bool:
+        """Is the next step the one past COM_OF_LOSS_T in OFFBOARD while the companion still
+        has wall time left to answer (see `offboard_stream_lost`)?"""
+        return (
+            self.s.vehicle == "px4"
+            and self.armed
+            and self.mode == self.modes["GUIDED"]
+            and self.vel_target is not None
+            and self.t + self.s.dt_s - self.vel_target_t > PX4_OFFBOARD_LOSS_S
+            and time.monotonic() - self.vel_target_wall <= PX4_OFFBOARD_LOSS_S
+        )
 
     # ---- the pilot --------------------------------------------------------------------------
     def pilot(self) -> None:
@@ -424,7 +471,7 @@ class FakeAutopilot:
         if self.mode == gm["LOITER"] and self.alt < self.s.cruise_alt_m and self.guided_entered_s is None:
             self.alt = min(self.s.cruise_alt_m, self.alt + 3.0 * dt)
         if self.mode == gm["GUIDED"] and self.vel_target is not None:
-            if self.s.vehicle == "px4" and self.t - self.vel_target_t > 1.0:
+            if self.s.vehicle == "px4" and self.offboard_stream_lost():
                 self.set_mode(gm["LOITER"], "offboard-loss failsafe")  # PX4: COM_OF_LOSS_T
             elif self.t - self.vel_target_t > 3.0:
                 self.vel_target = None  # ArduCopter: a velocity target times out
@@ -557,7 +604,15 @@ class FakeAutopilot:
 
     # ---- the loop ---------------------------------------------------------------------------
     def run(self) -> None:
+        """The simulated clock: one step of `dt_s` every `dt_s / speedup` wall seconds. It
+        measures its own scheduling: when the fake itself ran late (a loaded host), the
+        missed steps are not made up in a burst (that would be seconds of the autopilot's
+        clock in which lob could not answer) — the clock slips by the delay, counted in
+        `own_delay_wall_s`. In PX4 OFFBOARD it holds while a setpoint is due and the
+        companion still has wall time to send it (`waiting_for_setpoint`), counted in
+        `held_for_setpoint_wall_s`."""
         s = self.s
+        step_wall_s = s.dt_s / s.speedup
         wall0 = time.monotonic()
         while not self.stop.is_set() and self.t < s.max_sim_s:
             silent = time.monotonic() < self.silent_until_wall
@@ -570,6 +625,13 @@ class FakeAutopilot:
                     break
                 if m.get_type() != "BAD_DATA":
                     self.handle(m)
+            if self.waiting_for_setpoint():
+                held_from = time.monotonic()
+                time.sleep(step_wall_s / 4)
+                held = time.monotonic() - held_from
+                self.held_for_setpoint_wall_s += held
+                wall0 += held
+                continue
             self.t = round(self.t + s.dt_s, 6)
             self.pilot()
             if s.vehicle == "plane":
@@ -586,6 +648,10 @@ class FakeAutopilot:
             ahead = wall0 + self.t / s.speedup - time.monotonic()
             if ahead > 0:
                 time.sleep(ahead)
+            elif ahead < -step_wall_s:
+                # Late by more than a step (the fake was not scheduled): slip.
+                wall0 -= ahead
+                self.own_delay_wall_s -= ahead
 
 
 class FakeKraken:

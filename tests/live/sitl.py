@@ -57,7 +57,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from peer import FakeKraken, LocalFrame, point_in_polygon  # noqa: E402
+from peer import FakeKraken, FlightScript, LocalFrame, point_in_polygon  # noqa: E402
 from pymavlink import mavutil  # noqa: E402
 
 mav = mavutil.mavlink
@@ -154,16 +154,12 @@ def free_instance() -> int:
 
 
 @dataclass
-class SitlScript:
-    """The flight the harness flies on SITL."""
+class SitlScript(FlightScript):
+    """The flight the harness flies on SITL: the shared flight, and what only SITL needs."""
 
-    vehicle: str = "plane"
+    #: SITL's `--speedup`.
     speedup: float = 10.0
-    wind_mps: float = 0.0
-    wind_from_deg: float = 300.0
     takeoff_alt_m: float = 60.0
-    bearing_period_s: float = 10.0
-    noise_seed: int = 1
     arm_timeout_s: float = 120.0
     #: Extra parameters set before arming (name → value).
     params: dict[str, float] = field(default_factory=dict)

@@ -193,11 +193,18 @@ def test_without_a_known_wind_the_live_planner_says_it_plans_in_still_air(tmp_pa
 def test_px4_offboard_reaches_the_goal_through_the_peer(tmp_path: Path) -> None:
     # Designed from PX4's documentation and tested against the fake only: the setpoint
     # stream starts before OFFBOARD, which the fake (as PX4) refuses without it.
+    # The fake drops OFFBOARD after COM_OF_LOSS_T = 1 s without a setpoint on its clock and
+    # on the wall clock (a host stall is not lob's silence; test_peer.py shows the failsafe).
     with Run(tmp_path, Script(vehicle="px4")) as r:
         code, out, err = r.wait()
         check_mission(r, code, out, err)
         assert r.ap.setpoints >= 50
         assert any("GUIDED by lob" in m for _, m in r.ap.mode_log)
+        assert not any("offboard-loss failsafe" in m for _, m in r.ap.mode_log), r.ap.mode_log
+        print(
+            f"px4 peer: clock held {r.ap.held_for_setpoint_wall_s:.2f} s for due setpoints, "
+            f"own scheduling delay {r.ap.own_delay_wall_s:.2f} s (wall)"
+        )
 
 
 def test_a_session_replays_bit_for_bit(tmp_path: Path) -> None:
