@@ -105,17 +105,31 @@ def test_the_telemetry_gives_the_heading_and_names_the_rows_outside_it(
     assert miss_m(plain) >= 100.0, miss_m(plain)
 
 
+def cli_warnings(stderr: str) -> list[str]:
+    return [line.removeprefix("warning: ") for line in stderr.splitlines() if line.startswith("warning: ")]
+
+
 def test_the_telemetry_replay_equals_the_cli(flight: tuple[pathlib.Path, pathlib.Path], lob_cli: str | None) -> None:
+    """One library path (`lob_live::replay_log`): the same report, and the warnings the CLI
+    prints on stderr are the `UserWarning`s, in the same words and order."""
     if lob_cli is None:
         pytest.skip("lob-cli is not built (cargo build --release -p lob-cli)")
     tlog, log = flight
-    out = subprocess.run(
-        [lob_cli, "replay", str(log), "--epsilon-deg", "2", "--telemetry", str(tlog), "--format", "json"],
-        capture_output=True, text=True, timeout=120, check=True,
-    )  # fmt: skip
-    with pytest.warns(UserWarning):
-        p = lobcore.replay(str(log), epsilon_deg=2.0, telemetry=str(tlog)).to_dict()
-    assert json.loads(out.stdout) == p
+    for telemetry in ([str(tlog)], []):
+        out = subprocess.run(
+            [lob_cli, "replay", str(log), "--epsilon-deg", "2", *(["--telemetry", *telemetry] if telemetry else []),
+             "--format", "json"],
+            capture_output=True, text=True, timeout=120, check=True,
+        )  # fmt: skip
+        with pytest.warns(UserWarning) as caught:
+            p = lobcore.replay(str(log), epsilon_deg=2.0, telemetry=telemetry[0] if telemetry else None).to_dict()
+        assert json.loads(out.stdout) == p
+        said = [str(w.message) for w in caught]
+        assert said == cli_warnings(out.stderr) and said, (said, out.stderr)
+        if telemetry:
+            assert len(said) == 2 and all("not placed in" in w for w in said)
+        else:
+            assert len(said) == 1 and "course over ground" in said[0]
 
 
 def test_bad_telemetry_raises_input_error(flight: tuple[pathlib.Path, pathlib.Path], tmp_path: pathlib.Path) -> None:

@@ -117,7 +117,8 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
         }
     })?;
     for w in &ready.warnings {
-        crate::console::errln(&format!("warning: {w}"));
+        // A warning may quote the log (a time as written): escaped for the terminal.
+        crate::console::errln(&crate::console::printable(&format!("warning: {w}")));
     }
     let log = ready.log;
     let report = match &a.error_model {
