@@ -43,7 +43,7 @@ pub(crate) fn placed_in_telemetry(
     let ready = ready.map_err(|e| input_error(e.to_string()))?;
     for w in &ready.warnings {
         let text = CString::new(w.to_string()).map_err(|e| input_error(e.to_string()))?;
-        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 1)?;
+        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 2)?;
     }
     Ok(ready.log)
 }

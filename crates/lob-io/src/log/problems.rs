@@ -143,9 +143,7 @@ impl Ctx<'_> {
             label: label.to_string(),
         });
     }
-}
 
-impl Ctx<'_> {
     /// Notes an ISO time without a zone in field `idx` (header `header`) of data row `row`
     /// on file line `line`: the column's one [`LogWarning::TimeWithoutZone`](super::LogWarning)
     /// counts it, or starts with it.
