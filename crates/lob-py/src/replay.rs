@@ -368,9 +368,12 @@ impl PyReplayEngine {
             headers.push(k.str()?.to_str()?.to_string());
             cells.push(cell(&v)?);
         }
-        let r = lob_io::log::from_record(&self.name, n, &headers, &cells, &self.read)
+        let (r, warnings) = lob_io::log::from_record(&self.name, n, &headers, &cells, &self.read)
             .map_err(log_error)?;
-        let out = self.engine()?.push(&r).map_err(replay_error)?;
+        let engine = self.engine()?;
+        let new = engine.note_log_warnings(warnings);
+        let out = engine.push(&r).map_err(replay_error)?;
+        crate::telemetry::warn_all(py, new.iter())?;
         outcome_dict(py, &out)
     }
 

@@ -41,9 +41,19 @@ pub(crate) fn placed_in_telemetry(
     let ready: Result<ReplayLog, ReplayLogError> =
         py.detach(|| guard(|| Ok(prepare(log, path.as_deref().map(Path::new)))))?;
     let ready = ready.map_err(|e| input_error(e.to_string()))?;
-    for w in &ready.warnings {
+    warn_all(py, ready.warnings.iter())?;
+    Ok(ready.log)
+}
+
+/// Each warning as a `UserWarning` with its text (the words `lob-cli` prints after
+/// `warning: `), attributed to the caller of the `lobcore` function.
+pub(crate) fn warn_all<W: std::fmt::Display>(
+    py: Python<'_>,
+    warnings: impl Iterator<Item = W>,
+) -> PyResult<()> {
+    for w in warnings {
         let text = CString::new(w.to_string()).map_err(|e| input_error(e.to_string()))?;
         PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 2)?;
     }
-    Ok(ready.log)
+    Ok(())
 }

@@ -76,3 +76,35 @@ def test_the_warning_is_the_clis_on_stderr(tmp_path: pathlib.Path, lob_cli: str 
     assert json.loads(out.stdout) == p
     on_stderr = [l.removeprefix("warning: ") for l in out.stderr.splitlines() if "without a zone" in l]
     assert on_stderr == zone_warnings(list(caught))
+
+
+def test_the_push_engine_warns_once_per_column_and_finishes_as_the_table() -> None:
+    table = {
+        "lat": [47.0, 47.0, 47.001, 47.001],
+        "lon": [8.0, 8.001, 8.0, 8.001],
+        "bearing_deg": [45.0, 40.0, 50.0, 30.0],
+        "time": ["2018-05-25T15:01:39Z", "2018-05-25T15:01:49", "2018-05-25T15:01:59", "2018-05-25T15:02:09"],
+    }
+    with pytest.warns(UserWarning) as whole:
+        expected = lobcore.replay(table, epsilon_deg=3.0, name="df").to_dict()
+    engine = lobcore.ReplayEngine(name="df", epsilon_deg=3.0)
+    rows = [dict(zip(table, values)) for values in zip(*table.values())]
+    with warnings.catch_warnings(record=True) as first:
+        warnings.simplefilter("always")
+        engine.push(rows[0])
+    assert not zone_warnings(first)
+    with pytest.warns(UserWarning) as second:
+        engine.push(rows[1])
+    assert zone_warnings(list(second)) == [
+        "df:3:13: column `time`: 1 ISO 8601 time(s) without a zone (first: row 2, `2018-05-25T15:01:49`) "
+        "read as UTC; append Z or +HH:MM to each time to make its zone explicit"
+    ]
+    with warnings.catch_warnings(record=True) as later:
+        warnings.simplefilter("always")
+        engine.push(rows[2])
+        engine.push(rows[3])
+    assert not zone_warnings(later), "one warning per column"
+    got = engine.finish().to_dict()
+    assert got == expected
+    assert zone_warnings(list(whole)) == [w for w in got["warnings"] if "without a zone" in w]
+    assert "3 ISO 8601 time(s)" in zone_warnings(list(whole))[0]

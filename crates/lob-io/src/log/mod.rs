@@ -296,14 +296,16 @@ pub fn from_table(
 /// One row handed over in memory (a dict of column → value, a row a live source decoded)
 /// as data row `row` of a table: `headers[i]` names `cells[i]`. Read exactly as
 /// [`from_table`] reads a table row (the same columns, checks and messages); the row's
-/// line is `row + 1`, as in a table whose header is line 1.
+/// line is `row + 1`, as in a table whose header is line 1. With the row come the reader's
+/// warnings about it (e.g. a time without a zone); a push engine gathers them per column
+/// ([`ReplayEngine::note_log_warnings`](crate::ReplayEngine::note_log_warnings)).
 pub fn from_record(
     file: &str,
     row: usize,
     headers: &[String],
     cells: &[Cell],
     options: &ReadOptions,
-) -> Result<LogRow, LogError> {
+) -> Result<(LogRow, Vec<LogWarning>), LogError> {
     let columns: Vec<Vec<Cell>> = cells.iter().map(|c| vec![c.clone()]).collect();
     let shift = row.saturating_sub(1);
     match from_table(file, headers, &columns, options) {
@@ -322,7 +324,10 @@ pub fn from_record(
             })?;
             r.row += shift;
             r.line += shift;
-            Ok(r)
+            for w in &mut log.warnings {
+                w.shift_rows(shift);
+            }
+            Ok((r, log.warnings))
         }
         Err(LogError::Invalid { src, mut problems }) => {
             for p in &mut problems {
@@ -503,7 +508,9 @@ mod tests {
             Cell::Number(45.0),
             Cell::Text("F1".into()),
         ];
-        let r = from_record("df", 7, &headers, &cells, &ReadOptions::default()).unwrap();
+        let (r, warnings) =
+            from_record("df", 7, &headers, &cells, &ReadOptions::default()).unwrap();
+        assert!(warnings.is_empty());
         assert_eq!((r.row, r.line, r.bearing_deg), (7, 8, 45.0));
         assert_eq!(r.target.as_deref(), Some("F1"));
         let mut bad = cells;
@@ -636,6 +643,17 @@ mod tests {
                 .starts_with("df:2:9: column `time`: 1 ISO"),
             "{}",
             log.warnings[0]
+        );
+        // A record (row 7 of a stream) names its own row and line.
+        let cells: Vec<Cell> = cols.iter().map(|c| c[0].clone()).collect();
+        let (_, warnings) =
+            from_record("df", 7, &headers, &cells, &ReadOptions::default()).unwrap();
+        assert!(
+            warnings[0].to_string().starts_with(
+                "df:8:9: column `time`: 1 ISO 8601 time(s) without a zone (first: row 7,"
+            ),
+            "{}",
+            warnings[0]
         );
     }
 }

@@ -146,7 +146,8 @@ impl Ctx<'_> {
 
     /// Notes an ISO time without a zone in field `idx` (header `header`) of data row `row`
     /// on file line `line`: the column's one [`LogWarning::TimeWithoutZone`](super::LogWarning)
-    /// counts it, or starts with it.
+    /// counts it, or starts with it
+    /// ([`LogWarning::gather`](super::LogWarning::gather)).
     pub(super) fn time_without_zone(
         &mut self,
         row: usize,
@@ -155,26 +156,19 @@ impl Ctx<'_> {
         header: &str,
         value: &str,
     ) {
-        use super::LogWarning::TimeWithoutZone;
-        for w in &mut self.warnings {
-            let TimeWithoutZone {
-                header: h, count, ..
-            } = w;
-            if h == header {
-                *count += 1;
-                return;
-            }
-        }
         let (_, column) = self.field_span(line, Some(idx));
-        self.warnings.push(TimeWithoutZone {
-            file: self.file.to_string(),
-            header: header.to_string(),
-            first_line: line,
-            column,
-            first_row: row,
-            first_value: value.to_string(),
-            count: 1,
-        });
+        super::LogWarning::gather(
+            &mut self.warnings,
+            super::LogWarning::TimeWithoutZone {
+                file: self.file.to_string(),
+                header: header.to_string(),
+                first_line: line,
+                column,
+                first_row: row,
+                first_value: value.to_string(),
+                count: 1,
+            },
+        );
     }
 }
 

@@ -47,3 +47,37 @@ impl std::fmt::Display for LogWarning {
         }
     }
 }
+
+impl LogWarning {
+    /// The warning of rows `shift` further down (a record read as row 1 of a table that is
+    /// row `1 + shift` of its stream).
+    pub(super) fn shift_rows(&mut self, shift: usize) {
+        let LogWarning::TimeWithoutZone {
+            first_line,
+            first_row,
+            ..
+        } = self;
+        *first_line += shift;
+        *first_row += shift;
+    }
+
+    /// Gathers `w` into `warnings`, one per column: the same remark on the same column adds
+    /// its count to the one there (which keeps the first row); another is appended.
+    /// Returns whether `w` was new.
+    pub fn gather(warnings: &mut Vec<LogWarning>, w: LogWarning) -> bool {
+        let LogWarning::TimeWithoutZone {
+            header: h,
+            count: n,
+            ..
+        } = &w;
+        for old in warnings.iter_mut() {
+            let LogWarning::TimeWithoutZone { header, count, .. } = old;
+            if header == h {
+                *count += *n;
+                return false;
+            }
+        }
+        warnings.push(w);
+        true
+    }
+}

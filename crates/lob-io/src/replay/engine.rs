@@ -184,6 +184,19 @@ impl ReplayEngine {
         self
     }
 
+    /// Gathers the log reader's remarks on a pushed row (see
+    /// [`from_record`](crate::log::from_record)) into the report's, one per column with the
+    /// count and the first row. Returns the ones that were new (a front end shows those now).
+    pub fn note_log_warnings(&mut self, warnings: Vec<LogWarning>) -> Vec<LogWarning> {
+        let mut new = Vec::new();
+        for w in warnings {
+            if LogWarning::gather(&mut self.log_warnings, w.clone()) {
+                new.push(w);
+            }
+        }
+        new
+    }
+
     /// The options in use.
     #[must_use]
     pub fn options(&self) -> &ReplayOptions {
