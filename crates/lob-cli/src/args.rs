@@ -315,7 +315,7 @@ pub struct ReplayArgs {
         conflicts_with = "policy",
         value_name = "POLICY"
     )]
-    pub on_inconsistent: Option<String>,
+    pub deprecated_on_inconsistent: Option<String>,
     /// `--policy drop|drop_lp`: most LOBs dropped at once (1 or 2; default 1).
     #[arg(long)]
     pub max_drops: Option<u8>,

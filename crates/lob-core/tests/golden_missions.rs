@@ -375,7 +375,7 @@ fn outliers_are_flagged_inconsistent_and_the_stop_policy_halts() {
     .unwrap();
     assert!(inconsistent > 0);
     assert_eq!(s.targets[0].inconsistent_lobs, inconsistent);
-    c.stop.on_inconsistent = Policy::Stop;
+    c.stop.policy = Policy::Stop;
     let stopped = run(&c, 4);
     assert!(stopped.stopped_at_limit && !stopped.reached_goal);
     assert!(stopped.measurements < s.measurements);

@@ -14,7 +14,7 @@ fn outlier_config(policy: Policy) -> MissionConfig {
     c.sensor.noise = NoiseModel::Gaussian { sigma_deg: 1.0 };
     c.sensor.outlier_rate = 0.2;
     c.sensor.outlier_magnitude_deg = 30.0;
-    c.stop.on_inconsistent = policy;
+    c.stop.policy = policy;
     c
 }
 
@@ -103,11 +103,11 @@ fn every_policy_reports_each_inconsistent_lob_with_its_action() {
 fn drop_is_the_default_and_a_skip_refusal_keeps_the_region() {
     // One default for the core, the simulator and the scenario format.
     assert_eq!(
-        MissionConfig::default().stop.on_inconsistent,
+        MissionConfig::default().stop.policy,
         Policy::DropOffending { max_drops: 1 }
     );
     assert_eq!(
-        MissionConfig::default().stop.on_inconsistent,
+        MissionConfig::default().stop.policy,
         Policy::default()
     );
     let (records, _) = run(Policy::SkipLob, 4);

@@ -171,7 +171,7 @@ impl Scenario {
                 ellipse_method: self.goal.ellipse,
                 max_measurements: self.goal.max_measurements,
                 max_time_s: self.goal.max_time_s,
-                on_inconsistent: self.integrity,
+                policy: self.integrity,
             },
             search_area: match &self.search_area {
                 SearchArea::Square {

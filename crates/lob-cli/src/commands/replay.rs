@@ -48,12 +48,12 @@ pub fn options(a: &ReplayArgs) -> Result<ReplayOptions, CliError> {
 
 /// The integrity policy of the flags: `--policy`, or the deprecated `--on-inconsistent`.
 fn policy(a: &ReplayArgs) -> &str {
-    a.on_inconsistent.as_deref().unwrap_or(&a.policy)
+    a.deprecated_on_inconsistent.as_deref().unwrap_or(&a.policy)
 }
 
 /// The warning for a deprecated spelling among the flags, if any.
 pub fn deprecation_warning(a: &ReplayArgs) -> Option<&'static str> {
-    a.on_inconsistent
+    a.deprecated_on_inconsistent
         .as_ref()
         .map(|_| "`--on-inconsistent` is deprecated: use `--policy` (the same values)")
 }

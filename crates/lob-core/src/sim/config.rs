@@ -402,7 +402,8 @@ pub struct StopConfig {
     /// Most mission time, s (none by default).
     pub max_time_s: Option<f64>,
     /// What to do with an inconsistent LOB (SPEC §6). Default `drop` (one drop).
-    pub on_inconsistent: Policy,
+    #[cfg_attr(feature = "serde", serde(alias = "on_inconsistent"))]
+    pub policy: Policy,
 }
 
 impl Default for StopConfig {
@@ -412,7 +413,7 @@ impl Default for StopConfig {
             ellipse_method: EllipseMethod::Vertex,
             max_measurements: 200,
             max_time_s: None,
-            on_inconsistent: Policy::default(),
+            policy: Policy::default(),
         }
     }
 }
@@ -553,7 +554,7 @@ impl MissionConfig {
     pub fn track_config(&self) -> crate::track::TrackConfig {
         let planner = self.resolved_planner(None);
         crate::track::TrackConfig {
-            policy: self.stop.on_inconsistent,
+            policy: self.stop.policy,
             estimator: planner.estimator,
             ellipse: self.stop.ellipse_method,
             acquire_min_lobs: planner.acquire_min_lobs,
@@ -680,15 +681,15 @@ impl MissionConfig {
 
     /// The integrity policy (SPEC §6): an inflation must end above the measured ε.
     fn validate_policy(&self, half_width: HalfWidth) -> Result<(), SimError> {
-        let policy = self.stop.on_inconsistent;
+        let policy = self.stop.policy;
         let problem = match policy {
             Policy::InflateEpsilon { max_deg, .. } => (policy.validate().is_err()
                 || !(max_deg > half_width.deg()))
-            .then_some("stop.on_inconsistent: inflation factor > 1 and epsilon_deg < max_deg < 90"),
+            .then_some("stop.policy: inflation factor > 1 and epsilon_deg < max_deg < 90"),
             p => p
                 .validate()
                 .is_err()
-                .then_some("stop.on_inconsistent: max_drops must be 1 or 2"),
+                .then_some("stop.policy: max_drops must be 1 or 2"),
         };
         problem.map_or(Ok(()), |what| Err(invalid(what)))
     }
@@ -817,5 +818,16 @@ mod tests {
         );
         let c: PlannerConfig = toml::from_str("guidance = \"optimize\"\n").unwrap();
         assert_eq!(c.guidance, Some(Guidance::Optimize));
+    }
+
+    /// `[stop] policy` is the integrity policy; a file that still writes
+    /// `on_inconsistent` (its old name) reads the same.
+    #[test]
+    #[cfg(feature = "serde")]
+    fn the_stop_policy_reads_under_its_old_name_too() {
+        let new: StopConfig = toml::from_str("policy = { policy = \"skip\" }\n").unwrap();
+        let old: StopConfig = toml::from_str("on_inconsistent = { policy = \"skip\" }\n").unwrap();
+        assert_eq!(new.policy, Policy::SkipLob);
+        assert_eq!(old, new);
     }
 }

@@ -39,7 +39,7 @@ pub enum StepStatus {
     /// This target's selected ellipse reached the goal semi-major ρ_d with this LOB.
     Done,
     /// This LOB would have emptied the region: the LOBs are inconsistent (SPEC §6). The
-    /// `stop.on_inconsistent` policy either refused it (the region is as before the LOB)
+    /// `stop.policy` policy either refused it (the region is as before the LOB)
     /// or made the region consistent again (dropped LOBs or widened ε): see
     /// [`StepRecord::integrity`].
     Inconsistent,
@@ -727,7 +727,7 @@ pub(super) fn track_error(e: TrackError) -> SimError {
         TrackError::Integrity(crate::integrity::IntegrityError::Geometry(g)) => {
             SimError::Geometry(g)
         }
-        _ => invalid("stop.on_inconsistent: the integrity policy could not be applied"),
+        _ => invalid("stop.policy: the integrity policy could not be applied"),
     }
 }
 

@@ -16,7 +16,7 @@ impl Loop<'_> {
             let frame = GeoFrame::try_new(origin).ok()?;
             let options = ReplayOptions {
                 epsilon_deg: Some(self.cfg.scenario.sensor.epsilon_deg),
-                policy: self.mission.config.stop.on_inconsistent,
+                policy: self.mission.config.stop.policy,
                 ellipse: self.mission.config.stop.ellipse_method,
                 estimator: self.mission.config.resolved_planner(None).estimator,
                 ..ReplayOptions::default()
