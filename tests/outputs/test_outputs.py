@@ -77,7 +77,7 @@ altitude_m = 60.0
 [[targets]]
 xy = [0.0, 0.0]
 [planner]
-keep_out_m = 300.0
+keep_out_radius_m = 300.0
 [goal]
 semi_major_m = 20.0
 max_measurements = 60

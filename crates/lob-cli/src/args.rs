@@ -60,7 +60,7 @@ pub enum Command {
         "  lob-cli sweep scenarios/thesis-single.toml --param epsilon_deg --from 1 --to 10 --step 1 --format json\n",
         "\n",
         "Parameters: goal_semi_major_m, epsilon_deg, speed_mps, dt_s, max_turn_rate_deg_s,\n",
-        "keep_out_m, sigma_deg. Without --param the file's [sweep] table is used.",
+        "keep_out_radius_m, sigma_deg. Without --param the file's [sweep] table is used.",
     ))]
     Sweep(SweepArgs),
     /// Check scenario files (.toml) or logs (.csv) and explain every problem.

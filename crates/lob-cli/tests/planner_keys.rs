@@ -15,14 +15,14 @@ use std::path::Path;
 /// the 300 m keep-out and `extra` keys, written to `dir/name`.
 fn nofly_with(dir: &Path, name: &str, extra: &str) -> String {
     let text = std::fs::read_to_string(root().join("scenarios/thesis-nofly.toml")).unwrap();
-    let planner = "[planner]\npreset = \"thesis\"\ncost = \"semi_major\"\nellipse = \"vertex\"\nkeep_out_m = 300.0\n";
+    let planner = "[planner]\npreset = \"thesis\"\ncost = \"semi_major\"\nellipse = \"vertex\"\nkeep_out_radius_m = 300.0\n";
     assert!(
         text.contains(planner),
         "thesis-nofly.toml changed its [planner] table"
     );
     let text = text.replace(
         planner,
-        &format!("[planner]\npreset = \"default\"\nkeep_out_m = 300.0\n{extra}"),
+        &format!("[planner]\npreset = \"default\"\nkeep_out_radius_m = 300.0\n{extra}"),
     );
     write(dir, name, &text)
 }

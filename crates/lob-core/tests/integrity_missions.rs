@@ -106,10 +106,7 @@ fn drop_is_the_default_and_a_skip_refusal_keeps_the_region() {
         MissionConfig::default().stop.policy,
         Policy::DropOffending { max_drops: 1 }
     );
-    assert_eq!(
-        MissionConfig::default().stop.policy,
-        Policy::default()
-    );
+    assert_eq!(MissionConfig::default().stop.policy, Policy::default());
     let (records, _) = run(Policy::SkipLob, 4);
     // A refused LOB leaves the region as it was: same vertex count and boundedness.
     for w in records.windows(2) {

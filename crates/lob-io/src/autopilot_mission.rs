@@ -135,7 +135,7 @@ pub struct MissionInput<'a> {
     /// The operating fence.
     pub fence: Option<&'a [Xy]>,
     /// Keep-out radius around each estimate, m (0: none).
-    pub keep_out_m: f64,
+    pub keep_out_radius_m: f64,
     /// The targets' estimates, local metres.
     pub estimates: &'a [Xy],
     /// Airframe.
@@ -263,7 +263,7 @@ pub fn build(m: &MissionInput<'_>) -> Mission {
         .collect();
     let left_out = m.positions.len() - waypoints.len();
     // Keep-out circles: exclude every leg home → waypoints → home.
-    if m.keep_out_m > 0.0 {
+    if m.keep_out_radius_m > 0.0 {
         let mut legs: Vec<StepPath> = Vec::new();
         let mut prev = home_xy;
         for w in waypoints.iter().chain(std::iter::once(&home_xy)) {
@@ -278,7 +278,7 @@ pub fn build(m: &MissionInput<'_>) -> Mission {
                 .iter()
                 .map(|leg| leg.distance_to(pt(*e)))
                 .fold(f64::INFINITY, f64::min);
-            let radius = m.keep_out_m.min(0.9 * nearest);
+            let radius = m.keep_out_radius_m.min(0.9 * nearest);
             if radius >= 1.0 {
                 fence.push(FenceItem::ExclusionCircle(*e, radius));
             }
@@ -364,7 +364,7 @@ mod tests {
             positions,
             zones,
             fence,
-            keep_out_m: 300.0,
+            keep_out_radius_m: 300.0,
             estimates,
             kind: VehicleType::FixedWing,
             firmware: Firmware::Ardupilot,

@@ -53,7 +53,7 @@ pub const PATH: &str = "optimized";
 /// Multi-target strategy (SPEC §5.8).
 pub const STRATEGY: &str = "nearest_first";
 /// Keep-out radius around each *estimated* target, m; 0 = none (thesis Eq. 4.1 uses 300 m).
-pub const KEEP_OUT_M: f64 = 0.0;
+pub const KEEP_OUT_RADIUS_M: f64 = 0.0;
 /// `pass_by_m` of `guidance = "stand_off"` when left out, m (the `default` preset's).
 pub const PASS_BY_M: f64 = lob_core::plan::DEFAULT_PASS_BY_M;
 /// `keep_out_margin_m` of `keep_out_margin = "fixed"` when left out, m (the thesis preset's).

@@ -355,7 +355,7 @@ fn planner(s: &Scenario) -> Value {
         ("keep_out_margin_m", margin_m.map(float)),
         ("keep_out_margin_k", margin_k.map(float)),
         ("keep_out_margin_min_m", margin_min_m.map(float)),
-        ("keep_out_m", Some(float(p.keep_out_m))),
+        ("keep_out_radius_m", Some(float(p.keep_out_radius_m))),
         ("keep_out", p.keep_out.map(|k| text(k.name()))),
         ("min_range_m", p.min_range_m.map(float)),
     ])

@@ -124,7 +124,7 @@ impl Scenario {
             ..PlannerConfig::default()
         };
         let zones = ZoneConfig {
-            keep_out_radius_m: (pl.keep_out_m > 0.0).then_some(pl.keep_out_m),
+            keep_out_radius_m: (pl.keep_out_radius_m > 0.0).then_some(pl.keep_out_radius_m),
             obstacles,
             polygon_obstacles,
             fence,

@@ -200,8 +200,10 @@ pub struct Planner {
     /// Override of the margin kept around keep-out circles.
     #[serde(default)]
     pub keep_out_margin: Option<KeepOutMargin>,
-    /// Keep-out radius around estimated targets, m (0 = none).
-    pub keep_out_m: f64,
+    /// Keep-out radius R around estimated targets, m (0 = none; SPEC §5.6). Read under its
+    /// old name `keep_out_m` too.
+    #[serde(alias = "keep_out_m")]
+    pub keep_out_radius_m: f64,
     /// Override of what the keep-out radius is kept from (estimates or regions).
     #[serde(default)]
     pub keep_out: Option<KeepOut>,
@@ -280,8 +282,9 @@ pub enum SweepParam {
     DtS,
     /// ω_max, °/s.
     MaxTurnRateDegS,
-    /// Keep-out radius, m.
-    KeepOutM,
+    /// Keep-out radius R, m (read under its old name `keep_out_m` too).
+    #[serde(alias = "keep_out_m")]
+    KeepOutRadiusM,
     /// σ of gaussian / truncated-gaussian noise, degrees.
     SigmaDeg,
 }
@@ -294,12 +297,34 @@ impl SweepParam {
         (SweepParam::SpeedMps, "speed_mps"),
         (SweepParam::DtS, "dt_s"),
         (SweepParam::MaxTurnRateDegS, "max_turn_rate_deg_s"),
-        (SweepParam::KeepOutM, "keep_out_m"),
+        (SweepParam::KeepOutRadiusM, "keep_out_radius_m"),
         (SweepParam::SigmaDeg, "sigma_deg"),
     ];
-    /// Parses a parameter name.
+    /// Old names still read, each with the parameter's name today.
+    pub const DEPRECATED: [(&'static str, SweepParam); 1] =
+        [("keep_out_m", SweepParam::KeepOutRadiusM)];
+    /// Parses a parameter name, or an old name of [`SweepParam::DEPRECATED`].
+    ///
+    /// ```
+    /// use lob_scenario::model::SweepParam;
+    /// assert_eq!(SweepParam::parse("keep_out_radius_m"), Some(SweepParam::KeepOutRadiusM));
+    /// assert_eq!(SweepParam::parse("keep_out_m"), Some(SweepParam::KeepOutRadiusM));
+    /// assert_eq!(SweepParam::parse("keep_out"), None);
+    /// ```
     pub fn parse(s: &str) -> Option<Self> {
-        Self::ALL.iter().find(|(_, n)| *n == s).map(|(p, _)| *p)
+        Self::ALL
+            .iter()
+            .map(|&(p, n)| (n, p))
+            .chain(Self::DEPRECATED)
+            .find(|(n, _)| *n == s)
+            .map(|(_, p)| p)
+    }
+    /// The parameter's name today when `s` is one of its old names.
+    pub fn renamed(s: &str) -> Option<&'static str> {
+        Self::DEPRECATED
+            .iter()
+            .find(|(old, _)| *old == s)
+            .map(|(_, p)| p.name())
     }
     /// The parameter's name.
     pub fn name(self) -> &'static str {

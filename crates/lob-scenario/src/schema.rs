@@ -239,7 +239,10 @@ pub struct PlannerFile {
     pub keep_out_margin_k: Option<Spanned<f64>>,
     /// `uncertainty` margin: the smallest margin, m (≥ 0).
     pub keep_out_margin_min_m: Option<Spanned<f64>>,
-    /// Keep-out radius around each estimated target, m (0 = none).
+    /// Keep-out radius R around each estimated target, m (0 = none; SPEC §5.6).
+    pub keep_out_radius_m: Option<Spanned<f64>>,
+    /// The deprecated spelling of `keep_out_radius_m`: read, with a
+    /// [`WarningKind::DeprecatedKey`](crate::resolve::WarningKind::DeprecatedKey) warning.
     pub keep_out_m: Option<Spanned<f64>>,
     /// What the keep-out radius is kept from: `estimate` or `region` (SPEC §5.6a).
     pub keep_out: Option<Spanned<String>>,

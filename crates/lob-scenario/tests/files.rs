@@ -38,7 +38,7 @@ fn every_reference_scenario_resolves() {
 fn reference_values_are_the_spec_values() {
     let s = lob_scenario::load(&scenarios_dir().join("thesis-obstacles.toml")).unwrap();
     assert_eq!(s.agent.start, [-2000.0, -2000.0]);
-    assert_eq!(s.planner.keep_out_m, 300.0);
+    assert_eq!(s.planner.keep_out_radius_m, 300.0);
     let radii: Vec<f64> = s
         .zones
         .iter()
@@ -266,7 +266,7 @@ fn the_format_document_states_every_default() {
         ("bias_deg", d::BIAS_DEG),
         ("outlier_rate", d::OUTLIER_RATE),
         ("outlier_magnitude_deg", d::OUTLIER_MAGNITUDE_DEG),
-        ("keep_out_m", d::KEEP_OUT_M),
+        ("keep_out_radius_m", d::KEEP_OUT_RADIUS_M),
         ("pass_by_m", d::PASS_BY_M),
         ("keep_out_margin_m", d::KEEP_OUT_MARGIN_M),
         ("keep_out_margin_k", d::KEEP_OUT_MARGIN_K),

@@ -298,3 +298,67 @@ fn an_unknown_preset_is_the_only_problem() {
     assert_eq!(l, 6);
     assert!(m.starts_with("`preset` = \"fast\" is not one of"), "{m}");
 }
+
+/// `keep_out_m`, the old name of `keep_out_radius_m`, reads the same value with a
+/// deprecation warning naming file:line:column and the new key; both at once is an error.
+#[test]
+fn the_old_keep_out_key_reads_with_a_located_deprecation() {
+    use lob_scenario::WarningKind;
+    let new = parse_str("new.toml", &format!("{BASE}keep_out_radius_m = 300.0\n")).unwrap();
+    let old = parse_str("old.toml", &format!("{BASE}keep_out_m = 300.0\n")).unwrap();
+    assert_eq!(new.planner.keep_out_radius_m, 300.0);
+    assert_eq!(old.planner, new.planner);
+    assert!(new
+        .warnings
+        .iter()
+        .all(|w| !matches!(w.kind, WarningKind::DeprecatedKey { .. })));
+    let w: Vec<_> = old
+        .warnings
+        .iter()
+        .filter(|w| matches!(w.kind, WarningKind::DeprecatedKey { .. }))
+        .collect();
+    assert_eq!(w.len(), 1, "{:?}", old.warnings);
+    assert_eq!(
+        w[0].kind,
+        WarningKind::DeprecatedKey {
+            old: "keep_out_m",
+            new: "keep_out_radius_m"
+        }
+    );
+    assert_eq!(
+        w[0].message,
+        "old.toml:6:14: `keep_out_m` is deprecated: write `keep_out_radius_m` (the same meaning)"
+    );
+    let (l, c, m, help) = problem("keep_out_radius_m = 300.0\nkeep_out_m = 300.0\n");
+    assert_eq!((l, c), (7, 14));
+    assert!(m.contains("both give the keep-out radius"), "{m}");
+    assert!(help.unwrap().contains("keep only `keep_out_radius_m`"));
+}
+
+/// A sweep of `keep_out_m` is a sweep of `keep_out_radius_m`, with the same warning; the
+/// warning outlives the edit of each swept value.
+#[test]
+fn a_sweep_of_the_old_keep_out_name_reads_with_a_deprecation() {
+    use lob_scenario::{SweepParam, WarningKind};
+    let s = parse_str(
+        "sweep.toml",
+        &format!("{BASE}[sweep]\nparam = \"keep_out_m\"\nfrom = 0.0\nto = 100.0\nstep = 50.0\n"),
+    )
+    .unwrap();
+    let sweep = s.sweep.as_ref().unwrap();
+    assert_eq!(sweep.param, SweepParam::KeepOutRadiusM);
+    let deprecated = |s: &lob_scenario::Scenario| {
+        s.warnings
+            .iter()
+            .filter(|w| matches!(w.kind, WarningKind::DeprecatedKey { .. }))
+            .map(|w| w.message.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        deprecated(&s),
+        ["sweep.toml:7:9: `keep_out_m` is deprecated: write `keep_out_radius_m` (the same meaning)"]
+    );
+    let edited = s.with_param(sweep.param, 50.0).unwrap();
+    assert_eq!(edited.planner.keep_out_radius_m, 50.0);
+    assert_eq!(deprecated(&edited), deprecated(&s));
+}

@@ -142,7 +142,7 @@ pub fn run_report(r: &ReplayReport) -> Result<RunReport, MotionError> {
         targets,
         steps,
         zones: Vec::new(),
-        keep_out_m: 0.0,
+        keep_out_radius_m: 0.0,
         fence: None,
         origin: OriginReport {
             lat_deg: r.origin[0],

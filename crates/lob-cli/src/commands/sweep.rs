@@ -44,6 +44,12 @@ fn sweep_of(a: &SweepArgs, file: Option<&Sweep>) -> Result<Sweep, CliError> {
             "no --{what} given and the scenario has no [sweep] table"
         ))
     };
+    if let Some(new) = a.param.as_deref().and_then(SweepParam::renamed) {
+        eprintln!(
+            "warning: --param `{}` is deprecated: use `{new}`",
+            a.param.as_deref().unwrap_or("")
+        );
+    }
     let param = match &a.param {
         Some(p) => SweepParam::parse(p).ok_or_else(|| {
             CliError::Usage(format!(

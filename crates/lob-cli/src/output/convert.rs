@@ -90,7 +90,7 @@ pub fn run_report(
         targets,
         steps,
         zones: s.zones.clone(),
-        keep_out_m: s.planner.keep_out_m,
+        keep_out_radius_m: s.planner.keep_out_radius_m,
         fence: s.fence.clone(),
         origin,
         altitude_m: s.agent.altitude_m,

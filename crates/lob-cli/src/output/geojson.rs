@@ -115,10 +115,10 @@ pub fn map(r: &RunReport) -> String {
                 json!({ "kind": "estimate", "target": t.target + 1, "name": t.name,
                         "semi_major_m": t.semi_major, "miss_distance_m": t.miss_distance }),
             ));
-            if r.keep_out_m > 0.0 {
+            if r.keep_out_radius_m > 0.0 {
                 features.push(feature(
-                    polygon(&frame, &circle(e, r.keep_out_m, 72)),
-                    json!({ "kind": "keep_out", "target": t.target + 1, "radius_m": r.keep_out_m }),
+                    polygon(&frame, &circle(e, r.keep_out_radius_m, 72)),
+                    json!({ "kind": "keep_out", "target": t.target + 1, "radius_m": r.keep_out_radius_m }),
                 ));
             }
         }

@@ -435,15 +435,18 @@ impl Kml<'_> {
                 ],
             );
             self.point(e, None);
-            if r.keep_out_m > 0.0 {
+            if r.keep_out_radius_m > 0.0 {
                 self.open(
                     &format!("{} keep-out", t.name),
-                    &format!("keep-out circle of {} m around the estimate", r.keep_out_m),
+                    &format!(
+                        "keep-out circle of {} m around the estimate",
+                        r.keep_out_radius_m
+                    ),
                     None,
                     "keepout",
                     &[("target", n.to_string())],
                 );
-                self.polygon(&circle(e, r.keep_out_m, 72));
+                self.polygon(&circle(e, r.keep_out_radius_m, 72));
             }
         }
         if t.region.len() >= 3 {

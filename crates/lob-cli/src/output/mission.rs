@@ -30,7 +30,7 @@ pub fn build(r: &RunReport) -> Mission {
         positions: &positions,
         zones: &r.zones,
         fence: r.fence.as_deref(),
-        keep_out_m: r.keep_out_m,
+        keep_out_radius_m: r.keep_out_radius_m,
         estimates: &estimates,
         kind: v.kind,
         firmware: v.firmware,

@@ -307,8 +307,10 @@ pub struct RunReport {
     pub steps: Vec<StepReport>,
     /// No-fly zones and obstacles.
     pub zones: Vec<Zone>,
-    /// Keep-out radius around each estimated target, m (0 = none).
-    pub keep_out_m: f64,
+    /// Keep-out radius R around each estimated target, m (0 = none; SPEC §5.6). Read under
+    /// its old name `keep_out_m` too (saved outputs).
+    #[serde(alias = "keep_out_m")]
+    pub keep_out_radius_m: f64,
     /// Operating fence.
     pub fence: Option<Vec<Xy>>,
     /// Origin used for lat/lon outputs.

@@ -38,7 +38,11 @@ pub fn check(r: &RunReport) -> Result<(), String> {
         SweepParam::GoalSemiMajorM,
         r.goal_semi_major_m,
     )?;
-    param("keep_out_m", SweepParam::KeepOutM, r.keep_out_m)?;
+    param(
+        "keep_out_radius_m",
+        SweepParam::KeepOutRadiusM,
+        r.keep_out_radius_m,
+    )?;
     for (what, h) in [
         ("altitude_m", r.altitude_m),
         ("vehicle.takeoff_altitude_m", r.vehicle.takeoff_altitude_m),

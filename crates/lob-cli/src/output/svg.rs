@@ -272,8 +272,8 @@ fn map_extent(r: &RunReport) -> Vec<Xy> {
         extent.extend(t.truth);
         extent.extend(t.estimate);
         if let Some(e) = t.estimate {
-            if r.keep_out_m > 0.0 {
-                extent.extend(circle(e, r.keep_out_m, 8));
+            if r.keep_out_radius_m > 0.0 {
+                extent.extend(circle(e, r.keep_out_radius_m, 8));
             }
         }
     }
@@ -419,11 +419,11 @@ fn target_layers(
         );
     }
     if let Some(e) = t.estimate {
-        if r.keep_out_m > 0.0 {
+        if r.keep_out_radius_m > 0.0 {
             let _ = writeln!(
                 o,
                 r##"<polygon class="keep-out" points="{}" fill="none" stroke="{ZONE}" stroke-dasharray="5 3"/>"##,
-                view.pts(&circle(e, r.keep_out_m, 72))
+                view.pts(&circle(e, r.keep_out_radius_m, 72))
             );
             legend.add(
                 "keep-out around estimate",

@@ -67,6 +67,7 @@ pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
         text,
         inserted: first.inserted,
         problems: Vec::new(),
+        deprecations: Vec::new(),
     };
     let scenario = r.scenario(raw, default_name);
     // A problem within a stand-in's span is about the stand-in, not the file.
@@ -113,6 +114,8 @@ struct Resolver<'a> {
     /// ([`set_aside::SetAside::inserted`]).
     inserted: Vec<(usize, usize)>,
     problems: Vec<Problem>,
+    /// The old spellings read so far, each a [`WarningKind::DeprecatedKey`] warning.
+    deprecations: Vec<ScenarioWarning>,
 }
 
 impl Resolver<'_> {
@@ -166,7 +169,7 @@ impl Resolver<'_> {
             montecarlo_runs,
             montecarlo_seed,
             sweep,
-            warnings: Vec::new(),
+            warnings: std::mem::take(&mut self.deprecations),
         };
         Some(warnings::with_warnings(scenario))
     }

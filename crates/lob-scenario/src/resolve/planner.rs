@@ -71,13 +71,7 @@ impl Resolver<'_> {
             )
         });
         let wind = self.choice(&p.wind, WindMode::default().name(), "wind", WindMode::ALL);
-        let keep_out_m = self.num(
-            &p.keep_out_m,
-            d::KEEP_OUT_M,
-            "keep_out_m",
-            |v| v >= 0.0,
-            "must be ≥ 0",
-        );
+        let keep_out_radius_m = self.keep_out_radius_m(&p);
         Some(Planner {
             preset: preset?,
             path: path?,
@@ -90,11 +84,45 @@ impl Resolver<'_> {
             estimator: estimator?,
             guidance: guidance?,
             keep_out_margin: keep_out_margin?,
-            keep_out_m,
+            keep_out_radius_m,
             keep_out: keep_out?,
             min_range_m,
             wind: wind?,
         })
+    }
+
+    /// `keep_out_radius_m` (≥ 0), or `keep_out_m`, its old name, with a deprecation warning;
+    /// both is an error.
+    fn keep_out_radius_m(&mut self, p: &PlannerFile) -> f64 {
+        const KEY: &str = "keep_out_radius_m";
+        match (&p.keep_out_radius_m, &p.keep_out_m) {
+            (Some(_), Some(old)) => {
+                self.problem_help(
+                    old.span(),
+                    "`keep_out_m` and `keep_out_radius_m` both give the keep-out radius",
+                    "given twice",
+                    "keep only `keep_out_radius_m` (`keep_out_m` is its old name)",
+                );
+                d::KEEP_OUT_RADIUS_M
+            }
+            (None, Some(old)) => {
+                self.deprecated(old.span(), "keep_out_m", KEY);
+                self.num(
+                    &p.keep_out_m,
+                    d::KEEP_OUT_RADIUS_M,
+                    "keep_out_m",
+                    |v| v >= 0.0,
+                    "must be ≥ 0",
+                )
+            }
+            _ => self.num(
+                &p.keep_out_radius_m,
+                d::KEEP_OUT_RADIUS_M,
+                KEY,
+                |v| v >= 0.0,
+                "must be ≥ 0",
+            ),
+        }
     }
 
     /// `path` and the keys of the path it names.

@@ -27,6 +27,12 @@ impl Resolver<'_> {
                 return None;
             }
         };
+        if let Some(&(old, p)) = SweepParam::DEPRECATED
+            .iter()
+            .find(|(old, _)| old == f.param.get_ref())
+        {
+            self.deprecated(f.param.span(), old, p.name());
+        }
         let from = self.num(&Some(f.from.clone()), 0.0, "from", |_| true, "");
         let to = self.num(&Some(f.to.clone()), 0.0, "to", |_| true, "");
         let step = self.num(
@@ -93,7 +99,7 @@ pub fn check_param(param: SweepParam, value: f64) -> Result<(), String> {
     let ok = value.is_finite()
         && match param {
             SweepParam::EpsilonDeg => value > 0.0 && value < 90.0,
-            SweepParam::KeepOutM => value >= 0.0,
+            SweepParam::KeepOutRadiusM => value >= 0.0,
             SweepParam::MaxTurnRateDegS => value > 0.0 && value <= 360.0,
             _ => value > 0.0,
         };
@@ -102,7 +108,7 @@ pub fn check_param(param: SweepParam, value: f64) -> Result<(), String> {
     } else {
         let rule = match param {
             SweepParam::EpsilonDeg => "must satisfy 0 < ε < 90",
-            SweepParam::KeepOutM => "must be ≥ 0",
+            SweepParam::KeepOutRadiusM => "must be ≥ 0",
             SweepParam::MaxTurnRateDegS => "must be in (0, 360]",
             _ => "must be > 0",
         };
@@ -133,7 +139,7 @@ impl Scenario {
             SweepParam::SpeedMps => s.agent.speed_mps = value,
             SweepParam::DtS => s.agent.dt_s = value,
             SweepParam::MaxTurnRateDegS => s.agent.max_turn_rate_deg_s = value,
-            SweepParam::KeepOutM => s.planner.keep_out_m = value,
+            SweepParam::KeepOutRadiusM => s.planner.keep_out_radius_m = value,
             SweepParam::SigmaDeg => match &mut s.sensor.noise {
                 NoiseModel::Gaussian { sigma_deg }
                 | NoiseModel::TruncatedGaussian { sigma_deg, .. } => *sigma_deg = value,

@@ -2,6 +2,7 @@
 //! names from a vocabulary.
 
 use super::Resolver;
+use super::{ScenarioWarning, WarningKind};
 use crate::error::{Problem, ProblemKind};
 use lob_core::vocabulary::Named;
 use std::ops::Range;
@@ -21,6 +22,20 @@ impl Resolver<'_> {
             None,
         );
         self.problems.push(p);
+    }
+
+    /// A deprecation warning for the old spelling `old` at `span`, naming its file:line:column
+    /// and the spelling `new` to write instead.
+    pub(super) fn deprecated(&mut self, span: Range<usize>, old: &'static str, new: &'static str) {
+        let span = super::set_aside::to_file_span(&self.inserted, &span);
+        let (line, column) = crate::error::line_column(self.text, span.start);
+        self.deprecations.push(ScenarioWarning {
+            kind: WarningKind::DeprecatedKey { old, new },
+            message: format!(
+                "{}:{line}:{column}: `{old}` is deprecated: write `{new}` (the same meaning)",
+                self.file
+            ),
+        });
     }
 
     /// A problem with the value at `span`, with a hint at the fix.

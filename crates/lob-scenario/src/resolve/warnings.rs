@@ -13,6 +13,14 @@ pub enum WarningKind {
     BelowLoopLimit,
     /// The wedge half-width ε is below 3σ of the Gaussian bearing noise.
     EpsilonBelowThreeSigma,
+    /// A key (or a value naming one) written in its old spelling `old`: it is read as `new`.
+    /// The remark names the file:line:column.
+    DeprecatedKey {
+        /// The old spelling, as written.
+        old: &'static str,
+        /// The spelling to write instead.
+        new: &'static str,
+    },
     /// A remark read back from its text (a saved or edited scenario's `warnings`): the
     /// text form does not carry the kind.
     Recorded,
@@ -58,9 +66,13 @@ impl From<String> for ScenarioWarning {
     }
 }
 
-/// `s` with its [`warnings`].
+/// `s` with its [`warnings`], after the deprecation warnings of its file (which no edit of
+/// the values changes).
 pub(super) fn with_warnings(mut s: Scenario) -> Scenario {
-    s.warnings = warnings(&s);
+    s.warnings
+        .retain(|w| matches!(w.kind, WarningKind::DeprecatedKey { .. }));
+    let computed = warnings(&s);
+    s.warnings.extend(computed);
     s
 }
 
