@@ -7,7 +7,7 @@
 
 use lob_core::angle::Angle;
 use lob_core::frame::Point;
-use lob_core::plan::{BaselinePath, CostKind, PlannerSettings, Preset};
+use lob_core::plan::{BaselinePath, CostKind, FlightPath, PlannerSettings, Preset};
 use lob_core::sim::montecarlo::run_monte_carlo;
 use lob_core::sim::{run_mission, MissionConfig, MissionSummary, StepRecord, StepStatus};
 
@@ -330,7 +330,9 @@ fn zone_and_orbit_coordinates_beyond_1e9_m_are_named_errors() {
         ),
         (
             "baseline",
-            Box::new(move |c| c.baseline = Some(BaselinePath::Circle { center: Some(far) })),
+            Box::new(move |c| {
+                c.path = FlightPath::Baseline(BaselinePath::Circle { center: Some(far) })
+            }),
         ),
         (
             "orbit_radius_m",

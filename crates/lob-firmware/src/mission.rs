@@ -223,7 +223,7 @@ pub fn fly(
     let [target] = config.targets.as_slice() else {
         return Err(FlyError::Unsupported("exactly one target"));
     };
-    if config.baseline.is_some() || config.agent.second_fix.is_some() {
+    if config.path.baseline().is_some() || config.agent.second_fix.is_some() {
         return Err(FlyError::Unsupported("baseline paths and a second fix"));
     }
     let z = &config.zones;

@@ -4,9 +4,9 @@
 use crate::model::*;
 use lob_core::frame::Point;
 use lob_core::sim::config::{
-    AgentConfig, BaselinePath, CircleZone, MissionConfig, PlannerConfig, Polygon, SearchAreaConfig,
-    SensorConfig, StopConfig, TargetConfig, ZoneConfig, MAX_CIRCLES, MAX_POLYGONS,
-    MAX_POLYGON_VERTICES, MAX_TARGETS,
+    AgentConfig, BaselinePath, CircleZone, FlightPath, MissionConfig, PlannerConfig, Polygon,
+    SearchAreaConfig, SensorConfig, StopConfig, TargetConfig, ZoneConfig, MAX_CIRCLES,
+    MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
 };
 
 /// A resolved scenario that does not fit the core's fixed capacities.
@@ -94,16 +94,16 @@ impl Scenario {
             None => None,
         };
         let pl = &self.planner;
-        let baseline = match pl.path {
-            PathKind::Optimized => None,
-            PathKind::Straight => Some(BaselinePath::Straight),
-            PathKind::Circle { center, .. } => Some(BaselinePath::Circle {
+        let path = match pl.path {
+            PathKind::Optimized => FlightPath::Optimized,
+            PathKind::Straight => FlightPath::Baseline(BaselinePath::Straight),
+            PathKind::Circle { center, .. } => FlightPath::Baseline(BaselinePath::Circle {
                 center: center.map(p),
             }),
             PathKind::Spiral {
                 center,
                 shrink_per_turn_m,
-            } => Some(BaselinePath::Spiral {
+            } => FlightPath::Baseline(BaselinePath::Spiral {
                 center: center.map(p),
                 shrink_per_turn_m,
             }),
@@ -164,7 +164,7 @@ impl Scenario {
             planner,
             zones,
             multi_target,
-            baseline,
+            path,
             orbit_radius_m,
             stop: StopConfig {
                 goal_semi_major_m: self.goal.semi_major_m,
@@ -245,7 +245,7 @@ mod tests {
         for preset in [Preset::Thesis, Preset::Default] {
             let forced = s.mission_config(Some(preset)).unwrap();
             assert_eq!(forced.orbit_radius_m, own.orbit_radius_m);
-            assert_eq!(forced.baseline, own.baseline);
+            assert_eq!(forced.path, own.path);
             assert_eq!(forced.zones, own.zones);
         }
     }

@@ -57,7 +57,7 @@ use crate::plan::{
     Acquisition, CostKind, EllipseMethod, Guidance, KeepOutMargin, PlanError, Planner,
     PlannerSettings, Preset, WindMode,
 };
-pub use crate::plan::{BaselinePath, MultiTargetStrategy};
+pub use crate::plan::{BaselinePath, FlightPath, MultiTargetStrategy};
 
 use super::mission::{track_error, MAX_LOBS_PER_TARGET};
 use super::SimError;
@@ -89,8 +89,8 @@ pub struct MissionConfig {
     pub zones: ZoneConfig,
     /// How several targets are served. Default `nearest_first`.
     pub multi_target: MultiTargetStrategy,
-    /// Fly this open-loop path instead of planning.
-    pub baseline: Option<BaselinePath>,
+    /// What the vehicle flies: the planner's path (the default) or a baseline path.
+    pub path: FlightPath,
     /// Radius of the `circle` baseline, metres (> 0, finite). Default (`None`): the start's
     /// distance from the orbit centre. Ignored by the other paths.
     pub orbit_radius_m: Option<f64>,
@@ -518,7 +518,7 @@ impl MissionConfig {
         c.sensor.noise = NoiseModel::None;
         c.stop.goal_semi_major_m = 1e-3;
         c.stop.max_measurements = 11;
-        c.baseline = Some(baseline);
+        c.path = FlightPath::Baseline(baseline);
         c
     }
 
@@ -701,16 +701,16 @@ impl MissionConfig {
             | BaselinePath::Spiral {
                 center: Some(c), ..
             },
-        ) = self.baseline
+        ) = self.path.baseline()
         {
-            if !frame::is_finite(c) || !frame::is_within_bounds(c) {
+            if !frame::is_finite(*c) || !frame::is_within_bounds(*c) {
                 return Err(invalid(
                     "baseline: the centre must be finite, |x| and |y| at most 1e9 m",
                 ));
             }
         }
-        let orbit_center = match self.baseline {
-            Some(BaselinePath::Circle { center: Some(c) }) => c,
+        let orbit_center = match self.path.baseline() {
+            Some(BaselinePath::Circle { center: Some(c) }) => *c,
             _ => self.targets[0].position,
         };
         let orbit_radius_m = match self.orbit_radius_m {

@@ -508,7 +508,7 @@ impl<'a, const T: usize> Mission<'a, T> {
             let truth = Angle::of_vector(d.x, d.y);
             let (err, _outlier) = self.noise.next_error();
             let measured = Angle::from_rad(truth.rad() + err);
-            let mut status = if setup.config.baseline.is_some() {
+            let mut status = if setup.config.path.baseline().is_some() {
                 StepStatus::Baseline
             } else if track.is_acquired() {
                 StepStatus::Refining
@@ -594,7 +594,7 @@ impl<'a, const T: usize> Mission<'a, T> {
             self.state.position = fix;
             segment
         } else {
-            let outcome = if let Some(path) = &setup.config.baseline {
+            let outcome = if let Some(path) = setup.config.path.baseline() {
                 PlanOutcome::unscored(path.turn(
                     &setup.kin,
                     &self.state,
