@@ -13,7 +13,7 @@ use core::fmt;
 
 use lob_core::plan::Preset;
 
-use crate::mission::{Final, Step};
+use crate::onboard_loop::{Final, Step};
 use crate::Mission;
 
 /// The name of a preset as the CLI spells it (`--preset thesis|default`).

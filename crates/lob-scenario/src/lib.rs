@@ -26,7 +26,7 @@ pub mod error;
 pub mod file_form;
 pub mod geo;
 pub mod limits;
-pub mod mission;
+pub mod mission_config;
 pub mod model;
 pub mod resolve;
 pub mod schema;

@@ -1,7 +1,7 @@
 //! The resolved scenario: every default applied, every value checked, every position in the
 //! local frame (metres, x = east, y = north; SPEC §2). Angles stay in degrees here, with the
 //! convention in the name; the conversion into the core's mission configuration is in
-//! [`crate::mission`].
+//! [`crate::mission_config`].
 
 pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;

@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::process::ExitCode;
 
 use lob_core::sim::run_mission;
-use lob_firmware::mission::{fly, scenario, Event, Final, NoCounter, Step};
+use lob_firmware::onboard_loop::{fly, scenario, Event, Final, NoCounter, Step};
 use lob_firmware::report::{FinalLine, StepLine};
 use lob_firmware::{Mission, MISSIONS, SEED};
 
