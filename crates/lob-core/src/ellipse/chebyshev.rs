@@ -79,19 +79,62 @@ pub fn chebyshev_center(vertices: &[Point]) -> Result<InscribedCircle, EllipseEr
             reason: "all vertices coincide",
         });
     }
-    let inv = 1.0 / scale;
-    let x = |i: usize| (vertices[i % n] - origin) * inv;
-    // Rows 0..n are edges i → i+1 (zero-length ones become the vacuous row 0 ≤ 1);
-    // row n is r ≥ 0.
-    let row = |i: usize| -> Row {
-        if i == n {
+    let poly = UnitPolygon {
+        vertices,
+        origin,
+        inv: 1.0 / scale,
+    };
+    // Orientation: the LP needs counter-clockwise order.
+    let mut twice_area = 0.0;
+    for i in 0..n {
+        twice_area += cross(poly.x(i), poly.x(i + 1));
+    }
+    if !(twice_area > 1e-14) {
+        return Err(EllipseError::Degenerate {
+            reason: "polygon has no area or is clockwise",
+        });
+    }
+    let z = simplex(&poly)?;
+    // The radius as the exact minimum edge distance of the found centre (≥ 0).
+    let c = Point::new(z[0], z[1]);
+    let mut r = f64::INFINITY;
+    for i in 0..n {
+        let rw = poly.row(i);
+        if rw.a[2] != 0.0 {
+            r = r.min(rw.b - (rw.a[0] * c.x + rw.a[1] * c.y));
+        }
+    }
+    Ok(InscribedCircle {
+        center: origin + c * scale,
+        radius_m: r.max(0.0) * scale,
+    })
+}
+
+/// The polygon centred on its first vertex and scaled to unit size (`inv` = 1 / size), and
+/// its LP rows.
+struct UnitPolygon<'a> {
+    vertices: &'a [Point],
+    origin: Point,
+    inv: f64,
+}
+
+impl UnitPolygon<'_> {
+    /// Vertex `i` (modulo the count), in unit coordinates.
+    fn x(&self, i: usize) -> Point {
+        (self.vertices[i % self.vertices.len()] - self.origin) * self.inv
+    }
+
+    /// Rows 0..n are edges i → i+1 (zero-length ones become the vacuous row 0 ≤ 1);
+    /// row n is r ≥ 0.
+    fn row(&self, i: usize) -> Row {
+        if i == self.vertices.len() {
             return Row {
                 a: [0.0, 0.0, -1.0],
                 b: 0.0,
             };
         }
-        let p = x(i);
-        let e = x(i + 1) - p;
+        let p = self.x(i);
+        let e = self.x(i + 1) - p;
         let len = e.norm();
         if !(len > 1e-12) {
             return Row {
@@ -104,22 +147,18 @@ pub fn chebyshev_center(vertices: &[Point]) -> Result<InscribedCircle, EllipseEr
             a: [nrm.x, nrm.y, 1.0],
             b: nrm.dot(&p),
         }
-    };
-    // Orientation: the LP needs counter-clockwise order.
-    let mut twice_area = 0.0;
-    for i in 0..n {
-        twice_area += cross(x(i), x(i + 1));
     }
-    if !(twice_area > 1e-14) {
-        return Err(EllipseError::Degenerate {
-            reason: "polygon has no area or is clockwise",
-        });
-    }
+}
+
+/// The optimum z = (x, y, r) of the LP over `poly`'s rows (unit coordinates): the primal
+/// simplex walk from the vertex whose two edges are least parallel, with r = 0.
+fn simplex(poly: &UnitPolygon<'_>) -> Result<[f64; 3], EllipseError> {
+    let n = poly.vertices.len();
     // Start at the polygon vertex whose two edges are least parallel, with r = 0.
     let mut best = (0usize, -1.0f64);
     for k in 0..n {
-        let a = row((k + n - 1) % n).a;
-        let b = row(k).a;
+        let a = poly.row((k + n - 1) % n).a;
+        let b = poly.row(k).a;
         let s = math::abs(a[0] * b[1] - a[1] * b[0]);
         if s > best.1 {
             best = (k, s);
@@ -127,12 +166,12 @@ pub fn chebyshev_center(vertices: &[Point]) -> Result<InscribedCircle, EllipseEr
     }
     let k0 = best.0;
     let mut basis = [(k0 + n - 1) % n, k0, n];
-    let v0 = x(k0);
+    let v0 = poly.x(k0);
     let mut z = [v0.x, v0.y, 0.0];
     let max_pivots = 4 * n + 64;
     let mut converged = false;
     for pivot in 0..max_pivots {
-        let rows = [row(basis[0]), row(basis[1]), row(basis[2])];
+        let rows = [poly.row(basis[0]), poly.row(basis[1]), poly.row(basis[2])];
         let a = [rows[0].a, rows[1].a, rows[2].a];
         let Some(inv_a) = super::inverse3(&a) else {
             return Err(EllipseError::Degenerate {
@@ -172,7 +211,7 @@ pub fn chebyshev_center(vertices: &[Point]) -> Result<InscribedCircle, EllipseEr
             if basis.contains(&i) {
                 continue;
             }
-            let r = row(i);
+            let r = poly.row(i);
             let rate = r.a[0] * d[0] + r.a[1] * d[1] + r.a[2] * d[2];
             if rate > 1e-12 {
                 let slack = r.b - (r.a[0] * z[0] + r.a[1] * z[1] + r.a[2] * z[2]);
@@ -198,19 +237,7 @@ pub fn chebyshev_center(vertices: &[Point]) -> Result<InscribedCircle, EllipseEr
             iterations: max_pivots as u32,
         });
     }
-    // The radius as the exact minimum edge distance of the found centre (≥ 0).
-    let c = Point::new(z[0], z[1]);
-    let mut r = f64::INFINITY;
-    for i in 0..n {
-        let rw = row(i);
-        if rw.a[2] != 0.0 {
-            r = r.min(rw.b - (rw.a[0] * c.x + rw.a[1] * c.y));
-        }
-    }
-    Ok(InscribedCircle {
-        center: origin + c * scale,
-        radius_m: r.max(0.0) * scale,
-    })
+    Ok(z)
 }
 
 #[cfg(test)]
