@@ -748,40 +748,97 @@ fn zoom_panel(
 
 /// Semi-major axis (and miss distance where a truth exists) vs. LOB number, log scale.
 fn chart(o: &mut String, r: &RunReport) {
-    let (x0, y0, w, h) = (COL_X, MAP_Y, COL_W, CHART_H);
-    let n = r.steps.len().max(2) as f64;
-    let values: Vec<f64> = r
-        .steps
-        .iter()
-        .flat_map(|s| [s.semi_major, s.miss_distance])
-        .flatten()
-        .chain((r.goal_semi_major_m > 0.0).then_some(r.goal_semi_major_m))
-        .filter(|v| *v > 0.0 && v.is_finite())
-        .collect();
+    let scale = ChartScale::of(r);
+    chart_axes(o, r, &scale);
+    let _ = writeln!(o, r##"<g clip-path="url(#chart-clip)">"##);
+    let keys = chart_series(o, r, &scale);
+    let _ = writeln!(o, "</g>");
+    chart_key(o, &scale, &keys);
+    let _ = writeln!(o, "</g>");
+}
+
+/// The chart's box and its axes: LOB number 1…n across, log₁₀ decades lo…hi up.
+struct ChartScale {
+    x0: f64,
+    y0: f64,
+    w: f64,
+    h: f64,
+    n: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl ChartScale {
+    /// The decades that hold every semi-major, miss distance and the goal (at most
+    /// `MAX_DECADES`, the top ones).
+    fn of(r: &RunReport) -> Self {
+        let (x0, y0, w, h) = (COL_X, MAP_Y, COL_W, CHART_H);
+        let n = r.steps.len().max(2) as f64;
+        let values: Vec<f64> = r
+            .steps
+            .iter()
+            .flat_map(|s| [s.semi_major, s.miss_distance])
+            .flatten()
+            .chain((r.goal_semi_major_m > 0.0).then_some(r.goal_semi_major_m))
+            .filter(|v| *v > 0.0 && v.is_finite())
+            .collect();
+        let (lo, hi) = if values.is_empty() {
+            (0.0, 3.0)
+        } else {
+            let lo = values
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
+                .log10()
+                .floor();
+            let hi = values
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+                .log10()
+                .ceil();
+            let hi = hi.max(lo + 1.0);
+            (lo.max(hi - MAX_DECADES as f64), hi)
+        };
+        ChartScale {
+            x0,
+            y0,
+            w,
+            h,
+            n,
+            lo,
+            hi,
+        }
+    }
+
+    /// The x of LOB number `i`.
+    fn px(&self, i: f64) -> f64 {
+        self.x0 + (i - 1.0) / (self.n - 1.0) * self.w
+    }
+
+    /// The y of value `v`, m.
+    fn py(&self, v: f64) -> f64 {
+        self.y0 + self.h - (v.max(1e-300).log10() - self.lo) / (self.hi - self.lo) * self.h
+    }
+}
+
+/// Opens the chart's group: title, box, grid, tick labels, axis labels and the goal line.
+fn chart_axes(o: &mut String, r: &RunReport, scale: &ChartScale) {
+    let &ChartScale {
+        x0,
+        y0,
+        w,
+        h,
+        n,
+        lo,
+        hi,
+    } = scale;
+    let px = |i: f64| scale.px(i);
+    let py = |v: f64| scale.py(v);
     let has_miss = r
         .steps
         .iter()
         .any(|s| s.miss_distance.is_some_and(|v| v > 0.0));
-    let (lo, hi) = if values.is_empty() {
-        (0.0, 3.0)
-    } else {
-        let lo = values
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min)
-            .log10()
-            .floor();
-        let hi = values
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max)
-            .log10()
-            .ceil();
-        let hi = hi.max(lo + 1.0);
-        (lo.max(hi - MAX_DECADES as f64), hi)
-    };
-    let px = |i: f64| x0 + (i - 1.0) / (n - 1.0) * w;
-    let py = |v: f64| y0 + h - (v.max(1e-300).log10() - lo) / (hi - lo) * h;
     let _ = writeln!(o, r##"<g id="chart">"##);
     let title = if has_miss {
         "semi-major axis and miss distance vs. LOB number"
@@ -850,7 +907,18 @@ fn chart(o: &mut String, r: &RunReport) {
             tick_label(r.goal_semi_major_m)
         );
     }
-    let _ = writeln!(o, r##"<g clip-path="url(#chart-clip)">"##);
+}
+
+/// The polylines of each target's semi-major and miss distance, and the marks of the
+/// flagged LOBs; the keys they need, in order (label, colour, dashed).
+fn chart_series<'a>(
+    o: &mut String,
+    r: &RunReport,
+    scale: &ChartScale,
+) -> Vec<(String, &'a str, bool)> {
+    let (y0, h) = (scale.y0, scale.h);
+    let px = |i: f64| scale.px(i);
+    let py = |v: f64| scale.py(v);
     let many = r.targets.len() > 1;
     let mut keys: Vec<(String, &str, bool)> = Vec::new();
     for t in &r.targets {
@@ -914,7 +982,12 @@ fn chart(o: &mut String, r: &RunReport) {
     if r.goal_semi_major_m > 0.0 {
         keys.push(("goal".to_string(), ELLIPSE, true));
     }
-    let _ = writeln!(o, "</g>");
+    keys
+}
+
+/// The chart's key, top right.
+fn chart_key(o: &mut String, scale: &ChartScale, keys: &[(String, &str, bool)]) {
+    let (x0, y0, w) = (scale.x0, scale.y0, scale.w);
     let kx = x0 + w - 170.0;
     if !keys.is_empty() {
         let _ = writeln!(
@@ -940,7 +1013,6 @@ fn chart(o: &mut String, r: &RunReport) {
             esc(label)
         );
     }
-    let _ = writeln!(o, "</g>");
 }
 
 #[cfg(test)]
