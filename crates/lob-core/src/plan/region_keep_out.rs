@@ -49,6 +49,7 @@ pub const DEFAULT_MIN_RANGE_M: f64 = 1000.0;
 /// Most vertices of a [`KeepOutPolygon`] (a region of N vertices clipped by one half-plane
 /// has at most N + 1; a larger region is replaced by its bounding box).
 pub const KEEP_OUT_VERTICES: usize = 48;
+const _: () = assert!(KEEP_OUT_VERTICES >= 4, "a bounding box needs 4 vertices");
 
 /// A convex keep-out set, vertices in order, metres (fixed capacity).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -94,7 +95,8 @@ impl KeepOutPolygon {
             }
             vertices.clear();
             for p in [lo, Point::new(hi.x, lo.y), hi, Point::new(lo.x, hi.y)] {
-                let _ = vertices.push(p);
+                let pushed = vertices.push(p);
+                debug_assert!(pushed.is_ok(), "KEEP_OUT_VERTICES holds a box's 4 corners");
             }
         }
         KeepOutPolygon { vertices }
