@@ -28,6 +28,9 @@ echo "ok: . and crates/lob-firmware report CARGO_TARGET_DIR"
 step "format"
 cargo fmt --all -- --check
 
+step "house rules (one rule in one place, one word per concept)"
+bash scripts/check-house.sh
+
 step "clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets -- -D warnings
 
