@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The house rules of issue 22 that a grep can show (docs/onboard.md, "House rules"):
+# The house rules that a grep can show (docs/mission-api.md, "Rules and kernels shared by every
+# front end" and "Terms: one word per concept"):
 #   1. no `let _ = … .push(` in lob-core's sources: a push that cannot fail states why
 #      (`?`, or a `debug_assert!` of the invariant);
 #   2. no function in crates/*/src longer than 150 lines (the exceptions are listed below,
