@@ -9,7 +9,7 @@
 #      or `fn segment_distance` elsewhere;
 #   4. one word per concept: the retired spellings (`on_inconsistent` as a Rust field,
 #      `keep_out_m` outside the code that reads it as an alias and its tests, the old module
-#      names `lob_scenario::mission` and `lob_firmware::mission`) do not come back.
+#      names `lob_scenario::mission` and `lob_firmware::mission`, `LatLonDeg`) do not come back.
 # Fast (plain python3, no build). Usage: scripts/check-house.sh   (from scripts/test-all.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -164,6 +164,11 @@ for path in rust_files("crates/**/*.rs") + rust_files("benches/**/*.rs"):
         failures.append(
             f"{path}:{line_of(code, m.start())}: `on_inconsistent` is retired: the integrity "
             "policy is `policy` (StopConfig::policy, `[integrity] policy`)"
+        )
+    for m in re.finditer(r"\bLatLonDeg\b", code):
+        failures.append(
+            f"{path}:{line_of(code, m.start())}: `LatLonDeg` is retired: the one lat/lon type is "
+            "lob_core::geodesy::LatLon (re-exported by lob_scenario)"
         )
     for m in re.finditer(r"\b(lob_scenario|lob_firmware|crate)::mission\b|^\s*(pub\s+)?mod\s+mission\s*;", code, re.M):
         if path.parts[1] in ("lob-scenario", "lob-firmware") or m.group(1) in ("lob_scenario", "lob_firmware"):

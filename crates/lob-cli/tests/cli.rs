@@ -291,7 +291,7 @@ fn waypoints_and_plan_round_trip_to_the_flown_path() {
             .unwrap();
     // The expected lat/lon of every measurement position comes from the geodetic frame.
     let o = &summary["origin"];
-    let frame = lob_scenario::GeoFrame::new(lob_scenario::LatLonDeg {
+    let frame = lob_scenario::GeoFrame::new(lob_scenario::LatLon {
         lat_deg: o["lat_deg"].as_f64().unwrap(),
         lon_deg: o["lon_deg"].as_f64().unwrap(),
     });
@@ -362,12 +362,12 @@ fn waypoints_and_plan_round_trip_to_the_flown_path() {
     let radius = circles[0]["circle"]["radius"].as_f64().unwrap();
     assert!(radius > 0.0 && radius <= 300.0);
     let c = circles[0]["circle"]["center"].as_array().unwrap();
-    let centre = frame.to_local(lob_scenario::LatLonDeg {
+    let centre = frame.to_local(lob_scenario::LatLon {
         lat_deg: c[0].as_f64().unwrap(),
         lon_deg: c[1].as_f64().unwrap(),
     });
     for (k, (lat, lon)) in expected.iter().enumerate() {
-        let w = frame.to_local(lob_scenario::LatLonDeg {
+        let w = frame.to_local(lob_scenario::LatLon {
             lat_deg: *lat,
             lon_deg: *lon,
         });
@@ -981,7 +981,7 @@ fn replay_reads_krakensdr_lines_and_drops_low_confidence() {
     // Three stations around an emitter at (47.01, 8.01); DoA relative to the array plus
     // the compass heading (field 12) gives the azimuth.
     let dir = tempfile::tempdir().unwrap();
-    let target = lob_scenario::LatLonDeg {
+    let target = lob_scenario::LatLon {
         lat_deg: 47.01,
         lon_deg: 8.01,
     };
@@ -1030,7 +1030,7 @@ fn replay_reads_krakensdr_lines_and_drops_low_confidence() {
 
 #[test]
 fn replay_keeps_one_region_per_target_and_drops_near_field_lobs() {
-    let origin = lob_scenario::LatLonDeg {
+    let origin = lob_scenario::LatLon {
         lat_deg: 47.0,
         lon_deg: 8.0,
     };

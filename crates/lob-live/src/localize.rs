@@ -212,11 +212,11 @@ impl Localizer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use lob_scenario::LatLonDeg;
+    use lob_scenario::LatLon;
 
     #[test]
     fn the_tracks_hold_the_estimates_replay_gives() {
-        let frame = GeoFrame::new(LatLonDeg {
+        let frame = GeoFrame::new(LatLon {
             lat_deg: -20.2,
             lon_deg: -67.5,
         });

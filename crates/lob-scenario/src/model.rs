@@ -17,9 +17,8 @@ use serde::{Deserialize, Serialize};
 /// A point in the local frame, metres `[x, y]`.
 pub type Xy = [f64; 2];
 
-/// A geodetic position, degrees: the core's [`lob_core::geodesy::LatLon`] under the name
-/// the scenario model has always used.
-pub use lob_core::geodesy::LatLon as LatLonDeg;
+/// A geodetic position, degrees (WGS84): the core's one lat/lon type.
+pub use lob_core::geodesy::LatLon;
 
 /// The vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -417,7 +416,7 @@ pub struct Scenario {
     /// Seed of a single run.
     pub seed: u64,
     /// Geodetic origin of the local frame, if the file gave one.
-    pub origin: Option<LatLonDeg>,
+    pub origin: Option<LatLon>,
     /// Vehicle.
     pub agent: Agent,
     /// Autopilot the missions are written for.

@@ -5,7 +5,7 @@
 //! Units: metres in the local frame (x = east, y = north); angles in degrees, math
 //! convention (counter-clockwise from east) unless a name says `azimuth`.
 
-use lob_scenario::{Firmware, LatLonDeg, VehicleType, Zone};
+use lob_scenario::{Firmware, LatLon, VehicleType, Zone};
 use serde::{Deserialize, Serialize};
 
 /// `[x, y]`, metres.
@@ -45,8 +45,8 @@ pub struct OriginReport {
 
 impl OriginReport {
     /// As a lat/lon.
-    pub fn latlon(&self) -> LatLonDeg {
-        LatLonDeg {
+    pub fn latlon(&self) -> LatLon {
+        LatLon {
             lat_deg: self.lat_deg,
             lon_deg: self.lon_deg,
         }

@@ -12,7 +12,7 @@ use crate::report::{FinalReport, ReplayReport, RowStatus};
 use lob_core::angle::{Angle, HalfWidth};
 use lob_core::estimate::confidence::SigmaSource;
 use lob_core::frame::Point;
-use lob_core::geodesy::{GeoFrame, LatLon as LatLonDeg};
+use lob_core::geodesy::{GeoFrame, LatLon};
 use lob_core::lob::Lob;
 
 /// Row statuses whose bearings enter the credible region (every measured bearing the replay
@@ -66,7 +66,7 @@ pub fn replay_with_model(
         model.model.bearing_sigma_deg(),
         100.0 * o.confidence_level
     ));
-    let frame = GeoFrame::new(LatLonDeg {
+    let frame = GeoFrame::new(LatLon {
         lat_deg: report.origin[0],
         lon_deg: report.origin[1],
     });

@@ -64,7 +64,7 @@ impl Loop<'_> {
             MavMessage::GLOBAL_POSITION_INT(p) => {
                 let s = PositionSample::from(p);
                 if self.first_position.is_none() {
-                    self.first_position = Some(LatLonDeg {
+                    self.first_position = Some(LatLon {
                         lat_deg: s.lat_deg,
                         lon_deg: s.lon_deg,
                     });
@@ -91,7 +91,7 @@ impl Loop<'_> {
                 self.history.push_attitude(sample);
             }
             MavMessage::HOME_POSITION(h) => {
-                self.home = Some(LatLonDeg {
+                self.home = Some(LatLon {
                     lat_deg: f64::from(h.latitude) / 1e7,
                     lon_deg: f64::from(h.longitude) / 1e7,
                 });

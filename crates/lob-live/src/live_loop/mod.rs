@@ -51,7 +51,7 @@ use lob_core::plan::{keep_out_centers, Planner};
 use lob_core::sim::MissionConfig;
 use lob_io::autopilot_mission;
 use lob_io::ReplayOptions;
-use lob_scenario::{GeoFrame, LatLonDeg};
+use lob_scenario::{GeoFrame, LatLon};
 use mavlink::dialects::ardupilotmega as apm;
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -125,8 +125,8 @@ struct Loop<'c> {
     custom_mode: Option<u32>,
     heard_autopilot: bool,
     last_message: Instant,
-    home: Option<LatLonDeg>,
-    first_position: Option<LatLonDeg>,
+    home: Option<LatLon>,
+    first_position: Option<LatLon>,
     yaw_deg: Option<f64>,
     /// The autopilot's latest WIND: (direction it comes from, °; speed, m/s).
     wind: Option<(f64, f64)>,

@@ -178,7 +178,7 @@ impl Loop<'_> {
     }
 
     /// The largest semi-major of the tracks and the estimate of the worst one.
-    pub(super) fn summary_now(&self) -> (Option<f64>, Option<LatLonDeg>) {
+    pub(super) fn summary_now(&self) -> (Option<f64>, Option<LatLon>) {
         let Some(loc) = &self.localizer else {
             return (None, None);
         };

@@ -33,7 +33,7 @@ impl Loop<'_> {
     pub(super) fn agent_state(&self) -> Option<AgentState> {
         let loc = self.localizer.as_ref()?;
         let p = self.history.latest_position()?;
-        let xy = loc.frame().to_local(LatLonDeg {
+        let xy = loc.frame().to_local(LatLon {
             lat_deg: p.lat_deg,
             lon_deg: p.lon_deg,
         });
@@ -42,7 +42,7 @@ impl Loop<'_> {
             Autopilot::ArduPlane => p.course_deg().or(self.yaw_deg)?,
             _ => self.course_deg.or(p.course_deg()).or(self.yaw_deg)?,
         };
-        let at = LatLonDeg {
+        let at = LatLon {
             lat_deg: p.lat_deg,
             lon_deg: p.lon_deg,
         };

@@ -2,13 +2,13 @@
 
 use super::Resolver;
 use crate::geo::GeoFrame;
-use crate::model::LatLonDeg;
+use crate::model::LatLon;
 use crate::schema::OriginFile;
 use toml::Spanned;
 
 impl Resolver<'_> {
     /// The origin, when given, in range and able to anchor a local frame.
-    pub(super) fn origin(&mut self, raw: Option<&Spanned<OriginFile>>) -> Option<LatLonDeg> {
+    pub(super) fn origin(&mut self, raw: Option<&Spanned<OriginFile>>) -> Option<LatLon> {
         let origin = raw.and_then(|o| {
             let lat = o.get_ref().lat_deg.clone();
             let lon = o.get_ref().lon_deg.clone();

@@ -3,7 +3,7 @@
 
 use super::Resolver;
 use crate::geo::GeoFrame;
-use crate::model::{LatLonDeg, Xy};
+use crate::model::{LatLon, Xy};
 use crate::schema::Pair;
 use std::ops::Range;
 use toml::Spanned;
@@ -25,12 +25,7 @@ impl Resolver<'_> {
     }
 
     /// A latitude and longitude in range.
-    pub(super) fn latlon(
-        &mut self,
-        p: [f64; 2],
-        span: Range<usize>,
-        key: &str,
-    ) -> Option<LatLonDeg> {
+    pub(super) fn latlon(&mut self, p: [f64; 2], span: Range<usize>, key: &str) -> Option<LatLon> {
         let [lat, lon] = p;
         if !(lat.is_finite() && (-90.0..=90.0).contains(&lat)) {
             self.problem(
@@ -48,7 +43,7 @@ impl Resolver<'_> {
             );
             return None;
         }
-        Some(LatLonDeg {
+        Some(LatLon {
             lat_deg: lat,
             lon_deg: lon,
         })
@@ -115,7 +110,7 @@ impl Resolver<'_> {
     pub(super) fn geo_point(
         &mut self,
         g: &GeoFrame,
-        ll: LatLonDeg,
+        ll: LatLon,
         span: Range<usize>,
         key: &str,
     ) -> Option<Xy> {
