@@ -11,7 +11,6 @@ use lob_core::ellipse::EllipseMethod;
 use lob_core::estimate::Estimator;
 use lob_core::frame::Point;
 use lob_core::geometry::SearchArea;
-use lob_core::integrity::LobStatus;
 use lob_core::sim::config::SearchAreaConfig;
 use lob_core::track::{
     IntegrityAction, LobFate, LobOutcome, Observation, RejectReason, Track, TrackConfig,
@@ -458,14 +457,6 @@ impl TrackState {
     }
 }
 
-fn status_name(s: LobStatus) -> &'static str {
-    match s {
-        LobStatus::Active => "active",
-        LobStatus::Rejected => "rejected",
-        LobStatus::Dropped => "dropped",
-    }
-}
-
 fn op_to_py<'py>(py: Python<'py>, op: &Op) -> PyResult<Bound<'py, PyTuple>> {
     match op {
         Op::Add(o) => PyTuple::new(
@@ -883,7 +874,7 @@ impl PyTrack {
         d.set_item("sigma_deg", col(&|l| l.lob.sigma_rad.to_degrees()))?;
         d.set_item("weight", col(&|l| l.weight))?;
         d.set_item("position_sigma_m", col(&|l| l.position_sigma_m))?;
-        let status: Vec<&str> = lobs.iter().map(|l| status_name(l.status)).collect();
+        let status: Vec<&str> = lobs.iter().map(|l| l.status.name()).collect();
         d.set_item("status", convert::strs_to_array(py, &status)?)?;
         Ok(d)
     }

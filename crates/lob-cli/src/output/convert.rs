@@ -2,7 +2,8 @@
 
 use super::model::*;
 use lob_core::frame::Point;
-use lob_core::sim::{IntegrityAction, MissionSummary, StepRecord, StepStatus, TargetSummary};
+use lob_core::sim::{IntegrityAction, MissionSummary, StepRecord, TargetSummary};
+use lob_core::vocabulary::Named;
 use lob_scenario::{defaults, Scenario, WarningKind};
 
 fn xy(p: Point) -> Xy {
@@ -31,17 +32,6 @@ pub fn origin_of(s: &Scenario) -> OriginReport {
             lon_deg: defaults::DEFAULT_ORIGIN_LON_DEG,
             is_default: true,
         },
-    }
-}
-
-/// A status name as written in every output.
-pub fn status_name(s: StepStatus) -> &'static str {
-    match s {
-        StepStatus::Acquiring => "acquiring",
-        StepStatus::Refining => "refining",
-        StepStatus::Baseline => "baseline",
-        StepStatus::Done => "done",
-        StepStatus::Inconsistent => "inconsistent",
     }
 }
 
@@ -157,7 +147,7 @@ fn step_report(s: &Scenario, r: &StepRecord) -> StepReport {
         point_estimate: r.point_estimate.map(xy),
         miss_distance: estimate.zip(truth(t)).map(|(e, p)| dist(e, p)),
         bounded: r.bounded,
-        status: status_name(r.status).to_string(),
+        status: r.status.name().to_string(),
         integrity: integrity_name(r.integrity).map(str::to_string),
         warnings,
     }

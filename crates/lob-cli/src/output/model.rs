@@ -5,6 +5,8 @@
 //! Units: metres in the local frame (x = east, y = north); angles in degrees, math
 //! convention (counter-clockwise from east) unless a name says `azimuth`.
 
+use lob_core::sim::StepStatus;
+use lob_core::vocabulary::Named;
 use lob_scenario::{Firmware, LatLon, VehicleType, Zone};
 use serde::{Deserialize, Serialize};
 
@@ -225,7 +227,7 @@ pub struct StepReport {
 impl StepReport {
     /// Was this LOB flagged inconsistent (SPEC §6)?
     pub fn flagged(&self) -> bool {
-        self.status == "inconsistent"
+        self.status == StepStatus::Inconsistent.name()
     }
 }
 

@@ -211,6 +211,7 @@ impl Policy {
 /// What happened to a LOB in the history.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum LobStatus {
     /// Part of F.
     Active,
@@ -219,6 +220,12 @@ pub enum LobStatus {
     /// Accepted once, later dropped by a recovery.
     Dropped,
 }
+
+crate::vocabulary::named!(LobStatus, "LOB status", [
+    Active => "active",
+    Rejected => "rejected",
+    Dropped => "dropped",
+]);
 
 /// One LOB of the history.
 #[derive(Debug, Clone, Copy, PartialEq)]

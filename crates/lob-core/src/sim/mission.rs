@@ -45,6 +45,14 @@ pub enum StepStatus {
     Inconsistent,
 }
 
+crate::vocabulary::named!(StepStatus, "step status", [
+    Acquiring => "acquiring",
+    Refining => "refining",
+    Baseline => "baseline",
+    Done => "done",
+    Inconsistent => "inconsistent",
+]);
+
 /// Warnings attached to one LOB.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
