@@ -238,3 +238,28 @@ def test_planner_keys_reach_python(scenarios_dir: pathlib.Path) -> None:
     with pytest.raises(lobcore.ScenarioError, match=r"planner\.guidance: .*pass_by_m"):
         edited["planner.guidance"] = {"stand_off": {"pass_by_m": 0.0}}
     assert edited["planner.keep_out_margin"] == {"uncertainty": {"factor": 2.0, "min_m": 0.5}}
+
+
+def test_the_old_keep_out_name_reads_and_writes_with_a_warning(single: lobcore.Scenario) -> None:
+    """`planner.keep_out_m` is the old name of `planner.keep_out_radius_m`: an edit or a read
+    under it reaches the same field with a DeprecationWarning, and a file that writes it
+    resolves with the located deprecation remark."""
+    s = single.copy()
+    with pytest.warns(DeprecationWarning, match="'planner.keep_out_m' is deprecated: use 'planner.keep_out_radius_m'"):
+        s["planner.keep_out_m"] = 150.0
+    assert s["planner.keep_out_radius_m"] == 150.0
+    with pytest.warns(DeprecationWarning):
+        s.planner.keep_out_m = 200.0
+    with pytest.warns(DeprecationWarning):
+        assert s.planner.keep_out_m == 200.0
+    assert s.planner.keep_out_radius_m == 200.0
+    assert "keep_out_m" not in s.to_dict()["planner"]
+    text = (pathlib.Path(__file__).resolve().parents[3] / "scenarios" / "thesis-single.toml").read_text()
+    old = lobcore.Scenario.from_toml(text.replace("[planner]\n", "[planner]\nkeep_out_m = 150.0\n", 1), "old.toml")
+    new = lobcore.Scenario.from_toml(
+        text.replace("[planner]\n", "[planner]\nkeep_out_radius_m = 150.0\n", 1), "new.toml"
+    )
+    assert old["planner"] == new["planner"]
+    remarks = [w for w in old["warnings"] if "deprecated" in w]
+    assert len(remarks) == 1 and remarks[0].startswith("old.toml:")
+    assert "write `keep_out_radius_m`" in remarks[0]

@@ -16,6 +16,7 @@ from __future__ import annotations
 import copy
 import json
 import os
+import warnings
 from collections.abc import Iterator, Mapping
 from typing import Any
 
@@ -32,6 +33,27 @@ def _split(key: str) -> _Path:
     for part in key.split("."):
         parts.append(int(part) if part.isdigit() else part)
     return tuple(parts)
+
+
+# Old field names still read and written, each with a DeprecationWarning: the old path and
+# the field's name today (the scenario file's `[planner] keep_out_m` is read the same way).
+_RENAMED: dict[_Path, str] = {("planner", "keep_out_m"): "keep_out_radius_m"}
+
+
+def _current(path: _Path) -> _Path:
+    """``path`` with an old field name replaced by its name today (warning once per use)."""
+    for i in range(len(path), 0, -1):
+        new = _RENAMED.get(path[:i])
+        if new is not None:
+            old = ".".join(map(str, path[:i]))
+            current = path[: i - 1] + (new,) + path[i:]
+            warnings.warn(
+                f"scenario field {old!r} is deprecated: use {'.'.join(map(str, current[:i]))!r}",
+                DeprecationWarning,
+                stacklevel=4,
+            )
+            return current
+    return path
 
 
 def _get(data: Any, path: _Path) -> Any:
@@ -59,7 +81,7 @@ class _View:
 
     def __getattr__(self, name: str) -> Any:
         node = self._node()
-        if isinstance(node, dict) and name in node:
+        if isinstance(node, dict) and (name in node or self._path + (name,) in _RENAMED):
             return self._root._wrap(self._path + (name,))
         raise AttributeError(f"scenario section {'.'.join(map(str, self._path))!r} has no field {name!r}")
 
@@ -151,6 +173,7 @@ class Scenario:
         return new
 
     def _wrap(self, path: _Path) -> Any:
+        path = _current(path)
         node = _get(self._data, path)
         if isinstance(node, (dict, list)):
             return _View(self, path)
@@ -159,6 +182,7 @@ class Scenario:
     def _set(self, path: _Path, value: Any) -> None:
         if not path:
             raise KeyError("empty scenario key")
+        path = _current(path)
         parent = _get(self._data, path[:-1])
         last = path[-1]
         where = ".".join(map(str, path))
