@@ -37,7 +37,9 @@ mod firmware {
     use cortex_m_rt::{entry, exception};
     use cortex_m_semihosting::{debug, hprintln};
 
-    use lob_firmware::onboard_loop::{fly, state_sizes, Counter, Event, LOB_HISTORY, REGION_VERTICES};
+    use lob_firmware::onboard_loop::{
+        fly, state_sizes, Counter, Event, LOB_HISTORY, REGION_VERTICES,
+    };
     use lob_firmware::report::{FinalLine, StepLine};
     use lob_firmware::{MISSIONS, SEED};
 
