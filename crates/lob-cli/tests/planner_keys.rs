@@ -94,3 +94,55 @@ fn a_larger_keep_out_margin_k_enters_the_true_keep_out_less_often() {
     // `--preset default` drops `keep_out` and `keep_out_margin_k`: the plain preset.
     assert_eq!(r, montecarlo(&k2, &["--preset", "default"]));
 }
+
+/// `keep_out_m`, the old name of `keep_out_radius_m`: a file that writes it runs with the
+/// located deprecation among the warnings, and `sweep --param keep_out_m` sweeps the radius
+/// with a warning.
+#[test]
+fn the_old_keep_out_name_runs_with_a_deprecation_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/thesis-single.toml")).unwrap();
+    let old = write(
+        dir.path(),
+        "old.toml",
+        &text.replacen("[planner]\n", "[planner]\nkeep_out_m = 50.0\n", 1),
+    );
+    let v = json(&lob(&["run", &old, "--format", "json"]));
+    assert_eq!(v["keep_out_radius_m"], 50.0);
+    let warnings: Vec<&str> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .filter(|w| w.contains("deprecated"))
+        .collect();
+    assert_eq!(warnings.len(), 1, "{}", v["warnings"]);
+    assert!(
+        warnings[0].contains("old.toml:") && warnings[0].contains("write `keep_out_radius_m`"),
+        "{}",
+        warnings[0]
+    );
+    let o = lob(&[
+        "sweep",
+        "scenarios/thesis-single.toml",
+        "--param",
+        "keep_out_m",
+        "--from",
+        "0",
+        "--to",
+        "0",
+        "--step",
+        "1",
+        "--runs",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--param `keep_out_m` is deprecated: use `keep_out_radius_m`"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(json(&o)["param"], "keep_out_radius_m");
+}
