@@ -4,9 +4,9 @@
 use crate::model::*;
 use lob_core::frame::Point;
 use lob_core::sim::config::{
-    AgentConfig, BaselinePath, CircleZone, MissionConfig, PlannerConfig, Polygon, SearchAreaConfig,
-    SensorConfig, StopConfig, TargetConfig, ZoneConfig, MAX_CIRCLES, MAX_POLYGONS,
-    MAX_POLYGON_VERTICES, MAX_TARGETS,
+    AgentConfig, BaselinePath, CircleZone, FlightPath, MissionConfig, PlannerConfig, Polygon,
+    SearchAreaConfig, SensorConfig, StopConfig, TargetConfig, ZoneConfig, MAX_CIRCLES,
+    MAX_POLYGONS, MAX_POLYGON_VERTICES, MAX_TARGETS,
 };
 
 /// A resolved scenario that does not fit the core's fixed capacities.
@@ -94,16 +94,16 @@ impl Scenario {
             None => None,
         };
         let pl = &self.planner;
-        let baseline = match pl.path {
-            PathKind::Optimized => None,
-            PathKind::Straight => Some(BaselinePath::Straight),
-            PathKind::Circle { center, .. } => Some(BaselinePath::Circle {
+        let path = match pl.path {
+            PathKind::Optimized => FlightPath::Optimized,
+            PathKind::Straight => FlightPath::Baseline(BaselinePath::Straight),
+            PathKind::Circle { center, .. } => FlightPath::Baseline(BaselinePath::Circle {
                 center: center.map(p),
             }),
             PathKind::Spiral {
                 center,
                 shrink_per_turn_m,
-            } => Some(BaselinePath::Spiral {
+            } => FlightPath::Baseline(BaselinePath::Spiral {
                 center: center.map(p),
                 shrink_per_turn_m,
             }),
@@ -124,7 +124,7 @@ impl Scenario {
             ..PlannerConfig::default()
         };
         let zones = ZoneConfig {
-            keep_out_radius_m: (pl.keep_out_m > 0.0).then_some(pl.keep_out_m),
+            keep_out_radius_m: (pl.keep_out_radius_m > 0.0).then_some(pl.keep_out_radius_m),
             obstacles,
             polygon_obstacles,
             fence,
@@ -164,14 +164,14 @@ impl Scenario {
             planner,
             zones,
             multi_target,
-            baseline,
+            path,
             orbit_radius_m,
             stop: StopConfig {
                 goal_semi_major_m: self.goal.semi_major_m,
                 ellipse_method: self.goal.ellipse,
                 max_measurements: self.goal.max_measurements,
                 max_time_s: self.goal.max_time_s,
-                on_inconsistent: self.integrity,
+                policy: self.integrity,
             },
             search_area: match &self.search_area {
                 SearchArea::Square {
@@ -245,7 +245,7 @@ mod tests {
         for preset in [Preset::Thesis, Preset::Default] {
             let forced = s.mission_config(Some(preset)).unwrap();
             assert_eq!(forced.orbit_radius_m, own.orbit_radius_m);
-            assert_eq!(forced.baseline, own.baseline);
+            assert_eq!(forced.path, own.path);
             assert_eq!(forced.zones, own.zones);
         }
     }
