@@ -358,6 +358,7 @@ fn planner(s: &Scenario) -> Value {
         ("keep_out_m", Some(float(p.keep_out_m))),
         ("keep_out", p.keep_out.map(|k| text(k.name()))),
         ("min_range_m", p.min_range_m.map(float)),
+        ("acquisition", p.acquisition.map(|a| text(a.name()))),
     ])
 }
 

@@ -121,6 +121,7 @@ impl Scenario {
             keep_out: pl.keep_out,
             min_range_m: pl.min_range_m,
             wind: pl.wind,
+            acquisition: pl.acquisition,
             ..PlannerConfig::default()
         };
         let zones = ZoneConfig {

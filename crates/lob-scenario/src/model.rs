@@ -7,7 +7,7 @@ pub use lob_core::ellipse::EllipseMethod;
 pub use lob_core::estimate::Estimator;
 pub use lob_core::kinematics::Motion;
 pub use lob_core::plan::{
-    CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
+    Acquisition, CostKind, Guidance, KeepOut, KeepOutMargin, MultiTargetStrategy, Preset, WindMode,
 };
 pub use lob_core::sim::config::NoiseModel;
 /// `[environment]`: the simulated wind (SPEC §5 item 6b), the core's own configuration.
@@ -211,6 +211,10 @@ pub struct Planner {
     /// Where the planner's wind comes from.
     #[serde(default)]
     pub wind: WindMode,
+    /// Override of how the planner flies before a target is acquired (hold, or turn
+    /// across the bearing).
+    #[serde(default)]
+    pub acquisition: Option<Acquisition>,
 }
 
 /// Stop rule (SPEC §5.7).

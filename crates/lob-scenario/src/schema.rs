@@ -248,6 +248,9 @@ pub struct PlannerFile {
     pub min_range_m: Option<Spanned<f64>>,
     /// Where the planner's wind comes from: `known`, `estimated` or `ignored`.
     pub wind: Option<Spanned<String>>,
+    /// How the planner flies before a target is acquired: `hold` or `cross_bearing`
+    /// (SPEC §5.1).
+    pub acquisition: Option<Spanned<String>>,
     /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target).
     pub orbit_center: Option<Spanned<Pair>>,
     /// `circle` baseline: orbit radius, m (> 0; default: the start's distance from the

@@ -71,6 +71,12 @@ impl Resolver<'_> {
             )
         });
         let wind = self.choice(&p.wind, WindMode::default().name(), "wind", WindMode::ALL);
+        let acquisition = match &p.acquisition {
+            None => Some(None),
+            Some(_) => self
+                .choice(&p.acquisition, "", "acquisition", Acquisition::ALL)
+                .map(Some),
+        };
         let keep_out_m = self.num(
             &p.keep_out_m,
             d::KEEP_OUT_M,
@@ -94,6 +100,7 @@ impl Resolver<'_> {
             keep_out: keep_out?,
             min_range_m,
             wind: wind?,
+            acquisition: acquisition?,
         })
     }
 
