@@ -1,6 +1,7 @@
 //! Planner step, whole mission and Monte Carlo timings (SPEC §5, §7).
 //!
-//! `cargo bench -p lob-benches --bench plan`
+//! `cargo bench -p lob-benches --bench plan`; `scripts/bench-compare.sh` runs them back to
+//! back against another revision.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use lob_core::angle::{Angle, HalfWidth};
@@ -10,7 +11,8 @@ use lob_core::geometry::{ConvexRegion, SearchArea};
 use lob_core::kinematics::{AgentState, Kinematics, Motion};
 use lob_core::lob::Lob;
 use lob_core::plan::{
-    CostKind, Guidance, MultiTargetStrategy, Planner, PlannerSettings, Preset, TargetView, Zones,
+    CostKind, Guidance, KeepOut, MultiTargetStrategy, Planner, PlannerSettings, Preset, TargetView,
+    Zones,
 };
 use lob_core::sim::montecarlo::run_monte_carlo;
 use lob_core::sim::{run_mission, MissionConfig};
@@ -134,5 +136,42 @@ fn mission(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, plan_step, mission);
+/// The `default` preset's mission on `thesis-nofly` (seed 1) with the 300 m keep-out kept
+/// from the estimate (thesis Eq. 4.1) and from the feasible region (the preset's own,
+/// SPEC §5.6a): what planning against the region costs per mission.
+fn keep_out(c: &mut Criterion) {
+    let mut group = c.benchmark_group("mission_thesis_nofly_keep_out");
+    group.sample_size(20);
+    for keep_out in [KeepOut::Estimate, KeepOut::Region] {
+        let mut config = MissionConfig::thesis_nofly(Preset::Default);
+        config.planner.keep_out = Some(keep_out);
+        group.bench_function(format!("{keep_out:?}"), |b| {
+            b.iter(|| black_box(run_mission(&config, black_box(1), &mut |_| {})))
+        });
+    }
+    group.finish();
+}
+
+/// The wind scenarios' missions (seed 1, `default` preset, the planner's wind estimated):
+/// `scenarios/wind-nofly.toml` (thesis-nofly in 8 m/s from 225° with a 1 s heading lag) and
+/// `scenarios/wind-8-north.toml` (thesis-single in 8 m/s from the north).
+fn wind(c: &mut Criterion) {
+    let mut nofly = MissionConfig::thesis_nofly(Preset::Default);
+    nofly.environment.wind_speed_mps = 8.0;
+    nofly.environment.wind_from_deg = 225.0;
+    nofly.agent.heading_lag_s = 1.0;
+    let mut north = MissionConfig::thesis_single(Preset::Default);
+    north.environment.wind_speed_mps = 8.0;
+    north.environment.wind_from_deg = 0.0;
+    let mut group = c.benchmark_group("mission_wind");
+    group.sample_size(20);
+    for (name, config) in [("nofly_8mps_lag1s", nofly), ("single_8mps_north", north)] {
+        group.bench_function(format!("{name}/Default"), |b| {
+            b.iter(|| black_box(run_mission(&config, black_box(1), &mut |_| {})))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, plan_step, mission, keep_out, wind);
 criterion_main!(benches);
