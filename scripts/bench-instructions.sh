@@ -6,7 +6,8 @@
 # compiler inlined everywhere is not in the profile). For a mission bench it also prints
 # the cost of one step: the mission (`run_mission_inspect`) less its set-up
 # (`Mission::new`, which moves the track into place once), over its steps
-# (`Mission::fly_step`): tracking, planning and flying one step.
+# (`Mission::fly_step`, or the planner's `plan_tracks` calls where the step is inlined):
+# tracking, planning and flying one step.
 #
 # Usage: scripts/bench-instructions.sh BENCH_REGEX [FUNCTION...]
 #   e.g. scripts/bench-instructions.sh 'plan_step_semi_major/K32/H1$' Planner::plan
@@ -81,6 +82,8 @@ for w in wanted:
 (missions, mission), (_, setup), (steps, _) = map(
     total, ("run_mission_inspect", "Mission<_>::new", "Mission<_>::fly_step")
 )
+# A build that inlined the step into the mission: one planner call per step.
+steps = steps or total("plan_tracks")[0]
 if missions and steps:
     print(
         f"per mission {mission / missions:.0f} (set-up {setup / missions:.0f}), "
