@@ -5,12 +5,16 @@
 //! fixes as there are, with replacement (PCG32 through [`SimRng`], so a seed gives the same
 //! intervals everywhere), refits the model of the chosen kind and records its parameters and
 //! ε(p). The interval is the percentile interval at `level` (linear interpolation between
-//! order statistics).
+//! order statistics). The resamples are drawn in order, then fitted on up to [`MAX_THREADS`]
+//! threads (the available parallelism): the intervals do not depend on the thread count.
 
 use super::fit::fit;
-use lob_core::calibration::{CalibrationError, ErrorModelKind};
+use lob_core::calibration::{CalibrationError, ErrorModel, ErrorModelKind};
 use lob_core::sim::SimRng;
 use serde::{Deserialize, Serialize};
+
+/// The most worker threads a bootstrap fits its resamples on.
+pub const MAX_THREADS: usize = 8;
 
 /// How the bootstrap runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -78,24 +82,42 @@ pub fn bootstrap(
 ) -> BootstrapSummary {
     let mut rng = SimRng::new(options.seed, 0);
     let n = errors_by_fix.len();
+    // The resamples are drawn in order from one RNG, then fitted on worker threads: the
+    // same seed gives the same fits, whatever the number of threads.
+    let draws: Vec<Vec<usize>> = (0..options.resamples)
+        .map(|_| {
+            (0..n)
+                .map(|_| ((rng.uniform() * n as f64) as usize).min(n.saturating_sub(1)))
+                .collect()
+        })
+        .collect();
+    let fit_one = |draw: &Vec<usize>| {
+        let sample: Vec<Vec<f64>> = draw.iter().map(|i| errors_by_fix[*i].clone()).collect();
+        fit(&sample, kind).ok().map(|f| f.model)
+    };
+    let threads = std::thread::available_parallelism()
+        .map_or(1, std::num::NonZeroUsize::get)
+        .clamp(1, MAX_THREADS);
+    let chunk = draws.len().div_ceil(threads).max(1);
+    let models: Vec<Option<ErrorModel>> = std::thread::scope(|scope| {
+        let workers: Vec<_> = draws
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || part.iter().map(fit_one).collect::<Vec<_>>()))
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
     let (mut bias, mut sigma, mut tail, mut offset, mut eps) =
         (vec![], vec![], vec![], vec![], vec![]);
     let mut unreachable = 0;
-    let mut sample: Vec<Vec<f64>> = Vec::with_capacity(n);
-    for _ in 0..options.resamples {
-        sample.clear();
-        for _ in 0..n {
-            let i = ((rng.uniform() * n as f64) as usize).min(n.saturating_sub(1));
-            sample.push(errors_by_fix[i].clone());
-        }
-        let Ok(f) = fit(&sample, kind) else {
-            continue;
-        };
-        bias.push(f.model.bias_deg);
-        sigma.push(f.model.sigma_deg);
-        tail.push(f.model.outlier_fraction);
-        offset.push(f.model.fix_offset_sigma_deg);
-        match f.model.epsilon_deg(epsilon_probability) {
+    for m in models.into_iter().flatten() {
+        bias.push(m.bias_deg);
+        sigma.push(m.sigma_deg);
+        tail.push(m.outlier_fraction);
+        offset.push(m.fix_offset_sigma_deg);
+        match m.epsilon_deg(epsilon_probability) {
             Ok(e) => eps.push(e),
             Err(CalibrationError::Unreachable { .. }) => {
                 unreachable += 1;

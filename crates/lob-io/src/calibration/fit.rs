@@ -228,9 +228,208 @@ struct Start {
 /// heading for τ = 0, where it only creeps: it stops, and the independent fit is kept.
 const BOUNDARY_TAU_DEG: f64 = 1.0;
 
-/// EM over the mixture component, the winding and (with a fix offset) the offset of each fix
-/// on the nodes of its [`OffsetQuadrature`]: the M step takes τ² = the mean over fixes of
-/// E[δ²]. `boundary` is the log-likelihood at τ = 0 (see [`BOUNDARY_TAU_DEG`]).
+/// The parameters EM moves: μ, σ, w and τ, degrees (w a fraction).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Params {
+    mu: f64,
+    sigma: f64,
+    w: f64,
+    tau: f64,
+}
+
+impl Params {
+    /// The parameters as a vector, μ unwrapped around `origin` (for the extrapolation).
+    fn vector(self, origin: f64) -> [f64; 4] {
+        [
+            origin + wrap_deg(self.mu - origin),
+            self.sigma,
+            self.w,
+            self.tau,
+        ]
+    }
+
+    /// Parameters from a vector, or `None` when one leaves its range (`mixture`, `offset`:
+    /// which of w and τ are free; τ must stay positive: τ = 0 is a fixed point of EM).
+    fn from_vector(v: [f64; 4], mixture: bool, offset: bool) -> Option<Params> {
+        let [mu, sigma, w, tau] = v;
+        let ok = mu.is_finite()
+            && (MIN_SIGMA_DEG..=MAX_SIGMA_DEG).contains(&sigma)
+            && (!mixture || (0.0..=MAX_OUTLIER_FRACTION).contains(&w))
+            && (!offset || (tau > 0.0 && tau <= MAX_FIX_OFFSET_SIGMA_DEG));
+        ok.then(|| Params {
+            mu: wrap_deg(mu),
+            sigma,
+            w: if mixture { w } else { 0.0 },
+            tau: if offset { tau } else { 0.0 },
+        })
+    }
+}
+
+/// Scratch space of [`em_step`]: a fix's quadrature nodes and their posterior weights.
+#[derive(Default)]
+struct Scratch {
+    nodes: Vec<f64>,
+    post: Vec<f64>,
+}
+
+/// One EM step from `at`: (ln L at `at`, the parameters the M step moves to).
+fn em_step(
+    fixes: &[Vec<f64>],
+    count: usize,
+    kind: ErrorModelKind,
+    at: Params,
+    scratch: &mut Scratch,
+) -> (f64, Params) {
+    let n = count as f64;
+    let (mixture, offset) = (kind.has_tail(), kind.has_fix_offset());
+    let Params { mu, sigma, w, tau } = at;
+    let norm = 1.0 / (2.0 * std::f64::consts::PI).sqrt();
+    let Scratch { nodes, post } = scratch;
+    let current = ErrorModel {
+        kind,
+        bias_deg: mu,
+        sigma_deg: sigma,
+        outlier_fraction: w,
+        fix_offset_sigma_deg: tau,
+    };
+    let (mut sum_r, mut sum_rx, mut sum_rxx, mut sum_u, mut sum_dd, mut ll) =
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for fix in fixes {
+        // The posterior of the fix's offset on the quadrature nodes.
+        nodes.clear();
+        post.clear();
+        if tau > 0.0 {
+            let q = OffsetQuadrature::new(sigma, tau, fix.len());
+            for k in 0..q.len() {
+                let d = q.node_deg(k);
+                nodes.push(d);
+                post.push(
+                    q.ln_weight(k)
+                        + fix
+                            .iter()
+                            .map(|e| current.ln_density_given_offset_per_deg(*e, d))
+                            .sum::<f64>(),
+                );
+            }
+            let max = post.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let total: f64 = post.iter().map(|l| (l - max).exp()).sum();
+            ll += max + total.ln();
+            for p in post.iter_mut() {
+                *p = (*p - max).exp() / total;
+            }
+        } else {
+            nodes.push(0.0);
+            post.push(1.0);
+        }
+        for (&d, &p) in nodes.iter().zip(post.iter()) {
+            if p < NEGLIGIBLE_NODE {
+                continue;
+            }
+            sum_dd += p * d * d;
+            for &e in fix {
+                let x = wrap_deg(e - d - mu);
+                let mut a = [0.0; (2 * WINDINGS + 1) as usize];
+                let mut core = 0.0;
+                let cut = (x / sigma) * (x / sigma) + 80.0;
+                for (slot, k) in a.iter_mut().zip(-WINDINGS..=WINDINGS) {
+                    let z = (x + 360.0 * f64::from(k)) / sigma;
+                    if z.abs() < 40.0 && z * z < cut {
+                        *slot = (-0.5 * z * z).exp() * norm / sigma;
+                        core += *slot;
+                    }
+                }
+                let total = (1.0 - w) * core + w / 360.0;
+                if !(total > 0.0) {
+                    // Far in the tail of a model without one: the nearest winding carries it.
+                    if tau == 0.0 {
+                        let z = x / sigma;
+                        ll += -0.5 * z * z + (norm / sigma).ln();
+                    }
+                    sum_r += p;
+                    sum_rx += p * x;
+                    sum_rxx += p * x * x;
+                    continue;
+                }
+                if tau == 0.0 {
+                    ll += total.ln();
+                }
+                sum_u += p * w / 360.0 / total;
+                for (slot, k) in a.iter().zip(-WINDINGS..=WINDINGS) {
+                    let r = p * (1.0 - w) * slot / total;
+                    let y = x + 360.0 * f64::from(k);
+                    sum_r += r;
+                    sum_rx += r * y;
+                    sum_rxx += r * y * y;
+                }
+            }
+        }
+    }
+    let mut next = at;
+    if sum_r > 0.0 {
+        let shift = sum_rx / sum_r;
+        next.mu = wrap_deg(mu + shift);
+        let var = (sum_rxx / sum_r - shift * shift).max(0.0);
+        next.sigma = var.sqrt().clamp(MIN_SIGMA_DEG, MAX_SIGMA_DEG);
+    }
+    if mixture {
+        next.w = (sum_u / n).clamp(0.0, MAX_OUTLIER_FRACTION);
+    }
+    if offset {
+        next.tau = (sum_dd / fixes.len().max(1) as f64)
+            .sqrt()
+            .clamp(0.0, MAX_FIX_OFFSET_SIGMA_DEG);
+    }
+    (ll, next)
+}
+
+/// The SQUAREM extrapolation (Varadhan & Roland 2008, scheme S3) of two EM steps
+/// θ₀ → θ₁ → θ₂: θ' = θ₀ − 2αr + α²v with r = θ₁ − θ₀, v = θ₂ − 2θ₁ + θ₀,
+/// α = −|r|/|v| ≤ −1, halved toward −1 (where θ' = θ₂) while θ' leaves the parameters' ranges;
+/// `None` when no step beyond θ₂ is possible.
+fn squarem_point(
+    t0: Params,
+    t1: Params,
+    t2: Params,
+    mixture: bool,
+    offset: bool,
+) -> Option<Params> {
+    let origin = t0.mu;
+    let (a, b, c) = (t0.vector(origin), t1.vector(origin), t2.vector(origin));
+    let r: [f64; 4] = core::array::from_fn(|i| b[i] - a[i]);
+    let v: [f64; 4] = core::array::from_fn(|i| c[i] - 2.0 * b[i] + a[i]);
+    let (rr, vv) = (
+        r.iter().map(|x| x * x).sum::<f64>().sqrt(),
+        v.iter().map(|x| x * x).sum::<f64>().sqrt(),
+    );
+    if !(vv > 0.0 && rr > 0.0) {
+        return None;
+    }
+    let mut alpha = (-rr / vv).min(-1.0);
+    for _ in 0..SQUAREM_BACKTRACKS {
+        if alpha > -1.0 - 1e-9 {
+            return None;
+        }
+        let p: [f64; 4] =
+            core::array::from_fn(|i| a[i] - 2.0 * alpha * r[i] + alpha * alpha * v[i]);
+        if let Some(p) = Params::from_vector(p, mixture, offset) {
+            return Some(p);
+        }
+        alpha = 0.5 * (alpha - 1.0);
+    }
+    None
+}
+
+/// Halvings of a SQUAREM step that leaves the parameters' ranges before plain EM is taken.
+const SQUAREM_BACKTRACKS: u32 = 8;
+
+/// Maximize the likelihood by EM over the mixture component, the winding and (with a fix
+/// offset) the offset of each fix on the nodes of its [`OffsetQuadrature`] (the M step takes
+/// τ² = the mean over fixes of E[δ²]), accelerated by SQUAREM ([`squarem_point`]: two EM
+/// steps extrapolated, then one EM step from there, kept when its likelihood is at least
+/// that after the first EM step, else the second EM step is kept), so the likelihood never
+/// falls and the fixed point is EM's. Stops when ln L rises by less than the tolerance from
+/// one accepted point to the next, or after [`MAX_ITERATIONS`] EM steps. `boundary` is the
+/// log-likelihood at τ = 0 (see [`BOUNDARY_TAU_DEG`]).
 fn em(
     fixes: &[Vec<f64>],
     count: usize,
@@ -238,121 +437,49 @@ fn em(
     start: Start,
     boundary: f64,
 ) -> Result<FittedModel, FitError> {
-    let n = count as f64;
     let (mixture, offset) = (kind.has_tail(), kind.has_fix_offset());
-    let (mut mu, mut sigma) = (start.mu, start.sigma);
-    let mut w = if mixture { start.w } else { 0.0 };
-    let mut tau = if offset { start.tau } else { 0.0 };
+    let mut at = Params {
+        mu: start.mu,
+        sigma: start.sigma,
+        w: if mixture { start.w } else { 0.0 },
+        tau: if offset { start.tau } else { 0.0 },
+    };
+    let tolerance = if offset { OFFSET_TOLERANCE } else { TOLERANCE };
+    let mut scratch = Scratch::default();
     let mut ll_prev = f64::NEG_INFINITY;
     let mut iterations = 0;
     let mut converged = false;
-    let norm = 1.0 / (2.0 * std::f64::consts::PI).sqrt();
-    let (mut nodes, mut post): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     while iterations < MAX_ITERATIONS {
         iterations += 1;
-        let current = ErrorModel {
-            kind,
-            bias_deg: mu,
-            sigma_deg: sigma,
-            outlier_fraction: w,
-            fix_offset_sigma_deg: tau,
-        };
-        let (mut sum_r, mut sum_rx, mut sum_rxx, mut sum_u, mut sum_dd, mut ll) =
-            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for fix in fixes {
-            // The posterior of the fix's offset on the quadrature nodes.
-            nodes.clear();
-            post.clear();
-            if tau > 0.0 {
-                let q = OffsetQuadrature::new(sigma, tau, fix.len());
-                for k in 0..q.len() {
-                    let d = q.node_deg(k);
-                    nodes.push(d);
-                    post.push(
-                        q.ln_weight(k)
-                            + fix
-                                .iter()
-                                .map(|e| current.ln_density_given_offset_per_deg(*e, d))
-                                .sum::<f64>(),
-                    );
-                }
-                let max = post.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                let total: f64 = post.iter().map(|l| (l - max).exp()).sum();
-                ll += max + total.ln();
-                for p in &mut post {
-                    *p = (*p - max).exp() / total;
-                }
-            } else {
-                nodes.push(0.0);
-                post.push(1.0);
-            }
-            for (&d, &p) in nodes.iter().zip(&post) {
-                if p < NEGLIGIBLE_NODE {
-                    continue;
-                }
-                sum_dd += p * d * d;
-                for &e in fix {
-                    let x = wrap_deg(e - d - mu);
-                    let mut a = [0.0; (2 * WINDINGS + 1) as usize];
-                    let mut core = 0.0;
-                    let cut = (x / sigma) * (x / sigma) + 80.0;
-                    for (slot, k) in a.iter_mut().zip(-WINDINGS..=WINDINGS) {
-                        let z = (x + 360.0 * f64::from(k)) / sigma;
-                        if z.abs() < 40.0 && z * z < cut {
-                            *slot = (-0.5 * z * z).exp() * norm / sigma;
-                            core += *slot;
-                        }
-                    }
-                    let total = (1.0 - w) * core + w / 360.0;
-                    if !(total > 0.0) {
-                        // Far in the tail of a model without one: the nearest winding carries it.
-                        if tau == 0.0 {
-                            let z = x / sigma;
-                            ll += -0.5 * z * z + (norm / sigma).ln();
-                        }
-                        sum_r += p;
-                        sum_rx += p * x;
-                        sum_rxx += p * x * x;
-                        continue;
-                    }
-                    if tau == 0.0 {
-                        ll += total.ln();
-                    }
-                    sum_u += p * w / 360.0 / total;
-                    for (slot, k) in a.iter().zip(-WINDINGS..=WINDINGS) {
-                        let r = p * (1.0 - w) * slot / total;
-                        let y = x + 360.0 * f64::from(k);
-                        sum_r += r;
-                        sum_rx += r * y;
-                        sum_rxx += r * y * y;
-                    }
-                }
-            }
-        }
-        if (ll - ll_prev).abs() < if offset { OFFSET_TOLERANCE } else { TOLERANCE } {
+        let (ll0, t1) = em_step(fixes, count, kind, at, &mut scratch);
+        if (ll0 - ll_prev).abs() < tolerance {
             converged = true;
             break;
         }
-        if offset && tau < BOUNDARY_TAU_DEG && ll <= boundary {
+        if offset && at.tau < BOUNDARY_TAU_DEG && ll0 <= boundary {
             break;
         }
-        ll_prev = ll;
-        if sum_r > 0.0 {
-            let shift = sum_rx / sum_r;
-            mu = wrap_deg(mu + shift);
-            let var = (sum_rxx / sum_r - shift * shift).max(0.0);
-            sigma = var.sqrt().clamp(MIN_SIGMA_DEG, MAX_SIGMA_DEG);
+        ll_prev = ll0;
+        if iterations >= MAX_ITERATIONS {
+            at = t1;
+            break;
         }
-        if mixture {
-            w = (sum_u / n).clamp(0.0, MAX_OUTLIER_FRACTION);
+        iterations += 1;
+        let (ll1, t2) = em_step(fixes, count, kind, t1, &mut scratch);
+        let t0 = at;
+        at = t2;
+        if iterations >= MAX_ITERATIONS {
+            break;
         }
-        if offset {
-            tau = (sum_dd / fixes.len().max(1) as f64)
-                .sqrt()
-                .clamp(0.0, MAX_FIX_OFFSET_SIGMA_DEG);
+        if let Some(p) = squarem_point(t0, t1, t2, mixture, offset) {
+            iterations += 1;
+            let (ll_p, next) = em_step(fixes, count, kind, p, &mut scratch);
+            if ll_p >= ll1 {
+                at = next;
+            }
         }
     }
-    let model = ErrorModel::new(kind, mu, sigma, w, tau)?;
+    let model = ErrorModel::new(kind, at.mu, at.sigma, at.w, at.tau)?;
     let log_likelihood = ln_likelihood(&model, fixes);
     let parameters = kind.parameter_count();
     Ok(FittedModel {
