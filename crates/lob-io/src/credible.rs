@@ -126,7 +126,34 @@ fn in_prior(lobs: &[Lob], q: Point, r2: f64) -> bool {
     lobs.iter().all(|l| (q - l.position).norm_squared() <= r2)
 }
 
-fn lay(model: &ErrorModel, lobs: &[Lob], r2: f64, lo: Point, side: f64, n: usize) -> Grid {
+/// ln of the posterior density (up to a constant) of the emitter at `q` given `lobs`, the
+/// likelihood averaged over `models` (parameter draws, equally weighted):
+/// ln((1/B) Σ_b L(q; θ_b)); one model is its [`ln_likelihood_at`].
+#[must_use]
+pub fn ln_posterior_at(models: &[ErrorModel], lobs: &[Lob], q: Point) -> f64 {
+    match models {
+        [] => f64::NEG_INFINITY,
+        [model] => ln_likelihood_at(model, lobs, q),
+        _ => {
+            let mut ln = [0.0; MAX_PARAMETER_DRAWS];
+            let b = models.len().min(MAX_PARAMETER_DRAWS);
+            for (slot, m) in ln.iter_mut().zip(&models[..b]) {
+                *slot = ln_likelihood_at(m, lobs, q);
+            }
+            let max = ln[..b].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if !max.is_finite() {
+                return max;
+            }
+            let sum: f64 = ln[..b].iter().map(|l| (l - max).exp()).sum();
+            max + (sum / b as f64).ln()
+        }
+    }
+}
+
+/// The most parameter draws a predictive credible region averages over.
+pub const MAX_PARAMETER_DRAWS: usize = 256;
+
+fn lay(models: &[ErrorModel], lobs: &[Lob], r2: f64, lo: Point, side: f64, n: usize) -> Grid {
     let cell = side / n as f64;
     let mut g = Grid {
         x0: lo.x,
@@ -138,7 +165,7 @@ fn lay(model: &ErrorModel, lobs: &[Lob], r2: f64, lo: Point, side: f64, n: usize
     for k in 0..n * n {
         let q = g.centre(k);
         if in_prior(lobs, q, r2) {
-            g.ln[k] = ln_likelihood_at(model, lobs, q);
+            g.ln[k] = ln_posterior_at(models, lobs, q);
         }
     }
     g
@@ -151,7 +178,20 @@ pub fn credible_region(
     lobs: &[Lob],
     options: &CredibleOptions,
 ) -> Result<CredibleRegion, CredibleError> {
-    if lobs.is_empty() {
+    predictive_credible_region(std::slice::from_ref(model), lobs, options)
+}
+
+/// The `options.level` HPD region of the emitter given `lobs` under the posterior averaged
+/// over the parameter draws `models` ([`ln_posterior_at`]; at most
+/// [`MAX_PARAMETER_DRAWS`] are used): a predictive credible region that carries the
+/// calibration's own parameter uncertainty. One model is [`credible_region`].
+pub fn predictive_credible_region(
+    models: &[ErrorModel],
+    lobs: &[Lob],
+    options: &CredibleOptions,
+) -> Result<CredibleRegion, CredibleError> {
+    let models = &models[..models.len().min(MAX_PARAMETER_DRAWS)];
+    if lobs.is_empty() || models.is_empty() {
         return Err(CredibleError::NoLobs);
     }
     let level = options.level;
@@ -161,23 +201,11 @@ pub fn credible_region(
     let r = options.prior.max_range_m;
     let r2 = r * r;
     let n = options.grid.max(8);
-    // The prior's bounding box: the intersection of the sensors' disc boxes, squared.
-    let (mut lo, mut hi) = (
-        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
-        Point::new(f64::INFINITY, f64::INFINITY),
-    );
-    for l in lobs {
-        lo = Point::new(lo.x.max(l.position.x - r), lo.y.max(l.position.y - r));
-        hi = Point::new(hi.x.min(l.position.x + r), hi.y.min(l.position.y + r));
-    }
-    if !(hi.x > lo.x && hi.y > lo.y) {
+    let Some((mut lo, mut side)) = prior_box(lobs, r) else {
         return Err(CredibleError::EmptyPrior { max_range_m: r });
-    }
-    let mut side = (hi.x - lo.x).max(hi.y - lo.y);
-    let centre = (lo + hi) * 0.5;
-    let mut lo = centre - Point::new(side, side) * 0.5;
+    };
     let mut outside_mass = 0.0; // mass outside the current box, on the current scale
-    let mut grid = lay(model, lobs, r2, lo, side, n);
+    let mut grid = lay(models, lobs, r2, lo, side, n);
     let mut level_no = 1;
     loop {
         let max = grid.ln.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -263,7 +291,7 @@ pub fn credible_region(
             .map(|k| mass[k])
             .sum::<f64>()
             + outside_mass;
-        let next = lay(model, lobs, r2, new_lo, new_side, n);
+        let next = lay(models, lobs, r2, new_lo, new_side, n);
         let next_max = next.ln.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if !next_max.is_finite() {
             return Err(CredibleError::NonFinite);
@@ -352,9 +380,108 @@ impl CredibleRegion {
     /// Is `q` (local metres) in the region under `model` and `lobs` (the same as built it)?
     #[must_use]
     pub fn contains(&self, model: &ErrorModel, lobs: &[Lob], q: Point) -> bool {
-        let r2 = self.max_range_m * self.max_range_m;
-        in_prior(lobs, q, r2) && ln_likelihood_at(model, lobs, q) >= self.ln_density_threshold
+        self.contains_predictive(std::slice::from_ref(model), lobs, q)
     }
+
+    /// Is `q` in the region built by [`predictive_credible_region`] from `models` and `lobs`?
+    #[must_use]
+    pub fn contains_predictive(&self, models: &[ErrorModel], lobs: &[Lob], q: Point) -> bool {
+        let models = &models[..models.len().min(MAX_PARAMETER_DRAWS)];
+        let r2 = self.max_range_m * self.max_range_m;
+        in_prior(lobs, q, r2) && ln_posterior_at(models, lobs, q) >= self.ln_density_threshold
+    }
+
+    /// The distance from `q` (local metres) to the region's outline, m (0 when the outline
+    /// is empty).
+    #[must_use]
+    pub fn distance_to_outline_m(&self, q: Point) -> f64 {
+        let mut best = f64::INFINITY;
+        for ring in &self.polygons {
+            let m = ring.len();
+            for t in 0..m {
+                let (a, b) = (ring[t], ring[(t + 1) % m]);
+                let (ax, ay, bx, by) = (a[0], a[1], b[0], b[1]);
+                let (dx, dy) = (bx - ax, by - ay);
+                let len2 = dx * dx + dy * dy;
+                let u = if len2 > 0.0 {
+                    (((q.x - ax) * dx + (q.y - ay) * dy) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let (px, py) = (ax + u * dx - q.x, ay + u * dy - q.y);
+                best = best.min((px * px + py * py).sqrt());
+            }
+        }
+        if best.is_finite() {
+            best
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The posterior mass (under `models`, [`ln_posterior_at`]) of the positions denser than
+/// `q`: the smallest level whose HPD region holds `q` (it is in the region at level p when
+/// this is at most p). One grid of `options.grid` cells per side over the prior's box
+/// (bounded work; cells as dense as `q` count half).
+pub fn posterior_mass_above(
+    models: &[ErrorModel],
+    lobs: &[Lob],
+    options: &CredibleOptions,
+    q: Point,
+) -> Result<f64, CredibleError> {
+    let models = &models[..models.len().min(MAX_PARAMETER_DRAWS)];
+    if lobs.is_empty() || models.is_empty() {
+        return Err(CredibleError::NoLobs);
+    }
+    let r = options.prior.max_range_m;
+    let r2 = r * r;
+    let Some((lo, side)) = prior_box(lobs, r) else {
+        return Err(CredibleError::EmptyPrior { max_range_m: r });
+    };
+    let grid = lay(models, lobs, r2, lo, side, options.grid.max(8));
+    let max = grid.ln.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !max.is_finite() {
+        return Err(CredibleError::NonFinite);
+    }
+    let at = if in_prior(lobs, q, r2) {
+        ln_posterior_at(models, lobs, q)
+    } else {
+        f64::NEG_INFINITY
+    };
+    let (mut above, mut total) = (0.0, 0.0);
+    for l in &grid.ln {
+        let m = (l - max).exp();
+        total += m;
+        if *l > at {
+            above += m;
+        } else if *l == at {
+            above += 0.5 * m;
+        }
+    }
+    if !(total > 0.0) {
+        return Err(CredibleError::NonFinite);
+    }
+    Ok(above / total)
+}
+
+/// The prior's bounding box (the intersection of the sensors' disc boxes, squared): its low
+/// corner and side, or `None` when the discs' boxes do not overlap.
+fn prior_box(lobs: &[Lob], r: f64) -> Option<(Point, f64)> {
+    let (mut lo, mut hi) = (
+        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+        Point::new(f64::INFINITY, f64::INFINITY),
+    );
+    for l in lobs {
+        lo = Point::new(lo.x.max(l.position.x - r), lo.y.max(l.position.y - r));
+        hi = Point::new(hi.x.min(l.position.x + r), hi.y.min(l.position.y + r));
+    }
+    if !(hi.x > lo.x && hi.y > lo.y) {
+        return None;
+    }
+    let side = (hi.x - lo.x).max(hi.y - lo.y);
+    let centre = (lo + hi) * 0.5;
+    Some((centre - Point::new(side, side) * 0.5, side))
 }
 
 /// The outline of a set of grid cells: rings of boundary edges, each cell counter-clockwise.
@@ -527,6 +654,28 @@ mod tests {
             credible_region(&model, &lobs, &CredibleOptions { level: 1.0, ..o }),
             Err(CredibleError::Level(_))
         ));
+        // Parameter draws: equal draws are the model itself; spread draws widen the region.
+        let same = predictive_credible_region(&[model, model], &lobs, &o).unwrap();
+        assert_eq!(same.cells, c.cells);
+        assert!((same.area_m2 - c.area_m2).abs() < 1e-9 * c.area_m2);
+        let wide = ErrorModel::wrapped_normal_uniform(0.0, 20.0, 0.1).unwrap();
+        let spread = predictive_credible_region(&[model, wide], &lobs, &o).unwrap();
+        assert!(
+            spread.area_m2 > c.area_m2,
+            "{} {}",
+            spread.area_m2,
+            c.area_m2
+        );
+        assert!(spread.contains_predictive(&[model, wide], &lobs, truth));
+        // The mass denser than a point: small at the truth, all of it far away.
+        let at_truth = posterior_mass_above(&[model], &lobs, &o, truth).unwrap();
+        assert!(at_truth < 0.95, "{at_truth}");
+        let far_mass = posterior_mass_above(&[model], &lobs, &o, Point::new(1200.0, 0.0)).unwrap();
+        assert!(far_mass > 0.95 && far_mass <= 1.0, "{far_mass}");
+        assert_eq!(
+            c.distance_to_outline_m(Point::new(5000.0, 0.0)) > 4000.0,
+            true
+        );
         let far = CredibleOptions {
             prior: Prior { max_range_m: 100.0 },
             ..o

@@ -88,7 +88,7 @@ fn leave_one_fix_out_coverage() {
     let grid = lob_io::credible::DEFAULT_GRID;
     // The figures of docs/confidence.md.
     // (The target is 17 of 19: the preferred model misses it.)
-    let preferred = leave_one_out(&r.errors, ModelChoice::Preferred, 2.0, 0.95, grid);
+    let preferred = leave_one_out(&r.errors, ModelChoice::Preferred, 2.0, 0.95, grid, 0);
     assert_eq!(preferred.credible.fixes, 19);
     assert_eq!(preferred.credible.holds, 16);
     assert_eq!(preferred.ellipse.holds, 16);
@@ -97,7 +97,7 @@ fn leave_one_fix_out_coverage() {
         (ErrorModelKind::WrappedNormalUniform, 16),
         (ErrorModelKind::WrappedNormalFixOffset, 17),
     ] {
-        let h = leave_one_out(&r.errors, ModelChoice::Kind(kind), 2.0, 0.95, grid);
+        let h = leave_one_out(&r.errors, ModelChoice::Kind(kind), 2.0, 0.95, grid, 0);
         assert_eq!(h.credible.holds, holds, "{kind:?}");
     }
 }

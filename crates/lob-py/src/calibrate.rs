@@ -21,7 +21,7 @@ use crate::errors::{guard, input_error};
 use crate::replay::log_error;
 
 /// The keys `options` may hold (the keywords of `lobcore.calibrate`).
-const KEYS: [&str; 12] = [
+const KEYS: [&str; 13] = [
     "emitter",
     "bearing_convention",
     "declination_deg",
@@ -31,6 +31,7 @@ const KEYS: [&str; 12] = [
     "max_range_m",
     "leave_one_out",
     "synthetic",
+    "parameter_draws",
     "level",
     "model",
     "columns",
@@ -120,6 +121,7 @@ fn options(d: &Bound<'_, PyDict>) -> PyResult<(CalibrateOptions, ReadOptions)> {
             .unwrap_or(false)
             .then_some(level),
         synthetic: synthetic.map(|n| n as usize),
+        parameter_draws: get(d, "parameter_draws")?.unwrap_or(defaults.parameter_draws),
         model,
         ..defaults
     };

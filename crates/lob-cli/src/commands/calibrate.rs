@@ -9,6 +9,7 @@ use lob_core::calibration::ErrorModelKind;
 use lob_io::calibration::holdout::ModelChoice;
 use lob_io::calibration::plot::{error_range_svg, histogram_svg};
 use lob_io::calibration::{calibrate, BootstrapOptions, CalibrateError, CalibrateOptions, Truth};
+use lob_io::credible::MAX_PARAMETER_DRAWS;
 use std::path::PathBuf;
 
 /// The error-model file `--out DIR` writes.
@@ -59,6 +60,11 @@ pub struct CalibrateArgs {
     /// `wrapped_normal_uniform_fix_offset`.
     #[arg(long, default_value = "preferred")]
     pub model: String,
+    /// The credible regions of --leave-one-out and --synthetic average the posterior over N
+    /// bootstrap refits of the model (a predictive region carrying the calibration's
+    /// parameter uncertainty); 0: the fitted model alone.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub parameter_draws: u32,
     /// Probability of the credible regions and ellipses of --leave-one-out and --synthetic.
     #[arg(long, default_value_t = 0.95)]
     pub level: f64,
@@ -92,6 +98,12 @@ fn options(a: &CalibrateArgs) -> Result<CalibrateOptions, CliError> {
             a.level
         )));
     }
+    if a.parameter_draws as usize > MAX_PARAMETER_DRAWS {
+        return Err(CliError::Usage(format!(
+            "--parameter-draws {}: at most {MAX_PARAMETER_DRAWS}",
+            a.parameter_draws
+        )));
+    }
     Ok(CalibrateOptions {
         truth,
         convention: a.bearing_convention,
@@ -105,6 +117,7 @@ fn options(a: &CalibrateArgs) -> Result<CalibrateOptions, CliError> {
         max_range_m: a.max_range_m,
         leave_one_out: a.leave_one_out.then_some(a.level),
         synthetic: a.synthetic.map(|n| n as usize),
+        parameter_draws: a.parameter_draws,
         model: match a.model.as_str() {
             "preferred" => ModelChoice::Preferred,
             name => ModelChoice::Kind(ErrorModelKind::from_name(name).ok_or_else(|| {

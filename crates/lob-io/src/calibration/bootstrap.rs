@@ -8,7 +8,8 @@
 //! order statistics). The resamples are drawn in order, then fitted on up to [`MAX_THREADS`]
 //! threads (the available parallelism): the intervals do not depend on the thread count.
 
-use super::fit::fit;
+use super::fit::{compare_models, fit};
+use super::holdout::ModelChoice;
 use lob_core::calibration::{CalibrationError, ErrorModel, ErrorModelKind};
 use lob_core::sim::SimRng;
 use serde::{Deserialize, Serialize};
@@ -80,35 +81,7 @@ pub fn bootstrap(
     epsilon_probability: f64,
     options: &BootstrapOptions,
 ) -> BootstrapSummary {
-    let mut rng = SimRng::new(options.seed, 0);
-    let n = errors_by_fix.len();
-    // The resamples are drawn in order from one RNG, then fitted on worker threads: the
-    // same seed gives the same fits, whatever the number of threads.
-    let draws: Vec<Vec<usize>> = (0..options.resamples)
-        .map(|_| {
-            (0..n)
-                .map(|_| ((rng.uniform() * n as f64) as usize).min(n.saturating_sub(1)))
-                .collect()
-        })
-        .collect();
-    let fit_one = |draw: &Vec<usize>| {
-        let sample: Vec<Vec<f64>> = draw.iter().map(|i| errors_by_fix[*i].clone()).collect();
-        fit(&sample, kind).ok().map(|f| f.model)
-    };
-    let threads = std::thread::available_parallelism()
-        .map_or(1, std::num::NonZeroUsize::get)
-        .clamp(1, MAX_THREADS);
-    let chunk = draws.len().div_ceil(threads).max(1);
-    let models: Vec<Option<ErrorModel>> = std::thread::scope(|scope| {
-        let workers: Vec<_> = draws
-            .chunks(chunk)
-            .map(|part| scope.spawn(move || part.iter().map(fit_one).collect::<Vec<_>>()))
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect()
-    });
+    let models = fit_resamples(errors_by_fix, ModelChoice::Kind(kind), options);
     let (mut bias, mut sigma, mut tail, mut offset, mut eps) =
         (vec![], vec![], vec![], vec![], vec![]);
     let mut unreachable = 0;
@@ -146,6 +119,63 @@ pub fn bootstrap(
         epsilon_probability,
         epsilon_unreachable: unreachable,
     }
+}
+
+/// The models refitted to `options.resamples` resamples of the fixes (the same resamples as
+/// [`bootstrap`] draws; the ones whose fit failed are left out): with
+/// [`ModelChoice::Preferred`], each resample's AIC choice among every kind (the model
+/// selection is part of what is resampled), else the given kind. Parameter draws for a
+/// predictive credible region.
+#[must_use]
+pub fn bootstrap_models(
+    errors_by_fix: &[Vec<f64>],
+    choice: ModelChoice,
+    options: &BootstrapOptions,
+) -> Vec<ErrorModel> {
+    fit_resamples(errors_by_fix, choice, options)
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// Each resample's refit (`None`: the fit failed), in resample order.
+fn fit_resamples(
+    errors_by_fix: &[Vec<f64>],
+    choice: ModelChoice,
+    options: &BootstrapOptions,
+) -> Vec<Option<ErrorModel>> {
+    let mut rng = SimRng::new(options.seed, 0);
+    let n = errors_by_fix.len();
+    // The resamples are drawn in order from one RNG, then fitted on worker threads: the
+    // same seed gives the same fits, whatever the number of threads.
+    let draws: Vec<Vec<usize>> = (0..options.resamples)
+        .map(|_| {
+            (0..n)
+                .map(|_| ((rng.uniform() * n as f64) as usize).min(n.saturating_sub(1)))
+                .collect()
+        })
+        .collect();
+    let fit_one = |draw: &Vec<usize>| {
+        let sample: Vec<Vec<f64>> = draw.iter().map(|i| errors_by_fix[*i].clone()).collect();
+        match choice {
+            ModelChoice::Kind(kind) => fit(&sample, kind).ok().map(|f| f.model),
+            ModelChoice::Preferred => compare_models(&sample).ok().map(|c| c.best().model),
+        }
+    };
+    let threads = std::thread::available_parallelism()
+        .map_or(1, std::num::NonZeroUsize::get)
+        .clamp(1, MAX_THREADS);
+    let chunk = draws.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = draws
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || part.iter().map(fit_one).collect::<Vec<_>>()))
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    })
 }
 
 /// Biases unwrapped around their circular median, so an interval across ±180° is contiguous.

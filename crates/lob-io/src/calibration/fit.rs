@@ -607,6 +607,44 @@ mod tests {
     }
 
     #[test]
+    fn accelerated_em_stops_at_a_fixed_point_of_em() {
+        let truth = ErrorModel::wrapped_normal_uniform_fix_offset(-3.0, 15.0, 0.05, 8.0).unwrap();
+        let mut rng = SimRng::new(7, 0);
+        let fixes: Vec<Vec<f64>> = (0..25)
+            .map(|_| {
+                let d = truth.fix_offset_sigma_deg * rng.gaussian();
+                (0..3)
+                    .map(|_| wrap_deg(truth.bias_deg + d + truth.sigma_deg * rng.gaussian()))
+                    .collect()
+            })
+            .collect();
+        for kind in ErrorModelKind::ALL {
+            let f = fit(&fixes, kind).unwrap();
+            let m = f.model;
+            let at = Params {
+                mu: m.bias_deg,
+                sigma: m.sigma_deg,
+                w: m.outlier_fraction,
+                tau: m.fix_offset_sigma_deg,
+            };
+            // Plain EM from the fit moves neither the likelihood nor the parameters.
+            let (ll, next) = em_step(&fixes, 75, kind, at, &mut Scratch::default());
+            let (ll_next, _) = em_step(&fixes, 75, kind, next, &mut Scratch::default());
+            assert!((ll - f.log_likelihood).abs() < 1e-9, "{kind:?}");
+            assert!(ll_next - ll < 1e-5, "{kind:?}: {ll} → {ll_next}");
+            assert!(
+                (next.sigma - at.sigma).abs() < 0.01,
+                "{kind:?} {at:?} {next:?}"
+            );
+            assert!((next.tau - at.tau).abs() < 0.02, "{kind:?} {at:?} {next:?}");
+            assert!(
+                wrap_deg(next.mu - at.mu).abs() < 0.01,
+                "{kind:?} {at:?} {next:?}"
+            );
+        }
+    }
+
+    #[test]
     fn deterministic_and_checked() {
         let e = [3.0, -4.0, 10.0, 1.0, 90.0];
         let e = [e.to_vec()];

@@ -10,10 +10,13 @@
 //! - [`synthetic_coverage`]: fixes with the geometry of real ones and errors drawn from a
 //!   model, located under that model.
 
+use super::bootstrap::{bootstrap_models, BootstrapOptions};
 use super::fit::{compare_models, fit, median};
 use super::model_file::Prior;
 use super::{fixes_of, BearingError};
-use crate::credible::{credible_region, CredibleOptions, CredibleRegion};
+use crate::credible::{
+    posterior_mass_above, predictive_credible_region, CredibleOptions, CredibleRegion,
+};
 use lob_core::angle::{Angle, Azimuth, HalfWidth};
 use lob_core::calibration::{wrap_deg, ErrorModel, ErrorModelKind};
 use lob_core::estimate::confidence::{fix_confidence, ConfidenceOptions, SigmaSource};
@@ -49,6 +52,14 @@ pub struct FixLocation {
     pub credible_area_m2: Option<f64>,
     /// Why there is no credible region.
     pub credible_error: Option<String>,
+    /// The posterior mass of the positions denser than the truth: the smallest level whose
+    /// credible region holds it (a region of level p holds it when this is at most p).
+    pub truth_mass: Option<f64>,
+    /// How far the truth lies outside the credible region (to its outline), m (`null` when
+    /// inside).
+    pub outside_by_m: Option<f64>,
+    /// The parameter draws the credible region averaged over (1: the fitted model alone).
+    pub parameter_draws: usize,
     /// Distance from the posterior mode to the truth, m.
     pub mode_miss_m: Option<f64>,
     /// Distance from the posterior mean to the truth, m.
@@ -145,16 +156,25 @@ fn fix_lobs(
 }
 
 /// Locate one fix (its bearings) under `model` with `prior`, at `level` (see the
-/// [module docs](self)); `grid` cells per side of the credible region's grid.
+/// [module docs](self)); `grid` cells per side of the credible region's grid. With
+/// parameter `draws` (e.g. bootstrap refits of the model), the credible region is the
+/// predictive one, the posterior averaged over them
+/// ([`predictive_credible_region`]); without, it is `model`'s.
 #[must_use]
 pub fn locate_fix(
     fix: &str,
     bearings: &[&BearingError],
     model: &ErrorModel,
+    draws: &[ErrorModel],
     prior: Prior,
     level: f64,
     grid: usize,
 ) -> FixLocation {
+    let region_models = if draws.is_empty() {
+        std::slice::from_ref(model)
+    } else {
+        draws
+    };
     let mut out = FixLocation {
         fix: fix.to_string(),
         bearings: bearings.len(),
@@ -162,6 +182,9 @@ pub fn locate_fix(
         credible_holds: None,
         credible_area_m2: None,
         credible_error: None,
+        truth_mass: None,
+        outside_by_m: None,
+        parameter_draws: region_models.len(),
         mode_miss_m: None,
         mean_miss_m: None,
         ellipse_holds: None,
@@ -177,10 +200,11 @@ pub fn locate_fix(
         return out;
     };
     let options = CredibleOptions { level, prior, grid };
-    match credible_region(model, &raw, &options) {
-        Ok(c) => record_credible(&mut out, &c, model, &raw, truth),
+    match predictive_credible_region(region_models, &raw, &options) {
+        Ok(c) => record_credible(&mut out, &c, region_models, &raw, truth),
         Err(e) => out.credible_error = Some(e.to_string()),
     }
+    out.truth_mass = posterior_mass_above(region_models, &raw, &options, truth).ok();
     let ellipse_options = ConfidenceOptions {
         level,
         sigma: SigmaSource::Given,
@@ -204,18 +228,23 @@ pub fn locate_fix(
 fn record_credible(
     out: &mut FixLocation,
     c: &CredibleRegion,
-    model: &ErrorModel,
+    models: &[ErrorModel],
     lobs: &[Lob],
     truth: Point,
 ) {
-    out.credible_holds = Some(c.contains(model, lobs, truth));
+    let holds = c.contains_predictive(models, lobs, truth);
+    out.credible_holds = Some(holds);
+    out.outside_by_m = (!holds).then(|| c.distance_to_outline_m(truth));
     out.credible_area_m2 = Some(c.area_m2);
     out.mode_miss_m = Some((Point::new(c.mode[0], c.mode[1]) - truth).norm());
     out.mean_miss_m = Some((Point::new(c.mean[0], c.mean[1]) - truth).norm());
 }
 
 /// Leave one fix out: each fix located under the model fitted to the others (`choice`), with
-/// the prior's max range `range_factor` × the training fixes' largest range.
+/// the prior's max range `range_factor` × the training fixes' largest range. With
+/// `parameter_draws` > 0 the held-out fix's credible region is the predictive one over
+/// that many bootstrap refits (over the training fixes, seeded by [`PARAMETER_DRAW_SEED`]) of the
+/// fold's model kind.
 #[must_use]
 pub fn leave_one_out(
     errors: &[BearingError],
@@ -223,6 +252,7 @@ pub fn leave_one_out(
     range_factor: f64,
     level: f64,
     grid: usize,
+    parameter_draws: u32,
 ) -> HoldoutReport {
     let fixes = fixes_of(errors);
     let mut located = Vec::with_capacity(fixes.len());
@@ -247,13 +277,40 @@ pub fn leave_one_out(
         let Ok(model) = model else {
             continue;
         };
+        let draws = parameter_draws_of(&e, choice, parameter_draws);
         let max_range = train.iter().map(|b| b.range_m).fold(0.0, f64::max);
         let prior = Prior {
             max_range_m: range_factor * max_range,
         };
-        located.push(locate_fix(name, &bearings, &model, prior, level, grid));
+        located.push(locate_fix(
+            name, &bearings, &model, &draws, prior, level, grid,
+        ));
     }
     HoldoutReport::of(level, located)
+}
+
+/// The seed of the parameter draws of a predictive credible region.
+pub const PARAMETER_DRAW_SEED: u64 = 20_260_916;
+
+/// `count` parameter draws: bootstrap refits over the fixes `errors_by_fix` (seeded by
+/// [`PARAMETER_DRAW_SEED`]) of the kind `choice` names, or with
+/// [`ModelChoice::Preferred`] each resample's AIC choice
+/// ([`bootstrap_models`]); none for `count` = 0.
+#[must_use]
+pub fn parameter_draws_of(
+    errors_by_fix: &[Vec<f64>],
+    choice: ModelChoice,
+    count: u32,
+) -> Vec<ErrorModel> {
+    if count == 0 {
+        return Vec::new();
+    }
+    let options = BootstrapOptions {
+        resamples: count,
+        seed: PARAMETER_DRAW_SEED,
+        ..BootstrapOptions::default()
+    };
+    bootstrap_models(errors_by_fix, choice, &options)
 }
 
 /// Draw the error of one bearing from `model` given its fix's offset `offset_deg`, degrees
@@ -283,11 +340,13 @@ pub fn draw_fix_offset_deg(model: &ErrorModel, rng: &mut SimRng) -> f64 {
 
 /// `count` synthetic fixes: fix i has the geometry (observers, emitter) of real fix
 /// i mod (number of fixes) and errors drawn from `model` (seeded; one offset per fix when the
-/// model has one); each is located under `model` with `prior`.
+/// model has one); each is located under `model` with `prior` (its credible region the
+/// predictive one over `draws` when there are any).
 #[must_use]
 pub fn synthetic_coverage(
     geometry: &[BearingError],
     model: &ErrorModel,
+    draws: &[ErrorModel],
     prior: Prior,
     count: usize,
     seed: u64,
@@ -320,6 +379,7 @@ pub fn synthetic_coverage(
             &format!("{name}#{i}"),
             &refs,
             model,
+            draws,
             prior,
             level,
             grid,

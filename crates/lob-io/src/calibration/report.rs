@@ -3,7 +3,9 @@
 
 use super::bootstrap::{bootstrap, BootstrapOptions, BootstrapSummary};
 use super::fit::{compare_models, median, FitError, ModelComparison, MIN_ERRORS};
-use super::holdout::{leave_one_out, synthetic_coverage, HoldoutReport, ModelChoice};
+use super::holdout::{
+    leave_one_out, parameter_draws_of, synthetic_coverage, HoldoutReport, ModelChoice,
+};
 use super::model_file::{ErrorModelFile, Prior, Provenance};
 use super::{bearing_errors, fixes_of, BearingError, CalibrationInputError, Truth};
 use crate::log::Log;
@@ -44,6 +46,10 @@ pub struct CalibrateOptions {
     pub model: ModelChoice,
     /// Cells per side of the credible region's grid.
     pub grid: usize,
+    /// The credible regions of the leave-one-out and synthetic checks average the posterior
+    /// over this many bootstrap refits of the model (a predictive region that carries the
+    /// calibration's parameter uncertainty); 0: the fitted model alone (default).
+    pub parameter_draws: u32,
 }
 
 impl Default for CalibrateOptions {
@@ -59,6 +65,7 @@ impl Default for CalibrateOptions {
             synthetic: None,
             model: ModelChoice::Preferred,
             grid: crate::credible::DEFAULT_GRID,
+            parameter_draws: 0,
         }
     }
 }
@@ -207,6 +214,13 @@ pub fn calibrate(
             options.bootstrap.level
         )));
     }
+    if options.parameter_draws as usize > crate::credible::MAX_PARAMETER_DRAWS {
+        return Err(CalibrateError::Option(format!(
+            "parameter draws must be at most {}, got {}",
+            crate::credible::MAX_PARAMETER_DRAWS,
+            options.parameter_draws
+        )));
+    }
     if let Some(r) = options.max_range_m {
         if !(r.is_finite() && r > 0.0) {
             return Err(CalibrateError::Option(format!(
@@ -265,12 +279,15 @@ pub fn calibrate(
             DEFAULT_RANGE_FACTOR,
             level,
             options.grid,
+            options.parameter_draws,
         )
     });
     let synthetic = options.synthetic.map(|count| {
+        let draws = parameter_draws_of(&by_fix, options.model, options.parameter_draws);
         let mut h = synthetic_coverage(
             &errors,
             &model,
+            &draws,
             model_file.prior,
             count,
             options.bootstrap.seed,
@@ -448,7 +465,7 @@ impl CalibrationReport {
     /// location's results.
     #[must_use]
     pub fn fixes_csv(&self) -> String {
-        let mut t = String::from("fix,bearings,median_error_deg,max_abs_error_deg,credible_holds,credible_area_m2,mode_miss_m,ellipse_holds,ellipse_semi_major_m,least_squares_miss_m\n");
+        let mut t = String::from("fix,bearings,median_error_deg,max_abs_error_deg,credible_holds,credible_area_m2,truth_mass,outside_by_m,mode_miss_m,ellipse_holds,ellipse_semi_major_m,least_squares_miss_m\n");
         let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.1}"));
         let optb = |v: Option<bool>| v.map_or(String::new(), |x| x.to_string());
         for (name, idx) in fixes_of(&self.errors) {
@@ -461,11 +478,14 @@ impl CalibrationReport {
                 .and_then(|h| h.fixes.iter().find(|f| f.fix == name));
             let _ = writeln!(
                 t,
-                "{},{},{med:.1},{max_abs:.1},{},{},{},{},{},{}",
+                "{},{},{med:.1},{max_abs:.1},{},{},{},{},{},{},{},{}",
                 csv_field(&name),
                 idx.len(),
                 optb(held.and_then(|h| h.credible_holds)),
                 opt(held.and_then(|h| h.credible_area_m2)),
+                held.and_then(|h| h.truth_mass)
+                    .map_or(String::new(), |x| format!("{x:.4}")),
+                opt(held.and_then(|h| h.outside_by_m)),
                 opt(held.and_then(|h| h.mode_miss_m)),
                 optb(held.and_then(|h| h.ellipse_holds)),
                 opt(held.and_then(|h| h.ellipse_semi_major_m)),

@@ -28,6 +28,7 @@ def calibrate(
     max_range_m: float | None = None,
     leave_one_out: bool = False,
     synthetic: int | None = None,
+    parameter_draws: int = 0,
     level: float = 0.95,
     model: Literal[
         "preferred",
@@ -47,7 +48,8 @@ def calibrate(
     likelihood and compared by AIC, ``bootstrap`` percentile intervals over
     fixes (seeded), ε(``probability``), the error-model file (``model_file()``) and, when
     asked, the leave-one-fix-out and ``synthetic`` coverage of the credible regions at
-    ``level``.
+    ``level`` (with ``parameter_draws`` > 0, predictive regions averaged over that many
+    bootstrap refits of the model).
 
     Raises :class:`InputError` for an option out of range or unusable truth and
     :class:`LogFileError` for a log that cannot be read.
@@ -62,6 +64,7 @@ def calibrate(
         "max_range_m": max_range_m,
         "leave_one_out": leave_one_out,
         "synthetic": synthetic,
+        "parameter_draws": parameter_draws,
         "level": level,
         "model": model,
         "columns": dict(columns) if columns is not None else None,
