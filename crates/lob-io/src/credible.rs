@@ -672,10 +672,7 @@ mod tests {
         assert!(at_truth < 0.95, "{at_truth}");
         let far_mass = posterior_mass_above(&[model], &lobs, &o, Point::new(1200.0, 0.0)).unwrap();
         assert!(far_mass > 0.95 && far_mass <= 1.0, "{far_mass}");
-        assert_eq!(
-            c.distance_to_outline_m(Point::new(5000.0, 0.0)) > 4000.0,
-            true
-        );
+        assert!(c.distance_to_outline_m(Point::new(5000.0, 0.0)) > 4000.0);
         let far = CredibleOptions {
             prior: Prior { max_range_m: 100.0 },
             ..o

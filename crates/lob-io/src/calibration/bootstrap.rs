@@ -5,17 +5,14 @@
 //! fixes as there are, with replacement (PCG32 through [`SimRng`], so a seed gives the same
 //! intervals everywhere), refits the model of the chosen kind and records its parameters and
 //! ε(p). The interval is the percentile interval at `level` (linear interpolation between
-//! order statistics). The resamples are drawn in order, then fitted on up to [`MAX_THREADS`]
-//! threads (the available parallelism): the intervals do not depend on the thread count.
+//! order statistics). The resamples are drawn in order, then fitted on worker
+//! threads (the available parallelism, [`super::MAX_THREADS`]): the intervals do not depend on the thread count.
 
 use super::fit::{compare_models, fit};
 use super::holdout::ModelChoice;
 use lob_core::calibration::{CalibrationError, ErrorModel, ErrorModelKind};
 use lob_core::sim::SimRng;
 use serde::{Deserialize, Serialize};
-
-/// The most worker threads a bootstrap fits its resamples on.
-pub const MAX_THREADS: usize = 8;
 
 /// How the bootstrap runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -162,20 +159,7 @@ fn fit_resamples(
             ModelChoice::Preferred => compare_models(&sample).ok().map(|c| c.best().model),
         }
     };
-    let threads = std::thread::available_parallelism()
-        .map_or(1, std::num::NonZeroUsize::get)
-        .clamp(1, MAX_THREADS);
-    let chunk = draws.len().div_ceil(threads).max(1);
-    std::thread::scope(|scope| {
-        let workers: Vec<_> = draws
-            .chunks(chunk)
-            .map(|part| scope.spawn(move || part.iter().map(fit_one).collect::<Vec<_>>()))
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect()
-    })
+    super::map_on_threads(&draws, fit_one)
 }
 
 /// Biases unwrapped around their circular median, so an interval across ±180° is contiguous.

@@ -155,8 +155,8 @@ fn fix_lobs(
     Some((lobs, truth))
 }
 
-/// Locate one fix (its bearings) under `model` with `prior`, at `level` (see the
-/// [module docs](self)); `grid` cells per side of the credible region's grid. With
+/// Locate one fix (its bearings) under `model`, the credible region at `options` (its
+/// level, prior and grid; see the [module docs](self)). With
 /// parameter `draws` (e.g. bootstrap refits of the model), the credible region is the
 /// predictive one, the posterior averaged over them
 /// ([`predictive_credible_region`]); without, it is `model`'s.
@@ -166,10 +166,9 @@ pub fn locate_fix(
     bearings: &[&BearingError],
     model: &ErrorModel,
     draws: &[ErrorModel],
-    prior: Prior,
-    level: f64,
-    grid: usize,
+    options: &CredibleOptions,
 ) -> FixLocation {
+    let level = options.level;
     let region_models = if draws.is_empty() {
         std::slice::from_ref(model)
     } else {
@@ -199,12 +198,11 @@ pub fn locate_fix(
         out.credible_error = Some("invalid positions".to_string());
         return out;
     };
-    let options = CredibleOptions { level, prior, grid };
-    match predictive_credible_region(region_models, &raw, &options) {
+    match predictive_credible_region(region_models, &raw, options) {
         Ok(c) => record_credible(&mut out, &c, region_models, &raw, truth),
         Err(e) => out.credible_error = Some(e.to_string()),
     }
-    out.truth_mass = posterior_mass_above(region_models, &raw, &options, truth).ok();
+    out.truth_mass = posterior_mass_above(region_models, &raw, options, truth).ok();
     let ellipse_options = ConfidenceOptions {
         level,
         sigma: SigmaSource::Given,
@@ -255,8 +253,9 @@ pub fn leave_one_out(
     parameter_draws: u32,
 ) -> HoldoutReport {
     let fixes = fixes_of(errors);
-    let mut located = Vec::with_capacity(fixes.len());
-    for (held, (name, idx)) in fixes.iter().enumerate() {
+    let folds: Vec<usize> = (0..fixes.len()).collect();
+    let located = super::map_on_threads(&folds, |&held| {
+        let (name, idx) = &fixes[held];
         let train: Vec<&BearingError> = fixes
             .iter()
             .enumerate()
@@ -274,19 +273,16 @@ pub fn leave_one_out(
             ModelChoice::Kind(k) => fit(&e, k).map(|f| f.model),
         };
         let bearings: Vec<&BearingError> = idx.iter().map(|i| &errors[*i]).collect();
-        let Ok(model) = model else {
-            continue;
-        };
+        let model = model.ok()?;
         let draws = parameter_draws_of(&e, choice, parameter_draws);
         let max_range = train.iter().map(|b| b.range_m).fold(0.0, f64::max);
         let prior = Prior {
             max_range_m: range_factor * max_range,
         };
-        located.push(locate_fix(
-            name, &bearings, &model, &draws, prior, level, grid,
-        ));
-    }
-    HoldoutReport::of(level, located)
+        let options = CredibleOptions { level, prior, grid };
+        Some(locate_fix(name, &bearings, &model, &draws, &options))
+    });
+    HoldoutReport::of(level, located.into_iter().flatten().collect())
 }
 
 /// The seed of the parameter draws of a predictive credible region.
@@ -340,50 +336,46 @@ pub fn draw_fix_offset_deg(model: &ErrorModel, rng: &mut SimRng) -> f64 {
 
 /// `count` synthetic fixes: fix i has the geometry (observers, emitter) of real fix
 /// i mod (number of fixes) and errors drawn from `model` (seeded; one offset per fix when the
-/// model has one); each is located under `model` with `prior` (its credible region the
+/// model has one); each is located under `model` with the credible region at `options` (the
 /// predictive one over `draws` when there are any).
 #[must_use]
 pub fn synthetic_coverage(
     geometry: &[BearingError],
     model: &ErrorModel,
     draws: &[ErrorModel],
-    prior: Prior,
+    options: &CredibleOptions,
     count: usize,
     seed: u64,
-    level: f64,
-    grid: usize,
 ) -> HoldoutReport {
+    let level = options.level;
     let fixes = fixes_of(geometry);
     let mut rng = SimRng::new(seed, 1);
-    let mut located = Vec::with_capacity(count);
     if fixes.is_empty() {
-        return HoldoutReport::of(level, located);
+        return HoldoutReport::of(level, Vec::new());
     }
-    for i in 0..count {
-        let (name, idx) = &fixes[i % fixes.len()];
-        let offset = draw_fix_offset_deg(model, &mut rng);
-        let drawn: Vec<BearingError> = idx
-            .iter()
-            .map(|k| {
-                let b = &geometry[*k];
-                let e = draw_error_deg(model, offset, &mut rng);
-                BearingError {
-                    measured_azimuth_deg: (b.true_azimuth_deg + e).rem_euclid(360.0),
-                    error_deg: e,
-                    ..b.clone()
-                }
-            })
-            .collect();
-        let refs: Vec<&BearingError> = drawn.iter().collect();
-        located.push(locate_fix(
-            &format!("{name}#{i}"),
-            &refs,
-            model,
-            draws,
-            prior,
-            level,
-            grid,
-        ));
-    }
+    // The errors are drawn in order from one RNG, then the fixes located on worker threads.
+    let drawn: Vec<(String, Vec<BearingError>)> = (0..count)
+        .map(|i| {
+            let (name, idx) = &fixes[i % fixes.len()];
+            let offset = draw_fix_offset_deg(model, &mut rng);
+            let bearings = idx
+                .iter()
+                .map(|k| {
+                    let b = &geometry[*k];
+                    let e = draw_error_deg(model, offset, &mut rng);
+                    BearingError {
+                        measured_azimuth_deg: (b.true_azimuth_deg + e).rem_euclid(360.0),
+                        error_deg: e,
+                        ..b.clone()
+                    }
+                })
+                .collect();
+            (format!("{name}#{i}"), bearings)
+        })
+        .collect();
+    let located = super::map_on_threads(&drawn, |(name, bearings)| {
+        let refs: Vec<&BearingError> = bearings.iter().collect();
+        locate_fix(name, &refs, model, draws, options)
+    });
     HoldoutReport::of(level, located)
 }

@@ -123,6 +123,30 @@ pub enum CalibrationInputError {
     },
 }
 
+/// The most worker threads a calibration runs its independent fits and held-out fixes on.
+pub const MAX_THREADS: usize = 8;
+
+/// `f` of every item, in order, computed on up to [`MAX_THREADS`] scoped threads (the
+/// available parallelism), each taking a contiguous share: the result does not depend on the
+/// number of threads. A panic in `f` is passed on.
+pub(crate) fn map_on_threads<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, std::num::NonZeroUsize::get)
+        .clamp(1, MAX_THREADS);
+    let chunk = items.len().div_ceil(threads).max(1);
+    let f = &f;
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = items
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<R>>()))
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    })
+}
+
 /// Two rows of a fix name "the same" emitter when their truths are closer than this, m.
 pub const SAME_EMITTER_M: f64 = 1.0;
 

@@ -284,15 +284,18 @@ pub fn calibrate(
     });
     let synthetic = options.synthetic.map(|count| {
         let draws = parameter_draws_of(&by_fix, options.model, options.parameter_draws);
+        let credible = crate::credible::CredibleOptions {
+            level: options.leave_one_out.unwrap_or(0.95),
+            prior: model_file.prior,
+            grid: options.grid,
+        };
         let mut h = synthetic_coverage(
             &errors,
             &model,
             &draws,
-            model_file.prior,
+            &credible,
             count,
             options.bootstrap.seed,
-            options.leave_one_out.unwrap_or(0.95),
-            options.grid,
         );
         h.fixes.clear();
         h
