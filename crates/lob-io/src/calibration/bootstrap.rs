@@ -5,10 +5,12 @@
 //! fixes as there are, with replacement (PCG32 through [`SimRng`], so a seed gives the same
 //! intervals everywhere), refits the model of the chosen kind and records its parameters and
 //! ε(p). The interval is the percentile interval at `level` (linear interpolation between
-//! order statistics).
+//! order statistics). The resamples are drawn in order, then fitted on worker
+//! threads (the available parallelism, [`super::MAX_THREADS`]): the intervals do not depend on the thread count.
 
-use super::fit::fit;
-use lob_core::calibration::{CalibrationError, ErrorModelKind};
+use super::fit::{compare_models, fit};
+use super::holdout::ModelChoice;
+use lob_core::calibration::{CalibrationError, ErrorModel, ErrorModelKind};
 use lob_core::sim::SimRng;
 use serde::{Deserialize, Serialize};
 
@@ -76,26 +78,16 @@ pub fn bootstrap(
     epsilon_probability: f64,
     options: &BootstrapOptions,
 ) -> BootstrapSummary {
-    let mut rng = SimRng::new(options.seed, 0);
-    let n = errors_by_fix.len();
+    let models = fit_resamples(errors_by_fix, ModelChoice::Kind(kind), options);
     let (mut bias, mut sigma, mut tail, mut offset, mut eps) =
         (vec![], vec![], vec![], vec![], vec![]);
     let mut unreachable = 0;
-    let mut sample: Vec<Vec<f64>> = Vec::with_capacity(n);
-    for _ in 0..options.resamples {
-        sample.clear();
-        for _ in 0..n {
-            let i = ((rng.uniform() * n as f64) as usize).min(n.saturating_sub(1));
-            sample.push(errors_by_fix[i].clone());
-        }
-        let Ok(f) = fit(&sample, kind) else {
-            continue;
-        };
-        bias.push(f.model.bias_deg);
-        sigma.push(f.model.sigma_deg);
-        tail.push(f.model.outlier_fraction);
-        offset.push(f.model.fix_offset_sigma_deg);
-        match f.model.epsilon_deg(epsilon_probability) {
+    for m in models.into_iter().flatten() {
+        bias.push(m.bias_deg);
+        sigma.push(m.sigma_deg);
+        tail.push(m.outlier_fraction);
+        offset.push(m.fix_offset_sigma_deg);
+        match m.epsilon_deg(epsilon_probability) {
             Ok(e) => eps.push(e),
             Err(CalibrationError::Unreachable { .. }) => {
                 unreachable += 1;
@@ -124,6 +116,50 @@ pub fn bootstrap(
         epsilon_probability,
         epsilon_unreachable: unreachable,
     }
+}
+
+/// The models refitted to `options.resamples` resamples of the fixes (the same resamples as
+/// [`bootstrap`] draws; the ones whose fit failed are left out): with
+/// [`ModelChoice::Preferred`], each resample's AIC choice among every kind (the model
+/// selection is part of what is resampled), else the given kind. Parameter draws for a
+/// predictive credible region.
+#[must_use]
+pub fn bootstrap_models(
+    errors_by_fix: &[Vec<f64>],
+    choice: ModelChoice,
+    options: &BootstrapOptions,
+) -> Vec<ErrorModel> {
+    fit_resamples(errors_by_fix, choice, options)
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// Each resample's refit (`None`: the fit failed), in resample order.
+fn fit_resamples(
+    errors_by_fix: &[Vec<f64>],
+    choice: ModelChoice,
+    options: &BootstrapOptions,
+) -> Vec<Option<ErrorModel>> {
+    let mut rng = SimRng::new(options.seed, 0);
+    let n = errors_by_fix.len();
+    // The resamples are drawn in order from one RNG, then fitted on worker threads: the
+    // same seed gives the same fits, whatever the number of threads.
+    let draws: Vec<Vec<usize>> = (0..options.resamples)
+        .map(|_| {
+            (0..n)
+                .map(|_| ((rng.uniform() * n as f64) as usize).min(n.saturating_sub(1)))
+                .collect()
+        })
+        .collect();
+    let fit_one = |draw: &Vec<usize>| {
+        let sample: Vec<Vec<f64>> = draw.iter().map(|i| errors_by_fix[*i].clone()).collect();
+        match choice {
+            ModelChoice::Kind(kind) => fit(&sample, kind).ok().map(|f| f.model),
+            ModelChoice::Preferred => compare_models(&sample).ok().map(|c| c.best().model),
+        }
+    };
+    super::map_on_threads(&draws, fit_one)
 }
 
 /// Biases unwrapped around their circular median, so an interval across ±180° is contiguous.

@@ -10,10 +10,13 @@
 //! - [`synthetic_coverage`]: fixes with the geometry of real ones and errors drawn from a
 //!   model, located under that model.
 
+use super::bootstrap::{bootstrap_models, BootstrapOptions};
 use super::fit::{compare_models, fit, median};
 use super::model_file::Prior;
 use super::{fixes_of, BearingError};
-use crate::credible::{credible_region, CredibleOptions, CredibleRegion};
+use crate::credible::{
+    posterior_mass_above, predictive_credible_region, CredibleOptions, CredibleRegion,
+};
 use lob_core::angle::{Angle, Azimuth, HalfWidth};
 use lob_core::calibration::{wrap_deg, ErrorModel, ErrorModelKind};
 use lob_core::estimate::confidence::{fix_confidence, ConfidenceOptions, SigmaSource};
@@ -49,6 +52,14 @@ pub struct FixLocation {
     pub credible_area_m2: Option<f64>,
     /// Why there is no credible region.
     pub credible_error: Option<String>,
+    /// The posterior mass of the positions denser than the truth: the smallest level whose
+    /// credible region holds it (a region of level p holds it when this is at most p).
+    pub truth_mass: Option<f64>,
+    /// How far the truth lies outside the credible region (to its outline), m (`null` when
+    /// inside).
+    pub outside_by_m: Option<f64>,
+    /// The parameter draws the credible region averaged over (1: the fitted model alone).
+    pub parameter_draws: usize,
     /// Distance from the posterior mode to the truth, m.
     pub mode_miss_m: Option<f64>,
     /// Distance from the posterior mean to the truth, m.
@@ -144,17 +155,25 @@ fn fix_lobs(
     Some((lobs, truth))
 }
 
-/// Locate one fix (its bearings) under `model` with `prior`, at `level` (see the
-/// [module docs](self)); `grid` cells per side of the credible region's grid.
+/// Locate one fix (its bearings) under `model`, the credible region at `options` (its
+/// level, prior and grid; see the [module docs](self)). With
+/// parameter `draws` (e.g. bootstrap refits of the model), the credible region is the
+/// predictive one, the posterior averaged over them
+/// ([`predictive_credible_region`]); without, it is `model`'s.
 #[must_use]
 pub fn locate_fix(
     fix: &str,
     bearings: &[&BearingError],
     model: &ErrorModel,
-    prior: Prior,
-    level: f64,
-    grid: usize,
+    draws: &[ErrorModel],
+    options: &CredibleOptions,
 ) -> FixLocation {
+    let level = options.level;
+    let region_models = if draws.is_empty() {
+        std::slice::from_ref(model)
+    } else {
+        draws
+    };
     let mut out = FixLocation {
         fix: fix.to_string(),
         bearings: bearings.len(),
@@ -162,6 +181,9 @@ pub fn locate_fix(
         credible_holds: None,
         credible_area_m2: None,
         credible_error: None,
+        truth_mass: None,
+        outside_by_m: None,
+        parameter_draws: region_models.len(),
         mode_miss_m: None,
         mean_miss_m: None,
         ellipse_holds: None,
@@ -176,11 +198,11 @@ pub fn locate_fix(
         out.credible_error = Some("invalid positions".to_string());
         return out;
     };
-    let options = CredibleOptions { level, prior, grid };
-    match credible_region(model, &raw, &options) {
-        Ok(c) => record_credible(&mut out, &c, model, &raw, truth),
+    match predictive_credible_region(region_models, &raw, options) {
+        Ok(c) => record_credible(&mut out, &c, region_models, &raw, truth),
         Err(e) => out.credible_error = Some(e.to_string()),
     }
+    out.truth_mass = posterior_mass_above(region_models, &raw, options, truth).ok();
     let ellipse_options = ConfidenceOptions {
         level,
         sigma: SigmaSource::Given,
@@ -204,18 +226,23 @@ pub fn locate_fix(
 fn record_credible(
     out: &mut FixLocation,
     c: &CredibleRegion,
-    model: &ErrorModel,
+    models: &[ErrorModel],
     lobs: &[Lob],
     truth: Point,
 ) {
-    out.credible_holds = Some(c.contains(model, lobs, truth));
+    let holds = c.contains_predictive(models, lobs, truth);
+    out.credible_holds = Some(holds);
+    out.outside_by_m = (!holds).then(|| c.distance_to_outline_m(truth));
     out.credible_area_m2 = Some(c.area_m2);
     out.mode_miss_m = Some((Point::new(c.mode[0], c.mode[1]) - truth).norm());
     out.mean_miss_m = Some((Point::new(c.mean[0], c.mean[1]) - truth).norm());
 }
 
 /// Leave one fix out: each fix located under the model fitted to the others (`choice`), with
-/// the prior's max range `range_factor` × the training fixes' largest range.
+/// the prior's max range `range_factor` × the training fixes' largest range. With
+/// `parameter_draws` > 0 the held-out fix's credible region is the predictive one over
+/// that many bootstrap refits (over the training fixes, seeded by [`PARAMETER_DRAW_SEED`]) of the
+/// fold's model kind.
 #[must_use]
 pub fn leave_one_out(
     errors: &[BearingError],
@@ -223,10 +250,12 @@ pub fn leave_one_out(
     range_factor: f64,
     level: f64,
     grid: usize,
+    parameter_draws: u32,
 ) -> HoldoutReport {
     let fixes = fixes_of(errors);
-    let mut located = Vec::with_capacity(fixes.len());
-    for (held, (name, idx)) in fixes.iter().enumerate() {
+    let folds: Vec<usize> = (0..fixes.len()).collect();
+    let located = super::map_on_threads(&folds, |&held| {
+        let (name, idx) = &fixes[held];
         let train: Vec<&BearingError> = fixes
             .iter()
             .enumerate()
@@ -244,16 +273,40 @@ pub fn leave_one_out(
             ModelChoice::Kind(k) => fit(&e, k).map(|f| f.model),
         };
         let bearings: Vec<&BearingError> = idx.iter().map(|i| &errors[*i]).collect();
-        let Ok(model) = model else {
-            continue;
-        };
+        let model = model.ok()?;
+        let draws = parameter_draws_of(&e, choice, parameter_draws);
         let max_range = train.iter().map(|b| b.range_m).fold(0.0, f64::max);
         let prior = Prior {
             max_range_m: range_factor * max_range,
         };
-        located.push(locate_fix(name, &bearings, &model, prior, level, grid));
+        let options = CredibleOptions { level, prior, grid };
+        Some(locate_fix(name, &bearings, &model, &draws, &options))
+    });
+    HoldoutReport::of(level, located.into_iter().flatten().collect())
+}
+
+/// The seed of the parameter draws of a predictive credible region.
+pub const PARAMETER_DRAW_SEED: u64 = 20_260_916;
+
+/// `count` parameter draws: bootstrap refits over the fixes `errors_by_fix` (seeded by
+/// [`PARAMETER_DRAW_SEED`]) of the kind `choice` names, or with
+/// [`ModelChoice::Preferred`] each resample's AIC choice
+/// ([`bootstrap_models`]); none for `count` = 0.
+#[must_use]
+pub fn parameter_draws_of(
+    errors_by_fix: &[Vec<f64>],
+    choice: ModelChoice,
+    count: u32,
+) -> Vec<ErrorModel> {
+    if count == 0 {
+        return Vec::new();
     }
-    HoldoutReport::of(level, located)
+    let options = BootstrapOptions {
+        resamples: count,
+        seed: PARAMETER_DRAW_SEED,
+        ..BootstrapOptions::default()
+    };
+    bootstrap_models(errors_by_fix, choice, &options)
 }
 
 /// Draw the error of one bearing from `model` given its fix's offset `offset_deg`, degrees
@@ -283,47 +336,46 @@ pub fn draw_fix_offset_deg(model: &ErrorModel, rng: &mut SimRng) -> f64 {
 
 /// `count` synthetic fixes: fix i has the geometry (observers, emitter) of real fix
 /// i mod (number of fixes) and errors drawn from `model` (seeded; one offset per fix when the
-/// model has one); each is located under `model` with `prior`.
+/// model has one); each is located under `model` with the credible region at `options` (the
+/// predictive one over `draws` when there are any).
 #[must_use]
 pub fn synthetic_coverage(
     geometry: &[BearingError],
     model: &ErrorModel,
-    prior: Prior,
+    draws: &[ErrorModel],
+    options: &CredibleOptions,
     count: usize,
     seed: u64,
-    level: f64,
-    grid: usize,
 ) -> HoldoutReport {
+    let level = options.level;
     let fixes = fixes_of(geometry);
     let mut rng = SimRng::new(seed, 1);
-    let mut located = Vec::with_capacity(count);
     if fixes.is_empty() {
-        return HoldoutReport::of(level, located);
+        return HoldoutReport::of(level, Vec::new());
     }
-    for i in 0..count {
-        let (name, idx) = &fixes[i % fixes.len()];
-        let offset = draw_fix_offset_deg(model, &mut rng);
-        let drawn: Vec<BearingError> = idx
-            .iter()
-            .map(|k| {
-                let b = &geometry[*k];
-                let e = draw_error_deg(model, offset, &mut rng);
-                BearingError {
-                    measured_azimuth_deg: (b.true_azimuth_deg + e).rem_euclid(360.0),
-                    error_deg: e,
-                    ..b.clone()
-                }
-            })
-            .collect();
-        let refs: Vec<&BearingError> = drawn.iter().collect();
-        located.push(locate_fix(
-            &format!("{name}#{i}"),
-            &refs,
-            model,
-            prior,
-            level,
-            grid,
-        ));
-    }
+    // The errors are drawn in order from one RNG, then the fixes located on worker threads.
+    let drawn: Vec<(String, Vec<BearingError>)> = (0..count)
+        .map(|i| {
+            let (name, idx) = &fixes[i % fixes.len()];
+            let offset = draw_fix_offset_deg(model, &mut rng);
+            let bearings = idx
+                .iter()
+                .map(|k| {
+                    let b = &geometry[*k];
+                    let e = draw_error_deg(model, offset, &mut rng);
+                    BearingError {
+                        measured_azimuth_deg: (b.true_azimuth_deg + e).rem_euclid(360.0),
+                        error_deg: e,
+                        ..b.clone()
+                    }
+                })
+                .collect();
+            (format!("{name}#{i}"), bearings)
+        })
+        .collect();
+    let located = super::map_on_threads(&drawn, |(name, bearings)| {
+        let refs: Vec<&BearingError> = bearings.iter().collect();
+        locate_fix(name, &refs, model, draws, options)
+    });
     HoldoutReport::of(level, located)
 }
