@@ -10,7 +10,7 @@ use super::cost::{primary_cost, secondary_cost, tie_compare, Score, TargetView};
 use super::lookahead::{Budget, MAX_HORIZON};
 use super::multi::{nearest, MultiTargetStrategy};
 use super::predicted_region::StepConstants;
-use super::standoff::stand_off_turn;
+use super::standoff::StandOffOrbit;
 use super::zones::Zones;
 use super::{Guidance, PlanError, PlannerSettings};
 
@@ -403,9 +403,10 @@ impl Planner {
             }
             _ => (pass_by_m, pass_by_m),
         };
-        let wanted = stand_off_turn(&self.kinematics, state, aim, radius, hard);
+        let orbit = StandOffOrbit::around(aim, radius, hard, zones);
+        let wanted = orbit.turn(&self.kinematics, state);
         let mut evaluated = 1u32;
-        let safe = |t: f64| self.is_safe_stand_off(state, t, zones, aim, radius, hard);
+        let safe = |t: f64| self.is_safe_stand_off(state, t, zones, &orbit);
         let mut turn = safe(wanted).then_some(wanted);
         if turn.is_none() {
             let mut best: Option<(f64, f64)> = None;
@@ -433,15 +434,13 @@ impl Planner {
 
     /// Is the stand-off turn `turn` safe: its flown step clear of every zone, with an
     /// escape afterwards — a full-rate half circle either way ([`Planner::is_safe`]) or
-    /// half an orbit more of the same guidance around `aim`?
+    /// half an orbit more of the same guidance (`orbit`)?
     fn is_safe_stand_off(
         &self,
         state: &AgentState,
         turn: f64,
         zones: &Zones<'_>,
-        aim: Point,
-        radius: f64,
-        hard: f64,
+        orbit: &StandOffOrbit<'_>,
     ) -> bool {
         if zones.is_empty() {
             return true;
@@ -455,7 +454,7 @@ impl Planner {
         }
         let mut s = next;
         for _ in 0..escape_steps(self.kinematics.max_turn_per_step_rad()) {
-            let t = stand_off_turn(&self.kinematics, &s, aim, radius, hard);
+            let t = orbit.turn(&self.kinematics, &s);
             if zones.clearance_m(&self.kinematics.flown_step(&s, t)) <= SAFETY_MARGIN_M {
                 return false;
             }

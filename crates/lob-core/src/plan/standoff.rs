@@ -21,6 +21,8 @@ use crate::frame::Point;
 use crate::kinematics::{AgentState, Kinematics, Motion};
 use crate::math;
 
+use super::zones::Zones;
+
 /// The chord direction (radians, math convention) from `position` that is tangent to the
 /// circle of `radius_m` around `center`, on the side nearer `heading_rad`. Inside the
 /// circle (or on it) it points along the circle and outward, away from the centre.
@@ -192,6 +194,313 @@ pub fn stand_off_turn(
             outside
         }
     }
+}
+
+/// The orbit stand-off guidance flies ([`stand_off_turn`], [`region_stand_off_turn`]).
+#[derive(Debug, Clone, Copy)]
+pub enum StandOffOrbit<'a> {
+    /// Around a point: the circle of `radius_m` about `center`, never closer than
+    /// `hard_radius_m` ([`stand_off_turn`]).
+    Circle {
+        /// The aim point, metres.
+        center: Point,
+        /// The guidance circle's radius, metres.
+        radius_m: f64,
+        /// The radius the guidance never enters, metres (≤ `radius_m`).
+        hard_radius_m: f64,
+    },
+    /// Around a convex keep-out set K: the boundary of K grown by `radius_m`
+    /// ([`region_stand_off_turn`]; SPEC §5 item 6a).
+    Region {
+        /// K's vertices, in order (convex).
+        keep_out: &'a [Point],
+        /// The guidance distance from K, metres.
+        radius_m: f64,
+        /// The distance from K the guidance never comes within, metres (≤ `radius_m`).
+        hard_radius_m: f64,
+    },
+}
+
+impl<'a> StandOffOrbit<'a> {
+    /// The orbit around `aim`: the circle of `radius_m` (never within `hard_radius_m`),
+    /// or, when `zones` hold keep-out sets ([`super::KeepOut::Region`]), the boundary of
+    /// the one nearest `aim` grown by `hard_radius_m` less the keep-out radius plus
+    /// the keep-out radius — K shrinks as LOBs are added once it is bounded, so the orbit
+    /// needs no soft margin beyond the hard one.
+    #[must_use]
+    pub fn around(aim: Point, radius_m: f64, hard_radius_m: f64, zones: &Zones<'a>) -> Self {
+        let nearest = zones
+            .keep_out_regions
+            .iter()
+            .map(|k| (polygon_distance_m(aim, k.vertices()), k.vertices()))
+            .filter(|(_, v)| v.len() >= 3)
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        match nearest {
+            Some((_, keep_out)) if zones.keep_out_radius_m.is_some() => StandOffOrbit::Region {
+                keep_out,
+                radius_m: hard_radius_m,
+                hard_radius_m,
+            },
+            _ => StandOffOrbit::Circle {
+                center: aim,
+                radius_m,
+                hard_radius_m,
+            },
+        }
+    }
+
+    /// The heading change that flies the next step of this orbit from `state` (clamped to
+    /// ±ω_maxΔt). An arc-motion region orbit flies the circle about K's vertex mean that
+    /// contains K grown by the radius.
+    #[must_use]
+    pub fn turn(&self, kinematics: &Kinematics, state: &AgentState) -> f64 {
+        match *self {
+            StandOffOrbit::Circle {
+                center,
+                radius_m,
+                hard_radius_m,
+            } => stand_off_turn(kinematics, state, center, radius_m, hard_radius_m),
+            StandOffOrbit::Region {
+                keep_out,
+                radius_m,
+                hard_radius_m,
+            } => region_stand_off_turn(kinematics, state, keep_out, radius_m, hard_radius_m),
+        }
+    }
+}
+
+/// The heading change that flies the next step around the boundary of the convex set K
+/// (`keep_out`) grown by `radius_m`, never within `hard_radius_m` of K where the
+/// guidance can help it (clamped to ±ω_maxΔt).
+///
+/// K ⊕ r is the convex hull of the circles of radius r about K's vertices, so its tangent
+/// from the vehicle is the outermost of those circles' tangents. Chord motion flies the
+/// chord of [`region_orbit_direction_rad`] (over the ground, with the wind correction,
+/// when a wind is known); arc motion flies [`stand_off_turn`] around the vertex mean with
+/// the radius grown by K's extent from it (a circle that contains K ⊕ r).
+#[must_use]
+pub fn region_stand_off_turn(
+    kinematics: &Kinematics,
+    state: &AgentState,
+    keep_out: &[Point],
+    radius_m: f64,
+    hard_radius_m: f64,
+) -> f64 {
+    let psi = state.heading.rad();
+    match kinematics.motion() {
+        Motion::Chord if wind_is_known(kinematics) => {
+            let (v, w) = (kinematics.speed_mps(), kinematics.wind_mps());
+            let (s, c) = math::sin_cos(psi);
+            let track = Point::new(c, s) * v + w;
+            let course = math::atan2(track.y, track.x);
+            let (_, ground) = super::wind::heading_for_course(course, v, w);
+            let step = ground.max(0.0) * kinematics.dt_s();
+            let chord = region_orbit_direction_rad(
+                state.position,
+                course,
+                keep_out,
+                radius_m,
+                hard_radius_m,
+                step,
+            );
+            let (heading, _) = super::wind::heading_for_course(chord, v, w);
+            kinematics.clamp_turn(wrap(heading - psi))
+        }
+        Motion::Chord => {
+            let step = kinematics.step_length_m();
+            let chord = region_orbit_direction_rad(
+                state.position,
+                psi,
+                keep_out,
+                radius_m,
+                hard_radius_m,
+                step,
+            );
+            kinematics.clamp_turn(wrap(chord - psi))
+        }
+        Motion::Arc => {
+            let center = vertex_mean(keep_out);
+            let extent = keep_out
+                .iter()
+                .map(|v| (v - center).norm())
+                .fold(0.0, f64::max);
+            stand_off_turn(
+                kinematics,
+                state,
+                center,
+                radius_m + extent,
+                hard_radius_m + extent,
+            )
+        }
+    }
+}
+
+/// The chord direction (radians, math convention) of the next step of length `step_m`
+/// from `position` around the convex set K (`keep_out`) grown by `radius_m`, on the side
+/// nearer `heading_rad`: [`orbit_direction_rad`] with the distance from K in place of the
+/// distance from a centre (for a one-point K it is the same chord).
+///
+/// The chord aims its end at the *vertex curve*, the points √(radius² + (step/2)²) from K:
+/// near a vertex of K it is the vertex circle of that vertex, so chords of one step
+/// between points of it keep `radius_m` from K (the vertex curve bends no tighter than a
+/// circle of its distance). Outside the vertex curve the agent flies that chord or the
+/// tangent to K ⊕ radius, whichever turns less toward K; inside it, the chord back to it
+/// when that chord keeps `hard_radius_m` from K, else the tangent.
+#[must_use]
+pub fn region_orbit_direction_rad(
+    position: Point,
+    heading_rad: f64,
+    keep_out: &[Point],
+    radius_m: f64,
+    hard_radius_m: f64,
+    step_m: f64,
+) -> f64 {
+    let Some((tangent, side)) =
+        region_tangent_direction_rad(position, heading_rad, keep_out, radius_m)
+    else {
+        return heading_rad;
+    };
+    let dist = polygon_distance_m(position, keep_out);
+    let vertex_m = math::sqrt(radius_m * radius_m + 0.25 * step_m * step_m);
+    if !(dist > hard_radius_m) || dist > vertex_m + step_m || !(step_m > 0.0) {
+        return tangent;
+    }
+    // How far the chord in direction `a` ends beyond the vertex curve.
+    let beyond = |a: f64| {
+        let (s, c) = math::sin_cos(a);
+        polygon_distance_m(position + Point::new(c, s) * step_m, keep_out) - vertex_m
+    };
+    // Bisect the turn from the tangent (0) to `limit` (signed: + outward, away from K)
+    // for the chord that ends on the vertex curve; `beyond` changes sign over it.
+    let bisect = |limit: f64| {
+        let (mut lo, mut hi) = (0.0, limit);
+        let lo_beyond = beyond(tangent) > 0.0;
+        for _ in 0..32 {
+            let mid = 0.5 * (lo + hi);
+            if (beyond(tangent + side * mid) > 0.0) == lo_beyond {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        tangent + side * 0.5 * (lo + hi)
+    };
+    let at_tangent = beyond(tangent);
+    if at_tangent <= 0.0 {
+        // The tangent ends inside the vertex curve: turn outward until the end is on it.
+        return bisect(math::PI);
+    }
+    if dist >= vertex_m {
+        // The tangent ends outside it: the vertex chord would turn further in.
+        return tangent;
+    }
+    // Inside the vertex curve (K grew towards the agent): the chord back to the curve,
+    // inward of the tangent, when it keeps the hard distance.
+    let nearest = nearest_point_on_polygon(position, keep_out);
+    let toward = math::atan2(nearest.y - position.y, nearest.x - position.x);
+    let inward = math::abs(wrap(tangent - toward));
+    let chord = bisect(-inward);
+    let (s, c) = math::sin_cos(chord);
+    let end = position + Point::new(c, s) * step_m;
+    if super::zones::segment_polygon_distance_m(position, end, keep_out) >= hard_radius_m {
+        chord
+    } else {
+        tangent
+    }
+}
+
+/// The tangent direction (radians, math convention) from `position` to the convex set K
+/// (`keep_out`) grown by `radius_m`, on the side nearer `heading_rad`, and that side
+/// (+1: K on the right, a clockwise orbit; −1: counter-clockwise). Inside K ⊕ radius it
+/// is [`tangent_direction_rad`] about K's nearest point (along, and outward the deeper
+/// inside). `None` for an empty K.
+#[must_use]
+pub fn region_tangent_direction_rad(
+    position: Point,
+    heading_rad: f64,
+    keep_out: &[Point],
+    radius_m: f64,
+) -> Option<(f64, f64)> {
+    if keep_out.is_empty() {
+        return None;
+    }
+    let mean = vertex_mean(keep_out);
+    let dist = polygon_distance_m(position, keep_out);
+    let side_of = |direction: f64, toward: Point| {
+        let b = math::atan2(toward.y - position.y, toward.x - position.x);
+        if wrap(direction - b) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    };
+    if !(dist > radius_m) {
+        let nearest = if dist > 0.0 {
+            nearest_point_on_polygon(position, keep_out)
+        } else {
+            mean
+        };
+        // Along and outward, as inside a circle of `radius_m` about the nearest point
+        // (inside K itself: about the vertex mean).
+        let a = tangent_direction_rad(position, heading_rad, nearest, radius_m);
+        return Some((a, side_of(a, nearest)));
+    }
+    // Outside K ⊕ r no vertex is within r: every vertex circle has two tangents.
+    let bearing = math::atan2(mean.y - position.y, mean.x - position.x);
+    let (mut left, mut right) = (f64::NEG_INFINITY, f64::INFINITY);
+    for v in keep_out {
+        let d = v - position;
+        let to_v = wrap(math::atan2(d.y, d.x) - bearing);
+        let off = math::asin((radius_m / d.norm()).min(1.0));
+        left = left.max(to_v + off);
+        right = right.min(to_v - off);
+    }
+    let (left, right) = (bearing + left, bearing + right);
+    if math::abs(wrap(left - heading_rad)) <= math::abs(wrap(right - heading_rad)) {
+        Some((left, 1.0))
+    } else {
+        Some((right, -1.0))
+    }
+}
+
+/// The distance from `q` to the convex polygon `poly`, metres (0 inside it).
+#[must_use]
+pub fn polygon_distance_m(q: Point, poly: &[Point]) -> f64 {
+    (q - nearest_point_on_polygon(q, poly)).norm()
+}
+
+/// The point of the convex polygon `poly` nearest `q` (`q` itself inside it).
+#[must_use]
+pub fn nearest_point_on_polygon(q: Point, poly: &[Point]) -> Point {
+    if poly.len() >= 3 && super::zones::point_in_polygon(q, poly) {
+        return q;
+    }
+    let n = poly.len();
+    let mut best = (f64::INFINITY, q);
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let ab = b - a;
+        let len2 = ab.norm_squared();
+        let t = if len2 > 0.0 {
+            ((q - a).dot(&ab) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let p = a + ab * t;
+        let d = (p - q).norm_squared();
+        if d < best.0 {
+            best = (d, p);
+        }
+    }
+    best.1
+}
+
+/// The mean of `points` (the origin for none).
+fn vertex_mean(points: &[Point]) -> Point {
+    if points.is_empty() {
+        return Point::zeros();
+    }
+    points.iter().fold(Point::zeros(), |a, v| a + v) / points.len() as f64
 }
 
 /// Does the planner predict with a wind ([`super::Planner::set_wind`])?

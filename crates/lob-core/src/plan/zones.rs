@@ -146,6 +146,12 @@ fn polygon_clearance(path: &StepPath, poly: &[Point], inside_ok: bool) -> f64 {
     }
 }
 
+/// The clearance of the segment `a`–`b` from the polygon obstacle `poly`, metres
+/// (negative when it enters it).
+pub(crate) fn segment_polygon_distance_m(a: Point, b: Point, poly: &[Point]) -> f64 {
+    segment_polygon_clearance(a, b, poly, false)
+}
+
 fn segment_polygon_clearance(a: Point, b: Point, poly: &[Point], inside_ok: bool) -> f64 {
     let n = poly.len();
     let mut min_d = f64::INFINITY;
