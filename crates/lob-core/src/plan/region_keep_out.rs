@@ -54,6 +54,9 @@ pub const KEEP_OUT_VERTICES: usize = 48;
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct KeepOutPolygon {
     vertices: heapless::Vec<Point, KEEP_OUT_VERTICES>,
+    /// The mean unit vector from the vertex mean to the LOBs' observation points (zero
+    /// for none): the side of K the bearings have seen most.
+    seen_from: Point,
 }
 
 impl KeepOutPolygon {
@@ -61,6 +64,13 @@ impl KeepOutPolygon {
     #[must_use]
     pub fn vertices(&self) -> &[Point] {
         &self.vertices
+    }
+
+    /// The mean unit vector from K's vertex mean towards the observation points of the
+    /// track's LOBs (its length shows how one-sided they are; zero without LOBs).
+    #[must_use]
+    pub fn seen_from(&self) -> Point {
+        self.seen_from
     }
 
     /// The largest distance from `center` to a vertex, metres (a circle of this radius
@@ -97,7 +107,32 @@ impl KeepOutPolygon {
                 let _ = vertices.push(p);
             }
         }
-        KeepOutPolygon { vertices }
+        KeepOutPolygon {
+            vertices,
+            seen_from: Point::zeros(),
+        }
+    }
+
+    /// This polygon with [`Self::seen_from`] computed from `track`'s LOBs.
+    fn seen_by<const N: usize, const L: usize>(mut self, track: &Track<N, L>) -> Self {
+        let n = self.vertices.len();
+        if n == 0 {
+            return self;
+        }
+        let mean = self.vertices.iter().fold(Point::zeros(), |a, v| a + v) / n as f64;
+        let (mut sum, mut count) = (Point::zeros(), 0u32);
+        for lob in track.history() {
+            let d = lob.lob.position - mean;
+            let r = d.norm();
+            if r > 0.0 {
+                sum += d / r;
+                count += 1;
+            }
+        }
+        if count > 0 {
+            self.seen_from = sum / f64::from(count);
+        }
+        self
     }
 }
 
@@ -128,7 +163,7 @@ pub fn region_keep_out<const N: usize, const L: usize>(
         return None;
     }
     if region.is_bounded() {
-        return Some(KeepOutPolygon::of_points(vertices.iter().copied()));
+        return Some(KeepOutPolygon::of_points(vertices.iter().copied()).seen_by(track));
     }
     let latest = track.history().last()?.lob;
     let (s, c) = math::sin_cos(latest.bearing.rad());
@@ -146,7 +181,7 @@ pub fn region_keep_out<const N: usize, const L: usize>(
         inside(&a).then_some(a).into_iter().chain(cut)
     });
     let k = KeepOutPolygon::of_points(clipped);
-    (k.vertices.len() >= 3).then_some(k)
+    (k.vertices.len() >= 3).then(|| k.seen_by(track))
 }
 
 #[cfg(test)]

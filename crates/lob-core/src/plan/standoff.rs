@@ -21,6 +21,7 @@ use crate::frame::Point;
 use crate::kinematics::{AgentState, Kinematics, Motion};
 use crate::math;
 
+use super::region_keep_out::KeepOutPolygon;
 use super::zones::Zones;
 
 /// The chord direction (radians, math convention) from `position` that is tangent to the
@@ -212,8 +213,8 @@ pub enum StandOffOrbit<'a> {
     /// Around a convex keep-out set K: the boundary of K grown by `radius_m`
     /// ([`region_stand_off_turn`]; SPEC §5 item 6a).
     Region {
-        /// K's vertices, in order (convex).
-        keep_out: &'a [Point],
+        /// K (convex).
+        keep_out: &'a KeepOutPolygon,
         /// The guidance distance from K, metres.
         radius_m: f64,
         /// The distance from K the guidance never comes within, metres (≤ `radius_m`).
@@ -232,8 +233,8 @@ impl<'a> StandOffOrbit<'a> {
         let nearest = zones
             .keep_out_regions
             .iter()
-            .map(|k| (polygon_distance_m(aim, k.vertices()), k.vertices()))
-            .filter(|(_, v)| v.len() >= 3)
+            .map(|k| (polygon_distance_m(aim, k.vertices()), k))
+            .filter(|(_, k)| k.vertices().len() >= 3)
             .min_by(|a, b| a.0.total_cmp(&b.0));
         match nearest {
             Some((_, keep_out)) if zones.keep_out_radius_m.is_some() => StandOffOrbit::Region {
@@ -282,11 +283,12 @@ impl<'a> StandOffOrbit<'a> {
 pub fn region_stand_off_turn(
     kinematics: &Kinematics,
     state: &AgentState,
-    keep_out: &[Point],
+    region: &KeepOutPolygon,
     radius_m: f64,
     hard_radius_m: f64,
 ) -> f64 {
     let psi = state.heading.rad();
+    let keep_out = region.vertices();
     match kinematics.motion() {
         Motion::Chord if wind_is_known(kinematics) => {
             let (v, w) = (kinematics.speed_mps(), kinematics.wind_mps());
@@ -302,6 +304,7 @@ pub fn region_stand_off_turn(
                 radius_m,
                 hard_radius_m,
                 step,
+                upwind_pass_side(w, region.seen_from()),
             );
             let (heading, _) = super::wind::heading_for_course(chord, v, w);
             kinematics.clamp_turn(wrap(heading - psi))
@@ -315,6 +318,7 @@ pub fn region_stand_off_turn(
                 radius_m,
                 hard_radius_m,
                 step,
+                None,
             );
             kinematics.clamp_turn(wrap(chord - psi))
         }
@@ -345,7 +349,9 @@ pub fn region_stand_off_turn(
 /// between points of it keep `radius_m` from K (the vertex curve bends no tighter than a
 /// circle of its distance). Outside the vertex curve the agent flies that chord or the
 /// tangent to K ⊕ radius, whichever turns less toward K; inside it, the chord back to it
-/// when that chord keeps `hard_radius_m` from K, else the tangent.
+/// when that chord keeps `hard_radius_m` from K, else the tangent. Farther than a step
+/// beyond the vertex curve, `side` (+1: K on the right, −1: on the left) picks the
+/// tangent when given, else the one nearer `heading_rad`.
 #[must_use]
 pub fn region_orbit_direction_rad(
     position: Point,
@@ -354,15 +360,21 @@ pub fn region_orbit_direction_rad(
     radius_m: f64,
     hard_radius_m: f64,
     step_m: f64,
+    side: Option<f64>,
 ) -> f64 {
-    let Some((tangent, side)) =
-        region_tangent_direction_rad(position, heading_rad, keep_out, radius_m)
-    else {
-        return heading_rad;
-    };
     let dist = polygon_distance_m(position, keep_out);
     let vertex_m = math::sqrt(radius_m * radius_m + 0.25 * step_m * step_m);
-    if !(dist > hard_radius_m) || dist > vertex_m + step_m || !(step_m > 0.0) {
+    let far = dist > vertex_m + step_m;
+    let Some((tangent, side)) = region_tangent_direction_rad(
+        position,
+        heading_rad,
+        keep_out,
+        radius_m,
+        side.filter(|_| far),
+    ) else {
+        return heading_rad;
+    };
+    if !(dist > hard_radius_m) || far || !(step_m > 0.0) {
         return tangent;
     }
     // How far the chord in direction `a` ends beyond the vertex curve.
@@ -413,13 +425,15 @@ pub fn region_orbit_direction_rad(
 /// (`keep_out`) grown by `radius_m`, on the side nearer `heading_rad`, and that side
 /// (+1: K on the right, a clockwise orbit; −1: counter-clockwise). Inside K ⊕ radius it
 /// is [`tangent_direction_rad`] about K's nearest point (along, and outward the deeper
-/// inside). `None` for an empty K.
+/// inside). `side` picks the tangent outside K ⊕ radius when given. `None` for an
+/// empty K.
 #[must_use]
 pub fn region_tangent_direction_rad(
     position: Point,
     heading_rad: f64,
     keep_out: &[Point],
     radius_m: f64,
+    side: Option<f64>,
 ) -> Option<(f64, f64)> {
     if keep_out.is_empty() {
         return None;
@@ -456,6 +470,9 @@ pub fn region_tangent_direction_rad(
         right = right.min(to_v - off);
     }
     let (left, right) = (bearing + left, bearing + right);
+    if let Some(s) = side {
+        return Some(if s > 0.0 { (left, 1.0) } else { (right, -1.0) });
+    }
     if math::abs(wrap(left - heading_rad)) <= math::abs(wrap(right - heading_rad)) {
         Some((left, 1.0))
     } else {
@@ -493,6 +510,27 @@ pub fn nearest_point_on_polygon(q: Point, poly: &[Point]) -> Point {
         }
     }
     best.1
+}
+
+/// In wind `wind_mps`, the orbit side (+1: K on the right, −1: on the left) whose upwind
+/// pass — where the ground speed is lowest and the orbit comes closest — lies on the side
+/// of K the bearings have seen least (`seen_from`, [`KeepOutPolygon::seen_from`]): flying
+/// upwind with K on the left puts the vehicle at the wind direction turned +90° from K,
+/// with K on the right at −90°. `None` in still air or when both sides are seen alike.
+fn upwind_pass_side(wind_mps: Point, seen_from: Point) -> Option<f64> {
+    let w = wind_mps.norm();
+    if !(w > 0.0) {
+        return None;
+    }
+    let u = wind_mps / w;
+    // The upwind pass of the counter-clockwise orbit (K on the left) lies towards u⊥.
+    let ccw_pass = Point::new(-u.y, u.x);
+    let seen = ccw_pass.dot(&seen_from);
+    if math::abs(seen) < 1e-9 {
+        return None;
+    }
+    // Seen more from the counter-clockwise pass side: fly clockwise (K on the right).
+    Some(if seen > 0.0 { 1.0 } else { -1.0 })
 }
 
 /// The mean of `points` (the origin for none).
