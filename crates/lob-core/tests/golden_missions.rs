@@ -62,11 +62,11 @@ fn thesis_sample_fixed_seed() {
 #[test]
 fn zones_are_never_entered_and_the_goal_is_reached() {
     // The `default` preset keeps the keep-out radius from the whole region (SPEC §5.6a),
-    // which holds it off the long early region: 78 LOBs on seed 1 (53 with the keep-out
-    // around the estimate alone).
+    // orbiting the region grown by the radius: 79 LOBs on seed 1 (53 with the keep-out
+    // around the estimate alone, which orbits closer to the truth).
     for (config, expected) in [
-        (MissionConfig::thesis_nofly(Preset::Default), 78),
-        (MissionConfig::thesis_obstacles(Preset::Default), 78),
+        (MissionConfig::thesis_nofly(Preset::Default), 79),
+        (MissionConfig::thesis_obstacles(Preset::Default), 79),
     ] {
         let s = run(&config, 1);
         assert_eq!(s.zone_entries, 0);

@@ -84,7 +84,7 @@ impl KeepOutPolygon {
     }
 
     /// `points` if they fit, else their bounding box (which contains them).
-    fn of_points(points: impl Iterator<Item = Point> + Clone) -> Self {
+    pub(crate) fn of_points(points: impl Iterator<Item = Point> + Clone) -> Self {
         let mut vertices = heapless::Vec::new();
         let mut fits = true;
         for p in points.clone() {

@@ -633,6 +633,66 @@ mod tests {
     }
 
     #[test]
+    fn a_one_point_region_orbit_is_the_circle_orbit() {
+        // K ⊕ r of a tiny K is the circle: the same chords as `orbit_direction_rad`.
+        let c = Point::new(0.0, 0.0);
+        let k = [
+            Point::new(-1e-6, -1e-6),
+            Point::new(1e-6, -1e-6),
+            Point::new(0.0, 1e-6),
+        ];
+        for (p, h) in [
+            (Point::new(-1500.0, -400.0), 0.0),
+            (Point::new(-320.0, 0.0), -1.4),
+            (Point::new(-313.0, 30.0), -1.6),
+        ] {
+            let a = orbit_direction_rad(p, h, c, 303.0, 301.0, 160.0);
+            let b = region_orbit_direction_rad(p, h, &k, 303.0, 301.0, 160.0, None);
+            assert!((wrap(a - b)).abs() < 1e-4, "{p:?}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn region_orbit_keeps_every_step_the_radius_from_a_long_region() {
+        // A sliver 800 m long: the guidance approaches on the tangent of K ⊕ r, then
+        // follows its boundary, every chord at least r from K and, once there, within a
+        // vertex-curve's reach of it.
+        let k = Kinematics::new(16.0, 10.0, 3f64.to_radians(), Motion::Chord).unwrap();
+        let poly = [
+            Point::new(-400.0, -10.0),
+            Point::new(400.0, -10.0),
+            Point::new(400.0, 10.0),
+            Point::new(-400.0, 10.0),
+        ];
+        let region = KeepOutPolygon::of_points(poly.iter().copied());
+        let r = 301.0;
+        let mut s = AgentState::new(Point::new(-2000.0, -1500.0), Angle::ZERO);
+        let mut closest = f64::INFINITY;
+        for i in 0..120 {
+            let t = region_stand_off_turn(&k, &s, &region, r, r);
+            let next = k.step(&s, t);
+            let d =
+                super::super::zones::segment_polygon_distance_m(s.position, next.position, &poly);
+            assert!(d >= r - 1e-6, "step {i}: {d}");
+            if i > 40 {
+                closest = closest.min(d);
+                assert!(polygon_distance_m(next.position, &poly) < 315.0, "step {i}");
+            }
+            s = next;
+        }
+        assert!(closest < r + 5.0, "{closest}");
+    }
+
+    #[test]
+    fn in_wind_the_return_pass_is_on_the_side_seen_least() {
+        // Wind towards +x: the counter-clockwise orbit's upwind pass lies towards +y.
+        let w = Point::new(8.0, 0.0);
+        assert_eq!(upwind_pass_side(w, Point::new(0.0, 0.5)), Some(1.0));
+        assert_eq!(upwind_pass_side(w, Point::new(0.0, -0.5)), Some(-1.0));
+        assert_eq!(upwind_pass_side(Point::zeros(), Point::new(0.0, 0.5)), None);
+    }
+
+    #[test]
     fn arc_orbit_stays_outside_a_circle_wider_than_the_turn_radius() {
         // Arcs cannot hold a circle tighter than V/ω (305.6 m): test one they can.
         let k = kin(Motion::Arc);

@@ -365,4 +365,22 @@ mod region_keep_out_tests {
     fn no_truth_keep_out_entry_on_obstacles() {
         check(&MissionConfig::thesis_obstacles(Preset::Default));
     }
+
+    /// `wind-nofly` (thesis-nofly in 8 m/s from 225° with a 1 s heading lag): on seeds
+    /// 1–3 the wind-aware region orbit reaches the goal with no entry into the keep-out
+    /// around the estimate or the truth.
+    #[test]
+    fn wind_nofly_reaches_the_goal_without_entries() {
+        let mut config = MissionConfig::thesis_nofly(Preset::Default);
+        config.environment.wind_speed_mps = 8.0;
+        config.environment.wind_from_deg = 225.0;
+        config.agent.heading_lag_s = 1.0;
+        config.stop.max_measurements = 300;
+        let mc = run_monte_carlo(&config, 1..=3, 1).unwrap();
+        for r in mc.runs() {
+            assert!(r.reached_goal, "seed {}", r.seed);
+            assert_eq!(r.zone_entries, 0, "seed {}", r.seed);
+            assert_eq!(r.truth_keep_out_entries, 0, "seed {}", r.seed);
+        }
+    }
 }
