@@ -54,8 +54,9 @@ pub const KEEP_OUT_VERTICES: usize = 48;
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct KeepOutPolygon {
     vertices: heapless::Vec<Point, KEEP_OUT_VERTICES>,
-    /// The mean unit vector from the vertex mean to the LOBs' observation points (zero
-    /// for none): the side of K the bearings have seen most.
+    /// The mean unit vector from the vertex mean to the LOBs' observation points, each
+    /// weighted by 1/range² as in the Fisher information (zero for none): the side of K
+    /// the bearings have seen most.
     seen_from: Point,
 }
 
@@ -67,7 +68,8 @@ impl KeepOutPolygon {
     }
 
     /// The mean unit vector from K's vertex mean towards the observation points of the
-    /// track's LOBs (its length shows how one-sided they are; zero without LOBs).
+    /// track's LOBs, each weighted by 1/range² as in the Fisher information (SPEC §4.5):
+    /// its length shows how one-sided the close LOBs are; zero without LOBs.
     #[must_use]
     pub fn seen_from(&self) -> Point {
         self.seen_from
@@ -120,17 +122,18 @@ impl KeepOutPolygon {
             return self;
         }
         let mean = self.vertices.iter().fold(Point::zeros(), |a, v| a + v) / n as f64;
-        let (mut sum, mut count) = (Point::zeros(), 0u32);
+        let (mut sum, mut weight) = (Point::zeros(), 0.0);
         for lob in track.history() {
             let d = lob.lob.position - mean;
             let r = d.norm();
             if r > 0.0 {
-                sum += d / r;
-                count += 1;
+                let w = 1.0 / (r * r);
+                sum += d * (w / r);
+                weight += w;
             }
         }
-        if count > 0 {
-            self.seen_from = sum / f64::from(count);
+        if weight > 0.0 {
+            self.seen_from = sum / weight;
         }
         self
     }
