@@ -272,8 +272,10 @@ impl Planner {
         let view = &targets[served];
         let keep_out = zones.keep_out_radius_m.is_some() && !zones.estimates.is_empty();
         // In open sky a pass at `pass_by_m` narrows the region to about its wedge
-        // width there; a smaller region is refined by the optimizer.
-        let handover = PASS_BY_HANDOVER * pass_by_m * math::tan(view.half_width.rad());
+        // width at the pass's LOBs (in wind: a ground step either side); a smaller region
+        // is refined by the optimizer.
+        let handover =
+            PASS_BY_HANDOVER * self.pass_by_range_m(pass_by_m) * math::tan(view.half_width.rad());
         if !(keep_out || view.semi_major_m > handover) {
             return None;
         }

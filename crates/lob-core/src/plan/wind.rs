@@ -292,6 +292,24 @@ pub fn heading_for_course(course_rad: f64, speed_mps: f64, wind_mps: Point) -> (
     (course_rad - correction, ground)
 }
 
+/// The range at which a pass at `pass_by_m` from the aim takes its nearest LOBs, when the
+/// LOBs are `step_m` apart over the ground: a chord of one step whose midpoint touches the
+/// pass-by circle ends on the vertex circle √(pass_by² + (step/2)²), so the two LOBs
+/// either side of the pass are that far from the aim.
+///
+/// In still air a 16 m/s, 10 s step passing at 80 m takes them at 113 m; an 8 m/s tail
+/// wind stretches the step to 240 m and the range to 144 m.
+///
+/// ```
+/// use lob_core::plan::wind::pass_by_lob_range_m;
+/// assert!((pass_by_lob_range_m(80.0, 160.0) - 80.0 * 2f64.sqrt()).abs() < 1e-9);
+/// assert!((pass_by_lob_range_m(80.0, 240.0) - 144.222).abs() < 1e-3);
+/// ```
+#[must_use]
+pub fn pass_by_lob_range_m(pass_by_m: f64, step_m: f64) -> f64 {
+    math::sqrt(pass_by_m * pass_by_m + 0.25 * step_m * step_m)
+}
+
 impl Planner {
     /// Predict every step with `wind` from now on (`None`: still air). The planner's
     /// kinematics move with the wind and keep its drift margin
@@ -305,6 +323,23 @@ impl Planner {
                 .with_wind(w.velocity_mps, w.drift_margin_m(still.dt_s()))
                 .unwrap_or(still),
         };
+    }
+
+    /// The range the open-sky pass-by's handover to the optimizer is measured at, metres:
+    /// `pass_by_m` in still air (exactly: the still-air planner is unchanged); in wind the
+    /// range of the LOBs either side of the pass at the longest ground step, (V + |w|)·Δt
+    /// ([`pass_by_lob_range_m`]). A tail wind's long steps take those LOBs farther out, and
+    /// a pass that leaves the region just above the goal hands over to the optimizer
+    /// (whose lookahead scores the ground positions) instead of a full-rate loop the wind
+    /// carries hundreds of metres downwind.
+    #[must_use]
+    pub(super) fn pass_by_range_m(&self, pass_by_m: f64) -> f64 {
+        let w = self.kinematics.wind_mps();
+        if w.x == 0.0 && w.y == 0.0 {
+            return pass_by_m;
+        }
+        let k = &self.kinematics;
+        pass_by_lob_range_m(pass_by_m, (k.speed_mps() + w.norm()) * k.dt_s())
     }
 
     /// The wind the planner predicts with, m/s (zero in still air).
