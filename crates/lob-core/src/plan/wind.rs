@@ -310,6 +310,95 @@ pub fn pass_by_lob_range_m(pass_by_m: f64, step_m: f64) -> f64 {
     math::sqrt(pass_by_m * pass_by_m + 0.25 * step_m * step_m)
 }
 
+/// The earliest time (s) a vehicle of airspeed `speed_mps` in the constant wind `wind_mps`
+/// can come within `radius_m` of a point `offset_m` away (point − start), whatever it
+/// flies: after T seconds every reachable position lies in the disk of radius V·T around
+/// start + w·T, so T is the smallest root of |offset − w·T| = V·T + r. The turn-rate
+/// limit is ignored, so no path does better (a lower bound for any planner). `None` when
+/// the wind is as fast as the vehicle and blows it away for ever, or an input is not finite
+/// or negative.
+///
+/// ```
+/// use lob_core::frame::Point;
+/// use lob_core::plan::wind::earliest_arrival_s;
+/// // Still air: 2 828 m less 191 m at 16 m/s.
+/// let p = Point::new(2000.0, 2000.0);
+/// let still = earliest_arrival_s(p, 16.0, Point::zeros(), 191.0).unwrap();
+/// assert!((still - (p.norm() - 191.0) / 16.0).abs() < 1e-9);
+/// // 8 m/s from the north, the target to the north-east: 9.3 m/s made good, ~282 s.
+/// let head = earliest_arrival_s(p, 16.0, Point::new(0.0, -8.0), 191.0).unwrap();
+/// assert!((head - 281.9).abs() < 0.1, "{head}");
+/// ```
+#[must_use]
+pub fn earliest_arrival_s(
+    offset_m: Point,
+    speed_mps: f64,
+    wind_mps: Point,
+    radius_m: f64,
+) -> Option<f64> {
+    if !(frame::is_finite(offset_m)
+        && frame::is_finite(wind_mps)
+        && speed_mps.is_finite()
+        && speed_mps > 0.0
+        && radius_m.is_finite()
+        && radius_m >= 0.0)
+    {
+        return None;
+    }
+    let c = offset_m.norm_squared() - radius_m * radius_m;
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    // a·T² + 2·b·T + c = 0 with a = |w|² − V², b = −(offset·w + V·r).
+    let a = wind_mps.norm_squared() - speed_mps * speed_mps;
+    let b = -(offset_m.dot(&wind_mps) + speed_mps * radius_m);
+    if a < 0.0 {
+        // One root of each sign: the positive one.
+        return Some((-b - math::sqrt(b * b - a * c)) / a);
+    }
+    // |w| ≥ V: reachable only while the wind carries the vehicle towards the point.
+    let disc = b * b - a * c;
+    if b >= 0.0 || disc < 0.0 {
+        return None;
+    }
+    let t = if a == 0.0 {
+        -c / (2.0 * b)
+    } else {
+        (-b - math::sqrt(disc)) / a
+    };
+    (t >= 0.0).then_some(t)
+}
+
+/// The fewest LOBs (one every `dt_s` from the start, the first at t = 0) before one is
+/// taken within `radius_m` of a point `offset_m` away: 1 + ⌈T/Δt⌉ for the
+/// [`earliest_arrival_s`] T. The goal semi-major ρ_d needs a LOB whose wedge is no wider
+/// than the goal, at most ρ_d / sin ε away (SPEC §5 item 7): with that radius this is a
+/// lower bound on the measurements to the goal for any planner in that wind.
+///
+/// ```
+/// use lob_core::frame::Point;
+/// use lob_core::plan::wind::fewest_lobs_to_reach;
+/// let p = Point::new(2000.0, 2000.0);
+/// let r = 10.0 / 3f64.to_radians().sin();
+/// assert_eq!(fewest_lobs_to_reach(p, 16.0, Point::zeros(), r, 10.0), Some(18));
+/// assert_eq!(fewest_lobs_to_reach(p, 16.0, Point::new(0.0, -8.0), r, 10.0), Some(30));
+/// ```
+#[must_use]
+pub fn fewest_lobs_to_reach(
+    offset_m: Point,
+    speed_mps: f64,
+    wind_mps: Point,
+    radius_m: f64,
+    dt_s: f64,
+) -> Option<u32> {
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return None;
+    }
+    let t = earliest_arrival_s(offset_m, speed_mps, wind_mps, radius_m)?;
+    let steps = math::ceil(t / dt_s - 1e-9).max(0.0);
+    (steps < f64::from(u32::MAX - 1)).then(|| 1 + steps as u32)
+}
+
 impl Planner {
     /// Predict every step with `wind` from now on (`None`: still air). The planner's
     /// kinematics move with the wind and keep its drift margin
