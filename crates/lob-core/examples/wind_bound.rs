@@ -11,8 +11,12 @@
 //! T seconds the vehicle can be anywhere in the disk of radius V·T around start + w·T and
 //! nowhere else, so the first LOB within r is taken at the earliest at 1 + ⌈T_r/Δt⌉
 //! (`plan::wind::fewest_lobs_to_reach`; the turn-rate limit and the acquisition are
-//! ignored, so no planner does better).
+//! ignored, so no planner does better). The turn-aware column adds the turn from the
+//! start heading: the fastest of the paths that turn at the full rate and then fly
+//! straight (the shape of the time-optimal path to a far point, in the air frame), each
+//! turn from −180° to +180° in 0.1° steps.
 
+use lob_core::frame::Point;
 use lob_core::plan::wind::{earliest_arrival_s, fewest_lobs_to_reach, wind_from_report};
 use lob_core::plan::{Preset, WindMode};
 use lob_core::sim::montecarlo::{run_monte_carlo, MonteCarloStats};
@@ -30,6 +34,43 @@ fn cell(s: &MonteCarloStats) -> String {
     )
 }
 
+/// The earliest time the turn-then-straight paths of `c` in the wind `w` come within
+/// `radius` of `target` (the arc is far from the target: only the straight leg can reach it).
+fn turn_then_straight_s(c: &MissionConfig, target: Point, w: Point, radius: f64) -> Option<f64> {
+    let (v, omega) = (c.agent.speed_mps, c.agent.max_turn_rate_deg_s.to_radians());
+    let psi0 = c.agent.initial_heading_deg.to_radians();
+    let mut best: Option<f64> = None;
+    for k in -1800..=1800 {
+        let turn = f64::from(k).to_radians() / 10.0;
+        let t_arc = turn.abs() / omega;
+        let psi = psi0 + turn;
+        // The arc in the air frame (radius V/ω, turning the way of `turn`) plus the drift.
+        let air = if turn == 0.0 {
+            Point::zeros()
+        } else {
+            let r = v / omega * turn.signum();
+            Point::new(psi.sin() - psi0.sin(), psi0.cos() - psi.cos()) * r
+        };
+        let p = c.agent.start + air + w * t_arc - target;
+        let g = Point::new(psi.cos(), psi.sin()) * v + w;
+        // |p + g·s| = radius, the first s ≥ 0.
+        let (a, b, cc) = (
+            g.norm_squared(),
+            p.dot(&g),
+            p.norm_squared() - radius * radius,
+        );
+        let disc = b * b - a * cc;
+        if a == 0.0 || disc < 0.0 {
+            continue;
+        }
+        let s = (-b - disc.sqrt()) / a;
+        if s >= 0.0 && best.is_none_or(|t| t_arc + s < t) {
+            best = Some(t_arc + s);
+        }
+    }
+    best
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let still = MissionConfig::thesis_single(Preset::Default);
     let target = still
@@ -45,7 +86,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "thesis-single: {:.0} m to the emitter, V {v} m/s, dt {dt} s, a LOB within r = {radius:.1} m",
         offset.norm()
     );
-    println!("wind              arrive_s  bound  target  estimated median (p90) reached  ignored");
+    println!(
+        "wind              arrive_s  bound  turn-aware  target  estimated median (p90) reached  ignored"
+    );
     for (speed, factor) in [(0.0, 1.0), (5.0, 1.2), (8.0, 1.4)] {
         for (from, name) in [
             (0.0, "north"),
@@ -59,6 +102,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let w = wind_from_report(speed, from);
             let t = earliest_arrival_s(offset, v, w, radius).ok_or("reachable")?;
             let bound = fewest_lobs_to_reach(offset, v, w, radius, dt).ok_or("reachable")?;
+            let turning = turn_then_straight_s(&still, target, w, radius).ok_or("reachable")?;
+            let turning = 1 + (turning / dt).ceil() as u32;
             let mut c = still.clone();
             c.environment.wind_speed_mps = speed;
             c.environment.wind_from_deg = from;
@@ -72,7 +117,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 format!("{speed:.0} m/s from {name}")
             };
             println!(
-                "{label:<18}{t:>8.1}  {bound:>5}  {:>6.0}  {:<31}{}",
+                "{label:<18}{t:>8.1}  {bound:>5}  {turning:>10}  {:>6.0}  {:<31}{}",
                 factor * reference,
                 cell(&estimated),
                 cell(&ignored)
