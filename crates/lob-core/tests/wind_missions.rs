@@ -96,3 +96,54 @@ fn the_wind_aware_planner_beats_ignoring_the_wind() {
         "estimated {estimated} vs ignored {ignored}"
     );
 }
+
+/// The head-wind bound (`plan::wind::fewest_lobs_to_reach`, docs/planner.md "Wind"): on
+/// thesis-single no planner takes a LOB within ρ_d / sin ε of the emitter before LOB 30 in
+/// 8 m/s from the north or east — beyond 1.4 × the still-air median of 20 — while the
+/// `default` planner's runs arrive within a few LOBs of it.
+#[test]
+fn an_eight_metre_head_wind_bounds_the_measurements_from_below() {
+    use lob_core::plan::wind::{fewest_lobs_to_reach, wind_from_report};
+    let still = MissionConfig::thesis_single(Preset::Default);
+    let offset = still.targets[0].position - still.agent.start;
+    let radius = still.stop.goal_semi_major_m / still.sensor.epsilon_deg.to_radians().sin();
+    let bound = |speed: f64, from: f64| {
+        let w = wind_from_report(speed, from);
+        fewest_lobs_to_reach(offset, still.agent.speed_mps, w, radius, still.agent.dt_s).unwrap()
+    };
+    assert_eq!(bound(0.0, 0.0), 18);
+    for from in [0.0, 90.0] {
+        assert_eq!(bound(8.0, from), 30, "{from}");
+        assert_eq!(bound(5.0, from), 23, "{from}");
+        let c = windy(still.clone(), 8.0, from);
+        for seed in 1..=3 {
+            let s = run_mission(&c, seed, &mut |_| {}).unwrap();
+            assert!(
+                s.reached_goal && s.measurements >= 30,
+                "{from} {seed}: {s:?}"
+            );
+            assert!(
+                s.measurements <= 30 + 5,
+                "{from} {seed}: {}",
+                s.measurements
+            );
+        }
+    }
+    assert_eq!(bound(8.0, 180.0), 14);
+}
+
+/// A tail wind (8 m/s from the south): the pass-by's long ground steps leave the region
+/// just above ρ_d on most seeds; the optimizer then refines it instead of a full-rate loop
+/// the wind carries downwind, so every seed stays within 1.4 × the still-air median.
+#[test]
+fn an_eight_metre_tail_wind_stays_within_the_target() {
+    let c = windy(MissionConfig::thesis_single(Preset::Default), 8.0, 180.0);
+    for seed in 1..=6 {
+        let s = run_mission(&c, seed, &mut |_| {}).unwrap();
+        assert!(
+            s.reached_goal && s.measurements <= 28,
+            "{seed}: {}",
+            s.measurements
+        );
+    }
+}
