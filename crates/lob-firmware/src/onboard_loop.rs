@@ -21,7 +21,7 @@ use lob_core::plan::{Guide, GuideError, PlanError, Planner, ZoneConfig};
 use crate::{Mission, OUTLIER_MAGNITUDE_DEG};
 use lob_core::sim::config::MissionConfig;
 use lob_core::sim::noise::BearingNoise;
-use lob_core::sim::SimError;
+use lob_core::sim::{SimError, StepStatus};
 use lob_core::track::{LobFate, Observation, RejectReason, Track};
 
 /// N: vertex capacity of the feasible region. A region of the thesis mission has at most
@@ -72,33 +72,6 @@ pub type OnboardGuide<'z> = Guide<'z, 1, REGION_VERTICES, LOB_HISTORY>;
 /// The reference scenario the firmware flies: `thesis-single` (SPEC §8).
 pub const SCENARIO: &str = "thesis-single";
 
-/// What the mission was doing at a LOB.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    /// Holding the heading until the region is bounded and the estimate trustworthy.
-    Acquiring,
-    /// The planner chooses the headings.
-    Refining,
-    /// The goal semi-major ρ_d was reached with this LOB.
-    Done,
-    /// The LOB would have emptied the region; the track's integrity policy refused it or
-    /// made the region consistent again.
-    Inconsistent,
-}
-
-impl Status {
-    /// The name printed in a step line.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Status::Acquiring => "acquiring",
-            Status::Refining => "refining",
-            Status::Done => "done",
-            Status::Inconsistent => "inconsistent",
-        }
-    }
-}
-
 /// One LOB of the mission (what a step line prints).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Step {
@@ -116,7 +89,7 @@ pub struct Step {
     /// Vertex count of the region after the LOB.
     pub region_vertices: u16,
     /// What the mission was doing.
-    pub status: Status,
+    pub status: StepStatus,
 }
 
 /// The end of the mission (what the final line prints).
@@ -267,18 +240,18 @@ pub fn fly(
         // 2. Update the track.
         let t0 = counter.now();
         let mut status = if guide.tracks()[0].is_acquired() {
-            Status::Refining
+            StepStatus::Refining
         } else {
-            Status::Acquiring
+            StepStatus::Acquiring
         };
         let outcome = guide.observe(0, &obs).map_err(FlyError::Guide)?;
         match outcome.fate {
             LobFate::Used | LobFate::Unbounded => {}
-            LobFate::Inconsistent { .. } => status = Status::Inconsistent,
+            LobFate::Inconsistent { .. } => status = StepStatus::Inconsistent,
             LobFate::Rejected { reason } => return Err(FlyError::Rejected(reason)),
         }
         if outcome.reached_goal {
-            status = Status::Done;
+            status = StepStatus::Done;
         }
         let cost = counter.now().saturating_sub(t0);
         let track = &guide.tracks()[0];

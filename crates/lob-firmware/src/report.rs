@@ -12,6 +12,7 @@
 use core::fmt;
 
 use lob_core::plan::Preset;
+use lob_core::vocabulary::Named;
 
 use crate::onboard_loop::{Final, Step};
 use crate::Mission;
