@@ -55,6 +55,10 @@ const _: () = assert!(KEEP_OUT_VERTICES >= 4, "a bounding box needs 4 vertices")
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct KeepOutPolygon {
     vertices: heapless::Vec<Point, KEEP_OUT_VERTICES>,
+    /// The mean unit vector from the vertex mean to the LOBs' observation points, each
+    /// weighted by 1/range² as in the Fisher information (zero for none): the side of K
+    /// the bearings have seen most.
+    seen_from: Point,
 }
 
 impl KeepOutPolygon {
@@ -62,6 +66,14 @@ impl KeepOutPolygon {
     #[must_use]
     pub fn vertices(&self) -> &[Point] {
         &self.vertices
+    }
+
+    /// The mean unit vector from K's vertex mean towards the observation points of the
+    /// track's LOBs, each weighted by 1/range² as in the Fisher information (SPEC §4.5):
+    /// its length shows how one-sided the close LOBs are; zero without LOBs.
+    #[must_use]
+    pub fn seen_from(&self) -> Point {
+        self.seen_from
     }
 
     /// The largest distance from `center` to a vertex, metres (a circle of this radius
@@ -75,7 +87,7 @@ impl KeepOutPolygon {
     }
 
     /// `points` if they fit, else their bounding box (which contains them).
-    fn of_points(points: impl Iterator<Item = Point> + Clone) -> Self {
+    pub(crate) fn of_points(points: impl Iterator<Item = Point> + Clone) -> Self {
         let mut vertices = heapless::Vec::new();
         let mut fits = true;
         for p in points.clone() {
@@ -99,7 +111,33 @@ impl KeepOutPolygon {
                 debug_assert!(pushed.is_ok(), "KEEP_OUT_VERTICES holds a box's 4 corners");
             }
         }
-        KeepOutPolygon { vertices }
+        KeepOutPolygon {
+            vertices,
+            seen_from: Point::zeros(),
+        }
+    }
+
+    /// This polygon with [`Self::seen_from`] computed from `track`'s LOBs.
+    fn seen_by<const N: usize, const L: usize>(mut self, track: &Track<N, L>) -> Self {
+        let n = self.vertices.len();
+        if n == 0 {
+            return self;
+        }
+        let mean = self.vertices.iter().fold(Point::zeros(), |a, v| a + v) / n as f64;
+        let (mut sum, mut weight) = (Point::zeros(), 0.0);
+        for lob in track.history() {
+            let d = lob.lob.position - mean;
+            let r = d.norm();
+            if r > 0.0 {
+                let w = 1.0 / (r * r);
+                sum += d * (w / r);
+                weight += w;
+            }
+        }
+        if weight > 0.0 {
+            self.seen_from = sum / weight;
+        }
+        self
     }
 }
 
@@ -130,7 +168,7 @@ pub fn region_keep_out<const N: usize, const L: usize>(
         return None;
     }
     if region.is_bounded() {
-        return Some(KeepOutPolygon::of_points(vertices.iter().copied()));
+        return Some(KeepOutPolygon::of_points(vertices.iter().copied()).seen_by(track));
     }
     let latest = track.history().last()?.lob;
     let (s, c) = math::sin_cos(latest.bearing.rad());
@@ -148,7 +186,7 @@ pub fn region_keep_out<const N: usize, const L: usize>(
         inside(&a).then_some(a).into_iter().chain(cut)
     });
     let k = KeepOutPolygon::of_points(clipped);
-    (k.vertices.len() >= 3).then_some(k)
+    (k.vertices.len() >= 3).then(|| k.seen_by(track))
 }
 
 #[cfg(test)]

@@ -292,6 +292,113 @@ pub fn heading_for_course(course_rad: f64, speed_mps: f64, wind_mps: Point) -> (
     (course_rad - correction, ground)
 }
 
+/// The range at which a pass at `pass_by_m` from the aim takes its nearest LOBs, when the
+/// LOBs are `step_m` apart over the ground: a chord of one step whose midpoint touches the
+/// pass-by circle ends on the vertex circle √(pass_by² + (step/2)²), so the two LOBs
+/// either side of the pass are that far from the aim.
+///
+/// In still air a 16 m/s, 10 s step passing at 80 m takes them at 113 m; an 8 m/s tail
+/// wind stretches the step to 240 m and the range to 144 m.
+///
+/// ```
+/// use lob_core::plan::wind::pass_by_lob_range_m;
+/// assert!((pass_by_lob_range_m(80.0, 160.0) - 80.0 * 2f64.sqrt()).abs() < 1e-9);
+/// assert!((pass_by_lob_range_m(80.0, 240.0) - 144.222).abs() < 1e-3);
+/// ```
+#[must_use]
+pub fn pass_by_lob_range_m(pass_by_m: f64, step_m: f64) -> f64 {
+    math::sqrt(pass_by_m * pass_by_m + 0.25 * step_m * step_m)
+}
+
+/// The earliest time (s) a vehicle of airspeed `speed_mps` in the constant wind `wind_mps`
+/// can come within `radius_m` of a point `offset_m` away (point − start), whatever it
+/// flies: after T seconds every reachable position lies in the disk of radius V·T around
+/// start + w·T, so T is the smallest root of |offset − w·T| = V·T + r. The turn-rate
+/// limit is ignored, so no path does better (a lower bound for any planner). `None` when
+/// the wind is as fast as the vehicle and blows it away for ever, or an input is not finite
+/// or negative.
+///
+/// ```
+/// use lob_core::frame::Point;
+/// use lob_core::plan::wind::earliest_arrival_s;
+/// // Still air: 2 828 m less 191 m at 16 m/s.
+/// let p = Point::new(2000.0, 2000.0);
+/// let still = earliest_arrival_s(p, 16.0, Point::zeros(), 191.0).unwrap();
+/// assert!((still - (p.norm() - 191.0) / 16.0).abs() < 1e-9);
+/// // 8 m/s from the north, the target to the north-east: 9.3 m/s made good, ~282 s.
+/// let head = earliest_arrival_s(p, 16.0, Point::new(0.0, -8.0), 191.0).unwrap();
+/// assert!((head - 281.9).abs() < 0.1, "{head}");
+/// ```
+#[must_use]
+pub fn earliest_arrival_s(
+    offset_m: Point,
+    speed_mps: f64,
+    wind_mps: Point,
+    radius_m: f64,
+) -> Option<f64> {
+    if !(frame::is_finite(offset_m)
+        && frame::is_finite(wind_mps)
+        && speed_mps.is_finite()
+        && speed_mps > 0.0
+        && radius_m.is_finite()
+        && radius_m >= 0.0)
+    {
+        return None;
+    }
+    let c = offset_m.norm_squared() - radius_m * radius_m;
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    // a·T² + 2·b·T + c = 0 with a = |w|² − V², b = −(offset·w + V·r).
+    let a = wind_mps.norm_squared() - speed_mps * speed_mps;
+    let b = -(offset_m.dot(&wind_mps) + speed_mps * radius_m);
+    if a < 0.0 {
+        // One root of each sign: the positive one.
+        return Some((-b - math::sqrt(b * b - a * c)) / a);
+    }
+    // |w| ≥ V: reachable only while the wind carries the vehicle towards the point.
+    let disc = b * b - a * c;
+    if b >= 0.0 || disc < 0.0 {
+        return None;
+    }
+    let t = if a == 0.0 {
+        -c / (2.0 * b)
+    } else {
+        (-b - math::sqrt(disc)) / a
+    };
+    (t >= 0.0).then_some(t)
+}
+
+/// The fewest LOBs (one every `dt_s` from the start, the first at t = 0) before one is
+/// taken within `radius_m` of a point `offset_m` away: 1 + ⌈T/Δt⌉ for the
+/// [`earliest_arrival_s`] T. The goal semi-major ρ_d needs a LOB whose wedge is no wider
+/// than the goal, at most ρ_d / sin ε away (SPEC §5 item 7): with that radius this is a
+/// lower bound on the measurements to the goal for any planner in that wind.
+///
+/// ```
+/// use lob_core::frame::Point;
+/// use lob_core::plan::wind::fewest_lobs_to_reach;
+/// let p = Point::new(2000.0, 2000.0);
+/// let r = 10.0 / 3f64.to_radians().sin();
+/// assert_eq!(fewest_lobs_to_reach(p, 16.0, Point::zeros(), r, 10.0), Some(18));
+/// assert_eq!(fewest_lobs_to_reach(p, 16.0, Point::new(0.0, -8.0), r, 10.0), Some(30));
+/// ```
+#[must_use]
+pub fn fewest_lobs_to_reach(
+    offset_m: Point,
+    speed_mps: f64,
+    wind_mps: Point,
+    radius_m: f64,
+    dt_s: f64,
+) -> Option<u32> {
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return None;
+    }
+    let t = earliest_arrival_s(offset_m, speed_mps, wind_mps, radius_m)?;
+    let steps = math::ceil(t / dt_s - 1e-9).max(0.0);
+    (steps < f64::from(u32::MAX - 1)).then(|| 1 + steps as u32)
+}
+
 impl Planner {
     /// Predict every step with `wind` from now on (`None`: still air). The planner's
     /// kinematics move with the wind and keep its drift margin
@@ -305,6 +412,23 @@ impl Planner {
                 .with_wind(w.velocity_mps, w.drift_margin_m(still.dt_s()))
                 .unwrap_or(still),
         };
+    }
+
+    /// The range the open-sky pass-by's handover to the optimizer is measured at, metres:
+    /// `pass_by_m` in still air (exactly: the still-air planner is unchanged); in wind the
+    /// range of the LOBs either side of the pass at the longest ground step, (V + |w|)·Δt
+    /// ([`pass_by_lob_range_m`]). A tail wind's long steps take those LOBs farther out, and
+    /// a pass that leaves the region just above the goal hands over to the optimizer
+    /// (whose lookahead scores the ground positions) instead of a full-rate loop the wind
+    /// carries hundreds of metres downwind.
+    #[must_use]
+    pub(super) fn pass_by_range_m(&self, pass_by_m: f64) -> f64 {
+        let w = self.kinematics.wind_mps();
+        if w.x == 0.0 && w.y == 0.0 {
+            return pass_by_m;
+        }
+        let k = &self.kinematics;
+        pass_by_lob_range_m(pass_by_m, (k.speed_mps() + w.norm()) * k.dt_s())
     }
 
     /// The wind the planner predicts with, m/s (zero in still air).

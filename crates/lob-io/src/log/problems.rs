@@ -91,6 +91,7 @@ pub(super) struct Ctx<'a> {
     pub(super) text: &'a str,
     pub(super) line_starts: Vec<usize>,
     pub(super) problems: Vec<LogProblem>,
+    pub(super) warnings: Vec<super::LogWarning>,
 }
 
 impl Ctx<'_> {
@@ -141,6 +142,33 @@ impl Ctx<'_> {
             span: SourceSpan::from(span),
             label: label.to_string(),
         });
+    }
+
+    /// Notes an ISO time without a zone in field `idx` (header `header`) of data row `row`
+    /// on file line `line`: the column's one [`LogWarning::TimeWithoutZone`](super::LogWarning)
+    /// counts it, or starts with it
+    /// ([`LogWarning::gather`](super::LogWarning::gather)).
+    pub(super) fn time_without_zone(
+        &mut self,
+        row: usize,
+        line: usize,
+        idx: usize,
+        header: &str,
+        value: &str,
+    ) {
+        let (_, column) = self.field_span(line, Some(idx));
+        super::LogWarning::gather(
+            &mut self.warnings,
+            super::LogWarning::TimeWithoutZone {
+                file: self.file.to_string(),
+                header: header.to_string(),
+                first_line: line,
+                column,
+                first_row: row,
+                first_value: value.to_string(),
+                count: 1,
+            },
+        );
     }
 }
 
