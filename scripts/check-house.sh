@@ -32,6 +32,9 @@ KEEP_OUT_M_ALLOWED = {
     "crates/lob-scenario/src/model.rs",  # serde alias and SweepParam::DEPRECATED
     "crates/lob-scenario/tests/planner_keys.rs",  # the tests of the alias
     "crates/lob-cli/src/output/model.rs",  # serde alias: saved outputs still read
+    "crates/lob-cli/tests/planner_keys.rs",  # the CLI tests of the alias (file and --param)
+    "crates/lob-py/python/lobcore/scenario.py",  # `planner.keep_out_m` with a DeprecationWarning
+    "crates/lob-py/tests/test_scenario.py",  # the Python tests of the alias
 }
 
 root = pathlib.Path(".")
