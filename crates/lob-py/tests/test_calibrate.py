@@ -77,3 +77,18 @@ def test_calibrate_cli_parity(cli: str) -> None:
     c = json.loads(out.stdout)
     p = lobcore.calibrate(str(PIPPY), bootstrap=40, seed=3, leave_one_out=True).to_dict()
     assert p == c
+
+
+def test_parameter_draws_cli_parity(cli: str) -> None:
+    args = ["--bootstrap", "1", "--synthetic", "4", "--parameter-draws", "3", "--format", "json"]
+    out = subprocess.run([cli, "calibrate", str(PIPPY), *args], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    c = json.loads(out.stdout)
+    p = lobcore.calibrate(str(PIPPY), bootstrap=1, synthetic=4, parameter_draws=3).to_dict()
+    assert p == c
+    assert c["synthetic"]["credible"]["fixes"] == 4
+
+
+def test_parameter_draws_are_bounded() -> None:
+    with pytest.raises(lobcore.InputError, match="parameter draws"):
+        lobcore.calibrate(str(PIPPY), bootstrap=1, parameter_draws=100_000)
