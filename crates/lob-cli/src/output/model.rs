@@ -5,7 +5,9 @@
 //! Units: metres in the local frame (x = east, y = north); angles in degrees, math
 //! convention (counter-clockwise from east) unless a name says `azimuth`.
 
-use lob_scenario::{Firmware, LatLonDeg, VehicleType, Zone};
+use lob_core::sim::StepStatus;
+use lob_core::vocabulary::Named;
+use lob_scenario::{Firmware, LatLon, VehicleType, Zone};
 use serde::{Deserialize, Serialize};
 
 /// `[x, y]`, metres.
@@ -45,8 +47,8 @@ pub struct OriginReport {
 
 impl OriginReport {
     /// As a lat/lon.
-    pub fn latlon(&self) -> LatLonDeg {
-        LatLonDeg {
+    pub fn latlon(&self) -> LatLon {
+        LatLon {
             lat_deg: self.lat_deg,
             lon_deg: self.lon_deg,
         }
@@ -225,7 +227,7 @@ pub struct StepReport {
 impl StepReport {
     /// Was this LOB flagged inconsistent (SPEC §6)?
     pub fn flagged(&self) -> bool {
-        self.status == "inconsistent"
+        self.status == StepStatus::Inconsistent.name()
     }
 }
 
@@ -307,8 +309,10 @@ pub struct RunReport {
     pub steps: Vec<StepReport>,
     /// No-fly zones and obstacles.
     pub zones: Vec<Zone>,
-    /// Keep-out radius around each estimated target, m (0 = none).
-    pub keep_out_m: f64,
+    /// Keep-out radius R around each estimated target, m (0 = none; SPEC §5.6). Read under
+    /// its old name `keep_out_m` too (saved outputs).
+    #[serde(alias = "keep_out_m")]
+    pub keep_out_radius_m: f64,
     /// Operating fence.
     pub fence: Option<Vec<Xy>>,
     /// Origin used for lat/lon outputs.
