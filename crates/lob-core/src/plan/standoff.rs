@@ -399,8 +399,13 @@ pub fn region_orbit_direction_rad(
     };
     let at_tangent = beyond(tangent);
     if at_tangent <= 0.0 {
-        // The tangent ends inside the vertex curve: turn outward until the end is on it.
-        return bisect(math::PI);
+        // The tangent ends inside the vertex curve: turn outward until the end is on it
+        // (if any outward chord reaches it).
+        return if beyond(tangent + side * math::PI) > 0.0 {
+            bisect(math::PI)
+        } else {
+            tangent
+        };
     }
     if dist >= vertex_m {
         // The tangent ends outside it: the vertex chord would turn further in.
