@@ -239,7 +239,10 @@ pub struct PlannerFile {
     pub keep_out_margin_k: Option<Spanned<f64>>,
     /// `uncertainty` margin: the smallest margin, m (≥ 0).
     pub keep_out_margin_min_m: Option<Spanned<f64>>,
-    /// Keep-out radius around each estimated target, m (0 = none).
+    /// Keep-out radius R around each estimated target, m (0 = none; SPEC §5.6).
+    pub keep_out_radius_m: Option<Spanned<f64>>,
+    /// The deprecated spelling of `keep_out_radius_m`: read, with a
+    /// [`WarningKind::DeprecatedKey`](crate::resolve::WarningKind::DeprecatedKey) warning.
     pub keep_out_m: Option<Spanned<f64>>,
     /// What the keep-out radius is kept from: `estimate` or `region` (SPEC §5.6a).
     pub keep_out: Option<Spanned<String>>,
@@ -248,6 +251,9 @@ pub struct PlannerFile {
     pub min_range_m: Option<Spanned<f64>>,
     /// Where the planner's wind comes from: `known`, `estimated` or `ignored`.
     pub wind: Option<Spanned<String>>,
+    /// How the planner flies before a target is acquired: `hold` or `cross_bearing`
+    /// (SPEC §5.1).
+    pub acquisition: Option<Spanned<String>>,
     /// `circle`/`spiral` baselines: centre `[x, y]`, m (default: the first target).
     pub orbit_center: Option<Spanned<Pair>>,
     /// `circle` baseline: orbit radius, m (> 0; default: the start's distance from the
