@@ -21,9 +21,7 @@
 //! across the bearing; one heading at the emitter turns 30° off it and keeps closing. The
 //! turn is checked like every planned turn (the whole flown step and a full-rate escape,
 //! [`Planner::is_safe`]); when it is unsafe the safe sampled turn nearest to it is flown, and
-//! with none the planner holds as before ([`Planner::hold`]). In wind the angle is that of
-//! the ground course, along which the baseline is built, and the course wanted is flown with
-//! its wind correction angle. [`Acquisition::Hold`] (the
+//! with none the planner holds as before ([`Planner::hold`]). [`Acquisition::Hold`] (the
 //! `thesis` preset) always holds.
 
 use crate::angle::wrap_pi;
@@ -96,25 +94,6 @@ pub fn cross_bearing_turn_rad(heading_rad: f64, bearing_rad: f64) -> Option<f64>
 }
 
 impl Planner {
-    /// [`cross_bearing_turn_rad`] judged over the ground: in the wind the planner predicts
-    /// with, the baseline is built along the ground course χ (the direction of
-    /// V(cos ψ, sin ψ) + w), so the band is checked for χ and the course wanted is flown
-    /// with its wind correction angle ([`super::wind::heading_for_course`]). In still air
-    /// χ = ψ and this is [`cross_bearing_turn_rad`] exactly.
-    fn cross_bearing_turn_over_ground(&self, state: &AgentState, lob: &Lob) -> Option<f64> {
-        let (psi, w) = (state.heading.rad(), self.kinematics().wind_mps());
-        if w.x == 0.0 && w.y == 0.0 {
-            return cross_bearing_turn_rad(psi, lob.bearing.rad());
-        }
-        let v = self.kinematics().speed_mps();
-        let (s, c) = math::sin_cos(psi);
-        let track = crate::frame::Point::new(c, s) * v + w;
-        let course = math::atan2(track.y, track.x);
-        let turn = cross_bearing_turn_rad(course, lob.bearing.rad())?;
-        let (heading, _) = super::wind::heading_for_course(course + turn, v, w);
-        Some(wrap_pi(heading - psi))
-    }
-
     /// The acquire phase's heading change (SPEC §5.1) for the vehicle at `state` whose
     /// target being acquired measured `latest` last (`None`: no LOB yet, or several targets
     /// none of which has one): hold, or with [`Acquisition::CrossBearing`] turn across
@@ -128,7 +107,7 @@ impl Planner {
     ) -> PlanOutcome {
         let wanted = match (self.settings().acquisition, latest) {
             (Acquisition::CrossBearing, Some(lob)) => {
-                self.cross_bearing_turn_over_ground(state, lob)
+                cross_bearing_turn_rad(state.heading.rad(), lob.bearing.rad())
             }
             _ => None,
         };
@@ -182,29 +161,6 @@ mod tests {
         let added = t.add(&Observation::new(0, at, Angle::of_vector(d.x, d.y), eps));
         assert!(added.is_ok());
         t
-    }
-
-    /// In a wind the band is judged on the ground course: heading east 45° off the
-    /// bearing holds in still air, but an 8 m/s wind towards the north turns the course
-    /// to 26.6°, 18.4° off the bearing, and the planner turns right onto the course 30°
-    /// off it (15°), flown with its wind correction angle.
-    #[test]
-    fn in_wind_the_band_is_judged_over_the_ground() {
-        use crate::plan::wind::{heading_for_course, WindEstimate};
-        let at = Point::new(-2000.0, -2000.0);
-        let track = one_lob(at, Point::new(0.0, 0.0));
-        let tracks = [&track];
-        let state = AgentState::new(at, Angle::ZERO);
-        let mut p = planner(Preset::Default);
-        let zones = Zones::default();
-        let still = p.plan_tracks(&state, &tracks, &zones).unwrap();
-        assert_eq!(still.turn_rad, 0.0);
-        let w = Point::new(0.0, 8.0);
-        p.set_wind(Some(WindEstimate::new(w, 0.0).unwrap()));
-        let turn = p.plan_tracks(&state, &tracks, &zones).unwrap().turn_rad;
-        let (heading, _) = heading_for_course(deg(15.0), 16.0, w);
-        assert!((turn - heading).abs() < 1e-9, "{turn} vs {heading}");
-        assert!(turn < 0.0);
     }
 
     #[test]
