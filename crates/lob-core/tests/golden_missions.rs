@@ -7,7 +7,7 @@
 
 use lob_core::angle::Angle;
 use lob_core::frame::Point;
-use lob_core::plan::{BaselinePath, CostKind, PlannerSettings, Preset};
+use lob_core::plan::{BaselinePath, CostKind, FlightPath, PlannerSettings, Preset};
 use lob_core::sim::montecarlo::run_monte_carlo;
 use lob_core::sim::{run_mission, MissionConfig, MissionSummary, StepRecord, StepStatus};
 
@@ -62,11 +62,11 @@ fn thesis_sample_fixed_seed() {
 #[test]
 fn zones_are_never_entered_and_the_goal_is_reached() {
     // The `default` preset keeps the keep-out radius from the whole region (SPEC §5.6a),
-    // which holds it off the long early region: 78 LOBs on seed 1 (53 with the keep-out
-    // around the estimate alone).
+    // orbiting the region grown by the radius: 79 LOBs on seed 1 (53 with the keep-out
+    // around the estimate alone, which orbits closer to the truth).
     for (config, expected) in [
-        (MissionConfig::thesis_nofly(Preset::Default), 78),
-        (MissionConfig::thesis_obstacles(Preset::Default), 78),
+        (MissionConfig::thesis_nofly(Preset::Default), 79),
+        (MissionConfig::thesis_obstacles(Preset::Default), 79),
     ] {
         let s = run(&config, 1);
         assert_eq!(s.zone_entries, 0);
@@ -330,7 +330,9 @@ fn zone_and_orbit_coordinates_beyond_1e9_m_are_named_errors() {
         ),
         (
             "baseline",
-            Box::new(move |c| c.baseline = Some(BaselinePath::Circle { center: Some(far) })),
+            Box::new(move |c| {
+                c.path = FlightPath::Baseline(BaselinePath::Circle { center: Some(far) })
+            }),
         ),
         (
             "orbit_radius_m",
@@ -375,7 +377,7 @@ fn outliers_are_flagged_inconsistent_and_the_stop_policy_halts() {
     .unwrap();
     assert!(inconsistent > 0);
     assert_eq!(s.targets[0].inconsistent_lobs, inconsistent);
-    c.stop.on_inconsistent = Policy::Stop;
+    c.stop.policy = Policy::Stop;
     let stopped = run(&c, 4);
     assert!(stopped.stopped_at_limit && !stopped.reached_goal);
     assert!(stopped.measurements < s.measurements);

@@ -39,11 +39,19 @@ pub enum StepStatus {
     /// This target's selected ellipse reached the goal semi-major ρ_d with this LOB.
     Done,
     /// This LOB would have emptied the region: the LOBs are inconsistent (SPEC §6). The
-    /// `stop.on_inconsistent` policy either refused it (the region is as before the LOB)
+    /// `stop.policy` policy either refused it (the region is as before the LOB)
     /// or made the region consistent again (dropped LOBs or widened ε): see
     /// [`StepRecord::integrity`].
     Inconsistent,
 }
+
+crate::vocabulary::named!(StepStatus, "step status", [
+    Acquiring => "acquiring",
+    Refining => "refining",
+    Baseline => "baseline",
+    Done => "done",
+    Inconsistent => "inconsistent",
+]);
 
 /// Warnings attached to one LOB.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -508,7 +516,7 @@ impl<'a, const T: usize> Mission<'a, T> {
             let truth = Angle::of_vector(d.x, d.y);
             let (err, _outlier) = self.noise.next_error();
             let measured = Angle::from_rad(truth.rad() + err);
-            let mut status = if setup.config.baseline.is_some() {
+            let mut status = if setup.config.path.baseline().is_some() {
                 StepStatus::Baseline
             } else if track.is_acquired() {
                 StepStatus::Refining
@@ -594,7 +602,7 @@ impl<'a, const T: usize> Mission<'a, T> {
             self.state.position = fix;
             segment
         } else {
-            let outcome = if let Some(path) = &setup.config.baseline {
+            let outcome = if let Some(path) = setup.config.path.baseline() {
                 PlanOutcome::unscored(path.turn(
                     &setup.kin,
                     &self.state,
@@ -727,7 +735,7 @@ pub(super) fn track_error(e: TrackError) -> SimError {
         TrackError::Integrity(crate::integrity::IntegrityError::Geometry(g)) => {
             SimError::Geometry(g)
         }
-        _ => invalid("stop.on_inconsistent: the integrity policy could not be applied"),
+        _ => invalid("stop.policy: the integrity policy could not be applied"),
     }
 }
 
