@@ -25,9 +25,9 @@
 
 use crate::frame::{cross, Point};
 
-/// Distance from `q` to the segment a–b.
+/// The point of the segment a–b nearest `q` (a when the segment is a point).
 #[must_use]
-pub fn segment_distance(a: Point, b: Point, q: Point) -> f64 {
+pub fn nearest_point_on_segment(a: Point, b: Point, q: Point) -> Point {
     let ab = b - a;
     let len2 = ab.norm_squared();
     let t = if len2 > 0.0 {
@@ -35,7 +35,13 @@ pub fn segment_distance(a: Point, b: Point, q: Point) -> f64 {
     } else {
         0.0
     };
-    (a + ab * t - q).norm()
+    a + ab * t
+}
+
+/// Distance from `q` to the segment a–b.
+#[must_use]
+pub fn segment_distance(a: Point, b: Point, q: Point) -> f64 {
+    (nearest_point_on_segment(a, b, q) - q).norm()
 }
 
 /// Even–odd point-in-polygon test.

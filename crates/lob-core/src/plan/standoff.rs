@@ -135,11 +135,7 @@ pub fn stand_off_turn(
         Motion::Chord if wind_is_known(kinematics) => {
             // In wind: the same chord over the ground, flown with the wind correction.
             let (v, w) = (kinematics.speed_mps(), kinematics.wind_mps());
-            let (s, c) = math::sin_cos(psi);
-            let track = Point::new(c, s) * v + w;
-            let course = math::atan2(track.y, track.x);
-            let (_, ground) = super::wind::heading_for_course(course, v, w);
-            let step = ground.max(0.0) * kinematics.dt_s();
+            let (course, step) = ground_course_and_step_m(kinematics, psi);
             let chord = orbit_direction_rad(
                 state.position,
                 course,
@@ -292,11 +288,7 @@ pub fn region_stand_off_turn(
     match kinematics.motion() {
         Motion::Chord if wind_is_known(kinematics) => {
             let (v, w) = (kinematics.speed_mps(), kinematics.wind_mps());
-            let (s, c) = math::sin_cos(psi);
-            let track = Point::new(c, s) * v + w;
-            let course = math::atan2(track.y, track.x);
-            let (_, ground) = super::wind::heading_for_course(course, v, w);
-            let step = ground.max(0.0) * kinematics.dt_s();
+            let (course, step) = ground_course_and_step_m(kinematics, psi);
             let chord = region_orbit_direction_rad(
                 state.position,
                 course,
@@ -485,6 +477,17 @@ pub fn region_tangent_direction_rad(
     }
 }
 
+/// In the known wind: the ground course of heading `psi` (rad) and the ground length of a
+/// step flown along that course with the wind correction, m.
+fn ground_course_and_step_m(kinematics: &Kinematics, psi: f64) -> (f64, f64) {
+    let (v, w) = (kinematics.speed_mps(), kinematics.wind_mps());
+    let (s, c) = math::sin_cos(psi);
+    let track = Point::new(c, s) * v + w;
+    let course = math::atan2(track.y, track.x);
+    let (_, ground) = super::wind::heading_for_course(course, v, w);
+    (course, ground.max(0.0) * kinematics.dt_s())
+}
+
 /// The distance from `q` to the convex polygon `poly`, metres (0 inside it).
 #[must_use]
 pub fn polygon_distance_m(q: Point, poly: &[Point]) -> f64 {
@@ -500,15 +503,8 @@ pub fn nearest_point_on_polygon(q: Point, poly: &[Point]) -> Point {
     let n = poly.len();
     let mut best = (f64::INFINITY, q);
     for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        let ab = b - a;
-        let len2 = ab.norm_squared();
-        let t = if len2 > 0.0 {
-            ((q - a).dot(&ab) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let p = a + ab * t;
+        let p =
+            crate::geometry::predicates::nearest_point_on_segment(poly[i], poly[(i + 1) % n], q);
         let d = (p - q).norm_squared();
         if d < best.0 {
             best = (d, p);
