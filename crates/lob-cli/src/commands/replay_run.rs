@@ -143,6 +143,7 @@ pub fn run_report(r: &ReplayReport) -> Result<RunReport, MotionError> {
         steps,
         zones: Vec::new(),
         keep_out_radius_m: 0.0,
+        keep_out: lob_core::plan::KeepOut::Estimate,
         fence: None,
         origin: OriginReport {
             lat_deg: r.origin[0],

@@ -34,6 +34,7 @@ pub fn mission(r: &Resolved, seed: u64, map_outputs: bool) -> Result<RunReport, 
         &records,
         &summary,
         &regions,
+        r.config.planner.settings_with_overrides().keep_out,
         map_outputs,
     ))
 }

@@ -41,13 +41,15 @@ pub fn integrity_name(a: Option<IntegrityAction>) -> Option<&'static str> {
 }
 
 /// Builds the report of one mission; `regions[t]` is target `t`'s final feasible region
-/// as its track holds it (metres, counter-clockwise).
+/// as its track holds it (metres, counter-clockwise); `keep_out` is what the planner kept
+/// the keep-out radius from.
 pub fn run_report(
     s: &Scenario,
     preset: &str,
     records: &[StepRecord],
     summary: &MissionSummary,
     regions: &[Vec<Xy>],
+    keep_out: lob_core::plan::KeepOut,
     frame_warning: bool,
 ) -> RunReport {
     let origin = origin_of(s);
@@ -81,6 +83,7 @@ pub fn run_report(
         steps,
         zones: s.zones.clone(),
         keep_out_radius_m: s.planner.keep_out_radius_m,
+        keep_out,
         fence: s.fence.clone(),
         origin,
         altitude_m: s.agent.altitude_m,

@@ -11,7 +11,10 @@
 //! `guarantee`); `no_fly` zones and the `fence`. `target` is 1-based, as on the command line.
 
 use super::model::{RunReport, StepReport};
-use super::shapes::{along, circle, ellipse, lonlat_ring, ray_length_m, round9, wedge};
+use super::shapes::{
+    along, circle, ellipse, keep_out_outline, lonlat_ring, ray_length_m, round9, wedge,
+};
+use lob_core::vocabulary::Named;
 use lob_scenario::{GeoFrame, Zone};
 use serde_json::{json, Value};
 
@@ -115,10 +118,11 @@ pub fn map(r: &RunReport) -> String {
                 json!({ "kind": "estimate", "target": t.target + 1, "name": t.name,
                         "semi_major_m": t.semi_major, "miss_distance_m": t.miss_distance }),
             ));
-            if r.keep_out_radius_m > 0.0 {
+            if let Some(k) = keep_out_outline(r, t, 72) {
                 features.push(feature(
-                    polygon(&frame, &circle(e, r.keep_out_radius_m, 72)),
-                    json!({ "kind": "keep_out", "target": t.target + 1, "radius_m": r.keep_out_radius_m }),
+                    polygon(&frame, &k.points),
+                    json!({ "kind": "keep_out", "target": t.target + 1, "radius_m": r.keep_out_radius_m,
+                            "around": k.around.name() }),
                 ));
             }
         }

@@ -16,8 +16,9 @@
 //! 2000-01-01T00:00:00Z (said in the document's description).
 
 use super::model::{RunReport, StepReport, TargetReport, Xy};
-use super::shapes::{along, circle, ellipse, lonlat_ring, ray_length_m, wedge};
+use super::shapes::{along, circle, ellipse, keep_out_outline, lonlat_ring, ray_length_m, wedge};
 use super::xml::escape as esc;
+use lob_core::vocabulary::Named;
 use lob_scenario::{GeoFrame, Zone};
 use std::fmt::Write;
 
@@ -435,18 +436,18 @@ impl Kml<'_> {
                 ],
             );
             self.point(e, None);
-            if r.keep_out_radius_m > 0.0 {
+            if let Some(k) = keep_out_outline(r, t, 72) {
                 self.open(
                     &format!("{} keep-out", t.name),
-                    &format!(
-                        "keep-out circle of {} m around the estimate",
-                        r.keep_out_radius_m
-                    ),
+                    &k.describe(r.keep_out_radius_m),
                     None,
                     "keepout",
-                    &[("target", n.to_string())],
+                    &[
+                        ("target", n.to_string()),
+                        ("around", k.around.name().to_string()),
+                    ],
                 );
-                self.polygon(&circle(e, r.keep_out_radius_m, 72));
+                self.polygon(&k.points);
             }
         }
         if t.region.len() >= 3 {

@@ -313,6 +313,10 @@ pub struct RunReport {
     /// its old name `keep_out_m` too (saved outputs).
     #[serde(alias = "keep_out_m")]
     pub keep_out_radius_m: f64,
+    /// What the keep-out radius is kept from: each estimate, or every point of each
+    /// target's feasible region (SPEC §5 item 6a). `estimate` when a saved output lacks it.
+    #[serde(default)]
+    pub keep_out: lob_core::plan::KeepOut,
     /// Operating fence.
     pub fence: Option<Vec<Xy>>,
     /// Origin used for lat/lon outputs.

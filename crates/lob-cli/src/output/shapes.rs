@@ -1,8 +1,72 @@
 //! Outlines for drawing: circles and ellipses as counter-clockwise polygons, lat/lon
 //! conversion of local outlines, signed area.
 
-use super::model::{EllipseReport, Xy};
+use super::model::{EllipseReport, RunReport, TargetReport, Xy};
+use lob_core::frame::Point;
+use lob_core::plan::KeepOut;
 use lob_scenario::GeoFrame;
+
+/// The keep-out of one target as drawn on a map (SPEC §5 items 6, 6a).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeepOutOutline {
+    /// Counter-clockwise vertices, m (not closed).
+    pub points: Vec<Xy>,
+    /// What the radius is kept from.
+    pub around: KeepOut,
+}
+
+impl KeepOutOutline {
+    /// A one-line description for a legend or a map label.
+    pub fn describe(&self, radius_m: f64) -> String {
+        match self.around {
+            KeepOut::Region => {
+                format!("keep-out: within {radius_m} m of the feasible region")
+            }
+            _ => format!("keep-out: {radius_m} m around the estimate"),
+        }
+    }
+}
+
+/// The keep-out of target `t` at the end of the run ([`keep_out_outline_of`] with the
+/// report's radius and mode and the target's final estimate and region).
+pub fn keep_out_outline(r: &RunReport, t: &TargetReport, n: usize) -> Option<KeepOutOutline> {
+    keep_out_outline_of(r.keep_out_radius_m, r.keep_out, t.estimate, &t.region, n)
+}
+
+/// A keep-out of radius `radius_m`: with [`KeepOut::Region`] the feasible region `region`
+/// grown by R (the edges moved out by R, joined by arcs; docs/planner.md, "Keep-out around
+/// the region"), else the circle of R around `estimate`, about `n` points per full turn.
+/// `None` without a keep-out radius, or with nothing to keep out from (no estimate, an
+/// empty region).
+pub fn keep_out_outline_of(
+    radius_m: f64,
+    around: KeepOut,
+    estimate: Option<Xy>,
+    region: &[Xy],
+    n: usize,
+) -> Option<KeepOutOutline> {
+    if !(radius_m > 0.0) {
+        return None;
+    }
+    match around {
+        KeepOut::Region if !region.is_empty() => {
+            let region: Vec<Point> = region.iter().map(|p| Point::new(p[0], p[1])).collect();
+            let mut points = Vec::new();
+            let step_rad = std::f64::consts::TAU / n.max(8) as f64;
+            lob_core::geometry::grown::for_each_grown_vertex(&region, radius_m, step_rad, |p| {
+                points.push([p.x, p.y]);
+            });
+            Some(KeepOutOutline {
+                points,
+                around: KeepOut::Region,
+            })
+        }
+        _ => estimate.map(|e| KeepOutOutline {
+            points: circle(e, radius_m, n),
+            around: KeepOut::Estimate,
+        }),
+    }
+}
 
 /// Vertices of a circle, counter-clockwise, `n` points (not closed).
 pub fn circle(center: Xy, radius_m: f64, n: usize) -> Vec<Xy> {
@@ -110,4 +174,47 @@ pub fn ray_length_m(r: &super::model::RunReport) -> f64 {
     };
     let l = (1.5 * span(0).hypot(span(1))).clamp(500.0, 200_000.0);
     (l / 100.0).ceil() * 100.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance from `q` to the convex polygon `poly` (outside it).
+    fn distance(q: Xy, poly: &[Xy]) -> f64 {
+        let n = poly.len();
+        (0..n)
+            .map(|i| {
+                let (a, b) = (poly[i], poly[(i + 1) % n]);
+                lob_core::geometry::predicates::segment_distance(
+                    Point::new(a[0], a[1]),
+                    Point::new(b[0], b[1]),
+                    Point::new(q[0], q[1]),
+                )
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_region_keep_out_is_the_region_grown_by_r_and_the_estimate_one_a_circle() {
+        let region = [[0.0, 0.0], [12.0, 0.0], [12.0, 9.0], [0.0, 9.0]];
+        let estimate = Some([6.0, 4.5]);
+        let k = keep_out_outline_of(300.0, KeepOut::Region, estimate, &region, 72).unwrap();
+        assert_eq!(k.around, KeepOut::Region);
+        assert!(k.points.len() >= 72);
+        for p in &k.points {
+            assert!((distance(*p, &region) - 300.0).abs() < 1e-6, "{p:?}");
+        }
+        assert!(signed_area2(&k.points) > 0.0);
+        let k = keep_out_outline_of(300.0, KeepOut::Estimate, estimate, &region, 72).unwrap();
+        assert_eq!(k.around, KeepOut::Estimate);
+        assert!(k
+            .points
+            .iter()
+            .all(|p| ((p[0] - 6.0).hypot(p[1] - 4.5) - 300.0).abs() < 1e-9));
+        // An empty region falls back to the estimate's circle; no radius, no keep-out.
+        let k = keep_out_outline_of(300.0, KeepOut::Region, estimate, &[], 72).unwrap();
+        assert_eq!(k.around, KeepOut::Estimate);
+        assert!(keep_out_outline_of(0.0, KeepOut::Region, estimate, &region, 72).is_none());
+    }
 }

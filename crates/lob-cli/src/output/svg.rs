@@ -9,7 +9,7 @@
 //! never bounded leaves the chart without values).
 
 use super::model::{CredibleRegionReport, RunReport, TargetReport, Xy};
-use super::shapes::{circle, ellipse};
+use super::shapes::{circle, ellipse, keep_out_outline};
 use super::xml::escape as esc;
 use lob_scenario::Zone;
 use std::fmt::Write;
@@ -271,10 +271,8 @@ fn map_extent(r: &RunReport) -> Vec<Xy> {
     for t in &r.targets {
         extent.extend(t.truth);
         extent.extend(t.estimate);
-        if let Some(e) = t.estimate {
-            if r.keep_out_radius_m > 0.0 {
-                extent.extend(circle(e, r.keep_out_radius_m, 8));
-            }
+        if let Some(k) = keep_out_outline(r, t, 8) {
+            extent.extend(k.points);
         }
     }
     for z in &r.zones {
@@ -418,18 +416,21 @@ fn target_layers(
             format!(r##"<rect x="0" y="-6" width="18" height="12" fill="{CREDIBLE}" fill-opacity="0.25" stroke="{CREDIBLE}"/>"##),
         );
     }
+    if let Some(k) = keep_out_outline(r, t, 72) {
+        let _ = writeln!(
+            o,
+            r##"<polygon class="keep-out" points="{}" fill="none" stroke="{ZONE}" stroke-dasharray="5 3"/>"##,
+            view.pts(&k.points)
+        );
+        legend.add(
+            match k.around {
+                lob_core::plan::KeepOut::Region => "keep-out (R around the region)",
+                _ => "keep-out around estimate",
+            },
+            format!(r##"<circle cx="9" cy="0" r="6" fill="none" stroke="{ZONE}" stroke-dasharray="3 2"/>"##),
+        );
+    }
     if let Some(e) = t.estimate {
-        if r.keep_out_radius_m > 0.0 {
-            let _ = writeln!(
-                o,
-                r##"<polygon class="keep-out" points="{}" fill="none" stroke="{ZONE}" stroke-dasharray="5 3"/>"##,
-                view.pts(&circle(e, r.keep_out_radius_m, 72))
-            );
-            legend.add(
-                "keep-out around estimate",
-                format!(r##"<circle cx="9" cy="0" r="6" fill="none" stroke="{ZONE}" stroke-dasharray="3 2"/>"##),
-            );
-        }
         cross(o, "estimate", view.x(e[0]), view.y(e[1]), 5.0);
         legend.add(
             "estimate",

@@ -4,6 +4,7 @@
 //! β − ε and β + ε. The feasible region F = ∩ Wᵢ ∩ (search area) is a [`ConvexRegion`],
 //! kept incrementally: each LOB clips it in O(V) with no allocation.
 
+pub mod grown;
 mod halfplane;
 pub mod predicates;
 mod region;
