@@ -81,13 +81,18 @@ pub fn for_each_grown_vertex(
 }
 
 /// The points centre + R(cos θ, sin θ) for θ from `from` over `sweep` (≥ 0), both ends,
-/// at most `step` apart.
+/// at most `step` apart (one point for no sweep).
 fn arc(center: Point, r: f64, from: f64, sweep: f64, step: f64, vertex: &mut impl FnMut(Point)) {
-    let pieces = math::ceil(sweep / step).max(1.0);
-    // At most one piece per 1e-3 rad, so a tiny step cannot make an unbounded loop.
-    let pieces = pieces.min(TAU / 1e-3) as usize;
+    // No sweep (collinear edges): one point. At most one piece per 1e-3 rad, so a tiny
+    // step cannot make an unbounded loop.
+    let pieces = math::ceil(sweep / step).clamp(0.0, TAU / 1e-3) as usize;
     for k in 0..=pieces {
-        let (s, c) = math::sin_cos(from + sweep * (k as f64) / (pieces as f64));
+        let f = if pieces == 0 {
+            0.0
+        } else {
+            (k as f64) / (pieces as f64)
+        };
+        let (s, c) = math::sin_cos(from + sweep * f);
         vertex(center + Point::new(c, s) * r);
     }
 }
@@ -150,6 +155,23 @@ mod tests {
         assert!(o
             .iter()
             .all(|p| (distance_to_polygon(*p, &sq[1..]) - 2.0).abs() < 1e-9));
+    }
+
+    #[test]
+    fn collinear_corners_give_one_point_not_two() {
+        let poly = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(2.0, 0.0),
+            Point::new(1.0, 1.0),
+        ];
+        let o = outline(&poly, 1.0);
+        for i in 0..o.len() {
+            assert!(
+                (o[i] - o[(i + 1) % o.len()]).norm() > 1e-9,
+                "repeated point at {i}"
+            );
+        }
     }
 
     #[test]
